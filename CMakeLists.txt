@@ -1,0 +1,48 @@
+cmake_minimum_required(VERSION 3.20)
+project(forcelink VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(FORCELINK_FUZZ "Build only the libFuzzer targets (needs clang)" OFF)
+option(FORCELINK_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+# Warnings are errors on the project's own code only (never on third-party headers, included as SYSTEM).
+add_library(forcelink_warnings INTERFACE)
+target_compile_options(forcelink_warnings INTERFACE -Wall -Wextra -Werror -Wno-missing-field-initializers)
+if(FORCELINK_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+configure_file(common/version_info.hpp.in ${PROJECT_BINARY_DIR}/generated/common/version_info.hpp @ONLY)
+
+add_subdirectory(protocol)
+if(FORCELINK_FUZZ)
+  add_subdirectory(tests/fuzz)
+  return()
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Boost 1.74 REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(Threads REQUIRED)
+find_package(GTest REQUIRED)
+find_package(benchmark REQUIRED)
+
+add_subdirectory(common)
+add_subdirectory(slave)
+add_subdirectory(master)
+add_subdirectory(analysis)
+add_subdirectory(bench)
+
+enable_testing()
+add_subdirectory(tests)

@@ -1,0 +1,12 @@
+add_library(forcelink_common
+  config_loader.cpp
+  config_printer.cpp
+  config_schema.cpp
+  fixed_rate_loop.cpp
+  latency_histogram.cpp)
+target_include_directories(forcelink_common PUBLIC ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/generated)
+# Boost.Asio 1.74's awaitable.hpp uses std::exchange without <utility>; include it first everywhere.
+target_compile_options(forcelink_common PUBLIC -include utility)
+target_link_libraries(forcelink_common
+  PUBLIC forcelink_protocol Eigen3::Eigen yaml-cpp Boost::headers spdlog::spdlog Threads::Threads
+  PRIVATE forcelink_warnings)

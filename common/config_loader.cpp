@@ -1,0 +1,127 @@
+#include "common/config_loader.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace forcelink::config {
+
+std::string located(const std::string& file, int line0, std::string_view key, const std::string& what) {
+  std::ostringstream s;
+  s << file << ':' << (line0 >= 0 ? line0 + 1 : 0) << ": ";
+  if (!key.empty()) s << "key '" << key << "': ";
+  s << what;
+  return s.str();
+}
+
+YamlLoader::YamlLoader(YAML::Node node, std::shared_ptr<const std::string> file, std::string prefix)
+    : node_(std::move(node)), file_(std::move(file)), prefix_(std::move(prefix)) {}
+
+YAML::Node YamlLoader::take(std::string_view key) {
+  used_.emplace_back(key);
+  const YAML::Node n = node_[std::string(key)];
+  if (n && n.IsNull()) fail(n, key, "has no value");
+  return n;
+}
+
+void YamlLoader::fail(const YAML::Node& n, std::string_view key, const std::string& what) const {
+  throw ConfigError(located(*file_, n ? n.Mark().line : node_.Mark().line, full_key(key), what));
+}
+
+double YamlLoader::read_number(const YAML::Node& n, std::string_view key) const {
+  double v = 0.0;
+  if (!n.IsScalar() || !YAML::convert<double>::decode(n, v) || !std::isfinite(v))
+    fail(n, key, "expected a finite number, got " + (n.IsScalar() ? "'" + n.Scalar() + "'" : std::string("a collection")));
+  return v;
+}
+
+void YamlLoader::number(std::string_view key, double& value, Range range, std::string_view /*doc*/) {
+  const YAML::Node n = take(key);
+  if (!n) return;
+  const double v = read_number(n, key);
+  if (!range.contains(v)) {
+    std::ostringstream s;
+    s << "must be " << range.describe() << ", got " << v;
+    fail(n, key, s.str());
+  }
+  value = v;
+}
+
+void YamlLoader::integer(std::string_view key, int& value, int min, int max, std::string_view /*doc*/) {
+  const YAML::Node n = take(key);
+  if (!n) return;
+  int v = 0;
+  if (!n.IsScalar() || !YAML::convert<int>::decode(n, v))
+    fail(n, key, "expected a whole number, got '" + (n.IsScalar() ? n.Scalar() : std::string("a collection")) + "'");
+  if (v < min || v > max)
+    fail(n, key, "must be between " + std::to_string(min) + " and " + std::to_string(max) + ", got " + std::to_string(v));
+  value = v;
+}
+
+void YamlLoader::flag(std::string_view key, bool& value, std::string_view /*doc*/) {
+  const YAML::Node n = take(key);
+  if (!n) return;
+  bool v = false;
+  if (!n.IsScalar() || !YAML::convert<bool>::decode(n, v))
+    fail(n, key, "expected true or false, got '" + (n.IsScalar() ? n.Scalar() : std::string("a collection")) + "'");
+  value = v;
+}
+
+void YamlLoader::text(std::string_view key, std::string& value, std::string_view /*doc*/) {
+  const YAML::Node n = take(key);
+  if (!n) return;
+  if (!n.IsScalar()) fail(n, key, "expected a string");
+  value = n.Scalar();
+}
+
+void YamlLoader::choice(std::string_view key, std::string& value, std::initializer_list<std::string_view> choices,
+                        std::string_view doc) {
+  std::string v = value;
+  text(key, v, doc);
+  if (std::find(choices.begin(), choices.end(), v) == choices.end()) {
+    std::string list;
+    for (auto c : choices) list += (list.empty() ? "" : ", ") + std::string(c);
+    fail(node_[std::string(key)], key, "must be one of {" + list + "}, got '" + v + "'");
+  }
+  value = v;
+}
+
+void YamlLoader::vec3(std::string_view key, Vec3& value, Range range, std::string_view /*doc*/) {
+  const YAML::Node n = take(key);
+  if (!n) return;
+  if (!n.IsSequence() || n.size() != 3) fail(n, key, "expected a list of 3 numbers [x, y, z]");
+  Vec3 v;
+  for (std::size_t i = 0; i < 3; ++i) {
+    v[static_cast<Eigen::Index>(i)] = read_number(n[i], key);
+    if (!range.contains(v[static_cast<Eigen::Index>(i)])) fail(n[i], key, "each component must be " + range.describe());
+  }
+  value = v;
+}
+
+void YamlLoader::points2(std::string_view key, std::vector<Vec2>& value, std::size_t min_count,
+                         std::string_view /*doc*/) {
+  const YAML::Node n = take(key);
+  if (!n) return;
+  if (!n.IsSequence() || n.size() < min_count)
+    fail(n, key, "expected a list of at least " + std::to_string(min_count) + " points [a, b]");
+  std::vector<Vec2> pts;
+  for (const auto& p : n) {
+    if (!p.IsSequence() || p.size() != 2) fail(p, key, "each point must be a list of 2 numbers [a, b]");
+    pts.emplace_back(read_number(p[0], key), read_number(p[1], key));
+  }
+  value = std::move(pts);
+}
+
+void YamlLoader::reject_unknown_keys() const {
+  for (const auto& kv : node_) {
+    const std::string k = kv.first.Scalar();
+    if (std::find(used_.begin(), used_.end(), k) == used_.end()) {
+      std::string known;
+      for (const auto& u : used_) known += (known.empty() ? "" : ", ") + u;
+      throw ConfigError(located(*file_, kv.first.Mark().line, full_key(k),
+                                "unknown key (known keys here: " + known + ")"));
+    }
+  }
+}
+
+}  // namespace forcelink::config

@@ -1,0 +1,87 @@
+#pragma once
+// Loads a YAML file into a config struct through the struct's visit(v). Every refusal is a ConfigError whose
+// message starts "FILE:LINE: key 'a.b': ..." — a wrong type, an out-of-range value, or an unknown key (a typo
+// is never silently ignored). Keys that are absent keep their declared default.
+#include <filesystem>
+#include <initializer_list>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <yaml-cpp/yaml.h>
+
+#include "common/config_schema.hpp"
+#include "common/error.hpp"
+#include "common/types.hpp"
+
+namespace forcelink::config {
+
+class YamlLoader {
+ public:
+  YamlLoader(YAML::Node node, std::shared_ptr<const std::string> file, std::string prefix);
+
+  void number(std::string_view key, double& value, Range range, std::string_view doc);
+  void integer(std::string_view key, int& value, int min, int max, std::string_view doc);
+  void flag(std::string_view key, bool& value, std::string_view doc);
+  void text(std::string_view key, std::string& value, std::string_view doc);
+  void choice(std::string_view key, std::string& value, std::initializer_list<std::string_view> choices,
+              std::string_view doc);
+  void vec3(std::string_view key, Vec3& value, Range range, std::string_view doc);
+  void points2(std::string_view key, std::vector<Vec2>& value, std::size_t min_count, std::string_view doc);
+
+  template <class T>
+  void section(std::string_view key, T& value, std::string_view /*doc*/) {
+    const YAML::Node child = take(key);
+    if (!child) return;
+    if (!child.IsMap()) fail(child, key, "expected a mapping of keys");
+    YamlLoader sub(child, file_, full_key(key) + ".");
+    value.visit(sub);
+    sub.reject_unknown_keys();
+  }
+
+  /// Refuses any key of this mapping that no visit() call asked for.
+  void reject_unknown_keys() const;
+
+ private:
+  YAML::Node take(std::string_view key);
+  double read_number(const YAML::Node& n, std::string_view key) const;
+  [[noreturn]] void fail(const YAML::Node& n, std::string_view key, const std::string& what) const;
+  std::string full_key(std::string_view key) const { return prefix_ + std::string(key); }
+
+  YAML::Node node_;
+  std::shared_ptr<const std::string> file_;
+  std::string prefix_;
+  std::vector<std::string> used_;
+};
+
+/// "FILE:LINE: key 'k': what" — the one shape of every configuration error.
+std::string located(const std::string& file, int line0, std::string_view key, const std::string& what);
+
+/// Loads `path` into a default-constructed T. Throws ConfigError.
+template <class T>
+T load_file(const std::filesystem::path& path) {
+  YAML::Node root;
+  auto file = std::make_shared<const std::string>(path.string());
+  if (!std::filesystem::is_regular_file(path)) throw ConfigError(*file + ": cannot open configuration file");
+  try {
+    root = YAML::LoadFile(path.string());
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(located(*file, e.mark.line, "", "not valid YAML: " + e.msg));
+  }
+  T value{};
+  if (!root || root.IsNull()) return value;
+  if (!root.IsMap()) throw ConfigError(located(*file, root.Mark().line, "", "expected a mapping of keys"));
+  YamlLoader loader(root, file, "");
+  value.visit(loader);
+  loader.reject_unknown_keys();
+  return value;
+}
+
+/// Loads `path` when it is non-empty, else returns T's defaults.
+template <class T>
+T load_or_default(const std::string& path) {
+  return path.empty() ? T{} : load_file<T>(path);
+}
+
+}  // namespace forcelink::config

@@ -1,0 +1,58 @@
+#pragma once
+// Prints a config struct as YAML with each key's unit and description as a comment (--print-config). The
+// output loads back to the same values.
+#include <initializer_list>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <yaml-cpp/yaml.h>
+
+#include "common/config_schema.hpp"
+#include "common/types.hpp"
+
+namespace forcelink::config {
+
+class YamlPrinter {
+ public:
+  explicit YamlPrinter(YAML::Emitter& out) : out_(out) {}
+
+  void number(std::string_view key, const double& v, Range, std::string_view doc) { emit(key, v, doc); }
+  void integer(std::string_view key, const int& v, int, int, std::string_view doc) { emit(key, v, doc); }
+  void flag(std::string_view key, const bool& v, std::string_view doc) { emit(key, v, doc); }
+  void text(std::string_view key, const std::string& v, std::string_view doc) { emit(key, v, doc); }
+  void choice(std::string_view key, const std::string& v, std::initializer_list<std::string_view>,
+              std::string_view doc) {
+    emit(key, v, doc);
+  }
+  void vec3(std::string_view key, const Vec3& v, Range, std::string_view doc);
+  void points2(std::string_view key, const std::vector<Vec2>& v, std::size_t, std::string_view doc);
+
+  template <class T>
+  void section(std::string_view key, T& value, std::string_view doc) {
+    out_ << YAML::Key << std::string(key) << YAML::Comment(std::string(doc)) << YAML::Value << YAML::BeginMap;
+    value.visit(*this);
+    out_ << YAML::EndMap;
+  }
+
+ private:
+  template <class V>
+  void emit(std::string_view key, const V& v, std::string_view doc) {
+    out_ << YAML::Key << std::string(key) << YAML::Value << v << YAML::Comment(std::string(doc));
+  }
+  YAML::Emitter& out_;
+};
+
+/// The effective configuration as YAML text.
+template <class T>
+std::string to_yaml(T value) {
+  YAML::Emitter out;
+  out.SetDoublePrecision(10);
+  out << YAML::BeginMap;
+  YamlPrinter p(out);
+  value.visit(p);
+  out << YAML::EndMap;
+  return std::string(out.c_str()) + "\n";
+}
+
+}  // namespace forcelink::config

@@ -1,0 +1,53 @@
+#pragma once
+// The real-time loop: one thread, absolute deadlines on CLOCK_MONOTONIC (no drift: tick k is due at
+// start + k·period whatever the previous tick took), a callback command = f(tick, period) that returns
+// whether to go on. No lock, no allocation and no exception on the loop's path; lateness goes into a
+// preallocated histogram.
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <thread>
+
+#include "common/latency_histogram.hpp"
+
+namespace forcelink {
+
+enum class TickResult { kContinue, kFinished };
+
+class FixedRateLoop {
+ public:
+  /// tick(k, period_s) is called once per period on the loop's own thread.
+  using Tick = std::function<TickResult(std::uint64_t tick, double period_s)>;
+
+  FixedRateLoop(double rate_hz, Tick tick);
+  ~FixedRateLoop();
+  FixedRateLoop(const FixedRateLoop&) = delete;
+  FixedRateLoop& operator=(const FixedRateLoop&) = delete;
+
+  void start();
+  /// Asks the loop to end after the current tick and joins it. Idempotent.
+  void stop();
+  /// Blocks until the callback has returned kFinished or stop() was called.
+  void join();
+
+  [[nodiscard]] bool running() const { return running_.load(std::memory_order_acquire); }
+  [[nodiscard]] std::uint64_t ticks() const { return ticks_.load(std::memory_order_relaxed); }
+  /// Ticks that woke more than half a period after their deadline.
+  [[nodiscard]] std::uint64_t late_ticks() const { return late_.load(std::memory_order_relaxed); }
+  /// Wake-up lateness per tick [ns]; read it after join().
+  [[nodiscard]] const LatencyHistogram& lateness() const { return lateness_; }
+
+ private:
+  void run();
+
+  std::uint64_t period_ns_;
+  Tick tick_;
+  std::thread thread_;
+  std::atomic<bool> stop_requested_{false};
+  std::atomic<bool> running_{false};
+  std::atomic<std::uint64_t> ticks_{0};
+  std::atomic<std::uint64_t> late_{0};
+  LatencyHistogram lateness_;
+};
+
+}  // namespace forcelink

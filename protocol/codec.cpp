@@ -1,0 +1,251 @@
+#include "protocol/codec.hpp"
+
+#include <cmath>
+#include <type_traits>
+
+#include "protocol/wire_io.hpp"
+
+namespace forcelink::protocol {
+namespace {
+
+void put_vec(WireWriter& w, const Vec3& v) {
+  for (double x : v) w.f64(x);
+}
+
+struct PayloadWriter {
+  WireWriter& w;
+  bool texts_fit = true;
+
+  void text(const std::string& s, std::size_t max) {
+    if (s.size() > max) texts_fit = false;
+    w.text(s);
+  }
+  void operator()(const Hello& m) {
+    w.u8(m.version.major);
+    w.u8(m.version.minor);
+    w.u8(static_cast<std::uint8_t>(m.role));
+    w.u8(static_cast<std::uint8_t>(m.mode));
+    w.f64(m.requested_rate_hz);
+    text(m.client_name, kMaxNameBytes);
+  }
+  void operator()(const Welcome& m) {
+    w.u8(m.version.major);
+    w.u8(m.version.minor);
+    w.u64(m.session_id);
+    w.u64(m.control_period_ns);
+    text(m.environment_name, kMaxNameBytes);
+    if (m.parameters.size() > kMaxParameters) texts_fit = false;
+    w.u16(static_cast<std::uint16_t>(m.parameters.size()));
+    for (const auto& [name, value] : m.parameters) {
+      text(name, kMaxNameBytes);
+      w.f64(value);
+    }
+  }
+  void operator()(const Reject& m) {
+    w.u16(static_cast<std::uint16_t>(m.code));
+    text(m.reason, kMaxReasonBytes);
+  }
+  void operator()(const ForceDemand& m) {
+    put_vec(w, m.force_n);
+    put_vec(w, m.master_position_m);
+    put_vec(w, m.master_velocity_mps);
+  }
+  void operator()(const EnvFeedback& m) {
+    put_vec(w, m.env_force_n);
+    put_vec(w, m.slave_position_m);
+    put_vec(w, m.slave_velocity_mps);
+    w.u8(static_cast<std::uint8_t>((m.in_contact ? 1u : 0u) | (m.demand_zeroed ? 2u : 0u)));
+    w.f64(m.depth_m);
+    w.u64(m.slave_tick);
+    w.u32(m.echo_sequence);
+    w.u64(m.echo_timestamp_ns);
+  }
+  void operator()(const Heartbeat&) {}
+  void operator()(const Bye& m) { text(m.reason, kMaxReasonBytes); }
+};
+
+/// Reads fields and records the first validation failure with the field's name.
+class PayloadReader {
+ public:
+  explicit PayloadReader(std::span<const std::uint8_t> payload) : r_(payload) {}
+
+  std::uint8_t u8() { return r_.u8(); }
+  std::uint16_t u16() { return r_.u16(); }
+  std::uint32_t u32() { return r_.u32(); }
+  std::uint64_t u64() { return r_.u64(); }
+
+  /// A physical quantity: finite and within ±max.
+  double quantity(const char* field, double max = kMaxMagnitude) {
+    const double v = r_.f64();
+    if (!r_.ok()) return 0.0;
+    if (!std::isfinite(v)) fail(ProtocolError::kNonFiniteValue, field);
+    else if (std::fabs(v) > max) fail(ProtocolError::kValueOutOfRange, field);
+    return v;
+  }
+  Vec3 vec(const char* field) {
+    Vec3 v{};
+    for (double& x : v) x = quantity(field);
+    return v;
+  }
+  std::string text(const char* field, std::size_t max) {
+    std::string s = r_.text();
+    if (r_.ok() && s.size() > max) fail(ProtocolError::kStringTooLong, field);
+    return s;
+  }
+  template <class E>
+  E enumerator(const char* field, std::initializer_list<E> allowed, std::uint64_t raw) {
+    for (E e : allowed)
+      if (static_cast<std::uint64_t>(e) == raw) return e;
+    if (r_.ok()) fail(ProtocolError::kInvalidEnum, field);
+    return *allowed.begin();
+  }
+  void fail(ProtocolError e, const char* field) {
+    if (error_ != ProtocolError::kNone) return;
+    error_ = e;
+    detail_ = field;
+  }
+
+  /// The final verdict: field errors first, then truncation, then trailing bytes.
+  ProtocolError finish(std::string& detail) {
+    if (!r_.ok()) {
+      detail = "payload ends before its last field";
+      return ProtocolError::kTruncatedPayload;
+    }
+    if (error_ != ProtocolError::kNone) {
+      detail = "field '" + detail_ + "'";
+      return error_;
+    }
+    if (r_.remaining() != 0) {
+      detail = std::to_string(r_.remaining()) + " bytes after the last field";
+      return ProtocolError::kTrailingBytes;
+    }
+    return ProtocolError::kNone;
+  }
+
+ private:
+  WireReader r_;
+  ProtocolError error_ = ProtocolError::kNone;
+  std::string detail_;
+};
+
+Message read_message(MessageType type, PayloadReader& r) {
+  switch (type) {
+    case MessageType::kHello: {
+      Hello m;
+      m.version.major = r.u8();
+      m.version.minor = r.u8();
+      m.role = r.enumerator("role", {Role::kController, Role::kObserver}, r.u8());
+      m.mode = r.enumerator("mode", {Mode::kRealtime, Mode::kLockstep}, r.u8());
+      m.requested_rate_hz = r.quantity("requested_rate_hz", 100000.0);
+      if (m.requested_rate_hz < 0) r.fail(ProtocolError::kValueOutOfRange, "requested_rate_hz");
+      m.client_name = r.text("client_name", kMaxNameBytes);
+      return m;
+    }
+    case MessageType::kWelcome: {
+      Welcome m;
+      m.version.major = r.u8();
+      m.version.minor = r.u8();
+      m.session_id = r.u64();
+      m.control_period_ns = r.u64();
+      m.environment_name = r.text("environment_name", kMaxNameBytes);
+      const std::size_t n = r.u16();
+      if (n > kMaxParameters) {
+        r.fail(ProtocolError::kValueOutOfRange, "parameter count");
+        return m;
+      }
+      for (std::size_t i = 0; i < n; ++i) {
+        std::string name = r.text("parameter name", kMaxNameBytes);
+        const double value = r.quantity("parameter value", 1e12);
+        m.parameters.emplace_back(std::move(name), value);
+      }
+      return m;
+    }
+    case MessageType::kReject: {
+      Reject m;
+      const std::uint16_t code = r.u16();
+      m.code = r.enumerator("code",
+                            {RejectCode::kIncompatibleVersion, RejectCode::kControllerBusy,
+                             RejectCode::kBadHandshake, RejectCode::kUnsupported, RejectCode::kShuttingDown},
+                            code);
+      m.reason = r.text("reason", kMaxReasonBytes);
+      return m;
+    }
+    case MessageType::kForceDemand: {
+      ForceDemand m;
+      m.force_n = r.vec("force_n");
+      m.master_position_m = r.vec("master_position_m");
+      m.master_velocity_mps = r.vec("master_velocity_mps");
+      return m;
+    }
+    case MessageType::kEnvFeedback: {
+      EnvFeedback m;
+      m.env_force_n = r.vec("env_force_n");
+      m.slave_position_m = r.vec("slave_position_m");
+      m.slave_velocity_mps = r.vec("slave_velocity_mps");
+      const std::uint8_t flags = r.u8();
+      if (flags & ~0x03u) r.fail(ProtocolError::kInvalidEnum, "contact flags");
+      m.in_contact = (flags & 1u) != 0;
+      m.demand_zeroed = (flags & 2u) != 0;
+      m.depth_m = r.quantity("depth_m");
+      if (m.depth_m < 0) r.fail(ProtocolError::kValueOutOfRange, "depth_m");
+      m.slave_tick = r.u64();
+      m.echo_sequence = r.u32();
+      m.echo_timestamp_ns = r.u64();
+      return m;
+    }
+    case MessageType::kHeartbeat: return Heartbeat{};
+    case MessageType::kBye: return Bye{r.text("reason", kMaxReasonBytes)};
+  }
+  return Heartbeat{};
+}
+
+bool is_known(std::uint8_t type) {
+  return type >= static_cast<std::uint8_t>(MessageType::kHello) &&
+         type <= static_cast<std::uint8_t>(MessageType::kBye);
+}
+
+}  // namespace
+
+MessageType type_of(const Message& m) noexcept {
+  return static_cast<MessageType>(m.index() + 1);  // the variant's order is the type numbering
+}
+
+std::size_t encode(const Message& message, const FrameMeta& meta, std::span<std::uint8_t> out) noexcept {
+  if (out.size() < kHeaderSize) return 0;
+  WireWriter w(out.subspan(kHeaderSize, std::min(out.size() - kHeaderSize, kMaxPayload)));
+  PayloadWriter pw{w};
+  std::visit(pw, message);
+  if (!w.ok() || !pw.texts_fit) return 0;
+  FrameHeader h;
+  h.type = static_cast<std::uint8_t>(type_of(message));
+  h.flags = meta.flags;
+  h.sequence = meta.sequence;
+  h.timestamp_ns = meta.timestamp_ns;
+  h.payload_length = static_cast<std::uint32_t>(w.size());
+  return seal_frame(h, out);
+}
+
+std::vector<std::uint8_t> encode(const Message& message, const FrameMeta& meta) {
+  std::vector<std::uint8_t> out(kMaxFrameSize);
+  out.resize(encode(message, meta, std::span<std::uint8_t>(out)));
+  return out;
+}
+
+DecodeResult decode(const FrameHeader& header, std::span<const std::uint8_t> payload) {
+  DecodeResult result;
+  if (!is_known(header.type)) {
+    if (header.flags & kFlagMayIgnore) {
+      result.ignored = true;
+    } else {
+      result.error = ProtocolError::kUnknownMessageType;
+      result.detail = "type " + std::to_string(header.type);
+    }
+    return result;
+  }
+  PayloadReader r(payload);
+  result.message = read_message(static_cast<MessageType>(header.type), r);
+  result.error = r.finish(result.detail);
+  return result;
+}
+
+}  // namespace forcelink::protocol

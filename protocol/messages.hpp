@@ -1,0 +1,106 @@
+#pragma once
+// The messages of protocol version 1, as plain structs. Field order here is the order on the wire
+// (docs/PROTOCOL.md gives the byte tables). Vectors are 3 doubles (x, y, z) = (u1, u2, u3) of the seed.
+#include <array>
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <variant>
+#include <vector>
+
+#include "protocol/version.hpp"
+
+namespace forcelink::protocol {
+
+using Vec3 = std::array<double, 3>;
+
+enum class MessageType : std::uint8_t {
+  kHello = 1,
+  kWelcome = 2,
+  kReject = 3,
+  kForceDemand = 4,
+  kEnvFeedback = 5,
+  kHeartbeat = 6,
+  kBye = 7,
+};
+
+enum class Role : std::uint8_t { kController = 1, kObserver = 2 };
+enum class Mode : std::uint8_t { kRealtime = 1, kLockstep = 2 };
+
+enum class RejectCode : std::uint16_t {
+  kIncompatibleVersion = 1,
+  kControllerBusy = 2,
+  kBadHandshake = 3,
+  kUnsupported = 4,
+  kShuttingDown = 5,
+};
+
+inline constexpr std::size_t kMaxNameBytes = 64;
+inline constexpr std::size_t kMaxReasonBytes = 1024;
+inline constexpr std::size_t kMaxParameters = 64;
+/// No physical field may exceed this magnitude (SI units): a sanity bound, not a device limit.
+inline constexpr double kMaxMagnitude = 1.0e6;
+
+/// Client → server, first message. The version in it is the highest the client speaks.
+struct Hello {
+  ProtocolVersion version;
+  Role role = Role::kController;
+  Mode mode = Mode::kRealtime;
+  double requested_rate_hz = 0.0;  ///< [Hz] 0 = the server's own rate
+  std::string client_name;         ///< at most kMaxNameBytes of UTF-8
+  friend bool operator==(const Hello&, const Hello&) = default;
+};
+
+/// Server → client, the answer to an accepted Hello.
+struct Welcome {
+  ProtocolVersion version;                                ///< the version both use from now on
+  std::uint64_t session_id = 0;
+  std::uint64_t control_period_ns = 0;                    ///< [ns] the slave's tick
+  std::string environment_name;                           ///< at most kMaxNameBytes
+  std::vector<std::pair<std::string, double>> parameters;  ///< name (≤ kMaxNameBytes) → SI value
+  friend bool operator==(const Welcome&, const Welcome&) = default;
+};
+
+/// Server → client, the answer to a refused Hello; the connection closes after it.
+struct Reject {
+  RejectCode code = RejectCode::kBadHandshake;
+  std::string reason;  ///< at most kMaxReasonBytes
+  friend bool operator==(const Reject&, const Reject&) = default;
+};
+
+/// Master → slave, once per master tick: the force demand of eq. 1 or eq. 5 of seed 000.
+struct ForceDemand {
+  Vec3 force_n{};            ///< F_s [N] (1-DOF arm: x carries the torque [N·m])
+  Vec3 master_position_m{};  ///< p_m [m] for logging (arm: x is the angle [rad])
+  Vec3 master_velocity_mps{};///< v_m [m/s] for logging (arm: x is [rad/s])
+  friend bool operator==(const ForceDemand&, const ForceDemand&) = default;
+};
+
+/// Slave → master (and observers), once per slave tick.
+struct EnvFeedback {
+  Vec3 env_force_n{};          ///< F_e [N] (arm: x is the wall torque [N·m])
+  Vec3 slave_position_m{};     ///< [m] (arm: x is the angle [rad])
+  Vec3 slave_velocity_mps{};   ///< [m/s] (arm: x is [rad/s])
+  bool in_contact = false;
+  bool demand_zeroed = false;  ///< the slave's watchdog holds the demand at zero
+  double depth_m = 0.0;        ///< [m] penetration below the surface, ≥ 0
+  std::uint64_t slave_tick = 0;
+  std::uint32_t echo_sequence = 0;      ///< sequence number of the last ForceDemand applied
+  std::uint64_t echo_timestamp_ns = 0;  ///< its sender timestamp, echoed for round-trip time
+  friend bool operator==(const EnvFeedback&, const EnvFeedback&) = default;
+};
+
+struct Heartbeat {
+  friend bool operator==(const Heartbeat&, const Heartbeat&) = default;
+};
+
+struct Bye {
+  std::string reason;  ///< at most kMaxReasonBytes
+  friend bool operator==(const Bye&, const Bye&) = default;
+};
+
+using Message = std::variant<Hello, Welcome, Reject, ForceDemand, EnvFeedback, Heartbeat, Bye>;
+
+MessageType type_of(const Message& m) noexcept;
+
+}  // namespace forcelink::protocol

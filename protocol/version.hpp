@@ -1,0 +1,25 @@
+#pragma once
+#include <cstdint>
+#include <optional>
+#include <string>
+
+namespace forcelink::protocol {
+
+inline constexpr std::uint8_t kVersionMajor = 1;
+inline constexpr std::uint8_t kVersionMinor = 0;
+
+struct ProtocolVersion {
+  std::uint8_t major = kVersionMajor;
+  std::uint8_t minor = kVersionMinor;
+  friend bool operator==(const ProtocolVersion&, const ProtocolVersion&) = default;
+};
+
+std::string to_string(ProtocolVersion v);
+
+/// The version two peers use: the same major, the lower of the two minors. Empty when the majors differ.
+std::optional<ProtocolVersion> negotiate(ProtocolVersion ours, ProtocolVersion theirs) noexcept;
+
+/// The text of the Reject sent for a major mismatch; it names both versions.
+std::string incompatible_version_reason(ProtocolVersion ours, ProtocolVersion theirs);
+
+}  // namespace forcelink::protocol

@@ -1,0 +1,41 @@
+# Shared set-up for the scripts: install what is missing (only what is missing), configure once, build
+# incrementally. Source it; then call `forcelink_build [extra cmake args]`.
+set -euo pipefail
+
+FORCELINK_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
+FORCELINK_BUILD="${FORCELINK_BUILD:-$FORCELINK_ROOT/build}"
+
+# Debian 12 packages the build and the tests need.
+FORCELINK_PACKAGES=(g++ cmake ninja-build libeigen3-dev libboost-dev libyaml-cpp-dev libcli11-dev
+  libspdlog-dev libfmt-dev nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev)
+
+forcelink_log() { printf '\033[1m[forcelink]\033[0m %s\n' "$*" >&2; }
+
+forcelink_as_root() {
+  if [ "$(id -u)" -eq 0 ]; then "$@"; else sudo "$@"; fi
+}
+
+# Installs each named Debian package that dpkg does not already report as installed.
+forcelink_ensure_packages() {
+  local missing=()
+  local p
+  for p in "$@"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+  done
+  [ ${#missing[@]} -eq 0 ] && return 0
+  forcelink_log "installing missing packages: ${missing[*]}"
+  forcelink_as_root apt-get update -qq
+  forcelink_as_root env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${missing[@]}"
+}
+
+# Configures (once) and builds the project into $FORCELINK_BUILD.
+forcelink_build() {
+  forcelink_ensure_packages "${FORCELINK_PACKAGES[@]}"
+  if [ ! -f "$FORCELINK_BUILD/build.ninja" ]; then
+    forcelink_log "configuring $FORCELINK_BUILD"
+    cmake -S "$FORCELINK_ROOT" -B "$FORCELINK_BUILD" -G Ninja "$@" >/dev/null
+  fi
+  forcelink_log "building"
+  cmake --build "$FORCELINK_BUILD" --parallel "$(nproc)" | grep -v '^\[' || true
+  test "${PIPESTATUS[0]}" -eq 0
+}

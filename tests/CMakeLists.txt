@@ -1,0 +1,16 @@
+include(GoogleTest)
+
+# One test program per area; every test is registered with ctest by name.
+function(forcelink_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE forcelink_warnings GTest::gtest_main)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 30 PROPERTIES ENVIRONMENT
+                       "FORCELINK_SOURCE_DIR=${PROJECT_SOURCE_DIR};FORCELINK_BINARY_DIR=${PROJECT_BINARY_DIR}")
+endfunction()
+
+forcelink_test(protocol_tests protocol/codec_test.cpp protocol/crc32c_test.cpp protocol/decoder_test.cpp
+               protocol/version_test.cpp)
+target_link_libraries(protocol_tests PRIVATE forcelink_protocol)
+
+forcelink_test(common_tests common/config_test.cpp common/latest_value_test.cpp common/histogram_test.cpp)
+target_link_libraries(common_tests PRIVATE forcelink_common)

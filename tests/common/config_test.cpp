@@ -1,0 +1,119 @@
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "common/config_loader.hpp"
+#include "common/config_printer.hpp"
+
+namespace forcelink::config {
+namespace {
+
+struct Inner {
+  double mass_kg = 1.0;
+  Vec3 start_m = Vec3::Zero();
+  template <class V>
+  void visit(V& v) {
+    v.number("mass_kg", mass_kg, positive(), "mass [kg]");
+    v.vec3("start_m", start_m, any(), "start [m]");
+  }
+};
+
+struct Sample {
+  double rate_hz = 1000.0;
+  int rounds = 3;
+  bool verbose = false;
+  std::string model = "a";
+  Inner inner;
+  template <class V>
+  void visit(V& v) {
+    v.number("rate_hz", rate_hz, positive(100000), "rate [Hz]");
+    v.integer("rounds", rounds, 1, 100, "rounds");
+    v.flag("verbose", verbose, "talk more");
+    v.choice("model", model, {"a", "b"}, "which model");
+    v.section("inner", inner, "inner section");
+  }
+};
+
+std::string write_temp(const std::string& text) {
+  static int n = 0;
+  const auto path = std::filesystem::temp_directory_path() /
+                    ("forcelink_cfg_" + std::to_string(::getpid()) + "_" + std::to_string(n++) + ".yaml");
+  std::ofstream(path) << text;
+  return path.string();
+}
+
+std::string error_of(const std::string& text) {
+  try {
+    load_file<Sample>(write_temp(text));
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Config, ValidFileLoads) {
+  const auto s = load_file<Sample>(write_temp("rate_hz: 500\nrounds: 2\nmodel: b\ninner:\n  mass_kg: 0.5\n  start_m: [1, 2, 3]\n"));
+  EXPECT_EQ(s.rate_hz, 500.0);
+  EXPECT_EQ(s.rounds, 2);
+  EXPECT_EQ(s.model, "b");
+  EXPECT_EQ(s.inner.mass_kg, 0.5);
+  EXPECT_EQ(s.inner.start_m, Vec3(1, 2, 3));
+}
+
+TEST(Config, AbsentKeysKeepTheirDefaults) {
+  const auto s = load_file<Sample>(write_temp("rounds: 5\n"));
+  EXPECT_EQ(s.rate_hz, 1000.0);
+  EXPECT_EQ(s.inner.mass_kg, 1.0);
+}
+
+TEST(Config, WrongTypeNamesFileLineAndKey) {
+  const std::string e = error_of("rounds: 2\nrate_hz: fast\n");
+  EXPECT_NE(e.find(":2: key 'rate_hz'"), std::string::npos) << e;
+  EXPECT_NE(e.find("'fast'"), std::string::npos) << e;
+}
+
+TEST(Config, UnknownKeyIsRefusedWithItsLine) {
+  const std::string e = error_of("rate_hz: 5\ninner:\n  mass_kg: 1\n  mas_kg: 2\n");
+  EXPECT_NE(e.find(":4: key 'inner.mas_kg': unknown key"), std::string::npos) << e;
+}
+
+TEST(Config, NegativeMassIsRefused) {
+  const std::string e = error_of("inner:\n  mass_kg: -1\n");
+  EXPECT_NE(e.find(":2: key 'inner.mass_kg': must be > 0, got -1"), std::string::npos) << e;
+}
+
+TEST(Config, ZeroRateIsRefused) {
+  EXPECT_NE(error_of("rate_hz: 0\n").find("key 'rate_hz': must be between 0 (exclusive)"), std::string::npos);
+}
+
+TEST(Config, BadChoiceListsTheChoices) {
+  EXPECT_NE(error_of("model: c\n").find("must be one of {a, b}, got 'c'"), std::string::npos);
+}
+
+TEST(Config, WrongVectorLengthIsRefused) {
+  EXPECT_NE(error_of("inner:\n  start_m: [1, 2]\n").find("key 'inner.start_m': expected a list of 3"),
+            std::string::npos);
+}
+
+TEST(Config, InvalidYamlNamesTheLine) {
+  EXPECT_NE(error_of("rate_hz: 5\nrounds: [1,\n").find("not valid YAML"), std::string::npos);
+}
+
+TEST(Config, MissingFileIsAConfigError) {
+  EXPECT_THROW(load_file<Sample>("/nonexistent/forcelink.yaml"), ConfigError);
+}
+
+TEST(Config, PrintedConfigLoadsBackToTheSameValues) {
+  Sample s;
+  s.rate_hz = 250.5;
+  s.model = "b";
+  s.inner.start_m = Vec3(0.1, -0.2, 0.3);
+  const auto back = load_file<Sample>(write_temp(to_yaml(s)));
+  EXPECT_EQ(back.rate_hz, 250.5);
+  EXPECT_EQ(back.model, "b");
+  EXPECT_EQ(back.inner.start_m, s.inner.start_m);
+}
+
+}  // namespace
+}  // namespace forcelink::config
