@@ -1,8 +1,13 @@
 add_library(forcelink_common
+  cli.cpp
   config_loader.cpp
   config_printer.cpp
   config_schema.cpp
+  endpoint.cpp
   fixed_rate_loop.cpp
+  frame_connection.cpp
+  frame_socket.cpp
+  handshake.cpp
   latency_histogram.cpp)
 target_include_directories(forcelink_common PUBLIC ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/generated)
 # Boost.Asio 1.74's awaitable.hpp uses std::exchange without <utility>; include it first everywhere.

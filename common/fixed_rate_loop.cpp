@@ -7,7 +7,7 @@
 namespace forcelink {
 
 FixedRateLoop::FixedRateLoop(double rate_hz, Tick tick)
-    : period_ns_(static_cast<std::uint64_t>(1e9 / rate_hz)), tick_(std::move(tick)) {}
+    : period_ns_(period_ns_of(rate_hz)), tick_(std::move(tick)) {}
 
 FixedRateLoop::~FixedRateLoop() { stop(); }
 

@@ -31,7 +31,9 @@ std::size_t seal_frame(FrameHeader h, std::span<std::uint8_t> frame) noexcept {
   return kHeaderSize + h.payload_length;
 }
 
-FrameDecoder::FrameDecoder() : buffer_(kMaxFrameSize) {}
+// Room for the header and a typical message; a larger payload grows the buffer only after its length has
+// been checked against kMaxPayload, so a hostile length never allocates.
+FrameDecoder::FrameDecoder() : buffer_(kHeaderSize + 256) {}
 
 void FrameDecoder::next() noexcept {
   if (status_ == Status::kError) return;
@@ -84,6 +86,7 @@ void FrameDecoder::parse_header() noexcept {
   // The length is checked before a single payload byte is stored: an absurd length costs nothing.
   if (header_.version.major != kVersionMajor) return fail(ProtocolError::kIncompatibleMajor);
   if (header_.payload_length > kMaxPayload) return fail(ProtocolError::kPayloadTooLarge);
+  if (kHeaderSize + header_.payload_length > buffer_.size()) buffer_.resize(kHeaderSize + header_.payload_length);
 }
 
 }  // namespace forcelink::protocol

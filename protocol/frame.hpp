@@ -33,14 +33,16 @@ struct FrameHeader {
 /// `frame` must hold kHeaderSize + header.payload_length bytes. Returns the frame's size.
 std::size_t seal_frame(FrameHeader header, std::span<std::uint8_t> frame) noexcept;
 
-/// A streaming decoder: feed it bytes in any chunking, take whole frames out. It owns one buffer of
-/// kMaxFrameSize, allocated once, and never allocates afterwards. After an error it stays in error: the
+/// A streaming decoder: feed it bytes in any chunking, take whole frames out. Its buffer grows only to the
+/// largest validated frame seen (at most kMaxFrameSize); steady traffic never allocates. After an error it stays in error: the
 /// stream has lost its framing and the connection must close.
 class FrameDecoder {
  public:
   enum class Status { kNeedMore, kFrameReady, kError };
 
   FrameDecoder();
+  FrameDecoder(FrameDecoder&&) noexcept = default;
+  FrameDecoder& operator=(FrameDecoder&&) noexcept = default;
 
   /// Consumes bytes until a frame is complete, an error is found, or the input ends.
   /// Returns how many bytes were consumed; feed the rest after taking the frame.

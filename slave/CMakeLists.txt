@@ -1,1 +1,13 @@
-# (filled by later steps)
+add_library(forcelink_slave
+  arm1dof.cpp
+  realtime_engine.cpp
+  scalpel_skin.cpp
+  server.cpp
+  session.cpp
+  slave_config.cpp
+  slave_core.cpp
+  in_process_link.cpp)
+target_link_libraries(forcelink_slave PUBLIC forcelink_common PRIVATE forcelink_warnings)
+
+add_executable(forcelink-slave main.cpp)
+target_link_libraries(forcelink-slave PRIVATE forcelink_slave CLI11::CLI11 forcelink_warnings)

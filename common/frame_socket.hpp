@@ -1,0 +1,53 @@
+#pragma once
+// A blocking frame socket: connect, send a message, receive the next message with a timeout. The lockstep
+// path uses it (one demand out, one feedback in, nothing to multiplex — a blocking read is the fastest way to
+// wait), and so do the tests' scripted peers, which also need to send raw, deliberately broken bytes.
+#include <chrono>
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <string>
+
+#include <boost/asio.hpp>
+
+#include "protocol/codec.hpp"
+
+namespace forcelink {
+
+struct ReceivedMessage {
+  protocol::FrameHeader header;
+  protocol::Message message;
+};
+
+class FrameSocket {
+ public:
+  using tcp = boost::asio::ip::tcp;
+
+  /// Connects within `timeout`; throws NetworkError naming the endpoint.
+  FrameSocket(const tcp::endpoint& endpoint, std::chrono::milliseconds timeout);
+
+  /// Sends one message; returns its sequence number. Throws NetworkError.
+  std::uint32_t send(const protocol::Message& m, std::uint8_t flags = 0);
+  /// Sends bytes as they are (tests of malformed input).
+  void send_raw(std::span<const std::uint8_t> bytes);
+  /// The next message, or nothing on timeout. Throws ProtocolViolation on a bad frame (the message names the
+  /// error) and NetworkError when the peer closes.
+  std::optional<ReceivedMessage> receive(std::chrono::milliseconds timeout);
+
+  void close();
+  [[nodiscard]] bool peer_closed() const { return peer_closed_; }
+
+ private:
+  bool wait_readable(std::chrono::milliseconds timeout);
+
+  boost::asio::io_context io_;
+  tcp::socket socket_;
+  protocol::FrameDecoder decoder_;
+  std::array<std::uint8_t, 4096> buf_{};
+  std::size_t buf_begin_ = 0, buf_end_ = 0;
+  std::array<std::uint8_t, protocol::kMaxFrameSize> out_{};
+  std::uint32_t next_sequence_ = 0;
+  bool peer_closed_ = false;
+};
+
+}  // namespace forcelink

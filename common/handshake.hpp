@@ -1,0 +1,16 @@
+#pragma once
+// The client half of the handshake (docs/PROTOCOL.md, "Session"), shared by the lockstep link and the
+// real-time client so both refuse the same answers the same way.
+#include <string>
+
+#include "protocol/messages.hpp"
+
+namespace forcelink {
+
+protocol::Hello make_hello(protocol::Role role, protocol::Mode mode, double rate_hz, const std::string& name);
+
+/// The Welcome in `reply`, checked; otherwise throws IncompatibleVersionError (naming both versions),
+/// RejectedError (with the slave's reason) or ProtocolViolation.
+protocol::Welcome accept_welcome(const protocol::Message& reply);
+
+}  // namespace forcelink

@@ -1,0 +1,18 @@
+#pragma once
+// The lockstep side of the Link interface: one demand out, one feedback back, as fast as the link allows.
+// Implemented over TCP (master/tcp_lockstep_link) and in process (slave/in_process_link), so the same master
+// code runs across machines, over loopback, or inside one process for studies.
+#include "protocol/messages.hpp"
+
+namespace forcelink {
+
+class LockstepLink {
+ public:
+  virtual ~LockstepLink() = default;
+  /// What the slave said when the link was set up: environment, parameters, control period.
+  [[nodiscard]] virtual const protocol::Welcome& welcome() const = 0;
+  /// Sends a demand and returns the slave's answer to it. Throws NetworkError / ProtocolViolation.
+  virtual protocol::EnvFeedback exchange(const protocol::ForceDemand& demand, std::uint64_t timestamp_ns) = 0;
+};
+
+}  // namespace forcelink

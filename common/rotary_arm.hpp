@@ -1,0 +1,76 @@
+#pragma once
+// One rotary joint: inertia J, viscous friction B, and an optional wall of stiffness K and damping C beyond
+// the angle θ_w. The 1-DOF arms of seed 001 (Table 1): the slave arm (J = m_e, B = B_e, wall K_e) and the
+// master arm (J = m_m, B = B_m, no wall) are both this stepper:
+//   J·θ̈ = τ − B·θ̇ − τ_w,   τ_w = max(0, K·(θ − θ_w) + C·θ̇) for θ > θ_w, else 0
+// τ_w is the torque the arm exerts on the wall (the wall pushes the arm back with −τ_w).
+#include <algorithm>
+#include <cmath>
+
+#include "common/config_schema.hpp"
+
+namespace forcelink {
+
+struct RotaryArmParams {
+  double inertia_kgm2 = 2.584e-6;         ///< J [kg·m²] (Table 1: m_e)
+  double friction_nms = 60.9408e-6;       ///< B [N·m·s/rad] (Table 1: B_e, printed as N·m/rad)
+  double wall_stiffness_nmprad = 3.5;     ///< K [N·m/rad] (Table 1: K_e); 0 = no wall
+  double wall_damping_nms = 1.8e-3;       ///< C [N·m·s/rad]: damping ratio ≈ 0.3 against K and J
+  double wall_angle_rad = 0.3;            ///< θ_w [rad]
+  double initial_angle_rad = 0.0;         ///< θ(0) [rad]
+  double max_substep_s = 0.0001;          ///< [s] upper bound on the integrator's substep
+
+  template <class V>
+  void visit(V& v) {
+    using namespace config;
+    v.number("inertia_kgm2", inertia_kgm2, positive(), "rotational inertia J [kg*m^2]");
+    v.number("friction_nms", friction_nms, non_negative(), "viscous friction B [N*m*s/rad]");
+    v.number("wall_stiffness_nmprad", wall_stiffness_nmprad, non_negative(1e6), "wall stiffness K [N*m/rad], 0 = none");
+    v.number("wall_damping_nms", wall_damping_nms, non_negative(1e3), "wall damping C [N*m*s/rad]");
+    v.number("wall_angle_rad", wall_angle_rad, between(-6.3, 6.3), "angle where the wall begins [rad]");
+    v.number("initial_angle_rad", initial_angle_rad, between(-6.3, 6.3), "initial angle [rad]");
+    v.number("max_substep_s", max_substep_s, positive(0.01), "largest integration substep [s]");
+  }
+};
+
+class RotaryArm {
+ public:
+  explicit RotaryArm(const RotaryArmParams& p) : p_(p), angle_(p.initial_angle_rad) {
+    // Same substep rule as the scalpel (docs/MODELS.md, "Integrator"): ω·h ≤ 0.1, damping rate·h ≤ 0.1.
+    const double omega = std::sqrt(p.wall_stiffness_nmprad / p.inertia_kgm2);
+    const double rate = (p.friction_nms + p.wall_damping_nms) / p.inertia_kgm2;
+    h_limit_ = p.max_substep_s;
+    if (omega > 0) h_limit_ = std::min(h_limit_, 0.1 / omega);
+    if (rate > 0) h_limit_ = std::min(h_limit_, 0.1 / rate);
+  }
+
+  [[nodiscard]] double wall_torque(double angle, double rate) const noexcept {
+    if (p_.wall_stiffness_nmprad <= 0 || angle <= p_.wall_angle_rad) return 0.0;
+    // Clamped so the wall never pulls the arm back in when it leaves fast (same rule as the skin).
+    return std::max(0.0, p_.wall_stiffness_nmprad * (angle - p_.wall_angle_rad) + p_.wall_damping_nms * rate);
+  }
+
+  /// Advances by dt [s] under the torque τ [N·m], semi-implicit Euler in substeps.
+  void step(double torque, double dt) noexcept {
+    const int n = std::max(1, static_cast<int>(std::ceil(dt / h_limit_ - 1e-9)));
+    const double h = dt / n;
+    for (int i = 0; i < n; ++i) {
+      const double acc = (torque - p_.friction_nms * rate_ - wall_torque(angle_, rate_)) / p_.inertia_kgm2;
+      rate_ += h * acc;
+      angle_ += h * rate_;
+    }
+  }
+
+  [[nodiscard]] double angle() const noexcept { return angle_; }  ///< θ [rad]
+  [[nodiscard]] double rate() const noexcept { return rate_; }    ///< θ̇ [rad/s]
+  [[nodiscard]] double substep() const noexcept { return h_limit_; }
+  [[nodiscard]] const RotaryArmParams& params() const noexcept { return p_; }
+
+ private:
+  RotaryArmParams p_;
+  double h_limit_ = 0.0;
+  double angle_ = 0.0;
+  double rate_ = 0.0;
+};
+
+}  // namespace forcelink

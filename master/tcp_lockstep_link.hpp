@@ -1,0 +1,31 @@
+#pragma once
+// The lockstep Link over TCP: a blocking FrameSocket, one ForceDemand out, its EnvFeedback back.
+#include <chrono>
+#include <string>
+
+#include "common/frame_socket.hpp"
+#include "common/lockstep_link.hpp"
+
+namespace forcelink::master {
+
+class TcpLockstepLink final : public LockstepLink {
+ public:
+  /// Connects and handshakes as a lockstep controller asking for rate_hz. Throws NetworkError,
+  /// IncompatibleVersionError, RejectedError.
+  TcpLockstepLink(const boost::asio::ip::tcp::endpoint& slave, double rate_hz, const std::string& name,
+                  std::chrono::milliseconds timeout = std::chrono::milliseconds(2000));
+  ~TcpLockstepLink() override;
+
+  [[nodiscard]] const protocol::Welcome& welcome() const override { return welcome_; }
+  protocol::EnvFeedback exchange(const protocol::ForceDemand& demand, std::uint64_t timestamp_ns) override;
+  /// Says Bye and closes.
+  void close(const std::string& reason);
+
+ private:
+  FrameSocket socket_;
+  protocol::Welcome welcome_;
+  std::chrono::milliseconds timeout_;
+  bool open_ = true;
+};
+
+}  // namespace forcelink::master

@@ -1,0 +1,39 @@
+#pragma once
+// The slave's dynamics behind one interface: a pure stepper, state = step(demand, dt). No clock, no socket,
+// no thread, no allocation per step — the server's real-time loop, its lockstep sessions and the in-process
+// link all drive the same object.
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "common/types.hpp"
+
+namespace forcelink::slave {
+
+/// What the slave reports each tick. Sign convention (docs/MODELS.md): env_force is F_e of seed 000, the force
+/// the slave exerts on its environment; the environment pushes the slave with −F_e.
+struct EnvState {
+  Vec3 position = Vec3::Zero();   ///< [m] (1-DOF arm: x is the angle [rad])
+  Vec3 velocity = Vec3::Zero();   ///< [m/s] (arm: [rad/s])
+  Vec3 env_force = Vec3::Zero();  ///< F_e [N] (arm: x is the wall torque [N·m])
+  bool in_contact = false;
+  double depth = 0.0;             ///< [m] penetration below the surface (arm: [rad] past the wall), ≥ 0
+};
+
+using ParameterList = std::vector<std::pair<std::string, double>>;
+
+class Environment {
+ public:
+  virtual ~Environment() = default;
+  /// Advances the model by dt [s] under the demand F_s (held constant over dt).
+  virtual const EnvState& step(const Vec3& demand, double dt) noexcept = 0;
+  [[nodiscard]] virtual const EnvState& state() const noexcept = 0;
+  [[nodiscard]] virtual std::string name() const = 0;
+  /// Name → SI value of every model parameter, as sent in Welcome.
+  [[nodiscard]] virtual ParameterList parameters() const = 0;
+  /// A new instance of the same model, at its initial state (one per independent lockstep session).
+  [[nodiscard]] virtual std::unique_ptr<Environment> fresh() const = 0;
+};
+
+}  // namespace forcelink::slave

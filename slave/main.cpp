@@ -1,0 +1,71 @@
+// forcelink-slave: integrates the remote side's dynamics and serves them to masters over TCP.
+#include <csignal>
+#include <cstdio>
+
+#include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
+
+#include "common/cli.hpp"
+#include "common/config_loader.hpp"
+#include "common/config_printer.hpp"
+#include "common/endpoint.hpp"
+#include "common/version_info.hpp"
+#include "protocol/self_check.hpp"
+#include "slave/server.hpp"
+
+using namespace forcelink;
+
+int main(int argc, char** argv) {
+  CLI::App app{"forcelink-slave: the remote side of a bilateral teleoperation link. It integrates the slave's\n"
+               "dynamics (a scalpel against skin, or a 1-DOF arm against a wall) and serves them over TCP to one\n"
+               "controller (real time or lockstep) and any number of observers."};
+  std::string config_path, listen, log_level = "info";
+  bool allow_remote = false, print_config = false, self_check = false;
+  app.add_option("-c,--config", config_path, "YAML configuration (default: the built-in scalpel/skin slave)");
+  app.add_option("-l,--listen", listen, "HOST:PORT to listen on (default 127.0.0.1:7700, or the config's 'listen')");
+  app.add_flag("--allow-remote", allow_remote, "allow a non-loopback --listen address (the link is not authenticated)");
+  app.add_flag("--print-config", print_config, "print the effective configuration as YAML and exit");
+  app.add_flag("--self-check", self_check, "run the protocol self-check and exit");
+  app.add_option("--log-level", log_level, "debug, info, warn or error")
+      ->check(CLI::IsMember({"debug", "info", "warn", "error"}));
+  app.set_version_flag("--version", std::string("forcelink-slave ") + kVersionString);
+  CLI11_PARSE(app, argc, argv);
+
+  return run_main("forcelink-slave", [&] {
+    if (self_check) {
+      bool ok = true;
+      for (const auto& line : protocol::self_check()) {
+        std::printf("%s %s\n", line.passed ? "ok  " : "FAIL", line.what.c_str());
+        ok = ok && line.passed;
+      }
+      return ok ? 0 : 1;
+    }
+    auto config = config::load_or_default<slave::SlaveConfig>(config_path);
+    if (!listen.empty()) config.listen = listen;
+    if (print_config) {
+      std::fputs(config::to_yaml(config).c_str(), stdout);
+      return 0;
+    }
+    setup_logging("slave", log_level);
+    const auto endpoint = resolve(parse_host_port(config.listen, "listen"), "listen");
+    if (!endpoint.address().is_loopback()) {
+      if (!allow_remote)
+        throw ConfigError("listen: " + config.listen +
+                          " is not a loopback address; pass --allow-remote to accept masters from other machines");
+      spdlog::warn("listening on {}: the link is NOT authenticated or encrypted; use a trusted network only",
+                   config.listen);
+    }
+    boost::asio::io_context io;
+    slave::Server server(io, config, endpoint);
+    boost::asio::signal_set signals(io, SIGINT, SIGTERM);
+    signals.async_wait([&](const boost::system::error_code& ec, int sig) {
+      if (!ec) server.stop(sig == SIGINT ? "SIGINT" : "SIGTERM");
+    });
+    server.start();
+    spdlog::info("serving {} on {}:{} at {} Hz (watchdog {} ms, sessions {})", config.environment.model,
+                 endpoint.address().to_string(), server.port(), config.rate_hz, config.watchdog_ms, config.sessions);
+    io.run();
+    spdlog::info("stopped");
+    return 0;
+  });
+}

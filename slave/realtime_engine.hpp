@@ -1,0 +1,68 @@
+#pragma once
+// The slave's real-time side: its own thread stepping the shared environment at a fixed rate, the latest
+// demand in and the latest feedback out through lock-free mailboxes. The network thread is woken for each
+// new feedback through an eventfd (a write(2) from the loop: no lock, no allocation, no handler post).
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <memory>
+
+#include <boost/asio.hpp>
+
+#include "common/fixed_rate_loop.hpp"
+#include "common/latest_value.hpp"
+#include "protocol/messages.hpp"
+#include "slave/slave_config.hpp"
+#include "slave/slave_core.hpp"
+
+namespace forcelink::slave {
+
+class RealtimeEngine {
+ public:
+  using FeedbackHandler = std::function<void(const protocol::EnvFeedback&)>;
+
+  /// on_feedback runs on the io_context's thread, once per loop tick (or fewer, if the thread lags:
+  /// then the newest feedback wins).
+  RealtimeEngine(boost::asio::io_context& io, const SlaveConfig& config, FeedbackHandler on_feedback);
+  ~RealtimeEngine();
+
+  void start();
+  void stop();
+
+  // Network thread only.
+  void set_demand(const protocol::ForceDemand& demand, std::uint32_t sequence, std::uint64_t timestamp_ns);
+  void controller_left();
+  /// While false the loop keeps stepping but publishes nothing (a lockstep controller feeds the observers).
+  void set_publishing(bool on) { publishing_.store(on, std::memory_order_release); }
+
+  [[nodiscard]] std::uint64_t watchdog_trips() const { return trips_.load(std::memory_order_relaxed); }
+  [[nodiscard]] std::uint64_t period_ns() const { return period_ns_; }
+  [[nodiscard]] const FixedRateLoop& loop() const { return loop_; }
+
+ private:
+  struct DemandSample {
+    protocol::ForceDemand demand;
+    std::uint32_t sequence = 0;
+    std::uint64_t timestamp_ns = 0;
+    std::uint64_t received_ns = 0;
+    bool controller_present = false;
+  };
+
+  TickResult tick(double period_s) noexcept;
+  void wait_for_feedback();
+
+  SlaveCore core_;
+  std::uint64_t period_ns_;
+  std::uint64_t watchdog_ns_;
+  FeedbackHandler on_feedback_;
+  LatestValue<DemandSample> demand_box_;
+  LatestValue<protocol::EnvFeedback> feedback_box_;
+  int event_fd_ = -1;
+  boost::asio::posix::stream_descriptor event_;
+  std::atomic<bool> publishing_{true};
+  std::atomic<std::uint64_t> trips_{0};
+  bool was_zeroed_ = true;  // loop thread only
+  FixedRateLoop loop_;
+};
+
+}  // namespace forcelink::slave

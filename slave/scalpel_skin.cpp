@@ -1,0 +1,70 @@
+#include "slave/scalpel_skin.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace forcelink::slave {
+
+ScalpelSkin::ScalpelSkin(const ScalpelSkinParams& p) : p_(p) {
+  // Substep bound. Semi-implicit (symplectic) Euler is stable for ω·h < 2 and for damping rate·h < 2, but we
+  // want accuracy, not just stability: keep ω·h ≤ 0.1 and (ΣB)/m·h ≤ 0.1. It also keeps the sampled skin
+  // passive: Colgate's condition for a sampled spring-damper is c_e > k_e·h/2, and with ω·h ≤ 0.1 the
+  // spring's energy leak k_e·h/2 stays small against the default c_e (docs/MODELS.md, "Integrator").
+  const double omega = std::sqrt(p.skin_stiffness_npm / p.mass_kg);
+  const double damping_rate = (p.free_damping_nspm + p.skin_damping_nspm + p.cutting_damping_nspm) / p.mass_kg;
+  double h = p.max_substep_s;
+  if (omega > 0) h = std::min(h, 0.1 / omega);
+  if (damping_rate > 0) h = std::min(h, 0.1 / damping_rate);
+  h_limit_ = h;
+  state_.position = p.initial_position_m;
+  state_.env_force = skin_force(state_.position, state_.velocity);
+  state_.in_contact = state_.position.x() < 0;
+  state_.depth = std::max(0.0, -state_.position.x());
+}
+
+Vec3 ScalpelSkin::skin_force(const Vec3& x, const Vec3& v) const noexcept {
+  if (x.x() >= 0) return Vec3::Zero();
+  // Eq. 6 without its m_s·ẍ term (that inertia is already the scalpel's own, eq. 3). The skin may only push
+  // the scalpel out (−F_e,x ≥ 0): leaving at speed, k_e·x + c_e·ẋ turns positive and would make the skin
+  // pull — sticky skin that does not exist — so the normal force is clamped at zero.
+  const double normal = std::min(0.0, p_.skin_stiffness_npm * x.x() + p_.skin_damping_nspm * v.x());
+  return {normal, p_.cutting_damping_nspm * v.y(), p_.cutting_damping_nspm * v.z()};
+}
+
+int ScalpelSkin::substeps_for(double dt) const noexcept {
+  return std::max(1, static_cast<int>(std::ceil(dt / h_limit_ - 1e-9)));
+}
+
+const EnvState& ScalpelSkin::step(const Vec3& demand, double dt) noexcept {
+  const int n = substeps_for(dt);
+  const double h = dt / n;
+  Vec3 x = state_.position;
+  Vec3 v = state_.velocity;
+  for (int i = 0; i < n; ++i) {
+    const Vec3 fe = skin_force(x, v);
+    const Vec3 a = (demand - p_.free_damping_nspm * v - fe) / p_.mass_kg;  // eq. 4
+    v += h * a;  // velocity first, then position with the new velocity: semi-implicit Euler
+    const Vec3 dx = h * v;
+    absorbed_j_ += fe.dot(dx);  // work of the scalpel on the skin over this substep
+    x += dx;
+  }
+  state_.position = x;
+  state_.velocity = v;
+  state_.env_force = skin_force(x, v);
+  state_.in_contact = x.x() < 0;
+  state_.depth = std::max(0.0, -x.x());
+  return state_;
+}
+
+ParameterList ScalpelSkin::parameters() const {
+  return {{"mass_kg", p_.mass_kg},
+          {"free_damping_nspm", p_.free_damping_nspm},
+          {"skin_stiffness_npm", p_.skin_stiffness_npm},
+          {"skin_damping_nspm", p_.skin_damping_nspm},
+          {"cutting_damping_nspm", p_.cutting_damping_nspm},
+          {"substep_s", h_limit_}};
+}
+
+std::unique_ptr<Environment> ScalpelSkin::fresh() const { return std::make_unique<ScalpelSkin>(p_); }
+
+}  // namespace forcelink::slave

@@ -1,0 +1,121 @@
+#include "slave/server.hpp"
+
+#include <ctime>
+
+#include <spdlog/spdlog.h>
+
+#include "common/clock.hpp"
+#include "common/error.hpp"
+#include "common/frame_connection.hpp"
+#include "slave/session.hpp"
+
+namespace forcelink::slave {
+
+namespace asio = boost::asio;
+
+namespace {
+std::string wall_clock_now() {
+  const std::time_t t = std::time(nullptr);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%d %H:%M:%S", std::localtime(&t));
+  return buf;
+}
+}  // namespace
+
+Server::Server(asio::io_context& io, SlaveConfig config, const tcp::endpoint& endpoint)
+    : io_(io),
+      config_(std::move(config)),
+      acceptor_(io),
+      engine_(io, config_, [this](const protocol::EnvFeedback& fb) { on_feedback(fb); }) {
+  boost::system::error_code ec;
+  acceptor_.open(endpoint.protocol(), ec);
+  if (!ec) acceptor_.set_option(tcp::acceptor::reuse_address(true), ec);
+  if (!ec) acceptor_.bind(endpoint, ec);
+  if (!ec) acceptor_.listen(asio::socket_base::max_listen_connections, ec);
+  if (ec)
+    throw NetworkError("cannot listen on " + endpoint.address().to_string() + ":" + std::to_string(endpoint.port()) +
+                       ": " + ec.message());
+  port_ = acceptor_.local_endpoint().port();
+}
+
+Server::~Server() { engine_.stop(); }
+
+void Server::start() {
+  engine_.start();
+  accept();
+}
+
+void Server::accept() {
+  acceptor_.async_accept([this](const boost::system::error_code& ec, tcp::socket socket) {
+    if (ec) {
+      if (ec != asio::error::operation_aborted) spdlog::warn("accept failed: {}", ec.message());
+      if (!stopping_) accept();
+      return;
+    }
+    const std::uint64_t id = next_session_id_++;
+    auto session = std::make_shared<Session>(*this, std::make_shared<FrameConnection>(std::move(socket)), id);
+    sessions_.emplace(id, session);
+    session->start();
+    accept();
+  });
+}
+
+void Server::stop(const std::string& why) {
+  if (stopping_) return;
+  stopping_ = true;
+  spdlog::info("shutting down: {}", why);
+  boost::system::error_code ec;
+  acceptor_.close(ec);
+  engine_.stop();
+  auto sessions = sessions_;  // shutdown() removes sessions from the map
+  for (auto& [id, s] : sessions) s->shutdown(why);
+}
+
+bool Server::take_control(const Session& s, std::string& refusal) {
+  const bool independent_lockstep = config_.sessions == "independent" && s.mode() == protocol::Mode::kLockstep;
+  if (independent_lockstep) return true;  // each has its own model: no slot to share
+  if (controller_.session_id != 0) {
+    refusal = "controller '" + controller_.name + "' (session " + std::to_string(controller_.session_id) +
+              ") holds control since " + controller_.since;
+    return false;
+  }
+  controller_ = {s.id(), s.name(), wall_clock_now(), s.mode()};
+  if (s.mode() == protocol::Mode::kLockstep) engine_.set_publishing(false);
+  spdlog::info("session {}: '{}' takes control ({})", s.id(), s.name(),
+               s.mode() == protocol::Mode::kLockstep ? "lockstep" : "realtime");
+  return true;
+}
+
+void Server::release_control(const Session& s) {
+  if (controller_.session_id != s.id()) return;
+  if (controller_.mode == protocol::Mode::kRealtime) engine_.controller_left();
+  engine_.set_publishing(true);
+  spdlog::info("session {}: '{}' released control; demand is zero", s.id(), s.name());
+  controller_ = {};
+}
+
+void Server::remove(std::uint64_t session_id) { sessions_.erase(session_id); }
+
+std::uint64_t Server::period_ns_for(const protocol::Hello& hello) const {
+  // Lockstep steps are simulated time: the controller may ask for its own rate. Realtime runs the slave's.
+  if (hello.mode == protocol::Mode::kLockstep && hello.requested_rate_hz > 0)
+    return period_ns_of(hello.requested_rate_hz);
+  return engine_.period_ns();
+}
+
+void Server::on_feedback(const protocol::EnvFeedback& fb) {
+  if (engine_.watchdog_trips() != logged_trips_) {
+    logged_trips_ = engine_.watchdog_trips();
+    spdlog::warn("watchdog: controller silent for more than {} ms, demand zeroed (trip {})", config_.watchdog_ms,
+                 logged_trips_);
+  }
+  for (auto& [id, s] : sessions_)
+    if (s->is_observer() || (s->is_controller() && s->mode() == protocol::Mode::kRealtime)) s->deliver(fb);
+}
+
+void Server::publish_to_observers(const protocol::EnvFeedback& fb, std::uint64_t except_session) {
+  for (auto& [id, s] : sessions_)
+    if (id != except_session && s->is_observer()) s->deliver(fb);
+}
+
+}  // namespace forcelink::slave

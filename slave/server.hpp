@@ -1,0 +1,69 @@
+#pragma once
+// forcelink-slave's TCP server: an acceptor, one Session per connection, the controller slot (one controller
+// at a time in shared mode), and the real-time engine whose feedback goes to the realtime controller and to
+// every observer. Everything here runs on one io_context thread; only the engine's loop has its own.
+#include <chrono>
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <string>
+
+#include <boost/asio.hpp>
+
+#include "slave/realtime_engine.hpp"
+#include "slave/slave_config.hpp"
+
+namespace forcelink::slave {
+
+class Session;
+
+struct ControllerSlot {
+  std::uint64_t session_id = 0;  ///< 0 = free
+  std::string name;
+  std::string since;  ///< local wall-clock time it took control, for the Reject text
+  protocol::Mode mode = protocol::Mode::kRealtime;
+};
+
+class Server {
+ public:
+  using tcp = boost::asio::ip::tcp;
+
+  Server(boost::asio::io_context& io, SlaveConfig config, const tcp::endpoint& endpoint);
+  ~Server();
+
+  void start();
+  /// Bye to every peer, acceptor closed, loop stopped; io_context::run() then returns by itself.
+  void stop(const std::string& why);
+
+  [[nodiscard]] std::uint16_t port() const { return port_; }
+  [[nodiscard]] const SlaveConfig& config() const { return config_; }
+  [[nodiscard]] std::size_t session_count() const { return sessions_.size(); }
+
+  // For sessions.
+  /// Takes the controller slot, or explains who holds it.
+  bool take_control(const Session& s, std::string& refusal);
+  void release_control(const Session& s);
+  void remove(std::uint64_t session_id);
+  void publish_to_observers(const protocol::EnvFeedback& fb, std::uint64_t except_session);
+  RealtimeEngine& engine() { return engine_; }
+  boost::asio::io_context& io() { return io_; }
+  std::uint64_t period_ns_for(const protocol::Hello& hello) const;
+  std::unique_ptr<Environment> fresh_environment() const { return make_environment(config_.environment); }
+
+ private:
+  void accept();
+  void on_feedback(const protocol::EnvFeedback& fb);
+
+  boost::asio::io_context& io_;
+  SlaveConfig config_;
+  tcp::acceptor acceptor_;
+  std::uint16_t port_ = 0;
+  RealtimeEngine engine_;
+  std::map<std::uint64_t, std::shared_ptr<Session>> sessions_;
+  std::uint64_t next_session_id_ = 1;
+  ControllerSlot controller_;
+  std::uint64_t logged_trips_ = 0;
+  bool stopping_ = false;
+};
+
+}  // namespace forcelink::slave

@@ -1,0 +1,153 @@
+#include "slave/session.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include "common/clock.hpp"
+#include "slave/server.hpp"
+
+namespace forcelink::slave {
+
+namespace asio = boost::asio;
+using namespace protocol;
+
+Session::Session(Server& server, std::shared_ptr<FrameConnection> connection, std::uint64_t id)
+    : server_(server), conn_(std::move(connection)), id_(id), timer_(server.io()) {}
+
+void Session::start() {
+  spdlog::debug("session {}: connection from {}", id_, conn_->peer());
+  auto self = shared_from_this();
+  conn_->start({[self](const FrameHeader& h, Message&& m) { self->on_message(h, std::move(m)); },
+                [self](ProtocolError e, const std::string& d, const FrameHeader& h) { self->on_protocol_error(e, d, h); },
+                [self](const std::string& why) { self->on_closed(why); }});
+  // A connection that never completes the handshake is dropped after handshake_timeout_s.
+  timer_.expires_after(std::chrono::nanoseconds(static_cast<std::int64_t>(server_.config().handshake_timeout_s * 1e9)));
+  timer_.async_wait([self](const boost::system::error_code& ec) {
+    if (!ec && !self->active_) self->refuse(RejectCode::kBadHandshake, "no Hello within the handshake timeout");
+  });
+}
+
+void Session::arm_idle_timer() {
+  const auto idle_ns = static_cast<std::uint64_t>(server_.config().idle_timeout_s * 1e9);
+  timer_.expires_after(std::chrono::nanoseconds(idle_ns / 4 + 1));
+  timer_.async_wait([self = shared_from_this(), idle_ns](const boost::system::error_code& ec) {
+    if (ec || !self->conn_->is_open()) return;
+    if (monotonic_ns() - self->conn_->last_receive_ns() > idle_ns) {
+      spdlog::warn("session {} ('{}'): silent for {} s, closing", self->id_, self->name_,
+                   self->server_.config().idle_timeout_s);
+      self->conn_->send(Bye{"idle timeout"});
+      self->conn_->close_after_flush("idle timeout");
+      return;
+    }
+    self->arm_idle_timer();
+  });
+}
+
+void Session::on_message(const FrameHeader& h, Message&& m) {
+  if (!active_) {
+    if (auto* hello = std::get_if<Hello>(&m)) return on_hello(*hello);
+    return refuse(RejectCode::kBadHandshake, "expected Hello as the first message, got type " +
+                                                 std::to_string(static_cast<int>(type_of(m))));
+  }
+  std::visit(
+      [&](const auto& msg) {
+        using T = std::decay_t<decltype(msg)>;
+        if constexpr (std::is_same_v<T, ForceDemand>) {
+          on_demand(h, msg);
+        } else if constexpr (std::is_same_v<T, Heartbeat>) {
+        } else if constexpr (std::is_same_v<T, Bye>) {
+          spdlog::info("session {} ('{}'): bye ({})", id_, name_, msg.reason);
+          conn_->close("peer said bye");
+        } else if constexpr (std::is_same_v<T, Hello>) {
+          violation("a second Hello");
+        } else {
+          violation("a message a master may not send (type " + std::to_string(static_cast<int>(type_of(msg))) + ")");
+        }
+      },
+      m);
+}
+
+void Session::on_hello(const Hello& hello) {
+  name_ = hello.client_name.empty() ? "unnamed" : hello.client_name;
+  const auto version = negotiate({kVersionMajor, kVersionMinor}, hello.version);
+  if (!version) return refuse(RejectCode::kIncompatibleVersion,
+                              incompatible_version_reason({kVersionMajor, kVersionMinor}, hello.version));
+  role_ = hello.role;
+  mode_ = hello.mode;
+  if (role_ == Role::kController) {
+    std::string refusal;
+    if (!server_.take_control(*this, refusal)) return refuse(RejectCode::kControllerBusy, refusal);
+  }
+  const std::uint64_t period_ns = server_.period_ns_for(hello);
+  if (role_ == Role::kController && mode_ == Mode::kLockstep) {
+    // Each lockstep controller starts a fresh model: a replay is reproducible bit for bit.
+    lockstep_core_.emplace(server_.fresh_environment(), server_.config().max_demand);
+    lockstep_dt_ = static_cast<double>(period_ns) * 1e-9;
+  }
+  active_ = true;
+  Welcome w;
+  w.version = *version;
+  w.session_id = id_;
+  w.control_period_ns = period_ns;
+  const auto env = server_.fresh_environment();
+  w.environment_name = env->name();
+  for (auto& p : env->parameters()) w.parameters.push_back(p);
+  conn_->send(w);
+  spdlog::info("session {}: '{}' joined as {} ({}), protocol {}", id_, name_,
+               role_ == Role::kController ? "controller" : "observer",
+               mode_ == Mode::kLockstep ? "lockstep" : "realtime", to_string(*version));
+  timer_.cancel();
+  arm_idle_timer();
+}
+
+void Session::on_demand(const FrameHeader& h, const ForceDemand& d) {
+  if (role_ != Role::kController) return violation("an observer sent a ForceDemand");
+  // TCP never reorders, so a sequence that does not advance is a broken or replaying peer.
+  if (last_sequence_ && static_cast<std::int32_t>(h.sequence - *last_sequence_) <= 0)
+    return violation("ForceDemand sequence went backwards (" + std::to_string(*last_sequence_) + " then " +
+                     std::to_string(h.sequence) + ")");
+  last_sequence_ = h.sequence;
+  if (lockstep_core_) {
+    const EnvFeedback fb = lockstep_core_->step(d, false, h.sequence, h.timestamp_ns, lockstep_dt_);
+    conn_->send_latest(fb);
+    if (server_.config().sessions == "shared") server_.publish_to_observers(fb, id_);
+    return;
+  }
+  server_.engine().set_demand(d, h.sequence, h.timestamp_ns);
+}
+
+void Session::deliver(const EnvFeedback& fb) { conn_->send_latest(fb); }
+
+void Session::on_protocol_error(ProtocolError e, const std::string& detail, const FrameHeader& h) {
+  if (e == ProtocolError::kIncompatibleMajor)
+    return refuse(RejectCode::kIncompatibleVersion,
+                  incompatible_version_reason({kVersionMajor, kVersionMinor}, h.version));
+  spdlog::warn("session {} ('{}') from {}: protocol error: {}; closing this session", id_, name_, conn_->peer(),
+               detail);
+}
+
+void Session::refuse(RejectCode code, const std::string& reason) {
+  spdlog::warn("session {} ('{}') from {}: refused: {}", id_, name_, conn_->peer(), reason);
+  conn_->send(Reject{code, reason});
+  conn_->close_after_flush("refused: " + reason);
+}
+
+void Session::violation(const std::string& what) {
+  spdlog::warn("session {} ('{}'): protocol violation: {}; closing this session", id_, name_, what);
+  conn_->send(Bye{"protocol violation: " + what});
+  conn_->close_after_flush("protocol violation");
+}
+
+void Session::shutdown(const std::string& why) {
+  conn_->send(Bye{why});
+  conn_->close_after_flush(why);
+}
+
+void Session::on_closed(const std::string& why) {
+  spdlog::info("session {} ('{}'): closed ({})", id_, name_, why);
+  timer_.cancel();
+  if (is_controller()) server_.release_control(*this);
+  active_ = false;
+  server_.remove(id_);
+}
+
+}  // namespace forcelink::slave

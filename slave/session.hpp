@@ -1,0 +1,56 @@
+#pragma once
+// One connection to forcelink-slave: the handshake, then the role's traffic. A protocol violation closes this
+// session only; the server and its other sessions go on.
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include <boost/asio.hpp>
+
+#include "common/frame_connection.hpp"
+#include "slave/slave_core.hpp"
+
+namespace forcelink::slave {
+
+class Server;
+
+class Session : public std::enable_shared_from_this<Session> {
+ public:
+  Session(Server& server, std::shared_ptr<FrameConnection> connection, std::uint64_t id);
+
+  void start();
+  /// Feedback from the real-time loop, for a realtime controller or an observer.
+  void deliver(const protocol::EnvFeedback& fb);
+  void shutdown(const std::string& why);
+
+  [[nodiscard]] std::uint64_t id() const { return id_; }
+  [[nodiscard]] const std::string& name() const { return name_; }
+  [[nodiscard]] bool is_controller() const { return active_ && role_ == protocol::Role::kController; }
+  [[nodiscard]] bool is_observer() const { return active_ && role_ == protocol::Role::kObserver; }
+  [[nodiscard]] protocol::Mode mode() const { return mode_; }
+
+ private:
+  void on_message(const protocol::FrameHeader& h, protocol::Message&& m);
+  void on_hello(const protocol::Hello& hello);
+  void on_demand(const protocol::FrameHeader& h, const protocol::ForceDemand& d);
+  void on_protocol_error(protocol::ProtocolError e, const std::string& detail, const protocol::FrameHeader& h);
+  void on_closed(const std::string& why);
+  void refuse(protocol::RejectCode code, const std::string& reason);
+  void violation(const std::string& what);
+  void arm_idle_timer();
+
+  Server& server_;
+  std::shared_ptr<FrameConnection> conn_;
+  std::uint64_t id_;
+  boost::asio::steady_timer timer_;
+  bool active_ = false;  // Welcome sent
+  protocol::Role role_ = protocol::Role::kObserver;
+  protocol::Mode mode_ = protocol::Mode::kRealtime;
+  std::string name_ = "?";
+  std::optional<SlaveCore> lockstep_core_;
+  double lockstep_dt_ = 0.001;
+  std::optional<std::uint32_t> last_sequence_;
+};
+
+}  // namespace forcelink::slave

@@ -1,0 +1,53 @@
+#pragma once
+#include <memory>
+#include <string>
+
+#include "common/config_schema.hpp"
+#include "common/rotary_arm.hpp"
+#include "slave/environment.hpp"
+#include "slave/scalpel_skin.hpp"
+
+namespace forcelink::slave {
+
+struct EnvironmentConfig {
+  std::string model = "scalpel_skin";
+  ScalpelSkinParams scalpel_skin;
+  RotaryArmParams arm1dof;
+
+  template <class V>
+  void visit(V& v) {
+    v.choice("model", model, {"scalpel_skin", "arm1dof"}, "which environment the slave integrates");
+    if (model == "scalpel_skin") v.section("scalpel_skin", scalpel_skin, "flying scalpel against skin (seed 000)");
+    else v.section("arm1dof", arm1dof, "1-DOF slave arm against a wall (seed 001)");
+  }
+};
+
+struct SlaveConfig {
+  std::string listen = "127.0.0.1:7700";
+  double rate_hz = 1000.0;
+  double watchdog_ms = 25.0;
+  double max_demand = 9.0;
+  std::string sessions = "shared";
+  double handshake_timeout_s = 2.0;
+  double idle_timeout_s = 5.0;
+  EnvironmentConfig environment;
+
+  template <class V>
+  void visit(V& v) {
+    using namespace config;
+    v.text("listen", listen, "HOST:PORT to accept masters on (--listen overrides)");
+    v.number("rate_hz", rate_hz, between(1, 20000), "real-time loop rate [Hz]");
+    v.number("watchdog_ms", watchdog_ms, positive(10000), "controller silence that zeroes the demand [ms]");
+    v.number("max_demand", max_demand, positive(1e4), "largest accepted |F_s| [N] (arm: [N*m]); larger is clamped");
+    v.choice("sessions", sessions, {"shared", "independent"},
+             "shared: one controller at a time; independent: many lockstep controllers, a model each");
+    v.number("handshake_timeout_s", handshake_timeout_s, positive(60), "time a new connection has to send Hello [s]");
+    v.number("idle_timeout_s", idle_timeout_s, positive(3600), "silence after which a session is closed [s]");
+    v.section("environment", environment, "the slave's dynamics");
+  }
+};
+
+/// A new environment as the config describes it.
+std::unique_ptr<Environment> make_environment(const EnvironmentConfig& c);
+
+}  // namespace forcelink::slave

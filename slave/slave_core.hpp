@@ -1,0 +1,33 @@
+#pragma once
+// One slave step as the wire sees it: a validated ForceDemand in, an EnvFeedback out. It clamps the demand
+// to the configured limit (the wire is never trusted with magnitude), applies it to the environment, and
+// echoes the demand's sequence and timestamp. Shared by the real-time loop, lockstep sessions and the
+// in-process link, so all three produce the very same numbers.
+#include <cstdint>
+#include <memory>
+
+#include "protocol/messages.hpp"
+#include "slave/environment.hpp"
+
+namespace forcelink::slave {
+
+class SlaveCore {
+ public:
+  SlaveCore(std::unique_ptr<Environment> env, double max_demand);
+
+  /// `zeroed`: the watchdog (or a lost controller) holds the demand at zero for this tick.
+  protocol::EnvFeedback step(const protocol::ForceDemand& demand, bool zeroed, std::uint32_t sequence,
+                             std::uint64_t timestamp_ns, double dt) noexcept;
+
+  [[nodiscard]] const Environment& environment() const noexcept { return *env_; }
+  [[nodiscard]] std::uint64_t ticks() const noexcept { return tick_; }
+  [[nodiscard]] std::uint64_t clamped() const noexcept { return clamped_; }
+
+ private:
+  std::unique_ptr<Environment> env_;
+  double max_demand_;
+  std::uint64_t tick_ = 0;
+  std::uint64_t clamped_ = 0;
+};
+
+}  // namespace forcelink::slave

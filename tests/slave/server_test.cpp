@@ -1,0 +1,193 @@
+// The slave server over real loopback TCP, driven by scripted peers step by step.
+#include <gtest/gtest.h>
+
+#include <thread>
+
+#include "common/clock.hpp"
+#include "common/error.hpp"
+#include "protocol/wire_io.hpp"
+#include "support/slave_fixture.hpp"
+
+namespace forcelink::slave {
+namespace {
+
+using namespace protocol;
+using forcelink::testing::expect_message;
+using forcelink::testing::SlaveFixture;
+using std::chrono::milliseconds;
+
+std::vector<EnvFeedback> replay(SlaveFixture& slave, const std::string& name) {
+  auto s = slave.join(Role::kController, Mode::kLockstep, name, nullptr, 500.0);
+  std::vector<EnvFeedback> out;
+  for (int k = 0; k < 300; ++k) {
+    const double f = k < 150 ? -1.0 : 0.5;
+    s->send(ForceDemand{{f, 0.2 * std::sin(k * 0.05), 0.1}, {}, {}});
+    out.push_back(expect_message<EnvFeedback>(*s));
+  }
+  s->send(Bye{"done"});
+  return out;
+}
+
+TEST(SlaveServer, WelcomesALockstepControllerWithTheEnvironment) {
+  SlaveFixture slave;
+  Welcome w;
+  auto s = slave.join(Role::kController, Mode::kLockstep, "test", &w, 500.0);
+  EXPECT_EQ(w.environment_name, "scalpel_skin");
+  EXPECT_EQ(w.control_period_ns, 2'000'000u);  // the requested 500 Hz
+  EXPECT_EQ(w.version, (ProtocolVersion{kVersionMajor, kVersionMinor}));
+  bool has_mass = false;
+  for (auto& [k, v] : w.parameters) has_mass = has_mass || (k == "mass_kg" && v == 0.05);
+  EXPECT_TRUE(has_mass);
+}
+
+TEST(SlaveServer, LockstepReplaysAreIdenticalBitForBit) {
+  SlaveFixture slave;
+  auto a = replay(slave, "first");
+  auto b = replay(slave, "second");
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    // Timestamps echo each run's own clock; every physical field must match exactly.
+    a[i].echo_timestamp_ns = b[i].echo_timestamp_ns = 0;
+    ASSERT_EQ(a[i], b[i]) << "step " << i;
+  }
+  EXPECT_TRUE(a[100].in_contact);  // the replay does reach the skin, so the contact path is exercised
+}
+
+TEST(SlaveServer, LockstepAnswersEachDemandWithItsSequence) {
+  SlaveFixture slave;
+  auto s = slave.join(Role::kController, Mode::kLockstep, "seq");
+  for (int k = 0; k < 5; ++k) {
+    const std::uint32_t seq = s->send(ForceDemand{});
+    EXPECT_EQ(expect_message<EnvFeedback>(*s).echo_sequence, seq);
+  }
+}
+
+TEST(SlaveServer, RefusesASecondControllerNamingTheHolder) {
+  SlaveFixture slave;
+  auto first = slave.join(Role::kController, Mode::kRealtime, "alice");
+  auto second = slave.connect();
+  second->send(forcelink::make_hello(Role::kController, Mode::kRealtime, 0, "bob"));
+  const Reject r = expect_message<Reject>(*second);
+  EXPECT_EQ(r.code, RejectCode::kControllerBusy);
+  EXPECT_NE(r.reason.find("'alice'"), std::string::npos) << r.reason;
+  EXPECT_NE(r.reason.find("since"), std::string::npos) << r.reason;
+}
+
+TEST(SlaveServer, AcceptsANewControllerAfterTheFirstLeaves) {
+  SlaveFixture slave;
+  {
+    auto first = slave.join(Role::kController, Mode::kRealtime, "alice");
+    first->send(Bye{"leaving"});
+    std::this_thread::sleep_for(milliseconds(50));
+  }
+  EXPECT_NO_THROW(slave.join(Role::kController, Mode::kRealtime, "bob"));
+}
+
+TEST(SlaveServer, ObserverReceivesRealtimeFeedback) {
+  SlaveFixture slave;
+  auto obs = slave.join(Role::kObserver, Mode::kRealtime, "viewer");
+  const EnvFeedback a = expect_message<EnvFeedback>(*obs);
+  const EnvFeedback b = expect_message<EnvFeedback>(*obs);
+  EXPECT_GT(b.slave_tick, a.slave_tick);
+  EXPECT_TRUE(a.demand_zeroed);  // no controller: the slave holds zero demand
+}
+
+TEST(SlaveServer, ObserverSeesTheControllersDemandTakeEffect) {
+  SlaveFixture slave;
+  auto ctl = slave.join(Role::kController, Mode::kRealtime, "pilot");
+  auto obs = slave.join(Role::kObserver, Mode::kRealtime, "viewer");
+  EnvFeedback last;
+  for (int k = 0; k < 100; ++k) {
+    ctl->send(ForceDemand{{0, 1.0, 0}, {}, {}});
+    std::this_thread::sleep_for(milliseconds(1));
+    while (auto m = obs->receive(milliseconds(0)))
+      if (auto* fb = std::get_if<EnvFeedback>(&m->message)) last = *fb;
+  }
+  EXPECT_GT(last.slave_velocity_mps[1], 0.0);
+  EXPECT_FALSE(last.demand_zeroed);
+}
+
+TEST(SlaveServer, WatchdogZeroesTheDemandOfASilentController) {
+  SlaveConfig config;
+  config.watchdog_ms = 25;
+  SlaveFixture slave(config);
+  auto ctl = slave.join(Role::kController, Mode::kRealtime, "pilot");
+  for (int k = 0; k < 20; ++k) {
+    ctl->send(ForceDemand{{0, 1.0, 0}, {}, {}});
+    std::this_thread::sleep_for(milliseconds(1));
+  }
+  const std::uint64_t silent_from = monotonic_ns();
+  // Now silent. The first feedback with demand_zeroed must come within watchdog + one tick (+ scheduling).
+  for (;;) {
+    const EnvFeedback fb = expect_message<EnvFeedback>(*ctl);
+    if (fb.demand_zeroed) break;
+    ASSERT_LT(monotonic_ns() - silent_from, 500'000'000u) << "demand never zeroed";
+  }
+  const double waited_ms = static_cast<double>(monotonic_ns() - silent_from) * 1e-6;
+  EXPECT_GE(waited_ms, 20.0);  // not before the watchdog (minus the last demand's own age)
+}
+
+TEST(SlaveServer, MalformedFrameClosesOnlyThatSession) {
+  SlaveFixture slave;
+  auto good = slave.join(Role::kController, Mode::kLockstep, "good");
+  auto bad = slave.join(Role::kObserver, Mode::kRealtime, "bad");
+  auto frame = encode(ForceDemand{}, {});
+  frame[30] ^= 0xFF;  // corrupt the payload: bad CRC
+  bad->send_raw(frame);
+  EXPECT_THROW(
+      {
+        for (;;) bad->receive(milliseconds(2000));
+      },
+      NetworkError);
+  for (int k = 0; k < 3; ++k) {
+    good->send(ForceDemand{});
+    EXPECT_NO_THROW(expect_message<EnvFeedback>(*good));
+  }
+}
+
+TEST(SlaveServer, RefusesAnotherMajorVersionNamingBothVersions) {
+  SlaveFixture slave;
+  auto s = slave.connect();
+  auto frame = encode(forcelink::make_hello(Role::kController, Mode::kLockstep, 0, "future"), {});
+  frame[4] = 2;  // major version 2
+  s->send_raw(frame);
+  const Reject r = expect_message<Reject>(*s);
+  EXPECT_EQ(r.code, RejectCode::kIncompatibleVersion);
+  EXPECT_NE(r.reason.find("2.0"), std::string::npos) << r.reason;
+  EXPECT_NE(r.reason.find("1.0"), std::string::npos) << r.reason;
+}
+
+TEST(SlaveServer, RefusesADemandBeforeHello) {
+  SlaveFixture slave;
+  auto s = slave.connect();
+  s->send(ForceDemand{});
+  EXPECT_EQ(expect_message<Reject>(*s).code, RejectCode::kBadHandshake);
+}
+
+TEST(SlaveServer, ClampsAnOversizedDemand) {
+  SlaveConfig config;
+  config.max_demand = 1.0;
+  config.environment.scalpel_skin.free_damping_nspm = 0.0;
+  config.environment.scalpel_skin.initial_position_m = {1.0, 0, 0};
+  SlaveFixture slave(config);
+  auto s = slave.join(Role::kController, Mode::kLockstep, "strong", nullptr, 1000.0);
+  s->send(ForceDemand{{0, 0, 50.0}, {}, {}});
+  const EnvFeedback fb = expect_message<EnvFeedback>(*s);
+  // Clamped to 1 N on 0.05 kg for 1 ms: Δv = F·dt/m = 0.02 m/s (not 1 m/s).
+  EXPECT_NEAR(fb.slave_velocity_mps[2], 1.0 * 0.001 / 0.05, 1e-12);
+}
+
+TEST(SlaveServer, IndependentSessionsRunManyLockstepControllersAtOnce) {
+  SlaveConfig config;
+  config.sessions = "independent";
+  SlaveFixture slave(config);
+  auto a = slave.join(Role::kController, Mode::kLockstep, "a");
+  auto b = slave.join(Role::kController, Mode::kLockstep, "b");
+  a->send(ForceDemand{{0, 1.0, 0}, {}, {}});
+  b->send(ForceDemand{{0, -1.0, 0}, {}, {}});
+  EXPECT_GT(expect_message<EnvFeedback>(*a).slave_velocity_mps[1], 0.0);
+  EXPECT_LT(expect_message<EnvFeedback>(*b).slave_velocity_mps[1], 0.0);
+}
+
+}  // namespace
+}  // namespace forcelink::slave
