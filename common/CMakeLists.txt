@@ -8,7 +8,9 @@ add_library(forcelink_common
   frame_connection.cpp
   frame_socket.cpp
   handshake.cpp
-  latency_histogram.cpp)
+  latency_histogram.cpp
+  task.cpp
+  trial_row.cpp)
 target_include_directories(forcelink_common PUBLIC ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/generated)
 # Boost.Asio 1.74's awaitable.hpp uses std::exchange without <utility>; include it first everywhere.
 target_compile_options(forcelink_common PUBLIC -include utility)

@@ -112,6 +112,15 @@ void YamlLoader::points2(std::string_view key, std::vector<Vec2>& value, std::si
   value = std::move(pts);
 }
 
+void YamlLoader::path(std::string_view key, std::string& value, std::string_view doc) {
+  std::string v;
+  text(key, v, doc);
+  if (v.empty()) return;
+  std::filesystem::path p(v);
+  if (p.is_relative()) p = std::filesystem::path(*file_).parent_path() / p;
+  value = p.lexically_normal().string();
+}
+
 void YamlLoader::reject_unknown_keys() const {
   for (const auto& kv : node_) {
     const std::string k = kv.first.Scalar();

@@ -29,6 +29,8 @@ class YamlLoader {
               std::string_view doc);
   void vec3(std::string_view key, Vec3& value, Range range, std::string_view doc);
   void points2(std::string_view key, std::vector<Vec2>& value, std::size_t min_count, std::string_view doc);
+  /// A file name; a relative one is taken relative to the folder of the file that names it.
+  void path(std::string_view key, std::string& value, std::string_view doc);
 
   template <class T>
   void section(std::string_view key, T& value, std::string_view /*doc*/) {

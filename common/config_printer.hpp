@@ -25,6 +25,7 @@ class YamlPrinter {
               std::string_view doc) {
     emit(key, v, doc);
   }
+  void path(std::string_view key, const std::string& v, std::string_view doc) { emit(key, v, doc); }
   void vec3(std::string_view key, const Vec3& v, Range, std::string_view doc);
   void points2(std::string_view key, const std::vector<Vec2>& v, std::size_t, std::string_view doc);
 

@@ -1,1 +1,16 @@
-# (filled by later steps)
+add_library(forcelink_master
+  arm_device.cpp
+  device_factory.cpp
+  mapping.cpp
+  master_controller.cpp
+  realtime_client.cpp
+  realtime_trial.cpp
+  recorded_trajectory.cpp
+  recorder.cpp
+  scripted_operator.cpp
+  tcp_lockstep_link.cpp
+  trial.cpp)
+target_link_libraries(forcelink_master PUBLIC forcelink_common PRIVATE forcelink_warnings)
+
+add_executable(forcelink-master main.cpp)
+target_link_libraries(forcelink-master PRIVATE forcelink_master CLI11::CLI11 forcelink_warnings)

@@ -1,0 +1,36 @@
+#pragma once
+// The cutting task of seed 000 (Fig. 7): a closed path of straight lines on the skin (the u2–u3 plane),
+// followed `rounds` times at a desired depth below the surface. Shared by the scripted operator, which
+// follows it, and by the analysis, which measures against it — never constants in code.
+#include <vector>
+
+#include "common/config_schema.hpp"
+#include "common/types.hpp"
+
+namespace forcelink {
+
+struct TaskConfig {
+  std::vector<Vec2> path_m{{-0.06, -0.04}, {0.06, -0.04}, {0.06, 0.04}, {-0.06, 0.04}};  ///< corners (u2, u3) [m]
+  int rounds = 3;
+  double desired_depth_m = 0.003;    ///< [m] below the surface
+  double error_threshold_m = 0.03;   ///< [m] d above this is an error excursion (seed 000, Fig. 11)
+  double max_duration_s = 180.0;     ///< [s] a trial not finished by then is reported as unfinished
+
+  template <class V>
+  void visit(V& v) {
+    using namespace config;
+    v.points2("path_m", path_m, 2, "corners of the closed path on the skin, (u2, u3) [m]");
+    v.integer("rounds", rounds, 1, 100, "times the path is followed");
+    v.number("desired_depth_m", desired_depth_m, non_negative(0.1), "desired depth below the surface [m]");
+    v.number("error_threshold_m", error_threshold_m, positive(1), "path distance that counts as an error [m]");
+    v.number("max_duration_s", max_duration_s, positive(3600), "time limit of one trial [s]");
+  }
+
+  /// [m] length of one round.
+  [[nodiscard]] double perimeter() const;
+  /// The point at arc length s [m] along the path (wrapping every round), and the unit tangent there.
+  [[nodiscard]] Vec2 point_at(double s) const;
+  [[nodiscard]] Vec2 tangent_at(double s) const;
+};
+
+}  // namespace forcelink

@@ -1,0 +1,59 @@
+#include "common/trial_row.hpp"
+
+#include <charconv>
+#include <cmath>
+
+namespace forcelink {
+
+int write_trial_row(std::FILE* out, const TrialRow& r) {
+  const auto& a = r;
+  return std::fprintf(
+      out,
+      "%.6f,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,"
+      "%d,%.9g,%.3f,%d,%d,%d\n",
+      a.t_s, a.master_position_m[0], a.master_position_m[1], a.master_position_m[2], a.master_velocity_mps[0],
+      a.master_velocity_mps[1], a.master_velocity_mps[2], a.demand_n[0], a.demand_n[1], a.demand_n[2],
+      a.env_force_n[0], a.env_force_n[1], a.env_force_n[2], a.operator_force_n[0], a.operator_force_n[1],
+      a.operator_force_n[2], a.slave_position_m[0], a.slave_position_m[1], a.slave_position_m[2],
+      a.slave_velocity_mps[0], a.slave_velocity_mps[1], a.slave_velocity_mps[2], a.contact, a.depth_m, a.rtt_us,
+      a.engagement, a.saturated, a.link_ok);
+}
+
+RowParse parse_trial_row(std::string_view line, TrialRow& out) {
+  double v[kTrialCsvColumns];
+  int n = 0;
+  const char* p = line.data();
+  const char* end = line.data() + line.size();
+  while (n < kTrialCsvColumns) {
+    const auto [next, ec] = std::from_chars(p, end, v[n]);
+    if (ec != std::errc() || !std::isfinite(v[n])) return (p == end) ? RowParse::kTruncated : RowParse::kBad;
+    ++n;
+    p = next;
+    if (n == kTrialCsvColumns) break;
+    if (p == end) return RowParse::kTruncated;
+    if (*p != ',') return RowParse::kBad;
+    ++p;
+  }
+  if (p != end && !(p + 1 == end && *p == '\r')) return RowParse::kBad;
+  int i = 0;
+  auto vec = [&](std::array<double, 3>& a) {
+    for (double& x : a) x = v[i++];
+  };
+  out.t_s = v[i++];
+  vec(out.master_position_m);
+  vec(out.master_velocity_mps);
+  vec(out.demand_n);
+  vec(out.env_force_n);
+  vec(out.operator_force_n);
+  vec(out.slave_position_m);
+  vec(out.slave_velocity_mps);
+  out.contact = static_cast<std::uint8_t>(v[i++] != 0);
+  out.depth_m = v[i++];
+  out.rtt_us = v[i++];
+  out.engagement = static_cast<std::uint8_t>(v[i++]);
+  out.saturated = static_cast<std::uint8_t>(v[i++] != 0);
+  out.link_ok = static_cast<std::uint8_t>(v[i++] != 0);
+  return RowParse::kOk;
+}
+
+}  // namespace forcelink

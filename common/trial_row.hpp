@@ -1,0 +1,38 @@
+#pragma once
+// One row of a trial recording: one master tick. The CSV columns (name and unit in each header) are defined
+// here once, for the master that writes them and the analysis that reads them.
+#include <array>
+#include <cstdint>
+#include <cstdio>
+#include <string>
+#include <string_view>
+
+namespace forcelink {
+
+struct TrialRow {
+  double t_s = 0;
+  std::array<double, 3> master_position_m{}, master_velocity_mps{};
+  std::array<double, 3> demand_n{}, env_force_n{}, operator_force_n{};
+  std::array<double, 3> slave_position_m{}, slave_velocity_mps{};
+  std::uint8_t contact = 0;
+  double depth_m = 0;
+  double rtt_us = 0;
+  std::uint8_t engagement = 0;  ///< 0 disabled, 1 aligning, 2 enabled
+  std::uint8_t saturated = 0;
+  std::uint8_t link_ok = 0;
+};
+
+inline constexpr std::string_view kTrialCsvHeader =
+    "t_s,pm_x_m,pm_y_m,pm_z_m,vm_x_mps,vm_y_mps,vm_z_mps,fs_x_n,fs_y_n,fs_z_n,fe_x_n,fe_y_n,fe_z_n,"
+    "fm_x_n,fm_y_n,fm_z_n,ps_x_m,ps_y_m,ps_z_m,vs_x_mps,vs_y_mps,vs_z_mps,contact,depth_m,rtt_us,engagement,"
+    "saturated,link_ok";
+inline constexpr int kTrialCsvColumns = 28;
+
+/// Writes one row (no allocation; %.9g keeps every value to float precision and more).
+int write_trial_row(std::FILE* out, const TrialRow& r);
+
+enum class RowParse { kOk, kTruncated, kBad };
+/// Parses one CSV line. kTruncated: fewer fields than a row has (a crash cut the last line); kBad: anything else.
+RowParse parse_trial_row(std::string_view line, TrialRow& out);
+
+}  // namespace forcelink

@@ -1,0 +1,32 @@
+#include "master/arm_device.hpp"
+
+#include <cmath>
+
+namespace forcelink::master {
+
+double TorqueProfile::at(double t) const {
+  if (shape == "sine") return amplitude_nm * std::sin(2.0 * M_PI * frequency_hz * t);
+  return amplitude_nm;
+}
+
+RotaryArmParams master_arm_defaults() {
+  RotaryArmParams p;
+  p.inertia_kgm2 = 837.218e-6;   // m_m, Table 1
+  p.friction_nms = 60.9408e-6;   // B_m, Table 1
+  p.wall_stiffness_nmprad = 0.0;
+  p.wall_damping_nms = 0.0;
+  return p;
+}
+
+ArmDevice::ArmDevice(const RotaryArmParams& arm, const TorqueProfile& profile, const DeviceLimits& limits)
+    : arm_(arm), profile_(profile), limits_(limits) {}
+
+HandleState ArmDevice::read() const { return {{arm_.angle(), 0, 0}, {arm_.rate(), 0, 0}, true}; }
+
+void ArmDevice::render(const Vec3& force, double dt) {
+  // The operator's torque is held over the tick like the rendered one (both are sampled at the control rate).
+  arm_.step(profile_.at(t_) + force.x(), dt);
+  t_ += dt;
+}
+
+}  // namespace forcelink::master

@@ -1,0 +1,50 @@
+#pragma once
+// The simulated 1-DOF master arm of seed 001 (eq. 1, Table 1): J_m·θ̈ = τ_op − B_m·θ̇ − τ_render, where τ_op is
+// the operator's torque profile and τ_render the coupling's reaction the device renders. Angle and rate are
+// measured (an encoder and its tachometer), so the controller uses the rate as is.
+#include <string>
+
+#include "common/config_schema.hpp"
+#include "common/rotary_arm.hpp"
+#include "master/device.hpp"
+
+namespace forcelink::master {
+
+struct TorqueProfile {
+  std::string shape = "step";  ///< step: amplitude from t = 0; sine: amplitude·sin(2π·f·t)
+  double amplitude_nm = 0.02;
+  double frequency_hz = 1.0;
+  double duration_s = 2.0;     ///< the script is over after this
+
+  template <class V>
+  void visit(V& v) {
+    using namespace config;
+    v.choice("shape", shape, {"step", "sine"}, "operator torque profile");
+    v.number("amplitude_nm", amplitude_nm, between(-10, 10), "torque amplitude [N*m]");
+    v.number("frequency_hz", frequency_hz, non_negative(1000), "sine frequency [Hz]");
+    v.number("duration_s", duration_s, positive(3600), "length of the script [s]");
+  }
+  [[nodiscard]] double at(double t) const;
+};
+
+/// Table 1's master arm: m_m, B_m, no wall.
+RotaryArmParams master_arm_defaults();
+
+class ArmDevice final : public Device {
+ public:
+  ArmDevice(const RotaryArmParams& arm, const TorqueProfile& profile, const DeviceLimits& limits);
+
+  [[nodiscard]] std::string name() const override { return "arm1dof-master"; }
+  [[nodiscard]] DeviceLimits limits() const override { return limits_; }
+  [[nodiscard]] HandleState read() const override;
+  void render(const Vec3& force, double dt) override;
+  [[nodiscard]] bool finished() const override { return t_ >= profile_.duration_s; }
+
+ private:
+  RotaryArm arm_;
+  TorqueProfile profile_;
+  DeviceLimits limits_;
+  double t_ = 0.0;
+};
+
+}  // namespace forcelink::master

@@ -1,0 +1,94 @@
+// forcelink-master: reads a haptic device, sends force demands to forcelink-slave, renders its forces.
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+
+#include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
+
+#include "common/cli.hpp"
+#include "common/clock.hpp"
+#include "common/config_loader.hpp"
+#include "common/config_printer.hpp"
+#include "common/endpoint.hpp"
+#include "common/version_info.hpp"
+#include "master/device_factory.hpp"
+#include "master/master_config.hpp"
+#include "master/realtime_trial.hpp"
+#include "master/tcp_lockstep_link.hpp"
+
+using namespace forcelink;
+using namespace forcelink::master;
+
+namespace {
+std::atomic<bool> g_stop{false};
+extern "C" void on_signal(int) { g_stop.store(true); }
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"forcelink-master: the operator's side of a bilateral teleoperation link. It reads a haptic\n"
+               "device (by default a scripted operator on the scalpel task), turns the handle's motion into a\n"
+               "force demand (velocity-force by default), sends it to forcelink-slave and renders the returned\n"
+               "forces. A trial ends when the device's script is over, after --duration, or on SIGINT/SIGTERM."};
+  std::string config_path, slave, record, log_level = "info";
+  double duration = 0.0;
+  bool lockstep = false, print_config = false;
+  app.add_option("-c,--config", config_path, "YAML configuration (default: scripted operator, scalpel task, velocity-force)");
+  app.add_option("-s,--slave", slave, "HOST:PORT of forcelink-slave (default 127.0.0.1:7700, or the config's 'slave')");
+  app.add_flag("--lockstep", lockstep, "one demand, one answer, as fast as the link allows (replays, studies)");
+  app.add_option("-r,--record", record, "write one CSV row per tick to this file");
+  app.add_option("-d,--duration", duration, "stop after this many seconds (0: the task's own limit)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_flag("--print-config", print_config, "print the effective configuration as YAML and exit");
+  app.add_option("--log-level", log_level, "debug, info, warn or error")
+      ->check(CLI::IsMember({"debug", "info", "warn", "error"}));
+  app.set_version_flag("--version", std::string("forcelink-master ") + kVersionString);
+  CLI11_PARSE(app, argc, argv);
+
+  return run_main("forcelink-master", [&] {
+    auto config = config::load_or_default<MasterConfig>(config_path);
+    if (!slave.empty()) config.slave = slave;
+    if (print_config) {
+      std::fputs(config::to_yaml(config).c_str(), stdout);
+      return 0;
+    }
+    setup_logging("master", log_level);
+    const auto endpoint = resolve(parse_host_port(config.slave, "slave"), "slave");
+    const TaskConfig task = load_task(config);
+    std::signal(SIGINT, on_signal);
+    std::signal(SIGTERM, on_signal);
+
+    TrialOptions options;
+    options.dt = static_cast<double>(period_ns_of(config.rate_hz)) * 1e-9;
+    options.max_duration_s = duration > 0 ? duration : task.max_duration_s;
+    options.stop = &g_stop;
+    std::unique_ptr<Recorder> recorder;
+    if (!record.empty()) recorder = std::make_unique<Recorder>(record, !lockstep);
+    options.recorder = recorder.get();
+
+    TrialSummary summary;
+    if (lockstep) {
+      TcpLockstepLink link(endpoint, config.rate_hz, config.name);
+      const auto device = make_device(config, link.welcome(), options.dt);
+      MasterController controller(config.mapping, *device);
+      spdlog::info("lockstep trial: {} with {} against {} at {} Hz", device->name(), config.mapping.kind,
+                   link.welcome().environment_name, config.rate_hz);
+      summary = run_lockstep(link, controller, *device, options);
+      link.close(summary.ended_by);
+    } else {
+      RealtimeClient client(endpoint, config.name, config.rate_hz, config.reconnect_max_s);
+      client.start();
+      if (!client.wait_connected(std::chrono::seconds(5))) throw NetworkError(client.error());
+      const auto device = make_device(config, client.welcome(), options.dt);
+      MasterController controller(config.mapping, *device);
+      spdlog::info("real-time trial: {} with {} against {} at {} Hz", device->name(), config.mapping.kind,
+                   client.welcome().environment_name, config.rate_hz);
+      summary = run_realtime(client, controller, *device, options, config.rate_hz, config.watchdog_ms);
+      client.stop(summary.ended_by);
+    }
+    if (recorder) recorder->close();
+    std::printf("%s\n", summary.line().c_str());
+    if (recorder && recorder->failed()) return 1;
+    return 0;
+  });
+}

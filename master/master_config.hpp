@@ -1,0 +1,59 @@
+#pragma once
+#include <string>
+
+#include "common/config_schema.hpp"
+#include "common/rotary_arm.hpp"
+#include "master/arm_device.hpp"
+#include "master/mapping.hpp"
+
+namespace forcelink::master {
+
+struct DeviceConfig {
+  std::string kind = "scripted_operator";
+  double max_force_n = 9.0;
+  double workspace_half_m = 0.05;
+  std::string operator_file;   ///< empty: the built-in default operator
+  std::string trajectory_csv;  ///< for kind recorded_trajectory
+  RotaryArmParams arm = master_arm_defaults();
+  TorqueProfile torque;
+
+  template <class V>
+  void visit(V& v) {
+    using namespace config;
+    v.choice("kind", kind, {"scripted_operator", "recorded_trajectory", "arm1dof"}, "device backend");
+    v.number("max_force_n", max_force_n, positive(1e3), "largest force the device renders [N] (arm: [N*m])");
+    v.number("workspace_half_m", workspace_half_m, positive(10), "half the side of the workspace cube [m]");
+    if (kind == "scripted_operator") v.path("operator_file", operator_file, "operator parameters (YAML)");
+    if (kind == "recorded_trajectory") v.path("trajectory_csv", trajectory_csv, "handle trajectory t_s,x_m,y_m,z_m");
+    if (kind == "arm1dof") {
+      v.section("arm", arm, "the simulated 1-DOF master arm (seed 001, Table 1)");
+      v.section("torque", torque, "the operator's torque on the arm");
+    }
+  }
+};
+
+struct MasterConfig {
+  std::string slave = "127.0.0.1:7700";
+  std::string name = "forcelink-master";
+  double rate_hz = 1000.0;
+  double watchdog_ms = 25.0;
+  double reconnect_max_s = 2.0;
+  std::string task_file;  ///< empty: the built-in three-round rectangle
+  MappingConfig mapping;
+  DeviceConfig device;
+
+  template <class V>
+  void visit(V& v) {
+    using namespace config;
+    v.text("slave", slave, "HOST:PORT of forcelink-slave (--slave overrides)");
+    v.text("name", name, "this master's name, shown by the slave");
+    v.number("rate_hz", rate_hz, between(1, 20000), "control loop rate [Hz] (seed 000 ran at 500 Hz)");
+    v.number("watchdog_ms", watchdog_ms, positive(10000), "feedback silence that zeroes the rendered force [ms]");
+    v.number("reconnect_max_s", reconnect_max_s, positive(60), "longest wait between reconnect attempts [s]");
+    v.path("task_file", task_file, "the task (YAML, configs/tasks/)");
+    v.section("mapping", mapping, "how handle motion becomes the force demand F_s");
+    v.section("device", device, "the haptic device backend");
+  }
+};
+
+}  // namespace forcelink::master

@@ -1,0 +1,47 @@
+#include "master/master_controller.hpp"
+
+namespace forcelink::master {
+
+MasterController::MasterController(const MappingConfig& mapping, Device& device)
+    : mapping_(mapping), device_(device), velocity_(mapping.velocity_cutoff_hz) {}
+
+MasterTick MasterController::step(const protocol::EnvFeedback& feedback, bool link_ok, double t, double dt) noexcept {
+  device_.observe(feedback, t);
+  const HandleState handle = device_.read();
+  const Vec3& estimate = velocity_.update(handle.position, dt);
+  const Vec3 v = handle.velocity_measured ? handle.velocity : estimate;
+  const Vec3 candidate = mapping_.demand(handle.position, v, feedback);
+
+  // Transitions.
+  if (!link_ok) {
+    if (engagement_ != Engagement::kDisabled) ++watchdog_trips_;
+    engagement_ = Engagement::kDisabled;
+  } else if (engagement_ == Engagement::kDisabled) {
+    engagement_ = Engagement::kAligning;
+  }
+  if (engagement_ == Engagement::kAligning && candidate.norm() < mapping_.config().engage_below) {
+    engagement_ = Engagement::kEnabled;
+    ++engagements_;
+  }
+
+  MasterTick out;
+  out.engagement = engagement_;
+  out.demand.master_position_m = to_wire(handle.position);
+  out.demand.master_velocity_mps = to_wire(v);
+  Vec3 fm = Vec3::Zero();
+  if (engagement_ == Engagement::kEnabled) {
+    out.demand.force_n = to_wire(candidate);
+    fm = mapping_.operator_force(candidate, feedback);
+  }
+  const double max = device_.limits().max_force_n;
+  if (fm.norm() > max) {
+    fm *= max / fm.norm();  // saturate the magnitude, keep the direction
+    out.saturated = true;
+    ++saturations_;
+  }
+  out.operator_force = fm;
+  device_.render(-fm, dt);
+  return out;
+}
+
+}  // namespace forcelink::master

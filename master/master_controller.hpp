@@ -1,0 +1,50 @@
+#pragma once
+// One master tick as a pure stepper (no clock, no socket): handle → F_s, F_m, and the force the device
+// renders. Engagement is an explicit state machine (after dVRK's teleoperation component):
+//   disabled ──link healthy──► aligning ──handle neutral──► enabled
+//      ▲                          │                           │
+//      └──────── link lost or feedback stale (watchdog) ◄─────┘
+// Disabled and aligning send zero demand and render zero force; "neutral" means the demand the mapping would
+// send is below engage_below — for position-force the handle is near the centre, for velocity-force at rest —
+// so the slave never jumps when the link comes back.
+#include <cstdint>
+
+#include "master/device.hpp"
+#include "master/mapping.hpp"
+#include "master/velocity_estimator.hpp"
+
+namespace forcelink::master {
+
+enum class Engagement : std::uint8_t { kDisabled = 0, kAligning = 1, kEnabled = 2 };
+
+struct MasterTick {
+  protocol::ForceDemand demand;                ///< what goes to the slave (F_s, p_m, v_m)
+  Vec3 operator_force = Vec3::Zero();          ///< F_m after saturation [N]
+  Engagement engagement = Engagement::kDisabled;
+  bool saturated = false;                      ///< |F_m| was cut to the device's maximum this tick
+};
+
+class MasterController {
+ public:
+  MasterController(const MappingConfig& mapping, Device& device);
+
+  /// link_ok: fresh feedback arrived within the watchdog. Renders on the device and returns the tick.
+  MasterTick step(const protocol::EnvFeedback& feedback, bool link_ok, double t, double dt) noexcept;
+
+  [[nodiscard]] std::uint64_t saturations() const noexcept { return saturations_; }
+  [[nodiscard]] std::uint64_t watchdog_trips() const noexcept { return watchdog_trips_; }
+  [[nodiscard]] std::uint64_t engagements() const noexcept { return engagements_; }
+  [[nodiscard]] Engagement engagement() const noexcept { return engagement_; }
+  [[nodiscard]] const Mapping& mapping() const noexcept { return mapping_; }
+
+ private:
+  Mapping mapping_;
+  Device& device_;
+  VelocityEstimator velocity_;
+  Engagement engagement_ = Engagement::kDisabled;
+  std::uint64_t saturations_ = 0;
+  std::uint64_t watchdog_trips_ = 0;
+  std::uint64_t engagements_ = 0;
+};
+
+}  // namespace forcelink::master

@@ -1,0 +1,193 @@
+#include "master/realtime_client.hpp"
+
+#include <sys/eventfd.h>
+#include <unistd.h>
+
+#include <spdlog/spdlog.h>
+
+#include "common/clock.hpp"
+#include "common/error.hpp"
+#include "common/handshake.hpp"
+
+namespace forcelink::master {
+
+namespace asio = boost::asio;
+using namespace protocol;
+
+RealtimeClient::RealtimeClient(const asio::ip::tcp::endpoint& slave, std::string name, double rate_hz,
+                               double reconnect_max_s)
+    : slave_(slave),
+      name_(std::move(name)),
+      rate_hz_(rate_hz),
+      reconnect_max_s_(reconnect_max_s),
+      timer_(io_),
+      event_fd_(eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC)),
+      event_(io_) {
+  if (event_fd_ < 0) throw Error("eventfd failed");
+  event_.assign(event_fd_);
+}
+
+RealtimeClient::~RealtimeClient() { stop("client destroyed"); }
+
+void RealtimeClient::start() {
+  asio::post(io_, [this] {
+    connect();
+    wait_for_demand();
+  });
+  thread_ = std::thread([this] { io_.run(); });
+}
+
+void RealtimeClient::stop(const std::string& reason) {
+  if (!thread_.joinable()) return;
+  asio::post(io_, [this, reason] {
+    stopping_ = true;
+    timer_.cancel();
+    boost::system::error_code ec;
+    event_.close(ec);
+    if (conn_) {
+      conn_->send(Bye{reason});
+      conn_->close_after_flush(reason);
+    }
+  });
+  {
+    // A slave that never reads would hold the Bye forever: give it a moment, then stop regardless.
+    std::unique_lock lock(mutex_);
+    changed_.wait_for(lock, std::chrono::milliseconds(500), [this] { return !link_open_; });
+  }
+  io_.stop();
+  thread_.join();
+}
+
+bool RealtimeClient::wait_connected(std::chrono::milliseconds timeout) {
+  std::unique_lock lock(mutex_);
+  changed_.wait_for(lock, timeout, [this] { return welcome_.has_value() || fatal_; });
+  if (!welcome_ && error_.empty())
+    error_ = "no Welcome from " + slave_.address().to_string() + ":" + std::to_string(slave_.port()) + " within " +
+             std::to_string(timeout.count()) + " ms";
+  return welcome_.has_value() && !fatal_;
+}
+
+Welcome RealtimeClient::welcome() const {
+  std::lock_guard lock(mutex_);
+  return welcome_.value_or(Welcome{});
+}
+
+std::string RealtimeClient::error() const {
+  std::lock_guard lock(mutex_);
+  return error_;
+}
+
+void RealtimeClient::set_fatal(const std::string& why) {
+  {
+    std::lock_guard lock(mutex_);
+    fatal_ = true;
+    error_ = why;
+  }
+  changed_.notify_all();
+  spdlog::error("{}", why);
+}
+
+void RealtimeClient::send(const ForceDemand& demand) noexcept {
+  demand_box_.publish(demand);
+  const std::uint64_t one = 1;
+  [[maybe_unused]] const ssize_t n = ::write(event_fd_, &one, sizeof one);
+}
+
+void RealtimeClient::connect() {
+  auto socket = std::make_shared<asio::ip::tcp::socket>(io_);
+  timer_.expires_after(std::chrono::seconds(1));
+  timer_.async_wait([socket](const boost::system::error_code& ec) {
+    if (!ec) socket->close();  // a connect that hangs is abandoned after 1 s
+  });
+  socket->async_connect(slave_, [this, socket](const boost::system::error_code& ec) {
+    timer_.cancel();
+    if (stopping_) return;
+    if (ec) {
+      {
+        std::lock_guard lock(mutex_);
+        error_ = "cannot connect to " + slave_.address().to_string() + ":" + std::to_string(slave_.port()) + ": " +
+                 ec.message();
+      }
+      schedule_reconnect();
+      return;
+    }
+    welcomed_ = false;
+    {
+      std::lock_guard lock(mutex_);
+      link_open_ = true;
+    }
+    conn_ = std::make_shared<FrameConnection>(std::move(*socket));
+    conn_->start({[this](const FrameHeader&, Message&& m) { on_message(std::move(m)); },
+                  [](ProtocolError, const std::string& detail, const FrameHeader&) {
+                    spdlog::error("protocol error from the slave: {}", detail);
+                  },
+                  [this](const std::string& why) { on_closed(why); }});
+    conn_->send(make_hello(Role::kController, Mode::kRealtime, rate_hz_, name_));
+  });
+}
+
+void RealtimeClient::schedule_reconnect() {
+  if (stopping_) return;
+  timer_.expires_after(std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+      std::chrono::duration<double>(backoff_s_)));
+  backoff_s_ = std::min(backoff_s_ * 2.0, reconnect_max_s_);
+  timer_.async_wait([this](const boost::system::error_code& ec) {
+    if (ec || stopping_) return;
+    reconnects_.fetch_add(1);
+    connect();
+  });
+}
+
+void RealtimeClient::on_message(Message&& m) {
+  if (!welcomed_) {
+    try {
+      const Welcome w = accept_welcome(m);
+      welcomed_ = true;
+      backoff_s_ = 0.05;
+      {
+        std::lock_guard lock(mutex_);
+        welcome_ = w;
+        error_.clear();
+      }
+      changed_.notify_all();
+      spdlog::info("connected to the slave: {} (session {}, period {} us)", w.environment_name, w.session_id,
+                   w.control_period_ns / 1000);
+    } catch (const std::exception& e) {
+      set_fatal(e.what());
+      stopping_ = true;
+      conn_->close("refused");
+    }
+    return;
+  }
+  if (auto* fb = std::get_if<EnvFeedback>(&m)) {
+    feedback_box_.publish({*fb, monotonic_ns(), true});
+  } else if (auto* bye = std::get_if<Bye>(&m)) {
+    spdlog::warn("slave said bye: {}", bye->reason);
+  }
+}
+
+void RealtimeClient::on_closed(const std::string& why) {
+  feedback_box_.publish({});  // no connection: the loop sees invalid feedback and renders zero at once
+  {
+    std::lock_guard lock(mutex_);
+    link_open_ = false;
+  }
+  changed_.notify_all();
+  if (stopping_) return;
+  spdlog::warn("link to the slave lost ({}); reconnecting", why);
+  schedule_reconnect();
+}
+
+void RealtimeClient::wait_for_demand() {
+  event_.async_wait(asio::posix::stream_descriptor::wait_read, [this](const boost::system::error_code& ec) {
+    if (ec) return;
+    std::uint64_t count = 0;
+    [[maybe_unused]] const ssize_t n = ::read(event_fd_, &count, sizeof count);
+    bool fresh = false;
+    const ForceDemand& d = demand_box_.read(&fresh);
+    if (fresh && conn_ && welcomed_ && conn_->is_open()) conn_->send_latest(d);
+    wait_for_demand();
+  });
+}
+
+}  // namespace forcelink::master

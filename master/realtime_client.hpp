@@ -1,0 +1,82 @@
+#pragma once
+// The master's real-time link: its own network thread (Boost.Asio) holding the connection to the slave, the
+// control loop on another, the latest demand and the latest feedback between them in lock-free mailboxes.
+// A lost connection is retried with exponential backoff; a refusal (busy controller slot, another major
+// version) is final and reported.
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+
+#include <boost/asio.hpp>
+
+#include "common/frame_connection.hpp"
+#include "common/latest_value.hpp"
+#include "protocol/messages.hpp"
+
+namespace forcelink::master {
+
+class RealtimeClient {
+ public:
+  struct Feedback {
+    protocol::EnvFeedback message;
+    std::uint64_t received_ns = 0;  ///< [ns] monotonic
+    bool valid = false;             ///< false while there is no connection
+  };
+
+  RealtimeClient(const boost::asio::ip::tcp::endpoint& slave, std::string name, double rate_hz,
+                 double reconnect_max_s);
+  ~RealtimeClient();
+
+  void start();
+  /// Bye to the slave, connection closed, network thread joined. Idempotent.
+  void stop(const std::string& reason);
+  /// Waits for the first Welcome. On false, error() says why (refused, unreachable).
+  bool wait_connected(std::chrono::milliseconds timeout);
+  [[nodiscard]] protocol::Welcome welcome() const;
+  [[nodiscard]] std::string error() const;
+  [[nodiscard]] std::uint64_t reconnects() const { return reconnects_.load(); }
+
+  // Control-loop thread only: no lock, no allocation.
+  void send(const protocol::ForceDemand& demand) noexcept;
+  const Feedback& feedback(bool* fresh = nullptr) noexcept { return feedback_box_.read(fresh); }
+
+ private:
+  void connect();
+  void schedule_reconnect();
+  void on_message(protocol::Message&& m);
+  void on_closed(const std::string& why);
+  void wait_for_demand();
+  void set_fatal(const std::string& why);
+
+  boost::asio::io_context io_;
+  boost::asio::ip::tcp::endpoint slave_;
+  std::string name_;
+  double rate_hz_;
+  double reconnect_max_s_;
+  double backoff_s_ = 0.05;
+  std::shared_ptr<FrameConnection> conn_;
+  boost::asio::steady_timer timer_;
+  bool welcomed_ = false;  // io thread: this connection's Welcome arrived
+  bool stopping_ = false;  // io thread
+
+  LatestValue<protocol::ForceDemand> demand_box_;
+  LatestValue<Feedback> feedback_box_;
+  int event_fd_ = -1;
+  boost::asio::posix::stream_descriptor event_;
+  std::atomic<std::uint64_t> reconnects_{0};
+
+  mutable std::mutex mutex_;  // guards the fields below, which only start-up and reports read
+  std::condition_variable changed_;
+  std::optional<protocol::Welcome> welcome_;
+  std::string error_;
+  bool fatal_ = false;
+  bool link_open_ = false;
+  std::thread thread_;
+};
+
+}  // namespace forcelink::master

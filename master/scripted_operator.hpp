@@ -1,0 +1,77 @@
+#pragma once
+// A person holding the handle, closing the loop through what the slave reports (docs/OPERATOR_MODEL.md):
+// delayed vision with some prediction, a target advancing along the task's path at a preferred pace, an
+// intent in scalpel space turned into handle motion through the mapping the operator has practised, and a
+// hand that is an impedance (seed 001 eq. 12) pushed by that intent, by the force the device renders and by
+// motor noise, inside the device's workspace.
+#include <random>
+#include <vector>
+
+#include "common/task.hpp"
+#include "master/device.hpp"
+#include "master/mapping.hpp"
+#include "master/operator_params.hpp"
+#include "protocol/messages.hpp"
+
+namespace forcelink::master {
+
+/// What the operator believes about the slave, from practice (seed 000's operators trained before the study).
+struct SlaveModel {
+  double mass_kg = 0.05;
+  double free_damping_nspm = 2.0;
+  double cutting_damping_nspm = 3.0;
+  double skin_damping_nspm = 1.5;
+  double skin_stiffness_npm = 150.0;
+  /// From a Welcome's parameters; throws ConfigError if the slave is not the scalpel/skin environment.
+  static SlaveModel from_welcome(const protocol::Welcome& w);
+};
+
+class ScriptedOperator final : public Device {
+ public:
+  enum class Phase { kApproach, kCut, kDone };
+
+  ScriptedOperator(const OperatorParams& op, const TaskConfig& task, const MappingConfig& mapping,
+                   const SlaveModel& slave, const DeviceLimits& limits, double dt);
+
+  [[nodiscard]] std::string name() const override { return op_.name; }
+  [[nodiscard]] DeviceLimits limits() const override { return limits_; }
+  void observe(const protocol::EnvFeedback& feedback, double t) override;
+  [[nodiscard]] HandleState read() const override { return {position_, velocity_, false}; }
+  void render(const Vec3& force, double dt) override;
+  [[nodiscard]] bool finished() const override { return phase_ == Phase::kDone; }
+
+  [[nodiscard]] Phase phase() const { return phase_; }
+  [[nodiscard]] double path_progress_m() const { return s_; }
+
+ private:
+  struct Seen {
+    Vec3 position = Vec3::Zero();
+    Vec3 velocity = Vec3::Zero();
+    bool in_contact = false;
+  };
+  void plan(const Seen& seen, double dt);
+  void hand_intent(const Vec3& desired_force, double dt);
+
+  OperatorParams op_;
+  TaskConfig task_;
+  MappingConfig mapping_;
+  MappingKind mapping_kind_;
+  SlaveModel slave_;
+  DeviceLimits limits_;
+  std::vector<Seen> seen_;  // ring buffer: the delay line of vision, sized at construction
+  std::size_t head_ = 0;
+  std::size_t delay_ticks_ = 0;
+  bool seen_anything_ = false;
+  Phase phase_ = Phase::kApproach;
+  double s_ = 0.0;  // [m] progress of the target along the path
+  Vec3 intent_position_ = Vec3::Zero();
+  Vec3 intent_velocity_ = Vec3::Zero();
+  Vec3 returning_ = Vec3::Zero();  // per axis: 1 while a return stroke toward the centre is under way
+  Vec3 position_ = Vec3::Zero();
+  Vec3 velocity_ = Vec3::Zero();
+  Vec3 noise_ = Vec3::Zero();
+  std::mt19937_64 rng_;
+  std::normal_distribution<double> normal_{0.0, 1.0};
+};
+
+}  // namespace forcelink::master

@@ -1,0 +1,45 @@
+#pragma once
+// Running a trial: the master controller stepped against a link until the device's script is over, the time
+// limit passes, or a stop is asked for. run_lockstep drives any LockstepLink (TCP or in process) one demand,
+// one answer at a time; the daemon's real-time mode (master/realtime_trial) uses the same rows and summary.
+#include <atomic>
+#include <cstdint>
+#include <string>
+
+#include "common/latency_histogram.hpp"
+#include "common/lockstep_link.hpp"
+#include "common/trial_row.hpp"
+#include "master/master_controller.hpp"
+#include "master/recorder.hpp"
+
+namespace forcelink::master {
+
+struct TrialOptions {
+  double dt = 0.001;                          ///< [s] control period
+  double max_duration_s = 180.0;              ///< [s]
+  const std::atomic<bool>* stop = nullptr;    ///< set by a signal handler
+  Recorder* recorder = nullptr;
+};
+
+struct TrialSummary {
+  std::uint64_t ticks = 0;
+  std::uint64_t late_ticks = 0;
+  std::uint64_t saturations = 0;
+  std::uint64_t watchdog_trips = 0;
+  std::uint64_t reconnects = 0;
+  std::uint64_t dropped_rows = 0;
+  LatencyHistogram rtt;        ///< [ns] demand sent → its feedback received
+  double duration_s = 0.0;     ///< [s] simulated (lockstep) or wall-clock (real time) length
+  bool device_finished = false;
+  std::string ended_by;        ///< "task finished", "time limit", "signal", "link lost: ..."
+
+  /// The one-line summary the daemon prints.
+  [[nodiscard]] std::string line() const;
+};
+
+TrialRow make_row(double t, const MasterTick& tick, const protocol::EnvFeedback& fb, double rtt_us, bool link_ok);
+
+TrialSummary run_lockstep(LockstepLink& link, MasterController& controller, const Device& device,
+                          const TrialOptions& options);
+
+}  // namespace forcelink::master
