@@ -31,6 +31,15 @@ inline constexpr int kTrialCsvColumns = 28;
 /// Writes one row (no allocation; %.9g keeps every value to float precision and more).
 int write_trial_row(std::FILE* out, const TrialRow& r);
 
+/// Where a trial's rows go: the CSV recorder, or memory in studies and tests. push() is called from the
+/// control loop, so an implementation must not block it in real time.
+class RowSink {
+ public:
+  virtual ~RowSink() = default;
+  virtual void push(const TrialRow& row) noexcept = 0;
+  [[nodiscard]] virtual std::uint64_t dropped() const { return 0; }
+};
+
 enum class RowParse { kOk, kTruncated, kBad };
 /// Parses one CSV line. kTruncated: fewer fields than a row has (a crash cut the last line); kBad: anything else.
 RowParse parse_trial_row(std::string_view line, TrialRow& out);

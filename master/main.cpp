@@ -15,6 +15,7 @@
 #include "master/device_factory.hpp"
 #include "master/master_config.hpp"
 #include "master/realtime_trial.hpp"
+#include "master/recorder.hpp"
 #include "master/tcp_lockstep_link.hpp"
 
 using namespace forcelink;
@@ -64,7 +65,7 @@ int main(int argc, char** argv) {
     options.stop = &g_stop;
     std::unique_ptr<Recorder> recorder;
     if (!record.empty()) recorder = std::make_unique<Recorder>(record, !lockstep);
-    options.recorder = recorder.get();
+    options.sink = recorder.get();
 
     TrialSummary summary;
     if (lockstep) {

@@ -27,7 +27,7 @@ TrialSummary run_realtime(RealtimeClient& client, MasterController& controller, 
     const double t = static_cast<double>(k) * dt;
     const MasterTick tick = controller.step(f.message, link_ok, t, dt);
     client.send(tick.demand);  // zero while not enabled: keeps the slave's watchdog fed with a safe demand
-    if (options.recorder) options.recorder->push(make_row(t, tick, f.message, rtt_us, link_ok));
+    if (options.sink) options.sink->push(make_row(t, tick, f.message, rtt_us, link_ok));
     if (device.finished()) {
       ended_by = "task finished";
       return TickResult::kFinished;
@@ -52,7 +52,7 @@ TrialSummary run_realtime(RealtimeClient& client, MasterController& controller, 
   summary.saturations = controller.saturations();
   summary.watchdog_trips = controller.watchdog_trips();
   summary.reconnects = client.reconnects();
-  if (options.recorder) summary.dropped_rows = options.recorder->dropped();
+  if (options.sink) summary.dropped_rows = options.sink->dropped();
   return summary;
 }
 

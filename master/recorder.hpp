@@ -13,7 +13,7 @@
 
 namespace forcelink::master {
 
-class Recorder {
+class Recorder final : public RowSink {
  public:
   /// realtime: a full ring drops the row (and counts it) instead of ever blocking the loop; otherwise (lockstep)
   /// push waits for room, so a replay's recording is always complete. Throws DataError if the file won't open.
@@ -22,11 +22,11 @@ class Recorder {
   Recorder(const Recorder&) = delete;
   Recorder& operator=(const Recorder&) = delete;
 
-  void push(const TrialRow& row) noexcept;
+  void push(const TrialRow& row) noexcept override;
   /// Writes what is left, flushes and closes. Idempotent.
   void close();
 
-  [[nodiscard]] std::uint64_t dropped() const { return dropped_.load(); }
+  [[nodiscard]] std::uint64_t dropped() const override { return dropped_.load(); }
   [[nodiscard]] std::uint64_t written() const { return written_.load(); }
   [[nodiscard]] bool failed() const { return failed_.load(); }
   [[nodiscard]] const std::string& path() const { return path_; }

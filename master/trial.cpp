@@ -48,7 +48,7 @@ TrialSummary run_lockstep(LockstepLink& link, MasterController& controller, cons
   for (std::uint64_t k = 0;; ++k) {
     const double t = static_cast<double>(k) * options.dt;
     const MasterTick tick = controller.step(fb, true, t, options.dt);
-    if (options.recorder) options.recorder->push(make_row(t, tick, fb, rtt_us, true));
+    if (options.sink) options.sink->push(make_row(t, tick, fb, rtt_us, true));
     summary.ticks = k + 1;
     if (device.finished()) {
       summary.ended_by = "task finished";
@@ -72,7 +72,7 @@ TrialSummary run_lockstep(LockstepLink& link, MasterController& controller, cons
   summary.duration_s = static_cast<double>(summary.ticks) * options.dt;
   summary.saturations = controller.saturations();
   summary.watchdog_trips = controller.watchdog_trips();
-  if (options.recorder) summary.dropped_rows = options.recorder->dropped();
+  if (options.sink) summary.dropped_rows = options.sink->dropped();
   return summary;
 }
 

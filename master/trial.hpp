@@ -10,7 +10,6 @@
 #include "common/lockstep_link.hpp"
 #include "common/trial_row.hpp"
 #include "master/master_controller.hpp"
-#include "master/recorder.hpp"
 
 namespace forcelink::master {
 
@@ -18,7 +17,7 @@ struct TrialOptions {
   double dt = 0.001;                          ///< [s] control period
   double max_duration_s = 180.0;              ///< [s]
   const std::atomic<bool>* stop = nullptr;    ///< set by a signal handler
-  Recorder* recorder = nullptr;
+  RowSink* sink = nullptr;                   ///< the recording, if any
 };
 
 struct TrialSummary {

@@ -18,3 +18,10 @@ target_link_libraries(common_tests PRIVATE forcelink_common)
 forcelink_test(slave_tests slave/scalpel_skin_test.cpp slave/arm1dof_test.cpp slave/server_test.cpp)
 target_link_libraries(slave_tests PRIVATE forcelink_slave)
 target_include_directories(slave_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+
+forcelink_test(master_tests master/mapping_test.cpp)
+target_link_libraries(master_tests PRIVATE forcelink_master)
+
+forcelink_test(integration_tests integration/closed_loop_test.cpp integration/split_equals_whole_test.cpp)
+target_link_libraries(integration_tests PRIVATE forcelink_master forcelink_slave forcelink_analysis)
+target_include_directories(integration_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -1,0 +1,91 @@
+// Seed 001's 1-DOF teleoperator split in two — master arm in forcelink-master, slave arm in the slave, the
+// coupling F_s = K_f·(X_m − X_s) + B_f·(Ẋ_m − Ẋ_s) computed on the master and sent over loopback TCP in
+// lockstep — against the same equations (eqs. 1–2, signs corrected) integrated as one system in process.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "master/arm_device.hpp"
+#include "master/master_controller.hpp"
+#include "master/tcp_lockstep_link.hpp"
+#include "master/trial.hpp"
+#include "support/memory_sink.hpp"
+#include "support/slave_fixture.hpp"
+
+namespace forcelink {
+namespace {
+
+struct WholeState {
+  double xm = 0, vm = 0, xs = 0, vs = 0;
+};
+
+/// Eqs. 1–2 as one system, semi-implicit Euler at 1 µs (2·10⁶ steps: converged to well below the tolerance).
+std::vector<WholeState> simulate_whole(const RotaryArmParams& m, const RotaryArmParams& s, double Kf, double Bf,
+                                       double torque, double dt, int ticks) {
+  RotaryArm slave_wall(s);  // for its wall torque only
+  WholeState x;
+  std::vector<WholeState> out;
+  const int sub = static_cast<int>(std::lround(dt / 1e-6));
+  const double h = dt / sub;
+  for (int k = 0; k < ticks; ++k) {
+    for (int i = 0; i < sub; ++i) {
+      const double coupling = Kf * (x.xm - x.xs) + Bf * (x.vm - x.vs);
+      const double am = (torque - m.friction_nms * x.vm - coupling) / m.inertia_kgm2;                                // eq. 1
+      const double as = (coupling - s.friction_nms * x.vs - slave_wall.wall_torque(x.xs, x.vs)) / s.inertia_kgm2;  // eq. 2
+      x.vm += h * am;
+      x.vs += h * as;
+      x.xm += h * x.vm;
+      x.xs += h * x.vs;
+    }
+    out.push_back(x);
+  }
+  return out;
+}
+
+TEST(SplitEqualsWhole, CoupledArmsOverTcpReproduceTheSingleSystem) {
+  slave::SlaveConfig slave_config;
+  slave_config.environment.model = "arm1dof";
+  slave_config.max_demand = 10.0;
+  testing::SlaveFixture slave(slave_config);
+
+  const double rate_hz = 10000.0;  // lockstep time is simulated: a fine step costs only round trips
+  const double dt = 1.0 / rate_hz;
+  const double torque = 0.02;  // [N·m] operator's step torque: drives the slave arm into the wall
+  master::MappingConfig mapping;
+  mapping.kind = "coupling";
+  mapping.engage_below = 1.0;
+  master::TorqueProfile profile;
+  profile.amplitude_nm = torque;
+  profile.duration_s = 1.0;
+  const RotaryArmParams master_arm = master::master_arm_defaults();
+  master::ArmDevice device(master_arm, profile, {10.0, 1.0});
+  master::MasterController controller(mapping, device);
+  master::TcpLockstepLink link(slave.endpoint(), rate_hz, "split");
+  testing::MemorySink sink;
+  master::TrialOptions options;
+  options.dt = dt;
+  options.max_duration_s = 10;
+  options.sink = &sink;
+  master::run_lockstep(link, controller, device, options);
+
+  const auto whole = simulate_whole(master_arm, slave_config.environment.arm1dof, mapping.coupling_stiffness,
+                                    mapping.coupling_damping, torque, dt, static_cast<int>(sink.rows.size()));
+  double worst_m = 0, worst_s = 0, peak = 0;
+  bool hit_wall = false;
+  for (std::size_t k = 0; k < sink.rows.size(); ++k) {
+    // Row k holds the master's state before tick k's render; the whole system's state after k ticks.
+    const WholeState& w = k == 0 ? WholeState{} : whole[k - 1];
+    worst_m = std::max(worst_m, std::fabs(sink.rows[k].master_position_m[0] - w.xm));
+    worst_s = std::max(worst_s, std::fabs(sink.rows[k].slave_position_m[0] - w.xs));
+    peak = std::max(peak, std::fabs(w.xm));
+    hit_wall = hit_wall || sink.rows[k].contact;
+  }
+  EXPECT_TRUE(hit_wall) << "the scenario must reach the wall, or the wall is untested";
+  // The split system holds the coupling force over each 0.1 ms tick and sees the slave one tick late; the
+  // difference must stay within 2 % of the motion's size.
+  EXPECT_LT(worst_m, 0.02 * peak) << "peak " << peak;
+  EXPECT_LT(worst_s, 0.02 * peak) << "peak " << peak;
+}
+
+}  // namespace
+}  // namespace forcelink

@@ -1,0 +1,139 @@
+#include "master/mapping.hpp"
+
+#include <gtest/gtest.h>
+
+#include "master/master_controller.hpp"
+#include "master/velocity_estimator.hpp"
+
+namespace forcelink::master {
+namespace {
+
+protocol::EnvFeedback feedback_with_force(const Vec3& fe) {
+  protocol::EnvFeedback fb;
+  fb.env_force_n = to_wire(fe);
+  return fb;
+}
+
+TEST(Mapping, PositionForceIsASpringOnTheHandle) {
+  MappingConfig c;
+  c.kind = "position_force";
+  c.stiffness_npm = 20.0;
+  const Mapping m(c);
+  // Eq. 1: F_s = k·p_m = 20·(0.01, −0.02, 0.005).
+  EXPECT_EQ(m.demand({0.01, -0.02, 0.005}, Vec3::Zero(), {}), Vec3(0.2, -0.4, 0.1));
+}
+
+TEST(Mapping, VelocityForceIsADamperOnTheHandle) {
+  MappingConfig c;
+  c.kind = "velocity_force";
+  c.damping_nspm = 10.0;
+  const Mapping m(c);
+  // Eq. 5: F_s = c·v_m.
+  EXPECT_EQ(m.demand({0.04, 0, 0}, {0.1, 0, -0.2}, {}), Vec3(1.0, 0, -2.0));
+}
+
+TEST(Mapping, OperatorForceAddsTheEnvironmentForce) {
+  const Mapping m(MappingConfig{});
+  // Eq. 2: F_m = F_s + F_e.
+  EXPECT_EQ(m.operator_force({1, 0, 0}, feedback_with_force({-0.5, 0.25, 0})), Vec3(0.5, 0.25, 0));
+}
+
+TEST(Mapping, CouplingIsASpringDamperBetweenMasterAndSlave) {
+  MappingConfig c;
+  c.kind = "coupling";
+  c.coupling_stiffness = 1.0;
+  c.coupling_damping = 0.01;
+  const Mapping m(c);
+  protocol::EnvFeedback fb;
+  fb.slave_position_m = {0.1, 0, 0};
+  fb.slave_velocity_mps = {0.5, 0, 0};
+  fb.env_force_n = {0.3, 0, 0};
+  // F_s = K_f·(0.3 − 0.1) + B_f·(1.5 − 0.5) = 0.2 + 0.01 = 0.21; the coupling renders F_s alone.
+  const Vec3 fs = m.demand({0.3, 0, 0}, {1.5, 0, 0}, fb);
+  EXPECT_NEAR(fs.x(), 0.21, 1e-15);
+  EXPECT_EQ(m.operator_force(fs, fb), fs);
+}
+
+TEST(VelocityEstimator, IsExactOnARampOnceSettled) {
+  VelocityEstimator e(30.0);
+  for (int k = 0; k < 1000; ++k) e.update({0.05 * k * 0.001, 0, 0}, 0.001);
+  EXPECT_NEAR(e.velocity().x(), 0.05, 1e-9);
+}
+
+TEST(VelocityEstimator, AttenuatesASineAsAFirstOrderLowPass) {
+  // |H(f)| of a first-order low-pass at f = f_c is 1/√2 (the discrete filter is within 1 % at f ≪ rate).
+  const double fc = 30.0, dt = 0.0001;
+  VelocityEstimator e(fc);
+  double peak = 0;
+  for (int k = 0; k < 20000; ++k) {
+    const double t = k * dt;
+    e.update({std::sin(2 * M_PI * fc * t) / (2 * M_PI * fc), 0, 0}, dt);  // velocity amplitude 1
+    if (t > 1.0) peak = std::max(peak, std::fabs(e.velocity().x()));
+  }
+  EXPECT_NEAR(peak, 1.0 / std::sqrt(2.0), 0.01);
+}
+
+/// A handle held where the test puts it; records what the device was asked to render.
+class HeldHandle final : public Device {
+ public:
+  Vec3 position = Vec3::Zero();
+  Vec3 last_render = Vec3::Constant(99);
+  [[nodiscard]] std::string name() const override { return "held"; }
+  [[nodiscard]] DeviceLimits limits() const override { return {2.0, 0.05}; }
+  [[nodiscard]] HandleState read() const override { return {position, Vec3::Zero(), false}; }
+  void render(const Vec3& f, double) override { last_render = f; }
+};
+
+TEST(MasterController, SaturatesTheRenderedForceAndCountsIt) {
+  HeldHandle h;
+  MappingConfig c;
+  c.kind = "position_force";
+  c.stiffness_npm = 100.0;
+  c.engage_below = 10.0;
+  MasterController ctl(c, h);
+  h.position = {0.03, 0.0, 0.0};  // F_s = 3 N > the device's 2 N
+  const MasterTick t = ctl.step({}, true, 0, 0.001);
+  EXPECT_TRUE(t.saturated);
+  EXPECT_NEAR(t.operator_force.norm(), 2.0, 1e-12);
+  EXPECT_NEAR(h.last_render.x(), -2.0, 1e-12);  // the device pushes the handle back toward the centre
+  EXPECT_EQ(t.demand.force_n[0], 3.0);           // the demand itself is the slave's to clamp
+  EXPECT_EQ(ctl.saturations(), 1u);
+}
+
+TEST(MasterController, RendersZeroAtOnceWhenTheLinkIsLost) {
+  HeldHandle h;
+  MappingConfig c;
+  c.kind = "position_force";
+  MasterController ctl(c, h);
+  ctl.step(feedback_with_force({-1, 0, 0}), true, 0.0, 0.001);
+  ASSERT_EQ(ctl.engagement(), Engagement::kEnabled);
+  h.position = {0.02, 0, 0};
+  const MasterTick lost = ctl.step(feedback_with_force({-1, 0, 0}), false, 0.001, 0.001);
+  EXPECT_EQ(lost.engagement, Engagement::kDisabled);
+  EXPECT_EQ(h.last_render, Vec3::Zero());
+  EXPECT_EQ(to_vec(lost.demand.force_n), Vec3::Zero());
+  EXPECT_EQ(ctl.watchdog_trips(), 1u);
+}
+
+TEST(MasterController, ResumesAfterReconnectOnlyWithTheHandleNearTheCentre) {
+  HeldHandle h;
+  MappingConfig c;
+  c.kind = "position_force";
+  c.stiffness_npm = 20.0;
+  c.engage_below = 0.2;  // neutral: |k·p| < 0.2 N ⇔ |p| < 1 cm
+  MasterController ctl(c, h);
+  ctl.step({}, false, 0, 0.001);
+  h.position = {0.03, 0, 0};  // the link comes back with the handle 3 cm off centre
+  for (int k = 0; k < 10; ++k) {
+    const MasterTick t = ctl.step({}, true, 0, 0.001);
+    EXPECT_EQ(t.engagement, Engagement::kAligning);
+    EXPECT_EQ(to_vec(t.demand.force_n), Vec3::Zero());
+  }
+  h.position = {0.005, 0, 0};
+  const MasterTick t = ctl.step({}, true, 0, 0.001);
+  EXPECT_EQ(t.engagement, Engagement::kEnabled);
+  EXPECT_NEAR(t.demand.force_n[0], 0.1, 1e-12);
+}
+
+}  // namespace
+}  // namespace forcelink::master
