@@ -1,0 +1,153 @@
+// forcelink-master and forcelink-slave as real processes: killed, stalled and restarted under a running
+// real-time trial, with the recording as the witness of what the operator felt.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "analysis/recording.hpp"
+#include "support/process.hpp"
+
+namespace forcelink {
+namespace {
+
+using namespace std::chrono_literals;
+using testing::binary;
+using testing::Process;
+
+std::string temp_file(const std::string& name) {
+  return (std::filesystem::temp_directory_path() / ("forcelink_" + std::to_string(::getpid()) + "_" + name)).string();
+}
+
+struct Daemons {
+  std::uint16_t port = testing::free_port();
+  std::string address = "127.0.0.1:" + std::to_string(port);
+  std::unique_ptr<Process> slave;
+
+  void start_slave() {
+    slave = std::make_unique<Process>(
+        std::vector<std::string>{binary("slave/forcelink-slave"), "--listen", address, "--log-level", "warn"},
+        temp_file("slave_" + std::to_string(port) + ".log"));
+    ASSERT_TRUE(testing::wait_for_port(port, 5s)) << slave->log();
+  }
+  std::unique_ptr<Process> start_master(const std::string& record, double duration_s) {
+    return std::make_unique<Process>(std::vector<std::string>{binary("master/forcelink-master"), "--slave", address,
+                                                              "--record", record, "--duration",
+                                                              std::to_string(duration_s), "--log-level", "warn"},
+                                     temp_file("master_" + std::to_string(port) + ".log"));
+  }
+};
+
+TEST(Processes, RecordingIsCompleteAfterSigterm) {
+  Daemons d;
+  d.start_slave();
+  const std::string csv = temp_file("sigterm.csv");
+  auto master = d.start_master(csv, 30);
+  std::this_thread::sleep_for(1500ms);
+  master->signal(SIGTERM);
+  ASSERT_EQ(master->wait(5s), 0) << master->log();
+  const auto log = master->log();
+  const auto at = log.find("ticks ");
+  ASSERT_NE(at, std::string::npos) << log;
+  const unsigned long ticks = std::stoul(log.substr(at + 6));
+  const auto rec = analysis::read_recording(csv);
+  EXPECT_FALSE(rec.truncated_last_row);
+  EXPECT_EQ(rec.rows.size(), ticks);  // one row per tick, none lost
+}
+
+TEST(Processes, RecordingSurvivesSigkillLosingAtMostTheLastFlush) {
+  Daemons d;
+  d.start_slave();
+  const std::string csv = temp_file("sigkill.csv");
+  auto master = d.start_master(csv, 30);
+  std::this_thread::sleep_for(2000ms);
+  master->signal(SIGKILL);
+  master->wait(5s);
+  analysis::Recording rec;
+  ASSERT_NO_THROW(rec = analysis::read_recording(csv));  // every complete row parses
+  ASSERT_FALSE(rec.rows.empty());
+  // Rows are flushed every 100 ms; allow start-up (connect, handshake) and scheduling on top.
+  EXPECT_GT(rec.rows.back().t_s, 1.0);
+}
+
+TEST(Processes, MasterRendersZeroWhenTheSlaveDiesAndResumesOnlyAtRestAfterARestart) {
+  Daemons d;
+  d.start_slave();
+  const std::string csv = temp_file("slave_killed.csv");
+  auto master = d.start_master(csv, 6);
+  std::this_thread::sleep_for(2000ms);
+  d.slave->signal(SIGKILL);
+  d.slave->wait(5s);
+  std::this_thread::sleep_for(1000ms);
+  d.start_slave();  // the same address: the master reconnects with backoff
+  ASSERT_EQ(master->wait(15s), 0) << master->log();
+  const auto rec = analysis::read_recording(csv);
+
+  // Find the outage: the first row without a healthy link after the first second.
+  std::size_t lost = 0;
+  for (std::size_t i = 1000; i < rec.rows.size() && !lost; ++i)
+    if (!rec.rows[i].link_ok) lost = i;
+  ASSERT_GT(lost, 0u) << "the master never noticed the slave dying";
+  // Zero force on the operator from that very row on, for as long as the link is down.
+  std::size_t back = lost;
+  while (back < rec.rows.size() && !rec.rows[back].link_ok) {
+    for (double f : rec.rows[back].operator_force_n) ASSERT_EQ(f, 0.0) << "row " << back;
+    ++back;
+  }
+  ASSERT_LT(back, rec.rows.size()) << "the master never reconnected";
+  // The last feedback before the outage changed within watchdog (25 ms) + one tick of the zero.
+  std::size_t last_change = lost - 1;
+  while (last_change > 0 && rec.rows[last_change].slave_position_m == rec.rows[last_change - 1].slave_position_m)
+    --last_change;
+  EXPECT_LE(rec.rows[lost].t_s - rec.rows[last_change].t_s, 0.025 + 0.001 + 1e-9);
+  // After the reconnect the master aligns first and engages only with the handle at rest (|c·v| < 0.2 N).
+  std::size_t enabled = back;
+  while (enabled < rec.rows.size() && rec.rows[enabled].engagement != 2) {
+    for (double f : rec.rows[enabled].demand_n) ASSERT_EQ(f, 0.0);
+    ++enabled;
+  }
+  ASSERT_LT(enabled, rec.rows.size()) << "never engaged again";
+  const auto& v = rec.rows[enabled].master_velocity_mps;
+  EXPECT_LT(10.0 * std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]), 0.2);
+}
+
+TEST(Processes, MasterRendersZeroWithinTheWatchdogWhenTheSlaveStalls) {
+  Daemons d;
+  d.start_slave();
+  const std::string csv = temp_file("slave_stalled.csv");
+  auto master = d.start_master(csv, 4);
+  std::this_thread::sleep_for(1500ms);
+  d.slave->signal(SIGSTOP);  // the socket stays open, nothing is read or written
+  std::this_thread::sleep_for(500ms);
+  d.slave->signal(SIGCONT);
+  ASSERT_EQ(master->wait(10s), 0) << master->log();
+  const auto rec = analysis::read_recording(csv);
+  std::size_t lost = 0;
+  for (std::size_t i = 1000; i < rec.rows.size() && !lost; ++i)
+    if (!rec.rows[i].link_ok) lost = i;
+  ASSERT_GT(lost, 0u) << "the watchdog never tripped";
+  for (double f : rec.rows[lost].operator_force_n) EXPECT_EQ(f, 0.0);
+  std::size_t last_change = lost - 1;
+  while (last_change > 0 && rec.rows[last_change].slave_position_m == rec.rows[last_change - 1].slave_position_m)
+    --last_change;
+  const double silent = rec.rows[lost].t_s - rec.rows[last_change].t_s;
+  EXPECT_LE(silent, 0.025 + 0.001 + 1e-9);
+  EXPECT_GE(silent, 0.020);  // and not before the watchdog's time (give or take the feedback's phase)
+}
+
+TEST(Processes, SlaveExitsCleanlyOnSigterm) {
+  Daemons d;
+  d.start_slave();
+  d.slave->signal(SIGTERM);
+  EXPECT_EQ(d.slave->wait(5s), 0) << d.slave->log();
+}
+
+TEST(Processes, ABadConfigExitsWithStatus2NamingTheKey) {
+  const std::string cfg = temp_file("bad.yaml");
+  std::ofstream(cfg) << "rate_hz: 1000\nwatchdog_ms: -5\n";
+  Process p({binary("slave/forcelink-slave"), "--config", cfg}, temp_file("bad.log"));
+  EXPECT_EQ(p.wait(5s), 2);
+  EXPECT_NE(p.log().find(":2: key 'watchdog_ms'"), std::string::npos) << p.log();
+}
+
+}  // namespace
+}  // namespace forcelink
