@@ -25,7 +25,7 @@ struct TrialMetrics {
   double mean_d_line_mm = 0, std_d_line_mm = 0;
   double mean_x_mm = 0, std_x_mm = 0;
   double time_s = 0;             ///< from first contact to the end of the recording
-  int errors = 0;
+  double errors = 0;             ///< a count for one trial; the mean count in a study's averages
   std::size_t samples = 0;       ///< rows from first contact on
   bool touched_skin = false;
   double first_contact_s = 0;

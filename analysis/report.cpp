@@ -22,9 +22,88 @@ std::string table_header() {
 
 std::string table_row(const std::string& label, const TrialMetrics& m) {
   char buf[256];
-  std::snprintf(buf, sizeof buf, "%-12s %11.2f %11.2f %10.2f %10.2f %9.2f %6d", label.c_str(), m.mean_d_mm,
+  std::snprintf(buf, sizeof buf, "%-12s %11.2f %11.2f %10.2f %10.2f %9.2f %6.3g", label.c_str(), m.mean_d_mm,
                 m.mean_x_mm, m.std_d_mm, m.std_x_mm, m.time_s, m.errors);
   return buf;
+}
+
+nlohmann::json to_json(const std::vector<ConditionResult>& study) {
+  nlohmann::json conditions = nlohmann::json::array();
+  for (const auto& c : study) {
+    nlohmann::json trials = nlohmann::json::array();
+    for (const auto& t : c.trials) {
+      auto j = to_json(t.metrics);
+      j["operator"] = t.operator_name;
+      j["finished"] = t.finished;
+      j["ended_by"] = t.ended_by;
+      trials.push_back(j);
+    }
+    auto avg = to_json(c.average);
+    avg.erase("samples");
+    avg.erase("touched_skin");
+    avg.erase("first_contact_s");
+    conditions.push_back({{"name", c.condition.name},
+                          {"mapping", c.condition.mapping},
+                          {"free_damping_nspm", c.condition.free_damping_nspm},
+                          {"trials", trials},
+                          {"average", avg},
+                          {"finished", c.finished}});
+  }
+  return {{"conditions", conditions}};
+}
+
+namespace {
+
+struct Measure {
+  const char* label;
+  double TrialMetrics::*field;
+};
+constexpr Measure kMeasures[] = {{"mean d (mm)", &TrialMetrics::mean_d_mm}, {"mean x (mm)", &TrialMetrics::mean_x_mm},
+                                 {"std d (mm)", &TrialMetrics::std_d_mm},   {"std x (mm)", &TrialMetrics::std_x_mm},
+                                 {"time (s)", &TrialMetrics::time_s},       {"error", &TrialMetrics::errors}};
+
+std::string printf_string(const char* fmt, auto... args) {
+  char buf[512];
+  std::snprintf(buf, sizeof buf, fmt, args...);
+  return buf;
+}
+
+}  // namespace
+
+std::string study_tables(const std::vector<ConditionResult>& study) {
+  std::string out;
+  int number = 1;
+  for (const auto& c : study) {
+    out += printf_string("\nTable %d analogue: %s (%zu operators, %d finished)\n", number++, c.condition.name.c_str(),
+                         c.trials.size(), c.finished);
+    out += table_header() + "\n";
+    for (const auto& t : c.trials) out += table_row(t.operator_name + (t.finished ? "" : "*"), t.metrics) + "\n";
+    out += table_row("Avg.", c.average) + "\n";
+  }
+  out += "(* did not finish the task within its time limit)\n";
+  out += printf_string("\nTable %d analogue: overall averages\n%-14s", number, "");
+  for (const auto& c : study) out += printf_string(" %20s", c.condition.name.c_str());
+  out += "\n";
+  for (const auto& m : kMeasures) {
+    out += printf_string("%-14s", m.label);
+    for (const auto& c : study) out += printf_string(" %20.2f", c.average.*m.field);
+    out += "\n";
+  }
+  out += printf_string("%-14s", "finished");
+  for (const auto& c : study) out += printf_string(" %17d/%zu", c.finished, c.trials.size());
+  out += "\n";
+  if (study.size() >= 2) {
+    const auto& base = study.front();
+    for (std::size_t i = 1; i < study.size(); ++i) {
+      out += "\n" + study[i].condition.name + " against " + base.condition.name + ":";
+      for (const auto& m : kMeasures) {
+        const double a = study[i].average.*m.field, b = base.average.*m.field;
+        out += printf_string(" %s %s;", m.label, a < b ? "lower" : a > b ? "higher" : "equal");
+      }
+      out += "\n";
+    }
+  }
+  return out;
 }
 
 }  // namespace forcelink::analysis

@@ -121,6 +121,22 @@ void YamlLoader::path(std::string_view key, std::string& value, std::string_view
   value = p.lexically_normal().string();
 }
 
+void YamlLoader::path_list(std::string_view key, std::vector<std::string>& value, std::size_t min_count,
+                           std::string_view /*doc*/) {
+  const YAML::Node n = take(key);
+  if (!n) return;
+  if (!n.IsSequence() || n.size() < min_count)
+    fail(n, key, "expected a list of at least " + std::to_string(min_count) + " file names");
+  std::vector<std::string> out;
+  for (const auto& item : n) {
+    if (!item.IsScalar()) fail(item, key, "each entry must be a file name");
+    std::filesystem::path p(item.Scalar());
+    if (p.is_relative()) p = std::filesystem::path(*file_).parent_path() / p;
+    out.push_back(p.lexically_normal().string());
+  }
+  value = std::move(out);
+}
+
 void YamlLoader::reject_unknown_keys() const {
   for (const auto& kv : node_) {
     const std::string k = kv.first.Scalar();

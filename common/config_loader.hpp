@@ -42,6 +42,27 @@ class YamlLoader {
     sub.reject_unknown_keys();
   }
 
+  /// A list of sections, each a mapping visited by T::visit; at least min_count of them.
+  template <class T>
+  void list(std::string_view key, std::vector<T>& value, std::size_t min_count, std::string_view /*doc*/) {
+    const YAML::Node n = take(key);
+    if (!n) return;
+    if (!n.IsSequence() || n.size() < min_count)
+      fail(n, key, "expected a list of at least " + std::to_string(min_count) + " entries");
+    std::vector<T> out;
+    for (std::size_t i = 0; i < n.size(); ++i) {
+      if (!n[i].IsMap()) fail(n[i], key, "each entry must be a mapping of keys");
+      YamlLoader sub(n[i], file_, full_key(key) + "[" + std::to_string(i) + "].");
+      T item{};
+      item.visit(sub);
+      sub.reject_unknown_keys();
+      out.push_back(std::move(item));
+    }
+    value = std::move(out);
+  }
+  /// A list of file names, each resolved as path() resolves one.
+  void path_list(std::string_view key, std::vector<std::string>& value, std::size_t min_count, std::string_view doc);
+
   /// Refuses any key of this mapping that no visit() call asked for.
   void reject_unknown_keys() const;
 

@@ -30,6 +30,22 @@ class YamlPrinter {
   void points2(std::string_view key, const std::vector<Vec2>& v, std::size_t, std::string_view doc);
 
   template <class T>
+  void list(std::string_view key, std::vector<T>& items, std::size_t, std::string_view doc) {
+    out_ << YAML::Key << std::string(key) << YAML::Comment(std::string(doc)) << YAML::Value << YAML::BeginSeq;
+    for (auto& item : items) {
+      out_ << YAML::BeginMap;
+      item.visit(*this);
+      out_ << YAML::EndMap;
+    }
+    out_ << YAML::EndSeq;
+  }
+  void path_list(std::string_view key, const std::vector<std::string>& v, std::size_t, std::string_view doc) {
+    out_ << YAML::Key << std::string(key) << YAML::Comment(std::string(doc)) << YAML::Value << YAML::BeginSeq;
+    for (const auto& p : v) out_ << p;
+    out_ << YAML::EndSeq;
+  }
+
+  template <class T>
   void section(std::string_view key, T& value, std::string_view doc) {
     out_ << YAML::Key << std::string(key) << YAML::Comment(std::string(doc)) << YAML::Value << YAML::BeginMap;
     value.visit(*this);

@@ -20,7 +20,14 @@ struct TrialRow {
   std::uint8_t engagement = 0;  ///< 0 disabled, 1 aligning, 2 enabled
   std::uint8_t saturated = 0;
   std::uint8_t link_ok = 0;
+  friend bool operator==(const TrialRow&, const TrialRow&) = default;
 };
+
+/// Rows equal in every recorded quantity but the measured round-trip time: what two replays must share.
+inline bool same_physics(TrialRow a, TrialRow b) {
+  a.rtt_us = b.rtt_us = 0;
+  return a == b;
+}
 
 inline constexpr std::string_view kTrialCsvHeader =
     "t_s,pm_x_m,pm_y_m,pm_z_m,vm_x_mps,vm_y_mps,vm_z_mps,fs_x_n,fs_y_n,fs_z_n,fe_x_n,fe_y_n,fe_z_n,"

@@ -34,6 +34,8 @@ class Device {
   virtual void render(const Vec3& force, double dt) = 0;
   /// True when the device's script is over (the operator finished, the trajectory ended).
   [[nodiscard]] virtual bool finished() const { return false; }
+  /// Why the script ended, once finished(): "task finished" unless the device says otherwise.
+  [[nodiscard]] virtual const char* end_reason() const { return "task finished"; }
 };
 
 }  // namespace forcelink::master

@@ -24,6 +24,7 @@ struct OperatorParams {
   double motor_noise_n = 0.2;             ///< standard deviation of the hand's force noise [N]
   double noise_correlation_s = 0.2;       ///< correlation time of that noise [s]
   double recentre_speed_mps = 0.01;       ///< speed of a return stroke at the workspace edge [m/s]
+  double return_tolerance_m = 0.01;       ///< a return stroke pauses while the error seen exceeds this [m]
 
   template <class V>
   void visit(V& v) {
@@ -44,6 +45,7 @@ struct OperatorParams {
     v.number("motor_noise_n", motor_noise_n, non_negative(10), "hand force noise, standard deviation [N]");
     v.number("noise_correlation_s", noise_correlation_s, positive(10), "noise correlation time [s]");
     v.number("recentre_speed_mps", recentre_speed_mps, non_negative(1), "return-stroke speed at the edge [m/s]");
+    v.number("return_tolerance_m", return_tolerance_m, positive(1), "error seen that pauses a return stroke [m]");
   }
 };
 

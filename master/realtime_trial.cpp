@@ -29,7 +29,7 @@ TrialSummary run_realtime(RealtimeClient& client, MasterController& controller, 
     client.send(tick.demand);  // zero while not enabled: keeps the slave's watchdog fed with a safe demand
     if (options.sink) options.sink->push(make_row(t, tick, f.message, rtt_us, link_ok));
     if (device.finished()) {
-      ended_by = "task finished";
+      ended_by = device.end_reason();
       return TickResult::kFinished;
     }
     if (k + 1 >= max_ticks) {
@@ -45,7 +45,7 @@ TrialSummary run_realtime(RealtimeClient& client, MasterController& controller, 
   loop.start();
   loop.join();
   summary.ended_by = ended_by;
-  summary.device_finished = device.finished();
+  summary.device_finished = summary.ended_by == "task finished";
   summary.ticks = loop.ticks();
   summary.late_ticks = loop.late_ticks();
   summary.duration_s = static_cast<double>(summary.ticks) / rate_hz;

@@ -97,10 +97,16 @@ void ScriptedOperator::plan(const Seen& seen, double dt) {
       if (s_ >= task_.rounds * task_.perimeter()) phase_ = Phase::kDone;
       break;
     }
-    case Phase::kDone: break;
+    case Phase::kDone:
+    case Phase::kLost: break;
   }
+  // An experimenter stops a trial whose scalpel has left the scene: the operator has lost control.
+  const Vec2 nearest = task_.point_at(s_);
+  if (phase_ != Phase::kDone && (seen.position.tail<2>() - nearest).norm() + std::fabs(seen.position.x()) >
+                                    task_.lost_control_distance_m)
+    phase_ = Phase::kLost;
   Vec3 v_des = feedforward + op_.correction_gain_per_s * (target - predicted);
-  if (phase_ == Phase::kDone) v_des.setZero();
+  if (finished()) v_des.setZero();
   if (v_des.norm() > op_.max_speed_mps) v_des *= op_.max_speed_mps / v_des.norm();
 
   // The force the operator means to apply to the scalpel: overcome the drag they have learned, correct
@@ -111,11 +117,12 @@ void ScriptedOperator::plan(const Seen& seen, double dt) {
                   slave_.free_damping_nspm + (in ? slave_.cutting_damping_nspm : 0.0)};
   Vec3 desired = op_.model_accuracy * drag.cwiseProduct(v_des) +
                  (slave_.mass_kg / op_.velocity_time_constant_s) * (v_des - seen.velocity);
-  if (in && phase_ != Phase::kDone) desired.x() -= op_.model_accuracy * slave_.skin_stiffness_npm * task_.desired_depth_m;
-  hand_intent(desired, dt);
+  if (in && !finished()) desired.x() -= op_.model_accuracy * slave_.skin_stiffness_npm * task_.desired_depth_m;
+  hand_intent(desired, target - predicted, seen.velocity, dt);
 }
 
-void ScriptedOperator::hand_intent(const Vec3& desired_force, double dt) {
+void ScriptedOperator::hand_intent(const Vec3& desired_force, const Vec3& error, const Vec3& seen_velocity,
+                                   double dt) {
   const double w = limits_.workspace_half_m;
   if (mapping_kind_ == MappingKind::kPositionForce) {
     // F_s = k·p_m: the operator holds the handle where the spring gives the force they want.
@@ -126,14 +133,17 @@ void ScriptedOperator::hand_intent(const Vec3& desired_force, double dt) {
     return;
   }
   // F_s = c·v_m: the operator moves the handle at the speed that gives the force they want. Near the edge of
-  // the workspace they make a slow return stroke toward the centre (a small force the other way), then go on.
+  // the workspace they make a slow return stroke toward the centre (a small force the other way), then go on —
+  // but only while what they see allows it: a scalpel off target or drifting makes them stop returning and
+  // correct first (the return stroke pushes the scalpel the wrong way).
   const double c = std::max(mapping_.damping_nspm, 1e-9);
   Vec3 v = desired_force / c;
   for (int i = 0; i < 3; ++i) {
     const double p = intent_position_[i];
     if (returning_[i] == 0.0 && std::fabs(p) > 0.9 * w && p * v[i] > 0) returning_[i] = 1.0;
     if (returning_[i] != 0.0 && std::fabs(p) < 0.3 * w) returning_[i] = 0.0;
-    if (returning_[i] != 0.0) v[i] = -std::copysign(op_.recentre_speed_mps, p);
+    const bool calm = std::fabs(error[i]) < op_.return_tolerance_m && std::fabs(seen_velocity[i]) < op_.recentre_speed_mps * 2;
+    if (returning_[i] != 0.0 && calm) v[i] = -std::copysign(op_.recentre_speed_mps, p);
   }
   intent_velocity_ = v;
   intent_position_ = (intent_position_ + v * dt).cwiseMax(-0.95 * w).cwiseMin(0.95 * w);

@@ -28,7 +28,7 @@ struct SlaveModel {
 
 class ScriptedOperator final : public Device {
  public:
-  enum class Phase { kApproach, kCut, kDone };
+  enum class Phase { kApproach, kCut, kDone, kLost };
 
   ScriptedOperator(const OperatorParams& op, const TaskConfig& task, const MappingConfig& mapping,
                    const SlaveModel& slave, const DeviceLimits& limits, double dt);
@@ -38,7 +38,10 @@ class ScriptedOperator final : public Device {
   void observe(const protocol::EnvFeedback& feedback, double t) override;
   [[nodiscard]] HandleState read() const override { return {position_, velocity_, false}; }
   void render(const Vec3& force, double dt) override;
-  [[nodiscard]] bool finished() const override { return phase_ == Phase::kDone; }
+  [[nodiscard]] bool finished() const override { return phase_ == Phase::kDone || phase_ == Phase::kLost; }
+  [[nodiscard]] const char* end_reason() const override {
+    return phase_ == Phase::kLost ? "lost control" : "task finished";
+  }
 
   [[nodiscard]] Phase phase() const { return phase_; }
   [[nodiscard]] double path_progress_m() const { return s_; }
@@ -50,7 +53,7 @@ class ScriptedOperator final : public Device {
     bool in_contact = false;
   };
   void plan(const Seen& seen, double dt);
-  void hand_intent(const Vec3& desired_force, double dt);
+  void hand_intent(const Vec3& desired_force, const Vec3& error, const Vec3& seen_velocity, double dt);
 
   OperatorParams op_;
   TaskConfig task_;

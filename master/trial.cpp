@@ -51,8 +51,8 @@ TrialSummary run_lockstep(LockstepLink& link, MasterController& controller, cons
     if (options.sink) options.sink->push(make_row(t, tick, fb, rtt_us, true));
     summary.ticks = k + 1;
     if (device.finished()) {
-      summary.ended_by = "task finished";
-      summary.device_finished = true;
+      summary.ended_by = device.end_reason();
+      summary.device_finished = summary.ended_by == "task finished";
       break;
     }
     if (k + 1 >= max_ticks) {

@@ -9,3 +9,4 @@ rounds: 3
 desired_depth_m: 0.003  # [m] below the surface
 error_threshold_m: 0.03 # [m] d above this is one error excursion (Fig. 11)
 max_duration_s: 180     # [s]
+lost_control_distance_m: 0.5  # [m] a scalpel this far from the path ends the trial

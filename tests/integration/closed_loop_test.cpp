@@ -7,14 +7,13 @@
 #include "master/tcp_lockstep_link.hpp"
 #include "master/trial.hpp"
 #include "slave/in_process_link.hpp"
-#include "support/memory_sink.hpp"
+#include "common/vector_sink.hpp"
 #include "support/slave_fixture.hpp"
 
 namespace forcelink {
 namespace {
 
 using master::MasterConfig;
-using testing::MemorySink;
 
 struct Trial {
   master::TrialSummary summary;
@@ -25,7 +24,7 @@ Trial run(LockstepLink& link, const MasterConfig& config) {
   const double dt = 1.0 / config.rate_hz;
   auto device = master::make_device(config, link.welcome(), dt);
   master::MasterController controller(config.mapping, *device);
-  MemorySink sink;
+  VectorSink sink;
   master::TrialOptions options;
   options.dt = dt;
   options.max_duration_s = 120.0;
@@ -62,7 +61,7 @@ TEST(ClosedLoop, ARunIsReproducibleBitForBitFromTheSameSeed) {
   const Trial a = run_over_tcp(slave, config);
   const Trial b = run_over_tcp(slave, config);
   ASSERT_EQ(a.rows.size(), b.rows.size());
-  for (std::size_t i = 0; i < a.rows.size(); ++i) ASSERT_TRUE(testing::same_physics(a.rows[i], b.rows[i])) << "row " << i;
+  for (std::size_t i = 0; i < a.rows.size(); ++i) ASSERT_TRUE(same_physics(a.rows[i], b.rows[i])) << "row " << i;
 }
 
 TEST(ClosedLoop, InProcessLinkGivesTheSameNumbersAsTcp) {
@@ -73,7 +72,7 @@ TEST(ClosedLoop, InProcessLinkGivesTheSameNumbersAsTcp) {
   const Trial mem = run(link, config);
   ASSERT_EQ(tcp.rows.size(), mem.rows.size());
   for (std::size_t i = 0; i < tcp.rows.size(); ++i)
-    ASSERT_TRUE(testing::same_physics(tcp.rows[i], mem.rows[i])) << "row " << i;
+    ASSERT_TRUE(same_physics(tcp.rows[i], mem.rows[i])) << "row " << i;
 }
 
 TEST(ClosedLoop, PositionForceRunsTheSameTaskToItsEnd) {

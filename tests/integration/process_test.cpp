@@ -5,21 +5,22 @@
 #include <filesystem>
 
 #include "analysis/recording.hpp"
-#include "support/process.hpp"
+#include "common/child_process.hpp"
 
 namespace forcelink {
 namespace {
 
 using namespace std::chrono_literals;
-using testing::binary;
-using testing::Process;
+using Process = ChildProcess;
+
+std::string binary(const std::string& relative) { return std::string(FORCELINK_BINARY_DIR) + "/" + relative; }
 
 std::string temp_file(const std::string& name) {
   return (std::filesystem::temp_directory_path() / ("forcelink_" + std::to_string(::getpid()) + "_" + name)).string();
 }
 
 struct Daemons {
-  std::uint16_t port = testing::free_port();
+  std::uint16_t port = free_port();
   std::string address = "127.0.0.1:" + std::to_string(port);
   std::unique_ptr<Process> slave;
 
@@ -27,7 +28,7 @@ struct Daemons {
     slave = std::make_unique<Process>(
         std::vector<std::string>{binary("slave/forcelink-slave"), "--listen", address, "--log-level", "warn"},
         temp_file("slave_" + std::to_string(port) + ".log"));
-    ASSERT_TRUE(testing::wait_for_port(port, 5s)) << slave->log();
+    ASSERT_TRUE(wait_for_port(port, 5s)) << slave->log();
   }
   std::unique_ptr<Process> start_master(const std::string& record, double duration_s) {
     return std::make_unique<Process>(std::vector<std::string>{binary("master/forcelink-master"), "--slave", address,

@@ -9,7 +9,7 @@
 #include "master/master_controller.hpp"
 #include "master/tcp_lockstep_link.hpp"
 #include "master/trial.hpp"
-#include "support/memory_sink.hpp"
+#include "common/vector_sink.hpp"
 #include "support/slave_fixture.hpp"
 
 namespace forcelink {
@@ -61,7 +61,7 @@ TEST(SplitEqualsWhole, CoupledArmsOverTcpReproduceTheSingleSystem) {
   master::ArmDevice device(master_arm, profile, {10.0, 1.0});
   master::MasterController controller(mapping, device);
   master::TcpLockstepLink link(slave.endpoint(), rate_hz, "split");
-  testing::MemorySink sink;
+  VectorSink sink;
   master::TrialOptions options;
   options.dt = dt;
   options.max_duration_s = 10;

@@ -1,6 +1,6 @@
 #pragma once
-// Real processes for integration tests: forcelink-slave and forcelink-master started as a user would start
-// them, signalled, and reaped. Output goes to a log file the test can read.
+// A child process started as a user would start it, signalled and reaped; its output goes to a log file.
+// The study's --over-tcp mode starts forcelink-slave with it, and the process tests start both daemons.
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -16,9 +16,7 @@
 
 #include <boost/asio.hpp>
 
-namespace forcelink::testing {
-
-inline std::string binary(const std::string& relative) { return std::string(FORCELINK_BINARY_DIR) + "/" + relative; }
+namespace forcelink {
 
 /// A loopback port that was free a moment ago (the kernel's choice for port 0).
 inline std::uint16_t free_port() {
@@ -27,9 +25,9 @@ inline std::uint16_t free_port() {
   return a.local_endpoint().port();
 }
 
-class Process {
+class ChildProcess {
  public:
-  Process(const std::vector<std::string>& argv, const std::string& log_path) : log_(log_path) {
+  ChildProcess(const std::vector<std::string>& argv, const std::string& log_path) : log_(log_path) {
     pid_ = ::fork();
     if (pid_ < 0) throw std::runtime_error("fork failed");
     if (pid_ == 0) {
@@ -43,7 +41,9 @@ class Process {
       ::_exit(127);
     }
   }
-  ~Process() {
+  ChildProcess(const ChildProcess&) = delete;
+  ChildProcess& operator=(const ChildProcess&) = delete;
+  ~ChildProcess() {
     if (running()) {
       signal(SIGKILL);
       wait(std::chrono::seconds(5));
@@ -94,4 +94,4 @@ inline bool wait_for_port(std::uint16_t port, std::chrono::milliseconds timeout)
   return false;
 }
 
-}  // namespace forcelink::testing
+}  // namespace forcelink

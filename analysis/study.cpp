@@ -1,0 +1,173 @@
+#include "analysis/study.hpp"
+
+#include <atomic>
+#include <filesystem>
+#include <fstream>
+#include <mutex>
+#include <thread>
+
+#include "common/child_process.hpp"
+#include "common/config_loader.hpp"
+#include "common/config_printer.hpp"
+#include "common/error.hpp"
+#include "common/vector_sink.hpp"
+#include "master/device_factory.hpp"
+#include "master/master_controller.hpp"
+#include "master/operator_params.hpp"
+#include "master/tcp_lockstep_link.hpp"
+#include "master/trial.hpp"
+#include "slave/in_process_link.hpp"
+#include "slave/slave_config.hpp"
+
+namespace forcelink::analysis {
+namespace {
+
+struct TrialJob {
+  std::size_t condition = 0;
+  std::size_t op = 0;
+};
+
+master::MasterConfig master_for(const StudyConfig& study, const StudyCondition& c, const std::string& op) {
+  auto m = config::load_or_default<master::MasterConfig>(study.master_config);
+  m.rate_hz = study.rate_hz;
+  m.mapping.kind = c.mapping;
+  m.device.kind = "scripted_operator";
+  m.device.operator_file = op;
+  return m;
+}
+
+slave::SlaveConfig slave_for(const StudyConfig& study, const StudyCondition& c) {
+  auto s = config::load_or_default<slave::SlaveConfig>(study.slave_config);
+  if (s.environment.model != "scalpel_skin")
+    throw ConfigError(study.slave_config + ": the study needs the scalpel_skin environment");
+  s.environment.scalpel_skin.free_damping_nspm = c.free_damping_nspm;
+  s.sessions = "independent";  // over TCP every operator gets a model of their own
+  return s;
+}
+
+StudyTrial run_one(LockstepLink& link, const master::MasterConfig& config) {
+  const double dt = static_cast<double>(link.welcome().control_period_ns) * 1e-9;
+  const TaskConfig task = master::load_task(config);
+  auto device = master::make_device(config, link.welcome(), dt);
+  master::MasterController controller(config.mapping, *device);
+  VectorSink sink;
+  master::TrialOptions options;
+  options.dt = dt;
+  options.max_duration_s = task.max_duration_s;
+  options.sink = &sink;
+  const master::TrialSummary summary = master::run_lockstep(link, controller, *device, options);
+  StudyTrial t;
+  t.operator_name = config::load_or_default<master::OperatorParams>(config.device.operator_file).name;
+  t.metrics = compute_metrics(sink.rows, task);
+  t.finished = summary.device_finished;
+  t.ended_by = summary.ended_by;
+  return t;
+}
+
+/// forcelink-slave processes, one per condition, for --over-tcp.
+class SlaveFleet {
+ public:
+  SlaveFleet(const StudyConfig& study, const std::string& binary) {
+    dir_ = std::filesystem::temp_directory_path() / ("forcelink-study-" + std::to_string(::getpid()));
+    std::filesystem::create_directories(dir_);
+    for (std::size_t i = 0; i < study.conditions.size(); ++i) {
+      auto s = slave_for(study, study.conditions[i]);
+      const std::uint16_t port = free_port();
+      s.listen = "127.0.0.1:" + std::to_string(port);
+      const auto cfg = dir_ / ("slave" + std::to_string(i) + ".yaml");
+      std::ofstream(cfg) << config::to_yaml(s);
+      slaves_.push_back(std::make_unique<ChildProcess>(
+          std::vector<std::string>{binary, "--config", cfg.string(), "--log-level", "warn"},
+          (dir_ / ("slave" + std::to_string(i) + ".log")).string()));
+      ports_.push_back(port);
+      if (!wait_for_port(port, std::chrono::seconds(5)))
+        throw NetworkError("forcelink-slave for condition '" + study.conditions[i].name + "' did not start: " +
+                           slaves_.back()->log());
+    }
+  }
+  ~SlaveFleet() {
+    for (auto& s : slaves_) s->signal(SIGTERM);
+    for (auto& s : slaves_) s->wait(std::chrono::seconds(5));
+    std::error_code ec;
+    std::filesystem::remove_all(dir_, ec);
+  }
+  [[nodiscard]] boost::asio::ip::tcp::endpoint endpoint(std::size_t condition) const {
+    return {boost::asio::ip::make_address("127.0.0.1"), ports_[condition]};
+  }
+
+ private:
+  std::filesystem::path dir_;
+  std::vector<std::unique_ptr<ChildProcess>> slaves_;
+  std::vector<std::uint16_t> ports_;
+};
+
+TrialMetrics mean_of(const std::vector<StudyTrial>& trials) {
+  TrialMetrics m;
+  if (trials.empty()) return m;
+  const double n = static_cast<double>(trials.size());
+  for (const auto& t : trials) {
+    m.mean_d_mm += t.metrics.mean_d_mm / n;
+    m.std_d_mm += t.metrics.std_d_mm / n;
+    m.mean_d_line_mm += t.metrics.mean_d_line_mm / n;
+    m.std_d_line_mm += t.metrics.std_d_line_mm / n;
+    m.mean_x_mm += t.metrics.mean_x_mm / n;
+    m.std_x_mm += t.metrics.std_x_mm / n;
+    m.time_s += t.metrics.time_s / n;
+    m.max_d_mm += t.metrics.max_d_mm / n;
+    m.errors += t.metrics.errors / n;
+  }
+  return m;
+}
+
+}  // namespace
+
+std::vector<ConditionResult> run_study(const StudyConfig& study, const StudyOptions& options) {
+  std::vector<ConditionResult> results(study.conditions.size());
+  std::vector<TrialJob> jobs;
+  for (std::size_t c = 0; c < study.conditions.size(); ++c) {
+    results[c].condition = study.conditions[c];
+    results[c].trials.resize(study.operators.size());
+    for (std::size_t o = 0; o < study.operators.size(); ++o) jobs.push_back({c, o});
+  }
+  std::unique_ptr<SlaveFleet> fleet;
+  if (options.over_tcp) fleet = std::make_unique<SlaveFleet>(study, options.slave_binary);
+
+  std::atomic<std::size_t> next{0};
+  std::mutex error_mutex;
+  std::string first_error;
+  auto worker = [&] {
+    for (std::size_t j; (j = next.fetch_add(1)) < jobs.size();) {
+      const auto& job = jobs[j];
+      const auto& condition = study.conditions[job.condition];
+      try {
+        const auto master = master_for(study, condition, study.operators[job.op]);
+        StudyTrial t;
+        if (fleet) {
+          master::TcpLockstepLink link(fleet->endpoint(job.condition), study.rate_hz, "study");
+          t = run_one(link, master);
+        } else {
+          slave::InProcessLink link(slave_for(study, condition), study.rate_hz);
+          t = run_one(link, master);
+        }
+        results[job.condition].trials[job.op] = std::move(t);
+      } catch (const std::exception& e) {
+        std::lock_guard lock(error_mutex);
+        if (first_error.empty())
+          first_error = "trial '" + condition.name + "' / " + study.operators[job.op] + ": " + e.what();
+      }
+    }
+  };
+  const unsigned n = options.threads ? options.threads : std::max(1u, std::thread::hardware_concurrency());
+  std::vector<std::thread> pool;
+  for (unsigned i = 0; i < std::min<std::size_t>(n, jobs.size()); ++i) pool.emplace_back(worker);
+  for (auto& t : pool) t.join();
+  if (!first_error.empty()) throw Error(first_error);
+
+  for (auto& r : results) {
+    r.average = mean_of(r.trials);
+    for (const auto& t : r.trials) r.finished += t.finished ? 1 : 0;
+  }
+  return results;
+}
+
+}  // namespace forcelink::analysis

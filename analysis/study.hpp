@@ -1,0 +1,35 @@
+#pragma once
+// Runs a study's trials in parallel on all cores, in process (master and slave joined by the in-memory link)
+// or over loopback TCP against forcelink-slave processes in lockstep. Both give the same numbers.
+#include <string>
+#include <vector>
+
+#include "analysis/metrics.hpp"
+#include "analysis/study_config.hpp"
+
+namespace forcelink::analysis {
+
+struct StudyTrial {
+  std::string operator_name;
+  TrialMetrics metrics;
+  bool finished = false;     ///< the operator completed every round before the time limit
+  std::string ended_by;
+};
+
+struct ConditionResult {
+  StudyCondition condition;
+  std::vector<StudyTrial> trials;  ///< in the order of the study's operators
+  TrialMetrics average;            ///< means over all trials of each measure
+  int finished = 0;
+};
+
+struct StudyOptions {
+  bool over_tcp = false;
+  std::string slave_binary;  ///< forcelink-slave, for over_tcp
+  unsigned threads = 0;      ///< 0: every core
+};
+
+/// Throws ConfigError / DataError / NetworkError with the trial it concerns.
+std::vector<ConditionResult> run_study(const StudyConfig& study, const StudyOptions& options);
+
+}  // namespace forcelink::analysis

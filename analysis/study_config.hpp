@@ -1,0 +1,43 @@
+#pragma once
+// A study: a population of scripted operators, each running the task once per condition (seed 000,
+// section IV: 10 operators, velocity-force with B = 0 and B = 2; position-force for comparison).
+#include <string>
+#include <vector>
+
+#include "common/config_schema.hpp"
+
+namespace forcelink::analysis {
+
+struct StudyCondition {
+  std::string name = "velocity-force B=2";
+  std::string mapping = "velocity_force";
+  double free_damping_nspm = 2.0;  ///< B of the slave in this condition [N·s/m]
+
+  template <class V>
+  void visit(V& v) {
+    using namespace config;
+    v.text("name", name, "the condition's label in tables");
+    v.choice("mapping", mapping, {"position_force", "velocity_force"}, "the master's mapping");
+    v.number("free_damping_nspm", free_damping_nspm, non_negative(1e4), "the slave's B [N*s/m]");
+  }
+};
+
+struct StudyConfig {
+  std::string slave_config;   ///< base slave configuration (its B is set per condition)
+  std::string master_config;  ///< base master configuration (its mapping and operator are set per trial)
+  double rate_hz = 500.0;     ///< the paper's sampling rate
+  std::vector<std::string> operators;
+  std::vector<StudyCondition> conditions{StudyCondition{}};
+
+  template <class V>
+  void visit(V& v) {
+    using namespace config;
+    v.path("slave_config", slave_config, "base forcelink-slave configuration");
+    v.path("master_config", master_config, "base forcelink-master configuration");
+    v.number("rate_hz", rate_hz, between(1, 20000), "lockstep control rate [Hz]");
+    v.path_list("operators", operators, 1, "one operator file per participant");
+    v.list("conditions", conditions, 1, "the conditions every operator runs");
+  }
+};
+
+}  // namespace forcelink::analysis
