@@ -112,10 +112,14 @@ TEST(SlaveServer, WatchdogZeroesTheDemandOfASilentController) {
   config.watchdog_ms = 25;
   SlaveFixture slave(config);
   auto ctl = slave.join(Role::kController, Mode::kRealtime, "pilot");
-  for (int k = 0; k < 20; ++k) {
+  // Drive it until the feedback shows the demand applied (earlier frames still say "zeroed": no demand yet).
+  for (bool applied = false; !applied;) {
     ctl->send(ForceDemand{{0, 1.0, 0}, {}, {}});
     std::this_thread::sleep_for(milliseconds(1));
+    while (auto m = ctl->receive(milliseconds(0)))
+      if (auto* fb = std::get_if<EnvFeedback>(&m->message)) applied = !fb->demand_zeroed;
   }
+  ctl->send(ForceDemand{{0, 1.0, 0}, {}, {}});
   const std::uint64_t silent_from = monotonic_ns();
   // Now silent. The first feedback with demand_zeroed must come within watchdog + one tick (+ scheduling).
   for (;;) {
