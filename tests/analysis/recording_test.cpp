@@ -1,0 +1,54 @@
+#include "analysis/recording.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "common/error.hpp"
+
+namespace forcelink::analysis {
+namespace {
+
+std::string write(const std::string& body) {
+  static int n = 0;
+  const auto p = std::filesystem::temp_directory_path() /
+                 ("forcelink_rec_" + std::to_string(::getpid()) + "_" + std::to_string(n++) + ".csv");
+  std::ofstream(p) << body;
+  return p.string();
+}
+
+std::string good_row(double t) {
+  std::string r = std::to_string(t);
+  for (int i = 1; i < kTrialCsvColumns; ++i) r += ",0";
+  return r + "\n";
+}
+
+TEST(Recording, ReadsEveryRow) {
+  const auto rec = read_recording(write(std::string(kTrialCsvHeader) + "\n" + good_row(0) + good_row(0.001)));
+  EXPECT_EQ(rec.rows.size(), 2u);
+  EXPECT_DOUBLE_EQ(rec.rows[1].t_s, 0.001);
+  EXPECT_FALSE(rec.truncated_last_row);
+}
+
+TEST(Recording, ToleratesAndReportsACutLastRow) {
+  const auto rec = read_recording(write(std::string(kTrialCsvHeader) + "\n" + good_row(0) + "0.001,0.5,1e"));
+  EXPECT_EQ(rec.rows.size(), 1u);
+  EXPECT_TRUE(rec.truncated_last_row);
+}
+
+TEST(Recording, ABadRowInTheMiddleIsAnErrorNamingItsLine) {
+  try {
+    read_recording(write(std::string(kTrialCsvHeader) + "\n" + good_row(0) + "0.001,zzz\n" + good_row(0.002)));
+    FAIL() << "no error";
+  } catch (const DataError& e) {
+    EXPECT_NE(std::string(e.what()).find(":3: malformed row"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Recording, RefusesAFileThatIsNotARecording) {
+  EXPECT_THROW(read_recording(write("time,x\n1,2\n")), DataError);
+}
+
+}  // namespace
+}  // namespace forcelink::analysis
