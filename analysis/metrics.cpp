@@ -45,7 +45,8 @@ struct MeanStd {
 };
 }  // namespace
 
-TrialMetrics compute_metrics(const std::vector<TrialRow>& rows, const TaskConfig& task) {
+TrialMetrics compute_metrics(const std::vector<TrialRow>& rows, const TaskConfig& task,
+                             std::vector<MeasureSample>* series) {
   TrialMetrics out;
   const auto first = std::find_if(rows.begin(), rows.end(), [](const TrialRow& r) { return r.contact != 0; });
   if (first == rows.end()) return out;
@@ -55,25 +56,27 @@ TrialMetrics compute_metrics(const std::vector<TrialRow>& rows, const TaskConfig
   MeanStd d, d_line, x;
   bool above = false;
   double peak = 0;
-  std::size_t peak_at = 0;
+  double peak_at = 0;
   for (auto it = first; it != rows.end(); ++it) {
     const Vec2 p(it->slave_position_m[1], it->slave_position_m[2]);
     const double dist = distance_to_path(p, task.path_m, true);
+    const double dist_line = distance_to_path(p, task.path_m, false);
+    const double depth_error = std::fabs(-it->slave_position_m[0] - task.desired_depth_m);
     d.add(dist);
-    d_line.add(distance_to_path(p, task.path_m, false));
-    x.add(std::fabs(-it->slave_position_m[0] - task.desired_depth_m));
+    d_line.add(dist_line);
+    x.add(depth_error);
+    if (series) series->push_back({it->t_s, dist, dist_line, depth_error});
     out.max_d_mm = std::max(out.max_d_mm, dist * 1e3);
-    const std::size_t i = static_cast<std::size_t>(it - first);
     if (dist > task.error_threshold_m) {
-      if (!above || dist > peak) peak = dist, peak_at = i;
+      if (!above || dist > peak) peak = dist, peak_at = it->t_s;
       if (!above) ++out.errors;
       above = true;
     } else if (above) {
-      out.error_peaks.push_back(peak_at);
+      out.error_peaks_s.push_back(peak_at);
       above = false;
     }
   }
-  if (above) out.error_peaks.push_back(peak_at);
+  if (above) out.error_peaks_s.push_back(peak_at);
   out.samples = d.n;
   out.mean_d_mm = d.mean() * 1e3;
   out.std_d_mm = d.stdev() * 1e3;

@@ -30,9 +30,16 @@ struct TrialMetrics {
   bool touched_skin = false;
   double first_contact_s = 0;
   double max_d_mm = 0;
-  std::vector<std::size_t> error_peaks;  ///< row index (from first contact) of each excursion's highest d
+  std::vector<double> error_peaks_s;  ///< [s] time of each excursion's highest d (the red dots of Fig. 11)
 };
 
-TrialMetrics compute_metrics(const std::vector<TrialRow>& rows, const TaskConfig& task);
+/// One sample of the measures, for plots (forcelink-analyze --series).
+struct MeasureSample {
+  double t_s, d_m, d_line_m, x_m;
+};
+
+/// `series`, when given, receives every sample from the first contact on.
+TrialMetrics compute_metrics(const std::vector<TrialRow>& rows, const TaskConfig& task,
+                             std::vector<MeasureSample>* series = nullptr);
 
 }  // namespace forcelink::analysis

@@ -32,8 +32,13 @@ target_include_directories(process_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(process_tests PRIVATE FORCELINK_BINARY_DIR="${PROJECT_BINARY_DIR}")
 add_dependencies(process_tests forcelink-master forcelink-slave)
 
-forcelink_test(analysis_tests analysis/metrics_test.cpp analysis/recording_test.cpp analysis/study_test.cpp)
+forcelink_test(analysis_tests analysis/metrics_test.cpp analysis/recording_test.cpp analysis/study_test.cpp
+               analysis/twoport_test.cpp)
 target_link_libraries(analysis_tests PRIVATE forcelink_analysis)
 target_compile_definitions(analysis_tests PRIVATE FORCELINK_BINARY_DIR="${PROJECT_BINARY_DIR}"
                            FORCELINK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(analysis_tests forcelink-slave)
+
+# The plotting scripts on a real recording, a two-port sweep and a study: each must write its PNG files.
+add_test(NAME Scripts.PlotsARecordingATwoPortAndAStudy
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/plots_smoke_test.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})

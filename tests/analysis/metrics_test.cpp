@@ -56,8 +56,8 @@ TEST(Metrics, AnExcursionCountsOnceHoweverLong) {
                                   row(4, 0.05, 0)},
                                  square());
   EXPECT_EQ(m.errors, 1);
-  ASSERT_EQ(m.error_peaks.size(), 1u);
-  EXPECT_EQ(m.error_peaks[0], 2u);  // the highest point of the excursion
+  ASSERT_EQ(m.error_peaks_s.size(), 1u);
+  EXPECT_EQ(m.error_peaks_s[0], 2.0);  // the time of the excursion's highest point
 }
 
 TEST(Metrics, TwoSeparateCrossingsAreTwoErrors) {
@@ -65,7 +65,7 @@ TEST(Metrics, TwoSeparateCrossingsAreTwoErrors) {
                                   row(4, 0.05, -0.031)},
                                  square());
   EXPECT_EQ(m.errors, 2);  // the second excursion is still open at the end and counts too
-  EXPECT_EQ(m.error_peaks.size(), 2u);
+  EXPECT_EQ(m.error_peaks_s.size(), 2u);
 }
 
 TEST(Metrics, ARunThatNeverTouchesTheSkinHasNothingToMeasure) {

@@ -1,0 +1,120 @@
+"""Figures for forcelink recordings, two-port sweeps and studies (matplotlib, Debian's python3-matplotlib).
+
+The numbers come from forcelink-analyze, so the plots and the tables share one implementation of the measures.
+"""
+import csv
+import json
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+
+def read_csv(path):
+    with open(path, newline="") as f:
+        rows = list(csv.DictReader(f))
+    return {k: [float(r[k]) for r in rows if r[k] != ""] for k in rows[0]} if rows else {}
+
+
+def save(fig, out_dir, name):
+    path = os.path.join(out_dir, name)
+    fig.tight_layout()
+    fig.savefig(path, dpi=150)
+    plt.close(fig)
+    print(path)
+
+
+def plot_run(run_csv, analysis_json, series_csv, out_dir):
+    run = read_csv(run_csv)
+    meta = json.load(open(analysis_json))
+    series = read_csv(series_csv)
+    t = run["t_s"]
+    contact_t = meta["first_contact_s"] if meta["touched_skin"] else None
+
+    # Fig. 8: forces on the user along each axis (the device renders -F_m).
+    fig, axes = plt.subplots(3, 1, sharex=True, figsize=(8, 6))
+    for ax, axis, name in zip(axes, "xyz", ("u1 (normal)", "u2", "u3")):
+        ax.plot(t, [-f for f in run[f"fm_{axis}_n"]], lw=0.8)
+        if contact_t is not None:
+            ax.axvline(contact_t, ls="--", color="k", lw=0.8, label="first contact")
+        ax.set_ylabel(f"force {name} (N)")
+        ax.grid(alpha=0.3)
+    axes[0].legend(loc="upper right")
+    axes[-1].set_xlabel("time (s)")
+    fig.suptitle("Forces applied to the operator by the haptic device")
+    save(fig, out_dir, "fig8_forces.png")
+
+    # Fig. 9: the path followed on the skin against the assigned path.
+    fig, ax = plt.subplots(figsize=(7, 5))
+    path = meta["task"]["path_m"] + meta["task"]["path_m"][:1]
+    ax.plot([p[0] * 1e3 for p in path], [p[1] * 1e3 for p in path], color="tab:blue", lw=2, label="assigned path")
+    start = next((i for i, c in enumerate(run["contact"]) if c), None)
+    if start is not None:
+        ax.plot([y * 1e3 for y in run["ps_y_m"][start:]], [z * 1e3 for z in run["ps_z_m"][start:]],
+                color="tab:red", lw=0.7, label="scalpel after first contact")
+    ax.set_xlabel("u2 (mm)")
+    ax.set_ylabel("u3 (mm)")
+    ax.set_aspect("equal")
+    ax.legend()
+    ax.grid(alpha=0.3)
+    ax.set_title("Path followed on the skin")
+    save(fig, out_dir, "fig9_path.png")
+
+    # Fig. 11: d over time, the error threshold and the counted peaks.
+    fig, ax = plt.subplots(figsize=(8, 4))
+    if series:
+        ax.plot(series["t_s"], [d * 1e3 for d in series["d_m"]], lw=0.8, label="d (to the path's segments)")
+        peaks = meta["error_peaks_s"]
+        lookup = dict(zip(series["t_s"], series["d_m"]))
+        ax.plot(peaks, [lookup.get(p, 0) * 1e3 for p in peaks], "o", color="red", label=f"errors: {len(peaks)}")
+    ax.axhline(meta["task"]["error_threshold_m"] * 1e3, ls="--", color="red", lw=1, label="error threshold")
+    ax.set_xlabel("time (s)")
+    ax.set_ylabel("d (mm)")
+    ax.legend()
+    ax.grid(alpha=0.3)
+    ax.set_title("Distance to the assigned path")
+    save(fig, out_dir, "fig11_distance.png")
+
+
+def plot_twoport(twoport_json, out_dir):
+    data = json.load(open(twoport_json))["twoport"]
+    f = [p["frequency_hz"] for p in data]
+    fig, (mag, phase) = plt.subplots(2, 1, sharex=True, figsize=(8, 6))
+    for key, style in (("h11", "-"), ("h12", "-"), ("h21", "--"), ("h22", "-")):
+        mag.loglog(f, [p[key]["mag"] for p in data], style, label=key)
+        phase.semilogx(f, [p[key]["phase_deg"] for p in data], style, label=key)
+    mag.axhline(1.0, color="k", lw=0.6, ls=":")
+    mag.set_ylabel("|h_ij| (SI)")
+    phase.set_ylabel("phase (deg)")
+    phase.set_xlabel("frequency (Hz)")
+    mag.legend(ncol=4)
+    for ax in (mag, phase):
+        ax.grid(alpha=0.3, which="both")
+    mag.set_title("Hybrid parameters of the 1-DOF teleoperator (ideal: |h12| = |h21| = 1, h11 = h22 = 0)")
+    save(fig, out_dir, "twoport_bode.png")
+
+
+def plot_study(results_json, out_dir):
+    conditions = json.load(open(results_json))["conditions"]
+    measures = [("mean_d_mm", "mean d (mm)"), ("mean_x_mm", "mean x (mm)"), ("std_d_mm", "std d (mm)"),
+                ("std_x_mm", "std x (mm)"), ("time_s", "time (s)"), ("errors", "error")]
+    fig, axes = plt.subplots(1, len(measures), figsize=(3 * len(measures), 4))
+    names = [c["name"] for c in conditions]
+    for ax, (key, label) in zip(axes, measures):
+        ax.bar(range(len(conditions)), [c["average"][key] for c in conditions],
+               color=[f"C{i}" for i in range(len(conditions))])
+        ax.set_title(label)
+        ax.set_xticks(range(len(conditions)))
+        ax.set_xticklabels(names, rotation=30, ha="right", fontsize=8)
+        ax.grid(alpha=0.3, axis="y")
+    fig.suptitle("Overall averages per condition (Table 3 analogue); finished: " +
+                 ", ".join(f"{c['name']} {c['finished']}/{len(c['trials'])}" for c in conditions))
+    save(fig, out_dir, "study_comparison.png")
+
+
+if __name__ == "__main__":
+    kind, *args = sys.argv[1:]
+    {"run": plot_run, "twoport": plot_twoport, "study": plot_study}[kind](*args)
