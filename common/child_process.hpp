@@ -50,6 +50,7 @@ class ChildProcess {
     }
   }
   void signal(int sig) const { ::kill(pid_, sig); }
+  [[nodiscard]] pid_t pid() const { return pid_; }
   [[nodiscard]] bool running() {
     if (exited_) return false;
     int status = 0;

@@ -1,13 +1,16 @@
 #include "common/fixed_rate_loop.hpp"
 
+#include <pthread.h>
+#include <sched.h>
+
 #include <ctime>
 
 #include "common/clock.hpp"
 
 namespace forcelink {
 
-FixedRateLoop::FixedRateLoop(double rate_hz, Tick tick)
-    : period_ns_(period_ns_of(rate_hz)), tick_(std::move(tick)) {}
+FixedRateLoop::FixedRateLoop(double rate_hz, Tick tick, int priority)
+    : period_ns_(period_ns_of(rate_hz)), tick_(std::move(tick)), priority_(priority) {}
 
 FixedRateLoop::~FixedRateLoop() { stop(); }
 
@@ -26,6 +29,11 @@ void FixedRateLoop::join() {
 }
 
 void FixedRateLoop::run() {
+  if (priority_ > 0) {
+    sched_param p{};
+    p.sched_priority = priority_;
+    priority_applied_.store(pthread_setschedparam(pthread_self(), SCHED_FIFO, &p) == 0, std::memory_order_release);
+  }
   const double period_s = static_cast<double>(period_ns_) * 1e-9;
   std::uint64_t deadline = monotonic_ns() + period_ns_;
   for (std::uint64_t k = 0; !stop_requested_.load(std::memory_order_acquire); ++k) {

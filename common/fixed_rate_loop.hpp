@@ -19,7 +19,9 @@ class FixedRateLoop {
   /// tick(k, period_s) is called once per period on the loop's own thread.
   using Tick = std::function<TickResult(std::uint64_t tick, double period_s)>;
 
-  FixedRateLoop(double rate_hz, Tick tick);
+  /// priority > 0 asks for SCHED_FIFO at that priority (1–99) for the loop's thread; if the system refuses,
+  /// the loop runs at normal priority and priority_applied() says so.
+  FixedRateLoop(double rate_hz, Tick tick, int priority = 0);
   ~FixedRateLoop();
   FixedRateLoop(const FixedRateLoop&) = delete;
   FixedRateLoop& operator=(const FixedRateLoop&) = delete;
@@ -30,6 +32,7 @@ class FixedRateLoop {
   /// Blocks until the callback has returned kFinished or stop() was called.
   void join();
 
+  [[nodiscard]] bool priority_applied() const { return priority_applied_.load(std::memory_order_acquire); }
   [[nodiscard]] bool running() const { return running_.load(std::memory_order_acquire); }
   [[nodiscard]] std::uint64_t ticks() const { return ticks_.load(std::memory_order_relaxed); }
   /// Ticks that woke more than half a period after their deadline.
@@ -42,6 +45,8 @@ class FixedRateLoop {
 
   std::uint64_t period_ns_;
   Tick tick_;
+  int priority_;
+  std::atomic<bool> priority_applied_{false};
   std::thread thread_;
   std::atomic<bool> stop_requested_{false};
   std::atomic<bool> running_{false};

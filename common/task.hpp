@@ -21,7 +21,7 @@ struct TaskConfig {
   void visit(V& v) {
     using namespace config;
     v.points2("path_m", path_m, 2, "corners of the closed path on the skin, (u2, u3) [m]");
-    v.integer("rounds", rounds, 1, 100, "times the path is followed");
+    v.integer("rounds", rounds, 1, 1000, "times the path is followed");
     v.number("desired_depth_m", desired_depth_m, non_negative(0.1), "desired depth below the surface [m]");
     v.number("error_threshold_m", error_threshold_m, positive(1), "path distance that counts as an error [m]");
     v.number("max_duration_s", max_duration_s, positive(3600), "time limit of one trial [s]");

@@ -84,7 +84,11 @@ int main(int argc, char** argv) {
       MasterController controller(config.mapping, *device);
       spdlog::info("real-time trial: {} with {} against {} at {} Hz", device->name(), config.mapping.kind,
                    client.welcome().environment_name, config.rate_hz);
-      summary = run_realtime(client, controller, *device, options, config.rate_hz, config.watchdog_ms);
+      summary = run_realtime(client, controller, *device, options, config.rate_hz, config.watchdog_ms,
+                             config.realtime_priority);
+      if (config.realtime_priority > 0 && !summary.priority_applied)
+        spdlog::warn("realtime_priority {}: SCHED_FIFO was refused (needs root or CAP_SYS_NICE); ran at normal priority",
+                     config.realtime_priority);
       client.stop(summary.ended_by);
     }
     if (recorder) recorder->close();

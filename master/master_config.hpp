@@ -38,6 +38,7 @@ struct MasterConfig {
   double rate_hz = 1000.0;
   double watchdog_ms = 25.0;
   double reconnect_max_s = 2.0;
+  int realtime_priority = 0;
   std::string task_file;  ///< empty: the built-in three-round rectangle
   MappingConfig mapping;
   DeviceConfig device;
@@ -50,6 +51,8 @@ struct MasterConfig {
     v.number("rate_hz", rate_hz, between(1, 20000), "control loop rate [Hz] (seed 000 ran at 500 Hz)");
     v.number("watchdog_ms", watchdog_ms, positive(10000), "feedback silence that zeroes the rendered force [ms]");
     v.number("reconnect_max_s", reconnect_max_s, positive(60), "longest wait between reconnect attempts [s]");
+    v.integer("realtime_priority", realtime_priority, 0, 99,
+              "SCHED_FIFO priority of the control loop (0: normal scheduling; needs CAP_SYS_NICE)");
     v.path("task_file", task_file, "the task (YAML, configs/tasks/)");
     v.section("mapping", mapping, "how handle motion becomes the force demand F_s");
     v.section("device", device, "the haptic device backend");

@@ -6,7 +6,7 @@
 namespace forcelink::master {
 
 TrialSummary run_realtime(RealtimeClient& client, MasterController& controller, const Device& device,
-                          const TrialOptions& options, double rate_hz, double watchdog_ms) {
+                          const TrialOptions& options, double rate_hz, double watchdog_ms, int priority) {
   TrialSummary summary;
   const auto watchdog_ns = static_cast<std::uint64_t>(watchdog_ms * 1e6);
   const auto max_ticks = static_cast<std::uint64_t>(options.max_duration_s * rate_hz);
@@ -41,13 +41,15 @@ TrialSummary run_realtime(RealtimeClient& client, MasterController& controller, 
       return TickResult::kFinished;
     }
     return TickResult::kContinue;
-  });
+  }, priority);
   loop.start();
   loop.join();
   summary.ended_by = ended_by;
+  summary.priority_applied = loop.priority_applied();
   summary.device_finished = summary.ended_by == "task finished";
   summary.ticks = loop.ticks();
   summary.late_ticks = loop.late_ticks();
+  summary.lateness = loop.lateness();
   summary.duration_s = static_cast<double>(summary.ticks) / rate_hz;
   summary.saturations = controller.saturations();
   summary.watchdog_trips = controller.watchdog_trips();

@@ -8,6 +8,6 @@
 namespace forcelink::master {
 
 TrialSummary run_realtime(RealtimeClient& client, MasterController& controller, const Device& device,
-                          const TrialOptions& options, double rate_hz, double watchdog_ms);
+                          const TrialOptions& options, double rate_hz, double watchdog_ms, int priority = 0);
 
 }  // namespace forcelink::master

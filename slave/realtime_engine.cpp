@@ -11,13 +11,18 @@ namespace forcelink::slave {
 namespace asio = boost::asio;
 
 RealtimeEngine::RealtimeEngine(asio::io_context& io, const SlaveConfig& config, FeedbackHandler on_feedback)
-    : core_(make_environment(config.environment), config.max_demand),
+    : RealtimeEngine(io, config, make_environment(config.environment), std::move(on_feedback)) {}
+
+RealtimeEngine::RealtimeEngine(asio::io_context& io, const SlaveConfig& config, std::unique_ptr<Environment> environment,
+                               FeedbackHandler on_feedback)
+    : core_(std::move(environment), config.max_demand),
       period_ns_(period_ns_of(config.rate_hz)),
       watchdog_ns_(static_cast<std::uint64_t>(config.watchdog_ms * 1e6)),
       on_feedback_(std::move(on_feedback)),
       event_fd_(eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC)),
       event_(io),
-      loop_(config.rate_hz, [this](std::uint64_t, double period_s) { return tick(period_s); }) {
+      loop_(config.rate_hz, [this](std::uint64_t, double period_s) { return tick(period_s); },
+            config.realtime_priority) {
   if (event_fd_ < 0) throw Error("eventfd failed");
   event_.assign(event_fd_);
 }

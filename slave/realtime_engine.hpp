@@ -24,6 +24,9 @@ class RealtimeEngine {
   /// on_feedback runs on the io_context's thread, once per loop tick (or fewer, if the thread lags:
   /// then the newest feedback wins).
   RealtimeEngine(boost::asio::io_context& io, const SlaveConfig& config, FeedbackHandler on_feedback);
+  /// With an environment of the caller's (a hardware slave, or a test's instrumented model).
+  RealtimeEngine(boost::asio::io_context& io, const SlaveConfig& config, std::unique_ptr<Environment> environment,
+                 FeedbackHandler on_feedback);
   ~RealtimeEngine();
 
   void start();

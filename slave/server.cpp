@@ -104,13 +104,23 @@ std::uint64_t Server::period_ns_for(const protocol::Hello& hello) const {
 }
 
 void Server::on_feedback(const protocol::EnvFeedback& fb) {
+  if (!priority_checked_) {
+    priority_checked_ = true;
+    if (config_.realtime_priority > 0 && !engine_.loop().priority_applied())
+      spdlog::warn("realtime_priority {}: SCHED_FIFO was refused (needs root or CAP_SYS_NICE); normal priority",
+                   config_.realtime_priority);
+  }
   if (engine_.watchdog_trips() != logged_trips_) {
     logged_trips_ = engine_.watchdog_trips();
     spdlog::warn("watchdog: controller silent for more than {} ms, demand zeroed (trip {})", config_.watchdog_ms,
                  logged_trips_);
   }
+  // The controller first: it closes the control loop; observers only watch, so they never delay it.
+  if (auto it = sessions_.find(controller_.session_id);
+      it != sessions_.end() && it->second->is_controller() && it->second->mode() == protocol::Mode::kRealtime)
+    it->second->deliver(fb);
   for (auto& [id, s] : sessions_)
-    if (s->is_observer() || (s->is_controller() && s->mode() == protocol::Mode::kRealtime)) s->deliver(fb);
+    if (s->is_observer()) s->deliver(fb);
 }
 
 void Server::publish_to_observers(const protocol::EnvFeedback& fb, std::uint64_t except_session) {

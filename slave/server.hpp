@@ -64,6 +64,7 @@ class Server {
   ControllerSlot controller_;
   std::uint64_t logged_trips_ = 0;
   bool stopping_ = false;
+  bool priority_checked_ = false;
 };
 
 }  // namespace forcelink::slave

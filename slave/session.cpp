@@ -1,5 +1,7 @@
 #include "slave/session.hpp"
 
+#include <cmath>
+
 #include <spdlog/spdlog.h>
 
 #include "common/clock.hpp"
@@ -78,6 +80,11 @@ void Session::on_hello(const Hello& hello) {
     if (!server_.take_control(*this, refusal)) return refuse(RejectCode::kControllerBusy, refusal);
   }
   const std::uint64_t period_ns = server_.period_ns_for(hello);
+  if (role_ == Role::kObserver && hello.requested_rate_hz > 0) {
+    // A live view rarely needs 1 kHz: an observer asking for less gets every n-th tick and costs n times less.
+    const double slave_rate = 1e9 / static_cast<double>(period_ns);
+    observer_every_ = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::floor(slave_rate / hello.requested_rate_hz)));
+  }
   if (role_ == Role::kController && mode_ == Mode::kLockstep) {
     // Each lockstep controller starts a fresh model: a replay is reproducible bit for bit.
     lockstep_core_.emplace(server_.fresh_environment(), server_.config().max_demand);
@@ -115,7 +122,12 @@ void Session::on_demand(const FrameHeader& h, const ForceDemand& d) {
   server_.engine().set_demand(d, h.sequence, h.timestamp_ns);
 }
 
-void Session::deliver(const EnvFeedback& fb) { conn_->send_latest(fb); }
+void Session::deliver(const EnvFeedback& fb) {
+  if (role_ == Role::kObserver && last_delivered_tick_ != 0 && fb.slave_tick - last_delivered_tick_ < observer_every_)
+    return;
+  last_delivered_tick_ = fb.slave_tick;
+  conn_->send_latest(fb);
+}
 
 void Session::on_protocol_error(ProtocolError e, const std::string& detail, const FrameHeader& h) {
   if (e == ProtocolError::kIncompatibleMajor)

@@ -51,6 +51,8 @@ class Session : public std::enable_shared_from_this<Session> {
   std::optional<SlaveCore> lockstep_core_;
   double lockstep_dt_ = 0.001;
   std::optional<std::uint32_t> last_sequence_;
+  std::uint64_t observer_every_ = 1;  // an observer that asked for a lower rate gets every n-th tick
+  std::uint64_t last_delivered_tick_ = 0;
 };
 
 }  // namespace forcelink::slave

@@ -30,6 +30,7 @@ struct SlaveConfig {
   std::string sessions = "shared";
   double handshake_timeout_s = 2.0;
   double idle_timeout_s = 5.0;
+  int realtime_priority = 0;
   EnvironmentConfig environment;
 
   template <class V>
@@ -43,6 +44,8 @@ struct SlaveConfig {
              "shared: one controller at a time; independent: many lockstep controllers, a model each");
     v.number("handshake_timeout_s", handshake_timeout_s, positive(60), "time a new connection has to send Hello [s]");
     v.number("idle_timeout_s", idle_timeout_s, positive(3600), "silence after which a session is closed [s]");
+    v.integer("realtime_priority", realtime_priority, 0, 99,
+              "SCHED_FIFO priority of the control loop (0: normal scheduling; needs CAP_SYS_NICE)");
     v.section("environment", environment, "the slave's dynamics");
   }
 };

@@ -42,3 +42,9 @@ add_dependencies(analysis_tests forcelink-slave)
 # The plotting scripts on a real recording, a two-port sweep and a study: each must write its PNG files.
 add_test(NAME Scripts.PlotsARecordingATwoPortAndAStudy
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/plots_smoke_test.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
+
+# Its own program: it replaces the global allocator to count allocations on the loop threads.
+forcelink_test(no_allocation_tests common/no_allocation_test.cpp)
+target_link_libraries(no_allocation_tests PRIVATE forcelink_master forcelink_slave)
+# GCC 12 pairs the replaced operators with their inlined callers and warns falsely: both sides are ours.
+target_compile_options(no_allocation_tests PRIVATE -Wno-mismatched-new-delete)

@@ -1,0 +1,293 @@
+#include "forcelink_cases.hpp"
+
+#include <signal.h>
+
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <thread>
+#include <vector>
+
+#include <spdlog/spdlog.h>
+
+#include "common/child_process.hpp"
+#include "common/error.hpp"
+#include "common/frame_socket.hpp"
+#include "common/handshake.hpp"
+#include "master/device_factory.hpp"
+#include "master/master_config.hpp"
+#include "master/realtime_trial.hpp"
+#include "master/tcp_lockstep_link.hpp"
+#include "master/trial.hpp"
+#include "slave/in_process_link.hpp"
+#include "slave/server.hpp"
+
+namespace forcelink::bench {
+namespace {
+
+using namespace protocol;
+using std::chrono::milliseconds;
+
+/// A slave server on its own io thread in this process, on a kernel-chosen loopback port.
+class LocalSlave {
+ public:
+  explicit LocalSlave(slave::SlaveConfig config = {}) : server_(io_, config, loopback(0)) {
+    server_.start();
+    thread_ = std::thread([this] { io_.run(); });
+  }
+  ~LocalSlave() { stop(); }
+  void stop() {
+    if (!thread_.joinable()) return;
+    boost::asio::post(io_, [this] {
+      server_.stop("benchmark over");
+      io_.stop();
+    });
+    thread_.join();
+  }
+  [[nodiscard]] boost::asio::ip::tcp::endpoint endpoint() const { return loopback(server_.port()); }
+  /// Valid after stop().
+  [[nodiscard]] const LatencyHistogram& loop_lateness() { return server_.engine().loop().lateness(); }
+
+ private:
+  boost::asio::io_context io_;
+  slave::Server server_;
+  std::thread thread_;
+};
+
+struct ReplayCount {
+  std::uint64_t steps = 0;
+  double seconds = 0;
+};
+
+/// Whole scripted-operator trials, one after another, until the wall-clock budget is spent.
+ReplayCount replay(const std::function<std::unique_ptr<LockstepLink>()>& connect, double seconds) {
+  ReplayCount c;
+  const master::MasterConfig config;
+  const std::uint64_t start = monotonic_ns();
+  for (Deadline d(seconds); !d.passed();) {
+    auto link = connect();
+    const double dt = 1.0 / config.rate_hz;
+    auto device = master::make_device(config, link->welcome(), dt);
+    master::MasterController controller(config.mapping, *device);
+    master::TrialOptions options;
+    options.dt = dt;
+    c.steps += master::run_lockstep(*link, controller, *device, options).ticks;
+  }
+  c.seconds = static_cast<double>(monotonic_ns() - start) * 1e-9;
+  return c;
+}
+
+}  // namespace
+
+json forcelink_round_trip(double seconds) {
+  LocalSlave slave;
+  master::TcpLockstepLink link(slave.endpoint(), 1000.0, "bench");
+  const ForceDemand demand{{0.1, 0.2, -0.1}, {0.01, 0.0, 0.0}, {0.0, 0.05, 0.0}};
+  LatencyHistogram rtt;
+  const std::uint64_t start = monotonic_ns();
+  for (Deadline d(seconds); !d.passed();) {
+    const std::uint64_t t0 = monotonic_ns();
+    link.exchange(demand, t0);
+    rtt.add(monotonic_ns() - t0);
+  }
+  json j = distribution_us(rtt);
+  j["round_trips_per_s"] = static_cast<double>(rtt.count()) / (static_cast<double>(monotonic_ns() - start) * 1e-9);
+  j["request_bytes"] = encode(demand, {}).size();
+  j["reply_bytes"] = encode(EnvFeedback{}, {}).size();
+  return j;
+}
+
+json replay_throughput(double seconds) {
+  LocalSlave slave;
+  const auto tcp = replay([&] { return std::make_unique<master::TcpLockstepLink>(slave.endpoint(), 1000.0, "bench"); },
+                          seconds);
+  const auto mem = replay([] { return std::make_unique<slave::InProcessLink>(slave::SlaveConfig{}, 1000.0); }, seconds);
+  return {{"tcp_steps_per_s", static_cast<double>(tcp.steps) / tcp.seconds},
+          {"in_process_steps_per_s", static_cast<double>(mem.steps) / mem.seconds},
+          {"tcp_steps", tcp.steps},
+          {"in_process_steps", mem.steps}};
+}
+
+json loop_timing(double seconds, const std::function<json()>& baseline, int priority) {
+  slave::SlaveConfig slave_config;
+  slave_config.realtime_priority = priority;
+  LocalSlave slave(slave_config);
+  master::MasterConfig config;
+  master::RealtimeClient client(slave.endpoint(), "bench", config.rate_hz, config.reconnect_max_s);
+  client.start();
+  if (!client.wait_connected(std::chrono::seconds(5))) throw NetworkError(client.error());
+  const double dt = 1.0 / config.rate_hz;
+  auto device = master::make_device(config, client.welcome(), dt);
+  master::MasterController controller(config.mapping, *device);
+  master::TrialOptions options;
+  options.dt = dt;
+  options.max_duration_s = seconds;
+  // The bare loop runs at the same time, so it meets the same load from the daemons' threads.
+  json bare;
+  std::thread bare_thread([&] { bare = baseline(); });
+  const auto summary =
+      master::run_realtime(client, controller, *device, options, config.rate_hz, config.watchdog_ms, priority);
+  bare_thread.join();
+  client.stop("benchmark over");
+  slave.stop();
+  json master = distribution_us(summary.lateness);
+  master["late_ticks"] = summary.late_ticks;
+  json slave_loop = distribution_us(slave.loop_lateness());
+  json rtt = distribution_us(summary.rtt);
+  return {{"bare", bare}, {"master", master}, {"slave", slave_loop}, {"realtime_rtt", rtt},
+          {"priority", priority}, {"priority_applied", summary.priority_applied}};
+}
+
+json scale_sessions(int sessions, double seconds) {
+  slave::SlaveConfig config;
+  config.sessions = "independent";
+  LocalSlave slave(config);
+  std::vector<LatencyHistogram> rtt(static_cast<std::size_t>(sessions));
+  std::vector<std::thread> threads;
+  const std::uint64_t start = monotonic_ns();
+  for (int i = 0; i < sessions; ++i)
+    threads.emplace_back([&, i] {
+      master::TcpLockstepLink link(slave.endpoint(), 1000.0, "bench-" + std::to_string(i));
+      const ForceDemand demand{{0.1, 0.0, 0.0}, {}, {}};
+      for (Deadline d(seconds); !d.passed();) {
+        const std::uint64_t t0 = monotonic_ns();
+        link.exchange(demand, t0);
+        rtt[static_cast<std::size_t>(i)].add(monotonic_ns() - t0);
+      }
+    });
+  for (auto& t : threads) t.join();
+  const double elapsed = static_cast<double>(monotonic_ns() - start) * 1e-9;
+  std::uint64_t steps = 0;
+  std::vector<double> p99;
+  for (const auto& h : rtt) {
+    steps += h.count();
+    p99.push_back(static_cast<double>(h.quantile(0.99)) * 1e-3);
+  }
+  std::sort(p99.begin(), p99.end());
+  return {{"sessions", sessions},
+          {"steps_per_s", static_cast<double>(steps) / elapsed},
+          {"session_p99_us_median", p99[p99.size() / 2]},
+          {"session_p99_us_max", p99.back()}};
+}
+
+json scale_observers(int observers, double seconds) {
+  LocalSlave slave;
+  std::atomic<bool> done{false};
+  std::vector<std::thread> readers;
+  std::vector<std::unique_ptr<FrameSocket>> sockets;
+  for (int i = 0; i < observers; ++i) {
+    auto s = std::make_unique<FrameSocket>(slave.endpoint(), milliseconds(2000));
+    s->send(make_hello(Role::kObserver, Mode::kRealtime, 0, "observer-" + std::to_string(i)));
+    sockets.push_back(std::move(s));
+  }
+  for (auto& s : sockets)
+    readers.emplace_back([&done, sock = s.get()] {
+      try {
+        while (!done.load()) sock->receive(milliseconds(50));
+      } catch (const std::exception&) {
+      }
+    });
+  FrameSocket controller(slave.endpoint(), milliseconds(2000));
+  controller.send(make_hello(Role::kController, Mode::kRealtime, 0, "bench-controller"));
+  LatencyHistogram rtt, one_way;
+  std::thread reader([&] {
+    std::uint64_t last = 0;
+    try {
+      while (!done.load()) {
+        auto m = controller.receive(milliseconds(50));
+        if (!m) continue;
+        const std::uint64_t now = monotonic_ns();
+        auto* fb = std::get_if<EnvFeedback>(&m->message);
+        if (!fb) continue;
+        // One way: from the slave encoding this tick's feedback to the controller holding it (one clock here).
+        one_way.add(now - m->header.timestamp_ns);
+        if (fb->echo_timestamp_ns && fb->echo_timestamp_ns != last) {
+          last = fb->echo_timestamp_ns;
+          rtt.add(now - fb->echo_timestamp_ns);
+        }
+      }
+    } catch (const std::exception&) {
+    }
+  });
+  // The controller sends at 1 kHz on absolute deadlines, as a master's loop would.
+  std::uint64_t next = monotonic_ns();
+  for (Deadline d(seconds); !d.passed();) {
+    controller.send(ForceDemand{{0.1, 0, 0}, {}, {}});
+    next += 1'000'000;
+    const timespec ts{static_cast<time_t>(next / 1'000'000'000ull), static_cast<long>(next % 1'000'000'000ull)};
+    clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr);
+  }
+  done.store(true);
+  reader.join();
+  for (auto& t : readers) t.join();
+  json j = distribution_us(rtt);
+  j["observers"] = observers;
+  j["feedback_one_way"] = distribution_us(one_way);
+  return j;
+}
+
+json footprint(const std::string& build_dir, const std::string& master_config, double seconds) {
+  const std::uint16_t port = free_port();
+  const std::string address = "127.0.0.1:" + std::to_string(port);
+  const auto dir = std::filesystem::temp_directory_path();
+  ChildProcess slave({build_dir + "/slave/forcelink-slave", "--listen", address, "--log-level", "warn"},
+                     (dir / "forcelink-bench-slave.log").string());
+  wait_for_port(port, std::chrono::seconds(5));
+  ChildProcess master({build_dir + "/master/forcelink-master", "--config", master_config, "--slave", address,
+                       "--duration", std::to_string(seconds), "--log-level", "warn"},
+                      (dir / "forcelink-bench-master.log").string());
+  // A sample taken between fork and exec would read this process's memory, not the daemon's.
+  auto is = [](pid_t pid, const std::string& comm_name) {  // the kernel keeps 15 characters of the name
+    std::ifstream in("/proc/" + std::to_string(pid) + "/comm");
+    std::string comm;
+    std::getline(in, comm);
+    return comm == comm_name.substr(0, 15);
+  };
+  auto status = [](pid_t pid, const std::string& key) {
+    std::ifstream in("/proc/" + std::to_string(pid) + "/status");
+    for (std::string line; std::getline(in, line);)
+      if (line.rfind(key, 0) == 0) return std::stod(line.substr(key.size() + 1)) / 1024.0;  // kB → MB
+    return 0.0;
+  };
+  auto fds = [](pid_t pid) {
+    std::size_t n = 0;
+    std::error_code ec;
+    for (auto it = std::filesystem::directory_iterator("/proc/" + std::to_string(pid) + "/fd", ec);
+         it != std::filesystem::directory_iterator(); ++it)
+      ++n;
+    return n;
+  };
+  double slave_start = 0, master_start = 0, slave_end = 0, master_end = 0, slave_peak = 0, master_peak = 0;
+  std::size_t slave_fds_start = 0, slave_fds_end = 0;
+  const std::uint64_t t0 = monotonic_ns();
+  bool sampled_start = false;
+  while (master.running()) {
+    if (!is(master.pid(), "forcelink-master") || !is(slave.pid(), "forcelink-slave")) {
+      std::this_thread::sleep_for(milliseconds(10));
+      continue;
+    }
+    const double t = static_cast<double>(monotonic_ns() - t0) * 1e-9;
+    const double s = status(slave.pid(), "VmRSS"), m = status(master.pid(), "VmRSS");
+    if (!sampled_start && t > std::min(5.0, seconds / 4)) {
+      slave_start = s, master_start = m, slave_fds_start = fds(slave.pid());
+      sampled_start = true;
+    }
+    if (m > 0) master_end = m, master_peak = std::max(master_peak, status(master.pid(), "VmHWM"));
+    slave_end = s, slave_fds_end = fds(slave.pid());
+    slave_peak = std::max(slave_peak, status(slave.pid(), "VmHWM"));
+    std::this_thread::sleep_for(milliseconds(100));
+  }
+  slave.signal(SIGTERM);
+  slave.wait(std::chrono::seconds(5));
+  return {{"seconds", seconds},
+          {"slave_peak_rss_mb", slave_peak},
+          {"master_peak_rss_mb", master_peak},
+          {"slave_rss_mb_start", slave_start},
+          {"slave_rss_mb_end", slave_end},
+          {"master_rss_mb_start", master_start},
+          {"master_rss_mb_end", master_end},
+          {"slave_fds_start", slave_fds_start},
+          {"slave_fds_end", slave_fds_end}};
+}
+
+}  // namespace forcelink::bench

@@ -1,0 +1,23 @@
+#pragma once
+// forcelink's own figures, each measured the way its baseline is.
+#include <functional>
+
+#include "bench_util.hpp"
+
+namespace forcelink::bench {
+
+/// ForceDemand → slave step → EnvFeedback in lockstep over loopback TCP (the slave in this process).
+json forcelink_round_trip(double seconds);
+/// The scripted operator against the scalpel/skin slave in lockstep: over loopback TCP and in process.
+json replay_throughput(double seconds);
+/// The master's and the slave's 1 kHz loops during a real-time trial over loopback, with `baseline` (the bare
+/// loop) run on a thread of its own at the same time.
+json loop_timing(double seconds, const std::function<json()>& baseline, int priority = 0);
+/// N lockstep sessions on one slave at once.
+json scale_sessions(int sessions, double seconds);
+/// A real-time controller's round trip with `observers` observers attached.
+json scale_observers(int observers, double seconds);
+/// Peak RSS and file descriptors of forcelink-slave and forcelink-master processes in a real-time session.
+json footprint(const std::string& build_dir, const std::string& master_config, double seconds);
+
+}  // namespace forcelink::bench

@@ -1,0 +1,171 @@
+// forcelink-bench: every figure beside its baseline, measured in the same run, with the ratio to it.
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <thread>
+
+#include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
+
+#include "bench_util.hpp"
+#include "common/cli.hpp"
+#include "floor.hpp"
+#include "forcelink_cases.hpp"
+#include "peers.hpp"
+
+using namespace forcelink;
+using namespace forcelink::bench;
+
+namespace {
+
+std::string cpu_model() {
+  std::ifstream in("/proc/cpuinfo");
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind("model name", 0) == 0) return line.substr(line.find(':') + 2);
+  return "unknown";
+}
+
+void say(bool quiet, const char* what) {
+  if (!quiet) std::fprintf(stderr, "forcelink-bench: %s\n", what);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"forcelink-bench: forcelink's round trip, loop timing, replay throughput, scale and footprint,\n"
+               "each beside its baseline measured in the same run (a bare socket ping-pong, a bare clock_nanosleep\n"
+               "loop, ZeroMQ, OpenIGTLink), with the ratio to it. Figures and their reading: docs/PERFORMANCE.md."};
+  double seconds = 3.0, footprint_seconds = 60.0;
+  bool json_out = false, quick = false, soak = false;
+  const auto self = std::filesystem::read_symlink("/proc/self/exe");
+  std::string build_dir = self.parent_path().parent_path().string();
+  std::string source_dir = FORCELINK_SOURCE_DIR;
+  app.add_flag("--json", json_out, "print one JSON object (keys ending in _ratio compare with the baseline)");
+  app.add_option("--seconds", seconds, "measuring time of each case [s]")->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--footprint-seconds", footprint_seconds, "length of the real-time session whose RSS is measured [s]")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_flag("--soak", soak, "a 10-minute footprint run: RSS and file descriptors at start and end");
+  app.add_flag("--quick", quick, "a fraction of a second per case (a smoke run, not a measurement)");
+  CLI11_PARSE(app, argc, argv);
+  if (quick) seconds = 0.3, footprint_seconds = 3.0;
+  if (soak) footprint_seconds = 600.0;
+
+  return run_main("forcelink-bench", [&] {
+    spdlog::set_level(spdlog::level::warn);
+    json out;
+    out["machine"] = {{"nproc", std::thread::hardware_concurrency()}, {"cpu", cpu_model()}};
+    out["seconds_per_case"] = seconds;
+
+    say(json_out, "round trip: bare socket floor, then forcelink");
+    json rt_forcelink = forcelink_round_trip(seconds);
+    json rt_floor = bare_ping_pong(rt_forcelink["request_bytes"], rt_forcelink["reply_bytes"], seconds);
+    out["round_trip"] = {{"floor", rt_floor},
+                         {"forcelink", rt_forcelink},
+                         {"p50_ratio", ratio(rt_forcelink["p50_us"], rt_floor["p50_us"])},
+                         {"p99_ratio", ratio(rt_forcelink["p99_us"], rt_floor["p99_us"])}};
+
+    say(json_out, "peers: ZeroMQ and OpenIGTLink");
+    json zmq = zeromq_ping_pong(rt_forcelink["request_bytes"], rt_forcelink["reply_bytes"], seconds);
+    json igtl = openigtlink_ping_pong(seconds);
+    out["peers"] = {{"zeromq", zmq},
+                    {"openigtlink", igtl},
+                    {"forcelink_vs_zeromq_p50_ratio", ratio(rt_forcelink["p50_us"], zmq["p50_us"])},
+                    {"forcelink_vs_zeromq_p99_ratio", ratio(rt_forcelink["p99_us"], zmq["p99_us"])},
+                    {"forcelink_vs_openigtlink_p50_ratio", ratio(rt_forcelink["p50_us"], igtl["p50_us"])},
+                    {"forcelink_vs_openigtlink_p99_ratio", ratio(rt_forcelink["p99_us"], igtl["p99_us"])}};
+
+    say(json_out, "loop timing: the master and slave loops in a real-time trial, a bare loop beside them");
+    json loops = loop_timing(seconds, [&] { return bare_loop(1000.0, seconds); });
+    const json& bare = loops["bare"];
+    json fifo = loop_timing(seconds, [&] { return bare_loop(1000.0, seconds, 80); }, 80);
+    out["loop_timing_fifo80"] = {{"bare", fifo["bare"]},
+                                 {"master", fifo["master"]},
+                                 {"slave", fifo["slave"]},
+                                 {"priority_applied", fifo["priority_applied"]},
+                                 {"master_p99_ratio", ratio(fifo["master"]["p99_us"], fifo["bare"]["p99_us"])},
+                                 {"slave_p99_ratio", ratio(fifo["slave"]["p99_us"], fifo["bare"]["p99_us"])}};
+    out["loop_timing"] = {{"bare", bare},
+                          {"master", loops["master"]},
+                          {"slave", loops["slave"]},
+                          {"realtime_rtt", loops["realtime_rtt"]},
+                          {"master_p99_ratio", ratio(loops["master"]["p99_us"], bare["p99_us"])},
+                          {"slave_p99_ratio", ratio(loops["slave"]["p99_us"], bare["p99_us"])}};
+
+    say(json_out, "replay throughput: scripted operator in lockstep, over TCP and in process");
+    json replay = replay_throughput(seconds);
+    replay["floor_round_trips_per_s"] = rt_floor["round_trips_per_s"];
+    replay["tcp_ratio"] = ratio(replay["tcp_steps_per_s"], rt_floor["round_trips_per_s"]);
+    out["replay"] = replay;
+
+    say(json_out, "scale: 1, 8, 64, 256 lockstep sessions; 0, 10, 100 observers");
+    json sessions = json::array();
+    for (int n : {1, 8, 64, 256}) sessions.push_back(scale_sessions(n, seconds));
+    json observers = json::array();
+    for (int n : {0, 10, 100}) observers.push_back(scale_observers(n, seconds));
+    out["scale"] = {{"sessions", sessions},
+                    {"observers", observers},
+                    {"observers_10_p99_ratio", ratio(observers[1]["p99_us"], observers[0]["p99_us"])},
+                    {"observers_100_p99_ratio", ratio(observers[2]["p99_us"], observers[0]["p99_us"])},
+                    {"observers_10_one_way_p99_ratio", ratio(observers[1]["feedback_one_way"]["p99_us"],
+                                                             observers[0]["feedback_one_way"]["p99_us"])}};
+
+    say(json_out, soak ? "soak: a 10-minute real-time session" : "footprint: a real-time session of both daemons");
+    out["footprint"] = footprint(build_dir, source_dir + "/configs/master-soak.yaml", footprint_seconds);
+
+    if (json_out) {
+      std::printf("%s\n", out.dump(2).c_str());
+      return 0;
+    }
+    const auto& r = out["round_trip"];
+    std::printf("machine: %d cores, %s\n\n", out["machine"]["nproc"].get<int>(), out["machine"]["cpu"].get<std::string>().c_str());
+    std::printf("%-44s %10s %10s %10s %10s\n", "round trip (us)", "p50", "p99", "p99.9", "max");
+    auto row = [](const char* name, const json& j) {
+      std::printf("%-44s %10.1f %10.1f %10.1f %10.1f\n", name, j["p50_us"].get<double>(), j["p99_us"].get<double>(),
+                  j["p999_us"].get<double>(), j["max_us"].get<double>());
+    };
+    row("bare socket ping-pong (floor)", r["floor"]);
+    row("forcelink lockstep (demand -> step -> feedback)", r["forcelink"]);
+    row("ZeroMQ PAIR, same sizes", out["peers"]["zeromq"]);
+    row("OpenIGTLink TRANSFORM, 106 bytes each way", out["peers"]["openigtlink"]);
+    std::printf("forcelink / floor: p50 %.2fx, p99 %.2fx (targets 1.25x, 1.5x)\n\n", r["p50_ratio"].get<double>(),
+                r["p99_ratio"].get<double>());
+    const auto& l = out["loop_timing"];
+    std::printf("%-44s %10s %10s %10s %10s\n", "1 kHz loop lateness (us)", "p50", "p99", "p99.9", "max");
+    row("bare clock_nanosleep loop", l["bare"]);
+    row("forcelink-master loop", l["master"]);
+    row("forcelink-slave loop", l["slave"]);
+    std::printf("p99 / bare: master %.2fx, slave %.2fx (target 1.2x)\n", l["master_p99_ratio"].get<double>(),
+                l["slave_p99_ratio"].get<double>());
+    const auto& ff = out["loop_timing_fifo80"];
+    row("with SCHED_FIFO 80: bare loop", ff["bare"]);
+    row("with SCHED_FIFO 80: forcelink-master loop", ff["master"]);
+    row("with SCHED_FIFO 80: forcelink-slave loop", ff["slave"]);
+    std::printf("p99 / bare at SCHED_FIFO 80%s: master %.2fx, slave %.2fx\n\n",
+                ff["priority_applied"].get<bool>() ? "" : " (REFUSED by the system)", ff["master_p99_ratio"].get<double>(),
+                ff["slave_p99_ratio"].get<double>());
+    std::printf("replay: %.0f steps/s over TCP (%.2fx the floor's %.0f round trips/s, target 0.8x); %.0f steps/s in "
+                "process (target 2e6)\n\n",
+                replay["tcp_steps_per_s"].get<double>(), replay["tcp_ratio"].get<double>(),
+                replay["floor_round_trips_per_s"].get<double>(), replay["in_process_steps_per_s"].get<double>());
+    std::printf("%-12s %14s %18s %16s\n", "sessions", "steps/s", "p99 median (us)", "p99 max (us)");
+    for (const auto& s : out["scale"]["sessions"])
+      std::printf("%-12d %14.0f %18.1f %16.1f\n", s["sessions"].get<int>(), s["steps_per_s"].get<double>(),
+                  s["session_p99_us_median"].get<double>(), s["session_p99_us_max"].get<double>());
+    std::printf("\n%-12s %14s %14s %22s\n", "observers", "ctl RTT p50", "ctl RTT p99", "feedback one-way p99");
+    for (const auto& o : out["scale"]["observers"])
+      std::printf("%-12d %14.1f %14.1f %22.1f\n", o["observers"].get<int>(), o["p50_us"].get<double>(),
+                  o["p99_us"].get<double>(), o["feedback_one_way"]["p99_us"].get<double>());
+    std::printf("p99 with 10 observers / none: %.2fx (target <= 1.1x); with 100: %.2fx\n\n",
+                out["scale"]["observers_10_p99_ratio"].get<double>(), out["scale"]["observers_100_p99_ratio"].get<double>());
+    const auto& f = out["footprint"];
+    std::printf("footprint over %.0f s: peak RSS slave %.1f MB, master %.1f MB (target 20 MB); slave RSS %.1f -> %.1f MB, "
+                "fds %d -> %d\n",
+                f["seconds"].get<double>(), f["slave_peak_rss_mb"].get<double>(), f["master_peak_rss_mb"].get<double>(),
+                f["slave_rss_mb_start"].get<double>(), f["slave_rss_mb_end"].get<double>(), f["slave_fds_start"].get<int>(),
+                f["slave_fds_end"].get<int>());
+    return 0;
+  });
+}
