@@ -11,6 +11,10 @@ Recording read_recording(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw DataError(path + ": cannot open recording");
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  return parse_recording(text, path);
+}
+
+Recording parse_recording(std::string_view text, const std::string& path) {
   Recording rec;
   std::size_t pos = 0;
   int line_no = 0;

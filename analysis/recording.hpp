@@ -14,5 +14,7 @@ struct Recording {
 };
 
 Recording read_recording(const std::string& path);
+/// The same, from the file's text; `name` is what errors call it.
+Recording parse_recording(std::string_view text, const std::string& name);
 
 }  // namespace forcelink::analysis

@@ -1,6 +1,7 @@
 #include "common/config_loader.hpp"
 
 #include <algorithm>
+#include <fstream>
 #include <cmath>
 #include <sstream>
 
@@ -12,6 +13,12 @@ std::string located(const std::string& file, int line0, std::string_view key, co
   if (!key.empty()) s << "key '" << key << "': ";
   s << what;
   return s.str();
+}
+
+std::string read_config_text(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  if (!std::filesystem::is_regular_file(path) || !in) throw ConfigError(path.string() + ": cannot open configuration file");
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
 YamlLoader::YamlLoader(YAML::Node node, std::shared_ptr<const std::string> file, std::string prefix)

@@ -81,14 +81,14 @@ class YamlLoader {
 /// "FILE:LINE: key 'k': what" — the one shape of every configuration error.
 std::string located(const std::string& file, int line0, std::string_view key, const std::string& what);
 
-/// Loads `path` into a default-constructed T. Throws ConfigError.
+/// Parses YAML text into a default-constructed T; `name` is the file name errors give (relative paths in
+/// the text are taken relative to its folder). Throws ConfigError.
 template <class T>
-T load_file(const std::filesystem::path& path) {
+T load_string(const std::string& text, const std::string& name) {
   YAML::Node root;
-  auto file = std::make_shared<const std::string>(path.string());
-  if (!std::filesystem::is_regular_file(path)) throw ConfigError(*file + ": cannot open configuration file");
+  auto file = std::make_shared<const std::string>(name);
   try {
-    root = YAML::LoadFile(path.string());
+    root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     throw ConfigError(located(*file, e.mark.line, "", "not valid YAML: " + e.msg));
   }
@@ -99,6 +99,15 @@ T load_file(const std::filesystem::path& path) {
   value.visit(loader);
   loader.reject_unknown_keys();
   return value;
+}
+
+/// The text of a configuration file; throws ConfigError if it cannot be read.
+std::string read_config_text(const std::filesystem::path& path);
+
+/// Loads `path` into a default-constructed T. Throws ConfigError.
+template <class T>
+T load_file(const std::filesystem::path& path) {
+  return load_string<T>(read_config_text(path), path.string());
 }
 
 /// Loads `path` when it is non-empty, else returns T's defaults.

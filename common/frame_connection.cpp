@@ -11,7 +11,7 @@ FrameConnection::FrameConnection(tcp::socket socket) : socket_(std::move(socket)
   socket_.set_option(tcp::no_delay(true), ec);  // one small frame per tick: never wait for Nagle
   const auto ep = socket_.remote_endpoint(ec);
   peer_ = ec ? std::string("?") : ep.address().to_string() + ":" + std::to_string(ep.port());
-  last_receive_ns_ = monotonic_ns();
+  last_frame_ns_ = monotonic_ns();
 }
 
 void FrameConnection::start(Handlers handlers) {
@@ -33,7 +33,6 @@ void FrameConnection::on_read(const boost::system::error_code& ec, std::size_t n
     close(ec == asio::error::eof ? "peer closed the connection" : "read failed: " + ec.message());
     return;
   }
-  last_receive_ns_ = monotonic_ns();
   std::span<const std::uint8_t> in(read_buf_.data(), n);
   while (!in.empty() && !closed_ && !closing_) {
     in = in.subspan(decoder_.feed(in));
@@ -43,6 +42,7 @@ void FrameConnection::on_read(const boost::system::error_code& ec, std::size_t n
       return;
     }
     if (decoder_.status() != protocol::FrameDecoder::Status::kFrameReady) break;
+    last_frame_ns_ = monotonic_ns();
     protocol::DecodeResult r = protocol::decode(decoder_.header(), decoder_.payload());
     const protocol::FrameHeader header = decoder_.header();
     decoder_.next();

@@ -46,7 +46,8 @@ class FrameConnection : public std::enable_shared_from_this<FrameConnection> {
   void close_after_flush(const std::string& why);
 
   [[nodiscard]] bool is_open() const { return !closed_; }
-  [[nodiscard]] std::uint64_t last_receive_ns() const { return last_receive_ns_; }
+  /// [ns] when the last *complete* frame arrived: a peer trickling bytes that never make a frame stays idle.
+  [[nodiscard]] std::uint64_t last_frame_ns() const { return last_frame_ns_; }
   [[nodiscard]] std::uint64_t replaced_frames() const { return replaced_; }
   [[nodiscard]] std::string peer() const { return peer_; }
   tcp::socket& socket() { return socket_; }
@@ -71,7 +72,7 @@ class FrameConnection : public std::enable_shared_from_this<FrameConnection> {
   bool writing_ = false;
 
   std::uint32_t next_sequence_ = 0;
-  std::uint64_t last_receive_ns_ = 0;
+  std::uint64_t last_frame_ns_ = 0;
   std::uint64_t replaced_ = 0;
   bool closing_ = false;
   bool closed_ = false;

@@ -35,6 +35,12 @@ RowParse parse_trial_row(std::string_view line, TrialRow& out) {
     ++p;
   }
   if (p != end && !(p + 1 == end && *p == '\r')) return RowParse::kBad;
+  // The flag columns are 0 or 1 and the engagement 0, 1 or 2: anything else is not a forcelink row.
+  auto flag = [&](int column) { return v[column] == 0.0 || v[column] == 1.0; };
+  const double engagement = v[kTrialCsvColumns - 3];
+  if (!flag(22) || !flag(kTrialCsvColumns - 2) || !flag(kTrialCsvColumns - 1) ||
+      !(engagement == 0.0 || engagement == 1.0 || engagement == 2.0))
+    return RowParse::kBad;
   int i = 0;
   auto vec = [&](std::array<double, 3>& a) {
     for (double& x : a) x = v[i++];

@@ -9,15 +9,6 @@ double TorqueProfile::at(double t) const {
   return amplitude_nm;
 }
 
-RotaryArmParams master_arm_defaults() {
-  RotaryArmParams p;
-  p.inertia_kgm2 = 837.218e-6;   // m_m, Table 1
-  p.friction_nms = 60.9408e-6;   // B_m, Table 1
-  p.wall_stiffness_nmprad = 0.0;
-  p.wall_damping_nms = 0.0;
-  return p;
-}
-
 ArmDevice::ArmDevice(const RotaryArmParams& arm, const TorqueProfile& profile, const DeviceLimits& limits)
     : arm_(arm), profile_(profile), limits_(limits) {}
 

@@ -33,7 +33,7 @@ void Session::arm_idle_timer() {
   timer_.expires_after(std::chrono::nanoseconds(idle_ns / 4 + 1));
   timer_.async_wait([self = shared_from_this(), idle_ns](const boost::system::error_code& ec) {
     if (ec || !self->conn_->is_open()) return;
-    if (monotonic_ns() - self->conn_->last_receive_ns() > idle_ns) {
+    if (monotonic_ns() - self->conn_->last_frame_ns() > idle_ns) {
       spdlog::warn("session {} ('{}'): silent for {} s, closing", self->id_, self->name_,
                    self->server_.config().idle_timeout_s);
       self->conn_->send(Bye{"idle timeout"});
@@ -135,6 +135,9 @@ void Session::on_protocol_error(ProtocolError e, const std::string& detail, cons
                   incompatible_version_reason({kVersionMajor, kVersionMinor}, h.version));
   spdlog::warn("session {} ('{}') from {}: protocol error: {}; closing this session", id_, name_, conn_->peer(),
                detail);
+  // The stream from the peer has lost its framing; ours has not: say why before closing.
+  conn_->send(Bye{"protocol error: " + detail});
+  conn_->close_after_flush("protocol error: " + detail);
 }
 
 void Session::refuse(RejectCode code, const std::string& reason) {

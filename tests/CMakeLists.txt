@@ -15,7 +15,8 @@ target_link_libraries(protocol_tests PRIVATE forcelink_protocol)
 forcelink_test(common_tests common/config_test.cpp common/latest_value_test.cpp common/histogram_test.cpp)
 target_link_libraries(common_tests PRIVATE forcelink_common)
 
-forcelink_test(slave_tests slave/scalpel_skin_test.cpp slave/arm1dof_test.cpp slave/server_test.cpp)
+forcelink_test(slave_tests slave/scalpel_skin_test.cpp slave/arm1dof_test.cpp slave/server_test.cpp
+               slave/bad_input_test.cpp)
 target_link_libraries(slave_tests PRIVATE forcelink_slave)
 target_include_directories(slave_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 
@@ -48,3 +49,8 @@ forcelink_test(no_allocation_tests common/no_allocation_test.cpp)
 target_link_libraries(no_allocation_tests PRIVATE forcelink_master forcelink_slave)
 # GCC 12 pairs the replaced operators with their inlined callers and warns falsely: both sides are ours.
 target_compile_options(no_allocation_tests PRIVATE -Wno-mismatched-new-delete)
+
+# A smoke run of the benchmark harness: it must produce valid JSON with every figure and its ratio. Not a
+# measurement — no timing is asserted here (benchmarks are not tests).
+add_test(NAME Bench.QuickRunProducesEveryFigure
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/bench_smoke_test.sh ${PROJECT_BINARY_DIR})

@@ -1,8 +1,19 @@
-# libFuzzer targets (clang only): ./scripts/fuzz builds them in build-fuzz/ and runs them.
-foreach(target frame_decoder)
-  add_executable(fuzz_${target} fuzz_${target}.cpp)
-  target_link_libraries(fuzz_${target} PRIVATE forcelink_protocol)
-  target_compile_options(fuzz_${target} PRIVATE -fsanitize=fuzzer,address,undefined)
-  target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer,address,undefined)
-endforeach()
+# libFuzzer targets (clang only): ./scripts/fuzz builds them in build-fuzz/ and runs each with its corpus.
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(Boost 1.74 REQUIRED)
+set(FUZZ_FLAGS -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined)
 target_compile_options(forcelink_protocol PRIVATE -fsanitize=fuzzer-no-link,address,undefined)
+
+function(forcelink_fuzz name)
+  add_executable(fuzz_${name} fuzz_${name}.cpp ${ARGN})
+  target_include_directories(fuzz_${name} PRIVATE ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/generated)
+  target_link_libraries(fuzz_${name} PRIVATE forcelink_protocol Eigen3::Eigen yaml-cpp Boost::headers)
+  target_compile_options(fuzz_${name} PRIVATE ${FUZZ_FLAGS})
+  target_link_options(fuzz_${name} PRIVATE ${FUZZ_FLAGS})
+endfunction()
+
+forcelink_fuzz(frame_decoder)
+forcelink_fuzz(message_decode)
+forcelink_fuzz(config_loader ${PROJECT_SOURCE_DIR}/common/config_loader.cpp ${PROJECT_SOURCE_DIR}/common/config_schema.cpp)
+forcelink_fuzz(recording ${PROJECT_SOURCE_DIR}/analysis/recording.cpp ${PROJECT_SOURCE_DIR}/common/trial_row.cpp)

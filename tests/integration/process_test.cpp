@@ -6,6 +6,8 @@
 
 #include "analysis/recording.hpp"
 #include "common/child_process.hpp"
+#include "common/frame_socket.hpp"
+#include "common/handshake.hpp"
 
 namespace forcelink {
 namespace {
@@ -30,6 +32,7 @@ struct Daemons {
         temp_file("slave_" + std::to_string(port) + ".log"));
     ASSERT_TRUE(wait_for_port(port, 5s)) << slave->log();
   }
+  [[nodiscard]] pid_t slave_pid() const { return slave->pid(); }
   std::unique_ptr<Process> start_master(const std::string& record, double duration_s) {
     return std::make_unique<Process>(std::vector<std::string>{binary("master/forcelink-master"), "--slave", address,
                                                               "--record", record, "--duration",
@@ -148,6 +151,103 @@ TEST(Processes, ABadConfigExitsWithStatus2NamingTheKey) {
   Process p({binary("slave/forcelink-slave"), "--config", cfg}, temp_file("bad.log"));
   EXPECT_EQ(p.wait(5s), 2);
   EXPECT_NE(p.log().find(":2: key 'watchdog_ms'"), std::string::npos) << p.log();
+}
+
+}  // namespace
+}  // namespace forcelink
+
+namespace forcelink {
+namespace {
+
+std::string proc_status(pid_t pid, const std::string& key) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/status");
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind(key + ":", 0) == 0) return line.substr(key.size() + 1);
+  return "";
+}
+long proc_number(pid_t pid, const std::string& key) { return std::stol(proc_status(pid, key)); }
+std::size_t open_fds(pid_t pid) {
+  std::size_t n = 0;
+  for ([[maybe_unused]] auto& e : std::filesystem::directory_iterator("/proc/" + std::to_string(pid) + "/fd")) ++n;
+  return n;
+}
+
+TEST(Processes, SlaveZeroesTheDemandWhenTheMasterIsKilledAndAcceptsAnother) {
+  Daemons d;
+  d.start_slave();
+  auto master = d.start_master(temp_file("killed_master.csv"), 30);
+  std::this_thread::sleep_for(1500ms);
+  // An observer watches the slave's feedback while the master dies.
+  FrameSocket watcher({boost::asio::ip::make_address("127.0.0.1"), d.port}, 2000ms);
+  watcher.send(make_hello(protocol::Role::kObserver, protocol::Mode::kRealtime, 0, "watcher"));
+  master->signal(SIGKILL);
+  master->wait(5s);
+  const auto killed = std::chrono::steady_clock::now();
+  bool zeroed = false;
+  while (!zeroed && std::chrono::steady_clock::now() - killed < 2s)
+    if (auto m = watcher.receive(100ms))
+      if (auto* fb = std::get_if<protocol::EnvFeedback>(&m->message)) zeroed = fb->demand_zeroed;
+  EXPECT_TRUE(zeroed) << "the slave kept applying a dead master's demand";
+  // The controller slot is free again.
+  FrameSocket next({boost::asio::ip::make_address("127.0.0.1"), d.port}, 2000ms);
+  next.send(make_hello(protocol::Role::kController, protocol::Mode::kLockstep, 0, "next"));
+  auto reply = next.receive(2000ms);
+  ASSERT_TRUE(reply.has_value());
+  EXPECT_NO_THROW(accept_welcome(reply->message));
+}
+
+TEST(Processes, ASlowObserverNeitherDelaysTheControllerNorGrowsTheSlave) {
+  Daemons d;
+  d.start_slave();
+  // An observer that never reads a byte.
+  FrameSocket lazy({boost::asio::ip::make_address("127.0.0.1"), d.port}, 2000ms);
+  lazy.send(make_hello(protocol::Role::kObserver, protocol::Mode::kRealtime, 0, "never-reads"));
+  std::this_thread::sleep_for(500ms);
+  const long rss_before = proc_number(d.slave_pid(), "VmRSS");
+  const std::string csv = temp_file("slow_observer.csv");
+  auto master = d.start_master(csv, 4);
+  ASSERT_EQ(master->wait(15s), 0) << master->log();
+  const long rss_after = proc_number(d.slave_pid(), "VmRSS");
+  const auto rec = analysis::read_recording(csv);
+  std::size_t healthy = 0;
+  for (const auto& r : rec.rows) healthy += r.link_ok;
+  // The controller's link stayed healthy throughout (allow start-up), and the slave did not queue frames for
+  // the observer: its memory grew by less than 1 MB over 4000 ticks of 129-byte feedback (0.5 MB unbounded).
+  EXPECT_GT(healthy, rec.rows.size() * 95 / 100);
+  EXPECT_LT(rss_after - rss_before, 1024) << rss_before << " kB -> " << rss_after << " kB";
+}
+
+TEST(Processes, ConnectionChurnLeaksNoFileDescriptorsThreadsOrMemory) {
+  Daemons d;
+  d.start_slave();
+  const pid_t pid = d.slave_pid();
+  auto cycle = [&](int i) {
+    FrameSocket s({boost::asio::ip::make_address("127.0.0.1"), d.port}, 2000ms);
+    s.send(make_hello(protocol::Role::kController, protocol::Mode::kLockstep, 0, "churn-" + std::to_string(i)));
+    auto reply = s.receive(2000ms);
+    ASSERT_TRUE(reply.has_value());
+    accept_welcome(reply->message);
+    s.send(protocol::Bye{"churn"});
+  };
+  for (int i = 0; i < 50; ++i) cycle(i);  // warm-up: allocator pools, lazily created state
+  std::this_thread::sleep_for(200ms);
+  const std::size_t fds = open_fds(pid);
+  const long threads = proc_number(pid, "Threads"), rss = proc_number(pid, "VmRSS");
+  for (int i = 0; i < 1000; ++i) cycle(i);
+  std::this_thread::sleep_for(300ms);  // let the slave close its ends
+  EXPECT_EQ(open_fds(pid), fds);
+  EXPECT_EQ(proc_number(pid, "Threads"), threads);
+  EXPECT_LT(proc_number(pid, "VmRSS") - rss, 512) << "kB after 1000 cycles";
+}
+
+TEST(Processes, AFullDiskStopsTheRecordingAndNothingElse) {
+  Daemons d;
+  d.start_slave();
+  auto master = d.start_master("/dev/full", 2);  // every write fails with ENOSPC
+  EXPECT_EQ(master->wait(15s), 1);               // the master says the recording failed ...
+  const auto log = master->log();
+  EXPECT_NE(log.find("recording to /dev/full stopped"), std::string::npos) << log;
+  EXPECT_NE(log.find("trial: time limit after 2.00 s"), std::string::npos) << log;  // ... after a whole trial
 }
 
 }  // namespace

@@ -1,0 +1,14 @@
+# forcelink-slave: the 1-DOF slave arm of seed 001 (Table 1) against a wall.
+# Demands and feedback carry the joint torque [N*m], angle [rad] and rate [rad/s] in their x components.
+listen: "127.0.0.1:7700"
+rate_hz: 1000
+watchdog_ms: 25
+max_demand: 1.0          # [N*m]
+environment:
+  model: arm1dof
+  arm1dof:
+    inertia_kgm2: 2.584e-6        # m_e (Table 1)
+    friction_nms: 60.9408e-6      # B_e (Table 1, printed as N.m/rad; a viscous coefficient is N*m*s/rad)
+    wall_stiffness_nmprad: 3.5    # K_e (Table 1)
+    wall_damping_nms: 1.8e-3      # not in Table 1: damping ratio ~0.3 against K_e and m_e
+    wall_angle_rad: 0.3

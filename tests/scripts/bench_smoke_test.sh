@@ -1,0 +1,18 @@
+#!/usr/bin/env bash
+set -euo pipefail
+"$1/bench/forcelink-bench" --quick --json | /usr/bin/python3 -c '
+import json, sys
+j = json.load(sys.stdin)
+need = ["round_trip.p50_ratio", "round_trip.p99_ratio", "peers.forcelink_vs_zeromq_p50_ratio",
+        "peers.forcelink_vs_openigtlink_p50_ratio", "loop_timing.master_p99_ratio", "loop_timing.slave_p99_ratio",
+        "replay.tcp_ratio", "replay.in_process_steps_per_s", "scale.observers_10_p99_ratio",
+        "footprint.slave_peak_rss_mb", "footprint.master_peak_rss_mb"]
+for key in need:
+    v = j
+    for part in key.split("."):
+        v = v[part]
+    assert isinstance(v, (int, float)) and v > 0, key
+assert len(j["scale"]["sessions"]) == 4
+print("every figure present")
+'
+"$1/bench/forcelink-micro" --benchmark_min_time=0.01 >/dev/null
