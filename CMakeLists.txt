@@ -10,14 +10,19 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 
 option(FORCELINK_FUZZ "Build only the libFuzzer targets (needs clang)" OFF)
-option(FORCELINK_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+set(FORCELINK_SANITIZE "" CACHE STRING "Sanitizers: empty, 'address' (ASan + UBSan) or 'thread' (TSan)")
 
 # Warnings are errors on the project's own code only (never on third-party headers, included as SYSTEM).
 add_library(forcelink_warnings INTERFACE)
 target_compile_options(forcelink_warnings INTERFACE -Wall -Wextra -Werror -Wno-missing-field-initializers)
-if(FORCELINK_SANITIZE)
+if(FORCELINK_SANITIZE STREQUAL "address")
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
+elseif(FORCELINK_SANITIZE STREQUAL "thread")
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
+elseif(FORCELINK_SANITIZE)
+  message(FATAL_ERROR "FORCELINK_SANITIZE must be empty, 'address' or 'thread', not '${FORCELINK_SANITIZE}'")
 endif()
 
 configure_file(common/version_info.hpp.in ${PROJECT_BINARY_DIR}/generated/common/version_info.hpp @ONLY)

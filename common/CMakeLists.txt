@@ -9,6 +9,7 @@ add_library(forcelink_common
   frame_socket.cpp
   handshake.cpp
   latency_histogram.cpp
+  loop_wakeup.cpp
   task.cpp
   trial_row.cpp)
 target_include_directories(forcelink_common PUBLIC ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/generated)

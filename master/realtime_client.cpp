@@ -1,8 +1,5 @@
 #include "master/realtime_client.hpp"
 
-#include <sys/eventfd.h>
-#include <unistd.h>
-
 #include <spdlog/spdlog.h>
 
 #include "common/clock.hpp"
@@ -21,18 +18,18 @@ RealtimeClient::RealtimeClient(const asio::ip::tcp::endpoint& slave, std::string
       rate_hz_(rate_hz),
       reconnect_max_s_(reconnect_max_s),
       timer_(io_),
-      event_fd_(eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC)),
-      event_(io_) {
-  if (event_fd_ < 0) throw Error("eventfd failed");
-  event_.assign(event_fd_);
-}
+      wakeup_(io_) {}
 
 RealtimeClient::~RealtimeClient() { stop("client destroyed"); }
 
 void RealtimeClient::start() {
   asio::post(io_, [this] {
     connect();
-    wait_for_demand();
+    wakeup_.wait([this] {
+      bool fresh = false;
+      const ForceDemand& d = demand_box_.read(&fresh);
+      if (fresh && conn_ && welcomed_ && conn_->is_open()) conn_->send_latest(d);
+    });
   });
   thread_ = std::thread([this] { io_.run(); });
 }
@@ -42,8 +39,7 @@ void RealtimeClient::stop(const std::string& reason) {
   asio::post(io_, [this, reason] {
     stopping_ = true;
     timer_.cancel();
-    boost::system::error_code ec;
-    event_.close(ec);
+    wakeup_.close();
     if (conn_) {
       conn_->send(Bye{reason});
       conn_->close_after_flush(reason);
@@ -89,8 +85,7 @@ void RealtimeClient::set_fatal(const std::string& why) {
 
 void RealtimeClient::send(const ForceDemand& demand) noexcept {
   demand_box_.publish(demand);
-  const std::uint64_t one = 1;
-  [[maybe_unused]] const ssize_t n = ::write(event_fd_, &one, sizeof one);
+  wakeup_.notify();
 }
 
 void RealtimeClient::connect() {
@@ -176,18 +171,6 @@ void RealtimeClient::on_closed(const std::string& why) {
   if (stopping_) return;
   spdlog::warn("link to the slave lost ({}); reconnecting", why);
   schedule_reconnect();
-}
-
-void RealtimeClient::wait_for_demand() {
-  event_.async_wait(asio::posix::stream_descriptor::wait_read, [this](const boost::system::error_code& ec) {
-    if (ec) return;
-    std::uint64_t count = 0;
-    [[maybe_unused]] const ssize_t n = ::read(event_fd_, &count, sizeof count);
-    bool fresh = false;
-    const ForceDemand& d = demand_box_.read(&fresh);
-    if (fresh && conn_ && welcomed_ && conn_->is_open()) conn_->send_latest(d);
-    wait_for_demand();
-  });
 }
 
 }  // namespace forcelink::master

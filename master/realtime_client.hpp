@@ -16,6 +16,7 @@
 
 #include "common/frame_connection.hpp"
 #include "common/latest_value.hpp"
+#include "common/loop_wakeup.hpp"
 #include "protocol/messages.hpp"
 
 namespace forcelink::master {
@@ -50,7 +51,6 @@ class RealtimeClient {
   void schedule_reconnect();
   void on_message(protocol::Message&& m);
   void on_closed(const std::string& why);
-  void wait_for_demand();
   void set_fatal(const std::string& why);
 
   boost::asio::io_context io_;
@@ -66,8 +66,7 @@ class RealtimeClient {
 
   LatestValue<protocol::ForceDemand> demand_box_;
   LatestValue<Feedback> feedback_box_;
-  int event_fd_ = -1;
-  boost::asio::posix::stream_descriptor event_;
+  LoopWakeup wakeup_;
   std::atomic<std::uint64_t> reconnects_{0};
 
   mutable std::mutex mutex_;  // guards the fields below, which only start-up and reports read

@@ -1,8 +1,5 @@
 #include "slave/realtime_engine.hpp"
 
-#include <sys/eventfd.h>
-#include <unistd.h>
-
 #include "common/clock.hpp"
 #include "common/error.hpp"
 
@@ -19,25 +16,24 @@ RealtimeEngine::RealtimeEngine(asio::io_context& io, const SlaveConfig& config, 
       period_ns_(period_ns_of(config.rate_hz)),
       watchdog_ns_(static_cast<std::uint64_t>(config.watchdog_ms * 1e6)),
       on_feedback_(std::move(on_feedback)),
-      event_fd_(eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC)),
-      event_(io),
+      wakeup_(io),
       loop_(config.rate_hz, [this](std::uint64_t, double period_s) { return tick(period_s); },
-            config.realtime_priority) {
-  if (event_fd_ < 0) throw Error("eventfd failed");
-  event_.assign(event_fd_);
-}
+            config.realtime_priority) {}
 
 RealtimeEngine::~RealtimeEngine() { stop(); }
 
 void RealtimeEngine::start() {
-  wait_for_feedback();
+  wakeup_.wait([this] {
+    bool fresh = false;
+    const protocol::EnvFeedback& fb = feedback_box_.read(&fresh);
+    if (fresh) on_feedback_(fb);
+  });
   loop_.start();
 }
 
 void RealtimeEngine::stop() {
   loop_.stop();
-  boost::system::error_code ec;
-  event_.close(ec);
+  wakeup_.close();
 }
 
 void RealtimeEngine::set_demand(const protocol::ForceDemand& demand, std::uint32_t sequence,
@@ -57,22 +53,9 @@ TickResult RealtimeEngine::tick(double period_s) noexcept {
   const protocol::EnvFeedback fb = core_.step(d.demand, zeroed, d.sequence, d.timestamp_ns, period_s);
   if (publishing_.load(std::memory_order_acquire)) {
     feedback_box_.publish(fb);
-    const std::uint64_t one = 1;
-    [[maybe_unused]] const ssize_t n = ::write(event_fd_, &one, sizeof one);
+    wakeup_.notify();
   }
   return TickResult::kContinue;
-}
-
-void RealtimeEngine::wait_for_feedback() {
-  event_.async_wait(asio::posix::stream_descriptor::wait_read, [this](const boost::system::error_code& ec) {
-    if (ec) return;
-    std::uint64_t count = 0;
-    [[maybe_unused]] const ssize_t n = ::read(event_fd_, &count, sizeof count);
-    bool fresh = false;
-    const protocol::EnvFeedback& fb = feedback_box_.read(&fresh);
-    if (fresh) on_feedback_(fb);
-    wait_for_feedback();
-  });
 }
 
 }  // namespace forcelink::slave

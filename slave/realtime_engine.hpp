@@ -1,7 +1,7 @@
 #pragma once
 // The slave's real-time side: its own thread stepping the shared environment at a fixed rate, the latest
-// demand in and the latest feedback out through lock-free mailboxes. The network thread is woken for each
-// new feedback through an eventfd (a write(2) from the loop: no lock, no allocation, no handler post).
+// demand in and the latest feedback out through lock-free mailboxes; the network thread is woken for each new
+// feedback through a LoopWakeup.
 #include <atomic>
 #include <cstdint>
 #include <functional>
@@ -11,6 +11,7 @@
 
 #include "common/fixed_rate_loop.hpp"
 #include "common/latest_value.hpp"
+#include "common/loop_wakeup.hpp"
 #include "protocol/messages.hpp"
 #include "slave/slave_config.hpp"
 #include "slave/slave_core.hpp"
@@ -52,7 +53,6 @@ class RealtimeEngine {
   };
 
   TickResult tick(double period_s) noexcept;
-  void wait_for_feedback();
 
   SlaveCore core_;
   std::uint64_t period_ns_;
@@ -60,8 +60,7 @@ class RealtimeEngine {
   FeedbackHandler on_feedback_;
   LatestValue<DemandSample> demand_box_;
   LatestValue<protocol::EnvFeedback> feedback_box_;
-  int event_fd_ = -1;
-  boost::asio::posix::stream_descriptor event_;
+  LoopWakeup wakeup_;
   std::atomic<bool> publishing_{true};
   std::atomic<std::uint64_t> trips_{0};
   bool was_zeroed_ = true;  // loop thread only

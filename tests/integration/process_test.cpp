@@ -41,6 +41,21 @@ struct Daemons {
   }
 };
 
+/// The first row, after the first second, without a healthy link (0: none).
+std::size_t first_outage(const analysis::Recording& rec) {
+  for (std::size_t i = 1000; i < rec.rows.size(); ++i)
+    if (!rec.rows[i].link_ok) return i;
+  return 0;
+}
+
+/// [s] from the last row whose feedback was fresh (the slave's position changed) to row `lost`.
+double silence_before(const analysis::Recording& rec, std::size_t lost) {
+  std::size_t last_change = lost - 1;
+  while (last_change > 0 && rec.rows[last_change].slave_position_m == rec.rows[last_change - 1].slave_position_m)
+    --last_change;
+  return rec.rows[lost].t_s - rec.rows[last_change].t_s;
+}
+
 TEST(Processes, RecordingIsCompleteAfterSigterm) {
   Daemons d;
   d.start_slave();
@@ -86,10 +101,7 @@ TEST(Processes, MasterRendersZeroWhenTheSlaveDiesAndResumesOnlyAtRestAfterAResta
   ASSERT_EQ(master->wait(15s), 0) << master->log();
   const auto rec = analysis::read_recording(csv);
 
-  // Find the outage: the first row without a healthy link after the first second.
-  std::size_t lost = 0;
-  for (std::size_t i = 1000; i < rec.rows.size() && !lost; ++i)
-    if (!rec.rows[i].link_ok) lost = i;
+  const std::size_t lost = first_outage(rec);
   ASSERT_GT(lost, 0u) << "the master never noticed the slave dying";
   // Zero force on the operator from that very row on, for as long as the link is down.
   std::size_t back = lost;
@@ -99,10 +111,7 @@ TEST(Processes, MasterRendersZeroWhenTheSlaveDiesAndResumesOnlyAtRestAfterAResta
   }
   ASSERT_LT(back, rec.rows.size()) << "the master never reconnected";
   // The last feedback before the outage changed within watchdog (25 ms) + one tick of the zero.
-  std::size_t last_change = lost - 1;
-  while (last_change > 0 && rec.rows[last_change].slave_position_m == rec.rows[last_change - 1].slave_position_m)
-    --last_change;
-  EXPECT_LE(rec.rows[lost].t_s - rec.rows[last_change].t_s, 0.025 + 0.001 + 1e-9);
+  EXPECT_LE(silence_before(rec, lost), 0.025 + 0.001 + 1e-9);
   // After the reconnect the master aligns first and engages only with the handle at rest (|c·v| < 0.2 N).
   std::size_t enabled = back;
   while (enabled < rec.rows.size() && rec.rows[enabled].engagement != 2) {
@@ -125,15 +134,10 @@ TEST(Processes, MasterRendersZeroWithinTheWatchdogWhenTheSlaveStalls) {
   d.slave->signal(SIGCONT);
   ASSERT_EQ(master->wait(10s), 0) << master->log();
   const auto rec = analysis::read_recording(csv);
-  std::size_t lost = 0;
-  for (std::size_t i = 1000; i < rec.rows.size() && !lost; ++i)
-    if (!rec.rows[i].link_ok) lost = i;
+  const std::size_t lost = first_outage(rec);
   ASSERT_GT(lost, 0u) << "the watchdog never tripped";
   for (double f : rec.rows[lost].operator_force_n) EXPECT_EQ(f, 0.0);
-  std::size_t last_change = lost - 1;
-  while (last_change > 0 && rec.rows[last_change].slave_position_m == rec.rows[last_change - 1].slave_position_m)
-    --last_change;
-  const double silent = rec.rows[lost].t_s - rec.rows[last_change].t_s;
+  const double silent = silence_before(rec, lost);
   EXPECT_LE(silent, 0.025 + 0.001 + 1e-9);
   EXPECT_GE(silent, 0.020);  // and not before the watchdog's time (give or take the feedback's phase)
 }
