@@ -15,6 +15,11 @@ set(FORCELINK_SANITIZE "" CACHE STRING "Sanitizers: empty, 'address' (ASan + UBS
 # Warnings are errors on the project's own code only (never on third-party headers, included as SYSTEM).
 add_library(forcelink_warnings INTERFACE)
 target_compile_options(forcelink_warnings INTERFACE -Wall -Wextra -Werror -Wno-missing-field-initializers)
+if(FORCELINK_SANITIZE)
+  # GCC 12's flow analysis under the sanitizers' instrumentation reports impossible sizes in std::vector
+  # (bogus -Wstringop-overflow / -Warray-bounds); the plain build keeps these warnings as errors.
+  target_compile_options(forcelink_warnings INTERFACE -Wno-stringop-overflow -Wno-array-bounds -Wno-maybe-uninitialized)
+endif()
 if(FORCELINK_SANITIZE STREQUAL "address")
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)

@@ -16,11 +16,13 @@ using namespace forcelink;
 
 namespace {
 
-int analyze_recording(const std::string& run, const std::string& task_path, const std::string& series_path, bool json) {
+int analyze_recording(const std::string& run, const std::string& task_path, const std::string& series_path,
+                      bool json) {
   const TaskConfig task = config::load_or_default<TaskConfig>(task_path);
   const analysis::Recording rec = analysis::read_recording(run);
   std::vector<analysis::MeasureSample> series;
-  const analysis::TrialMetrics m = analysis::compute_metrics(rec.rows, task, series_path.empty() ? nullptr : &series);
+  const analysis::TrialMetrics m =
+      analysis::compute_metrics(rec.rows, task, series_path.empty() ? nullptr : &series);
   if (!series_path.empty()) {
     std::FILE* out = std::fopen(series_path.c_str(), "w");
     if (!out) throw DataError(series_path + ": cannot write the series");
@@ -40,29 +42,42 @@ int analyze_recording(const std::string& run, const std::string& task_path, cons
     std::printf("%s\n", j.dump(2).c_str());
   } else {
     std::printf("%s\n%s\n", analysis::table_header().c_str(), analysis::table_row("this run", m).c_str());
-    std::printf("  d to the infinite lines of eq. 10: mean %.2f mm, std %.2f mm; %zu rows after first contact at %.2f s\n",
-                m.mean_d_line_mm, m.std_d_line_mm, m.samples, m.first_contact_s);
+    std::printf(
+        "  d to the infinite lines of eq. 10: mean %.2f mm, std %.2f mm; %zu rows after first contact at "
+        "%.2f s\n",
+        m.mean_d_line_mm, m.std_d_line_mm, m.samples, m.first_contact_s);
     if (!m.touched_skin) std::printf("  the scalpel never touched the skin: nothing to measure\n");
   }
   if (rec.truncated_last_row)
-    std::fprintf(stderr, "forcelink-analyze: note: the last row of %s is cut short (a crashed recording?); ignored\n",
+    std::fprintf(stderr,
+                 "forcelink-analyze: note: the last row of %s is cut short (a crashed recording?); ignored\n",
                  run.c_str());
   return 0;
 }
 
-double degrees(analysis::Complex z) { return std::arg(z) * 180.0 / M_PI; }
+double degrees(analysis::Complex z) {
+  return std::arg(z) * 180.0 / M_PI;
+}
 
 int analyze_twoport(const std::string& config_path, bool json) {
   const auto c = config::load_or_default<analysis::TwoPortConfig>(config_path);
   const auto sweep = analysis::hybrid_sweep(c);
   if (json) {
     nlohmann::json points = nlohmann::json::array();
-    auto polar = [](analysis::Complex z) { return nlohmann::json{{"mag", std::abs(z)}, {"phase_deg", degrees(z)}}; };
+    auto polar = [](analysis::Complex z) {
+      return nlohmann::json{{"mag", std::abs(z)}, {"phase_deg", degrees(z)}};
+    };
     for (const auto& p : sweep)
       points.push_back({{"frequency_hz", p.frequency_hz},
-                        {"h11", polar(p.h11)}, {"h12", polar(p.h12)}, {"h21", polar(p.h21)}, {"h22", polar(p.h22)},
-                        {"printed", {{"h11", polar(p.printed_h11)}, {"h12", polar(p.printed_h12)},
-                                     {"h21", polar(p.printed_h21)}, {"h22", polar(p.printed_h22)}}},
+                        {"h11", polar(p.h11)},
+                        {"h12", polar(p.h12)},
+                        {"h21", polar(p.h21)},
+                        {"h22", polar(p.h22)},
+                        {"printed",
+                         {{"h11", polar(p.printed_h11)},
+                          {"h12", polar(p.printed_h12)},
+                          {"h21", polar(p.printed_h21)},
+                          {"h22", polar(p.printed_h22)}}},
                         {"transmitted_impedance", polar(p.transmitted)},
                         {"environment_impedance", polar(p.environment)},
                         {"llewellyn_eta", p.llewellyn_eta}});
@@ -72,14 +87,16 @@ int analyze_twoport(const std::string& config_path, bool json) {
                             .c_str());
     return 0;
   }
-  std::printf("Hybrid parameters of the 1-DOF teleoperator [F_h; -V_e] = H [V_h; F_e] (ideal: h11 = 0, h12 = 1,\n"
-              "h21 = -1, h22 = 0). Magnitudes in SI (h11: N*m*s/rad, h22: rad/(N*m*s)), phases in degrees.\n\n");
-  std::printf("%10s %11s %7s %9s %7s %9s %7s %11s %7s %9s %8s\n", "f (Hz)", "|h11|", "deg", "|h12|", "deg", "|h21|",
-              "deg", "|h22|", "deg", "|Zt/Ze|", "eta");
+  std::printf(
+      "Hybrid parameters of the 1-DOF teleoperator [F_h; -V_e] = H [V_h; F_e] (ideal: h11 = 0, h12 = 1,\n"
+      "h21 = -1, h22 = 0). Magnitudes in SI (h11: N*m*s/rad, h22: rad/(N*m*s)), phases in degrees.\n\n");
+  std::printf("%10s %11s %7s %9s %7s %9s %7s %11s %7s %9s %8s\n", "f (Hz)", "|h11|", "deg", "|h12|", "deg",
+              "|h21|", "deg", "|h22|", "deg", "|Zt/Ze|", "eta");
   for (const auto& p : sweep)
     std::printf("%10.3g %11.4g %7.1f %9.4f %7.1f %9.4f %7.1f %11.4g %7.1f %9.3g %8.3g\n", p.frequency_hz,
-                std::abs(p.h11), degrees(p.h11), std::abs(p.h12), degrees(p.h12), std::abs(p.h21), degrees(p.h21),
-                std::abs(p.h22), degrees(p.h22), std::abs(p.transmitted) / std::abs(p.environment), p.llewellyn_eta);
+                std::abs(p.h11), degrees(p.h11), std::abs(p.h12), degrees(p.h12), std::abs(p.h21),
+                degrees(p.h21), std::abs(p.h22), degrees(p.h22),
+                std::abs(p.transmitted) / std::abs(p.environment), p.llewellyn_eta);
   // Force transparency: the band where |h12| stays within 3 dB of 1.
   double band = 0;
   for (const auto& p : sweep) {
@@ -88,26 +105,29 @@ int analyze_twoport(const std::string& config_path, bool json) {
   }
   std::printf("\nforce transparency |h12| within 3 dB of 1 up to %.3g Hz\n", band);
   const auto& one = analysis::hybrid_at(c, 2 * M_PI * 1.0);
-  std::printf("seed 001's printed eqs. 4-7 at 1 Hz: |h11| = %.4g, |h12| = %.4g, |h21| = %.4g, |h22| = %.4g\n"
-              "(the derived model gives %.4g, %.4g, %.4g, %.4g: see docs/MODELS.md, \"Two-port\")\n",
-              std::abs(one.printed_h11), std::abs(one.printed_h12), std::abs(one.printed_h21), std::abs(one.printed_h22),
-              std::abs(one.h11), std::abs(one.h12), std::abs(one.h21), std::abs(one.h22));
+  std::printf(
+      "seed 001's printed eqs. 4-7 at 1 Hz: |h11| = %.4g, |h12| = %.4g, |h21| = %.4g, |h22| = %.4g\n"
+      "(the derived model gives %.4g, %.4g, %.4g, %.4g: see docs/MODELS.md, \"Two-port\")\n",
+      std::abs(one.printed_h11), std::abs(one.printed_h12), std::abs(one.printed_h21),
+      std::abs(one.printed_h22), std::abs(one.h11), std::abs(one.h12), std::abs(one.h21), std::abs(one.h22));
   return 0;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"forcelink-analyze: path distance d, depth error x, task time and error count of a recorded\n"
-               "trial (seed 000, Tables 1-3), from the first contact of scalpel and skin on; or, with the twoport\n"
-               "subcommand, the hybrid two-port parameters of seed 001's 1-DOF teleoperator over frequency."};
+  CLI::App app{
+      "forcelink-analyze: path distance d, depth error x, task time and error count of a recorded\n"
+      "trial (seed 000, Tables 1-3), from the first contact of scalpel and skin on; or, with the twoport\n"
+      "subcommand, the hybrid two-port parameters of seed 001's 1-DOF teleoperator over frequency."};
   std::string run, task_path, twoport_config, series_path;
   bool json = false;
   app.add_option("recording", run, "a CSV written by forcelink-master --record");
   app.add_option("-t,--task", task_path, "the task (YAML, configs/tasks/); default: the built-in rectangle");
   app.add_flag("--json", json, "print JSON instead of a table");
   app.add_option("--series", series_path, "also write d, d_line and x per sample to this CSV (for plots)");
-  auto* twoport = app.add_subcommand("twoport", "hybrid parameters h11..h22 of the 1-DOF teleoperator over frequency");
+  auto* twoport =
+      app.add_subcommand("twoport", "hybrid parameters h11..h22 of the 1-DOF teleoperator over frequency");
   twoport->add_option("-c,--config", twoport_config, "the two-port (YAML, e.g. configs/arm1dof.yaml)");
   twoport->add_flag("--json", json, "print JSON instead of a table");
   CLI11_PARSE(app, argc, argv);

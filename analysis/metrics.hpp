@@ -1,7 +1,8 @@
 #pragma once
 // The measures of seed 000's user study (section IV.C–D, Tables 1–3), computed from a recording after the
 // first contact between scalpel and skin.
-//   d: distance of the scalpel's surface position (u2, u3) to the assigned path, minimum over the path's lines.
+//   d: distance of the scalpel's surface position (u2, u3) to the assigned path, minimum over the path's
+//   lines.
 //      Two versions: to the line *segments* (d, the true distance to the path, which the tables use here) and
 //      to the infinite lines of eq. 10 as printed (d_line; it underestimates beyond a corner).
 //   x: |depth − desired depth|, depth = −u1 (negative above the surface).
@@ -24,9 +25,9 @@ struct TrialMetrics {
   double mean_d_mm = 0, std_d_mm = 0;
   double mean_d_line_mm = 0, std_d_line_mm = 0;
   double mean_x_mm = 0, std_x_mm = 0;
-  double time_s = 0;             ///< from first contact to the end of the recording
-  double errors = 0;             ///< a count for one trial; the mean count in a study's averages
-  std::size_t samples = 0;       ///< rows from first contact on
+  double time_s = 0;        ///< from first contact to the end of the recording
+  double errors = 0;        ///< a count for one trial; the mean count in a study's averages
+  std::size_t samples = 0;  ///< rows from first contact on
   bool touched_skin = false;
   double first_contact_s = 0;
   double max_d_mm = 0;

@@ -26,7 +26,8 @@ Recording parse_recording(std::string_view text, const std::string& path) {
     ++line_no;
     if (line_no == 1) {
       if (line != kTrialCsvHeader)
-        throw DataError(path + ":1: not a forcelink recording (the header row does not name the expected columns)");
+        throw DataError(path +
+                        ":1: not a forcelink recording (the header row does not name the expected columns)");
       continue;
     }
     if (line.empty()) continue;

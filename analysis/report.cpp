@@ -5,12 +5,18 @@
 namespace forcelink::analysis {
 
 nlohmann::json to_json(const TrialMetrics& m) {
-  return {{"mean_d_mm", m.mean_d_mm},         {"std_d_mm", m.std_d_mm},
-          {"mean_x_mm", m.mean_x_mm},         {"std_x_mm", m.std_x_mm},
-          {"time_s", m.time_s},               {"errors", m.errors},
-          {"mean_d_line_mm", m.mean_d_line_mm}, {"std_d_line_mm", m.std_d_line_mm},
-          {"max_d_mm", m.max_d_mm},           {"samples", m.samples},
-          {"touched_skin", m.touched_skin},   {"first_contact_s", m.first_contact_s}};
+  return {{"mean_d_mm", m.mean_d_mm},
+          {"std_d_mm", m.std_d_mm},
+          {"mean_x_mm", m.mean_x_mm},
+          {"std_x_mm", m.std_x_mm},
+          {"time_s", m.time_s},
+          {"errors", m.errors},
+          {"mean_d_line_mm", m.mean_d_line_mm},
+          {"std_d_line_mm", m.std_d_line_mm},
+          {"max_d_mm", m.max_d_mm},
+          {"samples", m.samples},
+          {"touched_skin", m.touched_skin},
+          {"first_contact_s", m.first_contact_s}};
 }
 
 std::string table_header() {
@@ -58,9 +64,10 @@ struct Measure {
   const char* label;
   double TrialMetrics::*field;
 };
-constexpr Measure kMeasures[] = {{"mean d (mm)", &TrialMetrics::mean_d_mm}, {"mean x (mm)", &TrialMetrics::mean_x_mm},
-                                 {"std d (mm)", &TrialMetrics::std_d_mm},   {"std x (mm)", &TrialMetrics::std_x_mm},
-                                 {"time (s)", &TrialMetrics::time_s},       {"error", &TrialMetrics::errors}};
+constexpr Measure kMeasures[] = {
+    {"mean d (mm)", &TrialMetrics::mean_d_mm}, {"mean x (mm)", &TrialMetrics::mean_x_mm},
+    {"std d (mm)", &TrialMetrics::std_d_mm},   {"std x (mm)", &TrialMetrics::std_x_mm},
+    {"time (s)", &TrialMetrics::time_s},       {"error", &TrialMetrics::errors}};
 
 std::string printf_string(const char* fmt, auto... args) {
   char buf[512];
@@ -74,10 +81,11 @@ std::string study_tables(const std::vector<ConditionResult>& study) {
   std::string out;
   int number = 1;
   for (const auto& c : study) {
-    out += printf_string("\nTable %d analogue: %s (%zu operators, %d finished)\n", number++, c.condition.name.c_str(),
-                         c.trials.size(), c.finished);
+    out += printf_string("\nTable %d analogue: %s (%zu operators, %d finished)\n", number++,
+                         c.condition.name.c_str(), c.trials.size(), c.finished);
     out += table_header() + "\n";
-    for (const auto& t : c.trials) out += table_row(t.operator_name + (t.finished ? "" : "*"), t.metrics) + "\n";
+    for (const auto& t : c.trials)
+      out += table_row(t.operator_name + (t.finished ? "" : "*"), t.metrics) + "\n";
     out += table_row("Avg.", c.average) + "\n";
   }
   out += "(* did not finish the task within its time limit)\n";

@@ -81,8 +81,8 @@ class SlaveFleet {
           (dir_ / ("slave" + std::to_string(i) + ".log")).string()));
       ports_.push_back(port);
       if (!wait_for_port(port, std::chrono::seconds(5)))
-        throw NetworkError("forcelink-slave for condition '" + study.conditions[i].name + "' did not start: " +
-                           slaves_.back()->log());
+        throw NetworkError("forcelink-slave for condition '" + study.conditions[i].name +
+                           "' did not start: " + slaves_.back()->log());
     }
   }
   ~SlaveFleet() {

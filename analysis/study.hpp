@@ -12,7 +12,7 @@ namespace forcelink::analysis {
 struct StudyTrial {
   std::string operator_name;
   TrialMetrics metrics;
-  bool finished = false;     ///< the operator completed every round before the time limit
+  bool finished = false;  ///< the operator completed every round before the time limit
   std::string ended_by;
 };
 

@@ -15,19 +15,22 @@
 using namespace forcelink;
 
 int main(int argc, char** argv) {
-  CLI::App app{"forcelink-study: a population of scripted operators runs the three-round cutting task once per\n"
-               "condition (velocity-force with B = 0 and B = 2, position-force for comparison), and the analogues of\n"
-               "seed 000's Tables 1-3 are printed. In process by default (seconds); --over-tcp runs the very same\n"
-               "trials against forcelink-slave processes in lockstep over loopback, with identical numbers."};
+  CLI::App app{
+      "forcelink-study: a population of scripted operators runs the three-round cutting task once per\n"
+      "condition (velocity-force with B = 0 and B = 2, position-force for comparison), and the analogues of\n"
+      "seed 000's Tables 1-3 are printed. In process by default (seconds); --over-tcp runs the very same\n"
+      "trials against forcelink-slave processes in lockstep over loopback, with identical numbers."};
   std::string config_path;
   bool json = false, over_tcp = false;
   unsigned threads = 0;
   const auto self = std::filesystem::read_symlink("/proc/self/exe");
   std::string slave_binary = (self.parent_path().parent_path() / "slave" / "forcelink-slave").string();
-  app.add_option("-c,--config", config_path, "the study (YAML, e.g. configs/study/paper-tables.yaml)")->required();
+  app.add_option("-c,--config", config_path, "the study (YAML, e.g. configs/study/paper-tables.yaml)")
+      ->required();
   app.add_flag("--json", json, "print the results as JSON");
   app.add_flag("--over-tcp", over_tcp, "run every trial over loopback TCP against forcelink-slave");
-  app.add_option("--slave-binary", slave_binary, "forcelink-slave to start for --over-tcp")->capture_default_str();
+  app.add_option("--slave-binary", slave_binary, "forcelink-slave to start for --over-tcp")
+      ->capture_default_str();
   app.add_option("-j,--threads", threads, "trials run at once (default: every core)");
   CLI11_PARSE(app, argc, argv);
 
@@ -43,7 +46,8 @@ int main(int argc, char** argv) {
       std::printf("%s", analysis::study_tables(results).c_str());
     }
     std::fprintf(stderr, "forcelink-study: %zu trials %s in %.1f s\n",
-                 results.size() * study.operators.size(), over_tcp ? "over loopback TCP" : "in process", seconds);
+                 results.size() * study.operators.size(), over_tcp ? "over loopback TCP" : "in process",
+                 seconds);
     return 0;
   });
 }

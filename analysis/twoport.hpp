@@ -51,13 +51,13 @@ struct FrequencyGrid {
 };
 
 struct TwoPortConfig {
-  ArmPart master{837.218e-6, 60.9408e-6};  ///< Table 1: m_m, B_m
-  ArmPart slave{2.584e-6, 60.9408e-6};     ///< Table 1: m_e, B_e
-  double coupling_stiffness = 1.0;         ///< K_f (Table 1)
-  double coupling_damping = 1e-3;          ///< B_f (docs/MODELS.md)
-  double wall_stiffness_nmprad = 3.5;      ///< K_e of Table 1: only for evaluating the printed eqs. 4–7
-  Impedance operator_hand{0.5, 20.0, 285.72};          ///< Z_h, eq. 12
-  Impedance environment{100.0, 10000.0, 10000.0};      ///< Z_e, eq. 13
+  ArmPart master{837.218e-6, 60.9408e-6};      ///< Table 1: m_m, B_m
+  ArmPart slave{2.584e-6, 60.9408e-6};         ///< Table 1: m_e, B_e
+  double coupling_stiffness = 1.0;             ///< K_f (Table 1)
+  double coupling_damping = 1e-3;              ///< B_f (docs/MODELS.md)
+  double wall_stiffness_nmprad = 3.5;          ///< K_e of Table 1: only for evaluating the printed eqs. 4–7
+  Impedance operator_hand{0.5, 20.0, 285.72};  ///< Z_h, eq. 12
+  Impedance environment{100.0, 10000.0, 10000.0};  ///< Z_e, eq. 13
   FrequencyGrid frequency;
 
   template <class V>
@@ -76,11 +76,11 @@ struct TwoPortConfig {
 
 struct HybridPoint {
   double frequency_hz = 0;
-  Complex h11, h12, h21, h22;              ///< derived from the model
+  Complex h11, h12, h21, h22;                                  ///< derived from the model
   Complex printed_h11, printed_h12, printed_h21, printed_h22;  ///< seed 001 eqs. 4–7 as printed
-  Complex transmitted;                     ///< Z_t: the impedance the operator feels against Z_e
-  Complex environment;                     ///< Z_e
-  double llewellyn_eta = 0;                ///< ≥ 1 with Re h11, Re h22 ≥ 0: absolutely stable
+  Complex transmitted;       ///< Z_t: the impedance the operator feels against Z_e
+  Complex environment;       ///< Z_e
+  double llewellyn_eta = 0;  ///< ≥ 1 with Re h11, Re h22 ≥ 0: absolutely stable
 };
 
 /// The hybrid matrix at one angular frequency ω [rad/s].

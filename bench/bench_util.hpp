@@ -22,7 +22,9 @@ inline json distribution_us(const LatencyHistogram& h) {
           {"count", h.count()}};
 }
 
-inline double ratio(double value, double baseline) { return baseline > 0 ? value / baseline : 0.0; }
+inline double ratio(double value, double baseline) {
+  return baseline > 0 ? value / baseline : 0.0;
+}
 
 class Deadline {
  public:

@@ -95,7 +95,8 @@ json bare_loop(double rate_hz, double seconds, int priority) {
     }
     std::uint64_t deadline = monotonic_ns() + period;
     for (std::uint64_t k = 0; k < ticks; ++k, deadline += period) {
-      const timespec ts{static_cast<time_t>(deadline / 1'000'000'000ull), static_cast<long>(deadline % 1'000'000'000ull)};
+      const timespec ts{static_cast<time_t>(deadline / 1'000'000'000ull),
+                        static_cast<long>(deadline % 1'000'000'000ull)};
       while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) != 0) {
       }
       const std::uint64_t now = monotonic_ns();

@@ -8,8 +8,8 @@ namespace forcelink::bench {
 /// against an echo thread doing nothing else. Round-trip distribution and round trips per second.
 json bare_ping_pong(std::size_t request, std::size_t reply, double seconds);
 
-/// A bare 1 kHz clock_nanosleep(TIMER_ABSTIME) loop doing nothing: lateness of each tick against its deadline.
-/// priority > 0: SCHED_FIFO at that priority, if the system allows it.
+/// A bare 1 kHz clock_nanosleep(TIMER_ABSTIME) loop doing nothing: lateness of each tick against its
+/// deadline. priority > 0: SCHED_FIFO at that priority, if the system allows it.
 json bare_loop(double rate_hz, double seconds, int priority = 0);
 
 }  // namespace forcelink::bench

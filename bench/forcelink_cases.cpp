@@ -91,7 +91,8 @@ json forcelink_round_trip(double seconds) {
     rtt.add(monotonic_ns() - t0);
   }
   json j = distribution_us(rtt);
-  j["round_trips_per_s"] = static_cast<double>(rtt.count()) / (static_cast<double>(monotonic_ns() - start) * 1e-9);
+  j["round_trips_per_s"] =
+      static_cast<double>(rtt.count()) / (static_cast<double>(monotonic_ns() - start) * 1e-9);
   j["request_bytes"] = encode(demand, {}).size();
   j["reply_bytes"] = encode(EnvFeedback{}, {}).size();
   return j;
@@ -99,9 +100,10 @@ json forcelink_round_trip(double seconds) {
 
 json replay_throughput(double seconds) {
   LocalSlave slave;
-  const auto tcp = replay([&] { return std::make_unique<master::TcpLockstepLink>(slave.endpoint(), 1000.0, "bench"); },
-                          seconds);
-  const auto mem = replay([] { return std::make_unique<slave::InProcessLink>(slave::SlaveConfig{}, 1000.0); }, seconds);
+  const auto tcp = replay(
+      [&] { return std::make_unique<master::TcpLockstepLink>(slave.endpoint(), 1000.0, "bench"); }, seconds);
+  const auto mem =
+      replay([] { return std::make_unique<slave::InProcessLink>(slave::SlaveConfig{}, 1000.0); }, seconds);
   return {{"tcp_steps_per_s", static_cast<double>(tcp.steps) / tcp.seconds},
           {"in_process_steps_per_s", static_cast<double>(mem.steps) / mem.seconds},
           {"tcp_steps", tcp.steps},
@@ -125,8 +127,8 @@ json loop_timing(double seconds, const std::function<json()>& baseline, int prio
   // The bare loop runs at the same time, so it meets the same load from the daemons' threads.
   json bare;
   std::thread bare_thread([&] { bare = baseline(); });
-  const auto summary =
-      master::run_realtime(client, controller, *device, options, config.rate_hz, config.watchdog_ms, priority);
+  const auto summary = master::run_realtime(client, controller, *device, options, config.rate_hz,
+                                            config.watchdog_ms, priority);
   bare_thread.join();
   client.stop("benchmark over");
   slave.stop();
@@ -134,8 +136,8 @@ json loop_timing(double seconds, const std::function<json()>& baseline, int prio
   master["late_ticks"] = summary.late_ticks;
   json slave_loop = distribution_us(slave.loop_lateness());
   json rtt = distribution_us(summary.rtt);
-  return {{"bare", bare}, {"master", master}, {"slave", slave_loop}, {"realtime_rtt", rtt},
-          {"priority", priority}, {"priority_applied", summary.priority_applied}};
+  return {{"bare", bare},        {"master", master},     {"slave", slave_loop},
+          {"realtime_rtt", rtt}, {"priority", priority}, {"priority_applied", summary.priority_applied}};
 }
 
 json scale_sessions(int sessions, double seconds) {
@@ -199,7 +201,8 @@ json scale_observers(int observers, double seconds) {
         const std::uint64_t now = monotonic_ns();
         auto* fb = std::get_if<EnvFeedback>(&m->message);
         if (!fb) continue;
-        // One way: from the slave encoding this tick's feedback to the controller holding it (one clock here).
+        // One way: from the slave encoding this tick's feedback to the controller holding it (one clock
+        // here).
         one_way.add(now - m->header.timestamp_ns);
         if (fb->echo_timestamp_ns && fb->echo_timestamp_ns != last) {
           last = fb->echo_timestamp_ns;
@@ -214,7 +217,8 @@ json scale_observers(int observers, double seconds) {
   for (Deadline d(seconds); !d.passed();) {
     controller.send(ForceDemand{{0.1, 0, 0}, {}, {}});
     next += 1'000'000;
-    const timespec ts{static_cast<time_t>(next / 1'000'000'000ull), static_cast<long>(next % 1'000'000'000ull)};
+    const timespec ts{static_cast<time_t>(next / 1'000'000'000ull),
+                      static_cast<long>(next % 1'000'000'000ull)};
     clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr);
   }
   done.store(true);

@@ -6,8 +6,8 @@
 #include <fstream>
 #include <thread>
 
-#include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
+#include <CLI/CLI.hpp>
 
 #include "bench_util.hpp"
 #include "common/cli.hpp"
@@ -34,17 +34,21 @@ void say(bool quiet, const char* what) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"forcelink-bench: forcelink's round trip, loop timing, replay throughput, scale and footprint,\n"
-               "each beside its baseline measured in the same run (a bare socket ping-pong, a bare clock_nanosleep\n"
-               "loop, ZeroMQ, OpenIGTLink), with the ratio to it. Figures and their reading: docs/PERFORMANCE.md."};
+  CLI::App app{
+      "forcelink-bench: forcelink's round trip, loop timing, replay throughput, scale and footprint,\n"
+      "each beside its baseline measured in the same run (a bare socket ping-pong, a bare clock_nanosleep\n"
+      "loop, ZeroMQ, OpenIGTLink), with the ratio to it. Figures and their reading: docs/PERFORMANCE.md."};
   double seconds = 3.0, footprint_seconds = 60.0;
   bool json_out = false, quick = false, soak = false;
   const auto self = std::filesystem::read_symlink("/proc/self/exe");
   std::string build_dir = self.parent_path().parent_path().string();
   std::string source_dir = FORCELINK_SOURCE_DIR;
   app.add_flag("--json", json_out, "print one JSON object (keys ending in _ratio compare with the baseline)");
-  app.add_option("--seconds", seconds, "measuring time of each case [s]")->check(CLI::PositiveNumber)->capture_default_str();
-  app.add_option("--footprint-seconds", footprint_seconds, "length of the real-time session whose RSS is measured [s]")
+  app.add_option("--seconds", seconds, "measuring time of each case [s]")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--footprint-seconds", footprint_seconds,
+                 "length of the real-time session whose RSS is measured [s]")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   app.add_flag("--soak", soak, "a 10-minute footprint run: RSS and file descriptors at start and end");
@@ -54,7 +58,7 @@ int main(int argc, char** argv) {
   if (soak) footprint_seconds = 600.0;
 
   return run_main("forcelink-bench", [&] {
-    spdlog::set_level(spdlog::level::warn);
+    setup_logging("bench", "warn");  // on stderr: stdout carries the JSON
     json out;
     out["machine"] = {{"nproc", std::thread::hardware_concurrency()}, {"cpu", cpu_model()}};
     out["seconds_per_case"] = seconds;
@@ -80,13 +84,15 @@ int main(int argc, char** argv) {
     say(json_out, "loop timing: the master and slave loops in a real-time trial, a bare loop beside them");
     json loops = loop_timing(seconds, [&] { return bare_loop(1000.0, seconds); });
     const json& bare = loops["bare"];
-    json fifo = loop_timing(seconds, [&] { return bare_loop(1000.0, seconds, 80); }, 80);
-    out["loop_timing_fifo80"] = {{"bare", fifo["bare"]},
-                                 {"master", fifo["master"]},
-                                 {"slave", fifo["slave"]},
-                                 {"priority_applied", fifo["priority_applied"]},
-                                 {"master_p99_ratio", ratio(fifo["master"]["p99_us"], fifo["bare"]["p99_us"])},
-                                 {"slave_p99_ratio", ratio(fifo["slave"]["p99_us"], fifo["bare"]["p99_us"])}};
+    json fifo = loop_timing(
+        seconds, [&] { return bare_loop(1000.0, seconds, 80); }, 80);
+    out["loop_timing_fifo80"] = {
+        {"bare", fifo["bare"]},
+        {"master", fifo["master"]},
+        {"slave", fifo["slave"]},
+        {"priority_applied", fifo["priority_applied"]},
+        {"master_p99_ratio", ratio(fifo["master"]["p99_us"], fifo["bare"]["p99_us"])},
+        {"slave_p99_ratio", ratio(fifo["slave"]["p99_us"], fifo["bare"]["p99_us"])}};
     out["loop_timing"] = {{"bare", bare},
                           {"master", loops["master"]},
                           {"slave", loops["slave"]},
@@ -112,7 +118,8 @@ int main(int argc, char** argv) {
                     {"observers_10_one_way_p99_ratio", ratio(observers[1]["feedback_one_way"]["p99_us"],
                                                              observers[0]["feedback_one_way"]["p99_us"])}};
 
-    say(json_out, soak ? "soak: a 10-minute real-time session" : "footprint: a real-time session of both daemons");
+    say(json_out,
+        soak ? "soak: a 10-minute real-time session" : "footprint: a real-time session of both daemons");
     out["footprint"] = footprint(build_dir, source_dir + "/configs/master-soak.yaml", footprint_seconds);
 
     if (json_out) {
@@ -120,18 +127,19 @@ int main(int argc, char** argv) {
       return 0;
     }
     const auto& r = out["round_trip"];
-    std::printf("machine: %d cores, %s\n\n", out["machine"]["nproc"].get<int>(), out["machine"]["cpu"].get<std::string>().c_str());
+    std::printf("machine: %d cores, %s\n\n", out["machine"]["nproc"].get<int>(),
+                out["machine"]["cpu"].get<std::string>().c_str());
     std::printf("%-44s %10s %10s %10s %10s\n", "round trip (us)", "p50", "p99", "p99.9", "max");
     auto row = [](const char* name, const json& j) {
-      std::printf("%-44s %10.1f %10.1f %10.1f %10.1f\n", name, j["p50_us"].get<double>(), j["p99_us"].get<double>(),
-                  j["p999_us"].get<double>(), j["max_us"].get<double>());
+      std::printf("%-44s %10.1f %10.1f %10.1f %10.1f\n", name, j["p50_us"].get<double>(),
+                  j["p99_us"].get<double>(), j["p999_us"].get<double>(), j["max_us"].get<double>());
     };
     row("bare socket ping-pong (floor)", r["floor"]);
     row("forcelink lockstep (demand -> step -> feedback)", r["forcelink"]);
     row("ZeroMQ PAIR, same sizes", out["peers"]["zeromq"]);
     row("OpenIGTLink TRANSFORM, 106 bytes each way", out["peers"]["openigtlink"]);
-    std::printf("forcelink / floor: p50 %.2fx, p99 %.2fx (targets 1.25x, 1.5x)\n\n", r["p50_ratio"].get<double>(),
-                r["p99_ratio"].get<double>());
+    std::printf("forcelink / floor: p50 %.2fx, p99 %.2fx (targets 1.25x, 1.5x)\n\n",
+                r["p50_ratio"].get<double>(), r["p99_ratio"].get<double>());
     const auto& l = out["loop_timing"];
     std::printf("%-44s %10s %10s %10s %10s\n", "1 kHz loop lateness (us)", "p50", "p99", "p99.9", "max");
     row("bare clock_nanosleep loop", l["bare"]);
@@ -144,28 +152,33 @@ int main(int argc, char** argv) {
     row("with SCHED_FIFO 80: forcelink-master loop", ff["master"]);
     row("with SCHED_FIFO 80: forcelink-slave loop", ff["slave"]);
     std::printf("p99 / bare at SCHED_FIFO 80%s: master %.2fx, slave %.2fx\n\n",
-                ff["priority_applied"].get<bool>() ? "" : " (REFUSED by the system)", ff["master_p99_ratio"].get<double>(),
-                ff["slave_p99_ratio"].get<double>());
-    std::printf("replay: %.0f steps/s over TCP (%.2fx the floor's %.0f round trips/s, target 0.8x); %.0f steps/s in "
-                "process (target 2e6)\n\n",
-                replay["tcp_steps_per_s"].get<double>(), replay["tcp_ratio"].get<double>(),
-                replay["floor_round_trips_per_s"].get<double>(), replay["in_process_steps_per_s"].get<double>());
+                ff["priority_applied"].get<bool>() ? "" : " (REFUSED by the system)",
+                ff["master_p99_ratio"].get<double>(), ff["slave_p99_ratio"].get<double>());
+    std::printf(
+        "replay: %.0f steps/s over TCP (%.2fx the floor's %.0f round trips/s, target 0.8x); %.0f steps/s in "
+        "process (target 2e6)\n\n",
+        replay["tcp_steps_per_s"].get<double>(), replay["tcp_ratio"].get<double>(),
+        replay["floor_round_trips_per_s"].get<double>(), replay["in_process_steps_per_s"].get<double>());
     std::printf("%-12s %14s %18s %16s\n", "sessions", "steps/s", "p99 median (us)", "p99 max (us)");
     for (const auto& s : out["scale"]["sessions"])
       std::printf("%-12d %14.0f %18.1f %16.1f\n", s["sessions"].get<int>(), s["steps_per_s"].get<double>(),
                   s["session_p99_us_median"].get<double>(), s["session_p99_us_max"].get<double>());
-    std::printf("\n%-12s %14s %14s %22s\n", "observers", "ctl RTT p50", "ctl RTT p99", "feedback one-way p99");
+    std::printf("\n%-12s %14s %14s %22s\n", "observers", "ctl RTT p50", "ctl RTT p99",
+                "feedback one-way p99");
     for (const auto& o : out["scale"]["observers"])
       std::printf("%-12d %14.1f %14.1f %22.1f\n", o["observers"].get<int>(), o["p50_us"].get<double>(),
                   o["p99_us"].get<double>(), o["feedback_one_way"]["p99_us"].get<double>());
     std::printf("p99 with 10 observers / none: %.2fx (target <= 1.1x); with 100: %.2fx\n\n",
-                out["scale"]["observers_10_p99_ratio"].get<double>(), out["scale"]["observers_100_p99_ratio"].get<double>());
+                out["scale"]["observers_10_p99_ratio"].get<double>(),
+                out["scale"]["observers_100_p99_ratio"].get<double>());
     const auto& f = out["footprint"];
-    std::printf("footprint over %.0f s: peak RSS slave %.1f MB, master %.1f MB (target 20 MB); slave RSS %.1f -> %.1f MB, "
-                "fds %d -> %d\n",
-                f["seconds"].get<double>(), f["slave_peak_rss_mb"].get<double>(), f["master_peak_rss_mb"].get<double>(),
-                f["slave_rss_mb_start"].get<double>(), f["slave_rss_mb_end"].get<double>(), f["slave_fds_start"].get<int>(),
-                f["slave_fds_end"].get<int>());
+    std::printf(
+        "footprint over %.0f s: peak RSS slave %.1f MB, master %.1f MB (target 20 MB); slave RSS %.1f -> "
+        "%.1f MB, "
+        "fds %d -> %d\n",
+        f["seconds"].get<double>(), f["slave_peak_rss_mb"].get<double>(),
+        f["master_peak_rss_mb"].get<double>(), f["slave_rss_mb_start"].get<double>(),
+        f["slave_rss_mb_end"].get<double>(), f["slave_fds_start"].get<int>(), f["slave_fds_end"].get<int>());
     return 0;
   });
 }

@@ -18,7 +18,8 @@ void BM_EncodeForceDemand(benchmark::State& state) {
 BENCHMARK(BM_EncodeForceDemand);
 
 void BM_DecodeEnvFeedback(benchmark::State& state) {
-  const auto frame = protocol::encode(protocol::EnvFeedback{{1, 2, 3}, {4, 5, 6}, {7, 8, 9}, true, false, 0.001, 1, 2, 3}, {});
+  const auto frame = protocol::encode(
+      protocol::EnvFeedback{{1, 2, 3}, {4, 5, 6}, {7, 8, 9}, true, false, 0.001, 1, 2, 3}, {});
   protocol::FrameDecoder decoder;
   for (auto _ : state) {
     decoder.feed(frame);

@@ -64,7 +64,8 @@ bool receive_transform(igtl::Socket* socket, igtl::MessageHeader::Pointer& heade
   header->Unpack();
   body->SetMessageHeader(header);
   body->AllocatePack();
-  if (socket->Receive(body->GetPackBodyPointer(), body->GetPackBodySize()) != body->GetPackBodySize()) return false;
+  if (socket->Receive(body->GetPackBodyPointer(), body->GetPackBodySize()) != body->GetPackBodySize())
+    return false;
   body->Unpack(1);
   return true;
 }

@@ -60,7 +60,8 @@ class ChildProcess {
   /// Exit status (or 128 + signal), or -1 if it did not end within the timeout.
   int wait(std::chrono::milliseconds timeout) {
     const auto deadline = std::chrono::steady_clock::now() + timeout;
-    while (running() && std::chrono::steady_clock::now() < deadline) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    while (running() && std::chrono::steady_clock::now() < deadline)
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
     return exited_ ? status_ : -1;
   }
   [[nodiscard]] std::string log() const {

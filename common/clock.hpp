@@ -17,6 +17,8 @@ namespace forcelink {
 
 /// [ns] the control period of a rate [Hz], rounded down to whole nanoseconds. Every side computes it with
 /// this one function, so a lockstep step has the same dt over TCP and in process.
-inline std::uint64_t period_ns_of(double rate_hz) noexcept { return static_cast<std::uint64_t>(1e9 / rate_hz); }
+inline std::uint64_t period_ns_of(double rate_hz) noexcept {
+  return static_cast<std::uint64_t>(1e9 / rate_hz);
+}
 
 }  // namespace forcelink

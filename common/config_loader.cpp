@@ -1,8 +1,8 @@
 #include "common/config_loader.hpp"
 
 #include <algorithm>
-#include <fstream>
 #include <cmath>
+#include <fstream>
 #include <sstream>
 
 namespace forcelink::config {
@@ -17,7 +17,8 @@ std::string located(const std::string& file, int line0, std::string_view key, co
 
 std::string read_config_text(const std::filesystem::path& path) {
   std::ifstream in(path);
-  if (!std::filesystem::is_regular_file(path) || !in) throw ConfigError(path.string() + ": cannot open configuration file");
+  if (!std::filesystem::is_regular_file(path) || !in)
+    throw ConfigError(path.string() + ": cannot open configuration file");
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
@@ -38,7 +39,9 @@ void YamlLoader::fail(const YAML::Node& n, std::string_view key, const std::stri
 double YamlLoader::read_number(const YAML::Node& n, std::string_view key) const {
   double v = 0.0;
   if (!n.IsScalar() || !YAML::convert<double>::decode(n, v) || !std::isfinite(v))
-    fail(n, key, "expected a finite number, got " + (n.IsScalar() ? "'" + n.Scalar() + "'" : std::string("a collection")));
+    fail(n, key,
+         "expected a finite number, got " +
+             (n.IsScalar() ? "'" + n.Scalar() + "'" : std::string("a collection")));
   return v;
 }
 
@@ -59,9 +62,12 @@ void YamlLoader::integer(std::string_view key, int& value, int min, int max, std
   if (!n) return;
   int v = 0;
   if (!n.IsScalar() || !YAML::convert<int>::decode(n, v))
-    fail(n, key, "expected a whole number, got '" + (n.IsScalar() ? n.Scalar() : std::string("a collection")) + "'");
+    fail(n, key,
+         "expected a whole number, got '" + (n.IsScalar() ? n.Scalar() : std::string("a collection")) + "'");
   if (v < min || v > max)
-    fail(n, key, "must be between " + std::to_string(min) + " and " + std::to_string(max) + ", got " + std::to_string(v));
+    fail(n, key,
+         "must be between " + std::to_string(min) + " and " + std::to_string(max) + ", got " +
+             std::to_string(v));
   value = v;
 }
 
@@ -70,7 +76,8 @@ void YamlLoader::flag(std::string_view key, bool& value, std::string_view /*doc*
   if (!n) return;
   bool v = false;
   if (!n.IsScalar() || !YAML::convert<bool>::decode(n, v))
-    fail(n, key, "expected true or false, got '" + (n.IsScalar() ? n.Scalar() : std::string("a collection")) + "'");
+    fail(n, key,
+         "expected true or false, got '" + (n.IsScalar() ? n.Scalar() : std::string("a collection")) + "'");
   value = v;
 }
 
@@ -81,8 +88,8 @@ void YamlLoader::text(std::string_view key, std::string& value, std::string_view
   value = n.Scalar();
 }
 
-void YamlLoader::choice(std::string_view key, std::string& value, std::initializer_list<std::string_view> choices,
-                        std::string_view doc) {
+void YamlLoader::choice(std::string_view key, std::string& value,
+                        std::initializer_list<std::string_view> choices, std::string_view doc) {
   std::string v = value;
   text(key, v, doc);
   if (std::find(choices.begin(), choices.end(), v) == choices.end()) {
@@ -100,7 +107,8 @@ void YamlLoader::vec3(std::string_view key, Vec3& value, Range range, std::strin
   Vec3 v;
   for (std::size_t i = 0; i < 3; ++i) {
     v[static_cast<Eigen::Index>(i)] = read_number(n[i], key);
-    if (!range.contains(v[static_cast<Eigen::Index>(i)])) fail(n[i], key, "each component must be " + range.describe());
+    if (!range.contains(v[static_cast<Eigen::Index>(i)]))
+      fail(n[i], key, "each component must be " + range.describe());
   }
   value = v;
 }
@@ -150,8 +158,8 @@ void YamlLoader::reject_unknown_keys() const {
     if (std::find(used_.begin(), used_.end(), k) == used_.end()) {
       std::string known;
       for (const auto& u : used_) known += (known.empty() ? "" : ", ") + u;
-      throw ConfigError(located(*file_, kv.first.Mark().line, full_key(k),
-                                "unknown key (known keys here: " + known + ")"));
+      throw ConfigError(
+          located(*file_, kv.first.Mark().line, full_key(k), "unknown key (known keys here: " + known + ")"));
     }
   }
 }

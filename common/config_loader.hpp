@@ -61,7 +61,8 @@ class YamlLoader {
     value = std::move(out);
   }
   /// A list of file names, each resolved as path() resolves one.
-  void path_list(std::string_view key, std::vector<std::string>& value, std::size_t min_count, std::string_view doc);
+  void path_list(std::string_view key, std::vector<std::string>& value, std::size_t min_count,
+                 std::string_view doc);
 
   /// Refuses any key of this mapping that no visit() call asked for.
   void reject_unknown_keys() const;

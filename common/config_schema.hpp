@@ -17,9 +17,17 @@ struct Range {
   [[nodiscard]] std::string describe() const;
 };
 
-inline Range positive(double max = std::numeric_limits<double>::infinity()) { return {0.0, max, true}; }
-inline Range non_negative(double max = std::numeric_limits<double>::infinity()) { return {0.0, max, false}; }
-inline Range between(double lo, double hi) { return {lo, hi, false}; }
-inline Range any() { return {}; }
+inline Range positive(double max = std::numeric_limits<double>::infinity()) {
+  return {0.0, max, true};
+}
+inline Range non_negative(double max = std::numeric_limits<double>::infinity()) {
+  return {0.0, max, false};
+}
+inline Range between(double lo, double hi) {
+  return {lo, hi, false};
+}
+inline Range any() {
+  return {};
+}
 
 }  // namespace forcelink::config

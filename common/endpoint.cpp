@@ -31,7 +31,8 @@ boost::asio::ip::tcp::endpoint resolve(const HostPort& hp, const std::string& wh
   boost::asio::io_context io;
   boost::asio::ip::tcp::resolver resolver(io);
   const auto results = resolver.resolve(hp.host, std::to_string(hp.port), ec);
-  if (ec || results.empty()) throw ConfigError(what + ": cannot resolve host '" + hp.host + "': " + ec.message());
+  if (ec || results.empty())
+    throw ConfigError(what + ": cannot resolve host '" + hp.host + "': " + ec.message());
   return results.begin()->endpoint();
 }
 

@@ -12,7 +12,9 @@ namespace forcelink {
 FixedRateLoop::FixedRateLoop(double rate_hz, Tick tick, int priority)
     : period_ns_(period_ns_of(rate_hz)), tick_(std::move(tick)), priority_(priority) {}
 
-FixedRateLoop::~FixedRateLoop() { stop(); }
+FixedRateLoop::~FixedRateLoop() {
+  stop();
+}
 
 void FixedRateLoop::start() {
   running_.store(true, std::memory_order_release);
@@ -32,7 +34,8 @@ void FixedRateLoop::run() {
   if (priority_ > 0) {
     sched_param p{};
     p.sched_priority = priority_;
-    priority_applied_.store(pthread_setschedparam(pthread_self(), SCHED_FIFO, &p) == 0, std::memory_order_release);
+    priority_applied_.store(pthread_setschedparam(pthread_self(), SCHED_FIFO, &p) == 0,
+                            std::memory_order_release);
   }
   const double period_s = static_cast<double>(period_ns_) * 1e-9;
   std::uint64_t deadline = monotonic_ns() + period_ns_;

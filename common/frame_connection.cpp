@@ -37,8 +37,10 @@ void FrameConnection::on_read(const boost::system::error_code& ec, std::size_t n
   while (!in.empty() && !closed_ && !closing_) {
     in = in.subspan(decoder_.feed(in));
     if (decoder_.status() == protocol::FrameDecoder::Status::kError) {
-      handlers_.on_error(decoder_.error(), std::string(protocol::describe(decoder_.error())), decoder_.header());
-      if (!closing_) close(std::string("protocol error: ") + std::string(protocol::describe(decoder_.error())));
+      handlers_.on_error(decoder_.error(), std::string(protocol::describe(decoder_.error())),
+                         decoder_.header());
+      if (!closing_)
+        close(std::string("protocol error: ") + std::string(protocol::describe(decoder_.error())));
       return;
     }
     if (decoder_.status() != protocol::FrameDecoder::Status::kFrameReady) break;
@@ -97,14 +99,15 @@ void FrameConnection::pump() {
     return;
   }
   writing_ = true;
-  asio::async_write(socket_, out, [self = shared_from_this()](const boost::system::error_code& ec, std::size_t) {
-    self->writing_ = false;
-    if (ec) {
-      self->close("write failed: " + ec.message());
-      return;
-    }
-    self->pump();
-  });
+  asio::async_write(socket_, out,
+                    [self = shared_from_this()](const boost::system::error_code& ec, std::size_t) {
+                      self->writing_ = false;
+                      if (ec) {
+                        self->close("write failed: " + ec.message());
+                        return;
+                      }
+                      self->pump();
+                    });
 }
 
 void FrameConnection::close_after_flush(const std::string& why) {
@@ -126,9 +129,6 @@ void FrameConnection::close(const std::string& why) {
   socket_.close(ec);
   auto on_close = std::move(handlers_.on_close);
   handlers_.on_close = nullptr;
-  // The handlers may own the session that owns this connection: drop them later, never while one of them
-  // may be the caller.
-  asio::post(socket_.get_executor(), [self = shared_from_this()] { self->handlers_ = {}; });
   if (on_close) on_close(why);
 }
 

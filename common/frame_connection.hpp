@@ -1,6 +1,7 @@
 #pragma once
 // One TCP connection carrying forcelink frames, shared by the slave's sessions and the master's client (the
-// Boost.Asio examples' shape: a reader and a writer per connection, all on one io_context thread, so no lock).
+// Boost.Asio examples' shape: a reader and a writer per connection, all on one io_context thread, so no
+// lock).
 //
 // Two ways to send, so that memory per connection stays bounded whatever the peer does:
 //  - send(): control messages (Hello, Welcome, Reject, Heartbeat, Bye) in order, at most kMaxControlQueue;
@@ -30,7 +31,8 @@ class FrameConnection : public std::enable_shared_from_this<FrameConnection> {
     std::function<void(const protocol::FrameHeader&, protocol::Message&&)> on_message;
     /// The frame stream broke; the header carries the peer's version for kIncompatibleMajor. The connection
     /// is not yet closed, so the handler may still send() a Reject and then close_after_flush().
-    std::function<void(protocol::ProtocolError, const std::string& detail, const protocol::FrameHeader&)> on_error;
+    std::function<void(protocol::ProtocolError, const std::string& detail, const protocol::FrameHeader&)>
+        on_error;
     /// Called exactly once, when the socket is closed for any reason.
     std::function<void(const std::string& why)> on_close;
   };

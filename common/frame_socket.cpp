@@ -20,7 +20,8 @@ FrameSocket::FrameSocket(const tcp::endpoint& endpoint, std::chrono::millisecond
   if (ec == asio::error::would_block || ec == asio::error::in_progress) {
     pollfd p{socket_.native_handle(), POLLOUT, 0};
     if (::poll(&p, 1, static_cast<int>(timeout.count())) != 1)
-      throw NetworkError("cannot connect to " + where + ": timed out after " + std::to_string(timeout.count()) + " ms");
+      throw NetworkError("cannot connect to " + where + ": timed out after " +
+                         std::to_string(timeout.count()) + " ms");
     int err = 0;
     socklen_t len = sizeof err;
     ::getsockopt(socket_.native_handle(), SOL_SOCKET, SO_ERROR, &err, &len);
@@ -54,28 +55,33 @@ std::optional<ReceivedMessage> FrameSocket::receive(std::chrono::milliseconds ti
   const std::uint64_t deadline = monotonic_ns() + static_cast<std::uint64_t>(timeout.count()) * 1'000'000ull;
   for (;;) {
     while (buf_begin_ < buf_end_) {
-      buf_begin_ += decoder_.feed(std::span<const std::uint8_t>(buf_.data() + buf_begin_, buf_end_ - buf_begin_));
+      buf_begin_ +=
+          decoder_.feed(std::span<const std::uint8_t>(buf_.data() + buf_begin_, buf_end_ - buf_begin_));
       if (decoder_.status() == protocol::FrameDecoder::Status::kError)
-        throw ProtocolViolation(std::string("bad frame from peer: ") + std::string(protocol::describe(decoder_.error())));
+        throw ProtocolViolation(std::string("bad frame from peer: ") +
+                                std::string(protocol::describe(decoder_.error())));
       if (decoder_.status() == protocol::FrameDecoder::Status::kFrameReady) {
         protocol::DecodeResult r = protocol::decode(decoder_.header(), decoder_.payload());
         ReceivedMessage out{decoder_.header(), std::move(r.message)};
         decoder_.next();
         if (r.ignored) continue;
         if (r.error != protocol::ProtocolError::kNone)
-          throw ProtocolViolation("bad message from peer: " + std::string(protocol::describe(r.error)) + ": " + r.detail);
+          throw ProtocolViolation("bad message from peer: " + std::string(protocol::describe(r.error)) +
+                                  ": " + r.detail);
         return out;
       }
     }
     // A zero or spent timeout still takes bytes that are already waiting.
     const std::uint64_t now = monotonic_ns();
-    const auto left = std::chrono::milliseconds(now >= deadline ? 0 : (deadline - now + 999'999ull) / 1'000'000ull);
+    const auto left =
+        std::chrono::milliseconds(now >= deadline ? 0 : (deadline - now + 999'999ull) / 1'000'000ull);
     if (!wait_readable(left)) return std::nullopt;
     boost::system::error_code ec;
     const std::size_t n = socket_.read_some(asio::buffer(buf_), ec);
     if (ec) {
       peer_closed_ = true;
-      throw NetworkError(ec == asio::error::eof ? "peer closed the connection" : "receive failed: " + ec.message());
+      throw NetworkError(ec == asio::error::eof ? "peer closed the connection"
+                                                : "receive failed: " + ec.message());
     }
     buf_begin_ = 0;
     buf_end_ = n;

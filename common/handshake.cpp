@@ -16,10 +16,12 @@ Welcome accept_welcome(const Message& reply) {
     throw RejectedError("slave refused the connection: " + reject->reason);
   }
   const auto* welcome = std::get_if<Welcome>(&reply);
-  if (!welcome) throw ProtocolViolation("expected Welcome or Reject, got message type " +
-                                        std::to_string(static_cast<int>(type_of(reply))));
+  if (!welcome)
+    throw ProtocolViolation("expected Welcome or Reject, got message type " +
+                            std::to_string(static_cast<int>(type_of(reply))));
   if (!negotiate({kVersionMajor, kVersionMinor}, welcome->version))
-    throw IncompatibleVersionError(incompatible_version_reason({kVersionMajor, kVersionMinor}, welcome->version));
+    throw IncompatibleVersionError(
+        incompatible_version_reason({kVersionMajor, kVersionMinor}, welcome->version));
   if (welcome->control_period_ns == 0) throw ProtocolViolation("Welcome has a control period of 0 ns");
   return *welcome;
 }

@@ -20,7 +20,8 @@ class LatestValue {
   /// Writer side: publish a new value.
   void publish(const T& value) noexcept {
     slots_[write_] = value;
-    const std::uint8_t old = middle_.exchange(static_cast<std::uint8_t>(write_ | kFresh), std::memory_order_acq_rel);
+    const std::uint8_t old =
+        middle_.exchange(static_cast<std::uint8_t>(write_ | kFresh), std::memory_order_acq_rel);
     write_ = old & kIndex;
   }
 
@@ -40,9 +41,9 @@ class LatestValue {
   static constexpr std::uint8_t kFresh = 0x04;
 
   std::array<T, 3> slots_{};
-  std::uint8_t write_ = 0;             // owned by the writer
-  std::atomic<std::uint8_t> middle_{1};// the slot in between, plus the fresh bit
-  std::uint8_t read_ = 2;              // owned by the reader
+  std::uint8_t write_ = 0;               // owned by the writer
+  std::atomic<std::uint8_t> middle_{1};  // the slot in between, plus the fresh bit
+  std::uint8_t read_ = 2;                // owned by the reader
 };
 
 }  // namespace forcelink

@@ -7,7 +7,8 @@
 
 namespace forcelink {
 
-LoopWakeup::LoopWakeup(boost::asio::io_context& io) : fd_(eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC)), descriptor_(io) {
+LoopWakeup::LoopWakeup(boost::asio::io_context& io)
+    : fd_(eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC)), descriptor_(io) {
   if (fd_ < 0) throw Error("eventfd failed");
   descriptor_.assign(fd_);
 }

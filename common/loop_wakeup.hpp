@@ -1,7 +1,7 @@
 #pragma once
 // How a real-time loop wakes its network thread: write(2) to an eventfd that the network thread waits on with
-// Asio. The loop side takes no lock, allocates nothing and posts no handler; several notifications between two
-// waits coalesce into one wake-up (the mailboxes hold only the latest value anyway).
+// Asio. The loop side takes no lock, allocates nothing and posts no handler; several notifications between
+// two waits coalesce into one wake-up (the mailboxes hold only the latest value anyway).
 #include <functional>
 
 #include <boost/asio.hpp>

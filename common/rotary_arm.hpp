@@ -12,20 +12,21 @@
 namespace forcelink {
 
 struct RotaryArmParams {
-  double inertia_kgm2 = 2.584e-6;         ///< J [kg·m²] (Table 1: m_e)
-  double friction_nms = 60.9408e-6;       ///< B [N·m·s/rad] (Table 1: B_e, printed as N·m/rad)
-  double wall_stiffness_nmprad = 3.5;     ///< K [N·m/rad] (Table 1: K_e); 0 = no wall
-  double wall_damping_nms = 1.8e-3;       ///< C [N·m·s/rad]: damping ratio ≈ 0.3 against K and J
-  double wall_angle_rad = 0.3;            ///< θ_w [rad]
-  double initial_angle_rad = 0.0;         ///< θ(0) [rad]
-  double max_substep_s = 0.0001;          ///< [s] upper bound on the integrator's substep
+  double inertia_kgm2 = 2.584e-6;      ///< J [kg·m²] (Table 1: m_e)
+  double friction_nms = 60.9408e-6;    ///< B [N·m·s/rad] (Table 1: B_e, printed as N·m/rad)
+  double wall_stiffness_nmprad = 3.5;  ///< K [N·m/rad] (Table 1: K_e); 0 = no wall
+  double wall_damping_nms = 1.8e-3;    ///< C [N·m·s/rad]: damping ratio ≈ 0.3 against K and J
+  double wall_angle_rad = 0.3;         ///< θ_w [rad]
+  double initial_angle_rad = 0.0;      ///< θ(0) [rad]
+  double max_substep_s = 0.0001;       ///< [s] upper bound on the integrator's substep
 
   template <class V>
   void visit(V& v) {
     using namespace config;
     v.number("inertia_kgm2", inertia_kgm2, positive(), "rotational inertia J [kg*m^2]");
     v.number("friction_nms", friction_nms, non_negative(), "viscous friction B [N*m*s/rad]");
-    v.number("wall_stiffness_nmprad", wall_stiffness_nmprad, non_negative(1e6), "wall stiffness K [N*m/rad], 0 = none");
+    v.number("wall_stiffness_nmprad", wall_stiffness_nmprad, non_negative(1e6),
+             "wall stiffness K [N*m/rad], 0 = none");
     v.number("wall_damping_nms", wall_damping_nms, non_negative(1e3), "wall damping C [N*m*s/rad]");
     v.number("wall_angle_rad", wall_angle_rad, between(-6.3, 6.3), "angle where the wall begins [rad]");
     v.number("initial_angle_rad", initial_angle_rad, between(-6.3, 6.3), "initial angle [rad]");

@@ -6,7 +6,8 @@ namespace forcelink {
 
 double TaskConfig::perimeter() const {
   double total = 0;
-  for (std::size_t i = 0; i < path_m.size(); ++i) total += (path_m[(i + 1) % path_m.size()] - path_m[i]).norm();
+  for (std::size_t i = 0; i < path_m.size(); ++i)
+    total += (path_m[(i + 1) % path_m.size()] - path_m[i]).norm();
   return total;
 }
 

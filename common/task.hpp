@@ -10,12 +10,14 @@
 namespace forcelink {
 
 struct TaskConfig {
-  std::vector<Vec2> path_m{{-0.06, -0.04}, {0.06, -0.04}, {0.06, 0.04}, {-0.06, 0.04}};  ///< corners (u2, u3) [m]
+  std::vector<Vec2> path_m{
+      {-0.06, -0.04}, {0.06, -0.04}, {0.06, 0.04}, {-0.06, 0.04}};  ///< corners (u2, u3) [m]
   int rounds = 3;
-  double desired_depth_m = 0.003;    ///< [m] below the surface
-  double error_threshold_m = 0.03;   ///< [m] d above this is an error excursion (seed 000, Fig. 11)
-  double max_duration_s = 180.0;     ///< [s] a trial not finished by then is reported as unfinished
-  double lost_control_distance_m = 0.5;  ///< [m] a scalpel this far from the path ends the trial: control lost
+  double desired_depth_m = 0.003;   ///< [m] below the surface
+  double error_threshold_m = 0.03;  ///< [m] d above this is an error excursion (seed 000, Fig. 11)
+  double max_duration_s = 180.0;    ///< [s] a trial not finished by then is reported as unfinished
+  double lost_control_distance_m =
+      0.5;  ///< [m] a scalpel this far from the path ends the trial: control lost
 
   template <class V>
   void visit(V& v) {
@@ -23,7 +25,8 @@ struct TaskConfig {
     v.points2("path_m", path_m, 2, "corners of the closed path on the skin, (u2, u3) [m]");
     v.integer("rounds", rounds, 1, 1000, "times the path is followed");
     v.number("desired_depth_m", desired_depth_m, non_negative(0.1), "desired depth below the surface [m]");
-    v.number("error_threshold_m", error_threshold_m, positive(1), "path distance that counts as an error [m]");
+    v.number("error_threshold_m", error_threshold_m, positive(1),
+             "path distance that counts as an error [m]");
     v.number("max_duration_s", max_duration_s, positive(3600), "time limit of one trial [s]");
     v.number("lost_control_distance_m", lost_control_distance_m, positive(100),
              "distance from the path that ends a trial as lost control [m]");

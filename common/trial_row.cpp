@@ -7,16 +7,17 @@ namespace forcelink {
 
 int write_trial_row(std::FILE* out, const TrialRow& r) {
   const auto& a = r;
-  return std::fprintf(
-      out,
-      "%.6f,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,"
-      "%d,%.9g,%.3f,%d,%d,%d\n",
-      a.t_s, a.master_position_m[0], a.master_position_m[1], a.master_position_m[2], a.master_velocity_mps[0],
-      a.master_velocity_mps[1], a.master_velocity_mps[2], a.demand_n[0], a.demand_n[1], a.demand_n[2],
-      a.env_force_n[0], a.env_force_n[1], a.env_force_n[2], a.operator_force_n[0], a.operator_force_n[1],
-      a.operator_force_n[2], a.slave_position_m[0], a.slave_position_m[1], a.slave_position_m[2],
-      a.slave_velocity_mps[0], a.slave_velocity_mps[1], a.slave_velocity_mps[2], a.contact, a.depth_m, a.rtt_us,
-      a.engagement, a.saturated, a.link_ok);
+  return std::fprintf(out,
+                      "%.6f,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%"
+                      ".9g,%.9g,%.9g,%.9g,%.9g,"
+                      "%d,%.9g,%.3f,%d,%d,%d\n",
+                      a.t_s, a.master_position_m[0], a.master_position_m[1], a.master_position_m[2],
+                      a.master_velocity_mps[0], a.master_velocity_mps[1], a.master_velocity_mps[2],
+                      a.demand_n[0], a.demand_n[1], a.demand_n[2], a.env_force_n[0], a.env_force_n[1],
+                      a.env_force_n[2], a.operator_force_n[0], a.operator_force_n[1], a.operator_force_n[2],
+                      a.slave_position_m[0], a.slave_position_m[1], a.slave_position_m[2],
+                      a.slave_velocity_mps[0], a.slave_velocity_mps[1], a.slave_velocity_mps[2], a.contact,
+                      a.depth_m, a.rtt_us, a.engagement, a.saturated, a.link_ok);
 }
 
 RowParse parse_trial_row(std::string_view line, TrialRow& out) {

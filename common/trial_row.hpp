@@ -48,7 +48,8 @@ class RowSink {
 };
 
 enum class RowParse { kOk, kTruncated, kBad };
-/// Parses one CSV line. kTruncated: fewer fields than a row has (a crash cut the last line); kBad: anything else.
+/// Parses one CSV line. kTruncated: fewer fields than a row has (a crash cut the last line); kBad: anything
+/// else.
 RowParse parse_trial_row(std::string_view line, TrialRow& out);
 
 }  // namespace forcelink

@@ -12,7 +12,9 @@ double TorqueProfile::at(double t) const {
 ArmDevice::ArmDevice(const RotaryArmParams& arm, const TorqueProfile& profile, const DeviceLimits& limits)
     : arm_(arm), profile_(profile), limits_(limits) {}
 
-HandleState ArmDevice::read() const { return {{arm_.angle(), 0, 0}, {arm_.rate(), 0, 0}, true}; }
+HandleState ArmDevice::read() const {
+  return {{arm_.angle(), 0, 0}, {arm_.rate(), 0, 0}, true};
+}
 
 void ArmDevice::render(const Vec3& force, double dt) {
   // The operator's torque is held over the tick like the rendered one (both are sampled at the control rate).

@@ -14,7 +14,7 @@ struct TorqueProfile {
   std::string shape = "step";  ///< step: amplitude from t = 0; sine: amplitude·sin(2π·f·t)
   double amplitude_nm = 0.02;
   double frequency_hz = 1.0;
-  double duration_s = 2.0;     ///< the script is over after this
+  double duration_s = 2.0;  ///< the script is over after this
 
   template <class V>
   void visit(V& v) {

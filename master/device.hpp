@@ -18,7 +18,8 @@ struct DeviceLimits {
 
 struct HandleState {
   Vec3 position = Vec3::Zero();  ///< [m] from the workspace centre (arm: x is the angle [rad])
-  Vec3 velocity = Vec3::Zero();  ///< [m/s] valid only when velocity_measured (the Falcon gives positions only)
+  Vec3 velocity =
+      Vec3::Zero();  ///< [m/s] valid only when velocity_measured (the Falcon gives positions only)
   bool velocity_measured = false;
 };
 

@@ -3,8 +3,8 @@
 #include <csignal>
 #include <cstdio>
 
-#include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
+#include <CLI/CLI.hpp>
 
 #include "common/cli.hpp"
 #include "common/clock.hpp"
@@ -23,20 +23,26 @@ using namespace forcelink::master;
 
 namespace {
 std::atomic<bool> g_stop{false};
-extern "C" void on_signal(int) { g_stop.store(true); }
+extern "C" void on_signal(int) {
+  g_stop.store(true);
+}
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"forcelink-master: the operator's side of a bilateral teleoperation link. It reads a haptic\n"
-               "device (by default a scripted operator on the scalpel task), turns the handle's motion into a\n"
-               "force demand (velocity-force by default), sends it to forcelink-slave and renders the returned\n"
-               "forces. A trial ends when the device's script is over, after --duration, or on SIGINT/SIGTERM."};
+  CLI::App app{
+      "forcelink-master: the operator's side of a bilateral teleoperation link. It reads a haptic\n"
+      "device (by default a scripted operator on the scalpel task), turns the handle's motion into a\n"
+      "force demand (velocity-force by default), sends it to forcelink-slave and renders the returned\n"
+      "forces. A trial ends when the device's script is over, after --duration, or on SIGINT/SIGTERM."};
   std::string config_path, slave, record, log_level = "info";
   double duration = 0.0;
   bool lockstep = false, print_config = false;
-  app.add_option("-c,--config", config_path, "YAML configuration (default: scripted operator, scalpel task, velocity-force)");
-  app.add_option("-s,--slave", slave, "HOST:PORT of forcelink-slave (default 127.0.0.1:7700, or the config's 'slave')");
-  app.add_flag("--lockstep", lockstep, "one demand, one answer, as fast as the link allows (replays, studies)");
+  app.add_option("-c,--config", config_path,
+                 "YAML configuration (default: scripted operator, scalpel task, velocity-force)");
+  app.add_option("-s,--slave", slave,
+                 "HOST:PORT of forcelink-slave (default 127.0.0.1:7700, or the config's 'slave')");
+  app.add_flag("--lockstep", lockstep,
+               "one demand, one answer, as fast as the link allows (replays, studies)");
   app.add_option("-r,--record", record, "write one CSV row per tick to this file");
   app.add_option("-d,--duration", duration, "stop after this many seconds (0: the task's own limit)")
       ->check(CLI::NonNegativeNumber);
@@ -87,8 +93,10 @@ int main(int argc, char** argv) {
       summary = run_realtime(client, controller, *device, options, config.rate_hz, config.watchdog_ms,
                              config.realtime_priority);
       if (config.realtime_priority > 0 && !summary.priority_applied)
-        spdlog::warn("realtime_priority {}: SCHED_FIFO was refused (needs root or CAP_SYS_NICE); ran at normal priority",
-                     config.realtime_priority);
+        spdlog::warn(
+            "realtime_priority {}: SCHED_FIFO was refused (needs root or CAP_SYS_NICE); ran at normal "
+            "priority",
+            config.realtime_priority);
       client.stop(summary.ended_by);
     }
     if (recorder) recorder->close();

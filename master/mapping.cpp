@@ -4,14 +4,16 @@ namespace forcelink::master {
 
 Mapping::Mapping(const MappingConfig& c)
     : c_(c),
-      kind_(c.kind == "position_force"  ? MappingKind::kPositionForce
+      kind_(c.kind == "position_force"   ? MappingKind::kPositionForce
             : c.kind == "velocity_force" ? MappingKind::kVelocityForce
                                          : MappingKind::kCoupling) {}
 
 Vec3 Mapping::demand(const Vec3& p, const Vec3& v, const protocol::EnvFeedback& fb) const noexcept {
   switch (kind_) {
-    case MappingKind::kPositionForce: return c_.stiffness_npm * p;  // eq. 1
-    case MappingKind::kVelocityForce: return c_.damping_nspm * v;   // eq. 5
+    case MappingKind::kPositionForce:
+      return c_.stiffness_npm * p;  // eq. 1
+    case MappingKind::kVelocityForce:
+      return c_.damping_nspm * v;  // eq. 5
     case MappingKind::kCoupling:
       return c_.coupling_stiffness * (p - to_vec(fb.slave_position_m)) +
              c_.coupling_damping * (v - to_vec(fb.slave_velocity_mps));

@@ -21,7 +21,7 @@ struct MappingConfig {
   double velocity_cutoff_hz = 30.0;  ///< [Hz] of the velocity estimate from positions
   double coupling_stiffness = 1.0;   ///< K_f [N·m/rad] (seed 001, Table 1)
   double coupling_damping = 1e-3;    ///< B_f [N·m·s/rad] (not in Table 1: see docs/MODELS.md)
-  double engage_below = 0.2;         ///< |F_s| [N] (coupling: [N·m]) under which the handle counts as neutral
+  double engage_below = 0.2;  ///< |F_s| [N] (coupling: [N·m]) under which the handle counts as neutral
 
   template <class V>
   void visit(V& v) {
@@ -29,10 +29,12 @@ struct MappingConfig {
     v.choice("kind", kind, {"position_force", "velocity_force", "coupling"}, "how handle motion becomes F_s");
     v.number("stiffness_npm", stiffness_npm, non_negative(1e4), "k of position-force, eq. 1 [N/m]");
     v.number("damping_nspm", damping_nspm, non_negative(1e3), "c of velocity-force, eq. 5 [N*s/m]");
-    v.number("velocity_cutoff_hz", velocity_cutoff_hz, positive(1e4), "cut-off of the velocity estimate [Hz]");
+    v.number("velocity_cutoff_hz", velocity_cutoff_hz, positive(1e4),
+             "cut-off of the velocity estimate [Hz]");
     v.number("coupling_stiffness", coupling_stiffness, non_negative(1e4), "K_f of the coupling [N*m/rad]");
     v.number("coupling_damping", coupling_damping, non_negative(1e2), "B_f of the coupling [N*m*s/rad]");
-    v.number("engage_below", engage_below, positive(1e3), "|F_s| under which the handle is neutral [N or N*m]");
+    v.number("engage_below", engage_below, positive(1e3),
+             "|F_s| under which the handle is neutral [N or N*m]");
   }
 };
 

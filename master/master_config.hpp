@@ -24,7 +24,8 @@ struct DeviceConfig {
     v.number("max_force_n", max_force_n, positive(1e3), "largest force the device renders [N] (arm: [N*m])");
     v.number("workspace_half_m", workspace_half_m, positive(10), "half the side of the workspace cube [m]");
     if (kind == "scripted_operator") v.path("operator_file", operator_file, "operator parameters (YAML)");
-    if (kind == "recorded_trajectory") v.path("trajectory_csv", trajectory_csv, "handle trajectory t_s,x_m,y_m,z_m");
+    if (kind == "recorded_trajectory")
+      v.path("trajectory_csv", trajectory_csv, "handle trajectory t_s,x_m,y_m,z_m");
     if (kind == "arm1dof") {
       v.section("arm", arm, "the simulated 1-DOF master arm (seed 001, Table 1)");
       v.section("torque", torque, "the operator's torque on the arm");
@@ -49,7 +50,8 @@ struct MasterConfig {
     v.text("slave", slave, "HOST:PORT of forcelink-slave (--slave overrides)");
     v.text("name", name, "this master's name, shown by the slave");
     v.number("rate_hz", rate_hz, between(1, 20000), "control loop rate [Hz] (seed 000 ran at 500 Hz)");
-    v.number("watchdog_ms", watchdog_ms, positive(10000), "feedback silence that zeroes the rendered force [ms]");
+    v.number("watchdog_ms", watchdog_ms, positive(10000),
+             "feedback silence that zeroes the rendered force [ms]");
     v.number("reconnect_max_s", reconnect_max_s, positive(60), "longest wait between reconnect attempts [s]");
     v.integer("realtime_priority", realtime_priority, 0, 99,
               "SCHED_FIFO priority of the control loop (0: normal scheduling; needs CAP_SYS_NICE)");

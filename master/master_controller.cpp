@@ -5,7 +5,8 @@ namespace forcelink::master {
 MasterController::MasterController(const MappingConfig& mapping, Device& device)
     : mapping_(mapping), device_(device), velocity_(mapping.velocity_cutoff_hz) {}
 
-MasterTick MasterController::step(const protocol::EnvFeedback& feedback, bool link_ok, double t, double dt) noexcept {
+MasterTick MasterController::step(const protocol::EnvFeedback& feedback, bool link_ok, double t,
+                                  double dt) noexcept {
   device_.observe(feedback, t);
   const HandleState handle = device_.read();
   const Vec3& estimate = velocity_.update(handle.position, dt);

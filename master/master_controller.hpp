@@ -18,10 +18,10 @@ namespace forcelink::master {
 enum class Engagement : std::uint8_t { kDisabled = 0, kAligning = 1, kEnabled = 2 };
 
 struct MasterTick {
-  protocol::ForceDemand demand;                ///< what goes to the slave (F_s, p_m, v_m)
-  Vec3 operator_force = Vec3::Zero();          ///< F_m after saturation [N]
+  protocol::ForceDemand demand;        ///< what goes to the slave (F_s, p_m, v_m)
+  Vec3 operator_force = Vec3::Zero();  ///< F_m after saturation [N]
   Engagement engagement = Engagement::kDisabled;
-  bool saturated = false;                      ///< |F_m| was cut to the device's maximum this tick
+  bool saturated = false;  ///< |F_m| was cut to the device's maximum this tick
 };
 
 class MasterController {

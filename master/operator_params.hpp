@@ -17,14 +17,14 @@ struct OperatorParams {
   double correction_gain_per_s = 2.0;     ///< λ: how hard an error seen is corrected [1/s]
   double max_speed_mps = 0.12;            ///< largest scalpel speed the operator asks for [m/s]
   double velocity_time_constant_s = 0.2;  ///< τ_v: time the operator takes to correct a speed error [s]
-  double model_accuracy = 1.0;            ///< how well the operator has learned the slave's drag (1 = exactly)
-  double hand_mass_kg = 0.5;              ///< Z_h = m·s + b + k/s, seed 001 eq. 12: m [kg]
-  double hand_damping_nspm = 20.0;        ///< b [N·s/m]
-  double hand_stiffness_npm = 285.72;     ///< k [N/m]
-  double motor_noise_n = 0.2;             ///< standard deviation of the hand's force noise [N]
-  double noise_correlation_s = 0.2;       ///< correlation time of that noise [s]
-  double recentre_speed_mps = 0.01;       ///< speed of a return stroke at the workspace edge [m/s]
-  double return_tolerance_m = 0.01;       ///< a return stroke pauses while the error seen exceeds this [m]
+  double model_accuracy = 1.0;         ///< how well the operator has learned the slave's drag (1 = exactly)
+  double hand_mass_kg = 0.5;           ///< Z_h = m·s + b + k/s, seed 001 eq. 12: m [kg]
+  double hand_damping_nspm = 20.0;     ///< b [N·s/m]
+  double hand_stiffness_npm = 285.72;  ///< k [N/m]
+  double motor_noise_n = 0.2;          ///< standard deviation of the hand's force noise [N]
+  double noise_correlation_s = 0.2;    ///< correlation time of that noise [s]
+  double recentre_speed_mps = 0.01;    ///< speed of a return stroke at the workspace edge [m/s]
+  double return_tolerance_m = 0.01;    ///< a return stroke pauses while the error seen exceeds this [m]
 
   template <class V>
   void visit(V& v) {
@@ -34,18 +34,23 @@ struct OperatorParams {
     v.number("reaction_delay_s", reaction_delay_s, between(0, 1), "visual reaction delay [s]");
     v.number("prediction_s", prediction_s, between(0, 1), "extrapolation of what is seen [s]");
     v.number("preferred_speed_mps", preferred_speed_mps, positive(1), "pace along the path [m/s]");
-    v.number("slowdown_distance_m", slowdown_distance_m, positive(1), "off-path distance that halves the pace [m]");
-    v.number("correction_gain_per_s", correction_gain_per_s, non_negative(100), "correction gain lambda [1/s]");
+    v.number("slowdown_distance_m", slowdown_distance_m, positive(1),
+             "off-path distance that halves the pace [m]");
+    v.number("correction_gain_per_s", correction_gain_per_s, non_negative(100),
+             "correction gain lambda [1/s]");
     v.number("max_speed_mps", max_speed_mps, positive(10), "largest scalpel speed asked for [m/s]");
-    v.number("velocity_time_constant_s", velocity_time_constant_s, positive(10), "speed-error correction time [s]");
+    v.number("velocity_time_constant_s", velocity_time_constant_s, positive(10),
+             "speed-error correction time [s]");
     v.number("model_accuracy", model_accuracy, positive(10), "learned drag / true drag");
     v.number("hand_mass_kg", hand_mass_kg, positive(10), "hand impedance mass [kg]");
     v.number("hand_damping_nspm", hand_damping_nspm, non_negative(1e4), "hand impedance damping [N*s/m]");
     v.number("hand_stiffness_npm", hand_stiffness_npm, non_negative(1e5), "hand impedance stiffness [N/m]");
     v.number("motor_noise_n", motor_noise_n, non_negative(10), "hand force noise, standard deviation [N]");
     v.number("noise_correlation_s", noise_correlation_s, positive(10), "noise correlation time [s]");
-    v.number("recentre_speed_mps", recentre_speed_mps, non_negative(1), "return-stroke speed at the edge [m/s]");
-    v.number("return_tolerance_m", return_tolerance_m, positive(1), "error seen that pauses a return stroke [m]");
+    v.number("recentre_speed_mps", recentre_speed_mps, non_negative(1),
+             "return-stroke speed at the edge [m/s]");
+    v.number("return_tolerance_m", return_tolerance_m, positive(1),
+             "error seen that pauses a return stroke [m]");
   }
 };
 

@@ -20,7 +20,9 @@ RealtimeClient::RealtimeClient(const asio::ip::tcp::endpoint& slave, std::string
       timer_(io_),
       wakeup_(io_) {}
 
-RealtimeClient::~RealtimeClient() { stop("client destroyed"); }
+RealtimeClient::~RealtimeClient() {
+  stop("client destroyed");
+}
 
 void RealtimeClient::start() {
   asio::post(io_, [this] {
@@ -58,8 +60,8 @@ bool RealtimeClient::wait_connected(std::chrono::milliseconds timeout) {
   std::unique_lock lock(mutex_);
   changed_.wait_for(lock, timeout, [this] { return welcome_.has_value() || fatal_; });
   if (!welcome_ && error_.empty())
-    error_ = "no Welcome from " + slave_.address().to_string() + ":" + std::to_string(slave_.port()) + " within " +
-             std::to_string(timeout.count()) + " ms";
+    error_ = "no Welcome from " + slave_.address().to_string() + ":" + std::to_string(slave_.port()) +
+             " within " + std::to_string(timeout.count()) + " ms";
   return welcome_.has_value() && !fatal_;
 }
 
@@ -100,8 +102,8 @@ void RealtimeClient::connect() {
     if (ec) {
       {
         std::lock_guard lock(mutex_);
-        error_ = "cannot connect to " + slave_.address().to_string() + ":" + std::to_string(slave_.port()) + ": " +
-                 ec.message();
+        error_ = "cannot connect to " + slave_.address().to_string() + ":" + std::to_string(slave_.port()) +
+                 ": " + ec.message();
       }
       schedule_reconnect();
       return;

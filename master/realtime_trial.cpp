@@ -13,35 +13,40 @@ TrialSummary run_realtime(RealtimeClient& client, MasterController& controller, 
   const char* ended_by = "stopped";  // a literal: no allocation in the loop
   double rtt_us = 0.0;
   std::uint64_t last_echo = 0;
-  FixedRateLoop loop(rate_hz, [&](std::uint64_t k, double dt) {
-    bool fresh = false;
-    const RealtimeClient::Feedback& f = client.feedback(&fresh);
-    const std::uint64_t now = monotonic_ns();
-    const bool link_ok = f.valid && now - f.received_ns <= watchdog_ns;
-    if (fresh && f.valid && f.message.echo_timestamp_ns != 0 && f.message.echo_timestamp_ns != last_echo) {
-      last_echo = f.message.echo_timestamp_ns;
-      const std::uint64_t rtt = f.received_ns - f.message.echo_timestamp_ns;
-      summary.rtt.add(rtt);
-      rtt_us = static_cast<double>(rtt) * 1e-3;
-    }
-    const double t = static_cast<double>(k) * dt;
-    const MasterTick tick = controller.step(f.message, link_ok, t, dt);
-    client.send(tick.demand);  // zero while not enabled: keeps the slave's watchdog fed with a safe demand
-    if (options.sink) options.sink->push(make_row(t, tick, f.message, rtt_us, link_ok));
-    if (device.finished()) {
-      ended_by = device.end_reason();
-      return TickResult::kFinished;
-    }
-    if (k + 1 >= max_ticks) {
-      ended_by = "time limit";
-      return TickResult::kFinished;
-    }
-    if (options.stop && options.stop->load(std::memory_order_relaxed)) {
-      ended_by = "signal";
-      return TickResult::kFinished;
-    }
-    return TickResult::kContinue;
-  }, priority);
+  FixedRateLoop loop(
+      rate_hz,
+      [&](std::uint64_t k, double dt) {
+        bool fresh = false;
+        const RealtimeClient::Feedback& f = client.feedback(&fresh);
+        const std::uint64_t now = monotonic_ns();
+        const bool link_ok = f.valid && now - f.received_ns <= watchdog_ns;
+        if (fresh && f.valid && f.message.echo_timestamp_ns != 0 &&
+            f.message.echo_timestamp_ns != last_echo) {
+          last_echo = f.message.echo_timestamp_ns;
+          const std::uint64_t rtt = f.received_ns - f.message.echo_timestamp_ns;
+          summary.rtt.add(rtt);
+          rtt_us = static_cast<double>(rtt) * 1e-3;
+        }
+        const double t = static_cast<double>(k) * dt;
+        const MasterTick tick = controller.step(f.message, link_ok, t, dt);
+        client.send(
+            tick.demand);  // zero while not enabled: keeps the slave's watchdog fed with a safe demand
+        if (options.sink) options.sink->push(make_row(t, tick, f.message, rtt_us, link_ok));
+        if (device.finished()) {
+          ended_by = device.end_reason();
+          return TickResult::kFinished;
+        }
+        if (k + 1 >= max_ticks) {
+          ended_by = "time limit";
+          return TickResult::kFinished;
+        }
+        if (options.stop && options.stop->load(std::memory_order_relaxed)) {
+          ended_by = "signal";
+          return TickResult::kFinished;
+        }
+        return TickResult::kContinue;
+      },
+      priority);
   loop.start();
   loop.join();
   summary.ended_by = ended_by;

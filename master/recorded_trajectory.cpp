@@ -23,12 +23,14 @@ RecordedTrajectory::RecordedTrajectory(const std::string& csv_path, const Device
     char comma = 0;
     bool ok = static_cast<bool>(row >> v[0]);
     for (int i = 1; ok && i < 4; ++i) ok = static_cast<bool>(row >> comma >> v[i]) && comma == ',';
-    if (!ok) throw DataError(csv_path + ":" + std::to_string(number) + ": expected 't_s,x_m,y_m,z_m', got '" + line + "'");
+    if (!ok)
+      throw DataError(csv_path + ":" + std::to_string(number) + ": expected 't_s,x_m,y_m,z_m', got '" + line +
+                      "'");
     for (double x : v)
       if (!std::isfinite(x)) throw DataError(csv_path + ":" + std::to_string(number) + ": non-finite value");
     if (!times_.empty() && v[0] <= times_.back())
-      throw DataError(csv_path + ":" + std::to_string(number) + ": time must increase, got " + std::to_string(v[0]) +
-                      " after " + std::to_string(times_.back()));
+      throw DataError(csv_path + ":" + std::to_string(number) + ": time must increase, got " +
+                      std::to_string(v[0]) + " after " + std::to_string(times_.back()));
     times_.push_back(v[0]);
     positions_.emplace_back(v[1], v[2], v[3]);
   }

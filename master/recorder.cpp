@@ -15,14 +15,17 @@ namespace {
 constexpr std::uint64_t kFlushEveryNs = 100'000'000;  // at most 100 ms of rows unflushed
 }
 
-Recorder::Recorder(const std::string& path, bool realtime) : path_(path), realtime_(realtime), ring_(1 << 15) {
+Recorder::Recorder(const std::string& path, bool realtime)
+    : path_(path), realtime_(realtime), ring_(1 << 15) {
   file_ = std::fopen(path.c_str(), "w");
   if (!file_) throw DataError(path + ": cannot open for recording: " + std::strerror(errno));
   std::fprintf(file_, "%s\n", kTrialCsvHeader.data());
   writer_ = std::thread([this] { run(); });
 }
 
-Recorder::~Recorder() { close(); }
+Recorder::~Recorder() {
+  close();
+}
 
 void Recorder::push(const TrialRow& row) noexcept {
   if (failed_.load(std::memory_order_relaxed)) return;
@@ -37,7 +40,8 @@ void Recorder::push(const TrialRow& row) noexcept {
 
 void Recorder::fail(const char* what) {
   if (failed_.exchange(true)) return;
-  spdlog::error("recording to {} stopped: {}: {}; the trial goes on unrecorded", path_, what, std::strerror(errno));
+  spdlog::error("recording to {} stopped: {}: {}; the trial goes on unrecorded", path_, what,
+                std::strerror(errno));
 }
 
 void Recorder::run() {
@@ -49,8 +53,10 @@ void Recorder::run() {
     while (ring_.pop(row)) {
       any = true;
       if (failed_.load(std::memory_order_relaxed)) continue;  // drain, so a waiting producer is released
-      if (write_trial_row(file_, row) < 0) fail("write failed");
-      else written_.fetch_add(1, std::memory_order_relaxed);
+      if (write_trial_row(file_, row) < 0)
+        fail("write failed");
+      else
+        written_.fetch_add(1, std::memory_order_relaxed);
     }
     const std::uint64_t now = monotonic_ns();
     if (!failed_ && now - last_flush >= kFlushEveryNs) {

@@ -15,8 +15,9 @@ namespace forcelink::master {
 
 class Recorder final : public RowSink {
  public:
-  /// realtime: a full ring drops the row (and counts it) instead of ever blocking the loop; otherwise (lockstep)
-  /// push waits for room, so a replay's recording is always complete. Throws DataError if the file won't open.
+  /// realtime: a full ring drops the row (and counts it) instead of ever blocking the loop; otherwise
+  /// (lockstep) push waits for room, so a replay's recording is always complete. Throws DataError if the file
+  /// won't open.
   Recorder(const std::string& path, bool realtime);
   ~Recorder();
   Recorder(const Recorder&) = delete;

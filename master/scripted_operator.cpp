@@ -9,20 +9,27 @@ namespace forcelink::master {
 
 SlaveModel SlaveModel::from_welcome(const protocol::Welcome& w) {
   if (w.environment_name != "scalpel_skin")
-    throw ConfigError("the scripted operator does the scalpel task, but the slave serves '" + w.environment_name + "'");
+    throw ConfigError("the scripted operator does the scalpel task, but the slave serves '" +
+                      w.environment_name + "'");
   SlaveModel m;
   for (const auto& [key, value] : w.parameters) {
-    if (key == "mass_kg") m.mass_kg = value;
-    else if (key == "free_damping_nspm") m.free_damping_nspm = value;
-    else if (key == "cutting_damping_nspm") m.cutting_damping_nspm = value;
-    else if (key == "skin_damping_nspm") m.skin_damping_nspm = value;
-    else if (key == "skin_stiffness_npm") m.skin_stiffness_npm = value;
+    if (key == "mass_kg")
+      m.mass_kg = value;
+    else if (key == "free_damping_nspm")
+      m.free_damping_nspm = value;
+    else if (key == "cutting_damping_nspm")
+      m.cutting_damping_nspm = value;
+    else if (key == "skin_damping_nspm")
+      m.skin_damping_nspm = value;
+    else if (key == "skin_stiffness_npm")
+      m.skin_stiffness_npm = value;
   }
   return m;
 }
 
-ScriptedOperator::ScriptedOperator(const OperatorParams& op, const TaskConfig& task, const MappingConfig& mapping,
-                                   const SlaveModel& slave, const DeviceLimits& limits, double dt)
+ScriptedOperator::ScriptedOperator(const OperatorParams& op, const TaskConfig& task,
+                                   const MappingConfig& mapping, const SlaveModel& slave,
+                                   const DeviceLimits& limits, double dt)
     : op_(op),
       task_(task),
       mapping_(mapping),
@@ -98,7 +105,8 @@ void ScriptedOperator::plan(const Seen& seen, double dt) {
       break;
     }
     case Phase::kDone:
-    case Phase::kLost: break;
+    case Phase::kLost:
+      break;
   }
   // An experimenter stops a trial whose scalpel has left the scene: the operator has lost control.
   const Vec2 nearest = task_.point_at(s_);
@@ -117,7 +125,8 @@ void ScriptedOperator::plan(const Seen& seen, double dt) {
                   slave_.free_damping_nspm + (in ? slave_.cutting_damping_nspm : 0.0)};
   Vec3 desired = op_.model_accuracy * drag.cwiseProduct(v_des) +
                  (slave_.mass_kg / op_.velocity_time_constant_s) * (v_des - seen.velocity);
-  if (in && !finished()) desired.x() -= op_.model_accuracy * slave_.skin_stiffness_npm * task_.desired_depth_m;
+  if (in && !finished())
+    desired.x() -= op_.model_accuracy * slave_.skin_stiffness_npm * task_.desired_depth_m;
   hand_intent(desired, target - predicted, seen.velocity, dt);
 }
 
@@ -133,8 +142,8 @@ void ScriptedOperator::hand_intent(const Vec3& desired_force, const Vec3& error,
     return;
   }
   // F_s = c·v_m: the operator moves the handle at the speed that gives the force they want. Near the edge of
-  // the workspace they make a slow return stroke toward the centre (a small force the other way), then go on —
-  // but only while what they see allows it: a scalpel off target or drifting makes them stop returning and
+  // the workspace they make a slow return stroke toward the centre (a small force the other way), then go on
+  // — but only while what they see allows it: a scalpel off target or drifting makes them stop returning and
   // correct first (the return stroke pushes the scalpel the wrong way).
   const double c = std::max(mapping_.damping_nspm, 1e-9);
   Vec3 v = desired_force / c;
@@ -142,7 +151,8 @@ void ScriptedOperator::hand_intent(const Vec3& desired_force, const Vec3& error,
     const double p = intent_position_[i];
     if (returning_[i] == 0.0 && std::fabs(p) > 0.9 * w && p * v[i] > 0) returning_[i] = 1.0;
     if (returning_[i] != 0.0 && std::fabs(p) < 0.3 * w) returning_[i] = 0.0;
-    const bool calm = std::fabs(error[i]) < op_.return_tolerance_m && std::fabs(seen_velocity[i]) < op_.recentre_speed_mps * 2;
+    const bool calm = std::fabs(error[i]) < op_.return_tolerance_m &&
+                      std::fabs(seen_velocity[i]) < op_.recentre_speed_mps * 2;
     if (returning_[i] != 0.0 && calm) v[i] = -std::copysign(op_.recentre_speed_mps, p);
   }
   intent_velocity_ = v;

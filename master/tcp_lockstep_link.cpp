@@ -12,7 +12,8 @@ TcpLockstepLink::TcpLockstepLink(const boost::asio::ip::tcp::endpoint& slave, do
     : socket_(slave, timeout), timeout_(timeout) {
   socket_.send(make_hello(Role::kController, Mode::kLockstep, rate_hz, name));
   auto reply = socket_.receive(timeout);
-  if (!reply) throw NetworkError("slave did not answer Hello within " + std::to_string(timeout.count()) + " ms");
+  if (!reply)
+    throw NetworkError("slave did not answer Hello within " + std::to_string(timeout.count()) + " ms");
   welcome_ = accept_welcome(reply->message);
 }
 
@@ -28,18 +29,20 @@ EnvFeedback TcpLockstepLink::exchange(const ForceDemand& demand, std::uint64_t /
   const std::uint32_t seq = socket_.send(demand);
   for (;;) {
     auto reply = socket_.receive(timeout_);
-    if (!reply) throw NetworkError("slave did not answer ForceDemand " + std::to_string(seq) + " within " +
-                                   std::to_string(timeout_.count()) + " ms");
+    if (!reply)
+      throw NetworkError("slave did not answer ForceDemand " + std::to_string(seq) + " within " +
+                         std::to_string(timeout_.count()) + " ms");
     if (const auto* fb = std::get_if<EnvFeedback>(&reply->message)) {
       if (fb->echo_sequence != seq)
         throw ProtocolViolation("lockstep feedback answers demand " + std::to_string(fb->echo_sequence) +
                                 ", expected " + std::to_string(seq));
       return *fb;
     }
-    if (const auto* bye = std::get_if<Bye>(&reply->message)) throw NetworkError("slave said bye: " + bye->reason);
+    if (const auto* bye = std::get_if<Bye>(&reply->message))
+      throw NetworkError("slave said bye: " + bye->reason);
     if (std::holds_alternative<Heartbeat>(reply->message)) continue;
-    throw ProtocolViolation("unexpected message type " + std::to_string(static_cast<int>(type_of(reply->message))) +
-                            " in lockstep");
+    throw ProtocolViolation("unexpected message type " +
+                            std::to_string(static_cast<int>(type_of(reply->message))) + " in lockstep");
   }
 }
 

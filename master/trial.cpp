@@ -8,18 +8,21 @@ namespace forcelink::master {
 
 std::string TrialSummary::line() const {
   char buf[512];
-  std::snprintf(buf, sizeof buf,
-                "trial: %s after %.2f s; ticks %llu, late %llu, saturations %llu, watchdog trips %llu, reconnects %llu, "
-                "RTT p50 %.1f us p99 %.1f us%s",
-                ended_by.c_str(), duration_s, static_cast<unsigned long long>(ticks),
-                static_cast<unsigned long long>(late_ticks), static_cast<unsigned long long>(saturations),
-                static_cast<unsigned long long>(watchdog_trips), static_cast<unsigned long long>(reconnects),
-                static_cast<double>(rtt.quantile(0.5)) * 1e-3, static_cast<double>(rtt.quantile(0.99)) * 1e-3,
-                dropped_rows ? (", recording dropped " + std::to_string(dropped_rows) + " rows").c_str() : "");
+  std::snprintf(
+      buf, sizeof buf,
+      "trial: %s after %.2f s; ticks %llu, late %llu, saturations %llu, watchdog trips %llu, reconnects "
+      "%llu, "
+      "RTT p50 %.1f us p99 %.1f us%s",
+      ended_by.c_str(), duration_s, static_cast<unsigned long long>(ticks),
+      static_cast<unsigned long long>(late_ticks), static_cast<unsigned long long>(saturations),
+      static_cast<unsigned long long>(watchdog_trips), static_cast<unsigned long long>(reconnects),
+      static_cast<double>(rtt.quantile(0.5)) * 1e-3, static_cast<double>(rtt.quantile(0.99)) * 1e-3,
+      dropped_rows ? (", recording dropped " + std::to_string(dropped_rows) + " rows").c_str() : "");
   return buf;
 }
 
-TrialRow make_row(double t, const MasterTick& tick, const protocol::EnvFeedback& fb, double rtt_us, bool link_ok) {
+TrialRow make_row(double t, const MasterTick& tick, const protocol::EnvFeedback& fb, double rtt_us,
+                  bool link_ok) {
   TrialRow r;
   r.t_s = t;
   r.master_position_m = tick.demand.master_position_m;

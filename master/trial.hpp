@@ -14,10 +14,10 @@
 namespace forcelink::master {
 
 struct TrialOptions {
-  double dt = 0.001;                          ///< [s] control period
-  double max_duration_s = 180.0;              ///< [s]
-  const std::atomic<bool>* stop = nullptr;    ///< set by a signal handler
-  RowSink* sink = nullptr;                   ///< the recording, if any
+  double dt = 0.001;                        ///< [s] control period
+  double max_duration_s = 180.0;            ///< [s]
+  const std::atomic<bool>* stop = nullptr;  ///< set by a signal handler
+  RowSink* sink = nullptr;                  ///< the recording, if any
 };
 
 struct TrialSummary {
@@ -27,18 +27,19 @@ struct TrialSummary {
   std::uint64_t watchdog_trips = 0;
   std::uint64_t reconnects = 0;
   std::uint64_t dropped_rows = 0;
-  LatencyHistogram rtt;        ///< [ns] demand sent → its feedback received
-  LatencyHistogram lateness;   ///< [ns] real time only: each tick's wake-up after its deadline
-  double duration_s = 0.0;     ///< [s] simulated (lockstep) or wall-clock (real time) length
+  LatencyHistogram rtt;       ///< [ns] demand sent → its feedback received
+  LatencyHistogram lateness;  ///< [ns] real time only: each tick's wake-up after its deadline
+  double duration_s = 0.0;    ///< [s] simulated (lockstep) or wall-clock (real time) length
   bool device_finished = false;
   bool priority_applied = false;  ///< real time only: the loop got the SCHED_FIFO priority it asked for
-  std::string ended_by;        ///< "task finished", "time limit", "signal", "link lost: ..."
+  std::string ended_by;           ///< "task finished", "time limit", "signal", "link lost: ..."
 
   /// The one-line summary the daemon prints.
   [[nodiscard]] std::string line() const;
 };
 
-TrialRow make_row(double t, const MasterTick& tick, const protocol::EnvFeedback& fb, double rtt_us, bool link_ok);
+TrialRow make_row(double t, const MasterTick& tick, const protocol::EnvFeedback& fb, double rtt_us,
+                  bool link_ok);
 
 TrialSummary run_lockstep(LockstepLink& link, MasterController& controller, const Device& device,
                           const TrialOptions& options);

@@ -78,8 +78,10 @@ class PayloadReader {
   double quantity(const char* field, double max = kMaxMagnitude) {
     const double v = r_.f64();
     if (!r_.ok()) return 0.0;
-    if (!std::isfinite(v)) fail(ProtocolError::kNonFiniteValue, field);
-    else if (std::fabs(v) > max) fail(ProtocolError::kValueOutOfRange, field);
+    if (!std::isfinite(v))
+      fail(ProtocolError::kNonFiniteValue, field);
+    else if (std::fabs(v) > max)
+      fail(ProtocolError::kValueOutOfRange, field);
     return v;
   }
   Vec3 vec(const char* field) {
@@ -193,8 +195,10 @@ Message read_message(MessageType type, PayloadReader& r) {
       m.echo_timestamp_ns = r.u64();
       return m;
     }
-    case MessageType::kHeartbeat: return Heartbeat{};
-    case MessageType::kBye: return Bye{r.text("reason", kMaxReasonBytes)};
+    case MessageType::kHeartbeat:
+      return Heartbeat{};
+    case MessageType::kBye:
+      return Bye{r.text("reason", kMaxReasonBytes)};
   }
   return Heartbeat{};
 }

@@ -30,7 +30,7 @@ struct DecodeResult {
   ProtocolError error = ProtocolError::kNone;
   bool ignored = false;  ///< an unknown type with the may-ignore flag: skip it, no error
   Message message;
-  std::string detail;    ///< which field was wrong, for logs; empty when error == kNone
+  std::string detail;  ///< which field was wrong, for logs; empty when error == kNone
   [[nodiscard]] bool ok() const { return error == ProtocolError::kNone && !ignored; }
 };
 

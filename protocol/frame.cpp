@@ -86,7 +86,8 @@ void FrameDecoder::parse_header() noexcept {
   // The length is checked before a single payload byte is stored: an absurd length costs nothing.
   if (header_.version.major != kVersionMajor) return fail(ProtocolError::kIncompatibleMajor);
   if (header_.payload_length > kMaxPayload) return fail(ProtocolError::kPayloadTooLarge);
-  if (kHeaderSize + header_.payload_length > buffer_.size()) buffer_.resize(kHeaderSize + header_.payload_length);
+  if (kHeaderSize + header_.payload_length > buffer_.size())
+    buffer_.resize(kHeaderSize + header_.payload_length);
 }
 
 }  // namespace forcelink::protocol

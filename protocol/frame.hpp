@@ -34,8 +34,8 @@ struct FrameHeader {
 std::size_t seal_frame(FrameHeader header, std::span<std::uint8_t> frame) noexcept;
 
 /// A streaming decoder: feed it bytes in any chunking, take whole frames out. Its buffer grows only to the
-/// largest validated frame seen (at most kMaxFrameSize); steady traffic never allocates. After an error it stays in error: the
-/// stream has lost its framing and the connection must close.
+/// largest validated frame seen (at most kMaxFrameSize); steady traffic never allocates. After an error it
+/// stays in error: the stream has lost its framing and the connection must close.
 class FrameDecoder {
  public:
   enum class Status { kNeedMore, kFrameReady, kError };

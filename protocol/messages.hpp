@@ -53,10 +53,10 @@ struct Hello {
 
 /// Server → client, the answer to an accepted Hello.
 struct Welcome {
-  ProtocolVersion version;                                ///< the version both use from now on
+  ProtocolVersion version;  ///< the version both use from now on
   std::uint64_t session_id = 0;
-  std::uint64_t control_period_ns = 0;                    ///< [ns] the slave's tick
-  std::string environment_name;                           ///< at most kMaxNameBytes
+  std::uint64_t control_period_ns = 0;                     ///< [ns] the slave's tick
+  std::string environment_name;                            ///< at most kMaxNameBytes
   std::vector<std::pair<std::string, double>> parameters;  ///< name (≤ kMaxNameBytes) → SI value
   friend bool operator==(const Welcome&, const Welcome&) = default;
 };
@@ -70,17 +70,17 @@ struct Reject {
 
 /// Master → slave, once per master tick: the force demand of eq. 1 or eq. 5 of seed 000.
 struct ForceDemand {
-  Vec3 force_n{};            ///< F_s [N] (1-DOF arm: x carries the torque [N·m])
-  Vec3 master_position_m{};  ///< p_m [m] for logging (arm: x is the angle [rad])
-  Vec3 master_velocity_mps{};///< v_m [m/s] for logging (arm: x is [rad/s])
+  Vec3 force_n{};              ///< F_s [N] (1-DOF arm: x carries the torque [N·m])
+  Vec3 master_position_m{};    ///< p_m [m] for logging (arm: x is the angle [rad])
+  Vec3 master_velocity_mps{};  ///< v_m [m/s] for logging (arm: x is [rad/s])
   friend bool operator==(const ForceDemand&, const ForceDemand&) = default;
 };
 
 /// Slave → master (and observers), once per slave tick.
 struct EnvFeedback {
-  Vec3 env_force_n{};          ///< F_e [N] (arm: x is the wall torque [N·m])
-  Vec3 slave_position_m{};     ///< [m] (arm: x is the angle [rad])
-  Vec3 slave_velocity_mps{};   ///< [m/s] (arm: x is [rad/s])
+  Vec3 env_force_n{};         ///< F_e [N] (arm: x is the wall torque [N·m])
+  Vec3 slave_position_m{};    ///< [m] (arm: x is the angle [rad])
+  Vec3 slave_velocity_mps{};  ///< [m/s] (arm: x is [rad/s])
   bool in_contact = false;
   bool demand_zeroed = false;  ///< the slave's watchdog holds the demand at zero
   double depth_m = 0.0;        ///< [m] penetration below the surface, ≥ 0

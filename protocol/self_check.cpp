@@ -15,9 +15,13 @@ std::vector<Message> sample_messages() {
   f.in_contact = true;
   f.depth_m = 0.003;
   f.slave_tick = 7;
-  return {Hello{{1, 0}, Role::kController, Mode::kLockstep, 1000.0, "self-check"}, w,
-          Reject{RejectCode::kControllerBusy, "busy"}, ForceDemand{{1, 2, 3}, {4, 5, 6}, {7, 8, 9}}, f,
-          Heartbeat{}, Bye{"done"}};
+  return {Hello{{1, 0}, Role::kController, Mode::kLockstep, 1000.0, "self-check"},
+          w,
+          Reject{RejectCode::kControllerBusy, "busy"},
+          ForceDemand{{1, 2, 3}, {4, 5, 6}, {7, 8, 9}},
+          f,
+          Heartbeat{},
+          Bye{"done"}};
 }
 
 bool round_trips_byte_by_byte(const Message& m) {

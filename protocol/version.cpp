@@ -4,7 +4,9 @@
 
 namespace forcelink::protocol {
 
-std::string to_string(ProtocolVersion v) { return std::to_string(v.major) + "." + std::to_string(v.minor); }
+std::string to_string(ProtocolVersion v) {
+  return std::to_string(v.major) + "." + std::to_string(v.minor);
+}
 
 std::optional<ProtocolVersion> negotiate(ProtocolVersion ours, ProtocolVersion theirs) noexcept {
   if (ours.major != theirs.major) return std::nullopt;

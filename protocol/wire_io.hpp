@@ -10,7 +10,8 @@
 
 namespace forcelink::protocol {
 
-/// Writes fields into a caller-owned buffer. Overflow is sticky: ok() turns false and nothing more is written.
+/// Writes fields into a caller-owned buffer. Overflow is sticky: ok() turns false and nothing more is
+/// written.
 class WireWriter {
  public:
   explicit WireWriter(std::span<std::uint8_t> out) : out_(out) {}

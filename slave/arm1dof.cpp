@@ -2,7 +2,9 @@
 
 namespace forcelink::slave {
 
-Arm1Dof::Arm1Dof(const RotaryArmParams& p) : arm_(p) { publish(); }
+Arm1Dof::Arm1Dof(const RotaryArmParams& p) : arm_(p) {
+  publish();
+}
 
 const EnvState& Arm1Dof::step(const Vec3& demand, double dt) noexcept {
   arm_.step(demand.x(), dt);
@@ -21,11 +23,16 @@ void Arm1Dof::publish() noexcept {
 
 ParameterList Arm1Dof::parameters() const {
   const auto& p = arm_.params();
-  return {{"inertia_kgm2", p.inertia_kgm2},         {"friction_nms", p.friction_nms},
-          {"wall_stiffness_nmprad", p.wall_stiffness_nmprad}, {"wall_damping_nms", p.wall_damping_nms},
-          {"wall_angle_rad", p.wall_angle_rad},     {"substep_s", arm_.substep()}};
+  return {{"inertia_kgm2", p.inertia_kgm2},
+          {"friction_nms", p.friction_nms},
+          {"wall_stiffness_nmprad", p.wall_stiffness_nmprad},
+          {"wall_damping_nms", p.wall_damping_nms},
+          {"wall_angle_rad", p.wall_angle_rad},
+          {"substep_s", arm_.substep()}};
 }
 
-std::unique_ptr<Environment> Arm1Dof::fresh() const { return std::make_unique<Arm1Dof>(arm_.params()); }
+std::unique_ptr<Environment> Arm1Dof::fresh() const {
+  return std::make_unique<Arm1Dof>(arm_.params());
+}
 
 }  // namespace forcelink::slave

@@ -11,14 +11,14 @@
 
 namespace forcelink::slave {
 
-/// What the slave reports each tick. Sign convention (docs/MODELS.md): env_force is F_e of seed 000, the force
-/// the slave exerts on its environment; the environment pushes the slave with −F_e.
+/// What the slave reports each tick. Sign convention (docs/MODELS.md): env_force is F_e of seed 000, the
+/// force the slave exerts on its environment; the environment pushes the slave with −F_e.
 struct EnvState {
   Vec3 position = Vec3::Zero();   ///< [m] (1-DOF arm: x is the angle [rad])
   Vec3 velocity = Vec3::Zero();   ///< [m/s] (arm: [rad/s])
   Vec3 env_force = Vec3::Zero();  ///< F_e [N] (arm: x is the wall torque [N·m])
   bool in_contact = false;
-  double depth = 0.0;             ///< [m] penetration below the surface (arm: [rad] past the wall), ≥ 0
+  double depth = 0.0;  ///< [m] penetration below the surface (arm: [rad] past the wall), ≥ 0
 };
 
 using ParameterList = std::vector<std::pair<std::string, double>>;

@@ -14,7 +14,8 @@ InProcessLink::InProcessLink(const SlaveConfig& config, double rate_hz)
   for (auto& p : core_.environment().parameters()) welcome_.parameters.push_back(p);
 }
 
-protocol::EnvFeedback InProcessLink::exchange(const protocol::ForceDemand& demand, std::uint64_t timestamp_ns) {
+protocol::EnvFeedback InProcessLink::exchange(const protocol::ForceDemand& demand,
+                                              std::uint64_t timestamp_ns) {
   return core_.step(demand, false, sequence_++, timestamp_ns, period_s_);
 }
 

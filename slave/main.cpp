@@ -2,8 +2,8 @@
 #include <csignal>
 #include <cstdio>
 
-#include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
+#include <CLI/CLI.hpp>
 
 #include "common/cli.hpp"
 #include "common/config_loader.hpp"
@@ -16,14 +16,17 @@
 using namespace forcelink;
 
 int main(int argc, char** argv) {
-  CLI::App app{"forcelink-slave: the remote side of a bilateral teleoperation link. It integrates the slave's\n"
-               "dynamics (a scalpel against skin, or a 1-DOF arm against a wall) and serves them over TCP to one\n"
-               "controller (real time or lockstep) and any number of observers."};
+  CLI::App app{
+      "forcelink-slave: the remote side of a bilateral teleoperation link. It integrates the slave's\n"
+      "dynamics (a scalpel against skin, or a 1-DOF arm against a wall) and serves them over TCP to one\n"
+      "controller (real time or lockstep) and any number of observers."};
   std::string config_path, listen, log_level = "info";
   bool allow_remote = false, print_config = false, self_check = false;
   app.add_option("-c,--config", config_path, "YAML configuration (default: the built-in scalpel/skin slave)");
-  app.add_option("-l,--listen", listen, "HOST:PORT to listen on (default 127.0.0.1:7700, or the config's 'listen')");
-  app.add_flag("--allow-remote", allow_remote, "allow a non-loopback --listen address (the link is not authenticated)");
+  app.add_option("-l,--listen", listen,
+                 "HOST:PORT to listen on (default 127.0.0.1:7700, or the config's 'listen')");
+  app.add_flag("--allow-remote", allow_remote,
+               "allow a non-loopback --listen address (the link is not authenticated)");
   app.add_flag("--print-config", print_config, "print the effective configuration as YAML and exit");
   app.add_flag("--self-check", self_check, "run the protocol self-check and exit");
   app.add_option("--log-level", log_level, "debug, info, warn or error")
@@ -50,8 +53,9 @@ int main(int argc, char** argv) {
     const auto endpoint = resolve(parse_host_port(config.listen, "listen"), "listen");
     if (!endpoint.address().is_loopback()) {
       if (!allow_remote)
-        throw ConfigError("listen: " + config.listen +
-                          " is not a loopback address; pass --allow-remote to accept masters from other machines");
+        throw ConfigError(
+            "listen: " + config.listen +
+            " is not a loopback address; pass --allow-remote to accept masters from other machines");
       spdlog::warn("listening on {}: the link is NOT authenticated or encrypted; use a trusted network only",
                    config.listen);
     }
@@ -63,7 +67,8 @@ int main(int argc, char** argv) {
     });
     server.start();
     spdlog::info("serving {} on {}:{} at {} Hz (watchdog {} ms, sessions {})", config.environment.model,
-                 endpoint.address().to_string(), server.port(), config.rate_hz, config.watchdog_ms, config.sessions);
+                 endpoint.address().to_string(), server.port(), config.rate_hz, config.watchdog_ms,
+                 config.sessions);
     io.run();
     spdlog::info("stopped");
     return 0;

@@ -10,17 +10,20 @@ namespace asio = boost::asio;
 RealtimeEngine::RealtimeEngine(asio::io_context& io, const SlaveConfig& config, FeedbackHandler on_feedback)
     : RealtimeEngine(io, config, make_environment(config.environment), std::move(on_feedback)) {}
 
-RealtimeEngine::RealtimeEngine(asio::io_context& io, const SlaveConfig& config, std::unique_ptr<Environment> environment,
-                               FeedbackHandler on_feedback)
+RealtimeEngine::RealtimeEngine(asio::io_context& io, const SlaveConfig& config,
+                               std::unique_ptr<Environment> environment, FeedbackHandler on_feedback)
     : core_(std::move(environment), config.max_demand),
       period_ns_(period_ns_of(config.rate_hz)),
       watchdog_ns_(static_cast<std::uint64_t>(config.watchdog_ms * 1e6)),
       on_feedback_(std::move(on_feedback)),
       wakeup_(io),
-      loop_(config.rate_hz, [this](std::uint64_t, double period_s) { return tick(period_s); },
-            config.realtime_priority) {}
+      loop_(
+          config.rate_hz, [this](std::uint64_t, double period_s) { return tick(period_s); },
+          config.realtime_priority) {}
 
-RealtimeEngine::~RealtimeEngine() { stop(); }
+RealtimeEngine::~RealtimeEngine() {
+  stop();
+}
 
 void RealtimeEngine::start() {
   wakeup_.wait([this] {
@@ -41,7 +44,9 @@ void RealtimeEngine::set_demand(const protocol::ForceDemand& demand, std::uint32
   demand_box_.publish({demand, sequence, timestamp_ns, monotonic_ns(), true});
 }
 
-void RealtimeEngine::controller_left() { demand_box_.publish({}); }
+void RealtimeEngine::controller_left() {
+  demand_box_.publish({});
+}
 
 TickResult RealtimeEngine::tick(double period_s) noexcept {
   const DemandSample& d = demand_box_.read();

@@ -26,8 +26,8 @@ class RealtimeEngine {
   /// then the newest feedback wins).
   RealtimeEngine(boost::asio::io_context& io, const SlaveConfig& config, FeedbackHandler on_feedback);
   /// With an environment of the caller's (a hardware slave, or a test's instrumented model).
-  RealtimeEngine(boost::asio::io_context& io, const SlaveConfig& config, std::unique_ptr<Environment> environment,
-                 FeedbackHandler on_feedback);
+  RealtimeEngine(boost::asio::io_context& io, const SlaveConfig& config,
+                 std::unique_ptr<Environment> environment, FeedbackHandler on_feedback);
   ~RealtimeEngine();
 
   void start();

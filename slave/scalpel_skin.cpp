@@ -11,7 +11,8 @@ ScalpelSkin::ScalpelSkin(const ScalpelSkinParams& p) : p_(p) {
   // passive: Colgate's condition for a sampled spring-damper is c_e > k_e·h/2, and with ω·h ≤ 0.1 the
   // spring's energy leak k_e·h/2 stays small against the default c_e (docs/MODELS.md, "Integrator").
   const double omega = std::sqrt(p.skin_stiffness_npm / p.mass_kg);
-  const double damping_rate = (p.free_damping_nspm + p.skin_damping_nspm + p.cutting_damping_nspm) / p.mass_kg;
+  const double damping_rate =
+      (p.free_damping_nspm + p.skin_damping_nspm + p.cutting_damping_nspm) / p.mass_kg;
   double h = p.max_substep_s;
   if (omega > 0) h = std::min(h, 0.1 / omega);
   if (damping_rate > 0) h = std::min(h, 0.1 / damping_rate);
@@ -65,6 +66,8 @@ ParameterList ScalpelSkin::parameters() const {
           {"substep_s", h_limit_}};
 }
 
-std::unique_ptr<Environment> ScalpelSkin::fresh() const { return std::make_unique<ScalpelSkin>(p_); }
+std::unique_ptr<Environment> ScalpelSkin::fresh() const {
+  return std::make_unique<ScalpelSkin>(p_);
+}
 
 }  // namespace forcelink::slave

@@ -33,12 +33,14 @@ Server::Server(asio::io_context& io, SlaveConfig config, const tcp::endpoint& en
   if (!ec) acceptor_.bind(endpoint, ec);
   if (!ec) acceptor_.listen(asio::socket_base::max_listen_connections, ec);
   if (ec)
-    throw NetworkError("cannot listen on " + endpoint.address().to_string() + ":" + std::to_string(endpoint.port()) +
-                       ": " + ec.message());
+    throw NetworkError("cannot listen on " + endpoint.address().to_string() + ":" +
+                       std::to_string(endpoint.port()) + ": " + ec.message());
   port_ = acceptor_.local_endpoint().port();
 }
 
-Server::~Server() { engine_.stop(); }
+Server::~Server() {
+  engine_.stop();
+}
 
 void Server::start() {
   engine_.start();
@@ -72,7 +74,8 @@ void Server::stop(const std::string& why) {
 }
 
 bool Server::take_control(const Session& s, std::string& refusal) {
-  const bool independent_lockstep = config_.sessions == "independent" && s.mode() == protocol::Mode::kLockstep;
+  const bool independent_lockstep =
+      config_.sessions == "independent" && s.mode() == protocol::Mode::kLockstep;
   if (independent_lockstep) return true;  // each has its own model: no slot to share
   if (controller_.session_id != 0) {
     refusal = "controller '" + controller_.name + "' (session " + std::to_string(controller_.session_id) +
@@ -94,7 +97,9 @@ void Server::release_control(const Session& s) {
   controller_ = {};
 }
 
-void Server::remove(std::uint64_t session_id) { sessions_.erase(session_id); }
+void Server::remove(std::uint64_t session_id) {
+  sessions_.erase(session_id);
+}
 
 std::uint64_t Server::period_ns_for(const protocol::Hello& hello) const {
   // Lockstep steps are simulated time: the controller may ask for its own rate. Realtime runs the slave's.
@@ -107,13 +112,14 @@ void Server::on_feedback(const protocol::EnvFeedback& fb) {
   if (!priority_checked_) {
     priority_checked_ = true;
     if (config_.realtime_priority > 0 && !engine_.loop().priority_applied())
-      spdlog::warn("realtime_priority {}: SCHED_FIFO was refused (needs root or CAP_SYS_NICE); normal priority",
-                   config_.realtime_priority);
+      spdlog::warn(
+          "realtime_priority {}: SCHED_FIFO was refused (needs root or CAP_SYS_NICE); normal priority",
+          config_.realtime_priority);
   }
   if (engine_.watchdog_trips() != logged_trips_) {
     logged_trips_ = engine_.watchdog_trips();
-    spdlog::warn("watchdog: controller silent for more than {} ms, demand zeroed (trip {})", config_.watchdog_ms,
-                 logged_trips_);
+    spdlog::warn("watchdog: controller silent for more than {} ms, demand zeroed (trip {})",
+                 config_.watchdog_ms, logged_trips_);
   }
   // The controller first: it closes the control loop; observers only watch, so they never delay it.
   if (auto it = sessions_.find(controller_.session_id);

@@ -17,14 +17,25 @@ Session::Session(Server& server, std::shared_ptr<FrameConnection> connection, st
 
 void Session::start() {
   spdlog::debug("session {}: connection from {}", id_, conn_->peer());
+  // The server owns the session and the session its connection; the connection's handlers only point back
+  // (weakly), so no cycle keeps either alive after the server lets go.
+  std::weak_ptr<Session> weak = weak_from_this();
+  conn_->start({[weak](const FrameHeader& h, Message&& m) {
+                  if (auto s = weak.lock()) s->on_message(h, std::move(m));
+                },
+                [weak](ProtocolError e, const std::string& d, const FrameHeader& h) {
+                  if (auto s = weak.lock()) s->on_protocol_error(e, d, h);
+                },
+                [weak](const std::string& why) {
+                  if (auto s = weak.lock()) s->on_closed(why);
+                }});
   auto self = shared_from_this();
-  conn_->start({[self](const FrameHeader& h, Message&& m) { self->on_message(h, std::move(m)); },
-                [self](ProtocolError e, const std::string& d, const FrameHeader& h) { self->on_protocol_error(e, d, h); },
-                [self](const std::string& why) { self->on_closed(why); }});
   // A connection that never completes the handshake is dropped after handshake_timeout_s.
-  timer_.expires_after(std::chrono::nanoseconds(static_cast<std::int64_t>(server_.config().handshake_timeout_s * 1e9)));
+  timer_.expires_after(
+      std::chrono::nanoseconds(static_cast<std::int64_t>(server_.config().handshake_timeout_s * 1e9)));
   timer_.async_wait([self](const boost::system::error_code& ec) {
-    if (!ec && !self->active_) self->refuse(RejectCode::kBadHandshake, "no Hello within the handshake timeout");
+    if (!ec && !self->active_)
+      self->refuse(RejectCode::kBadHandshake, "no Hello within the handshake timeout");
   });
 }
 
@@ -62,7 +73,8 @@ void Session::on_message(const FrameHeader& h, Message&& m) {
         } else if constexpr (std::is_same_v<T, Hello>) {
           violation("a second Hello");
         } else {
-          violation("a message a master may not send (type " + std::to_string(static_cast<int>(type_of(msg))) + ")");
+          violation("a message a master may not send (type " +
+                    std::to_string(static_cast<int>(type_of(msg))) + ")");
         }
       },
       m);
@@ -71,8 +83,9 @@ void Session::on_message(const FrameHeader& h, Message&& m) {
 void Session::on_hello(const Hello& hello) {
   name_ = hello.client_name.empty() ? "unnamed" : hello.client_name;
   const auto version = negotiate({kVersionMajor, kVersionMinor}, hello.version);
-  if (!version) return refuse(RejectCode::kIncompatibleVersion,
-                              incompatible_version_reason({kVersionMajor, kVersionMinor}, hello.version));
+  if (!version)
+    return refuse(RejectCode::kIncompatibleVersion,
+                  incompatible_version_reason({kVersionMajor, kVersionMinor}, hello.version));
   role_ = hello.role;
   mode_ = hello.mode;
   if (role_ == Role::kController) {
@@ -81,9 +94,11 @@ void Session::on_hello(const Hello& hello) {
   }
   const std::uint64_t period_ns = server_.period_ns_for(hello);
   if (role_ == Role::kObserver && hello.requested_rate_hz > 0) {
-    // A live view rarely needs 1 kHz: an observer asking for less gets every n-th tick and costs n times less.
+    // A live view rarely needs 1 kHz: an observer asking for less gets every n-th tick and costs n times
+    // less.
     const double slave_rate = 1e9 / static_cast<double>(period_ns);
-    observer_every_ = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::floor(slave_rate / hello.requested_rate_hz)));
+    observer_every_ = std::max<std::uint64_t>(
+        1, static_cast<std::uint64_t>(std::floor(slave_rate / hello.requested_rate_hz)));
   }
   if (role_ == Role::kController && mode_ == Mode::kLockstep) {
     // Each lockstep controller starts a fresh model: a replay is reproducible bit for bit.
@@ -123,7 +138,8 @@ void Session::on_demand(const FrameHeader& h, const ForceDemand& d) {
 }
 
 void Session::deliver(const EnvFeedback& fb) {
-  if (role_ == Role::kObserver && last_delivered_tick_ != 0 && fb.slave_tick - last_delivered_tick_ < observer_every_)
+  if (role_ == Role::kObserver && last_delivered_tick_ != 0 &&
+      fb.slave_tick - last_delivered_tick_ < observer_every_)
     return;
   last_delivered_tick_ = fb.slave_tick;
   conn_->send_latest(fb);
@@ -133,8 +149,8 @@ void Session::on_protocol_error(ProtocolError e, const std::string& detail, cons
   if (e == ProtocolError::kIncompatibleMajor)
     return refuse(RejectCode::kIncompatibleVersion,
                   incompatible_version_reason({kVersionMajor, kVersionMinor}, h.version));
-  spdlog::warn("session {} ('{}') from {}: protocol error: {}; closing this session", id_, name_, conn_->peer(),
-               detail);
+  spdlog::warn("session {} ('{}') from {}: protocol error: {}; closing this session", id_, name_,
+               conn_->peer(), detail);
   // The stream from the peer has lost its framing; ours has not: say why before closing.
   conn_->send(Bye{"protocol error: " + detail});
   conn_->close_after_flush("protocol error: " + detail);

@@ -34,7 +34,8 @@ class Session : public std::enable_shared_from_this<Session> {
   void on_message(const protocol::FrameHeader& h, protocol::Message&& m);
   void on_hello(const protocol::Hello& hello);
   void on_demand(const protocol::FrameHeader& h, const protocol::ForceDemand& d);
-  void on_protocol_error(protocol::ProtocolError e, const std::string& detail, const protocol::FrameHeader& h);
+  void on_protocol_error(protocol::ProtocolError e, const std::string& detail,
+                         const protocol::FrameHeader& h);
   void on_closed(const std::string& why);
   void refuse(protocol::RejectCode code, const std::string& reason);
   void violation(const std::string& what);

@@ -17,8 +17,10 @@ struct EnvironmentConfig {
   template <class V>
   void visit(V& v) {
     v.choice("model", model, {"scalpel_skin", "arm1dof"}, "which environment the slave integrates");
-    if (model == "scalpel_skin") v.section("scalpel_skin", scalpel_skin, "flying scalpel against skin (seed 000)");
-    else v.section("arm1dof", arm1dof, "1-DOF slave arm against a wall (seed 001)");
+    if (model == "scalpel_skin")
+      v.section("scalpel_skin", scalpel_skin, "flying scalpel against skin (seed 000)");
+    else
+      v.section("arm1dof", arm1dof, "1-DOF slave arm against a wall (seed 001)");
   }
 };
 
@@ -39,10 +41,12 @@ struct SlaveConfig {
     v.text("listen", listen, "HOST:PORT to accept masters on (--listen overrides)");
     v.number("rate_hz", rate_hz, between(1, 20000), "real-time loop rate [Hz]");
     v.number("watchdog_ms", watchdog_ms, positive(10000), "controller silence that zeroes the demand [ms]");
-    v.number("max_demand", max_demand, positive(1e4), "largest accepted |F_s| [N] (arm: [N*m]); larger is clamped");
+    v.number("max_demand", max_demand, positive(1e4),
+             "largest accepted |F_s| [N] (arm: [N*m]); larger is clamped");
     v.choice("sessions", sessions, {"shared", "independent"},
              "shared: one controller at a time; independent: many lockstep controllers, a model each");
-    v.number("handshake_timeout_s", handshake_timeout_s, positive(60), "time a new connection has to send Hello [s]");
+    v.number("handshake_timeout_s", handshake_timeout_s, positive(60),
+             "time a new connection has to send Hello [s]");
     v.number("idle_timeout_s", idle_timeout_s, positive(3600), "silence after which a session is closed [s]");
     v.integer("realtime_priority", realtime_priority, 0, 99,
               "SCHED_FIFO priority of the control loop (0: normal scheduling; needs CAP_SYS_NICE)");

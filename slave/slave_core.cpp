@@ -7,8 +7,9 @@ namespace forcelink::slave {
 SlaveCore::SlaveCore(std::unique_ptr<Environment> env, double max_demand)
     : env_(std::move(env)), max_demand_(max_demand) {}
 
-protocol::EnvFeedback SlaveCore::step(const protocol::ForceDemand& demand, bool zeroed, std::uint32_t sequence,
-                                      std::uint64_t timestamp_ns, double dt) noexcept {
+protocol::EnvFeedback SlaveCore::step(const protocol::ForceDemand& demand, bool zeroed,
+                                      std::uint32_t sequence, std::uint64_t timestamp_ns,
+                                      double dt) noexcept {
   Vec3 f = zeroed ? Vec3::Zero() : to_vec(demand.force_n);
   const double norm = f.norm();
   if (norm > max_demand_) {

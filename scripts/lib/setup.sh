@@ -37,6 +37,10 @@ forcelink_build() {
     cmake -S "$FORCELINK_ROOT" -B "$FORCELINK_BUILD" -G Ninja "$@" >/dev/null
   fi
   forcelink_log "building"
-  cmake --build "$FORCELINK_BUILD" --parallel "$(nproc)" | grep -v '^\[' || true
-  test "${PIPESTATUS[0]}" -eq 0
+  local log status=0
+  log=$(mktemp)
+  cmake --build "$FORCELINK_BUILD" --parallel "$(nproc)" >"$log" 2>&1 || status=$?
+  grep -v '^\[' "$log" || true  # compiler messages, not the progress lines
+  rm -f "$log"
+  [ "$status" -eq 0 ] || { forcelink_log "the build failed"; return "$status"; }
 }

@@ -25,7 +25,8 @@ TrialRow row(double t, double u2, double u3, double u1 = -0.003, bool contact = 
 }
 
 TEST(Metrics, PointsOnEachSideOfTheSquareHaveZeroDistance) {
-  const auto m = compute_metrics({row(0, 0.05, 0), row(1, 0.1, 0.05), row(2, 0.05, 0.1), row(3, 0, 0.05)}, square());
+  const auto m =
+      compute_metrics({row(0, 0.05, 0), row(1, 0.1, 0.05), row(2, 0.05, 0.1), row(3, 0, 0.05)}, square());
   EXPECT_NEAR(m.mean_d_mm, 0.0, 1e-12);
   EXPECT_NEAR(m.mean_x_mm, 0.0, 1e-12);  // all at the desired depth
   EXPECT_EQ(m.errors, 0);
@@ -52,17 +53,17 @@ TEST(Metrics, DepthErrorCountsAScalpelAboveTheSurface) {
 
 TEST(Metrics, AnExcursionCountsOnceHoweverLong) {
   // Outside the square at 40 mm from the bottom side for three samples: one error.
-  const auto m = compute_metrics({row(0, 0.05, 0), row(1, 0.05, -0.04), row(2, 0.05, -0.045), row(3, 0.05, -0.04),
-                                  row(4, 0.05, 0)},
-                                 square());
+  const auto m = compute_metrics(
+      {row(0, 0.05, 0), row(1, 0.05, -0.04), row(2, 0.05, -0.045), row(3, 0.05, -0.04), row(4, 0.05, 0)},
+      square());
   EXPECT_EQ(m.errors, 1);
   ASSERT_EQ(m.error_peaks_s.size(), 1u);
   EXPECT_EQ(m.error_peaks_s[0], 2.0);  // the time of the excursion's highest point
 }
 
 TEST(Metrics, TwoSeparateCrossingsAreTwoErrors) {
-  const auto m = compute_metrics({row(0, 0.05, 0), row(1, 0.05, -0.035), row(2, 0.05, -0.01), row(3, 0.05, -0.031),
-                                  row(4, 0.05, -0.031)},
+  const auto m = compute_metrics({row(0, 0.05, 0), row(1, 0.05, -0.035), row(2, 0.05, -0.01),
+                                  row(3, 0.05, -0.031), row(4, 0.05, -0.031)},
                                  square());
   EXPECT_EQ(m.errors, 2);  // the second excursion is still open at the end and counts too
   EXPECT_EQ(m.error_peaks_s.size(), 2u);
@@ -103,7 +104,8 @@ TEST(Distance, SegmentDistanceBeyondAnEndIsTheDistanceToThatEnd) {
 }
 
 TEST(Distance, InfiniteLinesUnderestimateBeyondACorner) {
-  // Diagonally outside corner (0.1, 0.1) by 3 cm in both axes: segments give 3·√2 cm; eq. 10's lines give 3 cm.
+  // Diagonally outside corner (0.1, 0.1) by 3 cm in both axes: segments give 3·√2 cm; eq. 10's lines give 3
+  // cm.
   const TaskConfig t = square();
   EXPECT_NEAR(distance_to_path({0.13, 0.13}, t.path_m, true), 0.03 * std::sqrt(2.0), 1e-12);
   EXPECT_NEAR(distance_to_path({0.13, 0.13}, t.path_m, false), 0.03, 1e-12);

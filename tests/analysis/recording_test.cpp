@@ -39,7 +39,8 @@ TEST(Recording, ToleratesAndReportsACutLastRow) {
 
 TEST(Recording, ABadRowInTheMiddleIsAnErrorNamingItsLine) {
   try {
-    read_recording(write(std::string(kTrialCsvHeader) + "\n" + good_row(0) + "0.001,zzz\n" + good_row(0.002)));
+    read_recording(
+        write(std::string(kTrialCsvHeader) + "\n" + good_row(0) + "0.001,zzz\n" + good_row(0.002)));
     FAIL() << "no error";
   } catch (const DataError& e) {
     EXPECT_NE(std::string(e.what()).find(":3: malformed row"), std::string::npos) << e.what();
@@ -60,10 +61,12 @@ TEST(Recording, RefusesAFlagOrEngagementOutsideItsValues) {
   // Found by fuzz_recording: an engagement of 10000 was cast to a byte (tests/fuzz/corpus/recording/).
   std::string row = "0";
   for (int i = 1; i < kTrialCsvColumns; ++i) row += (i == kTrialCsvColumns - 3) ? ",10000" : ",0";
-  EXPECT_THROW(read_recording(write(std::string(kTrialCsvHeader) + "\n" + row + "\n" + good_row(1))), DataError);
+  EXPECT_THROW(read_recording(write(std::string(kTrialCsvHeader) + "\n" + row + "\n" + good_row(1))),
+               DataError);
   std::string contact = "0";
   for (int i = 1; i < kTrialCsvColumns; ++i) contact += (i == 22) ? ",0.5" : ",0";
-  EXPECT_THROW(read_recording(write(std::string(kTrialCsvHeader) + "\n" + contact + "\n" + good_row(1))), DataError);
+  EXPECT_THROW(read_recording(write(std::string(kTrialCsvHeader) + "\n" + contact + "\n" + good_row(1))),
+               DataError);
 }
 
 }  // namespace

@@ -13,10 +13,12 @@ namespace {
 
 /// Two operators, one round of a small path, two conditions: a short study.
 StudyConfig short_study() {
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("forcelink_study_" + std::to_string(::getpid()));
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("forcelink_study_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   const std::string src = FORCELINK_SOURCE_DIR;
-  std::ofstream(dir / "task.yaml") << "path_m: [[-0.02, -0.01], [0.02, -0.01], [0.02, 0.01], [-0.02, 0.01]]\nrounds: 1\n";
+  std::ofstream(dir / "task.yaml")
+      << "path_m: [[-0.02, -0.01], [0.02, -0.01], [0.02, 0.01], [-0.02, 0.01]]\nrounds: 1\n";
   std::ofstream(dir / "master.yaml") << "task_file: task.yaml\n";
   std::ofstream(dir / "study.yaml") << "slave_config: " << src << "/configs/slave-scalpel.yaml\n"
                                     << "master_config: master.yaml\nrate_hz: 500\noperators:\n"
@@ -31,7 +33,8 @@ StudyConfig short_study() {
 TEST(Study, InProcessAndOverTcpProduceTheSameJson) {
   const StudyConfig study = short_study();
   const auto in_process = to_json(run_study(study, {false, "", 2}));
-  const auto over_tcp = to_json(run_study(study, {true, std::string(FORCELINK_BINARY_DIR) + "/slave/forcelink-slave", 2}));
+  const auto over_tcp =
+      to_json(run_study(study, {true, std::string(FORCELINK_BINARY_DIR) + "/slave/forcelink-slave", 2}));
   EXPECT_EQ(in_process.dump(), over_tcp.dump());
   ASSERT_EQ(in_process["conditions"].size(), 2u);
   EXPECT_EQ(in_process["conditions"][0]["trials"].size(), 2u);
@@ -48,7 +51,8 @@ TEST(Study, AveragesAreTheMeansOfTheTrials) {
 
 TEST(Study, ResultsDoNotDependOnTheNumberOfThreads) {
   const StudyConfig study = short_study();
-  EXPECT_EQ(to_json(run_study(study, {false, "", 1})).dump(), to_json(run_study(study, {false, "", 4})).dump());
+  EXPECT_EQ(to_json(run_study(study, {false, "", 1})).dump(),
+            to_json(run_study(study, {false, "", 4})).dump());
 }
 
 }  // namespace

@@ -53,7 +53,8 @@ std::string error_of(const std::string& text) {
 }
 
 TEST(Config, ValidFileLoads) {
-  const auto s = load_file<Sample>(write_temp("rate_hz: 500\nrounds: 2\nmodel: b\ninner:\n  mass_kg: 0.5\n  start_m: [1, 2, 3]\n"));
+  const auto s = load_file<Sample>(
+      write_temp("rate_hz: 500\nrounds: 2\nmodel: b\ninner:\n  mass_kg: 0.5\n  start_m: [1, 2, 3]\n"));
   EXPECT_EQ(s.rate_hz, 500.0);
   EXPECT_EQ(s.rounds, 2);
   EXPECT_EQ(s.model, "b");

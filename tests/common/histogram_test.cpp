@@ -23,7 +23,9 @@ TEST(LatencyHistogram, SmallValuesAreExact) {
   EXPECT_EQ(h.quantile(0.5), 42u);
 }
 
-TEST(LatencyHistogram, EmptyGivesZero) { EXPECT_EQ(LatencyHistogram{}.quantile(0.99), 0u); }
+TEST(LatencyHistogram, EmptyGivesZero) {
+  EXPECT_EQ(LatencyHistogram{}.quantile(0.99), 0u);
+}
 
 }  // namespace
 }  // namespace forcelink

@@ -1,6 +1,6 @@
 // The real-time loops allocate nothing in steady state. A counting global allocator counts every allocation
-// made on a thread once that thread is marked; the master's and the slave's loop threads are marked from inside
-// their own ticks (by an instrumented device and an instrumented environment), after a warm-up.
+// made on a thread once that thread is marked; the master's and the slave's loop threads are marked from
+// inside their own ticks (by an instrumented device and an instrumented environment), after a warm-up.
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -27,11 +27,21 @@ void* operator new(std::size_t n) {
   if (void* p = std::malloc(n ? n : 1)) return p;
   throw std::bad_alloc();
 }
-void* operator new[](std::size_t n) { return operator new(n); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+void* operator new[](std::size_t n) {
+  return operator new(n);
+}
+void operator delete(void* p) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p) noexcept {
+  std::free(p);
+}
+void operator delete(void* p, std::size_t) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p, std::size_t) noexcept {
+  std::free(p);
+}
 
 namespace forcelink {
 namespace {
@@ -67,7 +77,9 @@ class CountingEnvironment final : public slave::Environment {
   [[nodiscard]] const slave::EnvState& state() const noexcept override { return inner_.state(); }
   [[nodiscard]] std::string name() const override { return inner_.name(); }
   [[nodiscard]] slave::ParameterList parameters() const override { return inner_.parameters(); }
-  [[nodiscard]] std::unique_ptr<Environment> fresh() const override { return std::make_unique<CountingEnvironment>(); }
+  [[nodiscard]] std::unique_ptr<Environment> fresh() const override {
+    return std::make_unique<CountingEnvironment>();
+  }
   [[nodiscard]] int ticks() const { return ticks_; }
 
  private:
@@ -100,12 +112,14 @@ TEST(NoAllocation, TheMastersRealtimeLoopAllocatesNothingInSteadyState) {
   std::thread slave_thread([&] { io.run(); });
 
   master::MasterConfig config;
-  master::RealtimeClient client({boost::asio::ip::make_address("127.0.0.1"), server.port()}, "alloc", 1000.0, 1.0);
+  master::RealtimeClient client({boost::asio::ip::make_address("127.0.0.1"), server.port()}, "alloc", 1000.0,
+                                1.0);
   client.start();
   ASSERT_TRUE(client.wait_connected(std::chrono::seconds(5))) << client.error();
   CountingDevice device(master::make_device(config, client.welcome(), 0.001));
   master::MasterController controller(config.mapping, device);
-  const auto csv = std::filesystem::temp_directory_path() / ("forcelink_alloc_" + std::to_string(::getpid()) + ".csv");
+  const auto csv =
+      std::filesystem::temp_directory_path() / ("forcelink_alloc_" + std::to_string(::getpid()) + ".csv");
   master::Recorder recorder(csv.string(), true);
   master::TrialOptions options;
   options.max_duration_s = 1.0;

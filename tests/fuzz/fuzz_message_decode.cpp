@@ -1,5 +1,6 @@
 // Decodes arbitrary payloads as every message type (past the CRC, which the frame fuzzer rarely gets by):
-// byte 0 picks the type, byte 1 the flags, the rest is the payload. Any crash or undefined behaviour is a bug.
+// byte 0 picks the type, byte 1 the flags, the rest is the payload. Any crash or undefined behaviour is a
+// bug.
 #include <cstddef>
 #include <cstdint>
 #include <span>

@@ -2,12 +2,12 @@
 #include <gtest/gtest.h>
 
 #include "analysis/metrics.hpp"
+#include "common/vector_sink.hpp"
 #include "master/device_factory.hpp"
 #include "master/master_config.hpp"
 #include "master/tcp_lockstep_link.hpp"
 #include "master/trial.hpp"
 #include "slave/in_process_link.hpp"
-#include "common/vector_sink.hpp"
 #include "support/slave_fixture.hpp"
 
 namespace forcelink {
@@ -49,7 +49,8 @@ TEST(ClosedLoop, ScriptedOperatorCompletesTheThreeRoundTaskOverTcpWithVelocityFo
   EXPECT_TRUE(t.summary.device_finished);
   const auto m = analysis::compute_metrics(t.rows, master::load_task(config));
   EXPECT_TRUE(m.touched_skin);
-  // Three rounds of a 0.4 m path at a 3 cm/s pace take at least 40 s; a run that "finished" sooner skipped it.
+  // Three rounds of a 0.4 m path at a 3 cm/s pace take at least 40 s; a run that "finished" sooner skipped
+  // it.
   EXPECT_GT(m.time_s, 3 * 0.4 / 0.03);
   EXPECT_LT(m.mean_d_mm, 30.0);  // on average inside the red zone
 }
@@ -61,7 +62,8 @@ TEST(ClosedLoop, ARunIsReproducibleBitForBitFromTheSameSeed) {
   const Trial a = run_over_tcp(slave, config);
   const Trial b = run_over_tcp(slave, config);
   ASSERT_EQ(a.rows.size(), b.rows.size());
-  for (std::size_t i = 0; i < a.rows.size(); ++i) ASSERT_TRUE(same_physics(a.rows[i], b.rows[i])) << "row " << i;
+  for (std::size_t i = 0; i < a.rows.size(); ++i)
+    ASSERT_TRUE(same_physics(a.rows[i], b.rows[i])) << "row " << i;
 }
 
 TEST(ClosedLoop, InProcessLinkGivesTheSameNumbersAsTcp) {
@@ -81,7 +83,8 @@ TEST(ClosedLoop, PositionForceRunsTheSameTaskToItsEnd) {
   config.mapping.kind = "position_force";
   const Trial t = run_over_tcp(slave, config);
   // Whether the operator finishes is the study's finding, not a requirement; the run must end cleanly.
-  EXPECT_TRUE(t.summary.ended_by == "task finished" || t.summary.ended_by == "time limit") << t.summary.ended_by;
+  EXPECT_TRUE(t.summary.ended_by == "task finished" || t.summary.ended_by == "time limit")
+      << t.summary.ended_by;
   EXPECT_EQ(t.rows.size(), t.summary.ticks);
 }
 

@@ -15,10 +15,13 @@ namespace {
 using namespace std::chrono_literals;
 using Process = ChildProcess;
 
-std::string binary(const std::string& relative) { return std::string(FORCELINK_BINARY_DIR) + "/" + relative; }
+std::string binary(const std::string& relative) {
+  return std::string(FORCELINK_BINARY_DIR) + "/" + relative;
+}
 
 std::string temp_file(const std::string& name) {
-  return (std::filesystem::temp_directory_path() / ("forcelink_" + std::to_string(::getpid()) + "_" + name)).string();
+  return (std::filesystem::temp_directory_path() / ("forcelink_" + std::to_string(::getpid()) + "_" + name))
+      .string();
 }
 
 struct Daemons {
@@ -34,10 +37,10 @@ struct Daemons {
   }
   [[nodiscard]] pid_t slave_pid() const { return slave->pid(); }
   std::unique_ptr<Process> start_master(const std::string& record, double duration_s) {
-    return std::make_unique<Process>(std::vector<std::string>{binary("master/forcelink-master"), "--slave", address,
-                                                              "--record", record, "--duration",
-                                                              std::to_string(duration_s), "--log-level", "warn"},
-                                     temp_file("master_" + std::to_string(port) + ".log"));
+    return std::make_unique<Process>(
+        std::vector<std::string>{binary("master/forcelink-master"), "--slave", address, "--record", record,
+                                 "--duration", std::to_string(duration_s), "--log-level", "warn"},
+        temp_file("master_" + std::to_string(port) + ".log"));
   }
 };
 
@@ -51,7 +54,8 @@ std::size_t first_outage(const analysis::Recording& rec) {
 /// [s] from the last row whose feedback was fresh (the slave's position changed) to row `lost`.
 double silence_before(const analysis::Recording& rec, std::size_t lost) {
   std::size_t last_change = lost - 1;
-  while (last_change > 0 && rec.rows[last_change].slave_position_m == rec.rows[last_change - 1].slave_position_m)
+  while (last_change > 0 &&
+         rec.rows[last_change].slave_position_m == rec.rows[last_change - 1].slave_position_m)
     --last_change;
   return rec.rows[lost].t_s - rec.rows[last_change].t_s;
 }
@@ -163,16 +167,25 @@ TEST(Processes, ABadConfigExitsWithStatus2NamingTheKey) {
 namespace forcelink {
 namespace {
 
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+constexpr bool kSanitized = true;
+#else
+constexpr bool kSanitized = false;
+#endif
+
 std::string proc_status(pid_t pid, const std::string& key) {
   std::ifstream in("/proc/" + std::to_string(pid) + "/status");
   for (std::string line; std::getline(in, line);)
     if (line.rfind(key + ":", 0) == 0) return line.substr(key.size() + 1);
   return "";
 }
-long proc_number(pid_t pid, const std::string& key) { return std::stol(proc_status(pid, key)); }
+long proc_number(pid_t pid, const std::string& key) {
+  return std::stol(proc_status(pid, key));
+}
 std::size_t open_fds(pid_t pid) {
   std::size_t n = 0;
-  for ([[maybe_unused]] auto& e : std::filesystem::directory_iterator("/proc/" + std::to_string(pid) + "/fd")) ++n;
+  for ([[maybe_unused]] auto& e : std::filesystem::directory_iterator("/proc/" + std::to_string(pid) + "/fd"))
+    ++n;
   return n;
 }
 
@@ -218,6 +231,7 @@ TEST(Processes, ASlowObserverNeitherDelaysTheControllerNorGrowsTheSlave) {
   // The controller's link stayed healthy throughout (allow start-up), and the slave did not queue frames for
   // the observer: its memory grew by less than 1 MB over 4000 ticks of 129-byte feedback (0.5 MB unbounded).
   EXPECT_GT(healthy, rec.rows.size() * 95 / 100);
+  if (kSanitized) GTEST_SKIP() << "RSS is not comparable under a sanitizer (ASan keeps freed memory in quarantine)";
   EXPECT_LT(rss_after - rss_before, 1024) << rss_before << " kB -> " << rss_after << " kB";
 }
 
@@ -227,7 +241,8 @@ TEST(Processes, ConnectionChurnLeaksNoFileDescriptorsThreadsOrMemory) {
   const pid_t pid = d.slave_pid();
   auto cycle = [&](int i) {
     FrameSocket s({boost::asio::ip::make_address("127.0.0.1"), d.port}, 2000ms);
-    s.send(make_hello(protocol::Role::kController, protocol::Mode::kLockstep, 0, "churn-" + std::to_string(i)));
+    s.send(
+        make_hello(protocol::Role::kController, protocol::Mode::kLockstep, 0, "churn-" + std::to_string(i)));
     auto reply = s.receive(2000ms);
     ASSERT_TRUE(reply.has_value());
     accept_welcome(reply->message);
@@ -241,6 +256,7 @@ TEST(Processes, ConnectionChurnLeaksNoFileDescriptorsThreadsOrMemory) {
   std::this_thread::sleep_for(300ms);  // let the slave close its ends
   EXPECT_EQ(open_fds(pid), fds);
   EXPECT_EQ(proc_number(pid, "Threads"), threads);
+  if (kSanitized) GTEST_SKIP() << "RSS is not comparable under a sanitizer (ASan keeps freed memory in quarantine)";
   EXPECT_LT(proc_number(pid, "VmRSS") - rss, 512) << "kB after 1000 cycles";
 }
 
@@ -252,6 +268,28 @@ TEST(Processes, AFullDiskStopsTheRecordingAndNothingElse) {
   const auto log = master->log();
   EXPECT_NE(log.find("recording to /dev/full stopped"), std::string::npos) << log;
   EXPECT_NE(log.find("trial: time limit after 2.00 s"), std::string::npos) << log;  // ... after a whole trial
+}
+
+}  // namespace
+}  // namespace forcelink
+
+namespace forcelink {
+namespace {
+
+TEST(Processes, ANonLoopbackListenAddressNeedsAllowRemote) {
+  Process refused({binary("slave/forcelink-slave"), "--listen", "0.0.0.0:" + std::to_string(free_port())},
+                  temp_file("remote_refused.log"));
+  EXPECT_EQ(refused.wait(5s), 2);
+  EXPECT_NE(refused.log().find("--allow-remote"), std::string::npos) << refused.log();
+
+  const std::uint16_t port = free_port();
+  Process allowed(
+      {binary("slave/forcelink-slave"), "--listen", "0.0.0.0:" + std::to_string(port), "--allow-remote"},
+      temp_file("remote_allowed.log"));
+  ASSERT_TRUE(wait_for_port(port, 5s)) << allowed.log();
+  allowed.signal(SIGTERM);
+  EXPECT_EQ(allowed.wait(5s), 0);
+  EXPECT_NE(allowed.log().find("NOT authenticated"), std::string::npos) << allowed.log();
 }
 
 }  // namespace

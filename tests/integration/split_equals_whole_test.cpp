@@ -5,11 +5,11 @@
 
 #include <cmath>
 
+#include "common/vector_sink.hpp"
 #include "master/arm_device.hpp"
 #include "master/master_controller.hpp"
 #include "master/tcp_lockstep_link.hpp"
 #include "master/trial.hpp"
-#include "common/vector_sink.hpp"
 #include "support/slave_fixture.hpp"
 
 namespace forcelink {
@@ -20,8 +20,8 @@ struct WholeState {
 };
 
 /// Eqs. 1–2 as one system, semi-implicit Euler at 1 µs (2·10⁶ steps: converged to well below the tolerance).
-std::vector<WholeState> simulate_whole(const RotaryArmParams& m, const RotaryArmParams& s, double Kf, double Bf,
-                                       double torque, double dt, int ticks) {
+std::vector<WholeState> simulate_whole(const RotaryArmParams& m, const RotaryArmParams& s, double Kf,
+                                       double Bf, double torque, double dt, int ticks) {
   RotaryArm slave_wall(s);  // for its wall torque only
   WholeState x;
   std::vector<WholeState> out;
@@ -30,8 +30,9 @@ std::vector<WholeState> simulate_whole(const RotaryArmParams& m, const RotaryArm
   for (int k = 0; k < ticks; ++k) {
     for (int i = 0; i < sub; ++i) {
       const double coupling = Kf * (x.xm - x.xs) + Bf * (x.vm - x.vs);
-      const double am = (torque - m.friction_nms * x.vm - coupling) / m.inertia_kgm2;                                // eq. 1
-      const double as = (coupling - s.friction_nms * x.vs - slave_wall.wall_torque(x.xs, x.vs)) / s.inertia_kgm2;  // eq. 2
+      const double am = (torque - m.friction_nms * x.vm - coupling) / m.inertia_kgm2;  // eq. 1
+      const double as =
+          (coupling - s.friction_nms * x.vs - slave_wall.wall_torque(x.xs, x.vs)) / s.inertia_kgm2;  // eq. 2
       x.vm += h * am;
       x.vs += h * as;
       x.xm += h * x.vm;

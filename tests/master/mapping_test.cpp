@@ -96,7 +96,7 @@ TEST(MasterController, SaturatesTheRenderedForceAndCountsIt) {
   EXPECT_TRUE(t.saturated);
   EXPECT_NEAR(t.operator_force.norm(), 2.0, 1e-12);
   EXPECT_NEAR(h.last_render.x(), -2.0, 1e-12);  // the device pushes the handle back toward the centre
-  EXPECT_EQ(t.demand.force_n[0], 3.0);           // the demand itself is the slave's to clamp
+  EXPECT_EQ(t.demand.force_n[0], 3.0);          // the demand itself is the slave's to clamp
   EXPECT_EQ(ctl.saturations(), 1u);
 }
 

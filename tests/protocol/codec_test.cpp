@@ -38,10 +38,10 @@ TEST(Codec, ForceDemandHasTheDocumentedByteLayout) {
   ASSERT_EQ(frame.size(), 28u + 72u);
   EXPECT_EQ(frame[0], 'F');
   EXPECT_EQ(frame[3], 'K');
-  EXPECT_EQ(frame[6], 4);      // type ForceDemand
-  EXPECT_EQ(frame[8], 0x04);   // sequence, least significant byte first
+  EXPECT_EQ(frame[6], 4);     // type ForceDemand
+  EXPECT_EQ(frame[8], 0x04);  // sequence, least significant byte first
   EXPECT_EQ(frame[11], 0x01);
-  EXPECT_EQ(frame[20], 72);    // payload length
+  EXPECT_EQ(frame[20], 72);  // payload length
   // 1.0 as IEEE-754 binary64 is 0x3FF0000000000000: little-endian, the last byte is 0x3F.
   EXPECT_EQ(frame[28 + 7], 0x3F);
   EXPECT_EQ(frame[28 + 6], 0xF0);

@@ -17,7 +17,9 @@ TEST(Crc32c, MatchesTheStandardCheckValue) {
   EXPECT_EQ(crc32c(bytes_of("123456789")), 0xE3069283u);
 }
 
-TEST(Crc32c, OfNothingIsZero) { EXPECT_EQ(crc32c({}), 0u); }
+TEST(Crc32c, OfNothingIsZero) {
+  EXPECT_EQ(crc32c({}), 0u);
+}
 
 TEST(Crc32c, ChunkedEqualsWhole) {
   std::vector<std::uint8_t> data(1000);

@@ -47,8 +47,9 @@ std::vector<Message> decode_all(const std::vector<std::uint8_t>& bytes, std::siz
 
 TEST(FrameDecoder, YieldsTheSameMessagesForEveryChunking) {
   const Stream s = recorded_stream();
-  for (std::size_t chunk : {std::size_t{1}, std::size_t{2}, std::size_t{3}, std::size_t{7}, std::size_t{27},
-                            std::size_t{28}, std::size_t{29}, std::size_t{100}, std::size_t{4096}, s.bytes.size()}) {
+  for (std::size_t chunk :
+       {std::size_t{1}, std::size_t{2}, std::size_t{3}, std::size_t{7}, std::size_t{27}, std::size_t{28},
+        std::size_t{29}, std::size_t{100}, std::size_t{4096}, s.bytes.size()}) {
     FrameDecoder d;
     EXPECT_EQ(decode_all(s.bytes, chunk, d), s.messages) << "chunk size " << chunk;
     EXPECT_EQ(d.status(), FrameDecoder::Status::kNeedMore);
@@ -76,7 +77,9 @@ TEST(FrameDecoder, YieldsTheSameMessagesForRandomChunkings) {
 }
 
 // Helpers that build malformed frames.
-std::vector<std::uint8_t> frame_of(const Message& m) { return encode(m, {1, 2, 0}); }
+std::vector<std::uint8_t> frame_of(const Message& m) {
+  return encode(m, {1, 2, 0});
+}
 
 void reseal(std::vector<std::uint8_t>& frame) {
   FrameHeader h;

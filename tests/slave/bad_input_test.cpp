@@ -46,8 +46,8 @@ std::vector<std::uint8_t> resealed(std::vector<std::uint8_t> f, std::uint8_t typ
 const std::vector<BadInput>& cases() {
   static const std::vector<BadInput> all = {
       {"BadMagic", Before::kController,
-       [](std::uint32_t) { return std::vector<std::uint8_t>{'G', 'A', 'R', 'B', 'A', 'G', 'E', '!'}; }, Outcome::kBye,
-       "bad magic"},
+       [](std::uint32_t) { return std::vector<std::uint8_t>{'G', 'A', 'R', 'B', 'A', 'G', 'E', '!'}; },
+       Outcome::kBye, "bad magic"},
       {"UnknownMajorVersion", Before::kNothing,
        [](std::uint32_t s) {
          auto f = frame(Hello{{1, 0}, Role::kController, Mode::kLockstep, 0, "x"}, s);
@@ -77,11 +77,13 @@ const std::vector<BadInput>& cases() {
        },
        Outcome::kBye, "truncated payload"},
       {"UnknownTypeWithoutMayIgnore", Before::kController,
-       [](std::uint32_t s) { return resealed(frame(Heartbeat{}, s), 99, 0); }, Outcome::kBye, "unknown message type"},
+       [](std::uint32_t s) { return resealed(frame(Heartbeat{}, s), 99, 0); }, Outcome::kBye,
+       "unknown message type"},
       {"UnknownTypeWithMayIgnore", Before::kController,
-       [](std::uint32_t s) { return resealed(frame(Heartbeat{}, s), 99, kFlagMayIgnore); }, Outcome::kIgnored, ""},
-      {"ForceDemandFromAnObserver", Before::kObserver, [](std::uint32_t s) { return frame(ForceDemand{}, s); },
-       Outcome::kBye, "observer"},
+       [](std::uint32_t s) { return resealed(frame(Heartbeat{}, s), 99, kFlagMayIgnore); }, Outcome::kIgnored,
+       ""},
+      {"ForceDemandFromAnObserver", Before::kObserver,
+       [](std::uint32_t s) { return frame(ForceDemand{}, s); }, Outcome::kBye, "observer"},
       {"NaNForce", Before::kController,
        [](std::uint32_t s) {
          return frame(ForceDemand{{std::numeric_limits<double>::quiet_NaN(), 0, 0}, {}, {}}, s);
@@ -92,12 +94,17 @@ const std::vector<BadInput>& cases() {
          return frame(ForceDemand{{}, {}, {0, std::numeric_limits<double>::infinity(), 0}}, s);
        },
        Outcome::kBye, "non-finite value"},
-      {"HugeForce", Before::kController, [](std::uint32_t s) { return frame(ForceDemand{{0, 2e6, 0}, {}, {}}, s); },
+      {"HugeForce", Before::kController,
+       [](std::uint32_t s) {
+         return frame(ForceDemand{{0, 2e6, 0}, {}, {}}, s);
+       },
        Outcome::kBye, "value out of range"},
       {"ForceDemandBeforeHello", Before::kNothing, [](std::uint32_t s) { return frame(ForceDemand{}, s); },
        Outcome::kReject, "expected Hello"},
       {"SecondHello", Before::kController,
-       [](std::uint32_t s) { return frame(Hello{{1, 0}, Role::kController, Mode::kLockstep, 0, "again"}, s); },
+       [](std::uint32_t s) {
+         return frame(Hello{{1, 0}, Role::kController, Mode::kLockstep, 0, "again"}, s);
+       },
        Outcome::kBye, "second Hello"},
       {"SequenceGoingBackwards", Before::kController,
        [](std::uint32_t s) {
@@ -108,7 +115,10 @@ const std::vector<BadInput>& cases() {
        },
        Outcome::kBye, "went backwards"},
       {"AServerMessageFromAClient", Before::kController,
-       [](std::uint32_t s) { return frame(Welcome{{1, 0}, 1, 1000, "x", {}}, s); }, Outcome::kBye, "may not send"},
+       [](std::uint32_t s) {
+         return frame(Welcome{{1, 0}, 1, 1000, "x", {}}, s);
+       },
+       Outcome::kBye, "may not send"},
       {"UnknownRole", Before::kNothing,
        [](std::uint32_t s) {
          auto f = frame(Hello{{1, 0}, Role::kController, Mode::kLockstep, 0, "x"}, s);
@@ -130,7 +140,8 @@ TEST_P(BadInputTest, GetsItsDocumentedOutcomeAndTheServerGoesOn) {
   if (c.before == Before::kNothing) {
     s = slave.connect();
   } else {
-    s = slave.join(c.before == Before::kController ? Role::kController : Role::kObserver, Mode::kLockstep, "bad");
+    s = slave.join(c.before == Before::kController ? Role::kController : Role::kObserver, Mode::kLockstep,
+                   "bad");
     next_sequence = 1;  // the Hello was frame 0
   }
   s->send_raw(c.bytes(next_sequence));
@@ -168,7 +179,9 @@ TEST_P(BadInputTest, GetsItsDocumentedOutcomeAndTheServerGoesOn) {
 }
 
 INSTANTIATE_TEST_SUITE_P(EveryClass, BadInputTest, ::testing::ValuesIn(cases()),
-                         [](const ::testing::TestParamInfo<BadInput>& i) { return std::string(i.param.name); });
+                         [](const ::testing::TestParamInfo<BadInput>& i) {
+                           return std::string(i.param.name);
+                         });
 
 TEST(SlowPeers, AConnectionThatNeverSendsHelloIsDropped) {
   SlaveConfig config;

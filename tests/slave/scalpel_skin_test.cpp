@@ -77,7 +77,7 @@ TEST(ScalpelSkin, ContactIsPassiveOverAPressAndReleaseCycle) {
   ScalpelSkin s(p);
   for (int k = 0; k < 400; ++k) s.step({-1.5, 0.3, 0}, 0.001);  // press in while sliding
   EXPECT_TRUE(s.state().in_contact);
-  for (int k = 0; k < 400; ++k) s.step({+2.0, 0, 0}, 0.001);    // pull out fast
+  for (int k = 0; k < 400; ++k) s.step({+2.0, 0, 0}, 0.001);  // pull out fast
   EXPECT_FALSE(s.state().in_contact);
   // The skin returned no more energy than it absorbed.
   EXPECT_GE(s.skin_energy_absorbed(), 0.0);

@@ -17,8 +17,8 @@ class SlaveFixture {
  public:
   explicit SlaveFixture(slave::SlaveConfig config = {}) {
     spdlog::set_level(spdlog::level::warn);
-    server_ = std::make_unique<slave::Server>(io_, config,
-                                              boost::asio::ip::tcp::endpoint(boost::asio::ip::make_address("127.0.0.1"), 0));
+    server_ = std::make_unique<slave::Server>(
+        io_, config, boost::asio::ip::tcp::endpoint(boost::asio::ip::make_address("127.0.0.1"), 0));
     server_->start();
     thread_ = std::thread([this] { io_.run(); });
   }
@@ -60,7 +60,8 @@ T expect_message(FrameSocket& s, std::chrono::milliseconds timeout = std::chrono
                  protocol::FrameHeader* header = nullptr) {
   const auto deadline = std::chrono::steady_clock::now() + timeout;
   while (std::chrono::steady_clock::now() < deadline) {
-    auto m = s.receive(std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now()));
+    auto m = s.receive(
+        std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now()));
     if (!m) break;
     if (auto* v = std::get_if<T>(&m->message)) {
       if (header) *header = m->header;
