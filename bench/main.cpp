@@ -101,9 +101,11 @@ int main(int argc, char** argv) {
                           {"slave_p99_ratio", ratio(loops["slave"]["p99_us"], bare["p99_us"])}};
 
     say(json_out, "replay throughput: scripted operator in lockstep, over TCP and in process");
+    // The floor again, right before: throughput drifts with the machine's load, so compare neighbours.
+    const json floor_now = bare_ping_pong(rt_forcelink["request_bytes"], rt_forcelink["reply_bytes"], seconds);
     json replay = replay_throughput(seconds);
-    replay["floor_round_trips_per_s"] = rt_floor["round_trips_per_s"];
-    replay["tcp_ratio"] = ratio(replay["tcp_steps_per_s"], rt_floor["round_trips_per_s"]);
+    replay["floor_round_trips_per_s"] = floor_now["round_trips_per_s"];
+    replay["tcp_ratio"] = ratio(replay["tcp_steps_per_s"], floor_now["round_trips_per_s"]);
     out["replay"] = replay;
 
     say(json_out, "scale: 1, 8, 64, 256 lockstep sessions; 0, 10, 100 observers");

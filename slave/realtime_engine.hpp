@@ -31,6 +31,7 @@ class RealtimeEngine {
   ~RealtimeEngine();
 
   void start();
+  /// Stops the loop and closes the wake-up. Call it on the io_context's thread, or once that thread is done.
   void stop();
 
   // Network thread only.
