@@ -95,19 +95,14 @@ json bare_loop(double rate_hz, double seconds, int priority) {
     }
     std::uint64_t deadline = monotonic_ns() + period;
     for (std::uint64_t k = 0; k < ticks; ++k) {
-      const timespec ts{static_cast<time_t>(deadline / 1'000'000'000ull),
-                        static_cast<long>(deadline % 1'000'000'000ull)};
-      while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) != 0) {
-      }
+      sleep_until_ns(deadline);
       const std::uint64_t now = monotonic_ns();
       const std::uint64_t l = now > deadline ? now - deadline : 0;
       lateness.add(l);
       if (l > period / 2) ++late;
       // Missed deadlines are skipped, as FixedRateLoop skips them: a loop that bursts to catch up after a
       // stall would count every burst tick as late and make a baseline no real loop should follow.
-      deadline += period;
-      const std::uint64_t after = monotonic_ns();
-      if (after > deadline) deadline += ((after - deadline) / period + 1) * period;
+      deadline = next_deadline(deadline, period, monotonic_ns());
     }
   });
   t.join();

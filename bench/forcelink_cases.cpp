@@ -217,9 +217,7 @@ json scale_observers(int observers, double seconds) {
   for (Deadline d(seconds); !d.passed();) {
     controller.send(ForceDemand{{0.1, 0, 0}, {}, {}});
     next += 1'000'000;
-    const timespec ts{static_cast<time_t>(next / 1'000'000'000ull),
-                      static_cast<long>(next % 1'000'000'000ull)};
-    clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr);
+    sleep_until_ns(next);
   }
   done.store(true);
   reader.join();

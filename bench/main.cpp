@@ -102,7 +102,8 @@ int main(int argc, char** argv) {
 
     say(json_out, "replay throughput: scripted operator in lockstep, over TCP and in process");
     // The floor again, right before: throughput drifts with the machine's load, so compare neighbours.
-    const json floor_now = bare_ping_pong(rt_forcelink["request_bytes"], rt_forcelink["reply_bytes"], seconds);
+    const json floor_now =
+        bare_ping_pong(rt_forcelink["request_bytes"], rt_forcelink["reply_bytes"], seconds);
     json replay = replay_throughput(seconds);
     replay["floor_round_trips_per_s"] = floor_now["round_trips_per_s"];
     replay["tcp_ratio"] = ratio(replay["tcp_steps_per_s"], floor_now["round_trips_per_s"]);

@@ -21,4 +21,22 @@ inline std::uint64_t period_ns_of(double rate_hz) noexcept {
   return static_cast<std::uint64_t>(1e9 / rate_hz);
 }
 
+/// Sleeps until the absolute CLOCK_MONOTONIC time `deadline_ns` (retrying after a signal).
+inline void sleep_until_ns(std::uint64_t deadline_ns) noexcept {
+  const timespec ts{static_cast<time_t>(deadline_ns / 1'000'000'000ull),
+                    static_cast<long>(deadline_ns % 1'000'000'000ull)};
+  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) != 0) {
+  }
+}
+
+/// The deadline after `deadline` for a loop of period `period_ns`, given the time `now_ns` the tick's work
+/// ended: missed deadlines are skipped rather than run in a burst, which would apply stale demands back to
+/// back.
+inline std::uint64_t next_deadline(std::uint64_t deadline, std::uint64_t period_ns,
+                                   std::uint64_t now_ns) noexcept {
+  deadline += period_ns;
+  if (now_ns > deadline) deadline += ((now_ns - deadline) / period_ns + 1) * period_ns;
+  return deadline;
+}
+
 }  // namespace forcelink

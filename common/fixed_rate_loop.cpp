@@ -40,21 +40,14 @@ void FixedRateLoop::run() {
   const double period_s = static_cast<double>(period_ns_) * 1e-9;
   std::uint64_t deadline = monotonic_ns() + period_ns_;
   for (std::uint64_t k = 0; !stop_requested_.load(std::memory_order_acquire); ++k) {
-    const timespec ts{static_cast<time_t>(deadline / 1'000'000'000ull),
-                      static_cast<long>(deadline % 1'000'000'000ull)};
-    while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) != 0) {
-    }
+    sleep_until_ns(deadline);
     const std::uint64_t woke = monotonic_ns();
     const std::uint64_t late = woke > deadline ? woke - deadline : 0;
     lateness_.add(late);
     if (late > period_ns_ / 2) late_.fetch_add(1, std::memory_order_relaxed);
     ticks_.store(k + 1, std::memory_order_relaxed);
     if (tick_(k, period_s) == TickResult::kFinished) break;
-    deadline += period_ns_;
-    // After a stall longer than a period, skip the missed deadlines instead of bursting to catch up:
-    // a burst of ticks would apply stale demands back to back.
-    const std::uint64_t now = monotonic_ns();
-    if (now > deadline) deadline += ((now - deadline) / period_ns_ + 1) * period_ns_;
+    deadline = next_deadline(deadline, period_ns_, monotonic_ns());
   }
   running_.store(false, std::memory_order_release);
 }

@@ -29,3 +29,21 @@ TEST(LatencyHistogram, EmptyGivesZero) {
 
 }  // namespace
 }  // namespace forcelink
+
+#include "common/clock.hpp"
+
+namespace forcelink {
+namespace {
+
+TEST(NextDeadline, AdvancesByOnePeriodWhenOnTime) {
+  EXPECT_EQ(next_deadline(1000, 100, 1050), 1100u);
+}
+
+TEST(NextDeadline, SkipsMissedDeadlinesAfterAStall) {
+  // Due at 1100, but the tick ended at 1350: 1100, 1200 and 1300 are gone; the next one is 1400.
+  EXPECT_EQ(next_deadline(1000, 100, 1350), 1400u);
+  EXPECT_EQ(next_deadline(1000, 100, 1400), 1500u);  // exactly on a deadline: that one is gone too
+}
+
+}  // namespace
+}  // namespace forcelink

@@ -99,7 +99,8 @@ TEST(NoAllocation, TheSlavesRealtimeLoopAllocatesNothingInSteadyState) {
     engine.set_demand({{0.0, 0.5, -0.2}, {}, {}}, static_cast<std::uint32_t>(k), 0);  // a live controller
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
-  network.join();  // the network thread owns the wake-up descriptor: let it finish before the engine closes it
+  network
+      .join();  // the network thread owns the wake-up descriptor: let it finish before the engine closes it
   engine.stop();
   ASSERT_GT(counted->ticks(), kWarmUpTicks + 100) << "the loop did not run long enough to measure";
   EXPECT_EQ(g_allocations.load(), 0u);

@@ -231,7 +231,8 @@ TEST(Processes, ASlowObserverNeitherDelaysTheControllerNorGrowsTheSlave) {
   // The controller's link stayed healthy throughout (allow start-up), and the slave did not queue frames for
   // the observer: its memory grew by less than 1 MB over 4000 ticks of 129-byte feedback (0.5 MB unbounded).
   EXPECT_GT(healthy, rec.rows.size() * 95 / 100);
-  if (kSanitized) GTEST_SKIP() << "RSS is not comparable under a sanitizer (ASan keeps freed memory in quarantine)";
+  if (kSanitized)
+    GTEST_SKIP() << "RSS is not comparable under a sanitizer (ASan keeps freed memory in quarantine)";
   EXPECT_LT(rss_after - rss_before, 1024) << rss_before << " kB -> " << rss_after << " kB";
 }
 
@@ -256,7 +257,8 @@ TEST(Processes, ConnectionChurnLeaksNoFileDescriptorsThreadsOrMemory) {
   std::this_thread::sleep_for(300ms);  // let the slave close its ends
   EXPECT_EQ(open_fds(pid), fds);
   EXPECT_EQ(proc_number(pid, "Threads"), threads);
-  if (kSanitized) GTEST_SKIP() << "RSS is not comparable under a sanitizer (ASan keeps freed memory in quarantine)";
+  if (kSanitized)
+    GTEST_SKIP() << "RSS is not comparable under a sanitizer (ASan keeps freed memory in quarantine)";
   EXPECT_LT(proc_number(pid, "VmRSS") - rss, 512) << "kB after 1000 cycles";
 }
 
