@@ -59,7 +59,7 @@ StudyTrial run_one(LockstepLink& link, const master::MasterConfig& config) {
   StudyTrial t;
   t.operator_name = config::load_or_default<master::OperatorParams>(config.device.operator_file).name;
   t.metrics = compute_metrics(sink.rows, task);
-  t.finished = summary.device_finished;
+  t.finished = summary.task_finished();
   t.ended_by = summary.ended_by;
   return t;
 }

@@ -51,7 +51,6 @@ TrialSummary run_realtime(RealtimeClient& client, MasterController& controller, 
   loop.join();
   summary.ended_by = ended_by;
   summary.priority_applied = loop.priority_applied();
-  summary.device_finished = summary.ended_by == "task finished";
   summary.ticks = loop.ticks();
   summary.late_ticks = loop.late_ticks();
   summary.lateness = loop.lateness();

@@ -55,7 +55,6 @@ TrialSummary run_lockstep(LockstepLink& link, MasterController& controller, cons
     summary.ticks = k + 1;
     if (device.finished()) {
       summary.ended_by = device.end_reason();
-      summary.device_finished = summary.ended_by == "task finished";
       break;
     }
     if (k + 1 >= max_ticks) {

@@ -30,9 +30,11 @@ struct TrialSummary {
   LatencyHistogram rtt;       ///< [ns] demand sent → its feedback received
   LatencyHistogram lateness;  ///< [ns] real time only: each tick's wake-up after its deadline
   double duration_s = 0.0;    ///< [s] simulated (lockstep) or wall-clock (real time) length
-  bool device_finished = false;
   bool priority_applied = false;  ///< real time only: the loop got the SCHED_FIFO priority it asked for
   std::string ended_by;           ///< "task finished", "time limit", "signal", "link lost: ..."
+
+  /// The operator completed the task (not a time limit, a signal or lost control).
+  [[nodiscard]] bool task_finished() const { return ended_by == "task finished"; }
 
   /// The one-line summary the daemon prints.
   [[nodiscard]] std::string line() const;

@@ -100,19 +100,19 @@ void Session::on_hello(const Hello& hello) {
     observer_every_ = std::max<std::uint64_t>(
         1, static_cast<std::uint64_t>(std::floor(slave_rate / hello.requested_rate_hz)));
   }
-  if (role_ == Role::kController && mode_ == Mode::kLockstep) {
-    // Each lockstep controller starts a fresh model: a replay is reproducible bit for bit.
-    lockstep_core_.emplace(server_.fresh_environment(), server_.config().max_demand);
-    lockstep_dt_ = static_cast<double>(period_ns) * 1e-9;
-  }
-  active_ = true;
+  auto env = server_.fresh_environment();
   Welcome w;
   w.version = *version;
   w.session_id = id_;
   w.control_period_ns = period_ns;
-  const auto env = server_.fresh_environment();
   w.environment_name = env->name();
   for (auto& p : env->parameters()) w.parameters.push_back(p);
+  if (role_ == Role::kController && mode_ == Mode::kLockstep) {
+    // Each lockstep controller starts a fresh model: a replay is reproducible bit for bit.
+    lockstep_core_.emplace(std::move(env), server_.config().max_demand);
+    lockstep_dt_ = static_cast<double>(period_ns) * 1e-9;
+  }
+  active_ = true;
   conn_->send(w);
   spdlog::info("session {}: '{}' joined as {} ({}), protocol {}", id_, name_,
                role_ == Role::kController ? "controller" : "observer",

@@ -46,7 +46,7 @@ TEST(ClosedLoop, ScriptedOperatorCompletesTheThreeRoundTaskOverTcpWithVelocityFo
   ASSERT_EQ(config.mapping.kind, "velocity_force");
   const Trial t = run_over_tcp(slave, config);
   EXPECT_EQ(t.summary.ended_by, "task finished");
-  EXPECT_TRUE(t.summary.device_finished);
+  EXPECT_TRUE(t.summary.task_finished());
   const auto m = analysis::compute_metrics(t.rows, master::load_task(config));
   EXPECT_TRUE(m.touched_skin);
   // Three rounds of a 0.4 m path at a 3 cm/s pace take at least 40 s; a run that "finished" sooner skipped
