@@ -27,9 +27,9 @@ struct TrialSummary {
   std::uint64_t watchdog_trips = 0;
   std::uint64_t reconnects = 0;
   std::uint64_t dropped_rows = 0;
-  LatencyHistogram rtt;       ///< [ns] demand sent → its feedback received
-  LatencyHistogram lateness;  ///< [ns] real time only: each tick's wake-up after its deadline
-  double duration_s = 0.0;    ///< [s] simulated (lockstep) or wall-clock (real time) length
+  LatencyHistogram rtt;           ///< [ns] demand sent → its feedback received
+  LatencyHistogram lateness;      ///< [ns] real time only: each tick's wake-up after its deadline
+  double duration_s = 0.0;        ///< [s] simulated (lockstep) or wall-clock (real time) length
   bool priority_applied = false;  ///< real time only: the loop got the SCHED_FIFO priority it asked for
   std::string ended_by;           ///< "task finished", "time limit", "signal", "link lost: ..."
 
