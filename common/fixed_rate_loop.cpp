@@ -39,15 +39,20 @@ void FixedRateLoop::run() {
   }
   const double period_s = static_cast<double>(period_ns_) * 1e-9;
   std::uint64_t deadline = monotonic_ns() + period_ns_;
-  for (std::uint64_t k = 0; !stop_requested_.load(std::memory_order_acquire); ++k) {
+  std::uint64_t k = 0;  // the deadline's index
+  for (std::uint64_t n = 1; !stop_requested_.load(std::memory_order_acquire); ++n) {
     sleep_until_ns(deadline);
     const std::uint64_t woke = monotonic_ns();
     const std::uint64_t late = woke > deadline ? woke - deadline : 0;
     lateness_.add(late);
     if (late > period_ns_ / 2) late_.fetch_add(1, std::memory_order_relaxed);
-    ticks_.store(k + 1, std::memory_order_relaxed);
+    ticks_.store(n, std::memory_order_relaxed);
     if (tick_(k, period_s) == TickResult::kFinished) break;
-    deadline = next_deadline(deadline, period_ns_, monotonic_ns());
+    const std::uint64_t next = next_deadline(deadline, period_ns_, monotonic_ns());
+    const std::uint64_t advanced = (next - deadline) / period_ns_;
+    if (advanced > 1) missed_.fetch_add(advanced - 1, std::memory_order_relaxed);
+    k += advanced;
+    deadline = next;
   }
   running_.store(false, std::memory_order_release);
 }

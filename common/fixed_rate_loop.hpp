@@ -16,7 +16,9 @@ enum class TickResult { kContinue, kFinished };
 
 class FixedRateLoop {
  public:
-  /// tick(k, period_s) is called once per period on the loop's own thread.
+  /// tick(k, period_s) is called once per period on the loop's own thread. k is the index of the deadline
+  /// the tick was due at (its time is k·period from the start): when the loop falls behind, missed deadlines
+  /// are skipped, so k jumps by more than one and k·period stays the true time.
   using Tick = std::function<TickResult(std::uint64_t tick, double period_s)>;
 
   /// priority > 0 asks for SCHED_FIFO at that priority (1–99) for the loop's thread; if the system refuses,
@@ -35,6 +37,8 @@ class FixedRateLoop {
   [[nodiscard]] bool priority_applied() const { return priority_applied_.load(std::memory_order_acquire); }
   [[nodiscard]] bool running() const { return running_.load(std::memory_order_acquire); }
   [[nodiscard]] std::uint64_t ticks() const { return ticks_.load(std::memory_order_relaxed); }
+  /// Deadlines skipped because the loop was behind (no tick ran for them).
+  [[nodiscard]] std::uint64_t missed_ticks() const { return missed_.load(std::memory_order_relaxed); }
   /// Ticks that woke more than half a period after their deadline.
   [[nodiscard]] std::uint64_t late_ticks() const { return late_.load(std::memory_order_relaxed); }
   /// Wake-up lateness per tick [ns]; read it after join().
@@ -52,6 +56,7 @@ class FixedRateLoop {
   std::atomic<bool> running_{false};
   std::atomic<std::uint64_t> ticks_{0};
   std::atomic<std::uint64_t> late_{0};
+  std::atomic<std::uint64_t> missed_{0};
   LatencyHistogram lateness_;
 };
 

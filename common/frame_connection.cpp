@@ -1,14 +1,35 @@
 #include "common/frame_connection.hpp"
 
+#include <linux/sockios.h>
+#include <netinet/in.h>
+#include <netinet/tcp.h>
+#include <sys/ioctl.h>
+
+#include <utility>
+
 #include "common/clock.hpp"
 
 namespace forcelink {
 
 namespace asio = boost::asio;
 
-FrameConnection::FrameConnection(tcp::socket socket) : socket_(std::move(socket)) {
+namespace {
+// While the kernel holds too many unsent bytes, the writer looks again this often (a new frame to send looks
+// at once): a timer, not EPOLLOUT, so that no edge can be missed.
+constexpr std::chrono::milliseconds kRoomRetry{1};
+}  // namespace
+
+FrameConnection::FrameConnection(tcp::socket socket, std::chrono::milliseconds stall_timeout)
+    : socket_(std::move(socket)),
+      stall_timeout_(stall_timeout),
+      stall_timer_(socket_.get_executor()),
+      room_timer_(socket_.get_executor()),
+      close_timer_(socket_.get_executor()) {
   boost::system::error_code ec;
   socket_.set_option(tcp::no_delay(true), ec);  // one small frame per tick: never wait for Nagle
+  // Wake a writer only when the unsent queue has drained below our bound (see pump()).
+  const int lowat = kMaxUnsentBytes;
+  ::setsockopt(socket_.native_handle(), IPPROTO_TCP, TCP_NOTSENT_LOWAT, &lowat, sizeof lowat);
   const auto ep = socket_.remote_endpoint(ec);
   peer_ = ec ? std::string("?") : ep.address().to_string() + ":" + std::to_string(ep.port());
   last_frame_ns_ = monotonic_ns();
@@ -33,8 +54,17 @@ void FrameConnection::on_read(const boost::system::error_code& ec, std::size_t n
     close(ec == asio::error::eof ? "peer closed the connection" : "read failed: " + ec.message());
     return;
   }
-  std::span<const std::uint8_t> in(read_buf_.data(), n);
+  consume({read_buf_.data(), n});
+}
+
+void FrameConnection::consume(std::span<const std::uint8_t> in) {
   while (!in.empty() && !closed_ && !closing_) {
+    if (ordered_size_ == kOrderedCapacity) {
+      // Every lockstep answer slot is taken: read on once the peer has taken some (TCP holds the rest).
+      reading_paused_ = true;
+      unread_ = in;
+      return;
+    }
     in = in.subspan(decoder_.feed(in));
     if (decoder_.status() == protocol::FrameDecoder::Status::kError) {
       handlers_.on_error(decoder_.error(), std::string(protocol::describe(decoder_.error())),
@@ -59,55 +89,139 @@ void FrameConnection::on_read(const boost::system::error_code& ec, std::size_t n
   read_more();
 }
 
+void FrameConnection::resume_reading() {
+  if (!reading_paused_ || ordered_size_ == kOrderedCapacity || closed_) return;
+  reading_paused_ = false;
+  consume(std::exchange(unread_, {}));
+}
+
 std::size_t FrameConnection::encode_into(const protocol::Message& m, std::span<std::uint8_t> out) {
+  // Called only when the frame goes to the socket: the sequence counts frames on the wire.
   return protocol::encode(m, {next_sequence_++, monotonic_ns(), 0}, out);
 }
 
 void FrameConnection::send(const protocol::Message& m) {
   if (closed_ || closing_) return;
   if (control_.size() >= kMaxControlQueue) {
-    close("peer does not read: control queue full");
+    close_hard("peer does not read: control queue full");
     return;
   }
-  std::vector<std::uint8_t> frame(protocol::kMaxFrameSize);
-  frame.resize(encode_into(m, frame));
-  if (frame.empty()) return;  // a field over its maximum: never put a frame we could not encode right
-  control_.push_back(std::move(frame));
+  control_.push_back(m);
   pump();
 }
 
 void FrameConnection::send_latest(const protocol::Message& m) {
   if (closed_ || closing_) return;
-  if (latest_size_ != 0) ++replaced_;
-  latest_size_ = encode_into(m, latest_);
+  if (have_latest_) ++replaced_;
+  latest_ = m;  // same alternative as before: a copy, no allocation
+  have_latest_ = true;
   pump();
+}
+
+void FrameConnection::send_ordered(const protocol::Message& m) {
+  if (closed_ || closing_) return;
+  if (ordered_size_ == kOrderedCapacity) {  // reading pauses before this can happen; never drop an answer
+    close_hard("lockstep answer queue overflow");
+    return;
+  }
+  ordered_[(ordered_head_ + ordered_size_++) % kOrderedCapacity] = m;
+  pump();
+}
+
+int FrameConnection::unsent_bytes() const {
+  int unsent = 0;
+  if (::ioctl(const_cast<tcp::socket&>(socket_).native_handle(), SIOCOUTQNSD, &unsent) != 0) return 0;
+  return unsent;
 }
 
 void FrameConnection::pump() {
   if (writing_ || closed_) return;
-  asio::const_buffer out;
-  if (!control_.empty()) {
-    control_out_ = std::move(control_.front());
-    control_.pop_front();
-    out = asio::buffer(control_out_);
-  } else if (latest_size_ != 0) {
-    std::copy_n(latest_.begin(), latest_size_, stream_out_.begin());
-    out = asio::buffer(stream_out_.data(), latest_size_);
-    latest_size_ = 0;
-  } else {
+  if (control_.empty() && ordered_size_ == 0 && !have_latest_) {
+    blocked_since_ns_ = 0;
     if (closing_) close(close_reason_);
     return;
   }
+  if (unsent_bytes() >= kMaxUnsentBytes) {
+    // The network (or the peer) is behind: keep the frame here, where a newer one may still replace it.
+    if (blocked_since_ns_ == 0) blocked_since_ns_ = monotonic_ns();
+    retry_when_room();
+    watch_stall();
+    return;
+  }
+  if (!control_.empty()) {
+    const protocol::Message m = std::move(control_.front());
+    control_.pop_front();
+    write_message(m);
+  } else if (ordered_size_ != 0) {
+    const std::size_t at = ordered_head_;
+    ordered_head_ = (ordered_head_ + 1) % kOrderedCapacity;
+    --ordered_size_;
+    write_message(ordered_[at]);
+  } else {
+    have_latest_ = false;
+    write_message(latest_);
+  }
+}
+
+void FrameConnection::write_message(const protocol::Message& m) {
+  const bool stream =
+      std::holds_alternative<protocol::EnvFeedback>(m) || std::holds_alternative<protocol::ForceDemand>(m);
+  std::size_t n = 0;
+  if (stream) {
+    n = encode_into(m, stream_out_);
+  } else {
+    // Control frames are rare and up to 64 kB: encode in one scratch buffer per thread, keep only the frame.
+    thread_local std::vector<std::uint8_t> scratch(protocol::kMaxFrameSize);
+    n = encode_into(m, scratch);
+    control_out_.assign(scratch.begin(), scratch.begin() + static_cast<std::ptrdiff_t>(n));
+  }
+  if (n == 0) return pump();  // a field over its maximum: never put a frame we could not encode right
+  write(stream ? asio::buffer(stream_out_.data(), n) : asio::buffer(control_out_));
+}
+
+void FrameConnection::write(asio::const_buffer out) {
   writing_ = true;
+  if (blocked_since_ns_ == 0) blocked_since_ns_ = monotonic_ns();
   asio::async_write(socket_, out,
                     [self = shared_from_this()](const boost::system::error_code& ec, std::size_t) {
                       self->writing_ = false;
+                      self->blocked_since_ns_ = 0;
                       if (ec) {
                         self->close("write failed: " + ec.message());
                         return;
                       }
+                      self->resume_reading();
                       self->pump();
                     });
+  if (writing_) watch_stall();  // the write did not complete at once
+}
+
+void FrameConnection::retry_when_room() {
+  if (room_timer_armed_) return;
+  room_timer_armed_ = true;
+  room_timer_.expires_after(kRoomRetry);
+  room_timer_.async_wait([self = shared_from_this()](const boost::system::error_code& ec) {
+    self->room_timer_armed_ = false;
+    if (!ec) self->pump();
+  });
+}
+
+void FrameConnection::watch_stall() {
+  if (stall_timer_armed_ || closed_) return;
+  stall_timer_armed_ = true;
+  stall_timer_.expires_after(stall_timeout_);
+  stall_timer_.async_wait([self = shared_from_this()](const boost::system::error_code& ec) {
+    self->stall_timer_armed_ = false;
+    if (ec || self->closed_ || self->blocked_since_ns_ == 0) return;
+    const auto blocked = std::chrono::nanoseconds(monotonic_ns() - self->blocked_since_ns_);
+    if (blocked >= self->stall_timeout_) {
+      self->close_hard(
+          "peer does not read: nothing could be written for " +
+          std::to_string(std::chrono::duration_cast<std::chrono::milliseconds>(blocked).count()) + " ms");
+      return;
+    }
+    self->watch_stall();  // blocked again since the timer was armed: look once more when that is due
+  });
 }
 
 void FrameConnection::close_after_flush(const std::string& why) {
@@ -116,14 +230,32 @@ void FrameConnection::close_after_flush(const std::string& why) {
   close_reason_ = why;
   boost::system::error_code ec;
   socket_.shutdown(tcp::socket::shutdown_receive, ec);
-  if (!writing_) pump();
+  close_timer_.expires_after(kCloseDeadline);
+  close_timer_.async_wait([self = shared_from_this()](const boost::system::error_code& e) {
+    if (!e)
+      self->close_hard(self->close_reason_ + " (peer did not take the last frames within " +
+                       std::to_string(kCloseDeadline.count()) + " ms)");
+  });
+  pump();
+}
+
+void FrameConnection::close_hard(const std::string& why) {
+  if (closed_) return;
+  // Unsent bytes for a dead peer would keep the kernel's socket alive for minutes: drop them (RST).
+  boost::system::error_code ec;
+  socket_.set_option(asio::socket_base::linger(true, 0), ec);
+  close(why);
 }
 
 void FrameConnection::close(const std::string& why) {
   if (closed_) return;
   closed_ = true;
   control_.clear();
-  latest_size_ = 0;
+  ordered_size_ = 0;
+  have_latest_ = false;
+  stall_timer_.cancel();
+  room_timer_.cancel();
+  close_timer_.cancel();
   boost::system::error_code ec;
   socket_.shutdown(tcp::socket::shutdown_both, ec);
   socket_.close(ec);

@@ -3,11 +3,24 @@
 // Boost.Asio examples' shape: a reader and a writer per connection, all on one io_context thread, so no
 // lock).
 //
-// Two ways to send, so that memory per connection stays bounded whatever the peer does:
+// Two ways to send, so that memory *and delay* per connection stay bounded whatever the peer or the network
+// does:
 //  - send(): control messages (Hello, Welcome, Reject, Heartbeat, Bye) in order, at most kMaxControlQueue;
-//  - send_latest(): the per-tick stream (ForceDemand, EnvFeedback) through a single slot — a frame not yet
-//    on the wire is replaced by a newer one (latest value wins), so a slow reader never piles up stale data.
+//  - send_latest(): the real-time stream (ForceDemand, EnvFeedback) through a single slot — a frame not yet
+//    on the wire is replaced by a newer one (latest value wins), so a slow reader never piles up stale data;
+//  - send_ordered(): the lockstep stream, where every answer counts: in order, none replaced; while
+//    kOrderedCapacity answers wait, the connection stops reading, so a pipelining peer is slowed down by
+//    TCP's own flow control instead of losing answers.
+// Frames are encoded when they go to the socket, so the header's sequence is +1 for each frame on the wire.
+// The bound goes down to the kernel: a frame is handed to the socket only while fewer than kMaxUnsentBytes
+// (two stream frames) wait unsent in its send queue (TCP_NOTSENT_LOWAT wakes the writer when that falls), so
+// under congestion the newest state goes next, not a backlog of old ones.
+//
+// Every close has a deadline: close_after_flush() closes hard (RST, unsent bytes dropped) after
+// kCloseDeadline, and a write that makes no progress for the stall timeout closes the connection, so a dead
+// peer never holds a slot or a shutdown.
 #include <array>
+#include <chrono>
 #include <cstdint>
 #include <deque>
 #include <functional>
@@ -25,6 +38,10 @@ class FrameConnection : public std::enable_shared_from_this<FrameConnection> {
  public:
   using tcp = boost::asio::ip::tcp;
   static constexpr std::size_t kMaxControlQueue = 32;
+  static constexpr std::size_t kOrderedCapacity = 16;
+  /// [bytes] unsent bytes in the kernel above which no further frame is written: two EnvFeedback frames.
+  static constexpr int kMaxUnsentBytes = 2 * 129;
+  static constexpr std::chrono::milliseconds kCloseDeadline{500};
 
   struct Handlers {
     /// A validated message (unknown may-ignore frames are skipped before this).
@@ -37,14 +54,17 @@ class FrameConnection : public std::enable_shared_from_this<FrameConnection> {
     std::function<void(const std::string& why)> on_close;
   };
 
-  explicit FrameConnection(tcp::socket socket);
+  /// stall_timeout: a write (or the wait for room to write) that lasts longer closes the connection.
+  explicit FrameConnection(tcp::socket socket,
+                           std::chrono::milliseconds stall_timeout = std::chrono::milliseconds(5000));
 
   void start(Handlers handlers);
   void send(const protocol::Message& m);
   void send_latest(const protocol::Message& m);
+  void send_ordered(const protocol::Message& m);
   /// Closes now; pending frames are dropped.
   void close(const std::string& why);
-  /// Stops reading, writes what is queued, then closes.
+  /// Stops reading, writes what is queued, then closes; after kCloseDeadline it closes hard regardless.
   void close_after_flush(const std::string& why);
 
   [[nodiscard]] bool is_open() const { return !closed_; }
@@ -57,8 +77,16 @@ class FrameConnection : public std::enable_shared_from_this<FrameConnection> {
  private:
   void read_more();
   void on_read(const boost::system::error_code& ec, std::size_t n);
+  void consume(std::span<const std::uint8_t> in);
+  void resume_reading();
   void pump();
+  void write(boost::asio::const_buffer out);
+  void retry_when_room();
+  void watch_stall();
+  void close_hard(const std::string& why);
+  [[nodiscard]] int unsent_bytes() const;
   std::size_t encode_into(const protocol::Message& m, std::span<std::uint8_t> out);
+  void write_message(const protocol::Message& m);
 
   tcp::socket socket_;
   std::string peer_;
@@ -66,12 +94,25 @@ class FrameConnection : public std::enable_shared_from_this<FrameConnection> {
   protocol::FrameDecoder decoder_;
   std::array<std::uint8_t, 4096> read_buf_{};
 
-  std::deque<std::vector<std::uint8_t>> control_;
-  std::array<std::uint8_t, 256> latest_{};  // the stream slot; stream frames are ≤ 129 bytes
-  std::size_t latest_size_ = 0;
-  std::array<std::uint8_t, 256> stream_out_{};
+  std::span<const std::uint8_t> unread_;  // input left in read_buf_ while reading is paused
+  bool reading_paused_ = false;
+
+  std::deque<protocol::Message> control_;
+  std::array<protocol::Message, kOrderedCapacity> ordered_;  // a ring: no allocation per lockstep answer
+  std::size_t ordered_head_ = 0, ordered_size_ = 0;
+  protocol::Message latest_;  // the real-time slot
+  bool have_latest_ = false;
+  std::array<std::uint8_t, 256> stream_out_{};  // stream frames are ≤ 129 bytes
   std::vector<std::uint8_t> control_out_;
-  bool writing_ = false;
+  bool writing_ = false;                // an async_write is under way
+  std::uint64_t blocked_since_ns_ = 0;  // [ns] since when a frame waits for room or a write (0: none)
+
+  std::chrono::milliseconds stall_timeout_;
+  boost::asio::steady_timer stall_timer_;
+  bool stall_timer_armed_ = false;
+  boost::asio::steady_timer room_timer_;
+  bool room_timer_armed_ = false;
+  boost::asio::steady_timer close_timer_;
 
   std::uint32_t next_sequence_ = 0;
   std::uint64_t last_frame_ns_ = 0;

@@ -7,17 +7,17 @@ namespace forcelink {
 
 int write_trial_row(std::FILE* out, const TrialRow& r) {
   const auto& a = r;
-  return std::fprintf(out,
-                      "%.6f,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%"
-                      ".9g,%.9g,%.9g,%.9g,%.9g,"
-                      "%d,%.9g,%.3f,%d,%d,%d\n",
-                      a.t_s, a.master_position_m[0], a.master_position_m[1], a.master_position_m[2],
-                      a.master_velocity_mps[0], a.master_velocity_mps[1], a.master_velocity_mps[2],
-                      a.demand_n[0], a.demand_n[1], a.demand_n[2], a.env_force_n[0], a.env_force_n[1],
-                      a.env_force_n[2], a.operator_force_n[0], a.operator_force_n[1], a.operator_force_n[2],
-                      a.slave_position_m[0], a.slave_position_m[1], a.slave_position_m[2],
-                      a.slave_velocity_mps[0], a.slave_velocity_mps[1], a.slave_velocity_mps[2], a.contact,
-                      a.depth_m, a.rtt_us, a.engagement, a.saturated, a.link_ok);
+  return std::fprintf(
+      out,
+      "%.6f,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%"
+      ".9g,%.9g,%.9g,%.9g,%.9g,"
+      "%d,%.9g,%.3f,%d,%d,%d,%.3f,%u\n",
+      a.t_s, a.master_position_m[0], a.master_position_m[1], a.master_position_m[2], a.master_velocity_mps[0],
+      a.master_velocity_mps[1], a.master_velocity_mps[2], a.demand_n[0], a.demand_n[1], a.demand_n[2],
+      a.env_force_n[0], a.env_force_n[1], a.env_force_n[2], a.operator_force_n[0], a.operator_force_n[1],
+      a.operator_force_n[2], a.slave_position_m[0], a.slave_position_m[1], a.slave_position_m[2],
+      a.slave_velocity_mps[0], a.slave_velocity_mps[1], a.slave_velocity_mps[2], a.contact, a.depth_m,
+      a.rtt_us, a.engagement, a.saturated, a.link_ok, a.age_us, static_cast<unsigned>(a.missed));
 }
 
 RowParse parse_trial_row(std::string_view line, TrialRow& out) {
@@ -38,9 +38,11 @@ RowParse parse_trial_row(std::string_view line, TrialRow& out) {
   if (p != end && !(p + 1 == end && *p == '\r')) return RowParse::kBad;
   // The flag columns are 0 or 1 and the engagement 0, 1 or 2: anything else is not a forcelink row.
   auto flag = [&](int column) { return v[column] == 0.0 || v[column] == 1.0; };
-  const double engagement = v[kTrialCsvColumns - 3];
-  if (!flag(22) || !flag(kTrialCsvColumns - 2) || !flag(kTrialCsvColumns - 1) ||
-      !(engagement == 0.0 || engagement == 1.0 || engagement == 2.0))
+  const double engagement = v[kColumnEngagement];
+  const double missed = v[kColumnMissed];
+  if (!flag(kColumnContact) || !flag(kColumnSaturated) || !flag(kColumnLinkOk) ||
+      !(engagement == 0.0 || engagement == 1.0 || engagement == 2.0) ||
+      !(missed >= 0 && missed <= 4e9 && missed == std::floor(missed)))
     return RowParse::kBad;
   int i = 0;
   auto vec = [&](std::array<double, 3>& a) {
@@ -60,6 +62,8 @@ RowParse parse_trial_row(std::string_view line, TrialRow& out) {
   out.engagement = static_cast<std::uint8_t>(v[i++]);
   out.saturated = static_cast<std::uint8_t>(v[i++] != 0);
   out.link_ok = static_cast<std::uint8_t>(v[i++] != 0);
+  out.age_us = v[i++];
+  out.missed = static_cast<std::uint32_t>(v[i++]);
   return RowParse::kOk;
 }
 

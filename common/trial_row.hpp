@@ -20,20 +20,26 @@ struct TrialRow {
   std::uint8_t engagement = 0;  ///< 0 disabled, 1 aligning, 2 enabled
   std::uint8_t saturated = 0;
   std::uint8_t link_ok = 0;
+  double age_us = 0;         ///< age of the feedback acted on: now − the echoed demand's send time
+  std::uint32_t missed = 0;  ///< control deadlines skipped right before this tick (the loop fell behind)
   friend bool operator==(const TrialRow&, const TrialRow&) = default;
 };
 
 /// Rows equal in every recorded quantity but the measured round-trip time: what two replays must share.
 inline bool same_physics(TrialRow a, TrialRow b) {
   a.rtt_us = b.rtt_us = 0;
+  a.age_us = b.age_us = 0;
   return a == b;
 }
 
 inline constexpr std::string_view kTrialCsvHeader =
     "t_s,pm_x_m,pm_y_m,pm_z_m,vm_x_mps,vm_y_mps,vm_z_mps,fs_x_n,fs_y_n,fs_z_n,fe_x_n,fe_y_n,fe_z_n,"
     "fm_x_n,fm_y_n,fm_z_n,ps_x_m,ps_y_m,ps_z_m,vs_x_mps,vs_y_mps,vs_z_mps,contact,depth_m,rtt_us,engagement,"
-    "saturated,link_ok";
-inline constexpr int kTrialCsvColumns = 28;
+    "saturated,link_ok,age_us,missed";
+inline constexpr int kTrialCsvColumns = 30;
+/// Zero-based positions of the columns that hold flags or counts (the parser checks their values).
+inline constexpr int kColumnContact = 22, kColumnEngagement = 25, kColumnSaturated = 26, kColumnLinkOk = 27,
+                     kColumnMissed = 29;
 
 /// Writes one row (no allocation; %.9g keeps every value to float precision and more).
 int write_trial_row(std::FILE* out, const TrialRow& r);

@@ -12,11 +12,13 @@ std::string TrialSummary::line() const {
       buf, sizeof buf,
       "trial: %s after %.2f s; ticks %llu, late %llu, saturations %llu, watchdog trips %llu, reconnects "
       "%llu, "
-      "RTT p50 %.1f us p99 %.1f us%s",
+      "RTT p50 %.1f us p99 %.1f us, age p99 %.1f us, stale renders %llu, missed %llu%s",
       ended_by.c_str(), duration_s, static_cast<unsigned long long>(ticks),
       static_cast<unsigned long long>(late_ticks), static_cast<unsigned long long>(saturations),
       static_cast<unsigned long long>(watchdog_trips), static_cast<unsigned long long>(reconnects),
       static_cast<double>(rtt.quantile(0.5)) * 1e-3, static_cast<double>(rtt.quantile(0.99)) * 1e-3,
+      static_cast<double>(age.quantile(0.99)) * 1e-3, static_cast<unsigned long long>(stale_renders),
+      static_cast<unsigned long long>(missed_ticks),
       dropped_rows ? (", recording dropped " + std::to_string(dropped_rows) + " rows").c_str() : "");
   return buf;
 }

@@ -27,11 +27,14 @@ struct TrialSummary {
   std::uint64_t watchdog_trips = 0;
   std::uint64_t reconnects = 0;
   std::uint64_t dropped_rows = 0;
-  LatencyHistogram rtt;           ///< [ns] demand sent → its feedback received
-  LatencyHistogram lateness;      ///< [ns] real time only: each tick's wake-up after its deadline
-  double duration_s = 0.0;        ///< [s] simulated (lockstep) or wall-clock (real time) length
-  bool priority_applied = false;  ///< real time only: the loop got the SCHED_FIFO priority it asked for
-  std::string ended_by;           ///< "task finished", "time limit", "signal", "link lost: ..."
+  std::uint64_t missed_ticks = 0;   ///< real time only: deadlines skipped because the loop fell behind
+  std::uint64_t stale_renders = 0;  ///< real time only: ticks that rendered force on stale data (must be 0)
+  LatencyHistogram rtt;             ///< [ns] demand sent → its feedback received
+  LatencyHistogram age;             ///< [ns] real time only: each tick's age of the feedback it acted on
+  LatencyHistogram lateness;        ///< [ns] real time only: each tick's wake-up after its deadline
+  double duration_s = 0.0;          ///< [s] simulated (lockstep) or wall-clock (real time) length
+  bool priority_applied = false;    ///< real time only: the loop got the SCHED_FIFO priority it asked for
+  std::string ended_by;             ///< "task finished", "time limit", "signal", "link lost: ..."
 
   /// The operator completed the task (not a time limit, a signal or lost control).
   [[nodiscard]] bool task_finished() const { return ended_by == "task finished"; }

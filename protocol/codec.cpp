@@ -167,7 +167,8 @@ Message read_message(MessageType type, PayloadReader& r) {
       const std::uint16_t code = r.u16();
       m.code = r.enumerator("code",
                             {RejectCode::kIncompatibleVersion, RejectCode::kControllerBusy,
-                             RejectCode::kBadHandshake, RejectCode::kUnsupported, RejectCode::kShuttingDown},
+                             RejectCode::kBadHandshake, RejectCode::kUnsupported, RejectCode::kShuttingDown,
+                             RejectCode::kServerFull},
                             code);
       m.reason = r.text("reason", kMaxReasonBytes);
       return m;

@@ -33,6 +33,7 @@ enum class RejectCode : std::uint16_t {
   kBadHandshake = 3,
   kUnsupported = 4,
   kShuttingDown = 5,
+  kServerFull = 6,  ///< since 1.1: the connection or observer cap is reached
 };
 
 inline constexpr std::size_t kMaxNameBytes = 64;

@@ -40,8 +40,8 @@ void RealtimeEngine::stop() {
 }
 
 void RealtimeEngine::set_demand(const protocol::ForceDemand& demand, std::uint32_t sequence,
-                                std::uint64_t timestamp_ns) {
-  demand_box_.publish({demand, sequence, timestamp_ns, monotonic_ns(), true});
+                                std::uint64_t timestamp_ns, std::uint64_t queued_ns) {
+  demand_box_.publish({demand, sequence, timestamp_ns, monotonic_ns(), queued_ns, true});
 }
 
 void RealtimeEngine::controller_left() {
@@ -51,8 +51,9 @@ void RealtimeEngine::controller_left() {
 TickResult RealtimeEngine::tick(double period_s) noexcept {
   const DemandSample& d = demand_box_.read();
   const std::uint64_t now = monotonic_ns();
-  // Safe state: no controller, or a controller silent past the watchdog, gets zero force at once.
-  const bool zeroed = !d.controller_present || now - d.received_ns > watchdog_ns_;
+  // Safe state: no controller, or a demand older than the watchdog — silent controller, or a demand that
+  // waited in a congested network — gets zero force at once.
+  const bool zeroed = !d.controller_present || now - d.received_ns + d.queued_ns > watchdog_ns_;
   if (zeroed && !was_zeroed_ && d.controller_present) trips_.fetch_add(1, std::memory_order_relaxed);
   was_zeroed_ = zeroed;
   const protocol::EnvFeedback fb = core_.step(d.demand, zeroed, d.sequence, d.timestamp_ns, period_s);

@@ -35,7 +35,10 @@ class RealtimeEngine {
   void stop();
 
   // Network thread only.
-  void set_demand(const protocol::ForceDemand& demand, std::uint32_t sequence, std::uint64_t timestamp_ns);
+  /// queued_ns: how long the demand waited on its way beyond the fastest one (OneWayDelay); it counts
+  /// toward the demand's age, which the watchdog judges.
+  void set_demand(const protocol::ForceDemand& demand, std::uint32_t sequence, std::uint64_t timestamp_ns,
+                  std::uint64_t queued_ns = 0);
   void controller_left();
   /// While false the loop keeps stepping but publishes nothing (a lockstep controller feeds the observers).
   void set_publishing(bool on) { publishing_.store(on, std::memory_order_release); }
@@ -50,6 +53,7 @@ class RealtimeEngine {
     std::uint32_t sequence = 0;
     std::uint64_t timestamp_ns = 0;
     std::uint64_t received_ns = 0;
+    std::uint64_t queued_ns = 0;
     bool controller_present = false;
   };
 

@@ -14,19 +14,25 @@ namespace forcelink::slave {
 namespace asio = boost::asio;
 
 namespace {
-std::string wall_clock_now() {
+constexpr auto kAcceptPause = std::chrono::milliseconds(100);
+constexpr auto kAcceptLogInterval = std::chrono::seconds(1);
+}  // namespace
+
+std::string utc_now_iso8601() {
   const std::time_t t = std::time(nullptr);
+  std::tm utc{};
+  gmtime_r(&t, &utc);
   char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%d %H:%M:%S", std::localtime(&t));
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &utc);
   return buf;
 }
-}  // namespace
 
 Server::Server(asio::io_context& io, SlaveConfig config, const tcp::endpoint& endpoint)
     : io_(io),
       config_(std::move(config)),
       acceptor_(io),
-      engine_(io, config_, [this](const protocol::EnvFeedback& fb) { on_feedback(fb); }) {
+      engine_(io, config_, [this](const protocol::EnvFeedback& fb) { on_feedback(fb); }),
+      accept_pause_(io) {
   boost::system::error_code ec;
   acceptor_.open(endpoint.protocol(), ec);
   if (!ec) acceptor_.set_option(tcp::acceptor::reuse_address(true), ec);
@@ -49,17 +55,57 @@ void Server::start() {
 
 void Server::accept() {
   acceptor_.async_accept([this](const boost::system::error_code& ec, tcp::socket socket) {
-    if (ec) {
-      if (ec != asio::error::operation_aborted) spdlog::warn("accept failed: {}", ec.message());
-      if (!stopping_) accept();
-      return;
+    if (stopping_) return;
+    if (ec) return on_accept_error(ec);
+    if (sessions_.size() >= static_cast<std::size_t>(config_.max_connections)) {
+      refuse_over_capacity(std::move(socket));
+      return accept();
     }
     const std::uint64_t id = next_session_id_++;
-    auto session = std::make_shared<Session>(*this, std::make_shared<FrameConnection>(std::move(socket)), id);
+    auto session = std::make_shared<Session>(
+        *this,
+        std::make_shared<FrameConnection>(
+            std::move(socket),
+            std::chrono::milliseconds(static_cast<std::int64_t>(config_.idle_timeout_s * 1e3))),
+        id);
     sessions_.emplace(id, session);
     session->start();
     accept();
   });
+}
+
+void Server::on_accept_error(const boost::system::error_code& ec) {
+  if (ec == asio::error::operation_aborted) return;
+  // Out of descriptors (EMFILE, ENFILE) or memory: the pending connection stays in the backlog and the next
+  // accept would fail at once. Pause, so the thread keeps serving the sessions it has, and log the count.
+  ++accept_errors_;
+  const auto now = std::chrono::steady_clock::now();
+  if (now - last_accept_log_ >= kAcceptLogInterval) {
+    spdlog::warn("accept failed: {} ({} time(s) since the last report); pausing accepts for {} ms",
+                 ec.message(), accept_errors_, kAcceptPause.count());
+    accept_errors_ = 0;
+    last_accept_log_ = now;
+  }
+  accept_pause_.expires_after(kAcceptPause);
+  accept_pause_.async_wait([this](const boost::system::error_code& e) {
+    if (!e && !stopping_) accept();
+  });
+}
+
+void Server::refuse_over_capacity(tcp::socket socket) {
+  ++over_capacity_;
+  const auto now = std::chrono::steady_clock::now();
+  if (now - last_accept_log_ >= kAcceptLogInterval) {
+    spdlog::warn("{} connection(s) refused: server full (max_connections {})", over_capacity_,
+                 config_.max_connections);
+    over_capacity_ = 0;
+    last_accept_log_ = now;
+  }
+  auto conn = std::make_shared<FrameConnection>(std::move(socket));
+  conn->send(protocol::Reject{
+      protocol::RejectCode::kServerFull,
+      "server full: " + std::to_string(config_.max_connections) + " connections (max_connections)"});
+  conn->close_after_flush("server full");
 }
 
 void Server::stop(const std::string& why) {
@@ -68,6 +114,7 @@ void Server::stop(const std::string& why) {
   spdlog::info("shutting down: {}", why);
   boost::system::error_code ec;
   acceptor_.close(ec);
+  accept_pause_.cancel();
   engine_.stop();
   auto sessions = sessions_;  // shutdown() removes sessions from the map
   for (auto& [id, s] : sessions) s->shutdown(why);
@@ -82,7 +129,7 @@ bool Server::take_control(const Session& s, std::string& refusal) {
               ") holds control since " + controller_.since;
     return false;
   }
-  controller_ = {s.id(), s.name(), wall_clock_now(), s.mode()};
+  controller_ = {s.id(), s.name(), utc_now_iso8601(), s.mode()};
   if (s.mode() == protocol::Mode::kLockstep) engine_.set_publishing(false);
   spdlog::info("session {}: '{}' takes control ({})", s.id(), s.name(),
                s.mode() == protocol::Mode::kLockstep ? "lockstep" : "realtime");
@@ -99,6 +146,12 @@ void Server::release_control(const Session& s) {
 
 void Server::remove(std::uint64_t session_id) {
   sessions_.erase(session_id);
+}
+
+std::size_t Server::observer_count() const {
+  std::size_t n = 0;
+  for (const auto& [id, s] : sessions_) n += s->is_observer();
+  return n;
 }
 
 std::uint64_t Server::period_ns_for(const protocol::Hello& hello) const {

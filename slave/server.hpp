@@ -2,6 +2,10 @@
 // forcelink-slave's TCP server: an acceptor, one Session per connection, the controller slot (one controller
 // at a time in shared mode), and the real-time engine whose feedback goes to the realtime controller and to
 // every observer. Everything here runs on one io_context thread; only the engine's loop has its own.
+//
+// Control first: the controller's feedback is sent before any observer's, observers and connections are
+// capped (max_observers, max_connections: Reject 6 beyond), an observer that stops reading is closed after
+// the stall timeout, and every close has a deadline, so no peer can hold the slot, the thread or a shutdown.
 #include <chrono>
 #include <cstdint>
 #include <map>
@@ -20,7 +24,7 @@ class Session;
 struct ControllerSlot {
   std::uint64_t session_id = 0;  ///< 0 = free
   std::string name;
-  std::string since;  ///< local wall-clock time it took control, for the Reject text
+  std::string since;  ///< UTC time (ISO 8601) it took control, for the Reject text
   protocol::Mode mode = protocol::Mode::kRealtime;
 };
 
@@ -32,18 +36,21 @@ class Server {
   ~Server();
 
   void start();
-  /// Bye to every peer, acceptor closed, loop stopped; io_context::run() then returns by itself.
+  /// Bye to every peer, acceptor closed, loop stopped; io_context::run() then returns by itself, within
+  /// FrameConnection::kCloseDeadline whatever the peers do.
   void stop(const std::string& why);
 
   [[nodiscard]] std::uint16_t port() const { return port_; }
   [[nodiscard]] const SlaveConfig& config() const { return config_; }
   [[nodiscard]] std::size_t session_count() const { return sessions_.size(); }
+  [[nodiscard]] bool stopping() const { return stopping_; }
 
   // For sessions.
   /// Takes the controller slot, or explains who holds it.
   bool take_control(const Session& s, std::string& refusal);
   void release_control(const Session& s);
   void remove(std::uint64_t session_id);
+  [[nodiscard]] std::size_t observer_count() const;
   void publish_to_observers(const protocol::EnvFeedback& fb, std::uint64_t except_session);
   RealtimeEngine& engine() { return engine_; }
   boost::asio::io_context& io() { return io_; }
@@ -52,6 +59,8 @@ class Server {
 
  private:
   void accept();
+  void on_accept_error(const boost::system::error_code& ec);
+  void refuse_over_capacity(tcp::socket socket);
   void on_feedback(const protocol::EnvFeedback& fb);
 
   boost::asio::io_context& io_;
@@ -65,6 +74,13 @@ class Server {
   std::uint64_t logged_trips_ = 0;
   bool stopping_ = false;
   bool priority_checked_ = false;
+  // Accept errors (EMFILE: out of descriptors) pause accepting; the log says so at most once a second.
+  boost::asio::steady_timer accept_pause_;
+  std::uint64_t accept_errors_ = 0, over_capacity_ = 0;
+  std::chrono::steady_clock::time_point last_accept_log_{};
 };
+
+/// [ISO 8601, UTC] now, as the reasons and logs name times: "2026-12-13T18:12:57Z".
+std::string utc_now_iso8601();
 
 }  // namespace forcelink::slave

@@ -40,11 +40,15 @@ void Session::start() {
 }
 
 void Session::arm_idle_timer() {
+  // Due exactly idle_timeout_s after the last whole frame: when it fires early (a frame came meanwhile),
+  // it is set again for the new due time.
   const auto idle_ns = static_cast<std::uint64_t>(server_.config().idle_timeout_s * 1e9);
-  timer_.expires_after(std::chrono::nanoseconds(idle_ns / 4 + 1));
+  const std::uint64_t due = conn_->last_frame_ns() + idle_ns;
+  const std::uint64_t now = monotonic_ns();
+  timer_.expires_after(std::chrono::nanoseconds(due > now ? due - now : 0));
   timer_.async_wait([self = shared_from_this(), idle_ns](const boost::system::error_code& ec) {
     if (ec || !self->conn_->is_open()) return;
-    if (monotonic_ns() - self->conn_->last_frame_ns() > idle_ns) {
+    if (monotonic_ns() - self->conn_->last_frame_ns() >= idle_ns) {
       spdlog::warn("session {} ('{}'): silent for {} s, closing", self->id_, self->name_,
                    self->server_.config().idle_timeout_s);
       self->conn_->send(Bye{"idle timeout"});
@@ -88,6 +92,11 @@ void Session::on_hello(const Hello& hello) {
                   incompatible_version_reason({kVersionMajor, kVersionMinor}, hello.version));
   role_ = hello.role;
   mode_ = hello.mode;
+  if (server_.stopping()) return refuse(RejectCode::kShuttingDown, "the slave is shutting down");
+  const auto max_observers = static_cast<std::size_t>(server_.config().max_observers);
+  if (role_ == Role::kObserver && server_.observer_count() >= max_observers)
+    return refuse(RejectCode::kServerFull,
+                  "server full: " + std::to_string(max_observers) + " observers (max_observers)");
   if (role_ == Role::kController) {
     std::string refusal;
     if (!server_.take_control(*this, refusal)) return refuse(RejectCode::kControllerBusy, refusal);
@@ -130,11 +139,12 @@ void Session::on_demand(const FrameHeader& h, const ForceDemand& d) {
   last_sequence_ = h.sequence;
   if (lockstep_core_) {
     const EnvFeedback fb = lockstep_core_->step(d, false, h.sequence, h.timestamp_ns, lockstep_dt_);
-    conn_->send_latest(fb);
+    conn_->send_ordered(fb);  // every demand gets its answer, in order, even when the peer pipelines
     if (server_.config().sessions == "shared") server_.publish_to_observers(fb, id_);
     return;
   }
-  server_.engine().set_demand(d, h.sequence, h.timestamp_ns);
+  server_.engine().set_demand(d, h.sequence, h.timestamp_ns,
+                              demand_delay_.excess_ns(h.timestamp_ns, conn_->last_frame_ns()));
 }
 
 void Session::deliver(const EnvFeedback& fb) {
@@ -169,12 +179,17 @@ void Session::violation(const std::string& what) {
 }
 
 void Session::shutdown(const std::string& why) {
+  timer_.cancel();
+  if (!active_) return refuse(RejectCode::kShuttingDown, "the slave is shutting down: " + why);
   conn_->send(Bye{why});
   conn_->close_after_flush(why);
 }
 
 void Session::on_closed(const std::string& why) {
-  spdlog::info("session {} ('{}'): closed ({})", id_, name_, why);
+  if (why.rfind("peer does not read", 0) == 0)
+    spdlog::warn("session {} ('{}') from {}: closed: {}", id_, name_, conn_->peer(), why);
+  else
+    spdlog::info("session {} ('{}'): closed ({})", id_, name_, why);
   timer_.cancel();
   if (is_controller()) server_.release_control(*this);
   active_ = false;

@@ -9,6 +9,7 @@
 #include <boost/asio.hpp>
 
 #include "common/frame_connection.hpp"
+#include "common/one_way_delay.hpp"
 #include "slave/slave_core.hpp"
 
 namespace forcelink::slave {
@@ -54,6 +55,7 @@ class Session : public std::enable_shared_from_this<Session> {
   std::optional<std::uint32_t> last_sequence_;
   std::uint64_t observer_every_ = 1;  // an observer that asked for a lower rate gets every n-th tick
   std::uint64_t last_delivered_tick_ = 0;
+  OneWayDelay demand_delay_;  // how long each demand waited on the way, for the engine's watchdog
 };
 
 }  // namespace forcelink::slave

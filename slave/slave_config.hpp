@@ -33,6 +33,8 @@ struct SlaveConfig {
   double handshake_timeout_s = 2.0;
   double idle_timeout_s = 5.0;
   int realtime_priority = 0;
+  int max_observers = 32;
+  int max_connections = 256;
   EnvironmentConfig environment;
 
   template <class V>
@@ -50,6 +52,11 @@ struct SlaveConfig {
     v.number("idle_timeout_s", idle_timeout_s, positive(3600), "silence after which a session is closed [s]");
     v.integer("realtime_priority", realtime_priority, 0, 99,
               "SCHED_FIFO priority of the control loop (0: normal scheduling; needs CAP_SYS_NICE)");
+    v.integer("max_observers", max_observers, 0, 4096,
+              "observers served at once; more get Reject 6 (server full). Each costs the network thread a "
+              "frame per tick");
+    v.integer("max_connections", max_connections, 1, 65536,
+              "connections held at once, in any state; more get Reject 6 and are closed");
     v.section("environment", environment, "the slave's dynamics");
   }
 };

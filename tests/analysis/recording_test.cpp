@@ -60,11 +60,11 @@ namespace {
 TEST(Recording, RefusesAFlagOrEngagementOutsideItsValues) {
   // Found by fuzz_recording: an engagement of 10000 was cast to a byte (tests/fuzz/corpus/recording/).
   std::string row = "0";
-  for (int i = 1; i < kTrialCsvColumns; ++i) row += (i == kTrialCsvColumns - 3) ? ",10000" : ",0";
+  for (int i = 1; i < kTrialCsvColumns; ++i) row += (i == kColumnEngagement) ? ",10000" : ",0";
   EXPECT_THROW(read_recording(write(std::string(kTrialCsvHeader) + "\n" + row + "\n" + good_row(1))),
                DataError);
   std::string contact = "0";
-  for (int i = 1; i < kTrialCsvColumns; ++i) contact += (i == 22) ? ",0.5" : ",0";
+  for (int i = 1; i < kTrialCsvColumns; ++i) contact += (i == kColumnContact) ? ",0.5" : ",0";
   EXPECT_THROW(read_recording(write(std::string(kTrialCsvHeader) + "\n" + contact + "\n" + good_row(1))),
                DataError);
 }

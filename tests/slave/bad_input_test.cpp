@@ -52,6 +52,7 @@ const std::vector<BadInput>& cases() {
        [](std::uint32_t s) {
          auto f = frame(Hello{{1, 0}, Role::kController, Mode::kLockstep, 0, "x"}, s);
          f[4] = 3;
+         f[5] = 0;  // version 3.0 in the header
          return f;
        },
        Outcome::kReject, "3.0"},

@@ -153,12 +153,13 @@ TEST(SlaveServer, RefusesAnotherMajorVersionNamingBothVersions) {
   SlaveFixture slave;
   auto s = slave.connect();
   auto frame = encode(forcelink::make_hello(Role::kController, Mode::kLockstep, 0, "future"), {});
-  frame[4] = 2;  // major version 2
+  frame[4] = 2;  // version 2.0
+  frame[5] = 0;
   s->send_raw(frame);
   const Reject r = expect_message<Reject>(*s);
   EXPECT_EQ(r.code, RejectCode::kIncompatibleVersion);
   EXPECT_NE(r.reason.find("2.0"), std::string::npos) << r.reason;
-  EXPECT_NE(r.reason.find("1.0"), std::string::npos) << r.reason;
+  EXPECT_NE(r.reason.find("1.1"), std::string::npos) << r.reason;
 }
 
 TEST(SlaveServer, RefusesADemandBeforeHello) {
