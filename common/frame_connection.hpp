@@ -41,7 +41,7 @@ class FrameConnection : public std::enable_shared_from_this<FrameConnection> {
   static constexpr std::size_t kOrderedCapacity = 16;
   /// [bytes] unsent bytes in the kernel above which no further frame is written: two EnvFeedback frames.
   static constexpr int kMaxUnsentBytes = 2 * 129;
-  static constexpr std::chrono::milliseconds kCloseDeadline{500};
+  static constexpr std::chrono::milliseconds kCloseDeadline{250};
 
   struct Handlers {
     /// A validated message (unknown may-ignore frames are skipped before this).

@@ -88,6 +88,11 @@ std::optional<ReceivedMessage> FrameSocket::receive(std::chrono::milliseconds ti
   }
 }
 
+void FrameSocket::set_receive_buffer(int bytes) {
+  boost::system::error_code ec;
+  socket_.set_option(boost::asio::socket_base::receive_buffer_size(bytes), ec);
+}
+
 void FrameSocket::close() {
   boost::system::error_code ec;
   socket_.shutdown(tcp::socket::shutdown_both, ec);

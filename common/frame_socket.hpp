@@ -34,6 +34,9 @@ class FrameSocket {
   /// error) and NetworkError when the peer closes.
   std::optional<ReceivedMessage> receive(std::chrono::milliseconds timeout);
 
+  /// Caps the kernel's receive buffer (SO_RCVBUF): a live view that wants the newest state, not a backlog.
+  void set_receive_buffer(int bytes);
+
   void close();
   [[nodiscard]] bool peer_closed() const { return peer_closed_; }
 

@@ -12,7 +12,8 @@ forcelink_test(protocol_tests protocol/codec_test.cpp protocol/crc32c_test.cpp p
                protocol/version_test.cpp)
 target_link_libraries(protocol_tests PRIVATE forcelink_protocol)
 
-forcelink_test(common_tests common/config_test.cpp common/latest_value_test.cpp common/histogram_test.cpp)
+forcelink_test(common_tests common/config_test.cpp common/latest_value_test.cpp common/histogram_test.cpp
+               common/one_way_delay_test.cpp)
 target_link_libraries(common_tests PRIVATE forcelink_common)
 
 forcelink_test(slave_tests slave/scalpel_skin_test.cpp slave/arm1dof_test.cpp slave/server_test.cpp
@@ -32,6 +33,12 @@ target_link_libraries(process_tests PRIVATE forcelink_analysis)
 target_include_directories(process_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(process_tests PRIVATE FORCELINK_BINARY_DIR="${PROJECT_BINARY_DIR}")
 add_dependencies(process_tests forcelink-master forcelink-slave)
+
+forcelink_test(link_health_tests integration/link_health_test.cpp)
+target_link_libraries(link_health_tests PRIVATE forcelink_analysis)
+target_include_directories(link_health_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(link_health_tests PRIVATE FORCELINK_BINARY_DIR="${PROJECT_BINARY_DIR}")
+add_dependencies(link_health_tests forcelink-master forcelink-slave)
 
 forcelink_test(analysis_tests analysis/metrics_test.cpp analysis/recording_test.cpp analysis/study_test.cpp
                analysis/twoport_test.cpp)

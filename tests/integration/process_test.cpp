@@ -8,21 +8,15 @@
 #include "common/child_process.hpp"
 #include "common/frame_socket.hpp"
 #include "common/handshake.hpp"
+#include "support/process_helpers.hpp"
 
 namespace forcelink {
 namespace {
 
 using namespace std::chrono_literals;
 using Process = ChildProcess;
-
-std::string binary(const std::string& relative) {
-  return std::string(FORCELINK_BINARY_DIR) + "/" + relative;
-}
-
-std::string temp_file(const std::string& name) {
-  return (std::filesystem::temp_directory_path() / ("forcelink_" + std::to_string(::getpid()) + "_" + name))
-      .string();
-}
+using testing::binary;
+using testing::temp_file;
 
 struct Daemons {
   std::uint16_t port = free_port();

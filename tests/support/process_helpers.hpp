@@ -1,0 +1,42 @@
+#pragma once
+// Paths and files for the tests that run forcelink's programs as real processes.
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace forcelink::testing {
+
+inline std::string binary(const std::string& relative) {
+  return std::string(FORCELINK_BINARY_DIR) + "/" + relative;
+}
+
+inline std::string temp_file(const std::string& name) {
+  return (std::filesystem::temp_directory_path() / ("forcelink_" + std::to_string(::getpid()) + "_" + name))
+      .string();
+}
+
+/// Writes text to a new temporary file and returns its path.
+inline std::string temp_text(const std::string& name, const std::string& text) {
+  const std::string path = temp_file(name);
+  std::ofstream(path) << text;
+  return path;
+}
+
+/// [s] CPU time (user + system) a process has used so far, from /proc/PID/stat.
+inline double cpu_seconds(pid_t pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
+  std::string stat((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::istringstream rest(stat.substr(stat.rfind(')') + 2));
+  std::string field;
+  unsigned long long utime = 0, stime = 0;
+  for (int i = 3; i <= 15 && rest >> field; ++i) {
+    if (i == 14) utime = std::stoull(field);
+    if (i == 15) stime = std::stoull(field);
+  }
+  return static_cast<double>(utime + stime) / static_cast<double>(::sysconf(_SC_CLK_TCK));
+}
+
+}  // namespace forcelink::testing
