@@ -21,9 +21,10 @@ Recording parse_recording(std::string_view text, const std::string& path) {
   while (pos < text.size()) {
     const std::size_t nl = text.find('\n', pos);
     const bool terminated = nl != std::string::npos;
-    const std::string_view line(text.data() + pos, (terminated ? nl : text.size()) - pos);
+    std::string_view line(text.data() + pos, (terminated ? nl : text.size()) - pos);
     pos = terminated ? nl + 1 : text.size();
     ++line_no;
+    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);  // CRLF, as an editor may save it
     if (line_no == 1) {
       if (line != kTrialCsvHeader)
         throw DataError(path +
@@ -34,6 +35,10 @@ Recording parse_recording(std::string_view text, const std::string& path) {
     TrialRow row;
     const RowParse r = parse_trial_row(line, row);
     if (r == RowParse::kOk) {
+      if (!rec.rows.empty() && !(row.t_s > rec.rows.back().t_s))
+        throw DataError(path + ":" + std::to_string(line_no) + ": time t_s = " + std::to_string(row.t_s) +
+                        " s does not advance (the row before has " + std::to_string(rec.rows.back().t_s) +
+                        " s): rows must be in time order, one per tick");
       rec.rows.push_back(row);
       continue;
     }
@@ -45,6 +50,8 @@ Recording parse_recording(std::string_view text, const std::string& path) {
     throw DataError(path + ":" + std::to_string(line_no) + ": malformed row (expected " +
                     std::to_string(kTrialCsvColumns) + " numbers separated by commas)");
   }
+  if (line_no == 0) throw DataError(path + ": empty file, not a forcelink recording");
+  if (rec.rows.empty()) throw DataError(path + ": a header but no rows: the trial recorded nothing");
   return rec;
 }
 

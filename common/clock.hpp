@@ -15,10 +15,18 @@ inline std::uint64_t monotonic_ns() noexcept {
 
 namespace forcelink {
 
+/// A double as a count, checked: NaN and negatives are 0, anything at or past 2^64 is UINT64_MAX (a plain
+/// cast of those is undefined behaviour). Every conversion from a double to an integer goes through this.
+inline std::uint64_t saturating_u64(double v) noexcept {
+  if (!(v > 0)) return 0;
+  if (v >= 18446744073709551616.0) return UINT64_MAX;
+  return static_cast<std::uint64_t>(v);
+}
+
 /// [ns] the control period of a rate [Hz], rounded down to whole nanoseconds. Every side computes it with
 /// this one function, so a lockstep step has the same dt over TCP and in process.
 inline std::uint64_t period_ns_of(double rate_hz) noexcept {
-  return static_cast<std::uint64_t>(1e9 / rate_hz);
+  return saturating_u64(1e9 / rate_hz);
 }
 
 /// Sleeps until the absolute CLOCK_MONOTONIC time `deadline_ns` (retrying after a signal).

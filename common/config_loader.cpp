@@ -16,9 +16,17 @@ std::string located(const std::string& file, int line0, std::string_view key, co
 }
 
 std::string read_config_text(const std::filesystem::path& path) {
+  std::error_code ec;
+  const bool regular = std::filesystem::is_regular_file(path, ec);  // a symlink loop is ec, not a throw
+  if (ec || !regular)
+    throw ConfigError(path.string() + ": cannot open configuration file" + (ec ? ": " + ec.message() : ""));
+  const auto size = std::filesystem::file_size(path, ec);
+  if (!ec && size > kMaxConfigBytes)
+    throw ConfigError(path.string() + ": " + std::to_string(size) +
+                      " bytes; a configuration file is at most " + std::to_string(kMaxConfigBytes) +
+                      " bytes");
   std::ifstream in(path);
-  if (!std::filesystem::is_regular_file(path) || !in)
-    throw ConfigError(path.string() + ": cannot open configuration file");
+  if (!in) throw ConfigError(path.string() + ": cannot open configuration file");
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
@@ -152,9 +160,20 @@ void YamlLoader::path_list(std::string_view key, std::vector<std::string>& value
   value = std::move(out);
 }
 
+void YamlLoader::require(const std::string& problem, std::string_view key) const {
+  if (!problem.empty()) fail(node_[std::string(key)], key, problem);
+}
+
 void YamlLoader::reject_unknown_keys() const {
+  std::vector<std::pair<std::string, int>> seen;
   for (const auto& kv : node_) {
     const std::string k = kv.first.Scalar();
+    const auto first = std::find_if(seen.begin(), seen.end(), [&](const auto& s) { return s.first == k; });
+    if (first != seen.end())
+      throw ConfigError(
+          located(*file_, kv.first.Mark().line, full_key(k),
+                  "duplicate key (first given on line " + std::to_string(first->second + 1) + ")"));
+    seen.emplace_back(k, kv.first.Mark().line);
     if (std::find(used_.begin(), used_.end(), k) == used_.end()) {
       std::string known;
       for (const auto& u : used_) known += (known.empty() ? "" : ", ") + u;

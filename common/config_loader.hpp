@@ -28,6 +28,8 @@ class YamlLoader {
   void choice(std::string_view key, std::string& value, std::initializer_list<std::string_view> choices,
               std::string_view doc);
   void vec3(std::string_view key, Vec3& value, Range range, std::string_view doc);
+  /// A rule across keys: a non-empty problem is an error at `key`'s line.
+  void require(const std::string& problem, std::string_view key) const;
   void points2(std::string_view key, std::vector<Vec2>& value, std::size_t min_count, std::string_view doc);
   /// A file name; a relative one is taken relative to the folder of the file that names it.
   void path(std::string_view key, std::string& value, std::string_view doc);
@@ -103,6 +105,8 @@ T load_string(const std::string& text, const std::string& name) {
 }
 
 /// The text of a configuration file; throws ConfigError if it cannot be read.
+/// A configuration is a page of YAML, not a data set: larger files are refused before they are read.
+inline constexpr std::uintmax_t kMaxConfigBytes = 1 << 20;
 std::string read_config_text(const std::filesystem::path& path);
 
 /// Loads `path` into a default-constructed T. Throws ConfigError.

@@ -27,6 +27,7 @@ class YamlPrinter {
   }
   void path(std::string_view key, const std::string& v, std::string_view doc) { emit(key, v, doc); }
   void vec3(std::string_view key, const Vec3& v, Range, std::string_view doc);
+  void require(const std::string&, std::string_view) const {}
   void points2(std::string_view key, const std::vector<Vec2>& v, std::size_t, std::string_view doc);
 
   template <class T>

@@ -46,6 +46,12 @@ void FixedRateLoop::run() {
     const std::uint64_t late = woke > deadline ? woke - deadline : 0;
     lateness_.add(late);
     if (late > period_ns_ / 2) late_.fetch_add(1, std::memory_order_relaxed);
+    if (const std::uint64_t behind = late / period_ns_; behind > 0) {
+      // Woke whole periods late (a paused process, a stolen core): this tick is the one now due.
+      missed_.fetch_add(behind, std::memory_order_relaxed);
+      k += behind;
+      deadline += behind * period_ns_;
+    }
     ticks_.store(n, std::memory_order_relaxed);
     if (tick_(k, period_s) == TickResult::kFinished) break;
     const std::uint64_t next = next_deadline(deadline, period_ns_, monotonic_ns());

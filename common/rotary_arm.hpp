@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "common/config_schema.hpp"
+#include "common/substep_rule.hpp"
 
 namespace forcelink {
 
@@ -30,19 +31,18 @@ struct RotaryArmParams {
     v.number("wall_damping_nms", wall_damping_nms, non_negative(1e3), "wall damping C [N*m*s/rad]");
     v.number("wall_angle_rad", wall_angle_rad, between(-6.3, 6.3), "angle where the wall begins [rad]");
     v.number("initial_angle_rad", initial_angle_rad, between(-6.3, 6.3), "initial angle [rad]");
-    v.number("max_substep_s", max_substep_s, positive(0.01), "largest integration substep [s]");
+    v.number("max_substep_s", max_substep_s, between(kMinSubstepS, 0.01), "largest integration substep [s]");
+    v.require(substep_rule_problem(wall_stiffness_nmprad, friction_nms + wall_damping_nms, inertia_kgm2,
+                                   max_substep_s),
+              "inertia_kgm2");
   }
 };
 
 class RotaryArm {
  public:
   explicit RotaryArm(const RotaryArmParams& p) : p_(p), angle_(p.initial_angle_rad) {
-    // Same substep rule as the scalpel (docs/MODELS.md, "Integrator"): ω·h ≤ 0.1, damping rate·h ≤ 0.1.
-    const double omega = std::sqrt(p.wall_stiffness_nmprad / p.inertia_kgm2);
-    const double rate = (p.friction_nms + p.wall_damping_nms) / p.inertia_kgm2;
-    h_limit_ = p.max_substep_s;
-    if (omega > 0) h_limit_ = std::min(h_limit_, 0.1 / omega);
-    if (rate > 0) h_limit_ = std::min(h_limit_, 0.1 / rate);
+    h_limit_ = substep_limit(p.wall_stiffness_nmprad, p.friction_nms + p.wall_damping_nms, p.inertia_kgm2,
+                             p.max_substep_s);
   }
 
   [[nodiscard]] double wall_torque(double angle, double rate) const noexcept {

@@ -1,5 +1,6 @@
 // forcelink-master: reads a haptic device, sends force demands to forcelink-slave, renders its forces.
 #include <atomic>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 
@@ -44,8 +45,15 @@ int main(int argc, char** argv) {
   app.add_flag("--lockstep", lockstep,
                "one demand, one answer, as fast as the link allows (replays, studies)");
   app.add_option("-r,--record", record, "write one CSV row per tick to this file");
-  app.add_option("-d,--duration", duration, "stop after this many seconds (0: the task's own limit)")
-      ->check(CLI::NonNegativeNumber);
+  app.add_option("-d,--duration", duration,
+                 "stop after this many seconds of wall time (0: the task's own limit; at most 1e6)")
+      ->check(CLI::Validator(
+          [](const std::string& s) {
+            const double v = std::strtod(s.c_str(), nullptr);
+            return std::isfinite(v) && v >= 0 && v <= 1e6 ? std::string()
+                                                          : "must be a number of seconds, 0 to 1e6";
+          },
+          "SECONDS"));
   app.add_flag("--print-config", print_config, "print the effective configuration as YAML and exit");
   app.add_option("--log-level", log_level, "debug, info, warn or error")
       ->check(CLI::IsMember({"debug", "info", "warn", "error"}));
@@ -62,8 +70,10 @@ int main(int argc, char** argv) {
     setup_logging("master", log_level);
     const auto endpoint = resolve(parse_host_port(config.slave, "slave"), "slave");
     const TaskConfig task = load_task(config);
-    std::signal(SIGINT, on_signal);
-    std::signal(SIGTERM, on_signal);
+    // SIGHUP (the terminal went away) ends the trial like SIGTERM; a closed pipe (--record /dev/stdout |
+    // head) is a write error the recorder reports, not a reason to die.
+    for (int sig : {SIGINT, SIGTERM, SIGHUP}) std::signal(sig, on_signal);
+    std::signal(SIGPIPE, SIG_IGN);
 
     TrialOptions options;
     options.dt = static_cast<double>(period_ns_of(config.rate_hz)) * 1e-9;
@@ -85,7 +95,15 @@ int main(int argc, char** argv) {
     } else {
       RealtimeClient client(endpoint, config.name, config.rate_hz, config.reconnect_max_s);
       client.start();
-      if (!client.wait_connected(std::chrono::seconds(5))) throw NetworkError(client.error());
+      // Wait for the Welcome in short slices, so that a signal meanwhile ends the master at once and no
+      // trial (not even one tick of control) starts after it.
+      const bool connected = client.wait_connected(std::chrono::seconds(5), &g_stop);
+      if (g_stop.load()) {
+        client.stop("signal before the trial started");
+        std::printf("trial: signal before the trial started\n");
+        return 0;
+      }
+      if (!connected) throw NetworkError(client.error());
       const auto device = make_device(config, client.welcome(), options.dt);
       MasterController controller(config.mapping, *device);
       spdlog::info("real-time trial: {} with {} against {} at {} Hz", device->name(), config.mapping.kind,
@@ -98,6 +116,9 @@ int main(int argc, char** argv) {
             "priority",
             config.realtime_priority);
       client.stop(summary.ended_by);
+      if (summary.missed_ticks * 100 > summary.ticks + summary.missed_ticks)
+        spdlog::warn("rate_hz {} could not be kept: {} of {} deadlines missed (the loop was late)",
+                     config.rate_hz, summary.missed_ticks, summary.ticks + summary.missed_ticks);
     }
     if (recorder) recorder->close();
     std::printf("%s\n", summary.line().c_str());

@@ -56,9 +56,13 @@ void RealtimeClient::stop(const std::string& reason) {
   thread_.join();
 }
 
-bool RealtimeClient::wait_connected(std::chrono::milliseconds timeout) {
+bool RealtimeClient::wait_connected(std::chrono::milliseconds timeout, const std::atomic<bool>* stop) {
   std::unique_lock lock(mutex_);
-  changed_.wait_for(lock, timeout, [this] { return welcome_.has_value() || fatal_; });
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  auto stopped = [stop] { return stop != nullptr && stop->load(); };
+  while (!welcome_ && !fatal_ && !stopped() && std::chrono::steady_clock::now() < deadline)
+    changed_.wait_for(lock, std::chrono::milliseconds(50), [this] { return welcome_.has_value() || fatal_; });
+  if (stopped()) return false;
   if (!welcome_ && error_.empty())
     error_ = "no Welcome from " + slave_.address().to_string() + ":" + std::to_string(slave_.port()) +
              " within " + std::to_string(timeout.count()) + " ms";

@@ -36,8 +36,9 @@ class RealtimeClient {
   void start();
   /// Bye to the slave, connection closed, network thread joined. Idempotent.
   void stop(const std::string& reason);
-  /// Waits for the first Welcome. On false, error() says why (refused, unreachable).
-  bool wait_connected(std::chrono::milliseconds timeout);
+  /// Waits for the first Welcome, or until *stop is set (looked at every 50 ms). On false, error() says why
+  /// (refused, unreachable, stopped).
+  bool wait_connected(std::chrono::milliseconds timeout, const std::atomic<bool>* stop = nullptr);
   [[nodiscard]] protocol::Welcome welcome() const;
   [[nodiscard]] std::string error() const;
   [[nodiscard]] std::uint64_t reconnects() const { return reconnects_.load(); }

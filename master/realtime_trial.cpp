@@ -16,8 +16,8 @@ std::uint64_t feedback_age_ns(const protocol::EnvFeedback& fb, std::uint64_t now
 TrialSummary run_realtime(RealtimeClient& client, MasterController& controller, const Device& device,
                           const TrialOptions& options, double rate_hz, double watchdog_ms, int priority) {
   TrialSummary summary;
-  const auto watchdog_ns = static_cast<std::uint64_t>(watchdog_ms * 1e6);
-  const auto max_ticks = static_cast<std::uint64_t>(options.max_duration_s * rate_hz);
+  const auto watchdog_ns = saturating_u64(watchdog_ms * 1e6);
+  const auto max_ticks = saturating_u64(options.max_duration_s * rate_hz);
   const char* ended_by = "stopped";  // a literal: no allocation in the loop
   double rtt_us = 0.0;
   std::uint64_t last_echo = 0;

@@ -49,7 +49,7 @@ TrialSummary run_lockstep(LockstepLink& link, MasterController& controller, cons
   // One zero step first: the master learns the slave's state before it computes its first demand.
   protocol::EnvFeedback fb = link.exchange(protocol::ForceDemand{}, 0);
   double rtt_us = 0.0;
-  const auto max_ticks = static_cast<std::uint64_t>(options.max_duration_s / options.dt);
+  const auto max_ticks = saturating_u64(options.max_duration_s / options.dt);
   for (std::uint64_t k = 0;; ++k) {
     const double t = static_cast<double>(k) * options.dt;
     const MasterTick tick = controller.step(fb, true, t, options.dt);

@@ -165,11 +165,11 @@ Message read_message(MessageType type, PayloadReader& r) {
     case MessageType::kReject: {
       Reject m;
       const std::uint16_t code = r.u16();
-      m.code = r.enumerator("code",
-                            {RejectCode::kIncompatibleVersion, RejectCode::kControllerBusy,
-                             RejectCode::kBadHandshake, RejectCode::kUnsupported, RejectCode::kShuttingDown,
-                             RejectCode::kServerFull},
-                            code);
+      m.code = r.enumerator(
+          "code",
+          {RejectCode::kIncompatibleVersion, RejectCode::kControllerBusy, RejectCode::kBadHandshake,
+           RejectCode::kUnsupported, RejectCode::kShuttingDown, RejectCode::kServerFull},
+          code);
       m.reason = r.text("reason", kMaxReasonBytes);
       return m;
     }
@@ -238,6 +238,12 @@ std::vector<std::uint8_t> encode(const Message& message, const FrameMeta& meta) 
 
 DecodeResult decode(const FrameHeader& header, std::span<const std::uint8_t> payload) {
   DecodeResult result;
+  if (header.flags & ~kFlagMayIgnore) {
+    result.error = ProtocolError::kReservedFlags;
+    result.detail = "flags 0x" + std::string(1, "0123456789ABCDEF"[header.flags >> 4]) +
+                    std::string(1, "0123456789ABCDEF"[header.flags & 15]);
+    return result;
+  }
   if (!is_known(header.type)) {
     if (header.flags & kFlagMayIgnore) {
       result.ignored = true;

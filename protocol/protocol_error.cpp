@@ -28,6 +28,8 @@ std::string_view describe(ProtocolError e) noexcept {
       return "invalid enumerator";
     case ProtocolError::kStringTooLong:
       return "string too long";
+    case ProtocolError::kReservedFlags:
+      return "reserved flag bits set";
   }
   return "unknown error";
 }

@@ -19,6 +19,7 @@ enum class ProtocolError : std::uint8_t {
   kValueOutOfRange,     ///< a finite number beyond the field's documented range
   kInvalidEnum,         ///< a role, mode or code outside its listed values
   kStringTooLong,       ///< a text field longer than its documented maximum
+  kReservedFlags,       ///< a header flag bit that this version reserves (bits 1–7) is set
 };
 
 /// A short, stable, human-readable name for the error ("bad CRC", "payload too large", ...).

@@ -14,7 +14,7 @@ RealtimeEngine::RealtimeEngine(asio::io_context& io, const SlaveConfig& config,
                                std::unique_ptr<Environment> environment, FeedbackHandler on_feedback)
     : core_(std::move(environment), config.max_demand),
       period_ns_(period_ns_of(config.rate_hz)),
-      watchdog_ns_(static_cast<std::uint64_t>(config.watchdog_ms * 1e6)),
+      watchdog_ns_(saturating_u64(config.watchdog_ms * 1e6)),
       on_feedback_(std::move(on_feedback)),
       wakeup_(io),
       loop_(

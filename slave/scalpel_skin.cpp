@@ -6,17 +6,12 @@
 namespace forcelink::slave {
 
 ScalpelSkin::ScalpelSkin(const ScalpelSkinParams& p) : p_(p) {
-  // Substep bound. Semi-implicit (symplectic) Euler is stable for ω·h < 2 and for damping rate·h < 2, but we
-  // want accuracy, not just stability: keep ω·h ≤ 0.1 and (ΣB)/m·h ≤ 0.1. It also keeps the sampled skin
-  // passive: Colgate's condition for a sampled spring-damper is c_e > k_e·h/2, and with ω·h ≤ 0.1 the
-  // spring's energy leak k_e·h/2 stays small against the default c_e (docs/MODELS.md, "Integrator").
-  const double omega = std::sqrt(p.skin_stiffness_npm / p.mass_kg);
-  const double damping_rate =
-      (p.free_damping_nspm + p.skin_damping_nspm + p.cutting_damping_nspm) / p.mass_kg;
-  double h = p.max_substep_s;
-  if (omega > 0) h = std::min(h, 0.1 / omega);
-  if (damping_rate > 0) h = std::min(h, 0.1 / damping_rate);
-  h_limit_ = h;
+  // The one substep rule (common/substep_rule.hpp). With ω·h ≤ 0.1 it also keeps the sampled skin passive:
+  // Colgate's condition for a sampled spring-damper is c_e > k_e·h/2, and the spring's energy leak k_e·h/2
+  // stays small against the default c_e (docs/MODELS.md, "Integrator").
+  h_limit_ =
+      substep_limit(p.skin_stiffness_npm, p.free_damping_nspm + p.skin_damping_nspm + p.cutting_damping_nspm,
+                    p.mass_kg, p.max_substep_s);
   state_.position = p.initial_position_m;
   state_.env_force = skin_force(state_.position, state_.velocity);
   state_.in_contact = state_.position.x() < 0;

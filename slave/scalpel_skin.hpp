@@ -5,6 +5,7 @@
 //   F_e,x = min(0, k_e·x + c_e·ẋ)  for x < 0, else 0                       (eq. 6, see docs/MODELS.md)
 //   F_e,y = b·ẏ, F_e,z = b·ż         for x < 0, else 0                       (eq. 7)
 #include "common/config_schema.hpp"
+#include "common/substep_rule.hpp"
 #include "slave/environment.hpp"
 
 namespace forcelink::slave {
@@ -29,7 +30,11 @@ struct ScalpelSkinParams {
     v.number("cutting_damping_nspm", cutting_damping_nspm, non_negative(1e4), "cutting resistance b [N*s/m]");
     v.vec3("initial_position_m", initial_position_m, between(-10, 10),
            "start position [m]; x > 0 is above the skin");
-    v.number("max_substep_s", max_substep_s, positive(0.01), "largest integration substep [s]");
+    v.number("max_substep_s", max_substep_s, between(kMinSubstepS, 0.01), "largest integration substep [s]");
+    v.require(
+        substep_rule_problem(skin_stiffness_npm, free_damping_nspm + skin_damping_nspm + cutting_damping_nspm,
+                             mass_kg, max_substep_s),
+        "mass_kg");
   }
 };
 

@@ -12,6 +12,11 @@ namespace forcelink::slave {
 namespace asio = boost::asio;
 using namespace protocol;
 
+namespace {
+/// An observer gets at least one frame every 10^6 ticks (17 min at 1 kHz) whatever rate it asks for.
+constexpr std::uint64_t kMaxObserverDecimation = 1'000'000;
+}  // namespace
+
 Session::Session(Server& server, std::shared_ptr<FrameConnection> connection, std::uint64_t id)
     : server_(server), conn_(std::move(connection)), id_(id), timer_(server.io()) {}
 
@@ -42,7 +47,7 @@ void Session::start() {
 void Session::arm_idle_timer() {
   // Due exactly idle_timeout_s after the last whole frame: when it fires early (a frame came meanwhile),
   // it is set again for the new due time.
-  const auto idle_ns = static_cast<std::uint64_t>(server_.config().idle_timeout_s * 1e9);
+  const auto idle_ns = saturating_u64(server_.config().idle_timeout_s * 1e9);
   const std::uint64_t due = conn_->last_frame_ns() + idle_ns;
   const std::uint64_t now = monotonic_ns();
   timer_.expires_after(std::chrono::nanoseconds(due > now ? due - now : 0));
@@ -106,14 +111,14 @@ void Session::on_hello(const Hello& hello) {
     // A live view rarely needs 1 kHz: an observer asking for less gets every n-th tick and costs n times
     // less.
     const double slave_rate = 1e9 / static_cast<double>(period_ns);
-    observer_every_ = std::max<std::uint64_t>(
-        1, static_cast<std::uint64_t>(std::floor(slave_rate / hello.requested_rate_hz)));
+    observer_every_ = std::clamp<std::uint64_t>(
+        saturating_u64(std::floor(slave_rate / hello.requested_rate_hz)), 1, kMaxObserverDecimation);
   }
   auto env = server_.fresh_environment();
   Welcome w;
   w.version = *version;
   w.session_id = id_;
-  w.control_period_ns = period_ns;
+  w.control_period_ns = period_ns * (role_ == Role::kObserver ? observer_every_ : 1);  // what this peer gets
   w.environment_name = env->name();
   for (auto& p : env->parameters()) w.parameters.push_back(p);
   if (role_ == Role::kController && mode_ == Mode::kLockstep) {

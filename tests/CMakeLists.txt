@@ -9,7 +9,7 @@ function(forcelink_test name)
 endfunction()
 
 forcelink_test(protocol_tests protocol/codec_test.cpp protocol/crc32c_test.cpp protocol/decoder_test.cpp
-               protocol/version_test.cpp)
+               protocol/version_test.cpp protocol/conformance_test.cpp)
 target_link_libraries(protocol_tests PRIVATE forcelink_protocol)
 
 forcelink_test(common_tests common/config_test.cpp common/latest_value_test.cpp common/histogram_test.cpp

@@ -71,3 +71,37 @@ TEST(Recording, RefusesAFlagOrEngagementOutsideItsValues) {
 
 }  // namespace
 }  // namespace forcelink::analysis
+
+namespace forcelink::analysis {
+namespace {
+
+TEST(Recording, AnEmptyFileOrAHeaderWithoutRowsIsAnError) {
+  EXPECT_THROW(read_recording(write("")), DataError);
+  EXPECT_THROW(read_recording(write(std::string(kTrialCsvHeader) + "\n")), DataError);
+}
+
+TEST(Recording, AcceptsCrlfLineEndings) {
+  auto crlf_row = [](double t) {
+    std::string r = good_row(t);
+    r.pop_back();
+    return r + "\r\n";
+  };
+  const std::string crlf = std::string(kTrialCsvHeader) + "\r\n" + crlf_row(0) + crlf_row(0.001);
+  const auto rec = read_recording(write(crlf));
+  EXPECT_EQ(rec.rows.size(), 2u);
+}
+
+TEST(Recording, TimeThatRepeatsOrGoesBackIsRefusedNamingTheLine) {
+  for (const double t : {0.001, 0.0005}) {
+    try {
+      read_recording(write(std::string(kTrialCsvHeader) + "\n" + good_row(0) + good_row(0.001) +
+                           good_row(t == 0.001 ? 0.001 : 0.0005)));
+      FAIL() << "no error for t = " << t;
+    } catch (const DataError& e) {
+      EXPECT_NE(std::string(e.what()).find(":4: time t_s"), std::string::npos) << e.what();
+    }
+  }
+}
+
+}  // namespace
+}  // namespace forcelink::analysis

@@ -118,3 +118,37 @@ TEST(Config, PrintedConfigLoadsBackToTheSameValues) {
 
 }  // namespace
 }  // namespace forcelink::config
+
+namespace forcelink::config {
+namespace {
+
+TEST(Config, ADuplicateKeyIsAnErrorNamingBothLines) {
+  const auto e = error_of("rate_hz: 500\nrounds: 2\nrate_hz: 700\n");
+  EXPECT_NE(e.find(":3: key 'rate_hz': duplicate key (first given on line 1)"), std::string::npos) << e;
+  EXPECT_NE(error_of("inner:\n  mass_kg: 1\n  mass_kg: 2\n").find("key 'inner.mass_kg': duplicate"),
+            std::string::npos);
+}
+
+TEST(Config, ASymlinkLoopIsAConfigErrorNotACrash) {
+  const auto dir = std::filesystem::temp_directory_path() / ("forcelink_loop_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  std::filesystem::remove(dir / "a.yaml");
+  std::filesystem::remove(dir / "b.yaml");
+  std::filesystem::create_symlink(dir / "b.yaml", dir / "a.yaml");
+  std::filesystem::create_symlink(dir / "a.yaml", dir / "b.yaml");
+  try {
+    load_file<Sample>((dir / "a.yaml").string());
+    FAIL() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("a.yaml: cannot open configuration file"), std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(Config, AFileOverTheSizeLimitIsRefusedBeforeItIsRead) {
+  const auto e = error_of("rate_hz: 500\n# " + std::string(kMaxConfigBytes, 'x') + "\n");
+  EXPECT_NE(e.find("a configuration file is at most"), std::string::npos) << e;
+}
+
+}  // namespace
+}  // namespace forcelink::config

@@ -290,3 +290,47 @@ TEST(Processes, ANonLoopbackListenAddressNeedsAllowRemote) {
 
 }  // namespace
 }  // namespace forcelink
+
+namespace forcelink {
+namespace {
+
+TEST(Processes, SighupEndsTheTrialLikeSigtermWithACompleteRecording) {
+  Daemons d;
+  d.start_slave();
+  const std::string csv = temp_file("sighup.csv");
+  auto master = d.start_master(csv, 30);
+  std::this_thread::sleep_for(1500ms);
+  master->signal(SIGHUP);
+  ASSERT_EQ(master->wait(5s), 0) << master->log();  // was 129: killed, the last row cut
+  const auto rec = analysis::read_recording(csv);
+  EXPECT_FALSE(rec.truncated_last_row);
+  EXPECT_NE(master->log().find("trial: signal"), std::string::npos) << master->log();
+}
+
+TEST(Processes, ARecordingPipeClosedByItsReaderStopsTheRecordingNotTheTrial) {
+  Daemons d;
+  d.start_slave();
+  const std::string log = temp_file("pipe_master.log");
+  const std::string cmd = "set -o pipefail; " + binary("master/forcelink-master") + " --slave " + d.address +
+                          " --duration 2 --record /dev/stdout 2>" + log + " | head -c 2000 >/dev/null";
+  Process p({"/bin/bash", "-c", cmd}, temp_file("pipe_shell.log"));
+  EXPECT_EQ(p.wait(15s), 1);  // the master's own status (1: the recording failed), not 141 (SIGPIPE)
+  std::ifstream in(log);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("recording to /dev/stdout stopped"), std::string::npos) << text;
+}
+
+TEST(Processes, SigtermWhileConnectingEndsTheMasterAtOnceWithoutControl) {
+  const std::uint16_t port = free_port();  // nothing listens there: the master keeps trying
+  Process master({binary("master/forcelink-master"), "--slave", "127.0.0.1:" + std::to_string(port)},
+                 temp_file("connecting.log"));
+  std::this_thread::sleep_for(500ms);
+  const auto sent = std::chrono::steady_clock::now();
+  master.signal(SIGTERM);
+  EXPECT_EQ(master.wait(3s), 0) << master.log();
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - sent).count(), 0.5);
+  EXPECT_NE(master.log().find("signal before the trial started"), std::string::npos) << master.log();
+}
+
+}  // namespace
+}  // namespace forcelink

@@ -127,6 +127,14 @@ const std::vector<BadInput>& cases() {
          return resealed(f, static_cast<std::uint8_t>(MessageType::kHello), 0);
        },
        Outcome::kBye, "invalid enumerator"},
+      {"ReservedHeaderFlag", Before::kController,
+       [](std::uint32_t s) { return frame(ForceDemand{}, s, 0x80); }, Outcome::kBye,
+       "reserved flag bits set"},
+      {"ReservedHeaderFlagOnHello", Before::kNothing,
+       [](std::uint32_t s) {
+         return frame(Hello{{1, 1}, Role::kController, Mode::kLockstep, 0, "x"}, s, 0x02);
+       },
+       Outcome::kBye, "reserved flag bits set"},
   };
   return all;
 }

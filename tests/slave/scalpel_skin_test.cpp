@@ -138,3 +138,36 @@ TEST(ScalpelSkin, StaysStableWithStiffSkinAt500Hz) {
 
 }  // namespace
 }  // namespace forcelink::slave
+
+#include "common/config_loader.hpp"
+#include "slave/slave_config.hpp"
+
+namespace forcelink::slave {
+namespace {
+
+std::string slave_config_error(const std::string& text) {
+  try {
+    config::load_string<SlaveConfig>(text, "slave.yaml");
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(ModelBounds, ConfigsThatWouldMakeTheIntegratorSpinOrDivergeAreRefusedAtLoad) {
+  // Each was accepted before: the slave then spun at 100 % CPU (1e-12 s substeps) or sent NaN.
+  EXPECT_NE(slave_config_error("environment:\n  scalpel_skin:\n    mass_kg: 1e-300\n")
+                .find("slave.yaml:3: key 'environment.scalpel_skin.mass_kg': the model is too stiff"),
+            std::string::npos);
+  EXPECT_NE(slave_config_error("environment:\n  scalpel_skin:\n    max_substep_s: 1e-12\n")
+                .find("key 'environment.scalpel_skin.max_substep_s': must be"),
+            std::string::npos);
+  EXPECT_NE(slave_config_error("environment:\n  model: arm1dof\n  arm1dof:\n    inertia_kgm2: 1e-12\n")
+                .find("key 'environment.arm1dof.inertia_kgm2': the model is too stiff"),
+            std::string::npos);
+  EXPECT_EQ(slave_config_error("environment:\n  scalpel_skin:\n    mass_kg: 0.01\n"),
+            "");  // still well posed
+}
+
+}  // namespace
+}  // namespace forcelink::slave

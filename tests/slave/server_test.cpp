@@ -196,3 +196,76 @@ TEST(SlaveServer, IndependentSessionsRunManyLockstepControllersAtOnce) {
 
 }  // namespace
 }  // namespace forcelink::slave
+
+namespace forcelink::slave {
+namespace {
+
+using forcelink::testing::expect_message;
+using forcelink::testing::SlaveFixture;
+
+TEST(SlaveServer, PipelinedLockstepDemandsAreEachAnsweredInOrder) {
+  SlaveFixture slave;
+  auto s = slave.join(Role::kController, Mode::kLockstep, "pipeliner");
+  // Forty demands in one write (more than the server's answer queue holds): every one gets its answer.
+  std::vector<std::uint8_t> burst;
+  for (std::uint32_t k = 1; k <= 40; ++k) {
+    const auto f = encode(ForceDemand{{0, 0.01 * k, 0}, {}, {}}, {k, 1000 + k, 0});
+    burst.insert(burst.end(), f.begin(), f.end());
+  }
+  s->send_raw(burst);
+  std::uint32_t previous_seq = 0;  // the Welcome's
+  for (std::uint32_t k = 1; k <= 40; ++k) {
+    FrameHeader h;
+    const auto fb = expect_message<EnvFeedback>(*s, std::chrono::milliseconds(2000), &h);
+    EXPECT_EQ(fb.echo_sequence, k);
+    EXPECT_EQ(fb.slave_tick, k);
+    EXPECT_EQ(h.sequence, previous_seq + 1) << "the server's frames are numbered as they go on the wire";
+    previous_seq = h.sequence;
+  }
+}
+
+TEST(SlaveServer, TheIdleTimeoutCountsFromTheLastFrame) {
+  SlaveConfig config;
+  config.idle_timeout_s = 1.0;
+  SlaveFixture slave(config);
+  auto s = slave.join(Role::kObserver, Mode::kRealtime, "quiet");
+  std::this_thread::sleep_for(std::chrono::milliseconds(700));
+  s->send(Heartbeat{});
+  const auto last = std::chrono::steady_clock::now();
+  // Drain the stream until the Bye; it must come 1 s after the heartbeat, not on a coarse timer.
+  for (;;) {
+    auto m = s->receive(std::chrono::milliseconds(3000));
+    ASSERT_TRUE(m.has_value());
+    if (std::holds_alternative<Bye>(m->message)) break;
+  }
+  const double after = std::chrono::duration<double>(std::chrono::steady_clock::now() - last).count();
+  EXPECT_GE(after, 0.99);
+  EXPECT_LE(after, 1.10) << "closed late (before: up to a quarter of the timeout late)";
+}
+
+TEST(SlaveServer, AnObserverAskingForALowerRateIsToldItsOwnPeriod) {
+  SlaveFixture slave;
+  Welcome w;
+  slave.join(Role::kObserver, Mode::kRealtime, "view", &w, 100.0);
+  EXPECT_EQ(w.control_period_ns, 10'000'000u);  // every tenth tick of the 1 kHz loop
+  Welcome tiny;
+  slave.join(Role::kObserver, Mode::kRealtime, "rare", &tiny, 1e-300);  // no overflow to the full stream
+  EXPECT_EQ(tiny.control_period_ns, 1'000'000ull * 1'000'000ull);
+}
+
+TEST(SlaveServer, ObserversPastTheCapGetRejectServerFull) {
+  SlaveConfig config;
+  config.max_observers = 2;
+  SlaveFixture slave(config);
+  auto a = slave.join(Role::kObserver, Mode::kRealtime, "a");
+  auto b = slave.join(Role::kObserver, Mode::kRealtime, "b");
+  auto c = slave.connect();
+  c->send(make_hello(Role::kObserver, Mode::kRealtime, 0, "c"));
+  const Reject r = expect_message<Reject>(*c);
+  EXPECT_EQ(r.code, RejectCode::kServerFull);
+  EXPECT_NE(r.reason.find("max_observers"), std::string::npos) << r.reason;
+  EXPECT_NO_THROW(slave.join(Role::kController, Mode::kLockstep, "master"));  // control is never crowded out
+}
+
+}  // namespace
+}  // namespace forcelink::slave

@@ -1,0 +1,36 @@
+#pragma once
+// The integrators' one substep rule (docs/MODELS.md, "Integrator"), for the scalpel and the rotary arms.
+// Semi-implicit Euler is stable for ω·h < 2 and rate·h < 2; for accuracy we keep ω·h ≤ 0.1 and
+// rate·h ≤ 0.1, where ω² = stiffness / inertia and rate = Σ damping / inertia, and h ≤ the configured cap.
+// A model whose rule asks for a substep below kMinSubstepS is not well posed for a real-time loop (at 1 kHz
+// it would take over 1000 substeps a tick): the config loader refuses it (`substep_rule_problem`).
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+namespace forcelink {
+
+inline constexpr double kMinSubstepS = 1e-6;
+
+/// [s] the largest substep the rule allows.
+inline double substep_limit(double stiffness, double damping, double inertia, double max_substep_s) noexcept {
+  const double omega = std::sqrt(stiffness / inertia);
+  const double rate = damping / inertia;
+  double h = max_substep_s;
+  if (omega > 0) h = std::min(h, 0.1 / omega);
+  if (rate > 0) h = std::min(h, 0.1 / rate);
+  return h;
+}
+
+/// Empty when the rule gives a substep of at least kMinSubstepS; otherwise why not, for the config error.
+inline std::string substep_rule_problem(double stiffness, double damping, double inertia,
+                                        double max_substep_s) {
+  const double h = substep_limit(stiffness, damping, inertia, max_substep_s);
+  if (std::isfinite(h) && h >= kMinSubstepS) return "";
+  return "the model is too stiff or too damped for its inertia: the integrator would need substeps of " +
+         std::to_string(h) +
+         " s (< 1e-6 s; stiffness/inertia must be <= 1e10 1/s^2, damping/inertia <= 1e5 1/s, "
+         "max_substep_s >= 1e-6)";
+}
+
+}  // namespace forcelink

@@ -1,0 +1,177 @@
+// docs/PROTOCOL.md's examples byte by byte: frames written out by hand from the byte tables (worked out
+// independently of protocol/, with the CRC-32C of the spec), decoded and re-encoded. The codec's own
+// round-trip tests cannot catch a codec and a spec that disagree; these can.
+#include <gtest/gtest.h>
+
+#include <string>
+#include <vector>
+
+#include "protocol/codec.hpp"
+
+namespace forcelink::protocol {
+namespace {
+
+std::vector<std::uint8_t> hex(const std::string& h) {
+  std::vector<std::uint8_t> out;
+  for (std::size_t i = 0; i + 1 < h.size(); i += 2)
+    out.push_back(static_cast<std::uint8_t>(std::stoi(h.substr(i, 2), nullptr, 16)));
+  return out;
+}
+
+struct Decoded {
+  FrameHeader header;
+  DecodeResult result;
+};
+
+Decoded decode_one(const std::vector<std::uint8_t>& bytes) {
+  FrameDecoder d;
+  EXPECT_EQ(d.feed(bytes), bytes.size());
+  EXPECT_EQ(d.status(), FrameDecoder::Status::kFrameReady) << describe(d.error());
+  return {d.header(), decode(d.header(), d.payload())};
+}
+
+void expect_reencodes(const Decoded& d, const std::vector<std::uint8_t>& bytes) {
+  EXPECT_EQ(encode(d.result.message, {d.header.sequence, d.header.timestamp_ns, d.header.flags}), bytes);
+}
+
+// Hello: controller, lockstep, 1000 Hz, name "m"; sequence 0, timestamp 1000 ns.
+const std::string kHello =
+    "464c4e4b"
+    "01"
+    "01"
+    "01"
+    "00"
+    "00000000"
+    "e803000000000000"
+    "0f000000"
+    "25af75e7"
+    "01"
+    "01"
+    "01"
+    "02"
+    "000000000040 8f40"
+    "0100"
+    "6d";
+// ForceDemand F_s = (1.5, -2, 0.25), p_m = (0.01, 0, 0), v_m = (0, 0, -0.5); sequence 1, timestamp 2000 ns.
+const std::string kDemand =
+    "464c4e4b"
+    "0101"
+    "04"
+    "00"
+    "01000000"
+    "d007000000000000"
+    "48000000"
+    "cbf899b7"
+    "000000000000f83f"
+    "00000000000000c0"
+    "000000000000d03f"
+    "7b14ae47e17a843f"
+    "0000000000000000"
+    "0000000000000000"
+    "0000000000000000"
+    "0000000000000000"
+    "000000000000e0bf";
+// EnvFeedback F_e = (0.5, 0, 0), position (1, 2, -3) mm, at rest, in contact and zeroed, depth 4 mm,
+// tick 42, echo sequence 1 and timestamp 2000 ns; its own sequence 7, timestamp 3000 ns.
+const std::string kFeedback =
+    "464c4e4b"
+    "0101"
+    "05"
+    "00"
+    "07000000"
+    "b80b000000000000"
+    "65000000"
+    "7eb8fb42"
+    "000000000000e03f"
+    "0000000000000000"
+    "0000000000000000"
+    "fca9f1d24d62503f"
+    "fca9f1d24d62603f"
+    "fa7e6abc749368bf"
+    "0000000000000000"
+    "0000000000000000"
+    "0000000000000000"
+    "03"
+    "fca9f1d24d62703f"
+    "2a00000000000000"
+    "01000000"
+    "d007000000000000";
+// Reject 6 "server full".
+const std::string kReject =
+    "464c4e4b"
+    "0101"
+    "03"
+    "00"
+    "00000000"
+    "0500000000000000"
+    "0f000000"
+    "987571b6"
+    "0600"
+    "0b00"
+    "7365727665722066756c6c";
+
+std::string strip(std::string s) {
+  std::erase(s, ' ');
+  return s;
+}
+
+TEST(Conformance, HelloAsTheSpecWritesIt) {
+  const auto bytes = hex(strip(kHello));
+  const auto d = decode_one(bytes);
+  ASSERT_TRUE(d.result.ok()) << d.result.detail;
+  const auto& h = std::get<Hello>(d.result.message);
+  EXPECT_EQ(h.version, (ProtocolVersion{1, 1}));
+  EXPECT_EQ(h.role, Role::kController);
+  EXPECT_EQ(h.mode, Mode::kLockstep);
+  EXPECT_EQ(h.requested_rate_hz, 1000.0);
+  EXPECT_EQ(h.client_name, "m");
+  EXPECT_EQ(d.header.timestamp_ns, 1000u);
+  expect_reencodes(d, bytes);
+}
+
+TEST(Conformance, ForceDemandAsTheSpecWritesIt) {
+  const auto bytes = hex(strip(kDemand));
+  const auto d = decode_one(bytes);
+  ASSERT_TRUE(d.result.ok()) << d.result.detail;
+  const auto& m = std::get<ForceDemand>(d.result.message);
+  EXPECT_EQ(m.force_n, (Vec3{1.5, -2.0, 0.25}));
+  EXPECT_EQ(m.master_position_m, (Vec3{0.01, 0, 0}));
+  EXPECT_EQ(m.master_velocity_mps, (Vec3{0, 0, -0.5}));
+  EXPECT_EQ(d.header.sequence, 1u);
+  expect_reencodes(d, bytes);
+}
+
+TEST(Conformance, EnvFeedbackAsTheSpecWritesIt) {
+  const auto bytes = hex(strip(kFeedback));
+  const auto d = decode_one(bytes);
+  ASSERT_TRUE(d.result.ok()) << d.result.detail;
+  const auto& m = std::get<EnvFeedback>(d.result.message);
+  EXPECT_EQ(m.env_force_n, (Vec3{0.5, 0, 0}));
+  EXPECT_EQ(m.slave_position_m, (Vec3{0.001, 0.002, -0.003}));
+  EXPECT_TRUE(m.in_contact);
+  EXPECT_TRUE(m.demand_zeroed);
+  EXPECT_EQ(m.depth_m, 0.004);
+  EXPECT_EQ(m.slave_tick, 42u);
+  EXPECT_EQ(m.echo_sequence, 1u);
+  EXPECT_EQ(m.echo_timestamp_ns, 2000u);
+  expect_reencodes(d, bytes);
+}
+
+TEST(Conformance, RejectServerFullAsTheSpecWritesIt) {
+  const auto bytes = hex(strip(kReject));
+  const auto d = decode_one(bytes);
+  ASSERT_TRUE(d.result.ok()) << d.result.detail;
+  const auto& m = std::get<Reject>(d.result.message);
+  EXPECT_EQ(m.code, RejectCode::kServerFull);
+  EXPECT_EQ(m.reason, "server full");
+  expect_reencodes(d, bytes);
+}
+
+TEST(Conformance, AReservedHeaderFlagIsRefused) {
+  // A Heartbeat with flag bit 7 set; the CRC is right, so only the flag is wrong.
+  const auto d = decode_one(hex("464c4e4b01010680030000000900000000000000000000009583cd40"));
+  EXPECT_EQ(d.result.error, ProtocolError::kReservedFlags);
+}
+
+}  // namespace
+}  // namespace forcelink::protocol
