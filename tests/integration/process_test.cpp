@@ -54,21 +54,26 @@ double silence_before(const analysis::Recording& rec, std::size_t lost) {
   return rec.rows[lost].t_s - rec.rows[last_change].t_s;
 }
 
-TEST(Processes, RecordingIsCompleteAfterSigterm) {
-  Daemons d;
-  d.start_slave();
-  const std::string csv = temp_file("sigterm.csv");
-  auto master = d.start_master(csv, 30);
-  std::this_thread::sleep_for(1500ms);
-  master->signal(SIGTERM);
-  ASSERT_EQ(master->wait(5s), 0) << master->log();
-  const auto log = master->log();
-  const auto at = log.find("ticks ");
-  ASSERT_NE(at, std::string::npos) << log;
-  const unsigned long ticks = std::stoul(log.substr(at + 6));
-  const auto rec = analysis::read_recording(csv);
-  EXPECT_FALSE(rec.truncated_last_row);
-  EXPECT_EQ(rec.rows.size(), ticks);  // one row per tick, none lost
+// SIGHUP (the terminal closed) ends the trial as SIGTERM does; it used to kill the master (129, last row
+// cut).
+TEST(Processes, RecordingIsCompleteAfterSigtermOrSighup) {
+  for (const int sig : {SIGTERM, SIGHUP}) {
+    Daemons d;
+    d.start_slave();
+    const std::string csv = temp_file("signal" + std::to_string(sig) + ".csv");
+    auto master = d.start_master(csv, 30);
+    std::this_thread::sleep_for(1500ms);
+    master->signal(sig);
+    ASSERT_EQ(master->wait(5s), 0) << master->log();
+    const auto log = master->log();
+    EXPECT_NE(log.find("trial: signal"), std::string::npos) << log;
+    const auto at = log.find("ticks ");
+    ASSERT_NE(at, std::string::npos) << log;
+    const unsigned long ticks = std::stoul(log.substr(at + 6));
+    const auto rec = analysis::read_recording(csv);
+    EXPECT_FALSE(rec.truncated_last_row);
+    EXPECT_EQ(rec.rows.size(), ticks);  // one row per tick, none lost
+  }
 }
 
 TEST(Processes, RecordingSurvivesSigkillLosingAtMostTheLastFlush) {
@@ -293,19 +298,6 @@ TEST(Processes, ANonLoopbackListenAddressNeedsAllowRemote) {
 
 namespace forcelink {
 namespace {
-
-TEST(Processes, SighupEndsTheTrialLikeSigtermWithACompleteRecording) {
-  Daemons d;
-  d.start_slave();
-  const std::string csv = temp_file("sighup.csv");
-  auto master = d.start_master(csv, 30);
-  std::this_thread::sleep_for(1500ms);
-  master->signal(SIGHUP);
-  ASSERT_EQ(master->wait(5s), 0) << master->log();  // was 129: killed, the last row cut
-  const auto rec = analysis::read_recording(csv);
-  EXPECT_FALSE(rec.truncated_last_row);
-  EXPECT_NE(master->log().find("trial: signal"), std::string::npos) << master->log();
-}
 
 TEST(Processes, ARecordingPipeClosedByItsReaderStopsTheRecordingNotTheTrial) {
   Daemons d;
