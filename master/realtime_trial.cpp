@@ -7,9 +7,13 @@
 
 namespace forcelink::master {
 
+namespace {
+/// The age of feedback that answers no demand yet: never fresh.
+constexpr std::uint64_t kNoAge = std::numeric_limits<std::uint64_t>::max();
+}  // namespace
+
 std::uint64_t feedback_age_ns(const protocol::EnvFeedback& fb, std::uint64_t now_ns) noexcept {
-  if (fb.echo_timestamp_ns == 0 || fb.echo_timestamp_ns > now_ns)
-    return std::numeric_limits<std::uint64_t>::max();
+  if (fb.echo_timestamp_ns == 0 || fb.echo_timestamp_ns > now_ns) return kNoAge;
   return now_ns - fb.echo_timestamp_ns;
 }
 
@@ -29,8 +33,7 @@ TrialSummary run_realtime(RealtimeClient& client, MasterController& controller, 
         bool fresh = false;
         const RealtimeClient::Feedback& f = client.feedback(&fresh);
         const std::uint64_t now = monotonic_ns();
-        const std::uint64_t age =
-            f.valid ? feedback_age_ns(f.message, now) : std::numeric_limits<std::uint64_t>::max();
+        const std::uint64_t age = f.valid ? feedback_age_ns(f.message, now) : kNoAge;
         const bool link_ok = f.valid && age <= watchdog_ns;
         if (fresh && f.valid && f.message.echo_timestamp_ns != 0 &&
             f.message.echo_timestamp_ns != last_echo) {
@@ -39,15 +42,14 @@ TrialSummary run_realtime(RealtimeClient& client, MasterController& controller, 
           summary.rtt.add(rtt);
           rtt_us = static_cast<double>(rtt) * 1e-3;
         }
-        if (f.valid && age != std::numeric_limits<std::uint64_t>::max()) summary.age.add(age);
+        if (age != kNoAge) summary.age.add(age);
         const double t = static_cast<double>(k) * dt;  // true time: k counts skipped deadlines too
         const MasterTick tick = controller.step(f.message, link_ok, t, dt);
         client.send(
             tick.demand);  // zero while not enabled: keeps the slave's watchdog fed with a safe demand
         if (!link_ok && tick.operator_force.squaredNorm() > 0) ++stale_renders;  // must stay 0
         TrialRow row = make_row(t, tick, f.message, rtt_us, link_ok);
-        row.age_us =
-            age == std::numeric_limits<std::uint64_t>::max() ? -1.0 : static_cast<double>(age) * 1e-3;
+        row.age_us = age == kNoAge ? -1.0 : static_cast<double>(age) * 1e-3;
         row.missed =
             static_cast<std::uint32_t>(k == 0 ? 0 : std::min<std::uint64_t>(k - last_k - 1, UINT32_MAX));
         last_k = k;

@@ -15,7 +15,6 @@ namespace asio = boost::asio;
 
 namespace {
 constexpr auto kAcceptPause = std::chrono::milliseconds(100);
-constexpr auto kAcceptLogInterval = std::chrono::seconds(1);
 }  // namespace
 
 std::string utc_now_iso8601() {
@@ -78,14 +77,9 @@ void Server::on_accept_error(const boost::system::error_code& ec) {
   if (ec == asio::error::operation_aborted) return;
   // Out of descriptors (EMFILE, ENFILE) or memory: the pending connection stays in the backlog and the next
   // accept would fail at once. Pause, so the thread keeps serving the sessions it has, and log the count.
-  ++accept_errors_;
-  const auto now = std::chrono::steady_clock::now();
-  if (now - last_accept_log_ >= kAcceptLogInterval) {
+  if (accept_errors_.due())
     spdlog::warn("accept failed: {} ({} time(s) since the last report); pausing accepts for {} ms",
-                 ec.message(), accept_errors_, kAcceptPause.count());
-    accept_errors_ = 0;
-    last_accept_log_ = now;
-  }
+                 ec.message(), accept_errors_.take(), kAcceptPause.count());
   accept_pause_.expires_after(kAcceptPause);
   accept_pause_.async_wait([this](const boost::system::error_code& e) {
     if (!e && !stopping_) accept();
@@ -93,14 +87,9 @@ void Server::on_accept_error(const boost::system::error_code& ec) {
 }
 
 void Server::refuse_over_capacity(tcp::socket socket) {
-  ++over_capacity_;
-  const auto now = std::chrono::steady_clock::now();
-  if (now - last_accept_log_ >= kAcceptLogInterval) {
-    spdlog::warn("{} connection(s) refused: server full (max_connections {})", over_capacity_,
+  if (over_capacity_.due())
+    spdlog::warn("{} connection(s) refused: server full (max_connections {})", over_capacity_.take(),
                  config_.max_connections);
-    over_capacity_ = 0;
-    last_accept_log_ = now;
-  }
   auto conn = std::make_shared<FrameConnection>(std::move(socket));
   conn->send(protocol::Reject{
       protocol::RejectCode::kServerFull,

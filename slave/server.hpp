@@ -74,10 +74,23 @@ class Server {
   std::uint64_t logged_trips_ = 0;
   bool stopping_ = false;
   bool priority_checked_ = false;
-  // Accept errors (EMFILE: out of descriptors) pause accepting; the log says so at most once a second.
+  /// Counts events and says when a warning about them is due: at most once a second, with the count.
+  struct ThrottledWarning {
+    std::uint64_t count = 0;
+    std::chrono::steady_clock::time_point last{};
+    /// Counts one event; true (and the count is then count, reset by the caller's read) when a line is due.
+    bool due() {
+      ++count;
+      const auto now = std::chrono::steady_clock::now();
+      if (now - last < std::chrono::seconds(1)) return false;
+      last = now;
+      return true;
+    }
+    std::uint64_t take() { return std::exchange(count, 0); }
+  };
+  // Accept errors (EMFILE: out of descriptors) pause accepting; each kind is logged at most once a second.
   boost::asio::steady_timer accept_pause_;
-  std::uint64_t accept_errors_ = 0, over_capacity_ = 0;
-  std::chrono::steady_clock::time_point last_accept_log_{};
+  ThrottledWarning accept_errors_, over_capacity_;
 };
 
 /// [ISO 8601, UTC] now, as the reasons and logs name times: "2026-12-13T18:12:57Z".
