@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "common/config_schema.hpp"
+#include "common/contact_substep.hpp"
 #include "common/substep_rule.hpp"
 
 namespace forcelink {
@@ -46,20 +47,26 @@ class RotaryArm {
   }
 
   [[nodiscard]] double wall_torque(double angle, double rate) const noexcept {
-    if (p_.wall_stiffness_nmprad <= 0 || angle <= p_.wall_angle_rad) return 0.0;
-    // Clamped so the wall never pulls the arm back in when it leaves fast (same rule as the skin).
-    return std::max(0.0, p_.wall_stiffness_nmprad * (angle - p_.wall_angle_rad) + p_.wall_damping_nms * rate);
+    return has_wall() && angle > p_.wall_angle_rad ? wall_law(angle, rate) : 0.0;
   }
 
-  /// Advances by dt [s] under the torque τ [N·m], semi-implicit Euler in substeps.
+  /// Advances by dt [s] under the torque τ [N·m], semi-implicit Euler in substeps split where the arm
+  /// meets or leaves the wall (common/contact_substep.hpp).
   void step(double torque, double dt) noexcept {
     const int n = std::max(1, static_cast<int>(std::ceil(dt / h_limit_ - 1e-9)));
     const double h = dt / n;
-    for (int i = 0; i < n; ++i) {
-      const double acc = (torque - p_.friction_nms * rate_ - wall_torque(angle_, rate_)) / p_.inertia_kgm2;
-      rate_ += h * acc;
-      angle_ += h * rate_;
-    }
+    const auto piece = [&](Motion m, double step, bool at_wall) {
+      const double wall = at_wall ? wall_law(m.angle, m.rate) : 0.0;
+      m.rate += step * (torque - p_.friction_nms * m.rate - wall) / p_.inertia_kgm2;
+      m.angle += step * m.rate;
+      return m;
+    };
+    // The wall's side is θ > θ_w; without a wall there is no other side.
+    const auto gap = [&](const Motion& m) { return has_wall() ? p_.wall_angle_rad - m.angle : 1.0; };
+    Motion m{angle_, rate_};
+    for (int i = 0; i < n; ++i) m = contact_substep(m, h, piece, gap);
+    angle_ = m.angle;
+    rate_ = m.rate;
   }
 
   [[nodiscard]] double angle() const noexcept { return angle_; }  ///< θ [rad]
@@ -68,6 +75,16 @@ class RotaryArm {
   [[nodiscard]] const RotaryArmParams& params() const noexcept { return p_; }
 
  private:
+  struct Motion {
+    double angle, rate;
+  };
+  [[nodiscard]] bool has_wall() const noexcept { return p_.wall_stiffness_nmprad > 0; }
+  /// The wall's law on its side, wherever the arm is. Clamped so the wall never pulls the arm back in when
+  /// it leaves fast (same rule as the skin).
+  [[nodiscard]] double wall_law(double angle, double rate) const noexcept {
+    return std::max(0.0, p_.wall_stiffness_nmprad * (angle - p_.wall_angle_rad) + p_.wall_damping_nms * rate);
+  }
+
   RotaryArmParams p_;
   double h_limit_ = 0.0;
   double angle_ = 0.0;

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "common/contact_substep.hpp"
+
 namespace forcelink::slave {
 
 ScalpelSkin::ScalpelSkin(const ScalpelSkinParams& p) : p_(p) {
@@ -19,7 +21,10 @@ ScalpelSkin::ScalpelSkin(const ScalpelSkinParams& p) : p_(p) {
 }
 
 Vec3 ScalpelSkin::skin_force(const Vec3& x, const Vec3& v) const noexcept {
-  if (x.x() >= 0) return Vec3::Zero();
+  return x.x() < 0 ? skin_law(x, v) : Vec3::Zero();
+}
+
+Vec3 ScalpelSkin::skin_law(const Vec3& x, const Vec3& v) const noexcept {
   // Eq. 6 without its m_s·ẍ term (that inertia is already the scalpel's own, eq. 3). The skin may only push
   // the scalpel out (−F_e,x ≥ 0): leaving at speed, k_e·x + c_e·ẋ turns positive and would make the skin
   // pull — sticky skin that does not exist — so the normal force is clamped at zero.
@@ -31,24 +36,34 @@ int ScalpelSkin::substeps_for(double dt) const noexcept {
   return std::max(1, static_cast<int>(std::ceil(dt / h_limit_ - 1e-9)));
 }
 
+namespace {
+struct Motion {
+  Vec3 x, v;
+  double absorbed_j;  // work of the scalpel on the skin
+};
+}  // namespace
+
 const EnvState& ScalpelSkin::step(const Vec3& demand, double dt) noexcept {
   const int n = substeps_for(dt);
   const double h = dt / n;
-  Vec3 x = state_.position;
-  Vec3 v = state_.velocity;
-  for (int i = 0; i < n; ++i) {
-    const Vec3 fe = skin_force(x, v);
-    const Vec3 a = (demand - p_.free_damping_nspm * v - fe) / p_.mass_kg;  // eq. 4
-    v += h * a;  // velocity first, then position with the new velocity: semi-implicit Euler
-    const Vec3 dx = h * v;
-    absorbed_j_ += fe.dot(dx);  // work of the scalpel on the skin over this substep
-    x += dx;
-  }
-  state_.position = x;
-  state_.velocity = v;
-  state_.env_force = skin_force(x, v);
-  state_.in_contact = x.x() < 0;
-  state_.depth = std::max(0.0, -x.x());
+  // Semi-implicit Euler under one side's law: velocity first, then position with the new velocity.
+  const auto piece = [&](Motion m, double step, bool in_skin) {
+    const Vec3 fe = in_skin ? skin_law(m.x, m.v) : Vec3::Zero();
+    m.v += step * (demand - p_.free_damping_nspm * m.v - fe) / p_.mass_kg;  // eq. 4
+    const Vec3 dx = step * m.v;
+    m.absorbed_j += fe.dot(dx);
+    m.x += dx;
+    return m;
+  };
+  const auto gap = [](const Motion& m) { return m.x.x(); };  // the skin is x < 0
+  Motion m{state_.position, state_.velocity, absorbed_j_};
+  for (int i = 0; i < n; ++i) m = contact_substep(m, h, piece, gap);
+  absorbed_j_ = m.absorbed_j;
+  state_.position = m.x;
+  state_.velocity = m.v;
+  state_.env_force = skin_force(m.x, m.v);
+  state_.in_contact = m.x.x() < 0;
+  state_.depth = std::max(0.0, -m.x.x());
   return state_;
 }
 

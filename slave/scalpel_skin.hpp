@@ -56,6 +56,8 @@ class ScalpelSkin final : public Environment {
   [[nodiscard]] int substeps_for(double dt) const noexcept;
 
  private:
+  /// The skin's law on its side of the surface, wherever x is (the substep split at a crossing needs it).
+  [[nodiscard]] Vec3 skin_law(const Vec3& x, const Vec3& v) const noexcept;
   ScalpelSkinParams p_;
   double h_limit_;  // [s] largest substep the dynamics allow (accuracy and passivity)
   EnvState state_;
