@@ -1,6 +1,8 @@
 // forcelink-analyze: the measures of seed 000's study for one recorded trial, and seed 001's two-port.
 #include <cmath>
 #include <cstdio>
+#include <fstream>
+#include <memory>
 
 #include <CLI/CLI.hpp>
 
@@ -16,24 +18,38 @@ using namespace forcelink;
 
 namespace {
 
+/// How the trial ended, in words, for the table and the JSON.
+std::string ending(const analysis::RecordingFacts& facts) {
+  return facts.ended_by.empty() ? "unknown: no end line (the master was killed, or the file was cut)"
+                                : facts.ended_by;
+}
+
 int analyze_recording(const std::string& run, const std::string& task_path, const std::string& series_path,
                       bool json) {
   const TaskConfig task = config::load_or_default<TaskConfig>(task_path);
-  const analysis::Recording rec = analysis::read_recording(run);
-  std::vector<analysis::MeasureSample> series;
-  const analysis::TrialMetrics m =
-      analysis::compute_metrics(rec.rows, task, series_path.empty() ? nullptr : &series);
+  std::ifstream in(run, std::ios::binary);
+  if (!in) throw DataError(run + ": cannot open recording");
+  std::unique_ptr<std::FILE, int (*)(std::FILE*)> series(nullptr, &std::fclose);
   if (!series_path.empty()) {
-    std::FILE* out = std::fopen(series_path.c_str(), "w");
-    if (!out) throw DataError(series_path + ": cannot write the series");
-    std::fprintf(out, "t_s,d_m,d_line_m,x_m\n");
-    for (const auto& s : series) std::fprintf(out, "%.6f,%.9g,%.9g,%.9g\n", s.t_s, s.d_m, s.d_line_m, s.x_m);
-    std::fclose(out);
+    series.reset(std::fopen(series_path.c_str(), "w"));
+    if (!series) throw DataError(series_path + ": cannot write the series");
+    std::fprintf(series.get(), "t_s,d_m,d_line_m,x_m\n");
   }
+  // Streamed: a row at a time through the measures and into the series, whatever the recording's length.
+  analysis::MetricsAccumulator acc(task, [&](const analysis::MeasureSample& s) {
+    if (series) std::fprintf(series.get(), "%.6f,%.9g,%.9g,%.9g\n", s.t_s, s.d_m, s.d_line_m, s.x_m);
+  });
+  const analysis::RecordingFacts facts =
+      analysis::stream_recording(in, run, [&](const TrialRow& row) { acc.add(row); });
+  if (series && std::fclose(series.release()) != 0)
+    throw DataError(series_path + ": cannot write the series");
+  const analysis::TrialMetrics m = acc.finish();
   if (json) {
     auto j = analysis::to_json(m);
-    j["rows"] = rec.rows.size();
-    j["truncated_last_row"] = rec.truncated_last_row;
+    j["rows"] = facts.rows;
+    j["truncated_last_row"] = facts.truncated_last_row;
+    j["ended_by"] = facts.ended_by.empty() ? nlohmann::json(nullptr) : nlohmann::json(facts.ended_by);
+    j["task_finished"] = facts.ended_by == "task finished";
     j["error_peaks_s"] = m.error_peaks_s;
     j["task"] = {{"path_m", nlohmann::json::array()},
                  {"desired_depth_m", task.desired_depth_m},
@@ -46,9 +62,11 @@ int analyze_recording(const std::string& run, const std::string& task_path, cons
         "  d to the infinite lines of eq. 10: mean %.2f mm, std %.2f mm; %zu rows after first contact at "
         "%.2f s\n",
         m.mean_d_line_mm, m.std_d_line_mm, m.samples, m.first_contact_s);
+    std::printf("  trial ended: %s%s\n", ending(facts).c_str(),
+                facts.ended_by == "task finished" ? "" : " (the time is not a completion time)");
     if (!m.touched_skin) std::printf("  the scalpel never touched the skin: nothing to measure\n");
   }
-  if (rec.truncated_last_row)
+  if (facts.truncated_last_row)
     std::fprintf(stderr,
                  "forcelink-analyze: note: the last row of %s is cut short (a crashed recording?); ignored\n",
                  run.c_str());

@@ -30,61 +30,61 @@ double distance_to_path(const Vec2& p, const std::vector<Vec2>& path, bool segme
   return best;
 }
 
-namespace {
-struct MeanStd {
-  double sum = 0, sum2 = 0;
-  std::size_t n = 0;
-  void add(double v) { sum += v, sum2 += v * v, ++n; }
-  [[nodiscard]] double mean() const { return n ? sum / static_cast<double>(n) : 0.0; }
-  /// Population standard deviation.
-  [[nodiscard]] double stdev() const {
-    if (n == 0) return 0.0;
-    const double m = mean();
-    return std::sqrt(std::max(0.0, sum2 / static_cast<double>(n) - m * m));
-  }
-};
-}  // namespace
+double MetricsAccumulator::MeanStd::stdev() const {
+  if (n == 0) return 0.0;
+  const double m = mean();
+  return std::sqrt(std::max(0.0, sum2 / static_cast<double>(n) - m * m));
+}
 
-TrialMetrics compute_metrics(const std::vector<TrialRow>& rows, const TaskConfig& task,
-                             std::vector<MeasureSample>* series) {
-  TrialMetrics out;
-  const auto first = std::find_if(rows.begin(), rows.end(), [](const TrialRow& r) { return r.contact != 0; });
-  if (first == rows.end()) return out;
-  out.touched_skin = true;
-  out.first_contact_s = first->t_s;
-  out.time_s = rows.back().t_s - first->t_s;
-  MeanStd d, d_line, x;
-  bool above = false;
-  double peak = 0;
-  double peak_at = 0;
-  for (auto it = first; it != rows.end(); ++it) {
-    const Vec2 p(it->slave_position_m[1], it->slave_position_m[2]);
-    const double dist = distance_to_path(p, task.path_m, true);
-    const double dist_line = distance_to_path(p, task.path_m, false);
-    const double depth_error = std::fabs(-it->slave_position_m[0] - task.desired_depth_m);
-    d.add(dist);
-    d_line.add(dist_line);
-    x.add(depth_error);
-    if (series) series->push_back({it->t_s, dist, dist_line, depth_error});
-    out.max_d_mm = std::max(out.max_d_mm, dist * 1e3);
-    if (dist > task.error_threshold_m) {
-      if (!above || dist > peak) peak = dist, peak_at = it->t_s;
-      if (!above) ++out.errors;
-      above = true;
-    } else if (above) {
-      out.error_peaks_s.push_back(peak_at);
-      above = false;
-    }
+MetricsAccumulator::MetricsAccumulator(const TaskConfig& task,
+                                       std::function<void(const MeasureSample&)> on_sample)
+    : task_(task), on_sample_(std::move(on_sample)) {}
+
+void MetricsAccumulator::add(const TrialRow& row) {
+  if (!out_.touched_skin) {
+    if (row.contact == 0) return;  // the measures start at the first contact
+    out_.touched_skin = true;
+    out_.first_contact_s = row.t_s;
   }
-  if (above) out.error_peaks_s.push_back(peak_at);
-  out.samples = d.n;
-  out.mean_d_mm = d.mean() * 1e3;
-  out.std_d_mm = d.stdev() * 1e3;
-  out.mean_d_line_mm = d_line.mean() * 1e3;
-  out.std_d_line_mm = d_line.stdev() * 1e3;
-  out.mean_x_mm = x.mean() * 1e3;
-  out.std_x_mm = x.stdev() * 1e3;
+  last_t_ = row.t_s;
+  const Vec2 p(row.slave_position_m[1], row.slave_position_m[2]);
+  const double dist = distance_to_path(p, task_.path_m, true);
+  const double dist_line = distance_to_path(p, task_.path_m, false);
+  const double depth_error = std::fabs(-row.slave_position_m[0] - task_.desired_depth_m);
+  d_.add(dist);
+  d_line_.add(dist_line);
+  x_.add(depth_error);
+  if (on_sample_) on_sample_({row.t_s, dist, dist_line, depth_error});
+  out_.max_d_mm = std::max(out_.max_d_mm, dist * 1e3);
+  if (dist > task_.error_threshold_m) {
+    if (!above_ || dist > peak_) peak_ = dist, peak_at_ = row.t_s;
+    if (!above_) ++out_.errors;
+    above_ = true;
+  } else if (above_) {
+    out_.error_peaks_s.push_back(peak_at_);
+    above_ = false;
+  }
+}
+
+TrialMetrics MetricsAccumulator::finish() const {
+  TrialMetrics out = out_;
+  if (!out.touched_skin) return out;
+  if (above_) out.error_peaks_s.push_back(peak_at_);
+  out.time_s = last_t_ - out.first_contact_s;
+  out.samples = d_.n;
+  out.mean_d_mm = d_.mean() * 1e3;
+  out.std_d_mm = d_.stdev() * 1e3;
+  out.mean_d_line_mm = d_line_.mean() * 1e3;
+  out.std_d_line_mm = d_line_.stdev() * 1e3;
+  out.mean_x_mm = x_.mean() * 1e3;
+  out.std_x_mm = x_.stdev() * 1e3;
   return out;
+}
+
+TrialMetrics compute_metrics(const std::vector<TrialRow>& rows, const TaskConfig& task) {
+  MetricsAccumulator m(task);
+  for (const TrialRow& r : rows) m.add(r);
+  return m.finish();
 }
 
 }  // namespace forcelink::analysis

@@ -7,6 +7,7 @@
 //      to the infinite lines of eq. 10 as printed (d_line; it underestimates beyond a corner).
 //   x: |depth − desired depth|, depth = −u1 (negative above the surface).
 //   errors: excursions of d above the threshold (0.03 m); a contiguous excursion counts once (Fig. 11).
+#include <functional>
 #include <vector>
 
 #include "common/task.hpp"
@@ -39,8 +40,34 @@ struct MeasureSample {
   double t_s, d_m, d_line_m, x_m;
 };
 
-/// `series`, when given, receives every sample from the first contact on.
-TrialMetrics compute_metrics(const std::vector<TrialRow>& rows, const TaskConfig& task,
-                             std::vector<MeasureSample>* series = nullptr);
+/// The measures, row by row: memory does not grow with the trial's length (forcelink-analyze streams a
+/// recording through it).
+class MetricsAccumulator {
+ public:
+  /// `on_sample`, when given, receives every sample from the first contact on.
+  explicit MetricsAccumulator(const TaskConfig& task,
+                              std::function<void(const MeasureSample&)> on_sample = {});
+  void add(const TrialRow& row);
+  [[nodiscard]] TrialMetrics finish() const;
+
+ private:
+  struct MeanStd {
+    double sum = 0, sum2 = 0;
+    std::size_t n = 0;
+    void add(double v) { sum += v, sum2 += v * v, ++n; }
+    [[nodiscard]] double mean() const { return n ? sum / static_cast<double>(n) : 0.0; }
+    [[nodiscard]] double stdev() const;  ///< population standard deviation
+  };
+  const TaskConfig& task_;
+  std::function<void(const MeasureSample&)> on_sample_;
+  TrialMetrics out_;
+  double last_t_ = 0;
+  MeanStd d_, d_line_, x_;
+  bool above_ = false;  // inside an excursion of d above the threshold
+  double peak_ = 0, peak_at_ = 0;
+};
+
+/// All of a trial's rows at once (studies, tests).
+TrialMetrics compute_metrics(const std::vector<TrialRow>& rows, const TaskConfig& task);
 
 }  // namespace forcelink::analysis

@@ -7,52 +7,79 @@
 
 namespace forcelink::analysis {
 
-Recording read_recording(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw DataError(path + ": cannot open recording");
-  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  return parse_recording(text, path);
-}
+namespace {
+// A row is under 600 characters; a longer line is not a row, and reading it whole could take any memory.
+constexpr std::streamsize kMaxLine = 4096;
+}  // namespace
 
-Recording parse_recording(std::string_view text, const std::string& path) {
-  Recording rec;
-  std::size_t pos = 0;
+RecordingFacts stream_recording(std::istream& in, const std::string& name,
+                                const std::function<void(const TrialRow&)>& on_row) {
+  RecordingFacts facts;
+  char buffer[kMaxLine];
   int line_no = 0;
-  while (pos < text.size()) {
-    const std::size_t nl = text.find('\n', pos);
-    const bool terminated = nl != std::string::npos;
-    std::string_view line(text.data() + pos, (terminated ? nl : text.size()) - pos);
-    pos = terminated ? nl + 1 : text.size();
+  double last_t = 0;
+  while (in.getline(buffer, kMaxLine) || in.gcount() > 0) {
     ++line_no;
+    const bool terminated = !in.eof();
+    if (in.fail() && !in.eof())
+      throw DataError(name + ":" + std::to_string(line_no) + ": line longer than " +
+                      std::to_string(kMaxLine) + " characters: not a forcelink recording row");
+    std::string_view line(buffer, static_cast<std::size_t>(in.gcount() - (terminated ? 1 : 0)));
     if (!line.empty() && line.back() == '\r') line.remove_suffix(1);  // CRLF, as an editor may save it
     if (line_no == 1) {
       if (line != kTrialCsvHeader)
-        throw DataError(path +
+        throw DataError(name +
                         ":1: not a forcelink recording (the header row does not name the expected columns)");
       continue;
     }
     if (line.empty()) continue;
+    if (line.front() == '#') {
+      if (line.substr(0, kEndedByPrefix.size()) == kEndedByPrefix)
+        facts.ended_by = std::string(line.substr(kEndedByPrefix.size()));
+      continue;
+    }
     TrialRow row;
     const RowParse r = parse_trial_row(line, row);
     if (r == RowParse::kOk) {
-      if (!rec.rows.empty() && !(row.t_s > rec.rows.back().t_s))
-        throw DataError(path + ":" + std::to_string(line_no) + ": time t_s = " + std::to_string(row.t_s) +
-                        " s does not advance (the row before has " + std::to_string(rec.rows.back().t_s) +
+      if (facts.rows > 0 && !(row.t_s > last_t))
+        throw DataError(name + ":" + std::to_string(line_no) + ": time t_s = " + std::to_string(row.t_s) +
+                        " s does not advance (the row before has " + std::to_string(last_t) +
                         " s): rows must be in time order, one per tick");
-      rec.rows.push_back(row);
+      last_t = row.t_s;
+      ++facts.rows;
+      on_row(row);
       continue;
     }
     // Only the very last line, without its newline, may be cut short: that is what a crash leaves.
     if (!terminated) {
-      rec.truncated_last_row = true;
+      facts.truncated_last_row = true;
       break;
     }
-    throw DataError(path + ":" + std::to_string(line_no) + ": malformed row (expected " +
+    throw DataError(name + ":" + std::to_string(line_no) + ": malformed row (expected " +
                     std::to_string(kTrialCsvColumns) + " numbers separated by commas)");
   }
-  if (line_no == 0) throw DataError(path + ": empty file, not a forcelink recording");
-  if (rec.rows.empty()) throw DataError(path + ": a header but no rows: the trial recorded nothing");
+  if (line_no == 0) throw DataError(name + ": empty file, not a forcelink recording");
+  if (facts.rows == 0) throw DataError(name + ": a header but no rows: the trial recorded nothing");
+  return facts;
+}
+
+namespace {
+Recording collect(std::istream& in, const std::string& name) {
+  Recording rec;
+  rec.facts = stream_recording(in, name, [&](const TrialRow& row) { rec.rows.push_back(row); });
   return rec;
+}
+}  // namespace
+
+Recording read_recording(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw DataError(path + ": cannot open recording");
+  return collect(in, path);
+}
+
+Recording parse_recording(std::string_view text, const std::string& name) {
+  std::istringstream in{std::string(text)};
+  return collect(in, name);
 }
 
 }  // namespace forcelink::analysis

@@ -3,6 +3,7 @@
 // The study's --over-tcp mode starts forcelink-slave with it, and the process tests start both daemons.
 #include <fcntl.h>
 #include <signal.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -54,7 +55,11 @@ class ChildProcess {
   [[nodiscard]] bool running() {
     if (exited_) return false;
     int status = 0;
-    if (::waitpid(pid_, &status, WNOHANG) == pid_) record(status);
+    struct rusage usage {};
+    if (::wait4(pid_, &status, WNOHANG, &usage) == pid_) {
+      record(status);
+      peak_rss_kb_ = usage.ru_maxrss;
+    }
     return !exited_;
   }
   /// Exit status (or 128 + signal), or -1 if it did not end within the timeout.
@@ -64,6 +69,8 @@ class ChildProcess {
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
     return exited_ ? status_ : -1;
   }
+  /// [kB] the largest resident set the process had, once it has ended (0 before).
+  [[nodiscard]] long peak_rss_kb() const { return peak_rss_kb_; }
   [[nodiscard]] std::string log() const {
     std::ifstream in(log_);
     std::stringstream s;
@@ -80,6 +87,7 @@ class ChildProcess {
   std::string log_;
   bool exited_ = false;
   int status_ = -1;
+  long peak_rss_kb_ = 0;
 };
 
 /// Waits until something accepts connections on the port.

@@ -37,6 +37,9 @@ inline constexpr std::string_view kTrialCsvHeader =
     "fm_x_n,fm_y_n,fm_z_n,ps_x_m,ps_y_m,ps_z_m,vs_x_mps,vs_y_mps,vs_z_mps,contact,depth_m,rtt_us,engagement,"
     "saturated,link_ok,age_us,missed";
 inline constexpr int kTrialCsvColumns = 30;
+/// The recording's last line, "# ended_by: REASON", written when the master finishes the trial (a comment
+/// to CSV readers; absent when the master was killed).
+inline constexpr std::string_view kEndedByPrefix = "# ended_by: ";
 /// Zero-based positions of the columns that hold flags or counts (the parser checks their values).
 inline constexpr int kColumnContact = 22, kColumnEngagement = 25, kColumnSaturated = 26, kColumnLinkOk = 27,
                      kColumnMissed = 29;

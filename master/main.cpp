@@ -68,7 +68,8 @@ int main(int argc, char** argv) {
       return 0;
     }
     setup_logging("master", log_level);
-    const auto endpoint = resolve(parse_host_port(config.slave, "slave"), "slave");
+    const std::string source = address_source("--slave", slave, config_path, "slave");
+    const auto endpoint = resolve(parse_host_port(config.slave, source), source);
     const TaskConfig task = load_task(config);
     // SIGHUP (the terminal went away) ends the trial like SIGTERM; a closed pipe (--record /dev/stdout |
     // head) is a write error the recorder reports, not a reason to die.
@@ -120,7 +121,7 @@ int main(int argc, char** argv) {
         spdlog::warn("rate_hz {} could not be kept: {} of {} deadlines missed (the loop was late)",
                      config.rate_hz, summary.missed_ticks, summary.ticks + summary.missed_ticks);
     }
-    if (recorder) recorder->close();
+    if (recorder) recorder->close(summary.ended_by);
     std::printf("%s\n", summary.line().c_str());
     if (recorder && recorder->failed()) return 1;
     return 0;

@@ -2,6 +2,7 @@
 #include <string>
 
 #include "common/config_schema.hpp"
+#include "common/endpoint.hpp"
 #include "common/rotary_arm.hpp"
 #include "master/arm_device.hpp"
 #include "master/mapping.hpp"
@@ -48,6 +49,7 @@ struct MasterConfig {
   void visit(V& v) {
     using namespace config;
     v.text("slave", slave, "HOST:PORT of forcelink-slave (--slave overrides)");
+    v.require(host_port_problem(slave), "slave");
     v.text("name", name, "this master's name, shown by the slave");
     v.number("rate_hz", rate_hz, between(1, 20000), "control loop rate [Hz] (seed 000 ran at 500 Hz)");
     v.number("watchdog_ms", watchdog_ms, positive(10000),

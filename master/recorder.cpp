@@ -68,10 +68,14 @@ void Recorder::run() {
   }
 }
 
-void Recorder::close() {
+void Recorder::close(std::string_view ended_by) {
   if (!file_) return;
   stop_.store(true, std::memory_order_release);
   if (writer_.joinable()) writer_.join();
+  if (!ended_by.empty() && !failed_ &&
+      std::fprintf(file_, "%s%.*s\n", kEndedByPrefix.data(), static_cast<int>(ended_by.size()),
+                   ended_by.data()) < 0)
+    fail("write failed");
   if (std::fflush(file_) != 0 && !failed_) fail("flush failed");
   std::fclose(file_);
   file_ = nullptr;

@@ -24,8 +24,9 @@ class Recorder final : public RowSink {
   Recorder& operator=(const Recorder&) = delete;
 
   void push(const TrialRow& row) noexcept override;
-  /// Writes what is left, flushes and closes. Idempotent.
-  void close();
+  /// Writes what is left and, when the trial's end is known, the last line "# ended_by: REASON"
+  /// (analysis/recording.hpp); flushes and closes. Idempotent.
+  void close(std::string_view ended_by = {});
 
   [[nodiscard]] std::uint64_t dropped() const override { return dropped_.load(); }
   [[nodiscard]] std::uint64_t written() const { return written_.load(); }

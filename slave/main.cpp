@@ -50,11 +50,12 @@ int main(int argc, char** argv) {
       return 0;
     }
     setup_logging("slave", log_level);
-    const auto endpoint = resolve(parse_host_port(config.listen, "listen"), "listen");
+    const std::string source = address_source("--listen", listen, config_path, "listen");
+    const auto endpoint = resolve(parse_host_port(config.listen, source), source);
     if (!endpoint.address().is_loopback()) {
       if (!allow_remote)
         throw ConfigError(
-            "listen: " + config.listen +
+            source + ": " + config.listen +
             " is not a loopback address; pass --allow-remote to accept masters from other machines");
       spdlog::warn("listening on {}: the link is NOT authenticated or encrypted; use a trusted network only",
                    config.listen);

@@ -3,6 +3,7 @@
 #include <string>
 
 #include "common/config_schema.hpp"
+#include "common/endpoint.hpp"
 #include "common/rotary_arm.hpp"
 #include "slave/environment.hpp"
 #include "slave/scalpel_skin.hpp"
@@ -41,6 +42,7 @@ struct SlaveConfig {
   void visit(V& v) {
     using namespace config;
     v.text("listen", listen, "HOST:PORT to accept masters on (--listen overrides)");
+    v.require(host_port_problem(listen), "listen");
     v.number("rate_hz", rate_hz, between(1, 20000), "real-time loop rate [Hz]");
     v.number("watchdog_ms", watchdog_ms, positive(10000), "controller silence that zeroes the demand [ms]");
     v.number("max_demand", max_demand, positive(1e4),

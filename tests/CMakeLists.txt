@@ -32,7 +32,7 @@ forcelink_test(process_tests integration/process_test.cpp)
 target_link_libraries(process_tests PRIVATE forcelink_analysis)
 target_include_directories(process_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(process_tests PRIVATE FORCELINK_BINARY_DIR="${PROJECT_BINARY_DIR}")
-add_dependencies(process_tests forcelink-master forcelink-slave)
+add_dependencies(process_tests forcelink-master forcelink-slave forcelink-analyze)
 
 forcelink_test(link_health_tests integration/link_health_test.cpp)
 target_link_libraries(link_health_tests PRIVATE forcelink_analysis)

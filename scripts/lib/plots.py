@@ -15,7 +15,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 def read_csv(path):
     with open(path, newline="") as f:
-        rows = list(csv.DictReader(f))
+        rows = list(csv.DictReader(line for line in f if not line.startswith("#")))
     return {k: [float(r[k]) for r in rows if r[k] != ""] for k in rows[0]} if rows else {}
 
 

@@ -28,13 +28,13 @@ TEST(Recording, ReadsEveryRow) {
   const auto rec = read_recording(write(std::string(kTrialCsvHeader) + "\n" + good_row(0) + good_row(0.001)));
   EXPECT_EQ(rec.rows.size(), 2u);
   EXPECT_DOUBLE_EQ(rec.rows[1].t_s, 0.001);
-  EXPECT_FALSE(rec.truncated_last_row);
+  EXPECT_FALSE(rec.facts.truncated_last_row);
 }
 
 TEST(Recording, ToleratesAndReportsACutLastRow) {
   const auto rec = read_recording(write(std::string(kTrialCsvHeader) + "\n" + good_row(0) + "0.001,0.5,1e"));
   EXPECT_EQ(rec.rows.size(), 1u);
-  EXPECT_TRUE(rec.truncated_last_row);
+  EXPECT_TRUE(rec.facts.truncated_last_row);
 }
 
 TEST(Recording, ABadRowInTheMiddleIsAnErrorNamingItsLine) {
@@ -51,11 +51,25 @@ TEST(Recording, RefusesAFileThatIsNotARecording) {
   EXPECT_THROW(read_recording(write("time,x\n1,2\n")), DataError);
 }
 
-}  // namespace
-}  // namespace forcelink::analysis
+TEST(Recording, TheEndLineSaysHowTheTrialEndedAndOtherCommentsAreSkipped) {
+  const std::string body = std::string(kTrialCsvHeader) + "\n# a note of the experimenter's\n" + good_row(0) +
+                           good_row(0.001) + std::string(kEndedByPrefix) + "link lost: slave said bye\n";
+  const auto rec = read_recording(write(body));
+  EXPECT_EQ(rec.rows.size(), 2u);
+  EXPECT_EQ(rec.facts.ended_by, "link lost: slave said bye");
+  EXPECT_EQ(read_recording(write(std::string(kTrialCsvHeader) + "\n" + good_row(0))).facts.ended_by, "");
+}
 
-namespace forcelink::analysis {
-namespace {
+TEST(Recording, ALineLongerThanAnyRowIsRefusedNamingItsLineWithoutReadingItWhole) {
+  try {
+    read_recording(
+        write(std::string(kTrialCsvHeader) + "\n" + good_row(0) + std::string(100'000, '7') + "\n"));
+    FAIL() << "accepted";
+  } catch (const DataError& e) {
+    EXPECT_NE(std::string(e.what()).find(":3: line longer than 4096 characters"), std::string::npos)
+        << e.what();
+  }
+}
 
 TEST(Recording, RefusesAFlagOrEngagementOutsideItsValues) {
   // Found by fuzz_recording: an engagement of 10000 was cast to a byte (tests/fuzz/corpus/recording/).
@@ -68,12 +82,6 @@ TEST(Recording, RefusesAFlagOrEngagementOutsideItsValues) {
   EXPECT_THROW(read_recording(write(std::string(kTrialCsvHeader) + "\n" + contact + "\n" + good_row(1))),
                DataError);
 }
-
-}  // namespace
-}  // namespace forcelink::analysis
-
-namespace forcelink::analysis {
-namespace {
 
 TEST(Recording, AnEmptyFileOrAHeaderWithoutRowsIsAnError) {
   EXPECT_THROW(read_recording(write("")), DataError);

@@ -2,6 +2,8 @@
 // real-time trial, with the recording as the witness of what the operator felt.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
 
 #include "analysis/recording.hpp"
@@ -71,8 +73,14 @@ TEST(Processes, RecordingIsCompleteAfterSigtermOrSighup) {
     ASSERT_NE(at, std::string::npos) << log;
     const unsigned long ticks = std::stoul(log.substr(at + 6));
     const auto rec = analysis::read_recording(csv);
-    EXPECT_FALSE(rec.truncated_last_row);
+    EXPECT_FALSE(rec.facts.truncated_last_row);
     EXPECT_EQ(rec.rows.size(), ticks);  // one row per tick, none lost
+    EXPECT_EQ(rec.facts.ended_by, "signal");
+    // forcelink-analyze says so: the trial's time is not a completion time.
+    Process analyze({binary("analysis/forcelink-analyze"), csv, "--json"}, temp_file("analyze.log"));
+    ASSERT_EQ(analyze.wait(10s), 0) << analyze.log();
+    EXPECT_NE(analyze.log().find("\"ended_by\": \"signal\""), std::string::npos) << analyze.log();
+    EXPECT_NE(analyze.log().find("\"task_finished\": false"), std::string::npos) << analyze.log();
   }
 }
 
@@ -89,6 +97,42 @@ TEST(Processes, RecordingSurvivesSigkillLosingAtMostTheLastFlush) {
   ASSERT_FALSE(rec.rows.empty());
   // Rows are flushed every 100 ms; allow start-up (connect, handshake) and scheduling on top.
   EXPECT_GT(rec.rows.back().t_s, 1.0);
+  EXPECT_EQ(rec.facts.ended_by, "");  // no end line: analysis says the ending is unknown
+}
+
+// A recording of 20 times the rows must not need more memory to analyze: rows are streamed. (Reading the
+// whole file, as before, took twice its size.)
+TEST(Processes, AnalyzeStreamsARecordingInMemoryIndependentOfItsLength) {
+  const auto recording = [](const std::string& name, int rows) {
+    const std::string path = temp_file(name);
+    std::FILE* f = std::fopen(path.c_str(), "w");
+    std::fprintf(f, "%s\n", kTrialCsvHeader.data());
+    TrialRow r;
+    r.contact = 1;
+    for (int k = 0; k < rows; ++k) {
+      r.t_s = 0.001 * (k + 1);
+      r.slave_position_m = {-0.004 + 1e-7 * k, 0.05 * std::sin(r.t_s), 0.05 * std::cos(r.t_s)};
+      r.master_position_m = r.slave_position_m;
+      r.rtt_us = 123.456789;
+      write_trial_row(f, r);
+    }
+    std::fprintf(f, "%s%s\n", kEndedByPrefix.data(), "task finished");
+    std::fclose(f);
+    return path;
+  };
+  const std::string small = recording("small.csv", 20'000), large = recording("large.csv", 400'000);
+  const auto peak_kb = [](const std::string& csv) {
+    Process analyze({binary("analysis/forcelink-analyze"), csv}, temp_file("analyze.log"));
+    EXPECT_EQ(analyze.wait(60s), 0) << analyze.log();
+    return analyze.peak_rss_kb();
+  };
+  const long small_kb = peak_kb(small), large_kb = peak_kb(large);
+  std::printf("peak RSS of forcelink-analyze: %ld kB for 20 000 rows, %ld kB for 400 000 rows\n", small_kb,
+              large_kb);
+  EXPECT_GT(std::filesystem::file_size(large), 50'000'000u);
+  EXPECT_LT(large_kb, small_kb + 4096) << "small " << small_kb << " kB, large " << large_kb << " kB";
+  std::filesystem::remove(small);
+  std::filesystem::remove(large);
 }
 
 TEST(Processes, MasterRendersZeroWhenTheSlaveDiesAndResumesOnlyAtRestAfterARestart) {
@@ -152,12 +196,24 @@ TEST(Processes, SlaveExitsCleanlyOnSigterm) {
   EXPECT_EQ(d.slave->wait(5s), 0) << d.slave->log();
 }
 
-TEST(Processes, ABadConfigExitsWithStatus2NamingTheKey) {
-  const std::string cfg = temp_file("bad.yaml");
-  std::ofstream(cfg) << "rate_hz: 1000\nwatchdog_ms: -5\n";
-  Process p({binary("slave/forcelink-slave"), "--config", cfg}, temp_file("bad.log"));
-  EXPECT_EQ(p.wait(5s), 2);
-  EXPECT_NE(p.log().find(":2: key 'watchdog_ms'"), std::string::npos) << p.log();
+TEST(Processes, ABadConfigExitsWithStatus2NamingFileLineAndKey) {
+  struct Case {
+    std::string program, text, expected;
+  };
+  const std::vector<Case> cases = {
+      {"slave/forcelink-slave", "rate_hz: 1000\nwatchdog_ms: -5\n", ":2: key 'watchdog_ms'"},
+      {"slave/forcelink-slave", "rate_hz: 1000\nlisten: 127.0.0.1\n", ":2: key 'listen': expected HOST:PORT"},
+      {"master/forcelink-master", "\nslave: 127.0.0.1:70000\n", ":2: key 'slave': port must be a number"},
+      // Well formed but not resolvable: found when the daemon starts, still named by file and key.
+      {"slave/forcelink-slave", "listen: no-such-host.invalid:7700\n", ".yaml: key 'listen': cannot resolve"},
+  };
+  for (const Case& c : cases) {
+    const std::string cfg = testing::temp_text("bad.yaml", c.text);
+    Process p({binary(c.program), "--config", cfg}, temp_file("bad.log"));
+    EXPECT_EQ(p.wait(10s), 2) << c.text;
+    EXPECT_NE(p.log().find(cfg), std::string::npos) << p.log();
+    EXPECT_NE(p.log().find(c.expected), std::string::npos) << p.log();
+  }
 }
 
 }  // namespace
