@@ -11,7 +11,7 @@ InProcessLink::InProcessLink(const SlaveConfig& config, double rate_hz)
   welcome_.control_period_ns = period_ns_of(rate_hz);
   period_s_ = static_cast<double>(welcome_.control_period_ns) * 1e-9;
   welcome_.environment_name = core_.environment().name();
-  for (auto& p : core_.environment().parameters()) welcome_.parameters.push_back(p);
+  welcome_.parameters = welcome_parameters(core_.environment(), config.max_demand);
 }
 
 protocol::EnvFeedback InProcessLink::exchange(const protocol::ForceDemand& demand,

@@ -120,7 +120,7 @@ void Session::on_hello(const Hello& hello) {
   w.session_id = id_;
   w.control_period_ns = period_ns * (role_ == Role::kObserver ? observer_every_ : 1);  // what this peer gets
   w.environment_name = env->name();
-  for (auto& p : env->parameters()) w.parameters.push_back(p);
+  w.parameters = welcome_parameters(*env, server_.config().max_demand);
   if (role_ == Role::kController && mode_ == Mode::kLockstep) {
     // Each lockstep controller starts a fresh model: a replay is reproducible bit for bit.
     lockstep_core_.emplace(std::move(env), server_.config().max_demand);

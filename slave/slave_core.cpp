@@ -4,6 +4,12 @@
 
 namespace forcelink::slave {
 
+ParameterList welcome_parameters(const Environment& env, double max_demand) {
+  ParameterList list = env.parameters();
+  list.emplace_back("max_demand", max_demand);
+  return list;
+}
+
 SlaveCore::SlaveCore(std::unique_ptr<Environment> env, double max_demand)
     : env_(std::move(env)), max_demand_(max_demand) {}
 

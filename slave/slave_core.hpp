@@ -11,6 +11,10 @@
 
 namespace forcelink::slave {
 
+/// The Welcome's parameters: the environment's own, then "max_demand", the limit the slave clamps |F_s| to
+/// (in the demand's unit: N for the scalpel, N·m for the arm; docs/PROTOCOL.md lists them per environment).
+ParameterList welcome_parameters(const Environment& env, double max_demand);
+
 class SlaveCore {
  public:
   SlaveCore(std::unique_ptr<Environment> env, double max_demand);

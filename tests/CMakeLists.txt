@@ -17,7 +17,7 @@ forcelink_test(common_tests common/config_test.cpp common/latest_value_test.cpp 
 target_link_libraries(common_tests PRIVATE forcelink_common)
 
 forcelink_test(slave_tests slave/scalpel_skin_test.cpp slave/arm1dof_test.cpp slave/server_test.cpp
-               slave/bad_input_test.cpp slave/contact_crossing_test.cpp)
+               slave/bad_input_test.cpp slave/contact_crossing_test.cpp slave/welcome_parameters_test.cpp)
 target_link_libraries(slave_tests PRIVATE forcelink_slave)
 target_include_directories(slave_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 

@@ -35,9 +35,13 @@ TEST(SlaveServer, WelcomesALockstepControllerWithTheEnvironment) {
   EXPECT_EQ(w.environment_name, "scalpel_skin");
   EXPECT_EQ(w.control_period_ns, 2'000'000u);  // the requested 500 Hz
   EXPECT_EQ(w.version, (ProtocolVersion{kVersionMajor, kVersionMinor}));
-  bool has_mass = false;
-  for (auto& [k, v] : w.parameters) has_mass = has_mass || (k == "mass_kg" && v == 0.05);
+  bool has_mass = false, has_limit = false;
+  for (auto& [k, v] : w.parameters) {
+    has_mass = has_mass || (k == "mass_kg" && v == 0.05);
+    has_limit = has_limit || (k == "max_demand" && v == SlaveConfig{}.max_demand);
+  }
   EXPECT_TRUE(has_mass);
+  EXPECT_TRUE(has_limit);
 }
 
 TEST(SlaveServer, LockstepReplaysAreIdenticalBitForBit) {
