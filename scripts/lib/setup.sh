@@ -40,7 +40,7 @@ forcelink_build() {
   local log status=0
   log=$(mktemp)
   cmake --build "$FORCELINK_BUILD" --parallel "$(nproc)" >"$log" 2>&1 || status=$?
-  grep -v '^\[' "$log" || true  # compiler messages, not the progress lines
+  grep -v '^\[' "$log" >&2 || true  # compiler messages (not the progress lines), on stderr: stdout is the tool's
   rm -f "$log"
   [ "$status" -eq 0 ] || { forcelink_log "the build failed"; return "$status"; }
 }

@@ -1,0 +1,93 @@
+// The shipped lockstep trials — the scripted operator on the scalpel (configs/master-scalpel.yaml against
+// configs/slave-scalpel.yaml) and seed 001's arm pair (configs/master-arm1dof.yaml against
+// configs/slave-arm1dof.yaml) — must keep producing the very same recording, byte for byte, through any
+// refactoring. The recording is hashed without its measured columns (rtt_us, age_us): those are the clock's,
+// not the model's. A change of the physics on purpose updates tests/golden/recordings.txt, with the reason in
+// the commit (run this test with FORCELINK_PRINT_GOLDEN=1 to print the new lines).
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <string>
+
+#include "common/config_loader.hpp"
+#include "common/vector_sink.hpp"
+#include "master/device_factory.hpp"
+#include "master/master_config.hpp"
+#include "master/trial.hpp"
+#include "slave/in_process_link.hpp"
+#include "slave/slave_config.hpp"
+
+namespace forcelink {
+namespace {
+
+std::string source(const std::string& relative) {
+  return std::string(std::getenv("FORCELINK_SOURCE_DIR")) + "/" + relative;
+}
+
+/// FNV-1a, 64 bits, of the recording's CSV text with the measured columns zeroed; and its row count.
+std::string recording_digest(const std::string& master_config, const std::string& slave_config) {
+  const auto master = config::load_file<master::MasterConfig>(source(master_config));
+  const auto slave = config::load_file<slave::SlaveConfig>(source(slave_config));
+  slave::InProcessLink link(slave, master.rate_hz);
+  const double dt = 1.0 / master.rate_hz;
+  auto device = master::make_device(master, link.welcome(), dt);
+  master::MasterController controller(master.mapping, *device);
+  VectorSink sink;
+  master::TrialOptions options;
+  options.dt = dt;
+  options.max_duration_s = master::load_task(master).max_duration_s;
+  options.sink = &sink;
+  const auto summary = master::run_lockstep(link, controller, *device, options);
+
+  char* text = nullptr;
+  std::size_t size = 0;
+  std::FILE* out = open_memstream(&text, &size);
+  for (TrialRow row : sink.rows) {
+    row.rtt_us = row.age_us = 0;
+    write_trial_row(out, row);
+  }
+  std::fclose(out);
+  std::uint64_t hash = 14695981039346656037ull;
+  for (std::size_t i = 0; i < size; ++i)
+    hash = (hash ^ static_cast<unsigned char>(text[i])) * 1099511628211ull;
+  std::free(text);
+  char line[128];
+  std::snprintf(line, sizeof line, "%016llx %zu rows, %s", static_cast<unsigned long long>(hash),
+                sink.rows.size(), summary.ended_by.c_str());
+  return line;
+}
+
+/// tests/golden/recordings.txt: "NAME DIGEST ..." lines.
+std::map<std::string, std::string> golden() {
+  std::ifstream in(source("tests/golden/recordings.txt"));
+  std::map<std::string, std::string> out;
+  for (std::string line; std::getline(in, line);) {
+    if (line.empty() || line[0] == '#') continue;
+    const auto space = line.find(' ');
+    out[line.substr(0, space)] = line.substr(space + 1);
+  }
+  return out;
+}
+
+void expect_golden(const std::string& name, const std::string& master_config,
+                   const std::string& slave_config) {
+  const std::string digest = recording_digest(master_config, slave_config);
+  if (std::getenv("FORCELINK_PRINT_GOLDEN")) std::printf("%s %s\n", name.c_str(), digest.c_str());
+  EXPECT_EQ(digest, golden()[name]) << name << ": the recording changed";
+}
+
+TEST(GoldenRecording, TheScalpelTrialIsUnchanged) {
+  ASSERT_NE(std::getenv("FORCELINK_SOURCE_DIR"), nullptr);
+  expect_golden("scalpel", "configs/master-scalpel.yaml", "configs/slave-scalpel.yaml");
+}
+
+TEST(GoldenRecording, TheArmPairIsUnchanged) {
+  ASSERT_NE(std::getenv("FORCELINK_SOURCE_DIR"), nullptr);
+  expect_golden("arm1dof", "configs/master-arm1dof.yaml", "configs/slave-arm1dof.yaml");
+}
+
+}  // namespace
+}  // namespace forcelink
