@@ -10,8 +10,8 @@
 #include "analysis/recording.hpp"
 #include "analysis/report.hpp"
 #include "analysis/twoport.hpp"
-#include "common/cli.hpp"
-#include "common/config_loader.hpp"
+#include "common/app/cli.hpp"
+#include "common/config/loader.hpp"
 #include "common/error.hpp"
 
 using namespace forcelink;

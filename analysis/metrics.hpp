@@ -10,8 +10,8 @@
 #include <functional>
 #include <vector>
 
-#include "common/task.hpp"
-#include "common/trial_row.hpp"
+#include "common/model/task.hpp"
+#include "common/trial/trial_row.hpp"
 
 namespace forcelink::analysis {
 

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "common/trial_row.hpp"
+#include "common/trial/trial_row.hpp"
 
 namespace forcelink::analysis {
 

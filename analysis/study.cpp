@@ -6,11 +6,11 @@
 #include <mutex>
 #include <thread>
 
-#include "common/child_process.hpp"
-#include "common/config_loader.hpp"
-#include "common/config_printer.hpp"
+#include "common/app/child_process.hpp"
+#include "common/config/loader.hpp"
+#include "common/config/printer.hpp"
 #include "common/error.hpp"
-#include "common/vector_sink.hpp"
+#include "common/trial/vector_sink.hpp"
 #include "master/device_factory.hpp"
 #include "master/master_controller.hpp"
 #include "master/operator_params.hpp"

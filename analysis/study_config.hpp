@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "common/config_schema.hpp"
+#include "common/config/schema.hpp"
 
 namespace forcelink::analysis {
 

@@ -8,9 +8,9 @@
 
 #include "analysis/report.hpp"
 #include "analysis/study.hpp"
-#include "common/cli.hpp"
-#include "common/clock.hpp"
-#include "common/config_loader.hpp"
+#include "common/app/cli.hpp"
+#include "common/config/loader.hpp"
+#include "common/rt/clock.hpp"
 
 using namespace forcelink;
 

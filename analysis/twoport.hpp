@@ -8,7 +8,7 @@
 #include <complex>
 #include <vector>
 
-#include "common/config_schema.hpp"
+#include "common/config/schema.hpp"
 
 namespace forcelink::analysis {
 

@@ -6,8 +6,8 @@
 #include <boost/asio/ip/tcp.hpp>
 #include <nlohmann/json.hpp>
 
-#include "common/clock.hpp"
-#include "common/latency_histogram.hpp"
+#include "common/rt/clock.hpp"
+#include "common/rt/latency_histogram.hpp"
 
 namespace forcelink::bench {
 

@@ -10,10 +10,10 @@
 
 #include <spdlog/spdlog.h>
 
-#include "common/child_process.hpp"
+#include "common/app/child_process.hpp"
 #include "common/error.hpp"
-#include "common/frame_socket.hpp"
-#include "common/handshake.hpp"
+#include "common/net/frame_socket.hpp"
+#include "common/net/handshake.hpp"
 #include "master/device_factory.hpp"
 #include "master/master_config.hpp"
 #include "master/realtime_trial.hpp"

@@ -10,7 +10,7 @@
 #include <CLI/CLI.hpp>
 
 #include "bench_util.hpp"
-#include "common/cli.hpp"
+#include "common/app/cli.hpp"
 #include "floor.hpp"
 #include "forcelink_cases.hpp"
 #include "peers.hpp"

@@ -1,17 +1,17 @@
 add_library(forcelink_common
-  cli.cpp
-  config_loader.cpp
-  config_printer.cpp
-  config_schema.cpp
-  endpoint.cpp
-  fixed_rate_loop.cpp
-  frame_connection.cpp
-  frame_socket.cpp
-  handshake.cpp
-  latency_histogram.cpp
-  loop_wakeup.cpp
-  task.cpp
-  trial_row.cpp)
+  app/cli.cpp
+  config/loader.cpp
+  config/printer.cpp
+  config/schema.cpp
+  model/task.cpp
+  net/endpoint.cpp
+  net/frame_connection.cpp
+  net/frame_socket.cpp
+  net/handshake.cpp
+  rt/fixed_rate_loop.cpp
+  rt/latency_histogram.cpp
+  rt/loop_wakeup.cpp
+  trial/trial_row.cpp)
 target_include_directories(forcelink_common PUBLIC ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/generated)
 # Boost.Asio 1.74's awaitable.hpp uses std::exchange without <utility>; include it first everywhere.
 target_compile_options(forcelink_common PUBLIC -include utility)

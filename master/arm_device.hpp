@@ -4,8 +4,8 @@
 // measured (an encoder and its tachometer), so the controller uses the rate as is.
 #include <string>
 
-#include "common/config_schema.hpp"
-#include "common/rotary_arm.hpp"
+#include "common/config/schema.hpp"
+#include "common/model/rotary_arm.hpp"
 #include "master/device.hpp"
 
 namespace forcelink::master {

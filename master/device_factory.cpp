@@ -1,6 +1,6 @@
 #include "master/device_factory.hpp"
 
-#include "common/config_loader.hpp"
+#include "common/config/loader.hpp"
 #include "master/recorded_trajectory.hpp"
 #include "master/scripted_operator.hpp"
 

@@ -1,7 +1,7 @@
 #pragma once
 #include <memory>
 
-#include "common/task.hpp"
+#include "common/model/task.hpp"
 #include "master/device.hpp"
 #include "master/master_config.hpp"
 #include "protocol/messages.hpp"

@@ -7,11 +7,11 @@
 #include <spdlog/spdlog.h>
 #include <CLI/CLI.hpp>
 
-#include "common/cli.hpp"
-#include "common/clock.hpp"
-#include "common/config_loader.hpp"
-#include "common/config_printer.hpp"
-#include "common/endpoint.hpp"
+#include "common/app/cli.hpp"
+#include "common/config/loader.hpp"
+#include "common/config/printer.hpp"
+#include "common/net/endpoint.hpp"
+#include "common/rt/clock.hpp"
 #include "common/version_info.hpp"
 #include "master/device_factory.hpp"
 #include "master/master_config.hpp"

@@ -8,7 +8,7 @@
 // coupling, whose spring already carries the environment's force back (adding F_e would count it twice).
 #include <string>
 
-#include "common/config_schema.hpp"
+#include "common/config/schema.hpp"
 #include "common/types.hpp"
 #include "protocol/messages.hpp"
 

@@ -1,9 +1,9 @@
 #pragma once
 #include <string>
 
-#include "common/config_schema.hpp"
-#include "common/endpoint.hpp"
-#include "common/rotary_arm.hpp"
+#include "common/config/schema.hpp"
+#include "common/model/rotary_arm.hpp"
+#include "common/net/endpoint.hpp"
 #include "master/arm_device.hpp"
 #include "master/mapping.hpp"
 

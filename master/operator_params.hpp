@@ -3,7 +3,7 @@
 // A population of operators of different skill is a folder of these files (configs/operators/).
 #include <string>
 
-#include "common/config_schema.hpp"
+#include "common/config/schema.hpp"
 
 namespace forcelink::master {
 

@@ -2,9 +2,9 @@
 
 #include <spdlog/spdlog.h>
 
-#include "common/clock.hpp"
 #include "common/error.hpp"
-#include "common/handshake.hpp"
+#include "common/net/handshake.hpp"
+#include "common/rt/clock.hpp"
 
 namespace forcelink::master {
 

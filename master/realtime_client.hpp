@@ -14,9 +14,9 @@
 
 #include <boost/asio.hpp>
 
-#include "common/frame_connection.hpp"
-#include "common/latest_value.hpp"
-#include "common/loop_wakeup.hpp"
+#include "common/net/frame_connection.hpp"
+#include "common/rt/latest_value.hpp"
+#include "common/rt/loop_wakeup.hpp"
 #include "protocol/messages.hpp"
 
 namespace forcelink::master {

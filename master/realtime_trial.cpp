@@ -2,8 +2,8 @@
 
 #include <limits>
 
-#include "common/clock.hpp"
-#include "common/fixed_rate_loop.hpp"
+#include "common/rt/clock.hpp"
+#include "common/rt/fixed_rate_loop.hpp"
 
 namespace forcelink::master {
 

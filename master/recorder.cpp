@@ -6,8 +6,8 @@
 
 #include <spdlog/spdlog.h>
 
-#include "common/clock.hpp"
 #include "common/error.hpp"
+#include "common/rt/clock.hpp"
 
 namespace forcelink::master {
 

@@ -8,8 +8,8 @@
 #include <string>
 #include <thread>
 
-#include "common/spsc_ring.hpp"
-#include "common/trial_row.hpp"
+#include "common/rt/spsc_ring.hpp"
+#include "common/trial/trial_row.hpp"
 
 namespace forcelink::master {
 

@@ -7,7 +7,7 @@
 #include <random>
 #include <vector>
 
-#include "common/task.hpp"
+#include "common/model/task.hpp"
 #include "master/device.hpp"
 #include "master/mapping.hpp"
 #include "master/operator_params.hpp"

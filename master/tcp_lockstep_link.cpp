@@ -1,7 +1,7 @@
 #include "master/tcp_lockstep_link.hpp"
 
 #include "common/error.hpp"
-#include "common/handshake.hpp"
+#include "common/net/handshake.hpp"
 
 namespace forcelink::master {
 

@@ -3,8 +3,8 @@
 #include <chrono>
 #include <string>
 
-#include "common/frame_socket.hpp"
-#include "common/lockstep_link.hpp"
+#include "common/net/frame_socket.hpp"
+#include "common/trial/lockstep_link.hpp"
 
 namespace forcelink::master {
 

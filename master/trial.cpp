@@ -2,7 +2,7 @@
 
 #include <cstdio>
 
-#include "common/clock.hpp"
+#include "common/rt/clock.hpp"
 
 namespace forcelink::master {
 

@@ -6,9 +6,9 @@
 #include <cstdint>
 #include <string>
 
-#include "common/latency_histogram.hpp"
-#include "common/lockstep_link.hpp"
-#include "common/trial_row.hpp"
+#include "common/rt/latency_histogram.hpp"
+#include "common/trial/lockstep_link.hpp"
+#include "common/trial/trial_row.hpp"
 #include "master/master_controller.hpp"
 
 namespace forcelink::master {

@@ -2,7 +2,7 @@
 // The slave arm of seed 001's 1-DOF prototype (eq. 2 with its signs corrected, Table 1), as an environment:
 // the demand's x is the joint torque τ_s [N·m]; position/velocity x are θ [rad], θ̇ [rad/s]; env_force x is
 // the wall torque τ_e [N·m]. y and z stay zero.
-#include "common/rotary_arm.hpp"
+#include "common/model/rotary_arm.hpp"
 #include "slave/environment.hpp"
 
 namespace forcelink::slave {

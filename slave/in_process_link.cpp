@@ -1,6 +1,6 @@
 #include "slave/in_process_link.hpp"
 
-#include "common/clock.hpp"
+#include "common/rt/clock.hpp"
 
 namespace forcelink::slave {
 

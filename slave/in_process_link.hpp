@@ -1,7 +1,7 @@
 #pragma once
 // The in-memory Link: the master's lockstep code talking straight to a SlaveCore, no sockets, no threads.
 // Studies run millions of steps per second through it; tests check it gives the very numbers TCP gives.
-#include "common/lockstep_link.hpp"
+#include "common/trial/lockstep_link.hpp"
 #include "slave/slave_config.hpp"
 #include "slave/slave_core.hpp"
 

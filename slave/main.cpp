@@ -5,10 +5,10 @@
 #include <spdlog/spdlog.h>
 #include <CLI/CLI.hpp>
 
-#include "common/cli.hpp"
-#include "common/config_loader.hpp"
-#include "common/config_printer.hpp"
-#include "common/endpoint.hpp"
+#include "common/app/cli.hpp"
+#include "common/config/loader.hpp"
+#include "common/config/printer.hpp"
+#include "common/net/endpoint.hpp"
 #include "common/version_info.hpp"
 #include "protocol/self_check.hpp"
 #include "slave/server.hpp"

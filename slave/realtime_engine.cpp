@@ -1,7 +1,7 @@
 #include "slave/realtime_engine.hpp"
 
-#include "common/clock.hpp"
 #include "common/error.hpp"
+#include "common/rt/clock.hpp"
 
 namespace forcelink::slave {
 

@@ -9,9 +9,9 @@
 
 #include <boost/asio.hpp>
 
-#include "common/fixed_rate_loop.hpp"
-#include "common/latest_value.hpp"
-#include "common/loop_wakeup.hpp"
+#include "common/rt/fixed_rate_loop.hpp"
+#include "common/rt/latest_value.hpp"
+#include "common/rt/loop_wakeup.hpp"
 #include "protocol/messages.hpp"
 #include "slave/slave_config.hpp"
 #include "slave/slave_core.hpp"

@@ -3,14 +3,14 @@
 #include <algorithm>
 #include <cmath>
 
-#include "common/contact_substep.hpp"
+#include "common/model/contact_substep.hpp"
 
 namespace forcelink::slave {
 
 ScalpelSkin::ScalpelSkin(const ScalpelSkinParams& p) : p_(p) {
-  // The one substep rule (common/substep_rule.hpp). With ω·h ≤ 0.1 it also keeps the sampled skin passive:
-  // Colgate's condition for a sampled spring-damper is c_e > k_e·h/2, and the spring's energy leak k_e·h/2
-  // stays small against the default c_e (docs/MODELS.md, "Integrator").
+  // The one substep rule (common/model/substep_rule.hpp). With ω·h ≤ 0.1 it also keeps the sampled skin
+  // passive: Colgate's condition for a sampled spring-damper is c_e > k_e·h/2, and the spring's energy leak
+  // k_e·h/2 stays small against the default c_e (docs/MODELS.md, "Integrator").
   h_limit_ =
       substep_limit(p.skin_stiffness_npm, p.free_damping_nspm + p.skin_damping_nspm + p.cutting_damping_nspm,
                     p.mass_kg, p.max_substep_s);

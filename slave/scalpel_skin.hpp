@@ -4,8 +4,8 @@
 // against skin occupying x < 0 (the surface is the u2–u3 plane at x = 0, u1 = x is its outward normal):
 //   F_e,x = min(0, k_e·x + c_e·ẋ)  for x < 0, else 0                       (eq. 6, see docs/MODELS.md)
 //   F_e,y = b·ẏ, F_e,z = b·ż         for x < 0, else 0                       (eq. 7)
-#include "common/config_schema.hpp"
-#include "common/substep_rule.hpp"
+#include "common/config/schema.hpp"
+#include "common/model/substep_rule.hpp"
 #include "slave/environment.hpp"
 
 namespace forcelink::slave {

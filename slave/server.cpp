@@ -4,9 +4,9 @@
 
 #include <spdlog/spdlog.h>
 
-#include "common/clock.hpp"
 #include "common/error.hpp"
-#include "common/frame_connection.hpp"
+#include "common/net/frame_connection.hpp"
+#include "common/rt/clock.hpp"
 #include "slave/session.hpp"
 
 namespace forcelink::slave {

@@ -4,7 +4,7 @@
 
 #include <spdlog/spdlog.h>
 
-#include "common/clock.hpp"
+#include "common/rt/clock.hpp"
 #include "slave/server.hpp"
 
 namespace forcelink::slave {

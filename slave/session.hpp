@@ -8,8 +8,8 @@
 
 #include <boost/asio.hpp>
 
-#include "common/frame_connection.hpp"
-#include "common/one_way_delay.hpp"
+#include "common/net/frame_connection.hpp"
+#include "common/net/one_way_delay.hpp"
 #include "slave/slave_core.hpp"
 
 namespace forcelink::slave {

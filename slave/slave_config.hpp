@@ -2,9 +2,9 @@
 #include <memory>
 #include <string>
 
-#include "common/config_schema.hpp"
-#include "common/endpoint.hpp"
-#include "common/rotary_arm.hpp"
+#include "common/config/schema.hpp"
+#include "common/model/rotary_arm.hpp"
+#include "common/net/endpoint.hpp"
 #include "slave/environment.hpp"
 #include "slave/scalpel_skin.hpp"
 

@@ -6,7 +6,7 @@
 #include <fstream>
 
 #include "analysis/report.hpp"
-#include "common/config_loader.hpp"
+#include "common/config/loader.hpp"
 
 namespace forcelink::analysis {
 namespace {

@@ -3,8 +3,8 @@
 #include <filesystem>
 #include <fstream>
 
-#include "common/config_loader.hpp"
-#include "common/config_printer.hpp"
+#include "common/config/loader.hpp"
+#include "common/config/printer.hpp"
 
 namespace forcelink::config {
 namespace {

@@ -1,4 +1,4 @@
-#include "common/latency_histogram.hpp"
+#include "common/rt/latency_histogram.hpp"
 
 #include <gtest/gtest.h>
 
@@ -30,7 +30,7 @@ TEST(LatencyHistogram, EmptyGivesZero) {
 }  // namespace
 }  // namespace forcelink
 
-#include "common/clock.hpp"
+#include "common/rt/clock.hpp"
 
 namespace forcelink {
 namespace {

@@ -1,4 +1,4 @@
-#include "common/latest_value.hpp"
+#include "common/rt/latest_value.hpp"
 
 #include <gtest/gtest.h>
 

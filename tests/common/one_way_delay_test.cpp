@@ -1,4 +1,4 @@
-#include "common/one_way_delay.hpp"
+#include "common/net/one_way_delay.hpp"
 
 #include <gtest/gtest.h>
 

@@ -15,5 +15,6 @@ endfunction()
 
 forcelink_fuzz(frame_decoder)
 forcelink_fuzz(message_decode)
-forcelink_fuzz(config_loader ${PROJECT_SOURCE_DIR}/common/config_loader.cpp ${PROJECT_SOURCE_DIR}/common/config_schema.cpp)
-forcelink_fuzz(recording ${PROJECT_SOURCE_DIR}/analysis/recording.cpp ${PROJECT_SOURCE_DIR}/common/trial_row.cpp)
+forcelink_fuzz(config_loader ${PROJECT_SOURCE_DIR}/common/config/loader.cpp ${PROJECT_SOURCE_DIR}/common/config/schema.cpp
+               ${PROJECT_SOURCE_DIR}/common/net/endpoint.cpp)
+forcelink_fuzz(recording ${PROJECT_SOURCE_DIR}/analysis/recording.cpp ${PROJECT_SOURCE_DIR}/common/trial/trial_row.cpp)

@@ -3,7 +3,7 @@
 #include <cstdint>
 #include <string>
 
-#include "common/config_loader.hpp"
+#include "common/config/loader.hpp"
 #include "master/master_config.hpp"
 #include "slave/slave_config.hpp"
 

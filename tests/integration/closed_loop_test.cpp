@@ -2,7 +2,7 @@
 #include <gtest/gtest.h>
 
 #include "analysis/metrics.hpp"
-#include "common/vector_sink.hpp"
+#include "common/trial/vector_sink.hpp"
 #include "master/device_factory.hpp"
 #include "master/master_config.hpp"
 #include "master/tcp_lockstep_link.hpp"

@@ -12,8 +12,8 @@
 #include <map>
 #include <string>
 
-#include "common/config_loader.hpp"
-#include "common/vector_sink.hpp"
+#include "common/config/loader.hpp"
+#include "common/trial/vector_sink.hpp"
 #include "master/device_factory.hpp"
 #include "master/master_config.hpp"
 #include "master/trial.hpp"

@@ -10,9 +10,9 @@
 #include <thread>
 
 #include "analysis/recording.hpp"
-#include "common/child_process.hpp"
-#include "common/frame_socket.hpp"
-#include "common/handshake.hpp"
+#include "common/app/child_process.hpp"
+#include "common/net/frame_socket.hpp"
+#include "common/net/handshake.hpp"
 #include "support/netns.hpp"
 #include "support/process_helpers.hpp"
 

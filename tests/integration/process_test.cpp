@@ -7,9 +7,9 @@
 #include <filesystem>
 
 #include "analysis/recording.hpp"
-#include "common/child_process.hpp"
-#include "common/frame_socket.hpp"
-#include "common/handshake.hpp"
+#include "common/app/child_process.hpp"
+#include "common/net/frame_socket.hpp"
+#include "common/net/handshake.hpp"
 #include "support/process_helpers.hpp"
 
 namespace forcelink {

@@ -5,7 +5,7 @@
 
 #include <cmath>
 
-#include "common/vector_sink.hpp"
+#include "common/trial/vector_sink.hpp"
 #include "master/arm_device.hpp"
 #include "master/master_controller.hpp"
 #include "master/tcp_lockstep_link.hpp"

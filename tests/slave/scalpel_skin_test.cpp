@@ -139,7 +139,7 @@ TEST(ScalpelSkin, StaysStableWithStiffSkinAt500Hz) {
 }  // namespace
 }  // namespace forcelink::slave
 
-#include "common/config_loader.hpp"
+#include "common/config/loader.hpp"
 #include "slave/slave_config.hpp"
 
 namespace forcelink::slave {

@@ -3,8 +3,8 @@
 
 #include <thread>
 
-#include "common/clock.hpp"
 #include "common/error.hpp"
+#include "common/rt/clock.hpp"
 #include "protocol/wire_io.hpp"
 #include "support/slave_fixture.hpp"
 

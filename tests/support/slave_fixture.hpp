@@ -7,8 +7,8 @@
 
 #include <spdlog/spdlog.h>
 
-#include "common/frame_socket.hpp"
-#include "common/handshake.hpp"
+#include "common/net/frame_socket.hpp"
+#include "common/net/handshake.hpp"
 #include "slave/server.hpp"
 
 namespace forcelink::testing {

@@ -1,9 +1,9 @@
-#include "common/frame_socket.hpp"
+#include "common/net/frame_socket.hpp"
 
 #include <poll.h>
 
-#include "common/clock.hpp"
 #include "common/error.hpp"
+#include "common/rt/clock.hpp"
 
 namespace forcelink {
 

@@ -11,7 +11,7 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include "common/config_schema.hpp"
+#include "common/config/schema.hpp"
 #include "common/error.hpp"
 #include "common/types.hpp"
 

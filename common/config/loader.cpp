@@ -1,4 +1,4 @@
-#include "common/config_loader.hpp"
+#include "common/config/loader.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -7,9 +7,9 @@
 #include <algorithm>
 #include <cmath>
 
-#include "common/config_schema.hpp"
-#include "common/contact_substep.hpp"
-#include "common/substep_rule.hpp"
+#include "common/config/schema.hpp"
+#include "common/model/contact_substep.hpp"
+#include "common/model/substep_rule.hpp"
 
 namespace forcelink {
 
@@ -51,7 +51,7 @@ class RotaryArm {
   }
 
   /// Advances by dt [s] under the torque τ [N·m], semi-implicit Euler in substeps split where the arm
-  /// meets or leaves the wall (common/contact_substep.hpp).
+  /// meets or leaves the wall (common/model/contact_substep.hpp).
   void step(double torque, double dt) noexcept {
     const int n = std::max(1, static_cast<int>(std::ceil(dt / h_limit_ - 1e-9)));
     const double h = dt / n;

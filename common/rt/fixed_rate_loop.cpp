@@ -1,11 +1,11 @@
-#include "common/fixed_rate_loop.hpp"
+#include "common/rt/fixed_rate_loop.hpp"
 
 #include <pthread.h>
 #include <sched.h>
 
 #include <ctime>
 
-#include "common/clock.hpp"
+#include "common/rt/clock.hpp"
 
 namespace forcelink {
 

@@ -1,4 +1,4 @@
-#include "common/frame_connection.hpp"
+#include "common/net/frame_connection.hpp"
 
 #include <linux/sockios.h>
 #include <netinet/in.h>
@@ -7,7 +7,7 @@
 
 #include <utility>
 
-#include "common/clock.hpp"
+#include "common/rt/clock.hpp"
 
 namespace forcelink {
 

@@ -1,7 +1,7 @@
 #pragma once
 #include <vector>
 
-#include "common/trial_row.hpp"
+#include "common/trial/trial_row.hpp"
 
 namespace forcelink {
 

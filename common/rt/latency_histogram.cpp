@@ -1,4 +1,4 @@
-#include "common/latency_histogram.hpp"
+#include "common/rt/latency_histogram.hpp"
 
 #include <algorithm>
 #include <bit>

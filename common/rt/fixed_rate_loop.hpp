@@ -8,7 +8,7 @@
 #include <functional>
 #include <thread>
 
-#include "common/latency_histogram.hpp"
+#include "common/rt/latency_histogram.hpp"
 
 namespace forcelink {
 

@@ -1,4 +1,4 @@
-#include "common/handshake.hpp"
+#include "common/net/handshake.hpp"
 
 #include "common/error.hpp"
 

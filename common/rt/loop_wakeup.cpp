@@ -1,4 +1,4 @@
-#include "common/loop_wakeup.hpp"
+#include "common/rt/loop_wakeup.hpp"
 
 #include <sys/eventfd.h>
 #include <unistd.h>

@@ -1,4 +1,4 @@
-#include "common/task.hpp"
+#include "common/model/task.hpp"
 
 #include <cmath>
 

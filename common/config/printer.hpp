@@ -8,7 +8,7 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include "common/config_schema.hpp"
+#include "common/config/schema.hpp"
 #include "common/types.hpp"
 
 namespace forcelink::config {

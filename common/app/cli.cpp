@@ -1,4 +1,4 @@
-#include "common/cli.hpp"
+#include "common/app/cli.hpp"
 
 #include <cstdio>
 

@@ -1,7 +1,7 @@
 #pragma once
 // Parameters are declared once, in each config struct's visit(v) member: key, type, default (the member's
 // initial value), range, unit and description (the ros2_control shape). The same declaration drives the
-// loader (config_loader.hpp), which validates, and the printer (config_printer.hpp) behind --print-config.
+// loader (config/loader.hpp), which validates, and the printer (config/printer.hpp) behind --print-config.
 #include <limits>
 #include <string>
 #include <string_view>

@@ -4,7 +4,7 @@
 // follows it, and by the analysis, which measures against it — never constants in code.
 #include <vector>
 
-#include "common/config_schema.hpp"
+#include "common/config/schema.hpp"
 #include "common/types.hpp"
 
 namespace forcelink {

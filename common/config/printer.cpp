@@ -1,4 +1,4 @@
-#include "common/config_printer.hpp"
+#include "common/config/printer.hpp"
 
 namespace forcelink::config {
 

@@ -1,4 +1,4 @@
-#include "common/config_schema.hpp"
+#include "common/config/schema.hpp"
 
 #include <cmath>
 #include <sstream>

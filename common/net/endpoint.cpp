@@ -1,4 +1,4 @@
-#include "common/endpoint.hpp"
+#include "common/net/endpoint.hpp"
 
 #include <boost/asio/io_context.hpp>
 

@@ -1,4 +1,4 @@
-#include "common/trial_row.hpp"
+#include "common/trial/trial_row.hpp"
 
 #include <charconv>
 #include <cmath>
