@@ -1,5 +1,7 @@
 #include "analysis/study.hpp"
 
+#include "slave/scalpel_skin.hpp"
+
 #include <atomic>
 #include <filesystem>
 #include <fstream>
@@ -38,10 +40,10 @@ master::MasterConfig master_for(const StudyConfig& study, const StudyCondition& 
 
 slave::SlaveConfig slave_for(const StudyConfig& study, const StudyCondition& c) {
   auto s = config::load_or_default<slave::SlaveConfig>(study.slave_config);
-  if (s.environment.model != "scalpel_skin")
+  if (s.environment.model.name() != "scalpel_skin")
     throw ConfigError(study.slave_config + ": the study needs the scalpel_skin environment");
-  s.environment.scalpel_skin.free_damping_nspm = c.free_damping_nspm;
-  s.sessions = "independent";  // over TCP every operator gets a model of their own
+  s.environment.model.params<slave::ScalpelSkinParams>().free_damping_nspm = c.free_damping_nspm;
+  s.sessions = slave::Sessions::kIndependent;  // over TCP every operator gets a model of their own
   return s;
 }
 

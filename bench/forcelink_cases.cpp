@@ -142,7 +142,7 @@ json loop_timing(double seconds, const std::function<json()>& baseline, int prio
 
 json scale_sessions(int sessions, double seconds) {
   slave::SlaveConfig config;
-  config.sessions = "independent";
+  config.sessions = slave::Sessions::kIndependent;
   LocalSlave slave(config);
   std::vector<LatencyHistogram> rtt(static_cast<std::size_t>(sessions));
   std::vector<std::thread> threads;

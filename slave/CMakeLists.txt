@@ -4,6 +4,7 @@ add_library(forcelink_slave
   scalpel_skin.cpp
   server.cpp
   session.cpp
+  environments.cpp
   slave_config.cpp
   slave_core.cpp
   in_process_link.cpp)

@@ -32,6 +32,7 @@ int main(int argc, char** argv) {
   app.add_option("--log-level", log_level, "debug, info, warn or error")
       ->check(CLI::IsMember({"debug", "info", "warn", "error"}));
   app.set_version_flag("--version", std::string("forcelink-slave ") + kVersionString);
+  app.footer("Environments (the config's environment.model):\n" + slave::EnvironmentKinds::registry().help());
   CLI11_PARSE(app, argc, argv);
 
   return run_main("forcelink-slave", [&] {
@@ -67,9 +68,9 @@ int main(int argc, char** argv) {
       if (!ec) server.stop(sig == SIGINT ? "SIGINT" : "SIGTERM");
     });
     server.start();
-    spdlog::info("serving {} on {}:{} at {} Hz (watchdog {} ms, sessions {})", config.environment.model,
-                 endpoint.address().to_string(), server.port(), config.rate_hz, config.watchdog_ms,
-                 config.sessions);
+    spdlog::info("serving {} on {}:{} at {} Hz (watchdog {} ms, sessions {})",
+                 config.environment.model.name(), endpoint.address().to_string(), server.port(),
+                 config.rate_hz, config.watchdog_ms, config::name_of(config.sessions, slave::kSessionsNames));
     io.run();
     spdlog::info("stopped");
     return 0;

@@ -111,7 +111,7 @@ void Server::stop(const std::string& why) {
 
 bool Server::take_control(const Session& s, std::string& refusal) {
   const bool independent_lockstep =
-      config_.sessions == "independent" && s.mode() == protocol::Mode::kLockstep;
+      config_.sessions == Sessions::kIndependent && s.mode() == protocol::Mode::kLockstep;
   if (independent_lockstep) return true;  // each has its own model: no slot to share
   if (controller_.session_id != 0) {
     refusal = "controller '" + controller_.name + "' (session " + std::to_string(controller_.session_id) +

@@ -145,7 +145,7 @@ void Session::on_demand(const FrameHeader& h, const ForceDemand& d) {
   if (lockstep_core_) {
     const EnvFeedback fb = lockstep_core_->step(d, false, h.sequence, h.timestamp_ns, lockstep_dt_);
     conn_->send_ordered(fb);  // every demand gets its answer, in order, even when the peer pipelines
-    if (server_.config().sessions == "shared") server_.publish_to_observers(fb, id_);
+    if (server_.config().sessions == Sessions::kShared) server_.publish_to_observers(fb, id_);
     return;
   }
   server_.engine().set_demand(d, h.sequence, h.timestamp_ns,

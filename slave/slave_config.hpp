@@ -3,34 +3,34 @@
 #include <string>
 
 #include "common/config/schema.hpp"
-#include "common/model/rotary_arm.hpp"
 #include "common/net/endpoint.hpp"
-#include "slave/environment.hpp"
-#include "slave/scalpel_skin.hpp"
+#include "slave/environments.hpp"
 
 namespace forcelink::slave {
 
+using EnvironmentChoice = config::KindChoice<EnvironmentKinds>;
+
 struct EnvironmentConfig {
-  std::string model = "scalpel_skin";
-  ScalpelSkinParams scalpel_skin;
-  RotaryArmParams arm1dof;
+  EnvironmentChoice model{"scalpel_skin"};
 
   template <class V>
   void visit(V& v) {
-    v.choice("model", model, {"scalpel_skin", "arm1dof"}, "which environment the slave integrates");
-    if (model == "scalpel_skin")
-      v.section("scalpel_skin", scalpel_skin, "flying scalpel against skin (seed 000)");
-    else
-      v.section("arm1dof", arm1dof, "1-DOF slave arm against a wall (seed 001)");
+    model.visit_name(v, "model", "which environment the slave integrates");
+    model.visit_section(v);
   }
 };
+
+/// Lockstep sessions: one controller at a time, or each with a model of its own.
+enum class Sessions { kShared, kIndependent };
+inline constexpr config::Name<Sessions> kSessionsNames[] = {{"shared", Sessions::kShared},
+                                                            {"independent", Sessions::kIndependent}};
 
 struct SlaveConfig {
   std::string listen = "127.0.0.1:7700";
   double rate_hz = 1000.0;
   double watchdog_ms = 25.0;
   double max_demand = 9.0;
-  std::string sessions = "shared";
+  Sessions sessions = Sessions::kShared;
   double handshake_timeout_s = 2.0;
   double idle_timeout_s = 5.0;
   int realtime_priority = 0;
@@ -47,8 +47,8 @@ struct SlaveConfig {
     v.number("watchdog_ms", watchdog_ms, positive(10000), "controller silence that zeroes the demand [ms]");
     v.number("max_demand", max_demand, positive(1e4),
              "largest accepted |F_s| [N] (arm: [N*m]); larger is clamped");
-    v.choice("sessions", sessions, {"shared", "independent"},
-             "shared: one controller at a time; independent: many lockstep controllers, a model each");
+    choose(v, "sessions", sessions, kSessionsNames,
+           "shared: one controller at a time; independent: many lockstep controllers, a model each");
     v.number("handshake_timeout_s", handshake_timeout_s, positive(60),
              "time a new connection has to send Hello [s]");
     v.number("idle_timeout_s", idle_timeout_s, positive(3600), "silence after which a session is closed [s]");

@@ -97,7 +97,7 @@ void YamlLoader::text(std::string_view key, std::string& value, std::string_view
 }
 
 void YamlLoader::choice(std::string_view key, std::string& value,
-                        std::initializer_list<std::string_view> choices, std::string_view doc) {
+                        const std::vector<std::string_view>& choices, std::string_view doc) {
   std::string v = value;
   text(key, v, doc);
   if (std::find(choices.begin(), choices.end(), v) == choices.end()) {

@@ -25,7 +25,7 @@ class YamlLoader {
   void integer(std::string_view key, int& value, int min, int max, std::string_view doc);
   void flag(std::string_view key, bool& value, std::string_view doc);
   void text(std::string_view key, std::string& value, std::string_view doc);
-  void choice(std::string_view key, std::string& value, std::initializer_list<std::string_view> choices,
+  void choice(std::string_view key, std::string& value, const std::vector<std::string_view>& choices,
               std::string_view doc);
   void vec3(std::string_view key, Vec3& value, Range range, std::string_view doc);
   /// A rule across keys: a non-empty problem is an error at `key`'s line.

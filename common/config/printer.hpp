@@ -21,9 +21,12 @@ class YamlPrinter {
   void integer(std::string_view key, const int& v, int, int, std::string_view doc) { emit(key, v, doc); }
   void flag(std::string_view key, const bool& v, std::string_view doc) { emit(key, v, doc); }
   void text(std::string_view key, const std::string& v, std::string_view doc) { emit(key, v, doc); }
-  void choice(std::string_view key, const std::string& v, std::initializer_list<std::string_view>,
+  void choice(std::string_view key, const std::string& v, const std::vector<std::string_view>& choices,
               std::string_view doc) {
-    emit(key, v, doc);
+    std::string text(doc);
+    for (std::size_t i = 0; i < choices.size(); ++i)
+      text += (i ? ", " : " (one of: ") + std::string(choices[i]);
+    emit(key, v, text + ")");
   }
   void path(std::string_view key, const std::string& v, std::string_view doc) { emit(key, v, doc); }
   void vec3(std::string_view key, const Vec3& v, Range, std::string_view doc);

@@ -3,8 +3,12 @@
 // initial value), range, unit and description (the ros2_control shape). The same declaration drives the
 // loader (config/loader.hpp), which validates, and the printer (config/printer.hpp) behind --print-config.
 #include <limits>
+#include <span>
 #include <string>
 #include <string_view>
+#include <type_traits>
+#include <utility>
+#include <vector>
 
 namespace forcelink::config {
 
@@ -28,6 +32,35 @@ inline Range between(double lo, double hi) {
 }
 inline Range any() {
   return {};
+}
+
+/// A choice among named values of an enum E: v.choice() sees the names, the struct keeps the enum, so no
+/// code compares the name after loading.
+template <class E>
+using Name = std::pair<std::string_view, E>;
+template <class E>
+using Names = std::span<const Name<E>>;
+
+template <class V, class E>
+void choose(V& v, std::string_view key, E& value, std::type_identity_t<Names<E>> names,
+            std::string_view doc) {
+  std::vector<std::string_view> list;
+  std::string current;
+  for (const auto& [name, e] : names) {
+    list.push_back(name);
+    if (e == value) current = name;
+  }
+  v.choice(key, current, list, doc);
+  for (const auto& [name, e] : names)
+    if (name == current) value = e;
+}
+
+/// The name of an enum value, for logs.
+template <class E>
+std::string_view name_of(E value, std::type_identity_t<Names<E>> names) {
+  for (const auto& [name, e] : names)
+    if (e == value) return name;
+  return "?";
 }
 
 }  // namespace forcelink::config

@@ -45,7 +45,7 @@ std::vector<WholeState> simulate_whole(const RotaryArmParams& m, const RotaryArm
 
 TEST(SplitEqualsWhole, CoupledArmsOverTcpReproduceTheSingleSystem) {
   slave::SlaveConfig slave_config;
-  slave_config.environment.model = "arm1dof";
+  slave_config.environment.model.select("arm1dof");
   slave_config.max_demand = 10.0;
   testing::SlaveFixture slave(slave_config);
 
@@ -69,8 +69,9 @@ TEST(SplitEqualsWhole, CoupledArmsOverTcpReproduceTheSingleSystem) {
   options.sink = &sink;
   master::run_lockstep(link, controller, device, options);
 
-  const auto whole = simulate_whole(master_arm, slave_config.environment.arm1dof, mapping.coupling_stiffness,
-                                    mapping.coupling_damping, torque, dt, static_cast<int>(sink.rows.size()));
+  const auto whole = simulate_whole(master_arm, slave_config.environment.model.params<RotaryArmParams>(),
+                                    mapping.coupling_stiffness, mapping.coupling_damping, torque, dt,
+                                    static_cast<int>(sink.rows.size()));
   double worst_m = 0, worst_s = 0, peak = 0;
   bool hit_wall = false;
   for (std::size_t k = 0; k < sink.rows.size(); ++k) {

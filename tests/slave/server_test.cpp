@@ -1,6 +1,8 @@
 // The slave server over real loopback TCP, driven by scripted peers step by step.
 #include <gtest/gtest.h>
 
+#include "slave/scalpel_skin.hpp"
+
 #include <thread>
 
 #include "common/error.hpp"
@@ -176,8 +178,9 @@ TEST(SlaveServer, RefusesADemandBeforeHello) {
 TEST(SlaveServer, ClampsAnOversizedDemand) {
   SlaveConfig config;
   config.max_demand = 1.0;
-  config.environment.scalpel_skin.free_damping_nspm = 0.0;
-  config.environment.scalpel_skin.initial_position_m = {1.0, 0, 0};
+  auto& scalpel = config.environment.model.params<ScalpelSkinParams>();
+  scalpel.free_damping_nspm = 0.0;
+  scalpel.initial_position_m = {1.0, 0, 0};
   SlaveFixture slave(config);
   auto s = slave.join(Role::kController, Mode::kLockstep, "strong", nullptr, 1000.0);
   s->send(ForceDemand{{0, 0, 50.0}, {}, {}});
@@ -188,7 +191,7 @@ TEST(SlaveServer, ClampsAnOversizedDemand) {
 
 TEST(SlaveServer, IndependentSessionsRunManyLockstepControllersAtOnce) {
   SlaveConfig config;
-  config.sessions = "independent";
+  config.sessions = Sessions::kIndependent;
   SlaveFixture slave(config);
   auto a = slave.join(Role::kController, Mode::kLockstep, "a");
   auto b = slave.join(Role::kController, Mode::kLockstep, "b");

@@ -1,0 +1,17 @@
+#include "slave/environments.hpp"
+
+#include "slave/arm1dof.hpp"
+#include "slave/scalpel_skin.hpp"
+
+namespace forcelink::slave {
+
+config::Registry<EnvironmentKinds::Product, EnvironmentContext>& EnvironmentKinds::registry() {
+  static config::Registry<Product, Context> kinds({
+      environment_kind<ScalpelSkin, ScalpelSkinParams>("scalpel_skin",
+                                                       "flying scalpel against skin (seed 000)"),
+      environment_kind<Arm1Dof, RotaryArmParams>("arm1dof", "1-DOF slave arm against a wall (seed 001)"),
+  });
+  return kinds;
+}
+
+}  // namespace forcelink::slave

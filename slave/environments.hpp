@@ -1,0 +1,32 @@
+#pragma once
+// The registry of the slave's environments: one row per kind in slave/environments.cpp. The config's
+// `environment.model` names the row; its parameters are the section of the same name.
+#include <memory>
+
+#include "common/config/kinds.hpp"
+#include "slave/environment.hpp"
+
+namespace forcelink::slave {
+
+/// What an environment's factory gets beside its parameters (nothing yet: a hardware environment will get
+/// its device path here).
+struct EnvironmentContext {};
+
+struct EnvironmentKinds {
+  using Product = std::unique_ptr<Environment>;
+  using Context = EnvironmentContext;
+  static config::Registry<Product, Context>& registry();
+};
+
+/// The row of an environment class Env built from its parameter struct P: `Env(const P&)`.
+template <class Env, class P>
+config::Kind<EnvironmentKinds::Product, EnvironmentContext> environment_kind(std::string name,
+                                                                             std::string description) {
+  return config::kind<EnvironmentKinds::Product, EnvironmentContext, P>(
+      std::move(name), std::move(description),
+      [](const P& p, const EnvironmentContext&) -> EnvironmentKinds::Product {
+        return std::make_unique<Env>(p);
+      });
+}
+
+}  // namespace forcelink::slave
