@@ -49,7 +49,7 @@ nlohmann::json to_json(const std::vector<ConditionResult>& study) {
     avg.erase("touched_skin");
     avg.erase("first_contact_s");
     conditions.push_back({{"name", c.condition.name},
-                          {"mapping", c.condition.mapping},
+                          {"mapping", config::name_of(c.condition.mapping, master::kMappingNames)},
                           {"free_damping_nspm", c.condition.free_damping_nspm},
                           {"trials", trials},
                           {"average", avg},

@@ -1,7 +1,5 @@
 #include "analysis/study.hpp"
 
-#include "slave/scalpel_skin.hpp"
-
 #include <atomic>
 #include <filesystem>
 #include <fstream>
@@ -13,12 +11,13 @@
 #include "common/config/printer.hpp"
 #include "common/error.hpp"
 #include "common/trial/vector_sink.hpp"
-#include "master/device_factory.hpp"
 #include "master/master_controller.hpp"
 #include "master/operator_params.hpp"
+#include "master/scripted_operator.hpp"
 #include "master/tcp_lockstep_link.hpp"
 #include "master/trial.hpp"
 #include "slave/in_process_link.hpp"
+#include "slave/scalpel_skin.hpp"
 #include "slave/slave_config.hpp"
 
 namespace forcelink::analysis {
@@ -33,8 +32,8 @@ master::MasterConfig master_for(const StudyConfig& study, const StudyCondition& 
   auto m = config::load_or_default<master::MasterConfig>(study.master_config);
   m.rate_hz = study.rate_hz;
   m.mapping.kind = c.mapping;
-  m.device.kind = "scripted_operator";
-  m.device.operator_file = op;
+  m.device.kind.select("scripted_operator");
+  m.device.kind.params<master::ScriptedOperatorSettings>().operator_file = op;
   return m;
 }
 
@@ -50,16 +49,17 @@ slave::SlaveConfig slave_for(const StudyConfig& study, const StudyCondition& c) 
 StudyTrial run_one(LockstepLink& link, const master::MasterConfig& config) {
   const double dt = static_cast<double>(link.welcome().control_period_ns) * 1e-9;
   const TaskConfig task = master::load_task(config);
-  auto device = master::make_device(config, link.welcome(), dt);
-  master::MasterController controller(config.mapping, *device);
+  master::TrialParts parts = master::make_trial_parts(config, link.welcome(), dt);
   VectorSink sink;
   master::TrialOptions options;
   options.dt = dt;
   options.max_duration_s = task.max_duration_s;
   options.sink = &sink;
-  const master::TrialSummary summary = master::run_lockstep(link, controller, *device, options);
+  const master::TrialSummary summary = master::run_lockstep(link, parts, options);
   StudyTrial t;
-  t.operator_name = config::load_or_default<master::OperatorParams>(config.device.operator_file).name;
+  t.operator_name = config::load_or_default<master::OperatorParams>(
+                        config.device.kind.params<master::ScriptedOperatorSettings>().operator_file)
+                        .name;
   t.metrics = compute_metrics(sink.rows, task);
   t.finished = summary.task_finished();
   t.ended_by = summary.ended_by;

@@ -5,19 +5,25 @@
 #include <vector>
 
 #include "common/config/schema.hpp"
+#include "master/mapping.hpp"
 
 namespace forcelink::analysis {
 
+/// The mappings of seed 000's study (the coupling is seed 001's arm, not a scalpel condition).
+inline constexpr config::Name<master::MappingKind> kStudyMappings[] = {
+    {"position_force", master::MappingKind::kPositionForce},
+    {"velocity_force", master::MappingKind::kVelocityForce}};
+
 struct StudyCondition {
   std::string name = "velocity-force B=2";
-  std::string mapping = "velocity_force";
+  master::MappingKind mapping = master::MappingKind::kVelocityForce;
   double free_damping_nspm = 2.0;  ///< B of the slave in this condition [N·s/m]
 
   template <class V>
   void visit(V& v) {
     using namespace config;
     v.text("name", name, "the condition's label in tables");
-    v.choice("mapping", mapping, {"position_force", "velocity_force"}, "the master's mapping");
+    choose(v, "mapping", mapping, kStudyMappings, "the master's mapping");
     v.number("free_damping_nspm", free_damping_nspm, non_negative(1e4), "the slave's B [N*s/m]");
   }
 };

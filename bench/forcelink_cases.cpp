@@ -14,8 +14,8 @@
 #include "common/error.hpp"
 #include "common/net/frame_socket.hpp"
 #include "common/net/handshake.hpp"
-#include "master/device_factory.hpp"
 #include "master/master_config.hpp"
+#include "master/realtime_client.hpp"
 #include "master/realtime_trial.hpp"
 #include "master/tcp_lockstep_link.hpp"
 #include "master/trial.hpp"
@@ -67,11 +67,10 @@ ReplayCount replay(const std::function<std::unique_ptr<LockstepLink>()>& connect
   for (Deadline d(seconds); !d.passed();) {
     auto link = connect();
     const double dt = 1.0 / config.rate_hz;
-    auto device = master::make_device(config, link->welcome(), dt);
-    master::MasterController controller(config.mapping, *device);
+    master::TrialParts parts = master::make_trial_parts(config, link->welcome(), dt);
     master::TrialOptions options;
     options.dt = dt;
-    c.steps += master::run_lockstep(*link, controller, *device, options).ticks;
+    c.steps += master::run_lockstep(*link, parts, options).ticks;
   }
   c.seconds = static_cast<double>(monotonic_ns() - start) * 1e-9;
   return c;
@@ -119,16 +118,15 @@ json loop_timing(double seconds, const std::function<json()>& baseline, int prio
   client.start();
   if (!client.wait_connected(std::chrono::seconds(5))) throw NetworkError(client.error());
   const double dt = 1.0 / config.rate_hz;
-  auto device = master::make_device(config, client.welcome(), dt);
-  master::MasterController controller(config.mapping, *device);
+  master::TrialParts parts = master::make_trial_parts(config, client.welcome(), dt);
   master::TrialOptions options;
   options.dt = dt;
   options.max_duration_s = seconds;
   // The bare loop runs at the same time, so it meets the same load from the daemons' threads.
   json bare;
   std::thread bare_thread([&] { bare = baseline(); });
-  const auto summary = master::run_realtime(client, controller, *device, options, config.rate_hz,
-                                            config.watchdog_ms, priority);
+  const auto summary =
+      master::run_realtime(client, parts, options, {config.rate_hz, config.watchdog_ms, priority});
   bare_thread.join();
   client.stop("benchmark over");
   slave.stop();

@@ -1,6 +1,6 @@
 add_library(forcelink_master
   arm_device.cpp
-  device_factory.cpp
+  devices.cpp
   mapping.cpp
   master_controller.cpp
   realtime_client.cpp

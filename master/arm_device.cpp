@@ -5,8 +5,12 @@
 namespace forcelink::master {
 
 double TorqueProfile::at(double t) const {
-  if (shape == "sine") return amplitude_nm * std::sin(2.0 * M_PI * frequency_hz * t);
+  if (shape == TorqueShape::kSine) return amplitude_nm * std::sin(2.0 * M_PI * frequency_hz * t);
   return amplitude_nm;
+}
+
+Rig ArmDevice::rig(const ArmDeviceSettings& settings, const DeviceContext& c) {
+  return simulated_rig<ArmDevice>(settings.arm, settings.torque, c.limits);
 }
 
 ArmDevice::ArmDevice(const RotaryArmParams& arm, const TorqueProfile& profile, const DeviceLimits& limits)

@@ -6,12 +6,16 @@
 
 #include "common/config/schema.hpp"
 #include "common/model/rotary_arm.hpp"
-#include "master/device.hpp"
+#include "master/devices.hpp"
 
 namespace forcelink::master {
 
+enum class TorqueShape { kStep, kSine };
+inline constexpr config::Name<TorqueShape> kTorqueShapeNames[] = {{"step", TorqueShape::kStep},
+                                                                  {"sine", TorqueShape::kSine}};
+
 struct TorqueProfile {
-  std::string shape = "step";  ///< step: amplitude from t = 0; sine: amplitude·sin(2π·f·t)
+  TorqueShape shape = TorqueShape::kStep;  ///< step: amplitude from t = 0; sine: amplitude·sin(2π·f·t)
   double amplitude_nm = 0.02;
   double frequency_hz = 1.0;
   double duration_s = 2.0;  ///< the script is over after this
@@ -19,7 +23,7 @@ struct TorqueProfile {
   template <class V>
   void visit(V& v) {
     using namespace config;
-    v.choice("shape", shape, {"step", "sine"}, "operator torque profile");
+    choose(v, "shape", shape, kTorqueShapeNames, "operator torque profile");
     v.number("amplitude_nm", amplitude_nm, between(-10, 10), "torque amplitude [N*m]");
     v.number("frequency_hz", frequency_hz, non_negative(1000), "sine frequency [Hz]");
     v.number("duration_s", duration_s, positive(3600), "length of the script [s]");
@@ -37,8 +41,20 @@ inline RotaryArmParams master_arm_defaults() {
   return p;
 }
 
-class ArmDevice final : public Device {
+/// The device kind's parameters (device.kind: arm1dof).
+struct ArmDeviceSettings {
+  RotaryArmParams arm = master_arm_defaults();
+  TorqueProfile torque;
+  template <class V>
+  void visit(V& v) {
+    v.section("arm", arm, "the simulated 1-DOF master arm (seed 001, Table 1)");
+    v.section("torque", torque, "the operator's torque on the arm");
+  }
+};
+
+class ArmDevice final : public Device, public Scenario {
  public:
+  static Rig rig(const ArmDeviceSettings& settings, const DeviceContext& context);
   ArmDevice(const RotaryArmParams& arm, const TorqueProfile& profile, const DeviceLimits& limits);
 
   [[nodiscard]] std::string name() const override { return "arm1dof-master"; }

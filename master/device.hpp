@@ -1,8 +1,10 @@
 #pragma once
-// A haptic device as the master controller sees it: read the handle, render a force. Each backend (scripted
-// operator, recorded trajectory, simulated 1-DOF arm; later the Novint Falcon over USB and the ±10 V arm over
-// Comedi) is one implementation. Simulated backends advance their own dynamics in render(); hardware
-// backends write the force to the device.
+// A haptic device as the master sees it — read the handle, render a force — and, apart from it, what may
+// drive it. A Device is what hardware can do (the Novint Falcon over USB, the ±10 V arm over Comedi, or a
+// simulation of one); a Scenario is what a person would otherwise do: the scripted operator, a recorded
+// trajectory, a torque profile — it watches the slave and says when the trial is over. A device held by a
+// person has no scenario: its trial ends on --duration or a signal.
+#include <memory>
 #include <string>
 
 #include "common/types.hpp"
@@ -28,15 +30,33 @@ class Device {
   virtual ~Device() = default;
   [[nodiscard]] virtual std::string name() const = 0;
   [[nodiscard]] virtual DeviceLimits limits() const = 0;
-  /// What the operator sees of the slave this tick (the screen of seed 000's setup); only models use it.
-  virtual void observe(const protocol::EnvFeedback& /*feedback*/, double /*t*/) {}
   [[nodiscard]] virtual HandleState read() const = 0;
-  /// Renders `force` [N] on the handle for the next dt [s].
+  /// Renders `force` [N] on the handle for the next dt [s] (a simulated device advances its dynamics).
   virtual void render(const Vec3& force, double dt) = 0;
-  /// True when the device's script is over (the operator finished, the trajectory ended).
-  [[nodiscard]] virtual bool finished() const { return false; }
-  /// Why the script ended, once finished(): "task finished" unless the device says otherwise.
+};
+
+class Scenario {
+ public:
+  virtual ~Scenario() = default;
+  /// What the operator sees of the slave this tick (the screen of seed 000's setup).
+  virtual void observe(const protocol::EnvFeedback& /*feedback*/, double /*t*/) {}
+  /// True when the script is over (the operator finished, the trajectory ended).
+  [[nodiscard]] virtual bool finished() const = 0;
+  /// Why the script ended, once finished(): a string literal.
   [[nodiscard]] virtual const char* end_reason() const { return "task finished"; }
 };
+
+/// A device and what drives it (null for a device a person holds).
+struct Rig {
+  std::shared_ptr<Device> device;
+  std::shared_ptr<Scenario> scenario;
+};
+
+/// A simulated device that is its own scenario (the scripted operator, a recorded trajectory).
+template <class T, class... Args>
+Rig simulated_rig(Args&&... args) {
+  auto both = std::make_shared<T>(std::forward<Args>(args)...);
+  return {both, both};
+}
 
 }  // namespace forcelink::master

@@ -13,8 +13,8 @@
 #include "common/net/endpoint.hpp"
 #include "common/rt/clock.hpp"
 #include "common/version_info.hpp"
-#include "master/device_factory.hpp"
 #include "master/master_config.hpp"
+#include "master/realtime_client.hpp"
 #include "master/realtime_trial.hpp"
 #include "master/recorder.hpp"
 #include "master/tcp_lockstep_link.hpp"
@@ -58,6 +58,7 @@ int main(int argc, char** argv) {
   app.add_option("--log-level", log_level, "debug, info, warn or error")
       ->check(CLI::IsMember({"debug", "info", "warn", "error"}));
   app.set_version_flag("--version", std::string("forcelink-master ") + kVersionString);
+  app.footer("Devices (the config's device.kind):\n" + DeviceKinds::registry().help());
   CLI11_PARSE(app, argc, argv);
 
   return run_main("forcelink-master", [&] {
@@ -87,11 +88,11 @@ int main(int argc, char** argv) {
     TrialSummary summary;
     if (lockstep) {
       TcpLockstepLink link(endpoint, config.rate_hz, config.name);
-      const auto device = make_device(config, link.welcome(), options.dt);
-      MasterController controller(config.mapping, *device);
-      spdlog::info("lockstep trial: {} with {} against {} at {} Hz", device->name(), config.mapping.kind,
-                   link.welcome().environment_name, config.rate_hz);
-      summary = run_lockstep(link, controller, *device, options);
+      TrialParts parts = make_trial_parts(config, link.welcome(), options.dt);
+      spdlog::info("lockstep trial: {} with {} against {} at {} Hz", parts.rig.device->name(),
+                   config::name_of(config.mapping.kind, kMappingNames), link.welcome().environment_name,
+                   config.rate_hz);
+      summary = run_lockstep(link, parts, options);
       link.close(summary.ended_by);
     } else {
       RealtimeClient client(endpoint, config.name, config.rate_hz, config.reconnect_max_s);
@@ -105,12 +106,12 @@ int main(int argc, char** argv) {
         return 0;
       }
       if (!connected) throw NetworkError(client.error());
-      const auto device = make_device(config, client.welcome(), options.dt);
-      MasterController controller(config.mapping, *device);
-      spdlog::info("real-time trial: {} with {} against {} at {} Hz", device->name(), config.mapping.kind,
-                   client.welcome().environment_name, config.rate_hz);
-      summary = run_realtime(client, controller, *device, options, config.rate_hz, config.watchdog_ms,
-                             config.realtime_priority);
+      TrialParts parts = make_trial_parts(config, client.welcome(), options.dt);
+      spdlog::info("real-time trial: {} with {} against {} at {} Hz", parts.rig.device->name(),
+                   config::name_of(config.mapping.kind, kMappingNames), client.welcome().environment_name,
+                   config.rate_hz);
+      summary = run_realtime(client, parts, options,
+                             {config.rate_hz, config.watchdog_ms, config.realtime_priority});
       if (config.realtime_priority > 0 && !summary.priority_applied)
         spdlog::warn(
             "realtime_priority {}: SCHED_FIFO was refused (needs root or CAP_SYS_NICE); ran at normal "

@@ -2,11 +2,7 @@
 
 namespace forcelink::master {
 
-Mapping::Mapping(const MappingConfig& c)
-    : c_(c),
-      kind_(c.kind == "position_force"   ? MappingKind::kPositionForce
-            : c.kind == "velocity_force" ? MappingKind::kVelocityForce
-                                         : MappingKind::kCoupling) {}
+Mapping::Mapping(const MappingConfig& c) : c_(c), kind_(c.kind) {}
 
 Vec3 Mapping::demand(const Vec3& p, const Vec3& v, const protocol::EnvFeedback& fb) const noexcept {
   switch (kind_) {

@@ -14,8 +14,13 @@
 
 namespace forcelink::master {
 
+enum class MappingKind { kPositionForce, kVelocityForce, kCoupling };
+inline constexpr config::Name<MappingKind> kMappingNames[] = {{"position_force", MappingKind::kPositionForce},
+                                                              {"velocity_force", MappingKind::kVelocityForce},
+                                                              {"coupling", MappingKind::kCoupling}};
+
 struct MappingConfig {
-  std::string kind = "velocity_force";
+  MappingKind kind = MappingKind::kVelocityForce;
   double stiffness_npm = 20.0;       ///< k [N/m], position-force
   double damping_nspm = 10.0;        ///< c [N·s/m], velocity-force
   double velocity_cutoff_hz = 30.0;  ///< [Hz] of the velocity estimate from positions
@@ -26,7 +31,7 @@ struct MappingConfig {
   template <class V>
   void visit(V& v) {
     using namespace config;
-    v.choice("kind", kind, {"position_force", "velocity_force", "coupling"}, "how handle motion becomes F_s");
+    choose(v, "kind", kind, kMappingNames, "how handle motion becomes F_s");
     v.number("stiffness_npm", stiffness_npm, non_negative(1e4), "k of position-force, eq. 1 [N/m]");
     v.number("damping_nspm", damping_nspm, non_negative(1e3), "c of velocity-force, eq. 5 [N*s/m]");
     v.number("velocity_cutoff_hz", velocity_cutoff_hz, positive(1e4),
@@ -37,8 +42,6 @@ struct MappingConfig {
              "|F_s| under which the handle is neutral [N or N*m]");
   }
 };
-
-enum class MappingKind { kPositionForce, kVelocityForce, kCoupling };
 
 class Mapping {
  public:

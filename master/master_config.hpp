@@ -2,36 +2,26 @@
 #include <string>
 
 #include "common/config/schema.hpp"
-#include "common/model/rotary_arm.hpp"
 #include "common/net/endpoint.hpp"
-#include "master/arm_device.hpp"
+#include "master/devices.hpp"
 #include "master/mapping.hpp"
 
 namespace forcelink::master {
 
 struct DeviceConfig {
-  std::string kind = "scripted_operator";
+  DeviceChoice kind{"scripted_operator"};
   double max_force_n = 9.0;
   double workspace_half_m = 0.05;
-  std::string operator_file;   ///< empty: the built-in default operator
-  std::string trajectory_csv;  ///< for kind recorded_trajectory
-  RotaryArmParams arm = master_arm_defaults();
-  TorqueProfile torque;
 
   template <class V>
   void visit(V& v) {
     using namespace config;
-    v.choice("kind", kind, {"scripted_operator", "recorded_trajectory", "arm1dof"}, "device backend");
+    kind.visit_name(v, "kind", "device backend");
     v.number("max_force_n", max_force_n, positive(1e3), "largest force the device renders [N] (arm: [N*m])");
     v.number("workspace_half_m", workspace_half_m, positive(10), "half the side of the workspace cube [m]");
-    if (kind == "scripted_operator") v.path("operator_file", operator_file, "operator parameters (YAML)");
-    if (kind == "recorded_trajectory")
-      v.path("trajectory_csv", trajectory_csv, "handle trajectory t_s,x_m,y_m,z_m");
-    if (kind == "arm1dof") {
-      v.section("arm", arm, "the simulated 1-DOF master arm (seed 001, Table 1)");
-      v.section("torque", torque, "the operator's torque on the arm");
-    }
+    kind.visit_params(v);
   }
+  [[nodiscard]] DeviceLimits limits() const { return {max_force_n, workspace_half_m}; }
 };
 
 struct MasterConfig {

@@ -2,13 +2,11 @@
 
 namespace forcelink::master {
 
-MasterController::MasterController(const MappingConfig& mapping, Device& device)
-    : mapping_(mapping), device_(device), velocity_(mapping.velocity_cutoff_hz) {}
+MasterController::MasterController(const MappingConfig& mapping, const DeviceLimits& limits)
+    : mapping_(mapping), limits_(limits), velocity_(mapping.velocity_cutoff_hz) {}
 
-MasterTick MasterController::step(const protocol::EnvFeedback& feedback, bool link_ok, double t,
-                                  double dt) noexcept {
-  device_.observe(feedback, t);
-  const HandleState handle = device_.read();
+MasterTick MasterController::step(const HandleState& handle, const protocol::EnvFeedback& feedback,
+                                  bool link_ok, double dt) noexcept {
   const Vec3& estimate = velocity_.update(handle.position, dt);
   const Vec3 v = handle.velocity_measured ? handle.velocity : estimate;
   const Vec3 candidate = mapping_.demand(handle.position, v, feedback);
@@ -34,14 +32,14 @@ MasterTick MasterController::step(const protocol::EnvFeedback& feedback, bool li
     out.demand.force_n = to_wire(candidate);
     fm = mapping_.operator_force(candidate, feedback);
   }
-  const double max = device_.limits().max_force_n;
+  const double max = limits_.max_force_n;
   if (fm.norm() > max) {
     fm *= max / fm.norm();  // saturate the magnitude, keep the direction
     out.saturated = true;
     ++saturations_;
   }
   out.operator_force = fm;
-  device_.render(-fm, dt);
+  out.render_force = -fm;
   return out;
 }
 

@@ -1,6 +1,8 @@
 #pragma once
-// One master tick as a pure stepper (no clock, no socket): handle → F_s, F_m, and the force the device
-// renders. Engagement is an explicit state machine (after dVRK's teleoperation component):
+// One master tick as a pure step (no clock, no socket, no device I/O): the handle's state, the latest
+// feedback, the link's health and dt in; the demand for the slave and the force for the device out —
+// libfranka's `command = f(state, period)`. The loop reads the device and renders what this returns.
+// Engagement is an explicit state machine (after dVRK's teleoperation component):
 //   disabled ──link healthy──► aligning ──handle neutral──► enabled
 //      ▲                          │                           │
 //      └──────── link lost or feedback stale (watchdog) ◄─────┘
@@ -20,16 +22,19 @@ enum class Engagement : std::uint8_t { kDisabled = 0, kAligning = 1, kEnabled = 
 struct MasterTick {
   protocol::ForceDemand demand;        ///< what goes to the slave (F_s, p_m, v_m)
   Vec3 operator_force = Vec3::Zero();  ///< F_m after saturation [N]
+  Vec3 render_force = Vec3::Zero();    ///< what the device renders: −F_m [N]
   Engagement engagement = Engagement::kDisabled;
   bool saturated = false;  ///< |F_m| was cut to the device's maximum this tick
 };
 
 class MasterController {
  public:
-  MasterController(const MappingConfig& mapping, Device& device);
+  MasterController(const MappingConfig& mapping, const DeviceLimits& limits);
 
-  /// link_ok: fresh feedback arrived within the watchdog. Renders on the device and returns the tick.
-  MasterTick step(const protocol::EnvFeedback& feedback, bool link_ok, double t, double dt) noexcept;
+  /// link_ok: the feedback is younger than the watchdog. Pure but for the controller's own state
+  /// (engagement, the velocity estimate, counters).
+  MasterTick step(const HandleState& handle, const protocol::EnvFeedback& feedback, bool link_ok,
+                  double dt) noexcept;
 
   [[nodiscard]] std::uint64_t saturations() const noexcept { return saturations_; }
   [[nodiscard]] std::uint64_t watchdog_trips() const noexcept { return watchdog_trips_; }
@@ -39,7 +44,7 @@ class MasterController {
 
  private:
   Mapping mapping_;
-  Device& device_;
+  DeviceLimits limits_;
   VelocityEstimator velocity_;
   Engagement engagement_ = Engagement::kDisabled;
   std::uint64_t saturations_ = 0;

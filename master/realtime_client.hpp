@@ -17,18 +17,13 @@
 #include "common/net/frame_connection.hpp"
 #include "common/rt/latest_value.hpp"
 #include "common/rt/loop_wakeup.hpp"
+#include "master/realtime_link.hpp"
 #include "protocol/messages.hpp"
 
 namespace forcelink::master {
 
-class RealtimeClient {
+class RealtimeClient final : public RealtimeLink {
  public:
-  struct Feedback {
-    protocol::EnvFeedback message;
-    std::uint64_t received_ns = 0;  ///< [ns] monotonic
-    bool valid = false;             ///< false while there is no connection
-  };
-
   RealtimeClient(const boost::asio::ip::tcp::endpoint& slave, std::string name, double rate_hz,
                  double reconnect_max_s);
   ~RealtimeClient();
@@ -41,11 +36,11 @@ class RealtimeClient {
   bool wait_connected(std::chrono::milliseconds timeout, const std::atomic<bool>* stop = nullptr);
   [[nodiscard]] protocol::Welcome welcome() const;
   [[nodiscard]] std::string error() const;
-  [[nodiscard]] std::uint64_t reconnects() const { return reconnects_.load(); }
+  [[nodiscard]] std::uint64_t reconnects() const override { return reconnects_.load(); }
 
   // Control-loop thread only: no lock, no allocation.
-  void send(const protocol::ForceDemand& demand) noexcept;
-  const Feedback& feedback(bool* fresh = nullptr) noexcept { return feedback_box_.read(fresh); }
+  void send(const protocol::ForceDemand& demand) noexcept override;
+  const Feedback& feedback(bool* fresh = nullptr) noexcept override { return feedback_box_.read(fresh); }
 
  private:
   void connect();

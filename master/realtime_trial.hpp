@@ -1,11 +1,11 @@
 #pragma once
-// A trial in real time: the master controller on a FixedRateLoop, against the RealtimeClient's mailboxes.
+// A trial in real time: the trial runner on a FixedRateLoop, against a RealtimeLink's mailboxes.
 // The watchdog lives here and judges the feedback by its *age*, not by when it arrived: the age is the time
 // since the master sent the demand the slave had applied when it produced that feedback (now − its echoed
 // timestamp, both on the master's own clock, so no clock offset enters). Feedback older than watchdog_ms —
 // or none at all — means link_ok = false, and the controller renders zero force on that very tick. Feedback
 // that waited in a congested network or in a paused master's socket buffer is therefore no data.
-#include "master/realtime_client.hpp"
+#include "master/realtime_link.hpp"
 #include "master/trial.hpp"
 
 namespace forcelink::master {
@@ -13,7 +13,13 @@ namespace forcelink::master {
 /// [ns] the age of a feedback at the master's time now_ns (UINT64_MAX: it answers no demand yet).
 std::uint64_t feedback_age_ns(const protocol::EnvFeedback& fb, std::uint64_t now_ns) noexcept;
 
-TrialSummary run_realtime(RealtimeClient& client, MasterController& controller, const Device& device,
-                          const TrialOptions& options, double rate_hz, double watchdog_ms, int priority = 0);
+struct RealtimeOptions {
+  double rate_hz = 1000.0;
+  double watchdog_ms = 25.0;
+  int priority = 0;  ///< SCHED_FIFO priority of the loop (0: normal scheduling)
+};
+
+TrialSummary run_realtime(RealtimeLink& link, TrialParts& parts, const TrialOptions& options,
+                          const RealtimeOptions& realtime);
 
 }  // namespace forcelink::master

@@ -8,6 +8,12 @@
 
 namespace forcelink::master {
 
+Rig RecordedTrajectory::rig(const RecordedTrajectorySettings& settings, const DeviceContext& c) {
+  if (settings.trajectory_csv.empty())
+    throw ConfigError("device.trajectory_csv: a recorded_trajectory device needs a CSV file");
+  return simulated_rig<RecordedTrajectory>(settings.trajectory_csv, c.limits);
+}
+
 RecordedTrajectory::RecordedTrajectory(const std::string& csv_path, const DeviceLimits& limits)
     : path_(csv_path), limits_(limits) {
   std::ifstream in(csv_path);

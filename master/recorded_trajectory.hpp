@@ -5,12 +5,22 @@
 #include <string>
 #include <vector>
 
-#include "master/device.hpp"
+#include "master/devices.hpp"
 
 namespace forcelink::master {
 
-class RecordedTrajectory final : public Device {
+/// The device kind's parameters (device.kind: recorded_trajectory).
+struct RecordedTrajectorySettings {
+  std::string trajectory_csv;
+  template <class V>
+  void visit(V& v) {
+    v.path("trajectory_csv", trajectory_csv, "handle trajectory t_s,x_m,y_m,z_m");
+  }
+};
+
+class RecordedTrajectory final : public Device, public Scenario {
  public:
+  static Rig rig(const RecordedTrajectorySettings& settings, const DeviceContext& context);
   /// Throws DataError naming the file and line of a bad row.
   RecordedTrajectory(const std::string& csv_path, const DeviceLimits& limits);
 

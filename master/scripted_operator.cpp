@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "common/config/loader.hpp"
 #include "common/error.hpp"
 
 namespace forcelink::master {
@@ -25,6 +26,12 @@ SlaveModel SlaveModel::from_welcome(const protocol::Welcome& w) {
       m.skin_stiffness_npm = value;
   }
   return m;
+}
+
+Rig ScriptedOperator::rig(const ScriptedOperatorSettings& settings, const DeviceContext& c) {
+  const auto op = config::load_or_default<OperatorParams>(settings.operator_file);
+  return simulated_rig<ScriptedOperator>(op, c.task, c.mapping, SlaveModel::from_welcome(c.welcome), c.limits,
+                                         c.dt);
 }
 
 ScriptedOperator::ScriptedOperator(const OperatorParams& op, const TaskConfig& task,

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "common/model/task.hpp"
-#include "master/device.hpp"
+#include "master/devices.hpp"
 #include "master/mapping.hpp"
 #include "master/operator_params.hpp"
 #include "protocol/messages.hpp"
@@ -26,8 +26,20 @@ struct SlaveModel {
   static SlaveModel from_welcome(const protocol::Welcome& w);
 };
 
-class ScriptedOperator final : public Device {
+/// The device kind's parameters (device.kind: scripted_operator).
+struct ScriptedOperatorSettings {
+  std::string operator_file;  ///< empty: the built-in default operator
+  template <class V>
+  void visit(V& v) {
+    v.path("operator_file", operator_file, "operator parameters (YAML, configs/operators/)");
+  }
+};
+
+class ScriptedOperator final : public Device, public Scenario {
  public:
+  /// The registry's factory: the operator of the settings' file, for the slave the Welcome describes.
+  static Rig rig(const ScriptedOperatorSettings& settings, const DeviceContext& context);
+
   enum class Phase { kApproach, kCut, kDone, kLost };
 
   ScriptedOperator(const OperatorParams& op, const TaskConfig& task, const MappingConfig& mapping,

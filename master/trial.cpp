@@ -2,6 +2,7 @@
 
 #include <cstdio>
 
+#include "common/config/loader.hpp"
 #include "common/rt/clock.hpp"
 
 namespace forcelink::master {
@@ -23,8 +24,17 @@ std::string TrialSummary::line() const {
   return buf;
 }
 
-TrialRow make_row(double t, const MasterTick& tick, const protocol::EnvFeedback& fb, double rtt_us,
-                  bool link_ok) {
+TaskConfig load_task(const MasterConfig& config) {
+  return config::load_or_default<TaskConfig>(config.task_file);
+}
+
+TrialParts make_trial_parts(const MasterConfig& config, const protocol::Welcome& welcome, double dt) {
+  const TaskConfig task = load_task(config);
+  const DeviceContext context{config.device.limits(), welcome, dt, task, config.mapping};
+  return TrialParts(config.device.kind.make(context), config.mapping);
+}
+
+TrialRow make_row(double t, const MasterTick& tick, const protocol::EnvFeedback& fb, const LinkSample& link) {
   TrialRow r;
   r.t_s = t;
   r.master_position_m = tick.demand.master_position_m;
@@ -36,47 +46,73 @@ TrialRow make_row(double t, const MasterTick& tick, const protocol::EnvFeedback&
   r.slave_velocity_mps = fb.slave_velocity_mps;
   r.contact = fb.in_contact ? 1 : 0;
   r.depth_m = fb.depth_m;
-  r.rtt_us = rtt_us;
+  r.rtt_us = link.rtt_us;
   r.engagement = static_cast<std::uint8_t>(tick.engagement);
   r.saturated = tick.saturated ? 1 : 0;
-  r.link_ok = link_ok ? 1 : 0;
+  r.link_ok = link.ok ? 1 : 0;
+  r.age_us = link.age_us;
+  r.missed = link.missed;
   return r;
 }
 
-TrialSummary run_lockstep(LockstepLink& link, MasterController& controller, const Device& device,
-                          const TrialOptions& options) {
+TrialRunner::TrialRunner(TrialParts& parts, const TrialOptions& options, std::uint64_t max_ticks)
+    : parts_(parts), options_(options), max_ticks_(max_ticks) {}
+
+const MasterTick& TrialRunner::step(double t, double dt, const protocol::EnvFeedback& feedback,
+                                    const LinkSample& link) noexcept {
+  Device& device = *parts_.rig.device;
+  if (parts_.rig.scenario) parts_.rig.scenario->observe(feedback, t);
+  last_ = parts_.controller.step(device.read(), feedback, link.ok, dt);
+  device.render(last_.render_force, dt);
+  return last_;
+}
+
+bool TrialRunner::conclude(std::uint64_t k, double t, const protocol::EnvFeedback& feedback,
+                           const LinkSample& link) noexcept {
+  Scenario* scenario = parts_.rig.scenario.get();
+  if (options_.sink) options_.sink->push(make_row(t, last_, feedback, link));
+  if (scenario && scenario->finished()) {
+    ended_by_ = scenario->end_reason();
+    return false;
+  }
+  if (k + 1 >= max_ticks_) {
+    ended_by_ = "time limit";
+    return false;
+  }
+  if (options_.stop && options_.stop->load(std::memory_order_relaxed)) {
+    ended_by_ = "signal";
+    return false;
+  }
+  return true;
+}
+
+void TrialRunner::summarize(TrialSummary& summary, std::uint64_t ticks) const {
+  summary.ended_by = ended_by_;
+  summary.ticks = ticks;
+  summary.saturations = parts_.controller.saturations();
+  summary.watchdog_trips = parts_.controller.watchdog_trips();
+  if (options_.sink) summary.dropped_rows = options_.sink->dropped();
+}
+
+TrialSummary run_lockstep(LockstepLink& link, TrialParts& parts, const TrialOptions& options) {
   TrialSummary summary;
+  TrialRunner runner(parts, options, saturating_u64(options.max_duration_s / options.dt));
   // One zero step first: the master learns the slave's state before it computes its first demand.
   protocol::EnvFeedback fb = link.exchange(protocol::ForceDemand{}, 0);
-  double rtt_us = 0.0;
-  const auto max_ticks = saturating_u64(options.max_duration_s / options.dt);
-  for (std::uint64_t k = 0;; ++k) {
+  LinkSample sample;  // lockstep: every answer is fresh, and its age is not a wall-clock quantity
+  std::uint64_t k = 0;
+  for (;; ++k) {
     const double t = static_cast<double>(k) * options.dt;
-    const MasterTick tick = controller.step(fb, true, t, options.dt);
-    if (options.sink) options.sink->push(make_row(t, tick, fb, rtt_us, true));
-    summary.ticks = k + 1;
-    if (device.finished()) {
-      summary.ended_by = device.end_reason();
-      break;
-    }
-    if (k + 1 >= max_ticks) {
-      summary.ended_by = "time limit";
-      break;
-    }
-    if (options.stop && options.stop->load(std::memory_order_relaxed)) {
-      summary.ended_by = "signal";
-      break;
-    }
+    const MasterTick& tick = runner.step(t, options.dt, fb, sample);
+    if (!runner.conclude(k, t, fb, sample)) break;
     const std::uint64_t sent = monotonic_ns();
     fb = link.exchange(tick.demand, sent);
     const std::uint64_t rtt = monotonic_ns() - sent;
     summary.rtt.add(rtt);
-    rtt_us = static_cast<double>(rtt) * 1e-3;
+    sample.rtt_us = static_cast<double>(rtt) * 1e-3;
   }
+  runner.summarize(summary, k + 1);
   summary.duration_s = static_cast<double>(summary.ticks) * options.dt;
-  summary.saturations = controller.saturations();
-  summary.watchdog_trips = controller.watchdog_trips();
-  if (options.sink) summary.dropped_rows = options.sink->dropped();
   return summary;
 }
 

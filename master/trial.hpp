@@ -1,14 +1,17 @@
 #pragma once
-// Running a trial: the master controller stepped against a link until the device's script is over, the time
-// limit passes, or a stop is asked for. run_lockstep drives any LockstepLink (TCP or in process) one demand,
-// one answer at a time; the daemon's real-time mode (master/realtime_trial) uses the same rows and summary.
+// Running a trial: a device (and what drives it) and the master controller, stepped against a link until
+// the scenario is over, the time limit passes, or a stop is asked for. One runner holds the tick's body, the
+// end conditions and the summary; two drivers feed it: run_lockstep (any LockstepLink, TCP or in process:
+// one demand, one answer) and run_realtime (any RealtimeLink on a fixed-rate loop, master/realtime_trial).
 #include <atomic>
 #include <cstdint>
 #include <string>
 
+#include "common/model/task.hpp"
 #include "common/rt/latency_histogram.hpp"
 #include "common/trial/lockstep_link.hpp"
 #include "common/trial/trial_row.hpp"
+#include "master/master_config.hpp"
 #include "master/master_controller.hpp"
 
 namespace forcelink::master {
@@ -43,10 +46,57 @@ struct TrialSummary {
   [[nodiscard]] std::string line() const;
 };
 
-TrialRow make_row(double t, const MasterTick& tick, const protocol::EnvFeedback& fb, double rtt_us,
-                  bool link_ok);
+/// What a trial drives: the device, what drives it, and the controller between it and the link.
+struct TrialParts {
+  TrialParts(Rig rig_, const MappingConfig& mapping)
+      : rig(std::move(rig_)), controller(mapping, rig.device->limits()) {}
+  Rig rig;
+  MasterController controller;
+};
 
-TrialSummary run_lockstep(LockstepLink& link, MasterController& controller, const Device& device,
-                          const TrialOptions& options);
+/// The task of the config (its task_file, or the built-in rectangle).
+TaskConfig load_task(const MasterConfig& config);
+
+/// The device the config names, set up for the slave described by `welcome` and a control period dt [s],
+/// and its controller: what forcelink-master, forcelink-study and forcelink-bench all run. Throws
+/// ConfigError / DataError.
+TrialParts make_trial_parts(const MasterConfig& config, const protocol::Welcome& welcome, double dt);
+
+/// How the link looked on one tick: its health and the recording's link columns.
+struct LinkSample {
+  bool ok = true;            ///< the feedback is fresh: the controller may act on it
+  double rtt_us = 0.0;       ///< round trip of the latest answered demand
+  double age_us = 0.0;       ///< the feedback's age (−1: none answers a demand yet; lockstep: 0)
+  std::uint32_t missed = 0;  ///< deadlines skipped right before this tick
+};
+
+/// The body of every tick, the end conditions and the summary, for both drivers.
+class TrialRunner {
+ public:
+  TrialRunner(TrialParts& parts, const TrialOptions& options, std::uint64_t max_ticks);
+
+  /// The tick at time t: the scenario sees the feedback, the device is read, the controller steps and the
+  /// device renders. The demand to send is in the result.
+  const MasterTick& step(double t, double dt, const protocol::EnvFeedback& feedback,
+                         const LinkSample& link) noexcept;
+  /// After the demand is on its way: the tick's row is recorded and the end conditions are checked for tick
+  /// k. Returns false when the trial is over (ended_by() says why).
+  bool conclude(std::uint64_t k, double t, const protocol::EnvFeedback& feedback,
+                const LinkSample& link) noexcept;
+  [[nodiscard]] const char* ended_by() const noexcept { return ended_by_; }
+  /// Fills what every trial reports: how it ended, ticks, saturations, watchdog trips, dropped rows.
+  void summarize(TrialSummary& summary, std::uint64_t ticks) const;
+
+ private:
+  TrialParts& parts_;
+  const TrialOptions& options_;
+  std::uint64_t max_ticks_;
+  MasterTick last_;
+  const char* ended_by_ = "stopped";  // a literal: no allocation in the loop
+};
+
+TrialRow make_row(double t, const MasterTick& tick, const protocol::EnvFeedback& fb, const LinkSample& link);
+
+TrialSummary run_lockstep(LockstepLink& link, TrialParts& parts, const TrialOptions& options);
 
 }  // namespace forcelink::master

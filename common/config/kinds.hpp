@@ -124,6 +124,10 @@ class KindChoice {
     if (!typed) throw std::logic_error("kind '" + name() + "' has other parameters");
     return typed->params;
   }
+  template <class P>
+  [[nodiscard]] const P& params() const {
+    return const_cast<KindChoice*>(this)->params<P>();
+  }
 
   /// The name under `key`, refused unless registered (the error lists the kinds); then the parameters,
   /// in the mapping `v` (inline) — the caller wraps it in a section when the kind's keys have their own.

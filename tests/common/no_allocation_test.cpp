@@ -9,8 +9,8 @@
 #include <new>
 #include <thread>
 
-#include "master/device_factory.hpp"
 #include "master/master_config.hpp"
+#include "master/realtime_client.hpp"
 #include "master/realtime_trial.hpp"
 #include "master/recorder.hpp"
 #include "slave/realtime_engine.hpp"
@@ -51,19 +51,17 @@ constexpr int kWarmUpTicks = 200;
 /// Wraps a device; from the warm-up's end on, counts allocations on the thread that renders (the loop's).
 class CountingDevice final : public master::Device {
  public:
-  explicit CountingDevice(std::unique_ptr<master::Device> inner) : inner_(std::move(inner)) {}
+  explicit CountingDevice(std::shared_ptr<master::Device> inner) : inner_(std::move(inner)) {}
   [[nodiscard]] std::string name() const override { return inner_->name(); }
   [[nodiscard]] master::DeviceLimits limits() const override { return inner_->limits(); }
-  void observe(const protocol::EnvFeedback& fb, double t) override { inner_->observe(fb, t); }
   [[nodiscard]] master::HandleState read() const override { return inner_->read(); }
   void render(const Vec3& f, double dt) override {
     if (++ticks_ == kWarmUpTicks) t_counting = true;
     inner_->render(f, dt);
   }
-  [[nodiscard]] bool finished() const override { return inner_->finished(); }
 
  private:
-  std::unique_ptr<master::Device> inner_;
+  std::shared_ptr<master::Device> inner_;
   int ticks_ = 0;
 };
 
@@ -117,8 +115,8 @@ TEST(NoAllocation, TheMastersRealtimeLoopAllocatesNothingInSteadyState) {
                                 1.0);
   client.start();
   ASSERT_TRUE(client.wait_connected(std::chrono::seconds(5))) << client.error();
-  CountingDevice device(master::make_device(config, client.welcome(), 0.001));
-  master::MasterController controller(config.mapping, device);
+  master::TrialParts parts = master::make_trial_parts(config, client.welcome(), 0.001);
+  parts.rig.device = std::make_shared<CountingDevice>(parts.rig.device);  // the scenario stays the operator
   const auto csv =
       std::filesystem::temp_directory_path() / ("forcelink_alloc_" + std::to_string(::getpid()) + ".csv");
   master::Recorder recorder(csv.string(), true);
@@ -126,7 +124,7 @@ TEST(NoAllocation, TheMastersRealtimeLoopAllocatesNothingInSteadyState) {
   options.max_duration_s = 1.0;
   options.sink = &recorder;
   g_allocations = 0;
-  const auto summary = master::run_realtime(client, controller, device, options, 1000.0, 25.0);
+  const auto summary = master::run_realtime(client, parts, options, {1000.0, 25.0, 0});
   t_counting = false;
   recorder.close();
   client.stop("done");

@@ -3,7 +3,6 @@
 
 #include "analysis/metrics.hpp"
 #include "common/trial/vector_sink.hpp"
-#include "master/device_factory.hpp"
 #include "master/master_config.hpp"
 #include "master/tcp_lockstep_link.hpp"
 #include "master/trial.hpp"
@@ -22,15 +21,14 @@ struct Trial {
 
 Trial run(LockstepLink& link, const MasterConfig& config) {
   const double dt = 1.0 / config.rate_hz;
-  auto device = master::make_device(config, link.welcome(), dt);
-  master::MasterController controller(config.mapping, *device);
+  master::TrialParts parts = master::make_trial_parts(config, link.welcome(), dt);
   VectorSink sink;
   master::TrialOptions options;
   options.dt = dt;
   options.max_duration_s = 120.0;
   options.sink = &sink;
   Trial t;
-  t.summary = master::run_lockstep(link, controller, *device, options);
+  t.summary = master::run_lockstep(link, parts, options);
   t.rows = std::move(sink.rows);
   return t;
 }
@@ -43,7 +41,7 @@ Trial run_over_tcp(testing::SlaveFixture& slave, const MasterConfig& config) {
 TEST(ClosedLoop, ScriptedOperatorCompletesTheThreeRoundTaskOverTcpWithVelocityForce) {
   testing::SlaveFixture slave;  // default slave: scalpel/skin, B = 2
   const MasterConfig config;    // default master: scripted operator, velocity-force
-  ASSERT_EQ(config.mapping.kind, "velocity_force");
+  ASSERT_EQ(config.mapping.kind, master::MappingKind::kVelocityForce);
   const Trial t = run_over_tcp(slave, config);
   EXPECT_EQ(t.summary.ended_by, "task finished");
   EXPECT_TRUE(t.summary.task_finished());
@@ -80,7 +78,7 @@ TEST(ClosedLoop, InProcessLinkGivesTheSameNumbersAsTcp) {
 TEST(ClosedLoop, PositionForceRunsTheSameTaskToItsEnd) {
   testing::SlaveFixture slave;
   MasterConfig config;
-  config.mapping.kind = "position_force";
+  config.mapping.kind = master::MappingKind::kPositionForce;
   const Trial t = run_over_tcp(slave, config);
   // Whether the operator finishes is the study's finding, not a requirement; the run must end cleanly.
   EXPECT_TRUE(t.summary.ended_by == "task finished" || t.summary.ended_by == "time limit")

@@ -14,7 +14,6 @@
 
 #include "common/config/loader.hpp"
 #include "common/trial/vector_sink.hpp"
-#include "master/device_factory.hpp"
 #include "master/master_config.hpp"
 #include "master/trial.hpp"
 #include "slave/in_process_link.hpp"
@@ -33,14 +32,13 @@ std::string recording_digest(const std::string& master_config, const std::string
   const auto slave = config::load_file<slave::SlaveConfig>(source(slave_config));
   slave::InProcessLink link(slave, master.rate_hz);
   const double dt = 1.0 / master.rate_hz;
-  auto device = master::make_device(master, link.welcome(), dt);
-  master::MasterController controller(master.mapping, *device);
+  master::TrialParts parts = master::make_trial_parts(master, link.welcome(), dt);
   VectorSink sink;
   master::TrialOptions options;
   options.dt = dt;
   options.max_duration_s = master::load_task(master).max_duration_s;
   options.sink = &sink;
-  const auto summary = master::run_lockstep(link, controller, *device, options);
+  const auto summary = master::run_lockstep(link, parts, options);
 
   char* text = nullptr;
   std::size_t size = 0;

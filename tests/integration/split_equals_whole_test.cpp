@@ -53,21 +53,22 @@ TEST(SplitEqualsWhole, CoupledArmsOverTcpReproduceTheSingleSystem) {
   const double dt = 1.0 / rate_hz;
   const double torque = 0.02;  // [N·m] operator's step torque: drives the slave arm into the wall
   master::MappingConfig mapping;
-  mapping.kind = "coupling";
+  mapping.kind = master::MappingKind::kCoupling;
   mapping.engage_below = 1.0;
   master::TorqueProfile profile;
   profile.amplitude_nm = torque;
   profile.duration_s = 1.0;
   const RotaryArmParams master_arm = master::master_arm_defaults();
-  master::ArmDevice device(master_arm, profile, {10.0, 1.0});
-  master::MasterController controller(mapping, device);
+  master::TrialParts parts(
+      master::simulated_rig<master::ArmDevice>(master_arm, profile, master::DeviceLimits{10.0, 1.0}),
+      mapping);
   master::TcpLockstepLink link(slave.endpoint(), rate_hz, "split");
   VectorSink sink;
   master::TrialOptions options;
   options.dt = dt;
   options.max_duration_s = 10;
   options.sink = &sink;
-  master::run_lockstep(link, controller, device, options);
+  master::run_lockstep(link, parts, options);
 
   const auto whole = simulate_whole(master_arm, slave_config.environment.model.params<RotaryArmParams>(),
                                     mapping.coupling_stiffness, mapping.coupling_damping, torque, dt,

@@ -16,7 +16,7 @@ protocol::EnvFeedback feedback_with_force(const Vec3& fe) {
 
 TEST(Mapping, PositionForceIsASpringOnTheHandle) {
   MappingConfig c;
-  c.kind = "position_force";
+  c.kind = MappingKind::kPositionForce;
   c.stiffness_npm = 20.0;
   const Mapping m(c);
   // Eq. 1: F_s = k·p_m = 20·(0.01, −0.02, 0.005).
@@ -25,7 +25,7 @@ TEST(Mapping, PositionForceIsASpringOnTheHandle) {
 
 TEST(Mapping, VelocityForceIsADamperOnTheHandle) {
   MappingConfig c;
-  c.kind = "velocity_force";
+  c.kind = MappingKind::kVelocityForce;
   c.damping_nspm = 10.0;
   const Mapping m(c);
   // Eq. 5: F_s = c·v_m.
@@ -40,7 +40,7 @@ TEST(Mapping, OperatorForceAddsTheEnvironmentForce) {
 
 TEST(Mapping, CouplingIsASpringDamperBetweenMasterAndSlave) {
   MappingConfig c;
-  c.kind = "coupling";
+  c.kind = MappingKind::kCoupling;
   c.coupling_stiffness = 1.0;
   c.coupling_damping = 0.01;
   const Mapping m(c);
@@ -84,15 +84,22 @@ class HeldHandle final : public Device {
   void render(const Vec3& f, double) override { last_render = f; }
 };
 
+/// One tick as the trial runner does it: read the handle, step, render.
+MasterTick tick(MasterController& ctl, HeldHandle& h, const protocol::EnvFeedback& fb, bool link_ok) {
+  const MasterTick t = ctl.step(h.read(), fb, link_ok, 0.001);
+  h.render(t.render_force, 0.001);
+  return t;
+}
+
 TEST(MasterController, SaturatesTheRenderedForceAndCountsIt) {
   HeldHandle h;
   MappingConfig c;
-  c.kind = "position_force";
+  c.kind = MappingKind::kPositionForce;
   c.stiffness_npm = 100.0;
   c.engage_below = 10.0;
-  MasterController ctl(c, h);
+  MasterController ctl(c, h.limits());
   h.position = {0.03, 0.0, 0.0};  // F_s = 3 N > the device's 2 N
-  const MasterTick t = ctl.step({}, true, 0, 0.001);
+  const MasterTick t = tick(ctl, h, {}, true);
   EXPECT_TRUE(t.saturated);
   EXPECT_NEAR(t.operator_force.norm(), 2.0, 1e-12);
   EXPECT_NEAR(h.last_render.x(), -2.0, 1e-12);  // the device pushes the handle back toward the centre
@@ -103,12 +110,12 @@ TEST(MasterController, SaturatesTheRenderedForceAndCountsIt) {
 TEST(MasterController, RendersZeroAtOnceWhenTheLinkIsLost) {
   HeldHandle h;
   MappingConfig c;
-  c.kind = "position_force";
-  MasterController ctl(c, h);
-  ctl.step(feedback_with_force({-1, 0, 0}), true, 0.0, 0.001);
+  c.kind = MappingKind::kPositionForce;
+  MasterController ctl(c, h.limits());
+  tick(ctl, h, feedback_with_force({-1, 0, 0}), true);
   ASSERT_EQ(ctl.engagement(), Engagement::kEnabled);
   h.position = {0.02, 0, 0};
-  const MasterTick lost = ctl.step(feedback_with_force({-1, 0, 0}), false, 0.001, 0.001);
+  const MasterTick lost = tick(ctl, h, feedback_with_force({-1, 0, 0}), false);
   EXPECT_EQ(lost.engagement, Engagement::kDisabled);
   EXPECT_EQ(h.last_render, Vec3::Zero());
   EXPECT_EQ(to_vec(lost.demand.force_n), Vec3::Zero());
@@ -118,19 +125,19 @@ TEST(MasterController, RendersZeroAtOnceWhenTheLinkIsLost) {
 TEST(MasterController, ResumesAfterReconnectOnlyWithTheHandleNearTheCentre) {
   HeldHandle h;
   MappingConfig c;
-  c.kind = "position_force";
+  c.kind = MappingKind::kPositionForce;
   c.stiffness_npm = 20.0;
   c.engage_below = 0.2;  // neutral: |k·p| < 0.2 N ⇔ |p| < 1 cm
-  MasterController ctl(c, h);
-  ctl.step({}, false, 0, 0.001);
+  MasterController ctl(c, h.limits());
+  tick(ctl, h, {}, false);
   h.position = {0.03, 0, 0};  // the link comes back with the handle 3 cm off centre
   for (int k = 0; k < 10; ++k) {
-    const MasterTick t = ctl.step({}, true, 0, 0.001);
+    const MasterTick t = tick(ctl, h, {}, true);
     EXPECT_EQ(t.engagement, Engagement::kAligning);
     EXPECT_EQ(to_vec(t.demand.force_n), Vec3::Zero());
   }
   h.position = {0.005, 0, 0};
-  const MasterTick t = ctl.step({}, true, 0, 0.001);
+  const MasterTick t = tick(ctl, h, {}, true);
   EXPECT_EQ(t.engagement, Engagement::kEnabled);
   EXPECT_NEAR(t.demand.force_n[0], 0.1, 1e-12);
 }

@@ -1,0 +1,20 @@
+#include "master/devices.hpp"
+
+#include "master/arm_device.hpp"
+#include "master/recorded_trajectory.hpp"
+#include "master/scripted_operator.hpp"
+
+namespace forcelink::master {
+
+config::Registry<Rig, DeviceContext>& DeviceKinds::registry() {
+  static config::Registry<Rig, DeviceContext> kinds({
+      device_kind("scripted_operator", "a simulated person doing the scalpel task (docs/OPERATOR_MODEL.md)",
+                  &ScriptedOperator::rig),
+      device_kind("recorded_trajectory", "a handle trajectory replayed from a CSV file, open loop",
+                  &RecordedTrajectory::rig),
+      device_kind("arm1dof", "seed 001's 1-DOF master arm under a torque profile", &ArmDevice::rig),
+  });
+  return kinds;
+}
+
+}  // namespace forcelink::master
