@@ -15,4 +15,13 @@ inline protocol::Vec3 to_wire(const Vec3& v) {
   return {v.x(), v.y(), v.z()};
 }
 
+/// Caps |v| at `max`, keeping the direction; true when it had to (the slave's demand limit, the device's
+/// force limit).
+inline bool cap_magnitude(Vec3& v, double max) noexcept {
+  const double norm = v.norm();
+  if (!(norm > max)) return false;
+  v *= max / norm;
+  return true;
+}
+
 }  // namespace forcelink

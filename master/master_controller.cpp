@@ -32,9 +32,7 @@ MasterTick MasterController::step(const HandleState& handle, const protocol::Env
     out.demand.force_n = to_wire(candidate);
     fm = mapping_.operator_force(candidate, feedback);
   }
-  const double max = limits_.max_force_n;
-  if (fm.norm() > max) {
-    fm *= max / fm.norm();  // saturate the magnitude, keep the direction
+  if (cap_magnitude(fm, limits_.max_force_n)) {
     out.saturated = true;
     ++saturations_;
   }

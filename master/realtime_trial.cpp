@@ -31,7 +31,8 @@ TrialSummary run_realtime(RealtimeLink& link, TrialParts& parts, const TrialOpti
         bool fresh = false;
         const RealtimeLink::Feedback& f = link.feedback(&fresh);
         const std::uint64_t age = f.valid ? feedback_age_ns(f.message, monotonic_ns()) : kNoAge;
-        sample.ok = f.valid && age <= watchdog_ns;
+        // A fault-flagged feedback is no data (its quantities are zeros), however young.
+        sample.ok = f.valid && !f.message.model_fault && age <= watchdog_ns;
         if (fresh && f.valid && f.message.echo_timestamp_ns != 0 &&
             f.message.echo_timestamp_ns != last_echo) {
           last_echo = f.message.echo_timestamp_ns;

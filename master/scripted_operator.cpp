@@ -122,7 +122,7 @@ void ScriptedOperator::plan(const Seen& seen, double dt) {
     phase_ = Phase::kLost;
   Vec3 v_des = feedforward + op_.correction_gain_per_s * (target - predicted);
   if (finished()) v_des.setZero();
-  if (v_des.norm() > op_.max_speed_mps) v_des *= op_.max_speed_mps / v_des.norm();
+  cap_magnitude(v_des, op_.max_speed_mps);
 
   // The force the operator means to apply to the scalpel: overcome the drag they have learned, correct
   // the speed they see, and (in the skin) hold the depth against the skin's spring.

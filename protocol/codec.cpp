@@ -54,7 +54,8 @@ struct PayloadWriter {
     put_vec(w, m.env_force_n);
     put_vec(w, m.slave_position_m);
     put_vec(w, m.slave_velocity_mps);
-    w.u8(static_cast<std::uint8_t>((m.in_contact ? 1u : 0u) | (m.demand_zeroed ? 2u : 0u)));
+    w.u8(static_cast<std::uint8_t>((m.in_contact ? 1u : 0u) | (m.demand_zeroed ? 2u : 0u) |
+                                   (m.model_fault ? 4u : 0u)));
     w.f64(m.depth_m);
     w.u64(m.slave_tick);
     w.u32(m.echo_sequence);
@@ -186,9 +187,10 @@ Message read_message(MessageType type, PayloadReader& r) {
       m.slave_position_m = r.vec("slave_position_m");
       m.slave_velocity_mps = r.vec("slave_velocity_mps");
       const std::uint8_t flags = r.u8();
-      if (flags & ~0x03u) r.fail(ProtocolError::kInvalidEnum, "contact flags");
+      if (flags & ~0x07u) r.fail(ProtocolError::kInvalidEnum, "contact flags");
       m.in_contact = (flags & 1u) != 0;
       m.demand_zeroed = (flags & 2u) != 0;
+      m.model_fault = (flags & 4u) != 0;
       m.depth_m = r.quantity("depth_m");
       if (m.depth_m < 0) r.fail(ProtocolError::kValueOutOfRange, "depth_m");
       m.slave_tick = r.u64();

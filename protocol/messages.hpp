@@ -88,6 +88,10 @@ struct EnvFeedback {
   std::uint64_t slave_tick = 0;
   std::uint32_t echo_sequence = 0;      ///< sequence number of the last ForceDemand applied
   std::uint64_t echo_timestamp_ns = 0;  ///< its sender timestamp, echoed for round-trip time
+  /// Flag bit 2 (since protocol 1.2): the model's state is not finite or beyond ±kMaxMagnitude (a diverging
+  /// model, a broken sensor): the demand is held at zero and every quantity of this feedback is zero, not
+  /// data.
+  bool model_fault = false;
   friend bool operator==(const EnvFeedback&, const EnvFeedback&) = default;
 };
 

@@ -6,7 +6,7 @@
 namespace forcelink::protocol {
 
 inline constexpr std::uint8_t kVersionMajor = 1;
-inline constexpr std::uint8_t kVersionMinor = 1;  // 1.1: Reject code 6 (server full)
+inline constexpr std::uint8_t kVersionMinor = 2;  // 1.1: Reject code 6 (server full); 1.2: model fault flag
 
 struct ProtocolVersion {
   std::uint8_t major = kVersionMajor;

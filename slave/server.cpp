@@ -163,6 +163,7 @@ void Server::on_feedback(const protocol::EnvFeedback& fb) {
     spdlog::warn("watchdog: controller silent for more than {} ms, demand zeroed (trip {})",
                  config_.watchdog_ms, logged_trips_);
   }
+  fault_log_.see(fb);
   // The controller first: it closes the control loop; observers only watch, so they never delay it.
   if (auto it = sessions_.find(controller_.session_id);
       it != sessions_.end() && it->second->is_controller() && it->second->mode() == protocol::Mode::kRealtime)

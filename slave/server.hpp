@@ -14,6 +14,7 @@
 
 #include <boost/asio.hpp>
 
+#include "slave/fault_log.hpp"
 #include "slave/realtime_engine.hpp"
 #include "slave/slave_config.hpp"
 
@@ -91,6 +92,7 @@ class Server {
   // Accept errors (EMFILE: out of descriptors) pause accepting; each kind is logged at most once a second.
   boost::asio::steady_timer accept_pause_;
   ThrottledWarning accept_errors_, over_capacity_;
+  FaultLog fault_log_{"real-time environment"};
 };
 
 /// [ISO 8601, UTC] now, as the reasons and logs name times: "2026-12-13T18:12:57Z".

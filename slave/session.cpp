@@ -144,6 +144,7 @@ void Session::on_demand(const FrameHeader& h, const ForceDemand& d) {
   last_sequence_ = h.sequence;
   if (lockstep_core_) {
     const EnvFeedback fb = lockstep_core_->step(d, false, h.sequence, h.timestamp_ns, lockstep_dt_);
+    fault_log_.see(fb);
     conn_->send_ordered(fb);  // every demand gets its answer, in order, even when the peer pipelines
     if (server_.config().sessions == Sessions::kShared) server_.publish_to_observers(fb, id_);
     return;

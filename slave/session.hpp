@@ -10,6 +10,7 @@
 
 #include "common/net/frame_connection.hpp"
 #include "common/net/one_way_delay.hpp"
+#include "slave/fault_log.hpp"
 #include "slave/slave_core.hpp"
 
 namespace forcelink::slave {
@@ -51,6 +52,7 @@ class Session : public std::enable_shared_from_this<Session> {
   protocol::Mode mode_ = protocol::Mode::kRealtime;
   std::string name_ = "?";
   std::optional<SlaveCore> lockstep_core_;
+  FaultLog fault_log_{"lockstep session"};
   double lockstep_dt_ = 0.001;
   std::optional<std::uint32_t> last_sequence_;
   std::uint64_t observer_every_ = 1;  // an observer that asked for a lower rate gets every n-th tick

@@ -1,8 +1,16 @@
 #include "slave/slave_core.hpp"
 
+#include <cmath>
+
 #include "common/types.hpp"
 
 namespace forcelink::slave {
+
+namespace {
+bool carried_by_the_wire(const Vec3& v) {
+  return v.allFinite() && v.cwiseAbs().maxCoeff() <= protocol::kMaxMagnitude;
+}
+}  // namespace
 
 ParameterList welcome_parameters(const Environment& env, double max_demand) {
   ParameterList list = env.parameters();
@@ -16,24 +24,31 @@ SlaveCore::SlaveCore(std::unique_ptr<Environment> env, double max_demand)
 protocol::EnvFeedback SlaveCore::step(const protocol::ForceDemand& demand, bool zeroed,
                                       std::uint32_t sequence, std::uint64_t timestamp_ns,
                                       double dt) noexcept {
-  Vec3 f = zeroed ? Vec3::Zero() : to_vec(demand.force_n);
-  const double norm = f.norm();
-  if (norm > max_demand_) {
-    f *= max_demand_ / norm;  // keep the direction, cap the magnitude
-    ++clamped_;
-  }
+  Vec3 f = zeroed || faulted_ ? Vec3::Zero() : to_vec(demand.force_n);
+  if (cap_magnitude(f, max_demand_)) ++clamped_;
   const EnvState& s = env_->step(f, dt);
   ++tick_;
   protocol::EnvFeedback fb;
+  fb.slave_tick = tick_;
+  fb.echo_sequence = sequence;
+  fb.echo_timestamp_ns = timestamp_ns;
+  fb.demand_zeroed = zeroed;
+  // The finiteness guard: a model that diverged (or a sensor that broke) must not reach the wire, where a
+  // NaN or a value beyond ±kMaxMagnitude is a protocol error that would drop the link. Its feedback says
+  // "fault", carries zeros, and the demand stays at zero until the state is back within bounds.
+  faulted_ = !(carried_by_the_wire(s.env_force) && carried_by_the_wire(s.position) &&
+               carried_by_the_wire(s.velocity) && std::isfinite(s.depth) &&
+               std::fabs(s.depth) <= protocol::kMaxMagnitude);
+  if (faulted_) {
+    ++faults_;
+    fb.model_fault = true;
+    return fb;
+  }
   fb.env_force_n = to_wire(s.env_force);
   fb.slave_position_m = to_wire(s.position);
   fb.slave_velocity_mps = to_wire(s.velocity);
   fb.in_contact = s.in_contact;
-  fb.demand_zeroed = zeroed;
   fb.depth_m = s.depth;
-  fb.slave_tick = tick_;
-  fb.echo_sequence = sequence;
-  fb.echo_timestamp_ns = timestamp_ns;
   return fb;
 }
 

@@ -26,12 +26,16 @@ class SlaveCore {
   [[nodiscard]] const Environment& environment() const noexcept { return *env_; }
   [[nodiscard]] std::uint64_t ticks() const noexcept { return tick_; }
   [[nodiscard]] std::uint64_t clamped() const noexcept { return clamped_; }
+  /// Ticks whose model state was not finite (each answered with a zeroed, fault-flagged feedback).
+  [[nodiscard]] std::uint64_t faults() const noexcept { return faults_; }
 
  private:
   std::unique_ptr<Environment> env_;
   double max_demand_;
   std::uint64_t tick_ = 0;
   std::uint64_t clamped_ = 0;
+  std::uint64_t faults_ = 0;
+  bool faulted_ = false;  // the last step left a non-finite state: hold the demand at zero
 };
 
 }  // namespace forcelink::slave

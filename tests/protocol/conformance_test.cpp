@@ -38,13 +38,13 @@ void expect_reencodes(const Decoded& d, const std::vector<std::uint8_t>& bytes) 
 const std::string kHello =
     "464c4e4b"
     "01"
-    "01"
+    "02"
     "01"
     "00"
     "00000000"
     "e803000000000000"
     "0f000000"
-    "25af75e7"
+    "56336864"
     "01"
     "01"
     "01"
@@ -55,13 +55,13 @@ const std::string kHello =
 // ForceDemand F_s = (1.5, -2, 0.25), p_m = (0.01, 0, 0), v_m = (0, 0, -0.5); sequence 1, timestamp 2000 ns.
 const std::string kDemand =
     "464c4e4b"
-    "0101"
+    "0102"
     "04"
     "00"
     "01000000"
     "d007000000000000"
     "48000000"
-    "cbf899b7"
+    "5f4eae2a"
     "000000000000f83f"
     "00000000000000c0"
     "000000000000d03f"
@@ -75,13 +75,13 @@ const std::string kDemand =
 // tick 42, echo sequence 1 and timestamp 2000 ns; its own sequence 7, timestamp 3000 ns.
 const std::string kFeedback =
     "464c4e4b"
-    "0101"
+    "0102"
     "05"
     "00"
     "07000000"
     "b80b000000000000"
     "65000000"
-    "7eb8fb42"
+    "c819b655"
     "000000000000e03f"
     "0000000000000000"
     "0000000000000000"
@@ -99,13 +99,13 @@ const std::string kFeedback =
 // Reject 6 "server full".
 const std::string kReject =
     "464c4e4b"
-    "0101"
+    "0102"
     "03"
     "00"
     "00000000"
     "0500000000000000"
     "0f000000"
-    "987571b6"
+    "ebe96c35"
     "0600"
     "0b00"
     "7365727665722066756c6c";
@@ -120,7 +120,7 @@ TEST(Conformance, HelloAsTheSpecWritesIt) {
   const auto d = decode_one(bytes);
   ASSERT_TRUE(d.result.ok()) << d.result.detail;
   const auto& h = std::get<Hello>(d.result.message);
-  EXPECT_EQ(h.version, (ProtocolVersion{1, 1}));
+  EXPECT_EQ(h.version, (ProtocolVersion{1, 1}));  // a 1.1 client's proposal, in a 1.2 header
   EXPECT_EQ(h.role, Role::kController);
   EXPECT_EQ(h.mode, Mode::kLockstep);
   EXPECT_EQ(h.requested_rate_hz, 1000.0);

@@ -165,7 +165,7 @@ TEST(SlaveServer, RefusesAnotherMajorVersionNamingBothVersions) {
   const Reject r = expect_message<Reject>(*s);
   EXPECT_EQ(r.code, RejectCode::kIncompatibleVersion);
   EXPECT_NE(r.reason.find("2.0"), std::string::npos) << r.reason;
-  EXPECT_NE(r.reason.find("1.1"), std::string::npos) << r.reason;
+  EXPECT_NE(r.reason.find("1.2"), std::string::npos) << r.reason;
 }
 
 TEST(SlaveServer, RefusesADemandBeforeHello) {
