@@ -46,6 +46,8 @@ class RealtimeEngine {
   [[nodiscard]] std::uint64_t watchdog_trips() const { return trips_.load(std::memory_order_relaxed); }
   [[nodiscard]] std::uint64_t period_ns() const { return period_ns_; }
   [[nodiscard]] const FixedRateLoop& loop() const { return loop_; }
+  /// The environment the loop steps (its name and parameters are fixed: safe to read from any thread).
+  [[nodiscard]] const Environment& environment() const { return core_.environment(); }
 
  private:
   struct DemandSample {

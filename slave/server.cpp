@@ -30,7 +30,9 @@ Server::Server(asio::io_context& io, SlaveConfig config, const tcp::endpoint& en
     : io_(io),
       config_(std::move(config)),
       acceptor_(io),
+      session_settings_{config_.handshake_timeout_s, config_.idle_timeout_s, config_.max_demand},
       engine_(io, config_, [this](const protocol::EnvFeedback& fb) { on_feedback(fb); }),
+      running_{engine_.environment().name(), welcome_parameters(engine_.environment(), config_.max_demand)},
       accept_pause_(io) {
   boost::system::error_code ec;
   acceptor_.open(endpoint.protocol(), ec);
@@ -62,7 +64,7 @@ void Server::accept() {
     }
     const std::uint64_t id = next_session_id_++;
     auto session = std::make_shared<Session>(
-        *this,
+        *this, io_,
         std::make_shared<FrameConnection>(
             std::move(socket),
             std::chrono::milliseconds(static_cast<std::int64_t>(config_.idle_timeout_s * 1e3))),
@@ -133,8 +135,26 @@ void Server::release_control(const Session& s) {
   controller_ = {};
 }
 
-void Server::remove(std::uint64_t session_id) {
-  sessions_.erase(session_id);
+std::optional<protocol::Reject> Server::admit(const Session& s) {
+  using protocol::RejectCode;
+  if (stopping_) return protocol::Reject{RejectCode::kShuttingDown, "the slave is shutting down"};
+  const auto max_observers = static_cast<std::size_t>(config_.max_observers);
+  if (!s.is_controller_candidate() && observer_count() >= max_observers)
+    return protocol::Reject{RejectCode::kServerFull,
+                            "server full: " + std::to_string(max_observers) + " observers (max_observers)"};
+  std::string refusal;
+  if (s.is_controller_candidate() && !take_control(s, refusal))
+    return protocol::Reject{RejectCode::kControllerBusy, refusal};
+  return std::nullopt;
+}
+
+void Server::left(const Session& s) {
+  release_control(s);
+  sessions_.erase(s.id());
+}
+
+void Server::lockstep_feedback(const protocol::EnvFeedback& fb, const Session& from) {
+  if (config_.sessions == Sessions::kShared) publish_to_observers(fb, from.id());
 }
 
 std::size_t Server::observer_count() const {

@@ -16,6 +16,7 @@
 
 #include "slave/fault_log.hpp"
 #include "slave/realtime_engine.hpp"
+#include "slave/session_host.hpp"
 #include "slave/slave_config.hpp"
 
 namespace forcelink::slave {
@@ -29,7 +30,7 @@ struct ControllerSlot {
   protocol::Mode mode = protocol::Mode::kRealtime;
 };
 
-class Server {
+class Server final : public SessionHost {
  public:
   using tcp = boost::asio::ip::tcp;
 
@@ -45,30 +46,41 @@ class Server {
   [[nodiscard]] const SlaveConfig& config() const { return config_; }
   [[nodiscard]] std::size_t session_count() const { return sessions_.size(); }
   [[nodiscard]] bool stopping() const { return stopping_; }
+  [[nodiscard]] const RealtimeEngine& engine() const { return engine_; }
 
-  // For sessions.
-  /// Takes the controller slot, or explains who holds it.
-  bool take_control(const Session& s, std::string& refusal);
-  void release_control(const Session& s);
-  void remove(std::uint64_t session_id);
-  [[nodiscard]] std::size_t observer_count() const;
-  void publish_to_observers(const protocol::EnvFeedback& fb, std::uint64_t except_session);
-  RealtimeEngine& engine() { return engine_; }
-  boost::asio::io_context& io() { return io_; }
-  std::uint64_t period_ns_for(const protocol::Hello& hello) const;
-  std::unique_ptr<Environment> fresh_environment() const { return make_environment(config_.environment); }
+  // SessionHost.
+  [[nodiscard]] const SessionSettings& session_settings() const override { return session_settings_; }
+  [[nodiscard]] std::optional<protocol::Reject> admit(const Session& s) override;
+  void left(const Session& s) override;
+  [[nodiscard]] std::uint64_t period_ns_for(const protocol::Hello& hello) const override;
+  [[nodiscard]] const EnvironmentDescription& running_environment() const override { return running_; }
+  [[nodiscard]] std::unique_ptr<Environment> fresh_environment() const override {
+    return engine_.environment().fresh();
+  }
+  void realtime_demand(const protocol::ForceDemand& demand, std::uint32_t sequence,
+                       std::uint64_t timestamp_ns, std::uint64_t queued_ns) override {
+    engine_.set_demand(demand, sequence, timestamp_ns, queued_ns);
+  }
+  void lockstep_feedback(const protocol::EnvFeedback& fb, const Session& from) override;
 
  private:
   void accept();
   void on_accept_error(const boost::system::error_code& ec);
   void refuse_over_capacity(tcp::socket socket);
   void on_feedback(const protocol::EnvFeedback& fb);
+  /// Takes the controller slot, or explains who holds it.
+  bool take_control(const Session& s, std::string& refusal);
+  void release_control(const Session& s);
+  [[nodiscard]] std::size_t observer_count() const;
+  void publish_to_observers(const protocol::EnvFeedback& fb, std::uint64_t except_session);
 
   boost::asio::io_context& io_;
   SlaveConfig config_;
   tcp::acceptor acceptor_;
   std::uint16_t port_ = 0;
+  SessionSettings session_settings_;
   RealtimeEngine engine_;
+  EnvironmentDescription running_;
   std::map<std::uint64_t, std::shared_ptr<Session>> sessions_;
   std::uint64_t next_session_id_ = 1;
   ControllerSlot controller_;

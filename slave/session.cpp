@@ -5,7 +5,6 @@
 #include <spdlog/spdlog.h>
 
 #include "common/rt/clock.hpp"
-#include "slave/server.hpp"
 
 namespace forcelink::slave {
 
@@ -17,8 +16,9 @@ namespace {
 constexpr std::uint64_t kMaxObserverDecimation = 1'000'000;
 }  // namespace
 
-Session::Session(Server& server, std::shared_ptr<FrameConnection> connection, std::uint64_t id)
-    : server_(server), conn_(std::move(connection)), id_(id), timer_(server.io()) {}
+Session::Session(SessionHost& host, asio::io_context& io, std::shared_ptr<FrameConnection> connection,
+                 std::uint64_t id)
+    : host_(host), conn_(std::move(connection)), id_(id), timer_(io) {}
 
 void Session::start() {
   spdlog::debug("session {}: connection from {}", id_, conn_->peer());
@@ -36,8 +36,8 @@ void Session::start() {
                 }});
   auto self = shared_from_this();
   // A connection that never completes the handshake is dropped after handshake_timeout_s.
-  timer_.expires_after(
-      std::chrono::nanoseconds(static_cast<std::int64_t>(server_.config().handshake_timeout_s * 1e9)));
+  timer_.expires_after(std::chrono::nanoseconds(
+      static_cast<std::int64_t>(host_.session_settings().handshake_timeout_s * 1e9)));
   timer_.async_wait([self](const boost::system::error_code& ec) {
     if (!ec && !self->active_)
       self->refuse(RejectCode::kBadHandshake, "no Hello within the handshake timeout");
@@ -47,7 +47,7 @@ void Session::start() {
 void Session::arm_idle_timer() {
   // Due exactly idle_timeout_s after the last whole frame: when it fires early (a frame came meanwhile),
   // it is set again for the new due time.
-  const auto idle_ns = saturating_u64(server_.config().idle_timeout_s * 1e9);
+  const auto idle_ns = saturating_u64(host_.session_settings().idle_timeout_s * 1e9);
   const std::uint64_t due = conn_->last_frame_ns() + idle_ns;
   const std::uint64_t now = monotonic_ns();
   timer_.expires_after(std::chrono::nanoseconds(due > now ? due - now : 0));
@@ -55,7 +55,7 @@ void Session::arm_idle_timer() {
     if (ec || !self->conn_->is_open()) return;
     if (monotonic_ns() - self->conn_->last_frame_ns() >= idle_ns) {
       spdlog::warn("session {} ('{}'): silent for {} s, closing", self->id_, self->name_,
-                   self->server_.config().idle_timeout_s);
+                   self->host_.session_settings().idle_timeout_s);
       self->conn_->send(Bye{"idle timeout"});
       self->conn_->close_after_flush("idle timeout");
       return;
@@ -97,16 +97,8 @@ void Session::on_hello(const Hello& hello) {
                   incompatible_version_reason({kVersionMajor, kVersionMinor}, hello.version));
   role_ = hello.role;
   mode_ = hello.mode;
-  if (server_.stopping()) return refuse(RejectCode::kShuttingDown, "the slave is shutting down");
-  const auto max_observers = static_cast<std::size_t>(server_.config().max_observers);
-  if (role_ == Role::kObserver && server_.observer_count() >= max_observers)
-    return refuse(RejectCode::kServerFull,
-                  "server full: " + std::to_string(max_observers) + " observers (max_observers)");
-  if (role_ == Role::kController) {
-    std::string refusal;
-    if (!server_.take_control(*this, refusal)) return refuse(RejectCode::kControllerBusy, refusal);
-  }
-  const std::uint64_t period_ns = server_.period_ns_for(hello);
+  if (const auto refusal = host_.admit(*this)) return refuse(refusal->code, refusal->reason);
+  const std::uint64_t period_ns = host_.period_ns_for(hello);
   if (role_ == Role::kObserver && hello.requested_rate_hz > 0) {
     // A live view rarely needs 1 kHz: an observer asking for less gets every n-th tick and costs n times
     // less.
@@ -114,17 +106,21 @@ void Session::on_hello(const Hello& hello) {
     observer_every_ = std::clamp<std::uint64_t>(
         saturating_u64(std::floor(slave_rate / hello.requested_rate_hz)), 1, kMaxObserverDecimation);
   }
-  auto env = server_.fresh_environment();
   Welcome w;
   w.version = *version;
   w.session_id = id_;
   w.control_period_ns = period_ns * (role_ == Role::kObserver ? observer_every_ : 1);  // what this peer gets
-  w.environment_name = env->name();
-  w.parameters = welcome_parameters(*env, server_.config().max_demand);
   if (role_ == Role::kController && mode_ == Mode::kLockstep) {
     // Each lockstep controller starts a fresh model: a replay is reproducible bit for bit.
-    lockstep_core_.emplace(std::move(env), server_.config().max_demand);
+    auto env = host_.fresh_environment();
+    const double max_demand = host_.session_settings().max_demand;
+    w.environment_name = env->name();
+    w.parameters = welcome_parameters(*env, max_demand);
+    lockstep_core_.emplace(std::move(env), max_demand);
     lockstep_dt_ = static_cast<double>(period_ns) * 1e-9;
+  } else {
+    w.environment_name = host_.running_environment().name;
+    w.parameters = host_.running_environment().parameters;
   }
   active_ = true;
   conn_->send(w);
@@ -146,11 +142,11 @@ void Session::on_demand(const FrameHeader& h, const ForceDemand& d) {
     const EnvFeedback fb = lockstep_core_->step(d, false, h.sequence, h.timestamp_ns, lockstep_dt_);
     fault_log_.see(fb);
     conn_->send_ordered(fb);  // every demand gets its answer, in order, even when the peer pipelines
-    if (server_.config().sessions == Sessions::kShared) server_.publish_to_observers(fb, id_);
+    host_.lockstep_feedback(fb, *this);
     return;
   }
-  server_.engine().set_demand(d, h.sequence, h.timestamp_ns,
-                              demand_delay_.excess_ns(h.timestamp_ns, conn_->last_frame_ns()));
+  host_.realtime_demand(d, h.sequence, h.timestamp_ns,
+                        demand_delay_.excess_ns(h.timestamp_ns, conn_->last_frame_ns()));
 }
 
 void Session::deliver(const EnvFeedback& fb) {
@@ -197,9 +193,8 @@ void Session::on_closed(const std::string& why) {
   else
     spdlog::info("session {} ('{}'): closed ({})", id_, name_, why);
   timer_.cancel();
-  if (is_controller()) server_.release_control(*this);
   active_ = false;
-  server_.remove(id_);
+  host_.left(*this);  // releases control if this session held it
 }
 
 }  // namespace forcelink::slave

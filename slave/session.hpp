@@ -11,15 +11,15 @@
 #include "common/net/frame_connection.hpp"
 #include "common/net/one_way_delay.hpp"
 #include "slave/fault_log.hpp"
+#include "slave/session_host.hpp"
 #include "slave/slave_core.hpp"
 
 namespace forcelink::slave {
 
-class Server;
-
 class Session : public std::enable_shared_from_this<Session> {
  public:
-  Session(Server& server, std::shared_ptr<FrameConnection> connection, std::uint64_t id);
+  Session(SessionHost& host, boost::asio::io_context& io, std::shared_ptr<FrameConnection> connection,
+          std::uint64_t id);
 
   void start();
   /// Feedback from the real-time loop, for a realtime controller or an observer.
@@ -31,6 +31,8 @@ class Session : public std::enable_shared_from_this<Session> {
   [[nodiscard]] bool is_controller() const { return active_ && role_ == protocol::Role::kController; }
   [[nodiscard]] bool is_observer() const { return active_ && role_ == protocol::Role::kObserver; }
   [[nodiscard]] protocol::Mode mode() const { return mode_; }
+  /// Said Hello as a controller, not yet welcomed (what the host admits or refuses).
+  [[nodiscard]] bool is_controller_candidate() const { return role_ == protocol::Role::kController; }
 
  private:
   void on_message(const protocol::FrameHeader& h, protocol::Message&& m);
@@ -43,7 +45,7 @@ class Session : public std::enable_shared_from_this<Session> {
   void violation(const std::string& what);
   void arm_idle_timer();
 
-  Server& server_;
+  SessionHost& host_;
   std::shared_ptr<FrameConnection> conn_;
   std::uint64_t id_;
   boost::asio::steady_timer timer_;
