@@ -31,6 +31,138 @@ void say(bool quiet, const char* what) {
   if (!quiet) std::fprintf(stderr, "forcelink-bench: %s\n", what);
 }
 
+/// The ratios of forcelink to one peer, or the reason it was skipped.
+void add_peer(json& peers, const char* name, const json& peer, const json& forcelink) {
+  peers[name] = peer;
+  if (peer.contains("skipped")) return;
+  peers[std::string("forcelink_vs_") + name + "_p50_ratio"] = ratio(forcelink["p50_us"], peer["p50_us"]);
+  peers[std::string("forcelink_vs_") + name + "_p99_ratio"] = ratio(forcelink["p99_us"], peer["p99_us"]);
+}
+
+json measure_round_trips(double seconds, bool quiet, json& out) {
+  say(quiet, "round trip: bare socket floor, then forcelink");
+  json rt_forcelink = forcelink_round_trip(seconds);
+  json rt_floor = bare_ping_pong(rt_forcelink["request_bytes"], rt_forcelink["reply_bytes"], seconds);
+  out["round_trip"] = {{"floor", rt_floor},
+                       {"forcelink", rt_forcelink},
+                       {"p50_ratio", ratio(rt_forcelink["p50_us"], rt_floor["p50_us"])},
+                       {"p99_ratio", ratio(rt_forcelink["p99_us"], rt_floor["p99_us"])}};
+  say(quiet, "peers: ZeroMQ and OpenIGTLink");
+  json peers = json::object();
+  add_peer(peers, "zeromq",
+           zeromq_ping_pong(rt_forcelink["request_bytes"], rt_forcelink["reply_bytes"], seconds),
+           rt_forcelink);
+  add_peer(peers, "openigtlink", openigtlink_ping_pong(seconds), rt_forcelink);
+  out["peers"] = peers;
+  return rt_forcelink;
+}
+
+json loop_block(const json& loops) {
+  const json& bare = loops["bare"];
+  json j = {{"bare", bare},
+            {"master", loops["master"]},
+            {"slave", loops["slave"]},
+            {"master_p99_ratio", ratio(loops["master"]["p99_us"], bare["p99_us"])},
+            {"slave_p99_ratio", ratio(loops["slave"]["p99_us"], bare["p99_us"])}};
+  for (const char* key : {"realtime_rtt", "priority_applied"})
+    if (loops.contains(key)) j[key] = loops[key];
+  return j;
+}
+
+void measure_loops(double seconds, bool quiet, json& out) {
+  say(quiet, "loop timing: the master and slave loops in a real-time trial, a bare loop beside them");
+  out["loop_timing"] = loop_block(loop_timing(seconds, [&] { return bare_loop(1000.0, seconds); }));
+  json fifo = loop_block(loop_timing(
+      seconds, [&] { return bare_loop(1000.0, seconds, 80); }, 80));
+  fifo.erase("realtime_rtt");
+  out["loop_timing_fifo80"] = fifo;
+}
+
+void measure_replay_and_scale(double seconds, bool quiet, const json& rt_forcelink, json& out) {
+  say(quiet, "replay throughput: scripted operator in lockstep, over TCP and in process");
+  // The floor again, right before: throughput drifts with the machine's load, so compare neighbours.
+  const json floor_now = bare_ping_pong(rt_forcelink["request_bytes"], rt_forcelink["reply_bytes"], seconds);
+  json replay = replay_throughput(seconds);
+  replay["floor_round_trips_per_s"] = floor_now["round_trips_per_s"];
+  replay["tcp_ratio"] = ratio(replay["tcp_steps_per_s"], floor_now["round_trips_per_s"]);
+  out["replay"] = replay;
+
+  say(quiet, "scale: 1, 8, 64, 256 lockstep sessions; 0, 10, 100 observers");
+  json sessions = json::array();
+  for (int n : {1, 8, 64, 256}) sessions.push_back(scale_sessions(n, seconds));
+  json observers = json::array();
+  for (int n : {0, 10, 100}) observers.push_back(scale_observers(n, seconds));
+  out["scale"] = {{"sessions", sessions},
+                  {"observers", observers},
+                  {"observers_10_p99_ratio", ratio(observers[1]["p99_us"], observers[0]["p99_us"])},
+                  {"observers_100_p99_ratio", ratio(observers[2]["p99_us"], observers[0]["p99_us"])},
+                  {"observers_10_one_way_p99_ratio", ratio(observers[1]["feedback_one_way"]["p99_us"],
+                                                           observers[0]["feedback_one_way"]["p99_us"])}};
+}
+
+void row(const char* name, const json& j) {
+  if (j.contains("skipped")) {
+    std::printf("%-44s skipped: %s\n", name, j["skipped"].get<std::string>().c_str());
+    return;
+  }
+  std::printf("%-44s %10.1f %10.1f %10.1f %10.1f\n", name, j["p50_us"].get<double>(),
+              j["p99_us"].get<double>(), j["p999_us"].get<double>(), j["max_us"].get<double>());
+}
+
+void print_latency(const json& out) {
+  const auto& r = out["round_trip"];
+  std::printf("machine: %d cores, %s\n\n", out["machine"]["nproc"].get<int>(),
+              out["machine"]["cpu"].get<std::string>().c_str());
+  std::printf("%-44s %10s %10s %10s %10s\n", "round trip (us)", "p50", "p99", "p99.9", "max");
+  row("bare socket ping-pong (floor)", r["floor"]);
+  row("forcelink lockstep (demand -> step -> feedback)", r["forcelink"]);
+  row("ZeroMQ PAIR, same sizes", out["peers"]["zeromq"]);
+  row("OpenIGTLink TRANSFORM, 106 bytes each way", out["peers"]["openigtlink"]);
+  std::printf("forcelink / floor: p50 %.2fx, p99 %.2fx (targets 1.25x, 1.5x)\n\n",
+              r["p50_ratio"].get<double>(), r["p99_ratio"].get<double>());
+  const auto& l = out["loop_timing"];
+  std::printf("%-44s %10s %10s %10s %10s\n", "1 kHz loop lateness (us)", "p50", "p99", "p99.9", "max");
+  row("bare clock_nanosleep loop", l["bare"]);
+  row("forcelink-master loop", l["master"]);
+  row("forcelink-slave loop", l["slave"]);
+  std::printf("p99 / bare: master %.2fx, slave %.2fx (target 1.2x)\n", l["master_p99_ratio"].get<double>(),
+              l["slave_p99_ratio"].get<double>());
+  const auto& ff = out["loop_timing_fifo80"];
+  row("with SCHED_FIFO 80: bare loop", ff["bare"]);
+  row("with SCHED_FIFO 80: forcelink-master loop", ff["master"]);
+  row("with SCHED_FIFO 80: forcelink-slave loop", ff["slave"]);
+  std::printf("p99 / bare at SCHED_FIFO 80%s: master %.2fx, slave %.2fx\n\n",
+              ff["priority_applied"].get<bool>() ? "" : " (REFUSED by the system)",
+              ff["master_p99_ratio"].get<double>(), ff["slave_p99_ratio"].get<double>());
+}
+
+void print_throughput(const json& out) {
+  const auto& replay = out["replay"];
+  std::printf(
+      "replay: %.0f steps/s over TCP (%.2fx the floor's %.0f round trips/s, target 0.8x); %.0f steps/s in "
+      "process (target 2e6)\n\n",
+      replay["tcp_steps_per_s"].get<double>(), replay["tcp_ratio"].get<double>(),
+      replay["floor_round_trips_per_s"].get<double>(), replay["in_process_steps_per_s"].get<double>());
+  std::printf("%-12s %14s %18s %16s\n", "sessions", "steps/s", "p99 median (us)", "p99 max (us)");
+  for (const auto& s : out["scale"]["sessions"])
+    std::printf("%-12d %14.0f %18.1f %16.1f\n", s["sessions"].get<int>(), s["steps_per_s"].get<double>(),
+                s["session_p99_us_median"].get<double>(), s["session_p99_us_max"].get<double>());
+  std::printf("\n%-12s %14s %14s %22s\n", "observers", "ctl RTT p50", "ctl RTT p99", "feedback one-way p99");
+  for (const auto& o : out["scale"]["observers"])
+    std::printf("%-12d %14.1f %14.1f %22.1f\n", o["observers"].get<int>(), o["p50_us"].get<double>(),
+                o["p99_us"].get<double>(), o["feedback_one_way"]["p99_us"].get<double>());
+  std::printf("p99 with 10 observers / none: %.2fx (target <= 1.1x); with 100: %.2fx\n\n",
+              out["scale"]["observers_10_p99_ratio"].get<double>(),
+              out["scale"]["observers_100_p99_ratio"].get<double>());
+  const auto& f = out["footprint"];
+  std::printf(
+      "footprint over %.0f s: peak RSS slave %.1f MB, master %.1f MB (target 20 MB); slave RSS %.1f -> %.1f "
+      "MB, fds %d -> %d\n",
+      f["seconds"].get<double>(), f["slave_peak_rss_mb"].get<double>(), f["master_peak_rss_mb"].get<double>(),
+      f["slave_rss_mb_start"].get<double>(), f["slave_rss_mb_end"].get<double>(),
+      f["slave_fds_start"].get<int>(), f["slave_fds_end"].get<int>());
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -62,126 +194,18 @@ int main(int argc, char** argv) {
     json out;
     out["machine"] = {{"nproc", std::thread::hardware_concurrency()}, {"cpu", cpu_model()}};
     out["seconds_per_case"] = seconds;
-
-    say(json_out, "round trip: bare socket floor, then forcelink");
-    json rt_forcelink = forcelink_round_trip(seconds);
-    json rt_floor = bare_ping_pong(rt_forcelink["request_bytes"], rt_forcelink["reply_bytes"], seconds);
-    out["round_trip"] = {{"floor", rt_floor},
-                         {"forcelink", rt_forcelink},
-                         {"p50_ratio", ratio(rt_forcelink["p50_us"], rt_floor["p50_us"])},
-                         {"p99_ratio", ratio(rt_forcelink["p99_us"], rt_floor["p99_us"])}};
-
-    say(json_out, "peers: ZeroMQ and OpenIGTLink");
-    json zmq = zeromq_ping_pong(rt_forcelink["request_bytes"], rt_forcelink["reply_bytes"], seconds);
-    json igtl = openigtlink_ping_pong(seconds);
-    out["peers"] = {{"zeromq", zmq},
-                    {"openigtlink", igtl},
-                    {"forcelink_vs_zeromq_p50_ratio", ratio(rt_forcelink["p50_us"], zmq["p50_us"])},
-                    {"forcelink_vs_zeromq_p99_ratio", ratio(rt_forcelink["p99_us"], zmq["p99_us"])},
-                    {"forcelink_vs_openigtlink_p50_ratio", ratio(rt_forcelink["p50_us"], igtl["p50_us"])},
-                    {"forcelink_vs_openigtlink_p99_ratio", ratio(rt_forcelink["p99_us"], igtl["p99_us"])}};
-
-    say(json_out, "loop timing: the master and slave loops in a real-time trial, a bare loop beside them");
-    json loops = loop_timing(seconds, [&] { return bare_loop(1000.0, seconds); });
-    const json& bare = loops["bare"];
-    json fifo = loop_timing(
-        seconds, [&] { return bare_loop(1000.0, seconds, 80); }, 80);
-    out["loop_timing_fifo80"] = {
-        {"bare", fifo["bare"]},
-        {"master", fifo["master"]},
-        {"slave", fifo["slave"]},
-        {"priority_applied", fifo["priority_applied"]},
-        {"master_p99_ratio", ratio(fifo["master"]["p99_us"], fifo["bare"]["p99_us"])},
-        {"slave_p99_ratio", ratio(fifo["slave"]["p99_us"], fifo["bare"]["p99_us"])}};
-    out["loop_timing"] = {{"bare", bare},
-                          {"master", loops["master"]},
-                          {"slave", loops["slave"]},
-                          {"realtime_rtt", loops["realtime_rtt"]},
-                          {"master_p99_ratio", ratio(loops["master"]["p99_us"], bare["p99_us"])},
-                          {"slave_p99_ratio", ratio(loops["slave"]["p99_us"], bare["p99_us"])}};
-
-    say(json_out, "replay throughput: scripted operator in lockstep, over TCP and in process");
-    // The floor again, right before: throughput drifts with the machine's load, so compare neighbours.
-    const json floor_now =
-        bare_ping_pong(rt_forcelink["request_bytes"], rt_forcelink["reply_bytes"], seconds);
-    json replay = replay_throughput(seconds);
-    replay["floor_round_trips_per_s"] = floor_now["round_trips_per_s"];
-    replay["tcp_ratio"] = ratio(replay["tcp_steps_per_s"], floor_now["round_trips_per_s"]);
-    out["replay"] = replay;
-
-    say(json_out, "scale: 1, 8, 64, 256 lockstep sessions; 0, 10, 100 observers");
-    json sessions = json::array();
-    for (int n : {1, 8, 64, 256}) sessions.push_back(scale_sessions(n, seconds));
-    json observers = json::array();
-    for (int n : {0, 10, 100}) observers.push_back(scale_observers(n, seconds));
-    out["scale"] = {{"sessions", sessions},
-                    {"observers", observers},
-                    {"observers_10_p99_ratio", ratio(observers[1]["p99_us"], observers[0]["p99_us"])},
-                    {"observers_100_p99_ratio", ratio(observers[2]["p99_us"], observers[0]["p99_us"])},
-                    {"observers_10_one_way_p99_ratio", ratio(observers[1]["feedback_one_way"]["p99_us"],
-                                                             observers[0]["feedback_one_way"]["p99_us"])}};
-
+    const json rt_forcelink = measure_round_trips(seconds, json_out, out);
+    measure_loops(seconds, json_out, out);
+    measure_replay_and_scale(seconds, json_out, rt_forcelink, out);
     say(json_out,
         soak ? "soak: a 10-minute real-time session" : "footprint: a real-time session of both daemons");
     out["footprint"] = footprint(build_dir, source_dir + "/configs/master-soak.yaml", footprint_seconds);
-
     if (json_out) {
       std::printf("%s\n", out.dump(2).c_str());
       return 0;
     }
-    const auto& r = out["round_trip"];
-    std::printf("machine: %d cores, %s\n\n", out["machine"]["nproc"].get<int>(),
-                out["machine"]["cpu"].get<std::string>().c_str());
-    std::printf("%-44s %10s %10s %10s %10s\n", "round trip (us)", "p50", "p99", "p99.9", "max");
-    auto row = [](const char* name, const json& j) {
-      std::printf("%-44s %10.1f %10.1f %10.1f %10.1f\n", name, j["p50_us"].get<double>(),
-                  j["p99_us"].get<double>(), j["p999_us"].get<double>(), j["max_us"].get<double>());
-    };
-    row("bare socket ping-pong (floor)", r["floor"]);
-    row("forcelink lockstep (demand -> step -> feedback)", r["forcelink"]);
-    row("ZeroMQ PAIR, same sizes", out["peers"]["zeromq"]);
-    row("OpenIGTLink TRANSFORM, 106 bytes each way", out["peers"]["openigtlink"]);
-    std::printf("forcelink / floor: p50 %.2fx, p99 %.2fx (targets 1.25x, 1.5x)\n\n",
-                r["p50_ratio"].get<double>(), r["p99_ratio"].get<double>());
-    const auto& l = out["loop_timing"];
-    std::printf("%-44s %10s %10s %10s %10s\n", "1 kHz loop lateness (us)", "p50", "p99", "p99.9", "max");
-    row("bare clock_nanosleep loop", l["bare"]);
-    row("forcelink-master loop", l["master"]);
-    row("forcelink-slave loop", l["slave"]);
-    std::printf("p99 / bare: master %.2fx, slave %.2fx (target 1.2x)\n", l["master_p99_ratio"].get<double>(),
-                l["slave_p99_ratio"].get<double>());
-    const auto& ff = out["loop_timing_fifo80"];
-    row("with SCHED_FIFO 80: bare loop", ff["bare"]);
-    row("with SCHED_FIFO 80: forcelink-master loop", ff["master"]);
-    row("with SCHED_FIFO 80: forcelink-slave loop", ff["slave"]);
-    std::printf("p99 / bare at SCHED_FIFO 80%s: master %.2fx, slave %.2fx\n\n",
-                ff["priority_applied"].get<bool>() ? "" : " (REFUSED by the system)",
-                ff["master_p99_ratio"].get<double>(), ff["slave_p99_ratio"].get<double>());
-    std::printf(
-        "replay: %.0f steps/s over TCP (%.2fx the floor's %.0f round trips/s, target 0.8x); %.0f steps/s in "
-        "process (target 2e6)\n\n",
-        replay["tcp_steps_per_s"].get<double>(), replay["tcp_ratio"].get<double>(),
-        replay["floor_round_trips_per_s"].get<double>(), replay["in_process_steps_per_s"].get<double>());
-    std::printf("%-12s %14s %18s %16s\n", "sessions", "steps/s", "p99 median (us)", "p99 max (us)");
-    for (const auto& s : out["scale"]["sessions"])
-      std::printf("%-12d %14.0f %18.1f %16.1f\n", s["sessions"].get<int>(), s["steps_per_s"].get<double>(),
-                  s["session_p99_us_median"].get<double>(), s["session_p99_us_max"].get<double>());
-    std::printf("\n%-12s %14s %14s %22s\n", "observers", "ctl RTT p50", "ctl RTT p99",
-                "feedback one-way p99");
-    for (const auto& o : out["scale"]["observers"])
-      std::printf("%-12d %14.1f %14.1f %22.1f\n", o["observers"].get<int>(), o["p50_us"].get<double>(),
-                  o["p99_us"].get<double>(), o["feedback_one_way"]["p99_us"].get<double>());
-    std::printf("p99 with 10 observers / none: %.2fx (target <= 1.1x); with 100: %.2fx\n\n",
-                out["scale"]["observers_10_p99_ratio"].get<double>(),
-                out["scale"]["observers_100_p99_ratio"].get<double>());
-    const auto& f = out["footprint"];
-    std::printf(
-        "footprint over %.0f s: peak RSS slave %.1f MB, master %.1f MB (target 20 MB); slave RSS %.1f -> "
-        "%.1f MB, "
-        "fds %d -> %d\n",
-        f["seconds"].get<double>(), f["slave_peak_rss_mb"].get<double>(),
-        f["master_peak_rss_mb"].get<double>(), f["slave_rss_mb_start"].get<double>(),
-        f["slave_rss_mb_end"].get<double>(), f["slave_fds_start"].get<int>(), f["slave_fds_end"].get<int>());
+    print_latency(out);
+    print_throughput(out);
     return 0;
   });
 }

@@ -1,127 +1,18 @@
+// The peers whose library was not found at configure time: a "skipped" entry saying so, not a figure.
 #include "peers.hpp"
-
-#include <zmq.h>
-
-#include <igtlClientSocket.h>
-#include <igtlMessageHeader.h>
-#include <igtlServerSocket.h>
-#include <igtlTransformMessage.h>
-
-#include <atomic>
-#include <thread>
-#include <vector>
 
 namespace forcelink::bench {
 
-json zeromq_ping_pong(std::size_t request, std::size_t reply, double seconds) {
-  void* ctx = zmq_ctx_new();
-  void* server = zmq_socket(ctx, ZMQ_PAIR);
-  zmq_bind(server, "tcp://127.0.0.1:*");
-  char endpoint[256];
-  std::size_t len = sizeof endpoint;
-  zmq_getsockopt(server, ZMQ_LAST_ENDPOINT, endpoint, &len);
-  std::atomic<bool> done{false};
-  std::thread echo([&] {
-    std::vector<std::uint8_t> in(request), out(reply, 0x5A);
-    const int timeout_ms = 100;
-    zmq_setsockopt(server, ZMQ_RCVTIMEO, &timeout_ms, sizeof timeout_ms);
-    while (!done.load()) {
-      if (zmq_recv(server, in.data(), in.size(), 0) < 0) continue;
-      zmq_send(server, out.data(), out.size(), 0);
-    }
-  });
-  void* client = zmq_socket(ctx, ZMQ_PAIR);
-  zmq_connect(client, endpoint);
-  std::vector<std::uint8_t> out(request, 0xA5), in(reply);
-  LatencyHistogram rtt;
-  const std::uint64_t start = monotonic_ns();
-  for (Deadline d(seconds); !d.passed();) {
-    const std::uint64_t t0 = monotonic_ns();
-    zmq_send(client, out.data(), out.size(), 0);
-    zmq_recv(client, in.data(), in.size(), 0);
-    rtt.add(monotonic_ns() - t0);
-  }
-  const double elapsed = static_cast<double>(monotonic_ns() - start) * 1e-9;
-  done.store(true);
-  echo.join();
-  const int linger = 0;
-  zmq_setsockopt(client, ZMQ_LINGER, &linger, sizeof linger);
-  zmq_setsockopt(server, ZMQ_LINGER, &linger, sizeof linger);
-  zmq_close(client);
-  zmq_close(server);
-  zmq_ctx_term(ctx);
-  json j = distribution_us(rtt);
-  j["round_trips_per_s"] = static_cast<double>(rtt.count()) / elapsed;
-  return j;
+#ifndef FORCELINK_HAVE_ZEROMQ
+json zeromq_ping_pong(std::size_t, std::size_t, double) {
+  return {{"skipped", "ZeroMQ (libzmq3-dev) was not found when forcelink was configured"}};
 }
+#endif
 
-namespace {
-// Receives one TRANSFORM message: header, then body, then unpack (with its CRC check, as a peer would).
-bool receive_transform(igtl::Socket* socket, igtl::MessageHeader::Pointer& header,
-                       igtl::TransformMessage::Pointer& body) {
-  header->InitPack();
-  if (socket->Receive(header->GetPackPointer(), header->GetPackSize()) != header->GetPackSize()) return false;
-  header->Unpack();
-  body->SetMessageHeader(header);
-  body->AllocatePack();
-  if (socket->Receive(body->GetPackBodyPointer(), body->GetPackBodySize()) != body->GetPackBodySize())
-    return false;
-  body->Unpack(1);
-  return true;
+#ifndef FORCELINK_HAVE_OPENIGTLINK
+json openigtlink_ping_pong(double) {
+  return {{"skipped", "OpenIGTLink (libopenigtlink-dev) was not found when forcelink was configured"}};
 }
-}  // namespace
-
-json openigtlink_ping_pong(double seconds) {
-  igtl::ServerSocket::Pointer server = igtl::ServerSocket::New();
-  int port = 0;
-  for (port = 18944; port < 19944 && server->CreateServer(port) != 0; ++port) {
-  }
-  std::atomic<bool> done{false};
-  std::thread echo([&] {
-    igtl::ClientSocket::Pointer peer = server->WaitForConnection(5000);
-    if (!peer) return;
-    auto header = igtl::MessageHeader::New();
-    auto in = igtl::TransformMessage::New();
-    auto out = igtl::TransformMessage::New();
-    out->SetDeviceName("slave");
-    igtl::Matrix4x4 m;
-    igtl::IdentityMatrix(m);
-    while (!done.load() && receive_transform(peer, header, in)) {
-      out->SetMatrix(m);
-      out->Pack();
-      peer->Send(out->GetPackPointer(), out->GetPackSize());
-    }
-    peer->CloseSocket();
-  });
-  igtl::ClientSocket::Pointer client = igtl::ClientSocket::New();
-  client->ConnectToServer("127.0.0.1", port);
-  auto header = igtl::MessageHeader::New();
-  auto in = igtl::TransformMessage::New();
-  auto out = igtl::TransformMessage::New();
-  out->SetDeviceName("master");
-  igtl::Matrix4x4 m;
-  igtl::IdentityMatrix(m);
-  LatencyHistogram rtt;
-  int frame_bytes = 0;
-  const std::uint64_t start = monotonic_ns();
-  for (Deadline d(seconds); !d.passed();) {
-    const std::uint64_t t0 = monotonic_ns();
-    out->SetMatrix(m);
-    out->Pack();
-    frame_bytes = out->GetPackSize();
-    client->Send(out->GetPackPointer(), out->GetPackSize());
-    if (!receive_transform(client, header, in)) break;
-    rtt.add(monotonic_ns() - t0);
-  }
-  const double elapsed = static_cast<double>(monotonic_ns() - start) * 1e-9;
-  done.store(true);
-  client->CloseSocket();
-  echo.join();
-  server->CloseSocket();
-  json j = distribution_us(rtt);
-  j["round_trips_per_s"] = static_cast<double>(rtt.count()) / elapsed;
-  j["frame_bytes"] = frame_bytes;
-  return j;
-}
+#endif
 
 }  // namespace forcelink::bench

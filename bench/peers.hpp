@@ -1,5 +1,6 @@
 #pragma once
-// The libraries a user would pick instead, on the same round trip with the same payload sizes.
+// The libraries a user would pick instead, on the same round trip with the same payload sizes. Both are
+// optional: a peer whose library is missing answers {"skipped": why} (bench/peers.cpp).
 #include "bench_util.hpp"
 
 namespace forcelink::bench {

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <optional>
 
 #include <spdlog/spdlog.h>
 #include <CLI/CLI.hpp>
@@ -27,6 +28,51 @@ std::atomic<bool> g_stop{false};
 extern "C" void on_signal(int) {
   g_stop.store(true);
 }
+
+void log_trial(const char* mode, const TrialParts& parts, const MasterConfig& config,
+               const protocol::Welcome& welcome) {
+  spdlog::info("{} trial: {} with {} against {} at {} Hz", mode, parts.rig.device->name(),
+               config::name_of(config.mapping.kind, kMappingNames), welcome.environment_name, config.rate_hz);
+}
+
+TrialSummary lockstep_trial(const boost::asio::ip::tcp::endpoint& endpoint, const MasterConfig& config,
+                            const TrialOptions& options) {
+  TcpLockstepLink link(endpoint, config.rate_hz, config.name);
+  TrialParts parts = make_trial_parts(config, link.welcome(), options.dt);
+  log_trial("lockstep", parts, config, link.welcome());
+  TrialSummary summary = run_lockstep(link, parts, options);
+  link.close(summary.ended_by);
+  return summary;
+}
+
+/// Empty when a signal came before the slave answered (no trial, not even one tick of control).
+std::optional<TrialSummary> realtime_trial(const boost::asio::ip::tcp::endpoint& endpoint,
+                                           const MasterConfig& config, const TrialOptions& options) {
+  RealtimeClient client(endpoint, config.name, config.rate_hz, config.reconnect_max_s);
+  client.start();
+  // Wait for the Welcome in short slices, so that a signal meanwhile ends the master at once.
+  const bool connected = client.wait_connected(std::chrono::seconds(5), &g_stop);
+  if (g_stop.load()) {
+    client.stop("signal before the trial started");
+    return std::nullopt;
+  }
+  if (!connected) throw NetworkError(client.error());
+  TrialParts parts = make_trial_parts(config, client.welcome(), options.dt);
+  log_trial("real-time", parts, config, client.welcome());
+  TrialSummary summary =
+      run_realtime(client, parts, options, {config.rate_hz, config.watchdog_ms, config.realtime_priority});
+  if (config.realtime_priority > 0 && !summary.priority_applied)
+    spdlog::warn(
+        "realtime_priority {}: SCHED_FIFO was refused (needs root or CAP_SYS_NICE); ran at normal "
+        "priority",
+        config.realtime_priority);
+  client.stop(summary.ended_by);
+  if (summary.missed_ticks * 100 > summary.ticks + summary.missed_ticks)
+    spdlog::warn("rate_hz {} could not be kept: {} of {} deadlines missed (the loop was late)",
+                 config.rate_hz, summary.missed_ticks, summary.ticks + summary.missed_ticks);
+  return summary;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -85,45 +131,17 @@ int main(int argc, char** argv) {
     if (!record.empty()) recorder = std::make_unique<Recorder>(record, !lockstep);
     options.sink = recorder.get();
 
-    TrialSummary summary;
-    if (lockstep) {
-      TcpLockstepLink link(endpoint, config.rate_hz, config.name);
-      TrialParts parts = make_trial_parts(config, link.welcome(), options.dt);
-      spdlog::info("lockstep trial: {} with {} against {} at {} Hz", parts.rig.device->name(),
-                   config::name_of(config.mapping.kind, kMappingNames), link.welcome().environment_name,
-                   config.rate_hz);
-      summary = run_lockstep(link, parts, options);
-      link.close(summary.ended_by);
-    } else {
-      RealtimeClient client(endpoint, config.name, config.rate_hz, config.reconnect_max_s);
-      client.start();
-      // Wait for the Welcome in short slices, so that a signal meanwhile ends the master at once and no
-      // trial (not even one tick of control) starts after it.
-      const bool connected = client.wait_connected(std::chrono::seconds(5), &g_stop);
-      if (g_stop.load()) {
-        client.stop("signal before the trial started");
-        std::printf("trial: signal before the trial started\n");
-        return 0;
-      }
-      if (!connected) throw NetworkError(client.error());
-      TrialParts parts = make_trial_parts(config, client.welcome(), options.dt);
-      spdlog::info("real-time trial: {} with {} against {} at {} Hz", parts.rig.device->name(),
-                   config::name_of(config.mapping.kind, kMappingNames), client.welcome().environment_name,
-                   config.rate_hz);
-      summary = run_realtime(client, parts, options,
-                             {config.rate_hz, config.watchdog_ms, config.realtime_priority});
-      if (config.realtime_priority > 0 && !summary.priority_applied)
-        spdlog::warn(
-            "realtime_priority {}: SCHED_FIFO was refused (needs root or CAP_SYS_NICE); ran at normal "
-            "priority",
-            config.realtime_priority);
-      client.stop(summary.ended_by);
-      if (summary.missed_ticks * 100 > summary.ticks + summary.missed_ticks)
-        spdlog::warn("rate_hz {} could not be kept: {} of {} deadlines missed (the loop was late)",
-                     config.rate_hz, summary.missed_ticks, summary.ticks + summary.missed_ticks);
+    std::optional<TrialSummary> summary;
+    if (lockstep)
+      summary = lockstep_trial(endpoint, config, options);
+    else
+      summary = realtime_trial(endpoint, config, options);
+    if (!summary) {
+      std::printf("trial: signal before the trial started\n");
+      return 0;
     }
-    if (recorder) recorder->close(summary.ended_by);
-    std::printf("%s\n", summary.line().c_str());
+    if (recorder) recorder->close(summary->ended_by);
+    std::printf("%s\n", summary->line().c_str());
     if (recorder && recorder->failed()) return 1;
     return 0;
   });

@@ -3,10 +3,15 @@ set -euo pipefail
 "$1/bench/forcelink-bench" --quick --json | /usr/bin/python3 -c '
 import json, sys
 j = json.load(sys.stdin)
-need = ["round_trip.p50_ratio", "round_trip.p99_ratio", "peers.forcelink_vs_zeromq_p50_ratio",
-        "peers.forcelink_vs_openigtlink_p50_ratio", "loop_timing.master_p99_ratio", "loop_timing.slave_p99_ratio",
-        "replay.tcp_ratio", "replay.in_process_steps_per_s", "scale.observers_10_p99_ratio",
-        "footprint.slave_peak_rss_mb", "footprint.master_peak_rss_mb"]
+need = ["round_trip.p50_ratio", "round_trip.p99_ratio", "loop_timing.master_p99_ratio",
+        "loop_timing.slave_p99_ratio", "replay.tcp_ratio", "replay.in_process_steps_per_s",
+        "scale.observers_10_p99_ratio", "footprint.slave_peak_rss_mb", "footprint.master_peak_rss_mb"]
+# An optional peer is measured (its ratio is there) or says why it was skipped.
+for peer in ["zeromq", "openigtlink"]:
+    if "skipped" in j["peers"][peer]:
+        print(peer, "skipped:", j["peers"][peer]["skipped"])
+    else:
+        need.append("peers.forcelink_vs_%s_p50_ratio" % peer)
 for key in need:
     v = j
     for part in key.split("."):
@@ -15,4 +20,8 @@ for key in need:
 assert len(j["scale"]["sessions"]) == 4
 print("every figure present")
 '
-"$1/bench/forcelink-micro" --benchmark_min_time=0.01 >/dev/null
+if [ -x "$1/bench/forcelink-micro" ]; then
+  "$1/bench/forcelink-micro" --benchmark_min_time=0.01 >/dev/null
+else
+  echo "forcelink-micro not built (Google Benchmark not found): skipped"
+fi

@@ -43,8 +43,9 @@ std::vector<std::uint8_t> resealed(std::vector<std::uint8_t> f, std::uint8_t typ
   return f;
 }
 
-const std::vector<BadInput>& cases() {
-  static const std::vector<BadInput> all = {
+/// Broken framing: magic, version, CRC, length, types.
+std::vector<BadInput> framing_cases() {
+  return {
       {"BadMagic", Before::kController,
        [](std::uint32_t) { return std::vector<std::uint8_t>{'G', 'A', 'R', 'B', 'A', 'G', 'E', '!'}; },
        Outcome::kBye, "bad magic"},
@@ -83,6 +84,12 @@ const std::vector<BadInput>& cases() {
       {"UnknownTypeWithMayIgnore", Before::kController,
        [](std::uint32_t s) { return resealed(frame(Heartbeat{}, s), 99, kFlagMayIgnore); }, Outcome::kIgnored,
        ""},
+  };
+}
+
+/// Well-framed messages that break the rules: values, roles, order, sequences, flags.
+std::vector<BadInput> message_cases() {
+  return {
       {"ForceDemandFromAnObserver", Before::kObserver,
        [](std::uint32_t s) { return frame(ForceDemand{}, s); }, Outcome::kBye, "observer"},
       {"NaNForce", Before::kController,
@@ -136,6 +143,14 @@ const std::vector<BadInput>& cases() {
        },
        Outcome::kBye, "reserved flag bits set"},
   };
+}
+
+const std::vector<BadInput>& cases() {
+  static const std::vector<BadInput> all = [] {
+    std::vector<BadInput> v = framing_cases();
+    for (auto& c : message_cases()) v.push_back(std::move(c));
+    return v;
+  }();
   return all;
 }
 
