@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "common/config/schema.hpp"
+#include "common/model/seed_values.hpp"
 
 namespace forcelink::analysis {
 
@@ -51,13 +52,16 @@ struct FrequencyGrid {
 };
 
 struct TwoPortConfig {
-  ArmPart master{837.218e-6, 60.9408e-6};      ///< Table 1: m_m, B_m
-  ArmPart slave{2.584e-6, 60.9408e-6};         ///< Table 1: m_e, B_e
-  double coupling_stiffness = 1.0;             ///< K_f (Table 1)
-  double coupling_damping = 1e-3;              ///< B_f (docs/MODELS.md)
-  double wall_stiffness_nmprad = 3.5;          ///< K_e of Table 1: only for evaluating the printed eqs. 4–7
-  Impedance operator_hand{0.5, 20.0, 285.72};  ///< Z_h, eq. 12
-  Impedance environment{100.0, 10000.0, 10000.0};  ///< Z_e, eq. 13
+  ArmPart master{seed::kMasterInertiaKgm2, seed::kFrictionNms};  ///< Table 1: m_m, B_m
+  ArmPart slave{seed::kSlaveInertiaKgm2, seed::kFrictionNms};    ///< Table 1: m_e, B_e
+  double coupling_stiffness = seed::kCouplingStiffnessNmprad;    ///< K_f (Table 1)
+  double coupling_damping = 1e-3;                                ///< B_f (docs/MODELS.md)
+  double wall_stiffness_nmprad =
+      seed::kWallStiffnessNmprad;  ///< K_e: only for evaluating the printed eqs. 4–7
+  Impedance operator_hand{seed::kHandMassKg, seed::kHandDampingNspm,
+                          seed::kHandStiffnessNpm};  ///< Z_h, eq. 12
+  Impedance environment{seed::kEnvironmentMassKg, seed::kEnvironmentDampingNspm,
+                        seed::kEnvironmentStiffnessNpm};  ///< Z_e, eq. 13
   FrequencyGrid frequency;
 
   template <class V>

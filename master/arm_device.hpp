@@ -34,8 +34,8 @@ struct TorqueProfile {
 /// Table 1's master arm: m_m, B_m, no wall.
 inline RotaryArmParams master_arm_defaults() {
   RotaryArmParams p;
-  p.inertia_kgm2 = 837.218e-6;  // m_m, Table 1
-  p.friction_nms = 60.9408e-6;  // B_m, Table 1
+  p.inertia_kgm2 = seed::kMasterInertiaKgm2;  // m_m, Table 1
+  p.friction_nms = seed::kFrictionNms;        // B_m, Table 1
   p.wall_stiffness_nmprad = 0.0;
   p.wall_damping_nms = 0.0;
   return p;

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "common/config/schema.hpp"
+#include "common/model/seed_values.hpp"
 #include "common/types.hpp"
 #include "protocol/messages.hpp"
 
@@ -24,9 +25,9 @@ struct MappingConfig {
   double stiffness_npm = 20.0;       ///< k [N/m], position-force
   double damping_nspm = 10.0;        ///< c [N·s/m], velocity-force
   double velocity_cutoff_hz = 30.0;  ///< [Hz] of the velocity estimate from positions
-  double coupling_stiffness = 1.0;   ///< K_f [N·m/rad] (seed 001, Table 1)
-  double coupling_damping = 1e-3;    ///< B_f [N·m·s/rad] (not in Table 1: see docs/MODELS.md)
-  double engage_below = 0.2;  ///< |F_s| [N] (coupling: [N·m]) under which the handle counts as neutral
+  double coupling_stiffness = seed::kCouplingStiffnessNmprad;  ///< K_f [N·m/rad] (seed 001, Table 1)
+  double coupling_damping = 1e-3;  ///< B_f [N·m·s/rad] (not in Table 1: see docs/MODELS.md)
+  double engage_below = 0.2;       ///< |F_s| [N] (coupling: [N·m]) under which the handle counts as neutral
 
   template <class V>
   void visit(V& v) {

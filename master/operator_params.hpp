@@ -4,6 +4,7 @@
 #include <string>
 
 #include "common/config/schema.hpp"
+#include "common/model/seed_values.hpp"
 
 namespace forcelink::master {
 
@@ -17,14 +18,14 @@ struct OperatorParams {
   double correction_gain_per_s = 2.0;     ///< λ: how hard an error seen is corrected [1/s]
   double max_speed_mps = 0.12;            ///< largest scalpel speed the operator asks for [m/s]
   double velocity_time_constant_s = 0.2;  ///< τ_v: time the operator takes to correct a speed error [s]
-  double model_accuracy = 1.0;         ///< how well the operator has learned the slave's drag (1 = exactly)
-  double hand_mass_kg = 0.5;           ///< Z_h = m·s + b + k/s, seed 001 eq. 12: m [kg]
-  double hand_damping_nspm = 20.0;     ///< b [N·s/m]
-  double hand_stiffness_npm = 285.72;  ///< k [N/m]
-  double motor_noise_n = 0.2;          ///< standard deviation of the hand's force noise [N]
-  double noise_correlation_s = 0.2;    ///< correlation time of that noise [s]
-  double recentre_speed_mps = 0.01;    ///< speed of a return stroke at the workspace edge [m/s]
-  double return_tolerance_m = 0.01;    ///< a return stroke pauses while the error seen exceeds this [m]
+  double model_accuracy = 1.0;  ///< how well the operator has learned the slave's drag (1 = exactly)
+  double hand_mass_kg = seed::kHandMassKg;              ///< Z_h = m·s + b + k/s, seed 001 eq. 12: m [kg]
+  double hand_damping_nspm = seed::kHandDampingNspm;    ///< b [N·s/m]
+  double hand_stiffness_npm = seed::kHandStiffnessNpm;  ///< k [N/m]
+  double motor_noise_n = 0.2;                           ///< standard deviation of the hand's force noise [N]
+  double noise_correlation_s = 0.2;                     ///< correlation time of that noise [s]
+  double recentre_speed_mps = 0.01;  ///< speed of a return stroke at the workspace edge [m/s]
+  double return_tolerance_m = 0.01;  ///< a return stroke pauses while the error seen exceeds this [m]
 
   template <class V>
   void visit(V& v) {

@@ -4,33 +4,21 @@
 #include <cmath>
 
 #include "common/config/loader.hpp"
+#include "common/config/numbers.hpp"
 #include "common/error.hpp"
 
 namespace forcelink::master {
 
-SlaveModel SlaveModel::from_welcome(const protocol::Welcome& w) {
+SlaveModel slave_model_from_welcome(const protocol::Welcome& w) {
   if (w.environment_name != "scalpel_skin")
     throw ConfigError("the scripted operator does the scalpel task, but the slave serves '" +
                       w.environment_name + "'");
-  SlaveModel m;
-  for (const auto& [key, value] : w.parameters) {
-    if (key == "mass_kg")
-      m.mass_kg = value;
-    else if (key == "free_damping_nspm")
-      m.free_damping_nspm = value;
-    else if (key == "cutting_damping_nspm")
-      m.cutting_damping_nspm = value;
-    else if (key == "skin_damping_nspm")
-      m.skin_damping_nspm = value;
-    else if (key == "skin_stiffness_npm")
-      m.skin_stiffness_npm = value;
-  }
-  return m;
+  return config::read_numbers<SlaveModel>(w.parameters);
 }
 
 Rig ScriptedOperator::rig(const ScriptedOperatorSettings& settings, const DeviceContext& c) {
   const auto op = config::load_or_default<OperatorParams>(settings.operator_file);
-  return simulated_rig<ScriptedOperator>(op, c.task, c.mapping, SlaveModel::from_welcome(c.welcome), c.limits,
+  return simulated_rig<ScriptedOperator>(op, c.task, c.mapping, slave_model_from_welcome(c.welcome), c.limits,
                                          c.dt);
 }
 

@@ -7,6 +7,7 @@
 #include <random>
 #include <vector>
 
+#include "common/model/scalpel_params.hpp"
 #include "common/model/task.hpp"
 #include "master/devices.hpp"
 #include "master/mapping.hpp"
@@ -15,16 +16,12 @@
 
 namespace forcelink::master {
 
-/// What the operator believes about the slave, from practice (seed 000's operators trained before the study).
-struct SlaveModel {
-  double mass_kg = 0.05;
-  double free_damping_nspm = 2.0;
-  double cutting_damping_nspm = 3.0;
-  double skin_damping_nspm = 1.5;
-  double skin_stiffness_npm = 150.0;
-  /// From a Welcome's parameters; throws ConfigError if the slave is not the scalpel/skin environment.
-  static SlaveModel from_welcome(const protocol::Welcome& w);
-};
+/// What the operator believes about the slave, from practice (seed 000's operators trained before the study):
+/// the scalpel's own parameters.
+using SlaveModel = ScalpelSkinParams;
+/// From a Welcome's parameters (by the keys ScalpelSkinParams declares); throws ConfigError if the slave is
+/// not the scalpel/skin environment.
+SlaveModel slave_model_from_welcome(const protocol::Welcome& w);
 
 /// The device kind's parameters (device.kind: scripted_operator).
 struct ScriptedOperatorSettings {

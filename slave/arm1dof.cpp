@@ -22,13 +22,9 @@ void Arm1Dof::publish() noexcept {
 }
 
 ParameterList Arm1Dof::parameters() const {
-  const auto& p = arm_.params();
-  return {{"inertia_kgm2", p.inertia_kgm2},
-          {"friction_nms", p.friction_nms},
-          {"wall_stiffness_nmprad", p.wall_stiffness_nmprad},
-          {"wall_damping_nms", p.wall_damping_nms},
-          {"wall_angle_rad", p.wall_angle_rad},
-          {"substep_s", arm_.substep()}};
+  ParameterList list = config::collect_numbers(arm_.params());  // the config's keys, declared once
+  list.emplace_back("substep_s", arm_.substep());
+  return list;
 }
 
 std::unique_ptr<Environment> Arm1Dof::fresh() const {

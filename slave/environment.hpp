@@ -7,6 +7,7 @@
 #include <utility>
 #include <vector>
 
+#include "common/config/numbers.hpp"
 #include "common/types.hpp"
 
 namespace forcelink::slave {
@@ -21,7 +22,7 @@ struct EnvState {
   double depth = 0.0;  ///< [m] penetration below the surface (arm: [rad] past the wall), ≥ 0
 };
 
-using ParameterList = std::vector<std::pair<std::string, double>>;
+using ParameterList = config::NamedValues;
 
 class Environment {
  public:

@@ -68,12 +68,9 @@ const EnvState& ScalpelSkin::step(const Vec3& demand, double dt) noexcept {
 }
 
 ParameterList ScalpelSkin::parameters() const {
-  return {{"mass_kg", p_.mass_kg},
-          {"free_damping_nspm", p_.free_damping_nspm},
-          {"skin_stiffness_npm", p_.skin_stiffness_npm},
-          {"skin_damping_nspm", p_.skin_damping_nspm},
-          {"cutting_damping_nspm", p_.cutting_damping_nspm},
-          {"substep_s", h_limit_}};
+  ParameterList list = config::collect_numbers(p_);  // the config's keys, declared once in visit()
+  list.emplace_back("substep_s", h_limit_);
+  return list;
 }
 
 std::unique_ptr<Environment> ScalpelSkin::fresh() const {

@@ -9,18 +9,19 @@
 
 #include "common/config/schema.hpp"
 #include "common/model/contact_substep.hpp"
+#include "common/model/seed_values.hpp"
 #include "common/model/substep_rule.hpp"
 
 namespace forcelink {
 
 struct RotaryArmParams {
-  double inertia_kgm2 = 2.584e-6;      ///< J [kg·m²] (Table 1: m_e)
-  double friction_nms = 60.9408e-6;    ///< B [N·m·s/rad] (Table 1: B_e, printed as N·m/rad)
-  double wall_stiffness_nmprad = 3.5;  ///< K [N·m/rad] (Table 1: K_e); 0 = no wall
-  double wall_damping_nms = 1.8e-3;    ///< C [N·m·s/rad]: damping ratio ≈ 0.3 against K and J
-  double wall_angle_rad = 0.3;         ///< θ_w [rad]
-  double initial_angle_rad = 0.0;      ///< θ(0) [rad]
-  double max_substep_s = 0.0001;       ///< [s] upper bound on the integrator's substep
+  double inertia_kgm2 = seed::kSlaveInertiaKgm2;              ///< J [kg·m²] (Table 1: m_e)
+  double friction_nms = seed::kFrictionNms;                   ///< B [N·m·s/rad] (Table 1: B_e)
+  double wall_stiffness_nmprad = seed::kWallStiffnessNmprad;  ///< K [N·m/rad] (Table 1: K_e); 0 = no wall
+  double wall_damping_nms = 1.8e-3;  ///< C [N·m·s/rad]: damping ratio ≈ 0.3 against K and J
+  double wall_angle_rad = 0.3;       ///< θ_w [rad]
+  double initial_angle_rad = 0.0;    ///< θ(0) [rad]
+  double max_substep_s = 0.0001;     ///< [s] upper bound on the integrator's substep
 
   template <class V>
   void visit(V& v) {
