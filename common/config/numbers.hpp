@@ -14,13 +14,8 @@ namespace forcelink::config {
 
 using NamedValues = std::vector<std::pair<std::string, double>>;
 
-/// Visits a struct and keeps its numbers (numbers and integers; flags, texts, choices and vectors are not
-/// numbers a Welcome carries).
-class NumberCollector {
- public:
-  explicit NumberCollector(NamedValues& out) : out_(out) {}
-  void number(std::string_view key, const double& v, Range, std::string_view) { out_.emplace_back(key, v); }
-  void integer(std::string_view key, const int& v, int, int, std::string_view) { out_.emplace_back(key, v); }
+/// What both visitors below skip: everything that is not a number.
+struct SkipsAllButNumbers {
   template <class... A>
   void flag(A&&...) {}
   template <class... A>
@@ -34,13 +29,22 @@ class NumberCollector {
   template <class... A>
   void points2(A&&...) {}
   void require(const std::string&, std::string_view) const {}
+};
+
+/// Visits a struct and keeps its numbers (numbers and integers; flags, texts, choices and vectors are not
+/// numbers a Welcome carries).
+class NumberCollector : public SkipsAllButNumbers {
+ public:
+  explicit NumberCollector(NamedValues& out) : out_(out) {}
+  void number(std::string_view key, const double& v, Range, std::string_view) { out_.emplace_back(key, v); }
+  void integer(std::string_view key, const int& v, int, int, std::string_view) { out_.emplace_back(key, v); }
 
  private:
   NamedValues& out_;
 };
 
 /// Visits a struct and sets each number found in `values` under its key; others keep their value.
-class NumberReader {
+class NumberReader : public SkipsAllButNumbers {
  public:
   explicit NumberReader(const NamedValues& values) : values_(values) {}
   void number(std::string_view key, double& v, Range, std::string_view) {
@@ -49,19 +53,6 @@ class NumberReader {
   }
   template <class... A>
   void integer(A&&...) {}
-  template <class... A>
-  void flag(A&&...) {}
-  template <class... A>
-  void text(A&&...) {}
-  template <class... A>
-  void choice(A&&...) {}
-  template <class... A>
-  void path(A&&...) {}
-  template <class... A>
-  void vec3(A&&...) {}
-  template <class... A>
-  void points2(A&&...) {}
-  void require(const std::string&, std::string_view) const {}
 
  private:
   const NamedValues& values_;
