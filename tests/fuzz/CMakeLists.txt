@@ -15,6 +15,15 @@ endfunction()
 
 forcelink_fuzz(frame_decoder)
 forcelink_fuzz(message_decode)
+# The config loader with the kind registries it consults (their rows name the environments' and devices'
+# factories, so those link in too, though the fuzzer only loads).
+set(FORCELINK_KINDS
+    ${PROJECT_SOURCE_DIR}/slave/environments.cpp ${PROJECT_SOURCE_DIR}/slave/scalpel_skin.cpp
+    ${PROJECT_SOURCE_DIR}/slave/arm1dof.cpp ${PROJECT_SOURCE_DIR}/master/devices.cpp
+    ${PROJECT_SOURCE_DIR}/master/scripted_operator.cpp ${PROJECT_SOURCE_DIR}/master/recorded_trajectory.cpp
+    ${PROJECT_SOURCE_DIR}/master/arm_device.cpp ${PROJECT_SOURCE_DIR}/master/mapping.cpp
+    ${PROJECT_SOURCE_DIR}/common/model/task.cpp)
 forcelink_fuzz(config_loader ${PROJECT_SOURCE_DIR}/common/config/loader.cpp ${PROJECT_SOURCE_DIR}/common/config/schema.cpp
-               ${PROJECT_SOURCE_DIR}/common/net/endpoint.cpp)
+               ${PROJECT_SOURCE_DIR}/common/config/printer.cpp ${PROJECT_SOURCE_DIR}/common/net/endpoint.cpp
+               ${FORCELINK_KINDS})
 forcelink_fuzz(recording ${PROJECT_SOURCE_DIR}/analysis/recording.cpp ${PROJECT_SOURCE_DIR}/common/trial/trial_row.cpp)
