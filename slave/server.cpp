@@ -26,12 +26,14 @@ std::string utc_now_iso8601() {
   return buf;
 }
 
-Server::Server(asio::io_context& io, SlaveConfig config, const tcp::endpoint& endpoint)
+Server::Server(asio::io_context& io, SlaveConfig config, const tcp::endpoint& endpoint,
+               std::unique_ptr<Environment> environment)
     : io_(io),
       config_(std::move(config)),
       acceptor_(io),
       session_settings_{config_.handshake_timeout_s, config_.idle_timeout_s, config_.max_demand},
-      engine_(io, config_, [this](const protocol::EnvFeedback& fb) { on_feedback(fb); }),
+      engine_(io, config_, environment ? std::move(environment) : make_environment(config_.environment),
+              [this](const protocol::EnvFeedback& fb) { on_feedback(fb); }),
       running_{engine_.environment().name(), welcome_parameters(engine_.environment(), config_.max_demand)},
       accept_pause_(io) {
   boost::system::error_code ec;

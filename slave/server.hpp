@@ -34,7 +34,10 @@ class Server final : public SessionHost {
  public:
   using tcp = boost::asio::ip::tcp;
 
-  Server(boost::asio::io_context& io, SlaveConfig config, const tcp::endpoint& endpoint);
+  /// `environment`: what the real-time loop runs (a hardware backend, a test's model); by default the one
+  /// the config names. Welcomes describe whichever runs.
+  Server(boost::asio::io_context& io, SlaveConfig config, const tcp::endpoint& endpoint,
+         std::unique_ptr<Environment> environment = nullptr);
   ~Server();
 
   void start();

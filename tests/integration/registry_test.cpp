@@ -165,6 +165,23 @@ TEST(Registries, AnUnknownKindIsRefusedAtLoadNamingTheKindsThatExist) {
   }
 }
 
+TEST(Registries, TheWelcomeDescribesTheEnvironmentThatRunsNotTheConfig) {
+  // A hardware environment is handed to the server; the config still names the default scalpel.
+  ToySpringParams p;
+  p.stiffness_npm = 42.0;
+  testing::SlaveFixture slave(slave::SlaveConfig{}, std::make_unique<ToySpring>(p));
+  // An observer is told of the running instance; a lockstep controller of the fresh one it will step.
+  for (const auto& [role, mode] : {std::pair{protocol::Role::kObserver, protocol::Mode::kRealtime},
+                                   std::pair{protocol::Role::kController, protocol::Mode::kLockstep}}) {
+    protocol::Welcome w;
+    auto s = slave.join(role, mode, "who-runs", &w);
+    EXPECT_EQ(w.environment_name, "toy_spring");
+    ASSERT_FALSE(w.parameters.empty());
+    EXPECT_EQ(w.parameters.front(), (std::pair<std::string, double>{"stiffness_npm", 42.0}));
+    EXPECT_EQ(w.parameters.back().first, "max_demand");
+  }
+}
+
 TEST(FinitenessGuard, ADivergingModelIsAReportedFaultNotADroppedLink) {
   register_toys();
   slave::SlaveConfig config =

@@ -15,10 +15,12 @@ namespace forcelink::testing {
 
 class SlaveFixture {
  public:
-  explicit SlaveFixture(slave::SlaveConfig config = {}) {
+  explicit SlaveFixture(slave::SlaveConfig config = {},
+                        std::unique_ptr<slave::Environment> environment = nullptr) {
     spdlog::set_level(spdlog::level::warn);
     server_ = std::make_unique<slave::Server>(
-        io_, config, boost::asio::ip::tcp::endpoint(boost::asio::ip::make_address("127.0.0.1"), 0));
+        io_, config, boost::asio::ip::tcp::endpoint(boost::asio::ip::make_address("127.0.0.1"), 0),
+        std::move(environment));
     server_->start();
     thread_ = std::thread([this] { io_.run(); });
   }
