@@ -6,16 +6,16 @@
 #include <fstream>
 
 #include "common/error.hpp"
+#include "support/temp_files.hpp"
 
 namespace forcelink::analysis {
 namespace {
 
 std::string write(const std::string& body) {
   static int n = 0;
-  const auto p = std::filesystem::temp_directory_path() /
-                 ("forcelink_rec_" + std::to_string(::getpid()) + "_" + std::to_string(n++) + ".csv");
+  const std::string p = testing::temp_file("rec_" + std::to_string(n++) + ".csv");
   std::ofstream(p) << body;
-  return p.string();
+  return p;
 }
 
 std::string good_row(double t) {

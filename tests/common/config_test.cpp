@@ -5,6 +5,7 @@
 
 #include "common/config/loader.hpp"
 #include "common/config/printer.hpp"
+#include "support/temp_files.hpp"
 
 namespace forcelink::config {
 namespace {
@@ -37,10 +38,9 @@ struct Sample {
 
 std::string write_temp(const std::string& text) {
   static int n = 0;
-  const auto path = std::filesystem::temp_directory_path() /
-                    ("forcelink_cfg_" + std::to_string(::getpid()) + "_" + std::to_string(n++) + ".yaml");
+  const std::string path = testing::temp_file("cfg_" + std::to_string(n++) + ".yaml");
   std::ofstream(path) << text;
-  return path.string();
+  return path;
 }
 
 std::string error_of(const std::string& text) {

@@ -2,6 +2,8 @@
 // Paths and files for the tests that run forcelink's programs as real processes.
 #include <unistd.h>
 
+#include "support/temp_files.hpp"
+
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -13,30 +15,6 @@ namespace forcelink::testing {
 
 inline std::string binary(const std::string& relative) {
   return std::string(FORCELINK_BINARY_DIR) + "/" + relative;
-}
-
-/// The temporary files of this test program, removed when it exits (logs and recordings a test printed
-/// on failure have been shown by then).
-class TemporaryFiles {
- public:
-  ~TemporaryFiles() {
-    std::error_code ignored;
-    for (const auto& p : paths_) std::filesystem::remove(p, ignored);
-  }
-  const std::string& add(std::string path) {
-    paths_.push_back(std::move(path));
-    return paths_.back();
-  }
-
- private:
-  std::vector<std::string> paths_;
-};
-
-inline std::string temp_file(const std::string& name) {
-  static TemporaryFiles files;
-  return files.add(
-      (std::filesystem::temp_directory_path() / ("forcelink_" + std::to_string(::getpid()) + "_" + name))
-          .string());
 }
 
 /// Writes text to a new temporary file and returns its path.
