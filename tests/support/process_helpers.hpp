@@ -2,14 +2,11 @@
 // Paths and files for the tests that run forcelink's programs as real processes.
 #include <unistd.h>
 
-#include "support/temp_files.hpp"
-
-#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
-#include <system_error>
-#include <vector>
+
+#include "support/temp_files.hpp"
 
 namespace forcelink::testing {
 
