@@ -49,7 +49,7 @@ int analyze_recording(const std::string& run, const std::string& task_path, cons
     j["rows"] = facts.rows;
     j["truncated_last_row"] = facts.truncated_last_row;
     j["ended_by"] = facts.ended_by.empty() ? nlohmann::json(nullptr) : nlohmann::json(facts.ended_by);
-    j["task_finished"] = facts.ended_by == "task finished";
+    j["task_finished"] = facts.ended_by == kTaskFinished;
     j["error_peaks_s"] = m.error_peaks_s;
     j["task"] = {{"path_m", nlohmann::json::array()},
                  {"desired_depth_m", task.desired_depth_m},
@@ -63,7 +63,7 @@ int analyze_recording(const std::string& run, const std::string& task_path, cons
         "%.2f s\n",
         m.mean_d_line_mm, m.std_d_line_mm, m.samples, m.first_contact_s);
     std::printf("  trial ended: %s%s\n", ending(facts).c_str(),
-                facts.ended_by == "task finished" ? "" : " (the time is not a completion time)");
+                facts.ended_by == kTaskFinished ? "" : " (the time is not a completion time)");
     if (!m.touched_skin) std::printf("  the scalpel never touched the skin: nothing to measure\n");
   }
   if (facts.truncated_last_row)

@@ -7,6 +7,7 @@
 #include <memory>
 #include <string>
 
+#include "common/trial/trial_row.hpp"
 #include "common/types.hpp"
 #include "protocol/messages.hpp"
 
@@ -43,7 +44,7 @@ class Scenario {
   /// True when the script is over (the operator finished, the trajectory ended).
   [[nodiscard]] virtual bool finished() const = 0;
   /// Why the script ended, once finished(): a string literal.
-  [[nodiscard]] virtual const char* end_reason() const { return "task finished"; }
+  [[nodiscard]] virtual const char* end_reason() const { return kTaskFinished; }
 };
 
 /// A device and what drives it (null for a device a person holds).

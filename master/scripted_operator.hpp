@@ -49,7 +49,7 @@ class ScriptedOperator final : public Device, public Scenario {
   void render(const Vec3& force, double dt) override;
   [[nodiscard]] bool finished() const override { return phase_ == Phase::kDone || phase_ == Phase::kLost; }
   [[nodiscard]] const char* end_reason() const override {
-    return phase_ == Phase::kLost ? "lost control" : "task finished";
+    return phase_ == Phase::kLost ? "lost control" : kTaskFinished;
   }
 
   [[nodiscard]] Phase phase() const { return phase_; }

@@ -100,15 +100,14 @@ TrialSummary run_lockstep(LockstepLink& link, TrialParts& parts, const TrialOpti
   // One zero step first: the master learns the slave's state before it computes its first demand.
   protocol::EnvFeedback fb = link.exchange(protocol::ForceDemand{}, 0);
   LinkSample sample;  // lockstep: every answer is fresh, and its age is not a wall-clock quantity
-  sample.ok = !fb.model_fault;
   std::uint64_t k = 0;
   for (;; ++k) {
+    sample.ok = !fb.model_fault;  // a fault-flagged answer is no data: render nothing on it
     const double t = static_cast<double>(k) * options.dt;
     const MasterTick& tick = runner.step(t, options.dt, fb, sample);
     if (!runner.conclude(k, t, fb, sample)) break;
     const std::uint64_t sent = monotonic_ns();
     fb = link.exchange(tick.demand, sent);
-    sample.ok = !fb.model_fault;  // a fault-flagged answer is no data: render nothing on it
     const std::uint64_t rtt = monotonic_ns() - sent;
     summary.rtt.add(rtt);
     sample.rtt_us = static_cast<double>(rtt) * 1e-3;

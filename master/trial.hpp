@@ -40,7 +40,7 @@ struct TrialSummary {
   std::string ended_by;             ///< "task finished", "time limit", "signal", "link lost: ..."
 
   /// The operator completed the task (not a time limit, a signal or lost control).
-  [[nodiscard]] bool task_finished() const { return ended_by == "task finished"; }
+  [[nodiscard]] bool task_finished() const { return ended_by == kTaskFinished; }
 
   /// The one-line summary the daemon prints.
   [[nodiscard]] std::string line() const;

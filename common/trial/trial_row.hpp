@@ -40,6 +40,9 @@ inline constexpr int kTrialCsvColumns = 30;
 /// The recording's last line, "# ended_by: REASON", written when the master finishes the trial (a comment
 /// to CSV readers; absent when the master was killed).
 inline constexpr std::string_view kEndedByPrefix = "# ended_by: ";
+/// The one ending that is a completion (a time limit, a signal or lost control is not): what a scenario
+/// says when its task is done, and what the summary and forcelink-analyze test for.
+inline constexpr const char* kTaskFinished = "task finished";
 /// Zero-based positions of the columns that hold flags or counts (the parser checks their values).
 inline constexpr int kColumnContact = 22, kColumnEngagement = 25, kColumnSaturated = 26, kColumnLinkOk = 27,
                      kColumnMissed = 29;
