@@ -33,7 +33,7 @@ Vec3 ScalpelSkin::skin_law(const Vec3& x, const Vec3& v) const noexcept {
 }
 
 int ScalpelSkin::substeps_for(double dt) const noexcept {
-  return std::max(1, static_cast<int>(std::ceil(dt / h_limit_ - 1e-9)));
+  return substep_count(dt, h_limit_);
 }
 
 namespace {

@@ -54,7 +54,7 @@ class RotaryArm {
   /// Advances by dt [s] under the torque τ [N·m], semi-implicit Euler in substeps split where the arm
   /// meets or leaves the wall (common/model/contact_substep.hpp).
   void step(double torque, double dt) noexcept {
-    const int n = std::max(1, static_cast<int>(std::ceil(dt / h_limit_ - 1e-9)));
+    const int n = substep_count(dt, h_limit_);
     const double h = dt / n;
     const auto piece = [&](Motion m, double step, bool at_wall) {
       const double wall = at_wall ? wall_law(m.angle, m.rate) : 0.0;

@@ -22,6 +22,11 @@ inline double substep_limit(double stiffness, double damping, double inertia, do
   return h;
 }
 
+/// Substeps for a tick of dt [s] at most h_limit [s] long (the 1e-9 keeps dt = n·h_limit at n, not n + 1).
+inline int substep_count(double dt, double h_limit) noexcept {
+  return std::max(1, static_cast<int>(std::ceil(dt / h_limit - 1e-9)));
+}
+
 /// Empty when the rule gives a substep of at least kMinSubstepS; otherwise why not, for the config error.
 inline std::string substep_rule_problem(double stiffness, double damping, double inertia,
                                         double max_substep_s) {
