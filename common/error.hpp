@@ -34,4 +34,9 @@ struct DataError : Error {
   using Error::Error;
 };
 
+/// A device could not be found, opened, set up or kept (USB, Comedi); the message says why and what to do.
+struct DeviceError : Error {
+  using Error::Error;
+};
+
 }  // namespace forcelink

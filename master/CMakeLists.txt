@@ -1,6 +1,11 @@
 add_library(forcelink_master
   arm_device.cpp
   devices.cpp
+  falcon/falcon_device.cpp
+  falcon/falcon_firmware.cpp
+  falcon/falcon_kinematics.cpp
+  falcon/falcon_packet.cpp
+  falcon/ftdi_link.cpp
   mapping.cpp
   master_controller.cpp
   realtime_client.cpp
@@ -10,7 +15,7 @@ add_library(forcelink_master
   scripted_operator.cpp
   tcp_lockstep_link.cpp
   trial.cpp)
-target_link_libraries(forcelink_master PUBLIC forcelink_common PRIVATE forcelink_warnings)
+target_link_libraries(forcelink_master PUBLIC forcelink_common PRIVATE PkgConfig::LIBUSB forcelink_warnings)
 
 add_executable(forcelink-master main.cpp)
 target_link_libraries(forcelink-master PRIVATE forcelink_master CLI11::CLI11 forcelink_warnings)

@@ -4,6 +4,7 @@
 // simulation of one); a Scenario is what a person would otherwise do: the scripted operator, a recorded
 // trajectory, a torque profile — it watches the slave and says when the trial is over. A device held by a
 // person has no scenario: its trial ends on --duration or a signal.
+#include <cstdint>
 #include <memory>
 #include <string>
 
@@ -24,6 +25,10 @@ struct HandleState {
   Vec3 velocity =
       Vec3::Zero();  ///< [m/s] valid only when velocity_measured (the Falcon gives positions only)
   bool velocity_measured = false;
+  /// The device may be engaged: a Falcon is homed and, if it has an enable button, the button is held.
+  /// While false the controller stays disabled: zero demand, zero force.
+  bool ready = true;
+  std::uint8_t buttons = 0;  ///< grip buttons held, a bit each (Falcon: up to four)
 };
 
 class Device {
@@ -34,6 +39,9 @@ class Device {
   [[nodiscard]] virtual HandleState read() const = 0;
   /// Renders `force` [N] on the handle for the next dt [s] (a simulated device advances its dynamics).
   virtual void render(const Vec3& force, double dt) = 0;
+  /// Why the device can no longer be used (unplugged, a USB error), or null. A faulted device renders
+  /// nothing more, and the trial ends with this as its reason.
+  [[nodiscard]] virtual const char* fault() const { return nullptr; }
 };
 
 class Scenario {

@@ -1,6 +1,7 @@
 #include "master/devices.hpp"
 
 #include "master/arm_device.hpp"
+#include "master/falcon/falcon_device.hpp"
 #include "master/recorded_trajectory.hpp"
 #include "master/scripted_operator.hpp"
 
@@ -13,6 +14,7 @@ config::Registry<Rig, DeviceContext>& DeviceKinds::registry() {
       device_kind("recorded_trajectory", "a handle trajectory replayed from a CSV file, open loop",
                   &RecordedTrajectory::rig),
       device_kind("arm1dof", "seed 001's 1-DOF master arm under a torque profile", &ArmDevice::rig),
+      device_kind("falcon", "a Novint Falcon over USB (docs/DEVICES.md)", &falcon::FalconDevice::rig),
   });
   return kinds;
 }

@@ -15,6 +15,8 @@ MasterTick MasterController::step(const HandleState& handle, const protocol::Env
   if (!link_ok) {
     if (engagement_ != Engagement::kDisabled) ++watchdog_trips_;
     engagement_ = Engagement::kDisabled;
+  } else if (!handle.ready) {
+    engagement_ = Engagement::kDisabled;  // not homed, or the enable button let go: re-align afterwards
   } else if (engagement_ == Engagement::kDisabled) {
     engagement_ = Engagement::kAligning;
   }

@@ -5,7 +5,7 @@
 // Engagement is an explicit state machine (after dVRK's teleoperation component):
 //   disabled ──link healthy──► aligning ──handle neutral──► enabled
 //      ▲                          │                           │
-//      └──────── link lost or feedback stale (watchdog) ◄─────┘
+//      └── link lost, feedback stale (watchdog), device not ready ◄┘
 // Disabled and aligning send zero demand and render zero force; "neutral" means the demand the mapping would
 // send is below engage_below — for position-force the handle is near the centre, for velocity-force at rest —
 // so the slave never jumps when the link comes back.

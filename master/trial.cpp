@@ -71,6 +71,10 @@ bool TrialRunner::conclude(std::uint64_t k, double t, const protocol::EnvFeedbac
                            const LinkSample& link) noexcept {
   Scenario* scenario = parts_.rig.scenario.get();
   if (options_.sink) options_.sink->push(make_row(t, last_, feedback, link));
+  if (const char* fault = parts_.rig.device->fault()) {
+    ended_by_ = fault;
+    return false;
+  }
   if (scenario && scenario->finished()) {
     ended_by_ = scenario->end_reason();
     return false;

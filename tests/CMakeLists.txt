@@ -22,7 +22,7 @@ forcelink_test(slave_tests slave/scalpel_skin_test.cpp slave/arm1dof_test.cpp sl
 target_link_libraries(slave_tests PRIVATE forcelink_slave)
 target_include_directories(slave_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 
-forcelink_test(master_tests master/mapping_test.cpp)
+forcelink_test(master_tests master/mapping_test.cpp falcon/kinematics_test.cpp falcon/packet_test.cpp)
 target_link_libraries(master_tests PRIVATE forcelink_master)
 
 forcelink_test(integration_tests integration/closed_loop_test.cpp integration/split_equals_whole_test.cpp
@@ -64,3 +64,14 @@ target_compile_options(no_allocation_tests PRIVATE -Wno-mismatched-new-delete)
 # measurement — no timing is asserted here (benchmarks are not tests).
 add_test(NAME Bench.QuickRunProducesEveryFigure
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/bench_smoke_test.sh ${PROJECT_BINARY_DIR})
+
+# The simulated Falcon below libusb (umockdev), its program for whole-path runs, and the driver's tests
+# against it. The tests re-run themselves under umockdev's preload library.
+pkg_check_modules(UMOCKDEV REQUIRED IMPORTED_TARGET umockdev-1.0 gobject-2.0)
+add_library(forcelink_falcon_sim falcon_sim/simulated_falcon.cpp falcon_sim/usb_testbed.cpp)
+target_link_libraries(forcelink_falcon_sim PUBLIC forcelink_master PkgConfig::UMOCKDEV PRIVATE forcelink_warnings)
+
+add_executable(falcon_usb_tests falcon/usb_test.cpp)
+target_link_libraries(falcon_usb_tests PRIVATE forcelink_falcon_sim forcelink_warnings GTest::gtest)
+target_include_directories(falcon_usb_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+gtest_discover_tests(falcon_usb_tests DISCOVERY_TIMEOUT 30)

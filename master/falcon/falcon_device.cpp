@@ -1,0 +1,124 @@
+#include "master/falcon/falcon_device.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include "common/error.hpp"
+#include "common/rt/clock.hpp"
+#include "master/falcon/falcon_firmware.hpp"
+
+namespace forcelink::master::falcon {
+
+Rig FalconDevice::rig(const FalconSettings& settings, const DeviceContext& context) {
+  return {std::make_shared<FalconDevice>(settings, context.limits), nullptr};  // a person holds it
+}
+
+FalconDevice::FalconDevice(const FalconSettings& settings, const DeviceLimits& limits)
+    : settings_(settings), limits_(limits), kinematics_(settings.geometry), absolute_(kinematics_.centre()) {
+  link_ = std::make_unique<FtdiLink>(settings.device_index, settings.serial);
+  enter_firmware_mode(*link_);
+  if (firmware_answers(*link_)) {
+    spdlog::info("{}: firmware running", link_->description());
+  } else {
+    const auto image = read_firmware_file(settings.firmware_file);  // checked before the device is touched
+    spdlog::info("{}: loading firmware {} ({} bytes)", link_->description(), settings.firmware_file,
+                 image.size());
+    upload_firmware(*link_, image);
+  }
+  stream_.clear();
+  if (!exchange(Command{{}, leds(), true}))
+    throw DeviceError(link_->description() + ": the firmware stopped answering");
+  update_handle();
+  if (!status_.all_homed())
+    spdlog::info("{}: not homed (LED red): pull the handle all the way out, then push it all the way in",
+                 link_->description());
+}
+
+FalconDevice::~FalconDevice() {
+  if (link_ && !link_->lost()) {
+    try {
+      exchange(Command{});  // zero torque, LEDs off
+    } catch (const std::exception& e) {
+      spdlog::warn("falcon: the last zero command failed: {}", e.what());
+    }
+  }
+  if (exchanges_ > 0)
+    spdlog::info(
+        "falcon: {} exchanges, p50 {:.0f} us, p99 {:.0f} us, max {:.0f} us; {} corrupt packets, {} torque "
+        "saturations",
+        exchanges_, latency_.quantile(0.5) * 1e-3, latency_.quantile(0.99) * 1e-3, latency_.max() * 1e-3,
+        stream_.corrupt(), saturations_);
+}
+
+std::uint8_t FalconDevice::leds() const {
+  if (!status_.all_homed()) return kLedRed;
+  return handle_.ready ? kLedGreen : kLedBlue;
+}
+
+bool FalconDevice::exchange(const Command& c) {
+  const std::uint64_t start = monotonic_ns();
+  link_->write(encode(c), settings_.reply_timeout_ms + 10);
+  bool answered = false;
+  std::uint8_t buf[64];
+  const std::uint64_t deadline = start + static_cast<std::uint64_t>(settings_.reply_timeout_ms) * 1'000'000;
+  while (!answered && monotonic_ns() < deadline) {
+    const std::size_t n = link_->read(buf, settings_.reply_timeout_ms);
+    stream_.feed(std::span<const std::uint8_t>(buf, n), [&](const Status& s) {
+      status_ = s;  // several queued: the newest wins
+      answered = true;
+    });
+  }
+  if (answered) {
+    latency_.add(monotonic_ns() - start);
+    ++exchanges_;
+  }
+  return answered;
+}
+
+void FalconDevice::update_handle() {
+  const bool homed = status_.all_homed();
+  if (homed && !homed_logged_) {
+    spdlog::info("falcon: homed{}",
+                 settings_.enable_button >= 0
+                     ? fmt::format("; hold grip button {} to engage", settings_.enable_button)
+                     : "");
+    homed_logged_ = true;
+  }
+  handle_.buttons = status_.buttons;
+  const bool enabled = settings_.enable_button < 0 || (status_.buttons >> settings_.enable_button) & 1;
+  if (homed) {
+    if (const auto p = kinematics_.forward(settings_.motors.angles(status_.encoder), absolute_))
+      absolute_ = *p;
+  }
+  handle_.position = homed ? Vec3(absolute_ - kinematics_.centre()) : Vec3::Zero();
+  handle_.ready = homed && enabled;
+}
+
+void FalconDevice::render(const Vec3& force, double /*dt*/) {
+  if (!fault_.empty()) return;
+  Command c;
+  c.leds = leds();
+  c.homing = !status_.all_homed();
+  // Torque only on a fresh answer: after an unanswered exchange the handle's position is stale.
+  if (handle_.ready && unanswered_ == 0 && force.squaredNorm() > 0) {
+    if (auto tau = kinematics_.torques_for(absolute_, force)) {
+      saturations_ += settings_.motors.saturate(*tau) ? 1 : 0;
+      for (int i = 0; i < 3; ++i) c.motor[i] = settings_.motors.command((*tau)[i]);
+    }  // outside the reach or singular: no torque
+  }
+  try {
+    if (exchange(c)) {
+      unanswered_ = 0;
+      update_handle();
+    } else if (++unanswered_ >= settings_.lost_after) {
+      fault_ = "device lost: the Falcon stopped answering (" + std::to_string(unanswered_) + " exchanges)";
+    }
+  } catch (const DeviceError& e) {
+    fault_ = std::string("device lost: ") + e.what();
+  }
+  if (!fault_.empty()) {
+    handle_.ready = false;
+    spdlog::error("falcon: {}", fault_);
+  }
+}
+
+}  // namespace forcelink::master::falcon

@@ -1,0 +1,268 @@
+// The Falcon's driver — the code that runs on a real Falcon — against simulated Falcons below libusb
+// (tests/falcon_sim). This program re-runs itself under umockdev's preload library.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+
+#include "common/error.hpp"
+#include "falcon/spring_hand.hpp"
+#include "master/falcon/falcon_device.hpp"
+#include "master/falcon/falcon_firmware.hpp"
+#include "support/temp_files.hpp"
+#include "tests/falcon_sim/usb_testbed.hpp"
+
+using namespace forcelink;
+using namespace forcelink::master::falcon;
+using forcelink::falcon_sim::FalconTestbed;
+using forcelink::falcon_sim::SimulatedFalcon;
+using forcelink::falcon_sim::SimulatedFalconConfig;
+
+namespace {
+constexpr double kDt = 0.001;
+
+std::string write_file(const std::string& name, const std::vector<std::uint8_t>& bytes) {
+  const std::string path = forcelink::testing::temp_file("falcon_" + name);
+  std::ofstream(path, std::ios::binary)
+      .write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+  return path;
+}
+
+class FalconUsb : public ::testing::Test {
+ protected:
+  /// A Falcon held by a spring hand, with or without its firmware running.
+  std::size_t plug(bool firmware_running = true, const std::string& serial = "FSIM0001") {
+    SimulatedFalconConfig c;
+    c.firmware = falcon_sim::synthetic_firmware();
+    c.firmware_running = firmware_running;
+    c.buttons = 0x1;
+    auto hand = std::make_shared<forcelink::testing::SpringHand>();
+    hands.push_back(hand);
+    return bed.add(c, hand, serial);
+  }
+  FalconSettings settings() {
+    FalconSettings s;
+    s.firmware_file = write_file("good.bin", falcon_sim::synthetic_firmware());
+    return s;
+  }
+  /// Exchanges until homed and the homing gesture is over: the simulated hand makes the gesture the
+  /// firmware's homing mode asks for, then holds the handle and button 0.
+  static void home(FalconDevice& d) {
+    for (int k = 0; k < 5000 && !(d.read().ready && d.read().buttons); ++k) d.render(Vec3::Zero(), kDt);
+    ASSERT_TRUE(d.read().ready) << "not homed after 5 s of exchanges";
+  }
+  template <class F>
+  auto sim(std::size_t i, F&& f) {
+    return bed.with(i, std::forward<F>(f));
+  }
+
+  FalconTestbed bed;
+  std::vector<std::shared_ptr<forcelink::testing::SpringHand>> hands;
+  master::DeviceLimits limits{9.0, 0.04};
+};
+
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const DeviceError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+}  // namespace
+
+TEST_F(FalconUsb, ListsEachFalconWithItsNodeAndSerial) {
+  plug(true, "FSIM-A");
+  plug(true, "FSIM-B");
+  const auto found = list_falcons();
+  ASSERT_EQ(found.size(), 2u);
+  EXPECT_EQ(found[0].serial, "FSIM-A");
+  EXPECT_EQ(found[1].serial, "FSIM-B");
+  EXPECT_EQ(found[0].node, "/dev/bus/usb/001/002");
+  EXPECT_EQ(found[0].path, "1-1");
+  EXPECT_TRUE(found[0].problem.empty()) << found[0].problem;
+}
+
+TEST_F(FalconUsb, SaysWhyAFalconCannotBeOpened) {
+  EXPECT_NE(error_of([] { FtdiLink(0, ""); }).find("no Novint Falcon (USB 0403:cb48) found"),
+            std::string::npos);
+  const auto i = plug();
+  bed.set_claimed_elsewhere(i, true);
+  EXPECT_NE(list_falcons().at(0).problem.find("claimed by another process"), std::string::npos);
+  EXPECT_NE(error_of([] { FtdiLink(0, ""); }).find("claimed by another process"), std::string::npos);
+  bed.set_claimed_elsewhere(i, false);
+  EXPECT_NE(error_of([] { FtdiLink(3, ""); }).find("device_index 3: only 1 Falcon(s) found"),
+            std::string::npos);
+  EXPECT_NE(error_of([] { FtdiLink(0, "NOPE"); }).find("no Falcon with serial number 'NOPE'"),
+            std::string::npos);
+}
+
+TEST_F(FalconUsb, ChoosesByIndexOrBySerial) {
+  plug(true, "FSIM-A");
+  plug(true, "FSIM-B");
+  EXPECT_NE(FtdiLink(1, "").description().find("serial FSIM-B"), std::string::npos);
+  EXPECT_NE(FtdiLink(0, "FSIM-B").description().find("serial FSIM-B"), std::string::npos);
+}
+
+TEST_F(FalconUsb, LoadsTheFirmwareOnceAndNotWhenItRuns) {
+  const auto i = plug(false);
+  {
+    FalconDevice d(settings(), limits);
+    EXPECT_TRUE(sim(i, [](SimulatedFalcon& f) { return f.firmware_running(); }));
+  }
+  FalconDevice again(settings(), limits);  // its firmware answers: no second upload
+  EXPECT_EQ(sim(i, [](SimulatedFalcon& f) { return f.uploads(); }), 1u);
+}
+
+TEST_F(FalconUsb, RefusesBadFirmwareFilesBeforeTouchingTheDevice) {
+  const auto i = plug(false);
+  auto image = falcon_sim::synthetic_firmware();
+  auto wrong = image;
+  wrong[0] = 0x7f;
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {forcelink::testing::temp_file("falcon_missing.bin"), "cannot be read"},
+      {write_file("empty.bin", {}), "is empty"},
+      {write_file("short.bin", std::vector<std::uint8_t>(image.begin(), image.begin() + 1000)), "truncated"},
+      {write_file("wrong.bin", wrong), "not a Falcon firmware image (it begins 7f 08"},
+      {"", "firmware_file: not set"}};
+  for (const auto& [path, says] : cases) {
+    FalconSettings s = settings();
+    s.firmware_file = path;
+    EXPECT_NE(error_of([&] { FalconDevice(s, limits); }).find(says), std::string::npos) << path;
+  }
+  EXPECT_EQ(sim(i, [](SimulatedFalcon& f) { return f.uploads(); }), 0u);
+}
+
+TEST_F(FalconUsb, AnImageTheFalconDoesNotRunIsReportedAfterTheUpload) {
+  plug(false);
+  auto other = falcon_sim::synthetic_firmware(6000);  // well-formed, but not this Falcon's firmware
+  FalconSettings s = settings();
+  s.firmware_file = write_file("other.bin", other);
+  EXPECT_NE(error_of([&] { FalconDevice(s, limits); }).find("the firmware did not answer after the upload"),
+            std::string::npos);
+}
+
+TEST_F(FalconUsb, ABootLoaderThatNeverAnswersTimesOutWithAClearError) {
+  SimulatedFalconConfig c;
+  c.boot_loader_answers = false;  // no power supply
+  bed.add(c, std::make_shared<forcelink::testing::SpringHand>(), "FSIM0001");
+  EXPECT_NE(error_of([&] { FalconDevice(settings(), limits); }).find("the boot loader did not answer"),
+            std::string::npos);
+}
+
+TEST_F(FalconUsb, StaysNotReadyAndRendersNothingUntilHomed) {
+  const auto i = plug();
+  FalconDevice d(settings(), limits);
+  EXPECT_FALSE(d.read().ready);
+  d.render(Vec3(0, 0, 5), kDt);  // asked for force while not homed
+  const Command c = sim(i, [](SimulatedFalcon& f) { return f.last_command(); });
+  EXPECT_EQ(c.motor, (std::array<std::int16_t, 3>{0, 0, 0}));
+  EXPECT_TRUE(c.homing);
+  EXPECT_EQ(c.leds, kLedRed);
+  home(d);
+  EXPECT_LT(d.read().position.norm(), 1e-3);  // the hand holds it at the centre
+  d.render(Vec3::Zero(), kDt);
+  EXPECT_EQ(sim(i, [](SimulatedFalcon& f) { return f.last_command().leds; }), kLedGreen);
+  EXPECT_FALSE(sim(i, [](SimulatedFalcon& f) { return f.last_command().homing; }));
+}
+
+TEST_F(FalconUsb, AnEnableButtonMustBeHeldToBeReady) {
+  plug();  // the hand holds button 0 once homed
+  FalconSettings s = settings();
+  s.enable_button = 1;
+  FalconDevice d(s, limits);
+  for (int k = 0; k < 4000; ++k) d.render(Vec3::Zero(), kDt);
+  EXPECT_TRUE(d.status().all_homed());
+  EXPECT_FALSE(d.read().ready);
+  EXPECT_EQ(d.read().buttons, 0x1);
+}
+
+TEST_F(FalconUsb, ARenderedForceMovesTheHeldHandleByForceOverStiffness) {
+  // Statics through the whole path: J^T, commands, the firmware, the motors, the linkage, the encoders
+  // and the forward kinematics. The hand's spring k balances F at x = F/k.
+  plug();
+  FalconDevice d(settings(), limits);
+  home(d);
+  const Vec3 force(1.0, -1.5, 2.0);
+  for (int k = 0; k < 3000; ++k) d.render(force, kDt);
+  const Vec3 expected = force / hands[0]->stiffness_npm;
+  EXPECT_LT((d.read().position - expected).norm(), 2e-4) << d.read().position.transpose();
+}
+
+TEST_F(FalconUsb, TorquesAboveTheMotorsLimitNeverReachTheWire) {
+  const auto i = plug();
+  FalconDevice d(settings(), limits);
+  home(d);
+  for (int k = 0; k < 200; ++k) d.render(Vec3(0, 80, -60), kDt);
+  EXPECT_GT(d.saturations(), 0u);
+  const double seen = sim(i, [](SimulatedFalcon& f) { return f.max_joint_torque_seen(); });
+  EXPECT_LE(seen, FalconMotors{}.max_joint_torque_nm + 1e-4);
+}
+
+TEST_F(FalconUsb, CorruptPacketsAreCountedAndSkipped) {
+  const auto i = plug();
+  FalconDevice d(settings(), limits);
+  home(d);
+  sim(i, [](SimulatedFalcon& f) { f.corrupt_next(3); });
+  for (int k = 0; k < 20; ++k) {
+    d.render(Vec3::Zero(), kDt);
+    EXPECT_LT(d.read().position.norm(), 1e-3);  // never a position from a corrupt packet
+  }
+  EXPECT_EQ(d.corrupt_packets(), 3u);
+  EXPECT_FALSE(d.fault());
+}
+
+TEST_F(FalconUsb, ZeroTorqueOnExit) {
+  const auto i = plug();
+  {
+    FalconDevice d(settings(), limits);
+    home(d);
+    d.render(Vec3(0, 0, 3), kDt);
+    d.render(Vec3(0, 0, 3), kDt);
+    EXPECT_NE(sim(i, [](SimulatedFalcon& f) { return f.last_command().motor[0]; }), 0);
+  }
+  const Command last = sim(i, [](SimulatedFalcon& f) { return f.last_command(); });
+  EXPECT_EQ(last.motor, (std::array<std::int16_t, 3>{0, 0, 0}));
+  EXPECT_EQ(last.leds, 0);
+}
+
+TEST_F(FalconUsb, AnUnplugIsDetectedWithinAFewTicksAndNothingMoreIsRendered) {
+  const auto i = plug();
+  FalconDevice d(settings(), limits);
+  home(d);
+  bed.unplug(i);
+  int ticks = 0;
+  while (!d.fault() && ticks < 100) {
+    d.render(Vec3(0, 0, 3), kDt);
+    ++ticks;
+  }
+  ASSERT_TRUE(d.fault());
+  EXPECT_LE(ticks, 5);
+  EXPECT_NE(std::string(d.fault()).find("device lost"), std::string::npos) << d.fault();
+  EXPECT_FALSE(d.read().ready);
+  const auto commands = sim(i, [](SimulatedFalcon& f) { return f.commands(); });
+  d.render(Vec3(0, 0, 3), kDt);  // a faulted device sends nothing
+  EXPECT_EQ(sim(i, [](SimulatedFalcon& f) { return f.commands(); }), commands);
+  EXPECT_TRUE(list_falcons().empty());
+}
+
+int main(int argc, char** argv) {
+  // Below libusb the simulated Falcons exist only for a process that umockdev's preload library wraps.
+  const char* loaded = std::getenv("LD_PRELOAD");
+  if (!loaded || !std::strstr(loaded, "libumockdev-preload")) {
+    std::string preload = "libumockdev-preload.so.0";
+    if (const char* more = std::getenv("LD_PRELOAD")) preload.append(":").append(more);
+    setenv("LD_PRELOAD", preload.c_str(), 1);
+    std::string asan = "verify_asan_link_order=0";  // the preload comes before ASan's runtime: allow it
+    if (const char* more = std::getenv("ASAN_OPTIONS")) asan.append(":").append(more);
+    setenv("ASAN_OPTIONS", asan.c_str(), 1);
+    execv("/proc/self/exe", argv);
+    std::perror("re-running under umockdev's preload library");
+    return 1;
+  }
+  ::testing::InitGoogleTest(&argc, argv);
+  return RUN_ALL_TESTS();
+}
