@@ -14,6 +14,7 @@
 #include "common/net/endpoint.hpp"
 #include "common/rt/clock.hpp"
 #include "common/version_info.hpp"
+#include "master/falcon/ftdi_link.hpp"
 #include "master/master_config.hpp"
 #include "master/realtime_client.hpp"
 #include "master/realtime_trial.hpp"
@@ -73,6 +74,20 @@ std::optional<TrialSummary> realtime_trial(const boost::asio::ip::tcp::endpoint&
   return summary;
 }
 
+/// What --list-devices prints: each Falcon on the bus, and why one cannot be opened.
+int list_devices() {
+  const auto falcons = falcon::list_falcons();
+  if (falcons.empty()) {
+    std::printf("no Novint Falcon (USB 0403:cb48) found: is it plugged in and powered?\n");
+    return 0;
+  }
+  std::printf("Novint Falcons (device.kind: falcon; choose one with device_index or serial):\n");
+  for (const auto& f : falcons)
+    std::printf("  %d  usb %s  %s  serial %s  %s\n", f.index, f.path.c_str(), f.node.c_str(),
+                f.serial.empty() ? "?" : f.serial.c_str(), f.problem.empty() ? "ok" : f.problem.c_str());
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -83,7 +98,7 @@ int main(int argc, char** argv) {
       "forces. A trial ends when the device's script is over, after --duration, or on SIGINT/SIGTERM."};
   std::string config_path, slave, record, log_level = "info";
   double duration = 0.0;
-  bool lockstep = false, print_config = false;
+  bool lockstep = false, print_config = false, list = false;
   app.add_option("-c,--config", config_path,
                  "YAML configuration (default: scripted operator, scalpel task, velocity-force)");
   app.add_option("-s,--slave", slave,
@@ -101,6 +116,7 @@ int main(int argc, char** argv) {
           },
           "SECONDS"));
   app.add_flag("--print-config", print_config, "print the effective configuration as YAML and exit");
+  app.add_flag("--list-devices", list, "list the haptic devices plugged in (Falcons over USB) and exit");
   app.add_option("--log-level", log_level, "debug, info, warn or error")
       ->check(CLI::IsMember({"debug", "info", "warn", "error"}));
   app.set_version_flag("--version", std::string("forcelink-master ") + kVersionString);
@@ -108,6 +124,7 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   return run_main("forcelink-master", [&] {
+    if (list) return list_devices();
     auto config = config::load_or_default<MasterConfig>(config_path);
     if (!slave.empty()) config.slave = slave;
     if (print_config) {
@@ -143,6 +160,10 @@ int main(int argc, char** argv) {
     if (recorder) recorder->close(summary->ended_by);
     std::printf("%s\n", summary->line().c_str());
     if (recorder && recorder->failed()) return 1;
+    if (summary->ended_by.rfind("device lost", 0) == 0) {
+      std::fprintf(stderr, "forcelink-master: error: %s\n", summary->ended_by.c_str());
+      return 1;
+    }
     return 0;
   });
 }

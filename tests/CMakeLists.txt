@@ -75,3 +75,12 @@ add_executable(falcon_usb_tests falcon/usb_test.cpp)
 target_link_libraries(falcon_usb_tests PRIVATE forcelink_falcon_sim forcelink_warnings GTest::gtest)
 target_include_directories(falcon_usb_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 gtest_discover_tests(falcon_usb_tests DISCOVERY_TIMEOUT 30)
+add_executable(forcelink-falcon-sim falcon_sim/main.cpp)
+target_link_libraries(forcelink-falcon-sim PRIVATE forcelink_falcon_sim CLI11::CLI11 forcelink_warnings)
+
+# The whole path with the simulated Falcon, as processes (forcelink-falcon-sim runs forcelink-master).
+forcelink_test(falcon_process_tests falcon/end_to_end_test.cpp)
+target_link_libraries(falcon_process_tests PRIVATE forcelink_common nlohmann_json::nlohmann_json)
+target_include_directories(falcon_process_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(falcon_process_tests PRIVATE FORCELINK_BINARY_DIR="${PROJECT_BINARY_DIR}")
+add_dependencies(falcon_process_tests forcelink-falcon-sim forcelink-master forcelink-slave forcelink-analyze)

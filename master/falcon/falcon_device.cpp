@@ -9,7 +9,10 @@
 namespace forcelink::master::falcon {
 
 Rig FalconDevice::rig(const FalconSettings& settings, const DeviceContext& context) {
-  return {std::make_shared<FalconDevice>(settings, context.limits), nullptr};  // a person holds it
+  auto falcon = std::make_shared<FalconDevice>(settings, context.limits);
+  if (settings.finish_button < 0)
+    return {falcon, nullptr};  // a person holds it: --duration or a signal ends it
+  return {falcon, falcon};
 }
 
 FalconDevice::FalconDevice(const FalconSettings& settings, const DeviceLimits& limits)
@@ -29,8 +32,10 @@ FalconDevice::FalconDevice(const FalconSettings& settings, const DeviceLimits& l
     throw DeviceError(link_->description() + ": the firmware stopped answering");
   update_handle();
   if (!status_.all_homed())
-    spdlog::info("{}: not homed (LED red): pull the handle all the way out, then push it all the way in",
-                 link_->description());
+    spdlog::info(
+        "{}: not homed (LED red): pull the handle all the way out, push it all the way in, then hold it "
+        "still",
+        link_->description());
 }
 
 FalconDevice::~FalconDevice() {
@@ -68,7 +73,8 @@ bool FalconDevice::exchange(const Command& c) {
     });
   }
   if (answered) {
-    latency_.add(monotonic_ns() - start);
+    last_answer_ns_ = monotonic_ns();
+    latency_.add(last_answer_ns_ - start);
     ++exchanges_;
   }
   return answered;
@@ -76,21 +82,35 @@ bool FalconDevice::exchange(const Command& c) {
 
 void FalconDevice::update_handle() {
   const bool homed = status_.all_homed();
-  if (homed && !homed_logged_) {
-    spdlog::info("falcon: homed{}",
-                 settings_.enable_button >= 0
-                     ? fmt::format("; hold grip button {} to engage", settings_.enable_button)
-                     : "");
-    homed_logged_ = true;
-  }
   handle_.buttons = status_.buttons;
+  if (homed && settings_.finish_button >= 0 && (status_.buttons >> settings_.finish_button & 1))
+    finish_pressed_ = true;
   const bool enabled = settings_.enable_button < 0 || (status_.buttons >> settings_.enable_button) & 1;
   if (homed) {
     if (const auto p = kinematics_.forward(settings_.motors.angles(status_.encoder), absolute_))
       absolute_ = *p;
   }
   handle_.position = homed ? Vec3(absolute_ - kinematics_.centre()) : Vec3::Zero();
-  handle_.ready = homed && enabled;
+  if (homed && !settled_) settle();
+  handle_.ready = homed && settled_ && enabled;
+}
+
+// The legs are homed while the hand is still making the gesture: engaging then would turn that motion into
+// a demand. The device is ready once the handle has been held still (within kStillM for kStillS) after.
+void FalconDevice::settle() {
+  constexpr double kStillM = 0.002, kStillS = 0.3;
+  const std::uint64_t now = monotonic_ns();
+  if (still_since_ns_ == 0 || (handle_.position - still_at_).norm() > kStillM) {
+    still_at_ = handle_.position;
+    still_since_ns_ = now;
+    return;
+  }
+  if (now - still_since_ns_ < static_cast<std::uint64_t>(kStillS * 1e9)) return;
+  settled_ = true;
+  spdlog::info("falcon: homed and held still: ready{}",
+               settings_.enable_button >= 0
+                   ? fmt::format(" while grip button {} is held", settings_.enable_button)
+                   : "");
 }
 
 void FalconDevice::render(const Vec3& force, double /*dt*/) {
@@ -109,8 +129,12 @@ void FalconDevice::render(const Vec3& force, double /*dt*/) {
     if (exchange(c)) {
       unanswered_ = 0;
       update_handle();
-    } else if (++unanswered_ >= settings_.lost_after) {
-      fault_ = "device lost: the Falcon stopped answering (" + std::to_string(unanswered_) + " exchanges)";
+    } else {
+      ++unanswered_;
+      const auto silence_ns = monotonic_ns() - last_answer_ns_;
+      if (silence_ns > static_cast<std::uint64_t>(settings_.lost_after_ms) * 1'000'000)
+        fault_ = "device lost: the Falcon has not answered for " + std::to_string(settings_.lost_after_ms) +
+                 " ms (" + std::to_string(unanswered_) + " exchanges)";
     }
   } catch (const DeviceError& e) {
     fault_ = std::string("device lost: ") + e.what();

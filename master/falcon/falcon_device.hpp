@@ -1,9 +1,10 @@
 #pragma once
 // The Novint Falcon as the master's device (device.kind: falcon; docs/DEVICES.md). Each tick render()
 // makes one exchange with the firmware: the motor commands for the force out, the encoder counts,
-// buttons and homing state in; read() gives the handle that answer put it at. Until the three legs are
-// homed (LED red) the device is not ready and renders nothing; an enable button, if configured, must be
-// held too (LED blue while it is not). Zero torque at start, when not ready, on any USB error and on exit.
+// buttons and homing state in; read() gives the handle that answer put it at. The device is not ready,
+// and renders nothing, until the three legs are homed (LED red) and the handle has then been held still
+// (LED blue, as while a configured enable button is not held). Zero torque at start, when not ready, on
+// any USB error and on exit.
 #include <memory>
 #include <string>
 
@@ -21,8 +22,9 @@ struct FalconSettings {
   std::string serial;         ///< or: the one with this serial number
   std::string firmware_file;  ///< loaded when the Falcon has no firmware running
   int enable_button = -1;     ///< −1: none; 0–3: the grip button that must be held to engage
+  int finish_button = -1;     ///< −1: none; 0–3: the grip button that ends the trial (task finished)
   int reply_timeout_ms = 3;   ///< how long an exchange waits for the firmware's answer
-  int lost_after = 5;         ///< unanswered exchanges in a row that mean the device is gone
+  int lost_after_ms = 100;    ///< silence that means the firmware is gone (a USB error is at once)
   FalconGeometry geometry;
   FalconMotors motors;
 
@@ -36,15 +38,20 @@ struct FalconSettings {
            "firmware image to load when none runs (not shipped: docs/DEVICES.md)");
     v.integer("enable_button", enable_button, -1, 3,
               "grip button to hold for the master to engage (-1: none)");
+    v.integer("finish_button", finish_button, -1, 3,
+              "grip button that ends the trial as finished (-1: none)");
+    v.require(finish_button >= 0 && finish_button == enable_button ? "must differ from enable_button" : "",
+              "finish_button");
     v.integer("reply_timeout_ms", reply_timeout_ms, 1, 100, "wait for the firmware's answer [ms]");
-    v.integer("lost_after", lost_after, 1, 1000,
-              "unanswered exchanges in a row that mean the device is lost");
+    v.integer("lost_after_ms", lost_after_ms, 1, 10000,
+              "firmware silence that means the device is lost [ms] (a USB error: at once)");
     v.section("geometry", geometry, "the mechanism's dimensions (docs/DEVICES.md)");
     v.section("motors", motors, "encoders, drums and motor commands (docs/DEVICES.md)");
   }
 };
 
-class FalconDevice final : public Device {
+/// With a finish button it is also the trial's scenario: the operator presses it when the task is done.
+class FalconDevice final : public Device, public Scenario {
  public:
   static Rig rig(const FalconSettings& settings, const DeviceContext& context);
 
@@ -57,6 +64,7 @@ class FalconDevice final : public Device {
   [[nodiscard]] HandleState read() const override { return handle_; }
   void render(const Vec3& force, double dt) override;
   [[nodiscard]] const char* fault() const override { return fault_.empty() ? nullptr : fault_.c_str(); }
+  [[nodiscard]] bool finished() const override { return finish_pressed_; }
 
   [[nodiscard]] const Status& status() const { return status_; }
   [[nodiscard]] std::uint64_t corrupt_packets() const { return stream_.corrupt(); }
@@ -67,6 +75,7 @@ class FalconDevice final : public Device {
   /// Sends `c`, waits for an answer; false when none came in time.
   bool exchange(const Command& c);
   void update_handle();
+  void settle();
   [[nodiscard]] std::uint8_t leds() const;
 
   FalconSettings settings_;
@@ -76,9 +85,13 @@ class FalconDevice final : public Device {
   PacketStream<Status> stream_{&decode_status};
   Status status_;
   HandleState handle_;
-  Vec3 absolute_;  // the handle in the mechanism's frame (the forward kinematics' next guess)
-  bool homed_logged_ = false;
+  Vec3 absolute_;         // the handle in the mechanism's frame (the forward kinematics' next guess)
+  bool settled_ = false;  // homed, then held still: see settle()
+  Vec3 still_at_ = Vec3::Zero();
+  std::uint64_t still_since_ns_ = 0;
+  bool finish_pressed_ = false;
   int unanswered_ = 0;
+  std::uint64_t last_answer_ns_ = 0;
   std::string fault_;
   LatencyHistogram latency_;
   std::uint64_t exchanges_ = 0;

@@ -215,6 +215,16 @@ TEST_F(FalconUsb, CorruptPacketsAreCountedAndSkipped) {
   EXPECT_FALSE(d.fault());
 }
 
+TEST_F(FalconUsb, AHandleHeldPastTheReachKeepsAnswering) {
+  plug();
+  FalconDevice d(settings(), limits);
+  home(d);
+  hands[0]->target = Vec3(-0.06, -0.01, 0.08);  // the hand pulls the handle beyond what the linkage allows
+  for (int k = 0; k < 2000; ++k) d.render(Vec3(0, 0, 1), kDt);
+  EXPECT_FALSE(d.fault()) << d.fault();
+  EXPECT_TRUE(d.read().ready);
+}
+
 TEST_F(FalconUsb, ZeroTorqueOnExit) {
   const auto i = plug();
   {

@@ -123,7 +123,9 @@ void SimulatedFalcon::cycle(const Command& c) {
     tau[i] = std::clamp(asked, -config_.motor_limit_nm, config_.motor_limit_nm);
   }
   if (c.homing && homed_ != 0x7 && homing_started_ < 0) homing_started_ = t_;
-  const bool gesturing = homing_started_ >= 0 && t_ - homing_started_ < kHomingGestureS;
+  // The hand makes the gesture, then holds the handle still at the centre until the LED turns green.
+  const bool gesturing = homing_started_ >= 0 &&
+                         (t_ - homing_started_ < kHomingGestureS || !(c.leds & master::falcon::kLedGreen));
   if (gesturing) {
     handle_ = kinematics_.centre() + homing_gesture(t_ - homing_started_);  // the hand homes it
   } else {
@@ -144,7 +146,7 @@ void SimulatedFalcon::cycle(const Command& c) {
   }
   last_theta_ = theta;
   s.homed = homed_;
-  if (homed_ == 0x7 && !gesturing) s.buttons = config_.buttons;
+  if (homed_ == 0x7) s.buttons = config_.buttons | (gesturing ? 0 : hand_->read().buttons);
   auto packet = master::falcon::encode(s);
   if (corrupt_next_ > 0) {
     --corrupt_next_;

@@ -35,11 +35,12 @@ struct SimulatedFalconConfig {
   bool firmware_running = false;       ///< powered up with the firmware already loaded
   bool boot_loader_answers = true;     ///< false: a Falcon without its power supply
   std::vector<std::uint8_t> firmware;  ///< the image the boot loader accepts as the firmware
-  std::uint8_t buttons = 0;            ///< grip buttons the hand holds once homed
+  std::uint8_t buttons = 0;            ///< grip buttons the hand holds once homed (besides the hand's own)
   std::uint32_t seed = 7;              ///< the encoders' offsets before homing
 };
 
-/// The handle's path while the hand homes it: out along the axis, in, back to the centre [m from centre].
+/// The handle's path while the hand homes it: out along the axis, in, back to the centre [m from centre],
+/// where the hand holds it until the LED turns green (the device is ready).
 Vec3 homing_gesture(double t_s);
 inline constexpr double kHomingGestureS = 2.0;
 

@@ -1,0 +1,109 @@
+// The whole path with the simulated Falcon, as processes: scripted operator → hand → simulated Falcon →
+// USB (umockdev) → the Falcon driver in forcelink-master → TCP → forcelink-slave, measured by
+// forcelink-analyze. One round of seed 000's rectangle, in real time and in lockstep.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "common/app/child_process.hpp"
+#include "support/process_helpers.hpp"
+
+using namespace forcelink;
+using namespace std::chrono_literals;
+using forcelink::testing::binary;
+using forcelink::testing::temp_file;
+using forcelink::testing::temp_text;
+
+namespace {
+struct FalconRun {
+  std::uint16_t port = free_port();
+  std::string address = "127.0.0.1:" + std::to_string(port);
+  std::unique_ptr<ChildProcess> slave;
+  std::string config, task;
+
+  FalconRun() {
+    const std::string firmware = temp_file("falcon_e2e_firmware.bin");
+    ChildProcess make({binary("tests/forcelink-falcon-sim"), "--make-firmware", firmware},
+                      temp_file("falcon_make_firmware.log"));
+    EXPECT_EQ(make.wait(10s), 0) << make.log();
+    task = temp_text("falcon_e2e_task.yaml",
+                     "path_m: [[-0.06, -0.04], [0.06, -0.04], [0.06, 0.04], [-0.06, 0.04]]\n"
+                     "rounds: 1\ndesired_depth_m: 0.003\nmax_duration_s: 120\n");
+    config =
+        temp_text("falcon_e2e_master.yaml", "slave: \"" + address + "\"\nrate_hz: 500\ntask_file: " + task +
+                                                "\ndevice:\n  kind: falcon\n  workspace_half_m: 0.04\n"
+                                                "  firmware_file: " +
+                                                firmware + "\n  finish_button: 2\n");
+    slave = std::make_unique<ChildProcess>(
+        std::vector<std::string>{binary("slave/forcelink-slave"), "--listen", address, "--log-level", "warn"},
+        temp_file("falcon_slave_" + std::to_string(port) + ".log"));
+    EXPECT_TRUE(wait_for_port(port, 5s)) << slave->log();
+  }
+
+  /// forcelink-falcon-sim running `master_args` (after forcelink-master); its exit status and log.
+  std::pair<int, std::string> run(const std::vector<std::string>& master_args, std::chrono::seconds limit) {
+    std::vector<std::string> argv{binary("tests/forcelink-falcon-sim"), "--config", config, "--",
+                                  binary("master/forcelink-master")};
+    argv.insert(argv.end(), master_args.begin(), master_args.end());
+    ChildProcess sim(argv, temp_file("falcon_sim_" + std::to_string(port) + ".log"));
+    const int status = sim.wait(limit);
+    if (status < 0) sim.signal(SIGKILL);
+    return {status, sim.log()};
+  }
+
+  nlohmann::json analyze(const std::string& recording) {
+    const std::string out = temp_file("falcon_analyze_" + std::to_string(port) + ".json");
+    ChildProcess a({binary("analysis/forcelink-analyze"), recording, "--task", task, "--json"}, out);
+    EXPECT_EQ(a.wait(30s), 0) << a.log();
+    return nlohmann::json::parse(a.log());
+  }
+
+  void task_completes(const std::vector<std::string>& mode) {
+    const std::string recording = temp_file("falcon_run_" + std::to_string(port) + ".csv");
+    std::vector<std::string> args{"--config", config, "--record", recording, "--log-level", "info"};
+    args.insert(args.end(), mode.begin(), mode.end());
+    const auto [status, log] = run(args, 150s);
+    ASSERT_EQ(status, 0) << log;
+    EXPECT_NE(log.find("loading firmware"), std::string::npos) << log;
+    EXPECT_NE(log.find("homed and held still: ready"), std::string::npos) << log;
+    EXPECT_NE(log.find("trial: task finished"), std::string::npos) << log;
+    const auto json = analyze(recording);
+    SCOPED_TRACE(json.dump());
+    std::printf("falcon end to end: mean d %.2f mm, mean x %.2f mm, time %.1f s, errors %g\n",
+                json.at("mean_d_mm").get<double>(), json.at("mean_x_mm").get<double>(),
+                json.at("time_s").get<double>(), json.at("errors").get<double>());
+    EXPECT_EQ(json.at("ended_by"), "task finished");
+    EXPECT_TRUE(json.at("task_finished").get<bool>());
+    // It followed the path: the operator's errors stay within the task's own error threshold (30 mm).
+    EXPECT_LT(json.at("mean_d_mm").get<double>(), 30.0);
+  }
+};
+}  // namespace
+
+TEST(Falcon, TheSimulatedFalconDoesTheScalpelTaskEndToEndInRealTime) {
+  FalconRun run;
+  run.task_completes({});
+}
+
+TEST(Falcon, TheSimulatedFalconDoesTheScalpelTaskEndToEndInLockstep) {
+  FalconRun run;
+  run.task_completes({"--lockstep"});
+}
+
+TEST(Falcon, ListDevicesShowsTheSimulatedFalconWithItsSerial) {
+  FalconRun run;
+  const auto [status, log] = run.run({"--list-devices"}, 30s);
+  EXPECT_EQ(status, 0) << log;
+  EXPECT_NE(log.find("0  usb 1-1  /dev/bus/usb/001/002  serial FSIM0001  ok"), std::string::npos) << log;
+}
+
+TEST(Falcon, TheSimulationRefusesAConfigWithoutAFalcon) {
+  FalconRun run;
+  const std::string other = temp_text("falcon_not.yaml", "slave: \"" + run.address + "\"\n");
+  ChildProcess sim({binary("tests/forcelink-falcon-sim"), "--config", other, "--", "/bin/true"},
+                   temp_file("falcon_not.log"));
+  EXPECT_EQ(sim.wait(30s), 2);
+  EXPECT_NE(sim.log().find("device.kind is scripted_operator; the simulated Falcon needs falcon"),
+            std::string::npos)
+      << sim.log();
+}

@@ -1,0 +1,223 @@
+// forcelink-falcon-sim: plugs a simulated Novint Falcon into a simulated USB bus and runs a command — in
+// practice forcelink-master with device.kind: falcon — that sees it below libusb, as it would see a real
+// one. The scripted operator's hand holds the handle: it homes the Falcon, watches the slave as an observer
+// (the screen of seed 000's setup), does the task, and presses the finish button when it is done.
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <mutex>
+#include <thread>
+
+#include <spdlog/spdlog.h>
+#include <CLI/CLI.hpp>
+
+#include "common/app/cli.hpp"
+#include "common/config/loader.hpp"
+#include "common/error.hpp"
+#include "common/net/endpoint.hpp"
+#include "common/net/frame_socket.hpp"
+#include "common/net/handshake.hpp"
+#include "master/falcon/falcon_device.hpp"
+#include "master/master_config.hpp"
+#include "master/scripted_operator.hpp"
+#include "master/trial.hpp"
+#include "tests/falcon_sim/usb_testbed.hpp"
+
+using namespace forcelink;
+
+namespace {
+std::atomic<int> g_signal{0};
+extern "C" void on_signal(int s) {
+  g_signal.store(s);
+}
+
+/// What the operator sees: the slave's newest feedback, from an observer session on its own thread.
+class SlaveWatcher {
+ public:
+  SlaveWatcher(const boost::asio::ip::tcp::endpoint& slave, double rate_hz) {
+    // The slave may still be starting: try for a few seconds.
+    for (int attempt = 0;; ++attempt) {
+      try {
+        socket_ = std::make_unique<FrameSocket>(slave, std::chrono::milliseconds(1000));
+        break;
+      } catch (const NetworkError&) {
+        if (attempt >= 50) throw;
+        std::this_thread::sleep_for(std::chrono::milliseconds(100));
+      }
+    }
+    socket_->send(
+        make_hello(protocol::Role::kObserver, protocol::Mode::kRealtime, rate_hz, "falcon-sim hand"));
+    auto reply = socket_->receive(std::chrono::seconds(5));
+    if (!reply) throw NetworkError("the slave did not answer the observer's Hello");
+    welcome_ = accept_welcome(reply->message);
+    thread_ = std::thread([this] { run(); });
+  }
+  ~SlaveWatcher() {
+    stop_ = true;
+    thread_.join();
+  }
+  [[nodiscard]] const protocol::Welcome& welcome() const { return welcome_; }
+  [[nodiscard]] protocol::EnvFeedback latest() const {
+    std::lock_guard lock(mutex_);
+    return latest_;
+  }
+
+ private:
+  void run() {
+    auto beat = std::chrono::steady_clock::now();
+    while (!stop_) {
+      try {
+        if (auto m = socket_->receive(std::chrono::milliseconds(50))) {
+          if (const auto* fb = std::get_if<protocol::EnvFeedback>(&m->message)) {
+            std::lock_guard lock(mutex_);
+            latest_ = *fb;
+          }
+        }
+        if (std::chrono::steady_clock::now() - beat > std::chrono::milliseconds(200)) {
+          socket_->send(protocol::Heartbeat{});  // an observer that says nothing is dropped as idle
+          beat = std::chrono::steady_clock::now();
+        }
+      } catch (const std::exception& e) {
+        spdlog::warn("falcon-sim: the observer session ended: {}", e.what());
+        return;  // the operator keeps the last view
+      }
+    }
+  }
+  std::unique_ptr<FrameSocket> socket_;
+  protocol::Welcome welcome_;
+  mutable std::mutex mutex_;
+  protocol::EnvFeedback latest_;
+  std::thread thread_;
+  std::atomic<bool> stop_{false};
+};
+
+/// The scripted operator's hand on the Falcon's handle: it looks at the slave before each cycle and, once
+/// the task is done, presses the finish button.
+class OperatorHand final : public master::Device {
+ public:
+  OperatorHand(std::unique_ptr<master::ScriptedOperator> op, const SlaveWatcher& watcher, int finish_button)
+      : op_(std::move(op)), watcher_(watcher), finish_button_(finish_button) {}
+  [[nodiscard]] std::string name() const override { return op_->name(); }
+  [[nodiscard]] master::DeviceLimits limits() const override { return op_->limits(); }
+  [[nodiscard]] master::HandleState read() const override {
+    master::HandleState h = op_->read();
+    if (op_->finished() && finish_button_ >= 0) h.buttons = static_cast<std::uint8_t>(1 << finish_button_);
+    return h;
+  }
+  void render(const Vec3& force, double dt) override {
+    op_->observe(watcher_.latest(), t_);
+    op_->render(force, dt);
+    t_ += dt;
+  }
+
+ private:
+  std::unique_ptr<master::ScriptedOperator> op_;
+  const SlaveWatcher& watcher_;
+  int finish_button_;
+  double t_ = 0.0;
+};
+
+void write_file(const std::string& path, const std::vector<std::uint8_t>& bytes) {
+  std::ofstream out(path, std::ios::binary);
+  out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+  if (!out) throw DataError("cannot write " + path);
+}
+
+std::vector<std::uint8_t> read_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw DataError("cannot read --firmware " + path);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+/// Runs argv under umockdev's preload library in this test bed; returns its exit status.
+int run_under_testbed(const std::vector<std::string>& argv, const std::string& root) {
+  const pid_t pid = ::fork();
+  if (pid < 0) throw Error("fork failed");
+  if (pid == 0) {
+    std::string preload = "libumockdev-preload.so.0";
+    if (const char* more = std::getenv("LD_PRELOAD")) preload.append(":").append(more);
+    ::setenv("LD_PRELOAD", preload.c_str(), 1);
+    ::setenv("UMOCKDEV_DIR", root.c_str(), 1);
+    std::vector<char*> args;
+    for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+    args.push_back(nullptr);
+    ::execvp(args[0], args.data());
+    std::fprintf(stderr, "forcelink-falcon-sim: cannot run %s: %s\n", args[0], std::strerror(errno));
+    ::_exit(127);
+  }
+  for (;;) {
+    int status = 0;
+    if (::waitpid(pid, &status, WNOHANG) == pid)
+      return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    if (const int s = g_signal.exchange(0)) ::kill(pid, s);  // Ctrl-C reaches the master
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "forcelink-falcon-sim: a simulated Novint Falcon on a simulated USB bus (umockdev), for a command\n"
+      "that drives it as a real one: scripted operator -> hand -> Falcon -> USB -> forcelink-master.\n"
+      "  forcelink-falcon-sim --config configs/master-falcon.yaml -- forcelink-master --config "
+      "configs/master-falcon.yaml"};
+  std::string config_path, operator_file, firmware_path, make_firmware, serial = "FSIM0001", slave;
+  bool firmware_running = false;
+  std::vector<std::string> command;
+  app.add_option("-c,--config", config_path,
+                 "the master's config: its slave, rate, mapping, task and device");
+  app.add_option("-s,--slave", slave, "HOST:PORT of the slave the operator watches (default: the config's)");
+  app.add_option("--operator", operator_file, "the operator's parameters (default: the built-in operator)");
+  app.add_option("--firmware", firmware_path, "the image the simulated boot loader takes as its firmware");
+  app.add_option("--make-firmware", make_firmware,
+                 "write the simulation's synthetic firmware image and exit");
+  app.add_flag("--firmware-running", firmware_running, "the Falcon starts with its firmware loaded");
+  app.add_option("--serial", serial, "the simulated Falcon's serial number");
+  app.add_option("command", command, "the command to run against it (after --)");
+  CLI11_PARSE(app, argc, argv);
+
+  return run_main("forcelink-falcon-sim", [&] {
+    if (!make_firmware.empty()) {
+      write_file(make_firmware, falcon_sim::synthetic_firmware());
+      return 0;
+    }
+    if (command.empty()) throw ConfigError("no command to run (give it after --)");
+    if (config_path.empty())
+      throw ConfigError("--config: the master's config is needed to simulate its Falcon");
+    setup_logging("falcon-sim", "info");
+    auto config = config::load_or_default<master::MasterConfig>(config_path);
+    if (!slave.empty()) config.slave = slave;
+    if (config.device.kind.name() != "falcon")
+      throw ConfigError(config_path + ": device.kind is " + config.device.kind.name() +
+                        "; the simulated Falcon needs falcon");
+    const auto* falcon = &config.device.kind.params<master::falcon::FalconSettings>();
+    const std::string source = address_source("--slave", slave, config_path, "slave");
+    const auto endpoint = resolve(parse_host_port(config.slave, source), source);
+    const double dt = 1.0 / config.rate_hz;
+
+    SlaveWatcher watcher(endpoint, config.rate_hz);
+    auto op = std::make_unique<master::ScriptedOperator>(
+        config::load_or_default<master::OperatorParams>(operator_file), master::load_task(config),
+        config.mapping, master::slave_model_from_welcome(watcher.welcome()), config.device.limits(), dt);
+    auto hand = std::make_shared<OperatorHand>(std::move(op), watcher, falcon->finish_button);
+
+    falcon_sim::SimulatedFalconConfig sim;
+    sim.geometry = falcon->geometry;
+    sim.motors = falcon->motors;
+    sim.cycle_s = dt;
+    sim.firmware_running = firmware_running;
+    sim.firmware = firmware_path.empty() ? falcon_sim::synthetic_firmware() : read_file(firmware_path);
+    if (falcon->enable_button >= 0) sim.buttons = static_cast<std::uint8_t>(1 << falcon->enable_button);
+    falcon_sim::FalconTestbed bed;
+    bed.add(sim, hand, serial);
+    spdlog::info("falcon-sim: a simulated Falcon (serial {}) is plugged in; running {}", serial, command[0]);
+
+    for (int sig : {SIGINT, SIGTERM, SIGHUP}) std::signal(sig, on_signal);
+    return run_under_testbed(command, bed.root());
+  });
+}
