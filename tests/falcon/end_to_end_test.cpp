@@ -42,8 +42,11 @@ struct FalconRun {
 
   /// forcelink-falcon-sim running `master_args` (after forcelink-master); its exit status and log.
   std::pair<int, std::string> run(const std::vector<std::string>& master_args, std::chrono::seconds limit) {
-    std::vector<std::string> argv{binary("tests/forcelink-falcon-sim"), "--config", config, "--",
-                                  binary("master/forcelink-master")};
+    const bool lockstep =
+        std::find(master_args.begin(), master_args.end(), "--lockstep") != master_args.end();
+    std::vector<std::string> argv{binary("tests/forcelink-falcon-sim"), "--config", config};
+    if (lockstep) argv.emplace_back("--packet-clock");
+    argv.insert(argv.end(), {"--", binary("master/forcelink-master")});
     argv.insert(argv.end(), master_args.begin(), master_args.end());
     ChildProcess sim(argv, temp_file("falcon_sim_" + std::to_string(port) + ".log"));
     const int status = sim.wait(limit);

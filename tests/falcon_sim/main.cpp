@@ -167,7 +167,7 @@ int main(int argc, char** argv) {
       "  forcelink-falcon-sim --config configs/master-falcon.yaml -- forcelink-master --config "
       "configs/master-falcon.yaml"};
   std::string config_path, operator_file, firmware_path, make_firmware, serial = "FSIM0001", slave;
-  bool firmware_running = false;
+  bool firmware_running = false, packet_clock = false;
   std::vector<std::string> command;
   app.add_option("-c,--config", config_path,
                  "the master's config: its slave, rate, mapping, task and device");
@@ -178,6 +178,8 @@ int main(int argc, char** argv) {
                  "write the simulation's synthetic firmware image and exit");
   app.add_flag("--firmware-running", firmware_running, "the Falcon starts with its firmware loaded");
   app.add_option("--serial", serial, "the simulated Falcon's serial number");
+  app.add_flag("--packet-clock", packet_clock,
+               "each packet is one cycle of the mechanism (for a --lockstep master; default: wall time)");
   app.add_option("command", command, "the command to run against it (after --)");
   CLI11_PARSE(app, argc, argv);
 
@@ -210,6 +212,7 @@ int main(int argc, char** argv) {
     sim.geometry = falcon->geometry;
     sim.motors = falcon->motors;
     sim.cycle_s = dt;
+    sim.wall_clock = !packet_clock;
     sim.firmware_running = firmware_running;
     sim.firmware = firmware_path.empty() ? falcon_sim::synthetic_firmware() : read_file(firmware_path);
     if (falcon->enable_button >= 0) sim.buttons = static_cast<std::uint8_t>(1 << falcon->enable_button);

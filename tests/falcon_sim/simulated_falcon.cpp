@@ -1,6 +1,7 @@
 #include "tests/falcon_sim/simulated_falcon.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <numbers>
 
@@ -111,8 +112,16 @@ void SimulatedFalcon::on_byte(std::uint8_t b) {
   }
 }
 
+double SimulatedFalcon::elapsed() {
+  if (!config_.wall_clock) return config_.cycle_s;
+  const auto now = std::chrono::steady_clock::now();
+  const double dt = last_cycle_ ? std::chrono::duration<double>(now - *last_cycle_).count() : config_.cycle_s;
+  last_cycle_ = now;
+  return std::clamp(dt, 0.0, 0.05);  // a host stalled for longer does not fling the hand
+}
+
 void SimulatedFalcon::cycle(const Command& c) {
-  const double dt = config_.cycle_s;
+  const double dt = elapsed();
   t_ += dt;
   ++commands_;
   last_command_ = c;
@@ -130,7 +139,9 @@ void SimulatedFalcon::cycle(const Command& c) {
     handle_ = kinematics_.centre() + homing_gesture(t_ - homing_started_);  // the hand homes it
   } else {
     const Vec3 motor_force = kinematics_.force_from(handle_, tau).value_or(Vec3::Zero());
-    hand_->render(motor_force, dt);
+    // The hand's dynamics in steps no longer than one cycle, the motors' force held between packets.
+    const int steps = std::max(1, static_cast<int>(std::ceil(dt / config_.cycle_s - 1e-9)));
+    for (int k = 0; k < steps; ++k) hand_->render(motor_force, dt / steps);
     handle_ = kinematics_.centre() + hand_->read().position;
   }
   const auto theta = kinematics_.inverse(handle_).value_or(last_theta_);

@@ -6,11 +6,13 @@
 // simulated master::Device: it renders the force the motors put on the handle and says where the handle is
 // (the scripted operator's Z_h, seed 001 eq. 12, or a test's spring).
 // Not thread-safe: one thread (the USB handler's) drives it; set_* calls from others go through a mutex.
+#include <chrono>
 #include <cstdint>
 #include <deque>
 #include <functional>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <random>
 #include <span>
 #include <vector>
@@ -31,7 +33,10 @@ struct SimulatedFalconConfig {
   FalconGeometry geometry;
   FalconMotors motors;                 ///< the driver's conversion, which the firmware inverts
   double motor_limit_nm = 0.8;         ///< [N·m] the motors' own torque limit at the joint
-  double cycle_s = 0.001;              ///< device time one command packet advances (the firmware's cycle)
+  double cycle_s = 0.001;              ///< the firmware's cycle: the hand's longest integration step
+  bool wall_clock = false;             ///< true: the mechanism lives in wall time, as a real one does (a
+                                       ///< real-time master); false: each packet is one cycle (lockstep,
+                                       ///< tests: deterministic)
   bool firmware_running = false;       ///< powered up with the firmware already loaded
   bool boot_loader_answers = true;     ///< false: a Falcon without its power supply
   std::vector<std::uint8_t> firmware;  ///< the image the boot loader accepts as the firmware
@@ -71,6 +76,7 @@ class SimulatedFalcon {
   enum class State { kNoFirmware, kBootSync, kBootReady, kUpload, kRunning, kDead };
   void on_byte(std::uint8_t b);
   void cycle(const Command& c);
+  double elapsed();  ///< [s] device time since the last packet
   void queue(std::span<const std::uint8_t> bytes);
 
   SimulatedFalconConfig config_;
@@ -87,6 +93,7 @@ class SimulatedFalcon {
   std::uint64_t commands_ = 0;
   std::uint64_t uploads_ = 0;
   double t_ = 0.0;  // device time [s]
+  std::optional<std::chrono::steady_clock::time_point> last_cycle_;
   double homing_started_ = -1;
   Vec3 handle_;  // mechanism frame [m]
   master::falcon::Joints last_theta_;

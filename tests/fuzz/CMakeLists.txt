@@ -22,8 +22,15 @@ set(FORCELINK_KINDS
     ${PROJECT_SOURCE_DIR}/slave/arm1dof.cpp ${PROJECT_SOURCE_DIR}/master/devices.cpp
     ${PROJECT_SOURCE_DIR}/master/scripted_operator.cpp ${PROJECT_SOURCE_DIR}/master/recorded_trajectory.cpp
     ${PROJECT_SOURCE_DIR}/master/arm_device.cpp ${PROJECT_SOURCE_DIR}/master/mapping.cpp
-    ${PROJECT_SOURCE_DIR}/common/model/task.cpp)
+    ${PROJECT_SOURCE_DIR}/common/model/task.cpp ${PROJECT_SOURCE_DIR}/master/falcon/falcon_device.cpp
+    ${PROJECT_SOURCE_DIR}/master/falcon/falcon_firmware.cpp ${PROJECT_SOURCE_DIR}/master/falcon/falcon_kinematics.cpp
+    ${PROJECT_SOURCE_DIR}/master/falcon/falcon_packet.cpp ${PROJECT_SOURCE_DIR}/master/falcon/ftdi_link.cpp
+    ${PROJECT_SOURCE_DIR}/common/rt/latency_histogram.cpp)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LIBUSB REQUIRED IMPORTED_TARGET libusb-1.0)
 forcelink_fuzz(config_loader ${PROJECT_SOURCE_DIR}/common/config/loader.cpp ${PROJECT_SOURCE_DIR}/common/config/schema.cpp
                ${PROJECT_SOURCE_DIR}/common/config/printer.cpp ${PROJECT_SOURCE_DIR}/common/net/endpoint.cpp
                ${FORCELINK_KINDS})
+find_package(spdlog REQUIRED)  # the Falcon device logs
+target_link_libraries(fuzz_config_loader PRIVATE PkgConfig::LIBUSB spdlog::spdlog)
 forcelink_fuzz(recording ${PROJECT_SOURCE_DIR}/analysis/recording.cpp ${PROJECT_SOURCE_DIR}/common/trial/trial_row.cpp)
