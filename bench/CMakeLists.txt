@@ -35,3 +35,8 @@ if(benchmark_FOUND)
 else()
   message(STATUS "forcelink-micro: Google Benchmark not found; the micro-benchmarks are not built")
 endif()
+
+# The Falcon driver's exchange against the simulated Falcon (tests/falcon_sim) and its baseline.
+add_executable(forcelink-bench-falcon falcon_exchange.cpp)
+target_link_libraries(forcelink-bench-falcon PRIVATE forcelink_falcon_sim nlohmann_json::nlohmann_json forcelink_warnings)
+target_include_directories(forcelink-bench-falcon PRIVATE ${PROJECT_SOURCE_DIR}/tests)

@@ -5,6 +5,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include <thread>
+
 #include "common/app/child_process.hpp"
 #include "support/process_helpers.hpp"
 
@@ -91,6 +93,23 @@ TEST(Falcon, TheSimulatedFalconDoesTheScalpelTaskEndToEndInRealTime) {
 TEST(Falcon, TheSimulatedFalconDoesTheScalpelTaskEndToEndInLockstep) {
   FalconRun run;
   run.task_completes({"--lockstep"});
+}
+
+TEST(Falcon, SigtermMidTrialEndsTheMasterAndLeavesTheFalconAtZeroTorque) {
+  FalconRun run;
+  const std::string recording = temp_file("falcon_sigterm_" + std::to_string(run.port) + ".csv");
+  ChildProcess sim({binary("tests/forcelink-falcon-sim"), "--config", run.config, "--",
+                    binary("master/forcelink-master"), "--config", run.config, "--record", recording},
+                   temp_file("falcon_sigterm_" + std::to_string(run.port) + ".log"));
+  // Mid-trial: once the Falcon is homed and the operator at work.
+  for (int i = 0; i < 300 && sim.log().find("ready") == std::string::npos; ++i)
+    std::this_thread::sleep_for(100ms);
+  std::this_thread::sleep_for(2s);
+  sim.signal(SIGTERM);  // forwarded to the master, as Ctrl-C is
+  EXPECT_EQ(sim.wait(20s), 0) << sim.log();
+  EXPECT_NE(sim.log().find("trial: signal"), std::string::npos) << sim.log();
+  EXPECT_NE(sim.log().find("the last: motors 0 0 0, LEDs 0x0"), std::string::npos) << sim.log();
+  EXPECT_EQ(run.analyze(recording).at("ended_by"), "signal");
 }
 
 TEST(Falcon, ListDevicesShowsTheSimulatedFalconWithItsSerial) {

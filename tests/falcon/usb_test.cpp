@@ -3,8 +3,6 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
-#include <cstdlib>
-#include <cstring>
 #include <filesystem>
 #include <fstream>
 
@@ -13,6 +11,7 @@
 #include "master/falcon/falcon_device.hpp"
 #include "master/falcon/falcon_firmware.hpp"
 #include "support/temp_files.hpp"
+#include "tests/falcon_sim/preload.hpp"
 #include "tests/falcon_sim/usb_testbed.hpp"
 
 using namespace forcelink;
@@ -225,6 +224,22 @@ TEST_F(FalconUsb, AHandleHeldPastTheReachKeepsAnswering) {
   EXPECT_TRUE(d.read().ready);
 }
 
+TEST_F(FalconUsb, AFirmwareThatFallsSilentIsLostAfterLostAfterMs) {
+  const auto i = plug();
+  FalconDevice d(settings(), limits);
+  home(d);
+  sim(i, [](SimulatedFalcon& f) { f.hang(); });
+  int ticks = 0;
+  while (!d.fault() && ticks < 2000) {
+    d.render(Vec3(0, 0, 3), kDt);
+    ++ticks;
+  }
+  ASSERT_TRUE(d.fault());
+  EXPECT_NE(std::string(d.fault()).find("has not answered for 100 ms"), std::string::npos) << d.fault();
+  EXPECT_GT(ticks, 1);  // one missed answer is not a lost device
+  EXPECT_FALSE(d.read().ready);
+}
+
 TEST_F(FalconUsb, ZeroTorqueOnExit) {
   const auto i = plug();
   {
@@ -261,18 +276,7 @@ TEST_F(FalconUsb, AnUnplugIsDetectedWithinAFewTicksAndNothingMoreIsRendered) {
 
 int main(int argc, char** argv) {
   // Below libusb the simulated Falcons exist only for a process that umockdev's preload library wraps.
-  const char* loaded = std::getenv("LD_PRELOAD");
-  if (!loaded || !std::strstr(loaded, "libumockdev-preload")) {
-    std::string preload = "libumockdev-preload.so.0";
-    if (const char* more = std::getenv("LD_PRELOAD")) preload.append(":").append(more);
-    setenv("LD_PRELOAD", preload.c_str(), 1);
-    std::string asan = "verify_asan_link_order=0";  // the preload comes before ASan's runtime: allow it
-    if (const char* more = std::getenv("ASAN_OPTIONS")) asan.append(":").append(more);
-    setenv("ASAN_OPTIONS", asan.c_str(), 1);
-    execv("/proc/self/exe", argv);
-    std::perror("re-running under umockdev's preload library");
-    return 1;
-  }
+  falcon_sim::rerun_under_umockdev(argv);
   ::testing::InitGoogleTest(&argc, argv);
   return RUN_ALL_TESTS();
 }

@@ -26,6 +26,7 @@
 #include "master/master_config.hpp"
 #include "master/scripted_operator.hpp"
 #include "master/trial.hpp"
+#include "tests/falcon_sim/preload.hpp"
 #include "tests/falcon_sim/usb_testbed.hpp"
 
 using namespace forcelink;
@@ -139,9 +140,7 @@ int run_under_testbed(const std::vector<std::string>& argv, const std::string& r
   const pid_t pid = ::fork();
   if (pid < 0) throw Error("fork failed");
   if (pid == 0) {
-    std::string preload = "libumockdev-preload.so.0";
-    if (const char* more = std::getenv("LD_PRELOAD")) preload.append(":").append(more);
-    ::setenv("LD_PRELOAD", preload.c_str(), 1);
+    falcon_sim::add_umockdev_preload();
     ::setenv("UMOCKDEV_DIR", root.c_str(), 1);
     std::vector<char*> args;
     for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
@@ -221,6 +220,13 @@ int main(int argc, char** argv) {
     spdlog::info("falcon-sim: a simulated Falcon (serial {}) is plugged in; running {}", serial, command[0]);
 
     for (int sig : {SIGINT, SIGTERM, SIGHUP}) std::signal(sig, on_signal);
-    return run_under_testbed(command, bed.root());
+    const int status = run_under_testbed(command, bed.root());
+    // What the Falcon was left with: a master that exits cleanly leaves it at zero torque, LEDs off.
+    bed.with(0, [](falcon_sim::SimulatedFalcon& f) {
+      const auto& c = f.last_command();
+      spdlog::info("falcon-sim: {} commands; the last: motors {} {} {}, LEDs {:#x}", f.commands(), c.motor[0],
+                   c.motor[1], c.motor[2], c.leds);
+    });
+    return status;
   });
 }

@@ -69,6 +69,8 @@ class SimulatedFalcon {
   [[nodiscard]] double max_joint_torque_seen() const { return max_torque_seen_; }
   [[nodiscard]] Vec3 handle_position() const { return handle_; }  ///< in the mechanism's frame
   [[nodiscard]] bool homed() const { return homed_ == 0x7; }
+  /// The firmware hangs: it answers nothing more (the USB chip still does).
+  void hang() { state_ = State::kDead; }
   /// Corrupts the next n status packets (one flipped payload byte each).
   void corrupt_next(int n) { corrupt_next_ = n; }
 
