@@ -30,7 +30,7 @@ FalconDevice::FalconDevice(const FalconSettings& settings, const DeviceLimits& l
   stream_.clear();
   if (!exchange(Command{{}, leds(), true}))
     throw DeviceError(link_->description() + ": the firmware stopped answering");
-  update_handle();
+  update_handle(0.0);
   if (!status_.all_homed())
     spdlog::info(
         "{}: not homed (LED red): pull the handle all the way out, push it all the way in, then hold it "
@@ -80,7 +80,7 @@ bool FalconDevice::exchange(const Command& c) {
   return answered;
 }
 
-void FalconDevice::update_handle() {
+void FalconDevice::update_handle(double dt) {
   const bool homed = status_.all_homed();
   handle_.buttons = status_.buttons;
   if (homed && settings_.finish_button >= 0 && (status_.buttons >> settings_.finish_button & 1))
@@ -91,21 +91,22 @@ void FalconDevice::update_handle() {
       absolute_ = *p;
   }
   handle_.position = homed ? Vec3(absolute_ - kinematics_.centre()) : Vec3::Zero();
-  if (homed && !settled_) settle();
+  if (homed && !settled_) settle(dt);
   handle_.ready = homed && settled_ && enabled;
 }
 
 // The legs are homed while the hand is still making the gesture: engaging then would turn that motion into
-// a demand. The device is ready once the handle has been held still (within kStillM for kStillS) after.
-void FalconDevice::settle() {
+// a demand. The device is ready once the handle has been held still (within kStillM for kStillS of the
+// trial's time: wall time in real time, one dt an exchange in lockstep) after.
+void FalconDevice::settle(double dt) {
   constexpr double kStillM = 0.002, kStillS = 0.3;
-  const std::uint64_t now = monotonic_ns();
-  if (still_since_ns_ == 0 || (handle_.position - still_at_).norm() > kStillM) {
+  if (still_for_s_ < 0 || (handle_.position - still_at_).norm() > kStillM) {
     still_at_ = handle_.position;
-    still_since_ns_ = now;
+    still_for_s_ = 0;
     return;
   }
-  if (now - still_since_ns_ < static_cast<std::uint64_t>(kStillS * 1e9)) return;
+  still_for_s_ += dt;
+  if (still_for_s_ < kStillS) return;
   settled_ = true;
   spdlog::info("falcon: homed and held still: ready{}",
                settings_.enable_button >= 0
@@ -113,7 +114,7 @@ void FalconDevice::settle() {
                    : "");
 }
 
-void FalconDevice::render(const Vec3& force, double /*dt*/) {
+void FalconDevice::render(const Vec3& force, double dt) {
   if (!fault_.empty()) return;
   Command c;
   c.leds = leds();
@@ -128,7 +129,7 @@ void FalconDevice::render(const Vec3& force, double /*dt*/) {
   try {
     if (exchange(c)) {
       unanswered_ = 0;
-      update_handle();
+      update_handle(dt);
     } else {
       ++unanswered_;
       const auto silence_ns = monotonic_ns() - last_answer_ns_;

@@ -74,8 +74,8 @@ class FalconDevice final : public Device, public Scenario {
  private:
   /// Sends `c`, waits for an answer; false when none came in time.
   bool exchange(const Command& c);
-  void update_handle();
-  void settle();
+  void update_handle(double dt);
+  void settle(double dt);
   [[nodiscard]] std::uint8_t leds() const;
 
   FalconSettings settings_;
@@ -88,7 +88,7 @@ class FalconDevice final : public Device, public Scenario {
   Vec3 absolute_;         // the handle in the mechanism's frame (the forward kinematics' next guess)
   bool settled_ = false;  // homed, then held still: see settle()
   Vec3 still_at_ = Vec3::Zero();
-  std::uint64_t still_since_ns_ = 0;
+  double still_for_s_ = -1;  // [s] held within reach of still_at_ (−1: not yet watched)
   bool finish_pressed_ = false;
   int unanswered_ = 0;
   std::uint64_t last_answer_ns_ = 0;

@@ -249,7 +249,7 @@ class UsbFalcon {
       if (room < sizeof kModemStatus) return;
       const auto bytes = falcon.to_host(room - sizeof kModemStatus);
       std::memcpy(u.buffer->data, kModemStatus, sizeof kModemStatus);
-      std::memcpy(u.buffer->data + sizeof kModemStatus, bytes.data(), bytes.size());
+      if (!bytes.empty()) std::memcpy(u.buffer->data + sizeof kModemStatus, bytes.data(), bytes.size());
       u.fields().actual_length = static_cast<int>(sizeof kModemStatus + bytes.size());
       done_.push_back(u);
       in_flight_.pop_front();
