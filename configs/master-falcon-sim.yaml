@@ -1,6 +1,7 @@
 # The Falcon's config for the simulated Falcon (forcelink-falcon-sim; ./scripts/demo --falcon-sim): the
 # same as master-falcon.yaml but for the firmware image, the simulation's own synthetic one, and the rate:
-# the simulated USB bus (umockdev's sockets) takes about 1.3 ms an exchange, so it runs at seed 000's 500 Hz.
+# the simulated USB bus (umockdev's sockets) takes about 1.4 ms an exchange, so it runs at seed 000's 500 Hz
+# (on a busy machine some deadlines are still missed: the trial's summary line counts them).
 slave: "127.0.0.1:7700"
 name: falcon-sim
 rate_hz: 500

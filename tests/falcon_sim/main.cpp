@@ -163,8 +163,8 @@ int main(int argc, char** argv) {
   CLI::App app{
       "forcelink-falcon-sim: a simulated Novint Falcon on a simulated USB bus (umockdev), for a command\n"
       "that drives it as a real one: scripted operator -> hand -> Falcon -> USB -> forcelink-master.\n"
-      "  forcelink-falcon-sim --config configs/master-falcon.yaml -- forcelink-master --config "
-      "configs/master-falcon.yaml"};
+      "  forcelink-falcon-sim --config configs/master-falcon-sim.yaml -- forcelink-master --config "
+      "configs/master-falcon-sim.yaml"};
   std::string config_path, operator_file, firmware_path, make_firmware, serial = "FSIM0001", slave;
   bool firmware_running = false, packet_clock = false;
   std::vector<std::string> command;
