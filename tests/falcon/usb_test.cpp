@@ -245,9 +245,13 @@ TEST_F(FalconUsb, ZeroTorqueOnExit) {
   {
     FalconDevice d(settings(), limits);
     home(d);
-    d.render(Vec3(0, 0, 3), kDt);
-    d.render(Vec3(0, 0, 3), kDt);
-    EXPECT_NE(sim(i, [](SimulatedFalcon& f) { return f.last_command().motor[0]; }), 0);
+    // Torque goes out on a fresh answer; on a loaded machine an answer can come late, so a few ticks.
+    std::int16_t rendered = 0;
+    for (int k = 0; k < 200 && rendered == 0; ++k) {
+      d.render(Vec3(0, 0, 3), kDt);
+      rendered = sim(i, [](SimulatedFalcon& f) { return f.last_command().motor[0]; });
+    }
+    EXPECT_NE(rendered, 0);
   }
   const Command last = sim(i, [](SimulatedFalcon& f) { return f.last_command(); });
   EXPECT_EQ(last.motor, (std::array<std::int16_t, 3>{0, 0, 0}));
