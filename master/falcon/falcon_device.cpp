@@ -28,8 +28,12 @@ FalconDevice::FalconDevice(const FalconSettings& settings, const DeviceLimits& l
     upload_firmware(*link_, image);
   }
   stream_.clear();
-  if (!exchange(Command{{}, leds(), true}))
-    throw DeviceError(link_->description() + ": the firmware stopped answering");
+  // The first exchange (zero torque, homing mode); an answer may come late, so as long as lost_after_ms.
+  const std::uint64_t give_up =
+      monotonic_ns() + static_cast<std::uint64_t>(settings.lost_after_ms) * 1'000'000;
+  while (!exchange(Command{{}, leds(), true}))
+    if (monotonic_ns() > give_up)
+      throw DeviceError(link_->description() + ": the firmware stopped answering");
   update_handle(0.0);
   if (!status_.all_homed())
     spdlog::info(

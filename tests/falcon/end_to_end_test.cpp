@@ -31,11 +31,13 @@ struct FalconRun {
     task = temp_text("falcon_e2e_task.yaml",
                      "path_m: [[-0.06, -0.04], [0.06, -0.04], [0.06, 0.04], [-0.06, 0.04]]\n"
                      "rounds: 1\ndesired_depth_m: 0.003\nmax_duration_s: 120\n");
-    config =
-        temp_text("falcon_e2e_master.yaml", "slave: \"" + address + "\"\nrate_hz: 500\ntask_file: " + task +
-                                                "\ndevice:\n  kind: falcon\n  workspace_half_m: 0.04\n"
-                                                "  firmware_file: " +
-                                                firmware + "\n  finish_button: 2\n");
+    config = temp_text("falcon_e2e_master.yaml",
+                       "slave: \"" + address + "\"\nrate_hz: 500\ntask_file: " + task +
+                           "\ndevice:\n  kind: falcon\n  workspace_half_m: 0.04\n"
+                           "  firmware_file: " +
+                           firmware +
+                           "\n  finish_button: 2\n"
+                           "  lost_after_ms: 2000\n");  // a shared CI host can stall the simulated bus
     slave = std::make_unique<ChildProcess>(
         std::vector<std::string>{binary("slave/forcelink-slave"), "--listen", address, "--log-level", "warn"},
         temp_file("falcon_slave_" + std::to_string(port) + ".log"));

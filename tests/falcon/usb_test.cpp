@@ -45,6 +45,10 @@ class FalconUsb : public ::testing::Test {
   FalconSettings settings() {
     FalconSettings s;
     s.firmware_file = write_file("good.bin", falcon_sim::synthetic_firmware());
+    // A shared CI host can stall the simulated bus far longer than a USB bus stalls: generous timeouts, so
+    // that a late answer (after which the device renders no torque for a tick) stays rare in every test.
+    s.reply_timeout_ms = 50;
+    s.lost_after_ms = 2000;
     return s;
   }
   /// Exchanges until homed and the homing gesture is over: the simulated hand makes the gesture the
@@ -226,7 +230,9 @@ TEST_F(FalconUsb, AHandleHeldPastTheReachKeepsAnswering) {
 
 TEST_F(FalconUsb, AFirmwareThatFallsSilentIsLostAfterLostAfterMs) {
   const auto i = plug();
-  FalconDevice d(settings(), limits);
+  FalconSettings s = settings();
+  s.lost_after_ms = 100;  // the default
+  FalconDevice d(s, limits);
   home(d);
   sim(i, [](SimulatedFalcon& f) { f.hang(); });
   int ticks = 0;
