@@ -49,6 +49,7 @@ find_package(Threads REQUIRED)
 find_package(GTest REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(LIBUSB REQUIRED IMPORTED_TARGET libusb-1.0)  # the Falcon's driver
+pkg_check_modules(COMEDI REQUIRED IMPORTED_TARGET comedilib)  # the ±10 V boards
 
 add_subdirectory(common)
 add_subdirectory(slave)

@@ -3,6 +3,7 @@ add_library(forcelink_common
   config/loader.cpp
   config/printer.cpp
   config/schema.cpp
+  daq/comedi_board.cpp
   model/task.cpp
   net/endpoint.cpp
   net/frame_connection.cpp
@@ -17,4 +18,4 @@ target_include_directories(forcelink_common PUBLIC ${PROJECT_SOURCE_DIR} ${PROJE
 target_compile_options(forcelink_common PUBLIC -include utility)
 target_link_libraries(forcelink_common
   PUBLIC forcelink_protocol Eigen3::Eigen yaml-cpp Boost::headers spdlog::spdlog Threads::Threads
-  PRIVATE forcelink_warnings)
+  PRIVATE PkgConfig::COMEDI forcelink_warnings)

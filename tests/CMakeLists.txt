@@ -84,3 +84,11 @@ target_link_libraries(falcon_process_tests PRIVATE forcelink_common nlohmann_jso
 target_include_directories(falcon_process_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(falcon_process_tests PRIVATE FORCELINK_BINARY_DIR="${PROJECT_BINARY_DIR}")
 add_dependencies(falcon_process_tests forcelink-falcon-sim forcelink-master forcelink-slave forcelink-analyze)
+
+# Simulated DAQ boards below comedilib (umockdev) and the DAQ layer's tests against them.
+add_library(forcelink_comedi_sim comedi_sim/simulated_board.cpp)
+target_link_libraries(forcelink_comedi_sim PUBLIC forcelink_common PkgConfig::UMOCKDEV PRIVATE PkgConfig::COMEDI forcelink_warnings)
+add_executable(daq_tests daq/comedi_board_test.cpp)
+target_link_libraries(daq_tests PRIVATE forcelink_comedi_sim forcelink_warnings GTest::gtest)
+target_include_directories(daq_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+gtest_discover_tests(daq_tests DISCOVERY_TIMEOUT 30)

@@ -9,7 +9,8 @@ FORCELINK_BUILD="${FORCELINK_BUILD:-$FORCELINK_ROOT/build}"
 FORCELINK_PACKAGES=(g++ cmake ninja-build libeigen3-dev libboost-dev libyaml-cpp-dev libcli11-dev
   libspdlog-dev libfmt-dev nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev python3-matplotlib
   pkg-config libzmq3-dev libopenigtlink-dev iproute2  # iproute2: ip and tc for the network-namespace tests
-  libusb-1.0-0-dev umockdev libumockdev-dev libglib2.0-dev)  # the Falcon's driver; its simulation below libusb
+  libusb-1.0-0-dev umockdev libumockdev-dev libglib2.0-dev  # the Falcon's driver; its simulation below libusb
+  libcomedi-dev)  # the ±10 V boards (comedilib)
 
 forcelink_log() { printf '\033[1m[forcelink]\033[0m %s\n' "$*" >&2; }
 

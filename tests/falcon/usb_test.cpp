@@ -7,6 +7,7 @@
 #include <fstream>
 
 #include "common/error.hpp"
+#include "support/error_of.hpp"
 #include "falcon/spring_hand.hpp"
 #include "master/falcon/falcon_device.hpp"
 #include "master/falcon/falcon_firmware.hpp"
@@ -15,6 +16,7 @@
 #include "tests/falcon_sim/usb_testbed.hpp"
 
 using namespace forcelink;
+using forcelink::testing::error_of;
 using namespace forcelink::master::falcon;
 using forcelink::falcon_sim::FalconTestbed;
 using forcelink::falcon_sim::SimulatedFalcon;
@@ -67,14 +69,6 @@ class FalconUsb : public ::testing::Test {
   master::DeviceLimits limits{9.0, 0.04};
 };
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const DeviceError& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
 }  // namespace
 
 TEST_F(FalconUsb, ListsEachFalconWithItsNodeAndSerial) {

@@ -1,0 +1,169 @@
+#include "common/daq/comedi_board.hpp"
+
+#include <comedilib.h>
+
+#include <algorithm>
+#include <array>
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+
+#include "common/error.hpp"
+
+namespace forcelink::daq {
+
+namespace {
+constexpr std::size_t kMaxChannels = 16;  // one tick's instructions fit a fixed array: no allocation
+
+comedi_t* as_dev(void* p) {
+  return static_cast<comedi_t*>(p);
+}
+
+int aref_of(Reference r) {
+  switch (r) {
+    case Reference::kCommon:
+      return AREF_COMMON;
+    case Reference::kDifferential:
+      return AREF_DIFF;
+    default:
+      return AREF_GROUND;
+  }
+}
+
+double evaluate(const std::vector<double>& c, double origin, double x) {
+  double y = 0, power = 1;
+  for (double k : c) {
+    y += k * power;
+    power *= x - origin;
+  }
+  return y;
+}
+}  // namespace
+
+ComediBoard::ComediBoard(const std::string& path) : path_(path) {
+  comedi_t* dev = comedi_open(path.c_str());
+  if (!dev) {
+    const int e = errno;
+    std::string why = std::strerror(e);
+    if (e == ENOENT) why = "no such device (is the board's comedi driver loaded and configured?)";
+    if (e == EACCES) why = "permission denied (add the user to the iocard group, or a udev rule)";
+    if (e == ENOTTY || e == EINVAL) why = "not a comedi device";
+    throw DeviceError(path + ": " + why);
+  }
+  dev_ = dev;
+  if (char* cal = comedi_get_default_calibration_path(dev)) {
+    std::error_code ignored;
+    if (std::filesystem::exists(cal, ignored)) calibration_ = comedi_parse_calibration_file(cal);
+    std::free(cal);
+  }
+}
+
+ComediBoard::~ComediBoard() {
+  zero_outputs();
+  for (unsigned s : locked_) comedi_unlock(as_dev(dev_), s);
+  if (calibration_) comedi_cleanup_calibration(static_cast<comedi_calibration_t*>(calibration_));
+  comedi_close(as_dev(dev_));
+}
+
+ComediBoard::Channel ComediBoard::open_channel(const AnalogChannel& c, int type, bool to_physical,
+                                               const std::string& what) {
+  comedi_t* dev = as_dev(dev_);
+  const char* kind = type == COMEDI_SUBD_AI ? "analog input" : "analog output";
+  const std::string where = path_ + ", " + what;
+  if (inputs_.size() + outputs_.size() >= kMaxChannels)
+    throw DeviceError(where + ": more than " + std::to_string(kMaxChannels) + " channels on one board");
+  const int subdevice = c.subdevice >= 0 ? c.subdevice : comedi_find_subdevice_by_type(dev, type, 0);
+  if (subdevice < 0) throw DeviceError(where + ": the board has no " + kind + " subdevice");
+  if (subdevice >= comedi_get_n_subdevices(dev) || comedi_get_subdevice_type(dev, subdevice) != type)
+    throw DeviceError(where + ": subdevice " + std::to_string(subdevice) + " is not an " + kind);
+  const int channels = comedi_get_n_channels(dev, subdevice);
+  if (c.channel >= channels)
+    throw DeviceError(where + ": channel " + std::to_string(c.channel) + " does not exist (subdevice " +
+                      std::to_string(subdevice) + " has " + std::to_string(channels) + ")");
+  const int ranges = comedi_get_n_ranges(dev, subdevice, c.channel);
+  if (c.range >= ranges)
+    throw DeviceError(where + ": range " + std::to_string(c.range) + " does not exist (channel " +
+                      std::to_string(c.channel) + " has " + std::to_string(ranges) + ")");
+  if (std::find(locked_.begin(), locked_.end(), unsigned(subdevice)) == locked_.end()) {
+    if (comedi_lock(dev, subdevice) != 0)
+      throw DeviceError(where + ": subdevice " + std::to_string(subdevice) +
+                        " is locked by another process (another forcelink daemon on this board?)");
+    locked_.push_back(subdevice);
+  }
+  Channel ch;
+  ch.subdevice = subdevice;
+  ch.chanspec = CR_PACK(c.channel, c.range, aref_of(c.reference));
+  ch.maxdata = comedi_get_maxdata(dev, subdevice, c.channel);
+  comedi_polynomial_t poly{};
+  const auto direction = to_physical ? COMEDI_TO_PHYSICAL : COMEDI_FROM_PHYSICAL;
+  const bool soft = calibration_ && comedi_get_softcal_converter(
+                                        subdevice, c.channel, c.range, direction,
+                                        static_cast<comedi_calibration_t*>(calibration_), &poly) == 0;
+  if (!soft && comedi_get_hardcal_converter(dev, subdevice, c.channel, c.range, direction, &poly) != 0)
+    throw DeviceError(where + ": comedilib has no converter for channel " + std::to_string(c.channel));
+  ch.coefficients.assign(poly.coefficients, poly.coefficients + poly.order + 1);
+  ch.origin = poly.expansion_origin;
+  return ch;
+}
+
+std::size_t ComediBoard::add_input(const AnalogChannel& c, const std::string& what) {
+  inputs_.push_back(open_channel(c, COMEDI_SUBD_AI, true, what));
+  return inputs_.size() - 1;
+}
+
+std::size_t ComediBoard::add_output(const AnalogChannel& c, double limit_v, const std::string& what) {
+  Channel ch = open_channel(c, COMEDI_SUBD_AO, false, what);
+  ch.limit_v = std::abs(limit_v);
+  outputs_.push_back(ch);
+  zero_outputs();
+  return outputs_.size() - 1;
+}
+
+void ComediBoard::exchange(std::span<const double> outputs_v, std::span<double> inputs_v) {
+  std::array<comedi_insn, kMaxChannels> insns{};
+  std::array<lsampl_t, kMaxChannels> data{};
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < outputs_.size(); ++i, ++n) {
+    Channel& ch = outputs_[i];
+    // The clamp comes before the conversion: no value beyond the limit is ever converted.
+    ch.volts = std::clamp(i < outputs_v.size() && std::isfinite(outputs_v[i]) ? outputs_v[i] : 0.0,
+                          -ch.limit_v, ch.limit_v);
+    const double raw = std::round(evaluate(ch.coefficients, ch.origin, ch.volts));
+    data[n] = static_cast<lsampl_t>(std::clamp(raw, 0.0, static_cast<double>(ch.maxdata)));
+    insns[n] = {INSN_WRITE, 1, &data[n], ch.subdevice, ch.chanspec, {0, 0, 0}};
+  }
+  for (const Channel& ch : inputs_) {
+    insns[n] = {INSN_READ, 1, &data[n], ch.subdevice, ch.chanspec, {0, 0, 0}};
+    ++n;
+  }
+  comedi_insnlist list{static_cast<unsigned>(n), insns.data()};
+  if (comedi_do_insnlist(as_dev(dev_), &list) != static_cast<int>(n))
+    throw DeviceError(path_ +
+                      ": the board refused a tick's reads and writes: " + comedi_strerror(comedi_errno()));
+  for (std::size_t i = 0; i < inputs_.size(); ++i) {
+    Channel& ch = inputs_[i];
+    const lsampl_t raw = data[outputs_.size() + i];
+    ch.at_end = raw == 0 || raw >= ch.maxdata;
+    ch.volts = evaluate(ch.coefficients, ch.origin, raw);
+    if (i < inputs_v.size()) inputs_v[i] = ch.volts;
+  }
+}
+
+void ComediBoard::zero_outputs() noexcept {
+  if (outputs_.empty()) return;
+  std::array<comedi_insn, kMaxChannels> insns{};
+  std::array<lsampl_t, kMaxChannels> data{};
+  for (std::size_t i = 0; i < outputs_.size(); ++i) {
+    Channel& ch = outputs_[i];
+    ch.volts = 0;
+    data[i] = static_cast<lsampl_t>(std::clamp(std::round(evaluate(ch.coefficients, ch.origin, 0.0)), 0.0,
+                                               static_cast<double>(ch.maxdata)));
+    insns[i] = {INSN_WRITE, 1, &data[i], ch.subdevice, ch.chanspec, {0, 0, 0}};
+  }
+  comedi_insnlist list{static_cast<unsigned>(outputs_.size()), insns.data()};
+  comedi_do_insnlist(as_dev(dev_), &list);  // best effort: there is nothing safer left to do on failure
+}
+
+}  // namespace forcelink::daq

@@ -1,0 +1,84 @@
+#pragma once
+// A ±10 V data-acquisition board through comedilib, Linux's DAQ layer: the analog inputs and outputs one
+// device or environment uses, read and written in volts through the board's calibration (comedilib's soft
+// calibration when the board has a calibration file, its ranges' linear conversion otherwise). One tick's
+// writes and reads go to the kernel in one comedi_do_insnlist call. Outputs are clamped to their limit
+// before conversion, and are 0 V when added and when the board is closed; an input that reads the end of
+// its range is reported (a broken wire or a potentiometer past its end reads there).
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "common/config/schema.hpp"
+
+namespace forcelink::daq {
+
+enum class Reference { kGround, kCommon, kDifferential };
+inline constexpr config::Name<Reference> kReferenceNames[] = {{"ground", Reference::kGround},
+                                                              {"common", Reference::kCommon},
+                                                              {"differential", Reference::kDifferential}};
+
+/// One analog channel of the board.
+struct AnalogChannel {
+  int subdevice = -1;  ///< −1: the board's first analog input (or output) subdevice
+  int channel = 0;
+  int range = 0;  ///< index among the channel's ranges
+  Reference reference = Reference::kGround;
+
+  template <class V>
+  void visit(V& v) {
+    using namespace config;
+    v.integer("subdevice", subdevice, -1, 255, "comedi subdevice (-1: the first of its kind)");
+    v.integer("channel", channel, 0, 1023, "channel on the subdevice");
+    v.integer("range", range, 0, 255, "range index on the channel");
+    choose(v, "reference", reference, kReferenceNames, "analog reference");
+  }
+};
+
+class ComediBoard {
+ public:
+  /// Opens `path` (/dev/comediN); throws DeviceError naming it when it is missing, not a comedi device or
+  /// not permitted.
+  explicit ComediBoard(const std::string& path);
+  ~ComediBoard();  ///< every output to 0 V, then closed
+  ComediBoard(const ComediBoard&) = delete;
+  ComediBoard& operator=(const ComediBoard&) = delete;
+
+  /// Adds a channel, checked against the board: a subdevice, channel or range it lacks, or a subdevice
+  /// another process has locked, is a DeviceError naming `what` and the channel. Returns its index.
+  std::size_t add_input(const AnalogChannel& c, const std::string& what);
+  /// An output starts at 0 V; `limit_v` bounds every value written to it.
+  std::size_t add_output(const AnalogChannel& c, double limit_v, const std::string& what);
+
+  /// One tick: each output clamped to its limit and converted, then written; each input read and converted.
+  /// Throws DeviceError when the kernel refuses the call.
+  void exchange(std::span<const double> outputs_v, std::span<double> inputs_v);
+  /// Input i read the end of its range in the last exchange.
+  [[nodiscard]] bool input_at_end(std::size_t i) const { return inputs_.at(i).at_end; }
+  /// The volts output i was last set to (after the clamp).
+  [[nodiscard]] double output_v(std::size_t i) const { return outputs_.at(i).volts; }
+  /// Every output to 0 V at once (the safe state); never throws.
+  void zero_outputs() noexcept;
+
+  [[nodiscard]] const std::string& path() const { return path_; }
+
+ private:
+  struct Channel {
+    unsigned subdevice = 0, chanspec = 0;
+    std::uint32_t maxdata = 0;
+    double limit_v = 0, volts = 0;
+    bool at_end = false;
+    std::vector<double> coefficients;  // the calibration polynomial in (raw − origin) or (volts − origin)
+    double origin = 0;
+  };
+  Channel open_channel(const AnalogChannel& c, int type, bool to_physical, const std::string& what);
+
+  std::string path_;
+  void* dev_ = nullptr;          // comedi_t*
+  void* calibration_ = nullptr;  // comedi_calibration_t*, when the board has a calibration file
+  std::vector<Channel> inputs_, outputs_;
+  std::vector<unsigned> locked_;
+};
+
+}  // namespace forcelink::daq

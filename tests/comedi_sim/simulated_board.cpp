@@ -1,0 +1,205 @@
+#include "tests/comedi_sim/simulated_board.hpp"
+
+#include <comedi.h>
+#include <sys/ioctl.h>
+#include <umockdev.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <mutex>
+#include <random>
+#include <stdexcept>
+
+namespace forcelink::comedi_sim {
+
+namespace {
+constexpr unsigned kMaxData = 65535;
+constexpr double kRangeV = 10.0;
+constexpr int kInputs = 0, kOutputs = 1;  // the subdevices
+
+double to_volts(unsigned raw) {
+  return static_cast<double>(raw) / kMaxData * 2 * kRangeV - kRangeV;
+}
+unsigned to_raw(double v) {
+  return static_cast<unsigned>(
+      std::clamp(std::round((v + kRangeV) / (2 * kRangeV) * kMaxData), 0.0, double(kMaxData)));
+}
+}  // namespace
+
+/// One board's ioctl handler (on umockdev's worker thread).
+class SimulatedBoard {
+ public:
+  SimulatedBoard(SimulatedBoardConfig config, Plant plant)
+      : outputs_(static_cast<std::size_t>(config.analog_outputs), 0.0),
+        config_(config),
+        plant_(std::move(plant)),
+        inputs_(static_cast<std::size_t>(config.analog_inputs), 0.0),
+        rng_(config.seed) {
+    handler_ = umockdev_ioctl_base_new();
+    g_signal_connect(handler_, "handle-ioctl", G_CALLBACK(&SimulatedBoard::on_ioctl), this);
+  }
+  ~SimulatedBoard() { g_object_unref(handler_); }
+
+  void plug(UMockdevTestbed* tb, int minor) {
+    const std::string name = "comedi" + std::to_string(minor), node = "/dev/" + name;
+    g_free(umockdev_testbed_add_device(tb, "comedi", name.c_str(), nullptr, "dev",
+                                       ("98:" + std::to_string(minor)).c_str(), nullptr, "DEVNAME",
+                                       node.c_str(), nullptr));
+    char* root = umockdev_testbed_get_root_dir(tb);
+    g_file_set_contents((std::string(root) + node).c_str(), "", 0,
+                        nullptr);  // the node umockdev's preload opens
+    g_free(root);
+    GError* error = nullptr;
+    if (!umockdev_testbed_attach_ioctl(tb, node.c_str(), handler_, &error)) {
+      const std::string why = error ? error->message : "?";
+      g_clear_error(&error);
+      throw std::runtime_error("umockdev could not attach the board's ioctl handler: " + why);
+    }
+    node_ = node;
+  }
+
+  mutable std::mutex mutex;
+  std::string node_;
+  std::vector<double> outputs_;
+  std::uint64_t lists_ = 0;
+
+ private:
+  static gboolean on_ioctl(UMockdevIoctlBase*, UMockdevIoctlClient* client, gpointer self) {
+    auto* me = static_cast<SimulatedBoard*>(self);
+    std::lock_guard lock(me->mutex);
+    const long r =
+        me->handle(umockdev_ioctl_client_get_request(client), umockdev_ioctl_client_get_arg(client));
+    umockdev_ioctl_client_complete(client, r < 0 ? -1 : r, r < 0 ? static_cast<int>(-r) : 0);
+    return TRUE;
+  }
+  static UMockdevIoctlData* resolve(UMockdevIoctlData* d, std::size_t offset, std::size_t len) {
+    GError* error = nullptr;
+    UMockdevIoctlData* out = umockdev_ioctl_data_resolve(d, offset, len, &error);
+    g_clear_error(&error);
+    return out;
+  }
+
+  /// The ioctl's result, or −errno.
+  long handle(unsigned long request, UMockdevIoctlData* arg) {
+    switch (request) {
+      case COMEDI_DEVINFO: {
+        auto* info = reinterpret_cast<comedi_devinfo*>(resolve(arg, 0, sizeof(comedi_devinfo))->data);
+        *info = {};
+        info->version_code = 0x000761;
+        info->n_subdevs = 2;
+        std::strcpy(info->driver_name, "forcelink_sim");
+        std::strcpy(info->board_name, "sim16");
+        info->read_subdevice = info->write_subdevice = -1;
+        return 0;
+      }
+      case COMEDI_SUBDINFO: {
+        auto* s = reinterpret_cast<comedi_subdinfo*>(resolve(arg, 0, 2 * sizeof(comedi_subdinfo))->data);
+        for (int i : {kInputs, kOutputs}) {
+          s[i] = {};
+          s[i].type = i == kInputs ? COMEDI_SUBD_AI : COMEDI_SUBD_AO;
+          s[i].n_chan = static_cast<unsigned>(i == kInputs ? config_.analog_inputs : config_.analog_outputs);
+          s[i].subd_flags =
+              i == kInputs ? SDF_READABLE | SDF_GROUND | SDF_COMMON | SDF_DIFF : SDF_WRITABLE | SDF_GROUND;
+          s[i].maxdata = kMaxData;
+          s[i].range_type = (static_cast<unsigned>(i) << 16) | 1;  // offset in the high half, one range
+          s[i].len_chanlist = s[i].n_chan;
+          s[i].insn_bits_support = COMEDI_UNSUPPORTED;
+        }
+        return 0;
+      }
+      case COMEDI_CHANINFO:
+        return 0;  // no per-channel lists: every channel has the subdevice's range
+      case COMEDI_RANGEINFO: {
+        UMockdevIoctlData* d = resolve(arg, 0, sizeof(comedi_rangeinfo));
+        const auto* ri = reinterpret_cast<comedi_rangeinfo*>(d->data);
+        const unsigned n = RANGE_LENGTH(ri->range_type);
+        auto* k = reinterpret_cast<comedi_krange*>(
+            resolve(d, offsetof(comedi_rangeinfo, range_ptr), n * sizeof(comedi_krange))->data);
+        for (unsigned i = 0; i < n; ++i) k[i] = {-10'000'000, 10'000'000, UNIT_volt};  // µV
+        return 0;
+      }
+      case COMEDI_LOCK:
+        return config_.locked_elsewhere ? -EBUSY : 0;
+      case COMEDI_UNLOCK:
+        return 0;
+      case COMEDI_INSN: {
+        UMockdevIoctlData* d = resolve(arg, 0, sizeof(comedi_insn));
+        auto& insn = *reinterpret_cast<comedi_insn*>(d->data);
+        return execute(insn, d, 0, true);
+      }
+      case COMEDI_INSNLIST: {
+        UMockdevIoctlData* d = resolve(arg, 0, sizeof(comedi_insnlist));
+        const auto& list = *reinterpret_cast<comedi_insnlist*>(d->data);
+        UMockdevIoctlData* all =
+            resolve(d, offsetof(comedi_insnlist, insns), list.n_insns * sizeof(comedi_insn));
+        auto* insns = reinterpret_cast<comedi_insn*>(all->data);
+        ++lists_;
+        // Writes first, then the plant, then reads: the instruction list is one instant of the board.
+        for (unsigned i = 0; i < list.n_insns; ++i)
+          if (insns[i].insn == INSN_WRITE && execute(insns[i], all, i * sizeof(comedi_insn), false) < 0)
+            return -EINVAL;
+        plant_(outputs_, inputs_);
+        for (unsigned i = 0; i < list.n_insns; ++i)
+          if (insns[i].insn != INSN_WRITE && execute(insns[i], all, i * sizeof(comedi_insn), false) < 0)
+            return -EINVAL;
+        return list.n_insns;
+      }
+      default:
+        return -ENOTTY;
+    }
+  }
+
+  /// One instruction (its data resolved from `parent` at `offset`); its sample count, or −errno.
+  long execute(comedi_insn& insn, UMockdevIoctlData* parent, std::size_t offset, bool single) {
+    UMockdevIoctlData* d = resolve(parent, offset + offsetof(comedi_insn, data), insn.n * sizeof(lsampl_t));
+    auto* v = reinterpret_cast<lsampl_t*>(d->data);
+    const unsigned chan = CR_CHAN(insn.chanspec);
+    if (insn.insn == INSN_GTOD) {  // comedilib's probe for the instruction ioctls
+      v[0] = v[1] = 0;
+      return 2;
+    }
+    if (insn.insn == INSN_WRITE && insn.subdev == kOutputs && chan < outputs_.size()) {
+      for (unsigned k = 0; k < insn.n; ++k) outputs_[chan] = to_volts(v[k]);
+      return insn.n;
+    }
+    if (insn.insn == INSN_READ && insn.subdev == kInputs && chan < inputs_.size()) {
+      if (single) plant_(outputs_, inputs_);
+      for (unsigned k = 0; k < insn.n; ++k) v[k] = to_raw(inputs_[chan] + config_.noise_v * noise_(rng_));
+      return insn.n;
+    }
+    return -EINVAL;
+  }
+
+  SimulatedBoardConfig config_;
+  Plant plant_;
+  std::vector<double> inputs_;
+  std::mt19937 rng_;
+  std::normal_distribution<double> noise_{0.0, 1.0};
+  UMockdevIoctlBase* handler_ = nullptr;
+};
+
+ComediTestbed::ComediTestbed() : testbed_(umockdev_testbed_new()) {}
+ComediTestbed::~ComediTestbed() {
+  boards_.clear();
+  g_object_unref(testbed_);
+}
+
+std::string ComediTestbed::add(SimulatedBoardConfig config, Plant plant) {
+  boards_.push_back(std::make_unique<SimulatedBoard>(config, std::move(plant)));
+  boards_.back()->plug(testbed_, static_cast<int>(boards_.size()) - 1);
+  return boards_.back()->node_;
+}
+
+double ComediTestbed::output_v(std::size_t index, int channel) const {
+  std::lock_guard lock(boards_.at(index)->mutex);
+  return boards_.at(index)->outputs_.at(static_cast<std::size_t>(channel));
+}
+
+std::uint64_t ComediTestbed::instruction_lists(std::size_t index) const {
+  std::lock_guard lock(boards_.at(index)->mutex);
+  return boards_.at(index)->lists_;
+}
+
+}  // namespace forcelink::comedi_sim

@@ -1,0 +1,50 @@
+#pragma once
+// Simulated DAQ boards at /dev/comediN, below comedilib (umockdev): each answers the ioctls comedilib makes —
+// device, subdevice, channel and range information, locks, single instructions and instruction lists — as
+// a board with 16-bit converters on ±10 V: an analog input subdevice (0) and an analog output one (1).
+// Between an instruction list's writes and its reads the board calls its plant: the volts on its outputs
+// in, the volts its inputs see out (a wire, or an arm behind an amplifier and a potentiometer). The inputs
+// are quantised, with optional noise. The program under test runs under umockdev's preload library.
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+using UMockdevTestbed = struct _UMockdevTestbed;
+
+namespace forcelink::comedi_sim {
+
+struct SimulatedBoardConfig {
+  int analog_inputs = 4;
+  int analog_outputs = 2;
+  double noise_v = 0.0;  ///< standard deviation of the inputs' noise [V]
+  std::uint32_t seed = 1;
+  bool locked_elsewhere = false;  ///< every subdevice locked by another process
+};
+
+/// Between the writes and the reads of each instruction list: outputs [V] in, inputs [V] out.
+using Plant = std::function<void(std::span<const double> outputs_v, std::span<double> inputs_v)>;
+
+class SimulatedBoard;
+
+class ComediTestbed {
+ public:
+  ComediTestbed();
+  ~ComediTestbed();
+  ComediTestbed(const ComediTestbed&) = delete;
+  ComediTestbed& operator=(const ComediTestbed&) = delete;
+
+  /// Plugs a board in; returns its node, /dev/comediN.
+  std::string add(SimulatedBoardConfig config, Plant plant);
+  /// [V] what output `channel` of board `index` was last set to (what its DAC holds).
+  [[nodiscard]] double output_v(std::size_t index, int channel) const;
+  [[nodiscard]] std::uint64_t instruction_lists(std::size_t index) const;
+
+ private:
+  UMockdevTestbed* testbed_ = nullptr;
+  std::vector<std::unique_ptr<SimulatedBoard>> boards_;
+};
+
+}  // namespace forcelink::comedi_sim

@@ -1,0 +1,136 @@
+// The DAQ layer — the code that drives a real ±10 V board — against boards simulated below comedilib
+// (tests/comedi_sim). This program re-runs itself under umockdev's preload library.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+
+#include "common/daq/comedi_board.hpp"
+#include "common/error.hpp"
+#include "support/error_of.hpp"
+#include "tests/comedi_sim/simulated_board.hpp"
+#include "tests/falcon_sim/preload.hpp"
+
+using namespace forcelink;
+using forcelink::testing::error_of;
+using daq::AnalogChannel;
+using daq::ComediBoard;
+
+namespace {
+constexpr double kLsb = 20.0 / 65535;  // one step of a 16-bit converter on ±10 V
+
+
+AnalogChannel channel(int subdevice, int number, int range = 0) {
+  AnalogChannel c;
+  c.subdevice = subdevice;
+  c.channel = number;
+  c.range = range;
+  return c;
+}
+
+/// A board whose output 0 is wired to input 0, with input 1 held at `input1_v`.
+struct WiredBoard {
+  comedi_sim::ComediTestbed bed;
+  double input1_v = 1.0;
+  std::string node = bed.add({}, [this](std::span<const double> out, std::span<double> in) {
+    in[0] = out[0];
+    in[1] = input1_v;
+  });
+};
+}  // namespace
+
+TEST(ComediBoard, WritesAndReadsVoltsThroughTheBoardsRanges) {
+  WiredBoard w;
+  ComediBoard board(w.node);
+  board.add_output(channel(-1, 0), 10.0, "motor");
+  board.add_input(channel(-1, 0), "angle");
+  for (double v : {2.5, -7.25, 0.0, 9.5}) {
+    const double out[] = {v};
+    double in[1] = {};
+    board.exchange(out, in);
+    EXPECT_NEAR(in[0], v, kLsb) << v;
+    EXPECT_NEAR(w.bed.output_v(0, 0), v, kLsb / 2) << v;
+  }
+}
+
+TEST(ComediBoard, ClampsEachOutputBeforeConversion) {
+  WiredBoard w;
+  ComediBoard board(w.node);
+  board.add_output(channel(-1, 0), 5.0, "motor");
+  const double too_much[] = {8.0};
+  board.exchange(too_much, {});
+  EXPECT_DOUBLE_EQ(board.output_v(0), 5.0);
+  EXPECT_NEAR(w.bed.output_v(0, 0), 5.0, kLsb / 2);
+  const double not_a_number[] = {std::nan("")};
+  board.exchange(not_a_number, {});
+  EXPECT_NEAR(w.bed.output_v(0, 0), 0.0, kLsb / 2);
+}
+
+TEST(ComediBoard, OutputsAreZeroWhenAddedAndWhenTheBoardCloses) {
+  WiredBoard w;
+  {
+    ComediBoard board(w.node);
+    board.add_output(channel(-1, 0), 10.0, "motor");
+    EXPECT_NEAR(w.bed.output_v(0, 0), 0.0, kLsb / 2);
+    const double out[] = {3.0};
+    board.exchange(out, {});
+    EXPECT_NEAR(w.bed.output_v(0, 0), 3.0, kLsb / 2);
+  }
+  EXPECT_NEAR(w.bed.output_v(0, 0), 0.0, kLsb / 2);
+}
+
+TEST(ComediBoard, AnInputAtTheEndOfItsRangeIsReported) {
+  WiredBoard w;
+  ComediBoard board(w.node);
+  board.add_input(channel(-1, 0), "angle");
+  board.add_input(channel(-1, 1), "force");
+  w.input1_v = 12.0;  // a broken wire pulled to the rail
+  double in[2] = {};
+  board.exchange({}, in);
+  EXPECT_FALSE(board.input_at_end(0));
+  EXPECT_TRUE(board.input_at_end(1));
+}
+
+TEST(ComediBoard, OneTickIsOneInstructionList) {
+  WiredBoard w;
+  ComediBoard board(w.node);
+  board.add_output(channel(-1, 0), 10.0, "motor");
+  board.add_input(channel(-1, 0), "angle");
+  board.add_input(channel(-1, 1), "force");
+  const auto before = w.bed.instruction_lists(0);
+  const double out[] = {1.0};
+  double in[2] = {};
+  for (int k = 0; k < 5; ++k) board.exchange(out, in);
+  EXPECT_EQ(w.bed.instruction_lists(0) - before, 5u);
+}
+
+TEST(ComediBoard, SaysWhatIsMissingOrBusy) {
+  EXPECT_NE(error_of([] { ComediBoard("/dev/comedi7"); }).find("/dev/comedi7: no such device"),
+            std::string::npos);
+  WiredBoard w;
+  ComediBoard board(w.node);
+  EXPECT_NE(error_of([&] {
+              board.add_input(channel(0, 9), "angle");
+            }).find("angle: channel 9 does not exist (subdevice 0 has 4)"),
+            std::string::npos);
+  EXPECT_NE(
+      error_of([&] { board.add_input(channel(1, 0), "angle"); }).find("subdevice 1 is not an analog input"),
+      std::string::npos);
+  EXPECT_NE(error_of([&] {
+              board.add_output(channel(-1, 0, 3), 10, "motor");
+            }).find("motor: range 3 does not exist (channel 0 has 1)"),
+            std::string::npos);
+  comedi_sim::ComediTestbed other;
+  comedi_sim::SimulatedBoardConfig locked;
+  locked.locked_elsewhere = true;
+  const std::string node = other.add(locked, [](std::span<const double>, std::span<double>) {});
+  ComediBoard busy(node);
+  EXPECT_NE(error_of([&] { busy.add_input(channel(-1, 0), "angle"); }).find("locked by another process"),
+            std::string::npos);
+}
+
+int main(int argc, char** argv) {
+  falcon_sim::rerun_under_umockdev(argv);
+  ::testing::InitGoogleTest(&argc, argv);
+  return RUN_ALL_TESTS();
+}
