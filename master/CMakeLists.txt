@@ -1,4 +1,5 @@
 add_library(forcelink_master
+  analog_arm_device.cpp
   arm_device.cpp
   devices.cpp
   falcon/falcon_device.cpp

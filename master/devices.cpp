@@ -1,5 +1,6 @@
 #include "master/devices.hpp"
 
+#include "master/analog_arm_device.hpp"
 #include "master/arm_device.hpp"
 #include "master/falcon/falcon_device.hpp"
 #include "master/recorded_trajectory.hpp"
@@ -15,6 +16,8 @@ config::Registry<Rig, DeviceContext>& DeviceKinds::registry() {
                   &RecordedTrajectory::rig),
       device_kind("arm1dof", "seed 001's 1-DOF master arm under a torque profile", &ArmDevice::rig),
       device_kind("falcon", "a Novint Falcon over USB (docs/DEVICES.md)", &falcon::FalconDevice::rig),
+      device_kind("analog_arm", "seed 001's 1-DOF master arm on a +-10 V board (docs/DEVICES.md)",
+                  &AnalogArmDevice::rig),
   });
   return kinds;
 }

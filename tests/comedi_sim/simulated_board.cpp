@@ -140,7 +140,10 @@ class SimulatedBoard {
         for (unsigned i = 0; i < list.n_insns; ++i)
           if (insns[i].insn == INSN_WRITE && execute(insns[i], all, i * sizeof(comedi_insn), false) < 0)
             return -EINVAL;
-        plant_(outputs_, inputs_);
+        // A list that reads is a tick of the plant; one that only writes (the 0 V of zero_outputs) is not.
+        if (std::any_of(insns, insns + list.n_insns,
+                        [](const comedi_insn& n) { return n.insn == INSN_READ; }))
+          plant_(outputs_, inputs_);
         for (unsigned i = 0; i < list.n_insns; ++i)
           if (insns[i].insn != INSN_WRITE && execute(insns[i], all, i * sizeof(comedi_insn), false) < 0)
             return -EINVAL;

@@ -2,7 +2,8 @@
 // Simulated DAQ boards at /dev/comediN, below comedilib (umockdev): each answers the ioctls comedilib makes —
 // device, subdevice, channel and range information, locks, single instructions and instruction lists — as
 // a board with 16-bit converters on ±10 V: an analog input subdevice (0) and an analog output one (1).
-// Between an instruction list's writes and its reads the board calls its plant: the volts on its outputs
+// Between an instruction list's writes and its reads (a list that reads is one tick; a list of writes alone,
+// such as the 0 V of zero_outputs, is not) the board calls its plant: the volts on its outputs
 // in, the volts its inputs see out (a wire, or an arm behind an amplifier and a potentiometer). The inputs
 // are quantised, with optional noise. The program under test runs under umockdev's preload library.
 #include <cstdint>

@@ -12,13 +12,12 @@
 #include "tests/falcon_sim/preload.hpp"
 
 using namespace forcelink;
-using forcelink::testing::error_of;
 using daq::AnalogChannel;
 using daq::ComediBoard;
+using forcelink::testing::error_of;
 
 namespace {
 constexpr double kLsb = 20.0 / 65535;  // one step of a 16-bit converter on ±10 V
-
 
 AnalogChannel channel(int subdevice, int number, int range = 0) {
   AnalogChannel c;

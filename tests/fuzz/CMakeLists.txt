@@ -25,12 +25,14 @@ set(FORCELINK_KINDS
     ${PROJECT_SOURCE_DIR}/common/model/task.cpp ${PROJECT_SOURCE_DIR}/master/falcon/falcon_device.cpp
     ${PROJECT_SOURCE_DIR}/master/falcon/falcon_firmware.cpp ${PROJECT_SOURCE_DIR}/master/falcon/falcon_kinematics.cpp
     ${PROJECT_SOURCE_DIR}/master/falcon/falcon_packet.cpp ${PROJECT_SOURCE_DIR}/master/falcon/ftdi_link.cpp
-    ${PROJECT_SOURCE_DIR}/common/rt/latency_histogram.cpp)
+    ${PROJECT_SOURCE_DIR}/common/rt/latency_histogram.cpp ${PROJECT_SOURCE_DIR}/master/analog_arm_device.cpp
+    ${PROJECT_SOURCE_DIR}/common/daq/comedi_board.cpp)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(LIBUSB REQUIRED IMPORTED_TARGET libusb-1.0)
+pkg_check_modules(COMEDI REQUIRED IMPORTED_TARGET comedilib)
 forcelink_fuzz(config_loader ${PROJECT_SOURCE_DIR}/common/config/loader.cpp ${PROJECT_SOURCE_DIR}/common/config/schema.cpp
                ${PROJECT_SOURCE_DIR}/common/config/printer.cpp ${PROJECT_SOURCE_DIR}/common/net/endpoint.cpp
                ${FORCELINK_KINDS})
 find_package(spdlog REQUIRED)  # the Falcon device logs
-target_link_libraries(fuzz_config_loader PRIVATE PkgConfig::LIBUSB spdlog::spdlog)
+target_link_libraries(fuzz_config_loader PRIVATE PkgConfig::LIBUSB PkgConfig::COMEDI spdlog::spdlog)
 forcelink_fuzz(recording ${PROJECT_SOURCE_DIR}/analysis/recording.cpp ${PROJECT_SOURCE_DIR}/common/trial/trial_row.cpp)

@@ -1,0 +1,88 @@
+// The analog_arm master device through the DAQ layer and a simulated board, against the simulated arm of
+// the same parameters (master::ArmDevice): the same trajectory within the converters' quantisation.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "common/error.hpp"
+#include "common/model/rotary_arm.hpp"
+#include "master/analog_arm_device.hpp"
+#include "master/arm_device.hpp"
+#include "support/error_of.hpp"
+#include "tests/comedi_sim/simulated_board.hpp"
+
+using namespace forcelink;
+using forcelink::testing::error_of;
+
+namespace {
+constexpr double kDt = 0.001;
+constexpr double kOperatorNm = 0.02;  // the operator's steady push on the arm
+
+/// Seed 001's master arm (Table 1) behind an amplifier and a motor, read by a potentiometer.
+struct ArmOnABoard {
+  master::AnalogArmSettings settings;
+  RotaryArm arm{master::master_arm_defaults()};
+  bool wire_broken = false;
+  comedi_sim::ComediTestbed bed;
+  std::string node = bed.add({}, [this](std::span<const double> out, std::span<double> in) {
+    arm.step(kOperatorNm + out[0] * settings.nm_per_volt, kDt);
+    in[0] = wire_broken ? 11.0 : (arm.angle() - settings.angle_offset_rad) / settings.rad_per_volt;
+  });
+  ArmOnABoard() { settings.board = node; }
+};
+}  // namespace
+
+TEST(AnalogArm, FollowsTheSimulatedArmWithinTheConvertersQuantisation) {
+  ArmOnABoard rig;
+  master::AnalogArmDevice analog(rig.settings, {});
+  master::TorqueProfile push;
+  push.amplitude_nm = kOperatorNm;
+  master::ArmDevice simulated(master::master_arm_defaults(), push, {});
+  simulated.render(Vec3::Zero(),
+                   kDt);  // the analog device's first exchange (0 V, to read the angle) is a tick
+  const double lsb_rad = rig.settings.rad_per_volt * 20.0 / 65535;
+  double worst = 0;
+  for (int k = 0; k < 3000; ++k) {
+    // A spring toward zero, rendered on both from each one's own angle.
+    analog.render(Vec3(-0.05 * analog.read().position.x(), 0, 0), kDt);
+    simulated.render(Vec3(-0.05 * simulated.read().position.x(), 0, 0), kDt);
+    worst = std::max(worst, std::abs(analog.read().position.x() - simulated.read().position.x()));
+  }
+  std::printf("analog arm vs simulated arm: worst angle difference %.1f urad (one input step: %.1f urad)\n",
+              worst * 1e6, lsb_rad * 1e6);
+  EXPECT_GT(std::abs(simulated.read().position.x()), 0.1);  // it moved
+  EXPECT_LT(worst, 3 * lsb_rad);
+}
+
+TEST(AnalogArm, ABrokenWireIsAFaultAndZeroVolts) {
+  ArmOnABoard rig;
+  master::AnalogArmDevice analog(rig.settings, {});
+  analog.render(Vec3(0.05, 0, 0), kDt);
+  EXPECT_GT(rig.bed.output_v(0, 0), 1.0);
+  rig.wire_broken = true;
+  analog.render(Vec3(0.05, 0, 0), kDt);
+  ASSERT_TRUE(analog.fault());
+  EXPECT_NE(std::string(analog.fault()).find("end of its range"), std::string::npos) << analog.fault();
+  EXPECT_FALSE(analog.read().ready);
+  EXPECT_NEAR(rig.bed.output_v(0, 0), 0.0, 1e-3);
+  analog.render(Vec3(0.05, 0, 0), kDt);  // nothing more goes out
+  EXPECT_NEAR(rig.bed.output_v(0, 0), 0.0, 1e-3);
+}
+
+TEST(AnalogArm, ZeroVoltsOnExitAndALimitBeforeConversion) {
+  ArmOnABoard rig;
+  rig.settings.output_limit_v = 2.0;
+  {
+    master::AnalogArmDevice analog(rig.settings, {});
+    analog.render(Vec3(1.0, 0, 0), kDt);  // 100 V asked
+    EXPECT_NEAR(rig.bed.output_v(0, 0), 2.0, 1e-3);
+  }
+  EXPECT_NEAR(rig.bed.output_v(0, 0), 0.0, 1e-3);
+}
+
+TEST(AnalogArm, AMissingBoardIsNamed) {
+  master::AnalogArmSettings s;
+  s.board = "/dev/comedi5";
+  EXPECT_NE(error_of([&] { master::AnalogArmDevice(s, {}); }).find("/dev/comedi5: no such device"),
+            std::string::npos);
+}
