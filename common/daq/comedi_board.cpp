@@ -122,26 +122,39 @@ std::size_t ComediBoard::add_output(const AnalogChannel& c, double limit_v, cons
 }
 
 void ComediBoard::exchange(std::span<const double> outputs_v, std::span<double> inputs_v) {
+  if (!transfer(outputs_v, inputs_v, true))
+    throw DeviceError(path_ +
+                      ": the board refused a tick's reads and writes: " + comedi_strerror(comedi_errno()));
+}
+
+void ComediBoard::zero_outputs() noexcept {
+  if (!outputs_.empty())
+    transfer({}, {}, false);  // best effort: there is nothing safer left to do on failure
+}
+
+// One instruction list: every output (the value given, 0 V where none is, each clamped to its limit before
+// conversion), then, when asked, every input. False when the kernel refuses it.
+bool ComediBoard::transfer(std::span<const double> outputs_v, std::span<double> inputs_v,
+                           bool read) noexcept {
   std::array<comedi_insn, kMaxChannels> insns{};
   std::array<lsampl_t, kMaxChannels> data{};
   std::size_t n = 0;
   for (std::size_t i = 0; i < outputs_.size(); ++i, ++n) {
     Channel& ch = outputs_[i];
-    // The clamp comes before the conversion: no value beyond the limit is ever converted.
-    ch.volts = std::clamp(i < outputs_v.size() && std::isfinite(outputs_v[i]) ? outputs_v[i] : 0.0,
-                          -ch.limit_v, ch.limit_v);
+    const double asked = i < outputs_v.size() && std::isfinite(outputs_v[i]) ? outputs_v[i] : 0.0;
+    ch.volts = std::clamp(asked, -ch.limit_v, ch.limit_v);
     const double raw = std::round(evaluate(ch.coefficients, ch.origin, ch.volts));
     data[n] = static_cast<lsampl_t>(std::clamp(raw, 0.0, static_cast<double>(ch.maxdata)));
     insns[n] = {INSN_WRITE, 1, &data[n], ch.subdevice, ch.chanspec, {0, 0, 0}};
   }
-  for (const Channel& ch : inputs_) {
-    insns[n] = {INSN_READ, 1, &data[n], ch.subdevice, ch.chanspec, {0, 0, 0}};
-    ++n;
-  }
+  if (read)
+    for (const Channel& ch : inputs_) {
+      insns[n] = {INSN_READ, 1, &data[n], ch.subdevice, ch.chanspec, {0, 0, 0}};
+      ++n;
+    }
   comedi_insnlist list{static_cast<unsigned>(n), insns.data()};
-  if (comedi_do_insnlist(as_dev(dev_), &list) != static_cast<int>(n))
-    throw DeviceError(path_ +
-                      ": the board refused a tick's reads and writes: " + comedi_strerror(comedi_errno()));
+  if (comedi_do_insnlist(as_dev(dev_), &list) != static_cast<int>(n)) return false;
+  if (!read) return true;
   for (std::size_t i = 0; i < inputs_.size(); ++i) {
     Channel& ch = inputs_[i];
     const lsampl_t raw = data[outputs_.size() + i];
@@ -149,21 +162,7 @@ void ComediBoard::exchange(std::span<const double> outputs_v, std::span<double> 
     ch.volts = evaluate(ch.coefficients, ch.origin, raw);
     if (i < inputs_v.size()) inputs_v[i] = ch.volts;
   }
-}
-
-void ComediBoard::zero_outputs() noexcept {
-  if (outputs_.empty()) return;
-  std::array<comedi_insn, kMaxChannels> insns{};
-  std::array<lsampl_t, kMaxChannels> data{};
-  for (std::size_t i = 0; i < outputs_.size(); ++i) {
-    Channel& ch = outputs_[i];
-    ch.volts = 0;
-    data[i] = static_cast<lsampl_t>(std::clamp(std::round(evaluate(ch.coefficients, ch.origin, 0.0)), 0.0,
-                                               static_cast<double>(ch.maxdata)));
-    insns[i] = {INSN_WRITE, 1, &data[i], ch.subdevice, ch.chanspec, {0, 0, 0}};
-  }
-  comedi_insnlist list{static_cast<unsigned>(outputs_.size()), insns.data()};
-  comedi_do_insnlist(as_dev(dev_), &list);  // best effort: there is nothing safer left to do on failure
+  return true;
 }
 
 }  // namespace forcelink::daq

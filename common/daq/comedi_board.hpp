@@ -73,6 +73,7 @@ class ComediBoard {
     double origin = 0;
   };
   Channel open_channel(const AnalogChannel& c, int type, bool to_physical, const std::string& what);
+  bool transfer(std::span<const double> outputs_v, std::span<double> inputs_v, bool read) noexcept;
 
   std::string path_;
   void* dev_ = nullptr;          // comedi_t*
