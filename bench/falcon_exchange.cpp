@@ -16,8 +16,8 @@
 #include "master/falcon/falcon_device.hpp"
 #include "master/falcon/falcon_firmware.hpp"
 #include "tests/falcon/spring_hand.hpp"
-#include "tests/falcon_sim/preload.hpp"
 #include "tests/falcon_sim/usb_testbed.hpp"
+#include "tests/support/umockdev.hpp"
 
 using namespace forcelink;
 using namespace forcelink::master::falcon;
@@ -33,7 +33,7 @@ nlohmann::json figures(const LatencyHistogram& h) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  falcon_sim::rerun_under_umockdev(argv);
+  forcelink::testing::rerun_under_umockdev(argv);
   const int n = argc > 1 ? std::atoi(argv[1]) : 5000;
 
   falcon_sim::FalconTestbed bed;

@@ -8,6 +8,12 @@
 
 namespace forcelink::master::falcon {
 
+namespace {
+constexpr std::uint64_t ns_of_ms(int ms) {
+  return static_cast<std::uint64_t>(ms) * 1'000'000;
+}
+}  // namespace
+
 Rig FalconDevice::rig(const FalconSettings& settings, const DeviceContext& context) {
   auto falcon = std::make_shared<FalconDevice>(settings, context.limits);
   if (settings.finish_button < 0)
@@ -29,8 +35,7 @@ FalconDevice::FalconDevice(const FalconSettings& settings, const DeviceLimits& l
   }
   stream_.clear();
   // The first exchange (zero torque, homing mode); an answer may come late, so as long as lost_after_ms.
-  const std::uint64_t give_up =
-      monotonic_ns() + static_cast<std::uint64_t>(settings.lost_after_ms) * 1'000'000;
+  const std::uint64_t give_up = monotonic_ns() + ns_of_ms(settings.lost_after_ms);
   while (!exchange(Command{{}, leds(), true}))
     if (monotonic_ns() > give_up)
       throw DeviceError(link_->description() + ": the firmware stopped answering");
@@ -68,7 +73,7 @@ bool FalconDevice::exchange(const Command& c) {
   link_->write(encode(c), settings_.reply_timeout_ms + 10);
   bool answered = false;
   std::uint8_t buf[64];
-  const std::uint64_t deadline = start + static_cast<std::uint64_t>(settings_.reply_timeout_ms) * 1'000'000;
+  const std::uint64_t deadline = start + ns_of_ms(settings_.reply_timeout_ms);
   while (!answered && monotonic_ns() < deadline) {
     const std::size_t n = link_->read(buf, settings_.reply_timeout_ms);
     stream_.feed(std::span<const std::uint8_t>(buf, n), [&](const Status& s) {
@@ -136,8 +141,7 @@ void FalconDevice::render(const Vec3& force, double dt) {
       update_handle(dt);
     } else {
       ++unanswered_;
-      const auto silence_ns = monotonic_ns() - last_answer_ns_;
-      if (silence_ns > static_cast<std::uint64_t>(settings_.lost_after_ms) * 1'000'000)
+      if (monotonic_ns() - last_answer_ns_ > ns_of_ms(settings_.lost_after_ms))
         fault_ = "device lost: the Falcon has not answered for " + std::to_string(settings_.lost_after_ms) +
                  " ms (" + std::to_string(unanswered_) + " exchanges)";
     }

@@ -10,7 +10,8 @@
 #include <cstring>
 #include <mutex>
 #include <random>
-#include <stdexcept>
+
+#include "tests/support/umockdev.hpp"
 
 namespace forcelink::comedi_sim {
 
@@ -47,16 +48,7 @@ class SimulatedBoard {
     g_free(umockdev_testbed_add_device(tb, "comedi", name.c_str(), nullptr, "dev",
                                        ("98:" + std::to_string(minor)).c_str(), nullptr, "DEVNAME",
                                        node.c_str(), nullptr));
-    char* root = umockdev_testbed_get_root_dir(tb);
-    g_file_set_contents((std::string(root) + node).c_str(), "", 0,
-                        nullptr);  // the node umockdev's preload opens
-    g_free(root);
-    GError* error = nullptr;
-    if (!umockdev_testbed_attach_ioctl(tb, node.c_str(), handler_, &error)) {
-      const std::string why = error ? error->message : "?";
-      g_clear_error(&error);
-      throw std::runtime_error("umockdev could not attach the board's ioctl handler: " + why);
-    }
+    testing::attach_node(tb, node, handler_, "board");
     node_ = node;
   }
 
@@ -74,18 +66,12 @@ class SimulatedBoard {
     umockdev_ioctl_client_complete(client, r < 0 ? -1 : r, r < 0 ? static_cast<int>(-r) : 0);
     return TRUE;
   }
-  static UMockdevIoctlData* resolve(UMockdevIoctlData* d, std::size_t offset, std::size_t len) {
-    GError* error = nullptr;
-    UMockdevIoctlData* out = umockdev_ioctl_data_resolve(d, offset, len, &error);
-    g_clear_error(&error);
-    return out;
-  }
-
   /// The ioctl's result, or −errno.
   long handle(unsigned long request, UMockdevIoctlData* arg) {
     switch (request) {
       case COMEDI_DEVINFO: {
-        auto* info = reinterpret_cast<comedi_devinfo*>(resolve(arg, 0, sizeof(comedi_devinfo))->data);
+        auto* info =
+            reinterpret_cast<comedi_devinfo*>(testing::resolve(arg, 0, sizeof(comedi_devinfo))->data);
         *info = {};
         info->version_code = 0x000761;
         info->n_subdevs = 2;
@@ -95,7 +81,8 @@ class SimulatedBoard {
         return 0;
       }
       case COMEDI_SUBDINFO: {
-        auto* s = reinterpret_cast<comedi_subdinfo*>(resolve(arg, 0, 2 * sizeof(comedi_subdinfo))->data);
+        auto* s =
+            reinterpret_cast<comedi_subdinfo*>(testing::resolve(arg, 0, 2 * sizeof(comedi_subdinfo))->data);
         for (int i : {kInputs, kOutputs}) {
           s[i] = {};
           s[i].type = i == kInputs ? COMEDI_SUBD_AI : COMEDI_SUBD_AO;
@@ -112,11 +99,11 @@ class SimulatedBoard {
       case COMEDI_CHANINFO:
         return 0;  // no per-channel lists: every channel has the subdevice's range
       case COMEDI_RANGEINFO: {
-        UMockdevIoctlData* d = resolve(arg, 0, sizeof(comedi_rangeinfo));
+        UMockdevIoctlData* d = testing::resolve(arg, 0, sizeof(comedi_rangeinfo));
         const auto* ri = reinterpret_cast<comedi_rangeinfo*>(d->data);
         const unsigned n = RANGE_LENGTH(ri->range_type);
         auto* k = reinterpret_cast<comedi_krange*>(
-            resolve(d, offsetof(comedi_rangeinfo, range_ptr), n * sizeof(comedi_krange))->data);
+            testing::resolve(d, offsetof(comedi_rangeinfo, range_ptr), n * sizeof(comedi_krange))->data);
         for (unsigned i = 0; i < n; ++i) k[i] = {-10'000'000, 10'000'000, UNIT_volt};  // µV
         return 0;
       }
@@ -125,15 +112,15 @@ class SimulatedBoard {
       case COMEDI_UNLOCK:
         return 0;
       case COMEDI_INSN: {
-        UMockdevIoctlData* d = resolve(arg, 0, sizeof(comedi_insn));
+        UMockdevIoctlData* d = testing::resolve(arg, 0, sizeof(comedi_insn));
         auto& insn = *reinterpret_cast<comedi_insn*>(d->data);
         return execute(insn, d, 0, true);
       }
       case COMEDI_INSNLIST: {
-        UMockdevIoctlData* d = resolve(arg, 0, sizeof(comedi_insnlist));
+        UMockdevIoctlData* d = testing::resolve(arg, 0, sizeof(comedi_insnlist));
         const auto& list = *reinterpret_cast<comedi_insnlist*>(d->data);
         UMockdevIoctlData* all =
-            resolve(d, offsetof(comedi_insnlist, insns), list.n_insns * sizeof(comedi_insn));
+            testing::resolve(d, offsetof(comedi_insnlist, insns), list.n_insns * sizeof(comedi_insn));
         auto* insns = reinterpret_cast<comedi_insn*>(all->data);
         ++lists_;
         // Writes first, then the plant, then reads: the instruction list is one instant of the board.
@@ -156,7 +143,8 @@ class SimulatedBoard {
 
   /// One instruction (its data resolved from `parent` at `offset`); its sample count, or −errno.
   long execute(comedi_insn& insn, UMockdevIoctlData* parent, std::size_t offset, bool single) {
-    UMockdevIoctlData* d = resolve(parent, offset + offsetof(comedi_insn, data), insn.n * sizeof(lsampl_t));
+    UMockdevIoctlData* d =
+        testing::resolve(parent, offset + offsetof(comedi_insn, data), insn.n * sizeof(lsampl_t));
     auto* v = reinterpret_cast<lsampl_t*>(d->data);
     const unsigned chan = CR_CHAN(insn.chanspec);
     if (insn.insn == INSN_GTOD) {  // comedilib's probe for the instruction ioctls

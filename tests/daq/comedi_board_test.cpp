@@ -9,7 +9,7 @@
 #include "common/error.hpp"
 #include "support/error_of.hpp"
 #include "tests/comedi_sim/simulated_board.hpp"
-#include "tests/falcon_sim/preload.hpp"
+#include "tests/support/umockdev.hpp"
 
 using namespace forcelink;
 using daq::AnalogChannel;
@@ -129,7 +129,7 @@ TEST(ComediBoard, SaysWhatIsMissingOrBusy) {
 }
 
 int main(int argc, char** argv) {
-  falcon_sim::rerun_under_umockdev(argv);
+  forcelink::testing::rerun_under_umockdev(argv);
   ::testing::InitGoogleTest(&argc, argv);
   return RUN_ALL_TESTS();
 }

@@ -7,13 +7,13 @@
 #include <fstream>
 
 #include "common/error.hpp"
-#include "support/error_of.hpp"
 #include "falcon/spring_hand.hpp"
 #include "master/falcon/falcon_device.hpp"
 #include "master/falcon/falcon_firmware.hpp"
+#include "support/error_of.hpp"
 #include "support/temp_files.hpp"
-#include "tests/falcon_sim/preload.hpp"
 #include "tests/falcon_sim/usb_testbed.hpp"
+#include "tests/support/umockdev.hpp"
 
 using namespace forcelink;
 using forcelink::testing::error_of;
@@ -280,7 +280,7 @@ TEST_F(FalconUsb, AnUnplugIsDetectedWithinAFewTicksAndNothingMoreIsRendered) {
 
 int main(int argc, char** argv) {
   // Below libusb the simulated Falcons exist only for a process that umockdev's preload library wraps.
-  falcon_sim::rerun_under_umockdev(argv);
+  forcelink::testing::rerun_under_umockdev(argv);
   ::testing::InitGoogleTest(&argc, argv);
   return RUN_ALL_TESTS();
 }

@@ -26,8 +26,8 @@
 #include "master/master_config.hpp"
 #include "master/scripted_operator.hpp"
 #include "master/trial.hpp"
-#include "tests/falcon_sim/preload.hpp"
 #include "tests/falcon_sim/usb_testbed.hpp"
+#include "tests/support/umockdev.hpp"
 
 using namespace forcelink;
 
@@ -140,7 +140,7 @@ int run_under_testbed(const std::vector<std::string>& argv, const std::string& r
   const pid_t pid = ::fork();
   if (pid < 0) throw Error("fork failed");
   if (pid == 0) {
-    falcon_sim::add_umockdev_preload();
+    forcelink::testing::add_umockdev_preload();
     ::setenv("UMOCKDEV_DIR", root.c_str(), 1);
     std::vector<char*> args;
     for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));

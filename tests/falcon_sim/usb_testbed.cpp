@@ -10,10 +10,10 @@
 #include <cstdio>
 #include <cstring>
 #include <deque>
-#include <stdexcept>
 
 #include "master/falcon/falcon_firmware.hpp"
 #include "master/falcon/ftdi_link.hpp"
+#include "tests/support/umockdev.hpp"
 
 namespace forcelink::falcon_sim {
 
@@ -76,19 +76,7 @@ class UsbFalcon {
     auto d = descriptors();
     umockdev_testbed_set_attribute_binary(tb, sysfs_.c_str(), "descriptors", d.data(),
                                           static_cast<gssize>(d.size()));
-    // The node itself: umockdev's preload opens this file and routes its ioctls to the handler.
-    char* root = umockdev_testbed_get_root_dir(tb);
-    const std::string dir = std::string(root) + "/dev/bus/usb/001";
-    g_free(root);
-    g_mkdir_with_parents(dir.c_str(), 0755);
-    node_file_ = std::string(dir) + node_.substr(node_.rfind('/'));
-    g_file_set_contents(node_file_.c_str(), "", 0, nullptr);
-    GError* error = nullptr;
-    if (!umockdev_testbed_attach_ioctl(tb, node_.c_str(), handler_, &error)) {
-      const std::string why = error ? error->message : "?";
-      g_clear_error(&error);
-      throw std::runtime_error("umockdev could not attach the Falcon's ioctl handler: " + why);
-    }
+    node_file_ = testing::attach_node(tb, node_, handler_, "Falcon");
   }
 
   void unplug(UMockdevTestbed* tb) {
@@ -135,12 +123,8 @@ class UsbFalcon {
     if (unplugged_ && request != USBDEVFS_REAPURB && request != USBDEVFS_REAPURBNDELAY)
       return complete(client, -1, ENODEV);
     const std::size_t size = _IOC_SIZE(request);
-    GError* error = nullptr;
-    UMockdevIoctlData* data = size > 0 ? umockdev_ioctl_data_resolve(arg, 0, size, &error) : nullptr;
-    if (size > 0 && !data) {
-      g_clear_error(&error);
-      return complete(client, -1, EFAULT);
-    }
+    UMockdevIoctlData* data = size > 0 ? testing::resolve(arg, 0, size) : nullptr;
+    if (size > 0 && !data) return complete(client, -1, EFAULT);
     switch (request) {
       case USBDEVFS_GET_CAPABILITIES:
         *reinterpret_cast<std::uint32_t*>(data->data) =
@@ -174,13 +158,9 @@ class UsbFalcon {
 
   void submit(UMockdevIoctlClient* client, UMockdevIoctlData* data) {
     auto& f = *reinterpret_cast<usbdevfs_urb*>(data->data);
-    GError* error = nullptr;
-    UMockdevIoctlData* buffer = umockdev_ioctl_data_resolve(
-        data, offsetof(usbdevfs_urb, buffer), static_cast<std::size_t>(f.buffer_length), &error);
-    if (!buffer) {
-      g_clear_error(&error);
-      return complete(client, -1, EFAULT);
-    }
+    UMockdevIoctlData* buffer =
+        testing::resolve(data, offsetof(usbdevfs_urb, buffer), static_cast<std::size_t>(f.buffer_length));
+    if (!buffer) return complete(client, -1, EFAULT);
     Urb u{client, static_cast<UMockdevIoctlData*>(g_object_ref(data)),
           static_cast<UMockdevIoctlData*>(g_object_ref(buffer)), Clock::now()};
     f.status = 0;

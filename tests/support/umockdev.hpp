@@ -1,0 +1,63 @@
+#pragma once
+// What the simulated devices below their libraries (the Falcon below libusb, DAQ boards below comedilib)
+// share about umockdev: running a program under its preload library, a device node whose ioctls a handler
+// answers, and reading the client's memory behind an ioctl's pointers.
+#include <umockdev.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <stdexcept>
+#include <string>
+
+namespace forcelink::testing {
+
+/// Puts umockdev's preload library first in LD_PRELOAD for this process's next exec.
+inline void add_umockdev_preload() {
+  std::string preload = "libumockdev-preload.so.0";
+  if (const char* more = std::getenv("LD_PRELOAD")) preload.append(":").append(more);
+  ::setenv("LD_PRELOAD", preload.c_str(), 1);
+  std::string asan = "verify_asan_link_order=0";  // the preload comes before ASan's runtime: allow it
+  if (const char* more = std::getenv("ASAN_OPTIONS")) asan.append(":").append(more);
+  ::setenv("ASAN_OPTIONS", asan.c_str(), 1);
+}
+
+/// Re-runs this program under the preload library unless it already runs under it (programs that reach
+/// simulated devices in their own process: the tests, the Falcon bench).
+inline void rerun_under_umockdev(char** argv) {
+  const char* loaded = std::getenv("LD_PRELOAD");
+  if (loaded && std::strstr(loaded, "libumockdev-preload")) return;
+  add_umockdev_preload();
+  ::execv("/proc/self/exe", argv);
+  std::perror("re-running under umockdev's preload library");
+  std::exit(1);
+}
+
+/// Creates the device node `node` (/dev/...) in the test bed — the file umockdev's preload opens — and routes
+/// its ioctls to `handler`. Returns the file's path (removing it unplugs the node). Throws naming `what`.
+inline std::string attach_node(UMockdevTestbed* tb, const std::string& node, UMockdevIoctlBase* handler,
+                               const std::string& what) {
+  char* root = umockdev_testbed_get_root_dir(tb);
+  const std::string file = std::string(root) + node;
+  g_free(root);
+  g_mkdir_with_parents(file.substr(0, file.rfind('/')).c_str(), 0755);
+  g_file_set_contents(file.c_str(), "", 0, nullptr);
+  GError* error = nullptr;
+  if (!umockdev_testbed_attach_ioctl(tb, node.c_str(), handler, &error)) {
+    const std::string why = error ? error->message : "?";
+    g_clear_error(&error);
+    throw std::runtime_error("umockdev could not attach the " + what + "'s ioctl handler: " + why);
+  }
+  return file;
+}
+
+/// `len` bytes of the client's memory at `offset` into `d` (a pointer there), or null when unreadable.
+inline UMockdevIoctlData* resolve(UMockdevIoctlData* d, std::size_t offset, std::size_t len) {
+  GError* error = nullptr;
+  UMockdevIoctlData* out = umockdev_ioctl_data_resolve(d, offset, len, &error);
+  g_clear_error(&error);
+  return out;
+}
+
+}  // namespace forcelink::testing
