@@ -3,6 +3,7 @@ add_library(forcelink_common
   config/loader.cpp
   config/printer.cpp
   config/schema.cpp
+  daq/analog_joint.cpp
   daq/comedi_board.cpp
   model/task.cpp
   net/endpoint.cpp

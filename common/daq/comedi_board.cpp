@@ -62,36 +62,53 @@ ComediBoard::ComediBoard(const std::string& path) : path_(path) {
 
 ComediBoard::~ComediBoard() {
   zero_outputs();
+  for (std::size_t i = 0; i < lines_.size(); ++i) set_line(i, false);
   for (unsigned s : locked_) comedi_unlock(as_dev(dev_), s);
   if (calibration_) comedi_cleanup_calibration(static_cast<comedi_calibration_t*>(calibration_));
   comedi_close(as_dev(dev_));
 }
 
-ComediBoard::Channel ComediBoard::open_channel(const AnalogChannel& c, int type, bool to_physical,
-                                               const std::string& what) {
+unsigned ComediBoard::checked_subdevice(int asked, int channel, bool digital, int type,
+                                        const std::string& where) {
   comedi_t* dev = as_dev(dev_);
-  const char* kind = type == COMEDI_SUBD_AI ? "analog input" : "analog output";
-  const std::string where = path_ + ", " + what;
-  if (inputs_.size() + outputs_.size() >= kMaxChannels)
-    throw DeviceError(where + ": more than " + std::to_string(kMaxChannels) + " channels on one board");
-  const int subdevice = c.subdevice >= 0 ? c.subdevice : comedi_find_subdevice_by_type(dev, type, 0);
+  const char* kind = digital ? "digital output" : type == COMEDI_SUBD_AI ? "analog input" : "analog output";
+  const auto fits = [&](int s) {
+    const int t = comedi_get_subdevice_type(dev, s);
+    return digital ? t == COMEDI_SUBD_DIO || t == COMEDI_SUBD_DO : t == type;
+  };
+  int subdevice = asked;
+  if (subdevice < 0) {
+    subdevice = comedi_find_subdevice_by_type(dev, type, 0);
+    if (digital && subdevice < 0) subdevice = comedi_find_subdevice_by_type(dev, COMEDI_SUBD_DO, 0);
+  }
   if (subdevice < 0) throw DeviceError(where + ": the board has no " + kind + " subdevice");
-  if (subdevice >= comedi_get_n_subdevices(dev) || comedi_get_subdevice_type(dev, subdevice) != type)
-    throw DeviceError(where + ": subdevice " + std::to_string(subdevice) + " is not an " + kind);
+  if (subdevice >= comedi_get_n_subdevices(dev) || !fits(subdevice))
+    throw DeviceError(where + ": subdevice " + std::to_string(subdevice) + " is not " +
+                      (digital ? "a " : "an ") + kind);
   const int channels = comedi_get_n_channels(dev, subdevice);
-  if (c.channel >= channels)
-    throw DeviceError(where + ": channel " + std::to_string(c.channel) + " does not exist (subdevice " +
+  if (channel >= channels)
+    throw DeviceError(where + ": channel " + std::to_string(channel) + " does not exist (subdevice " +
                       std::to_string(subdevice) + " has " + std::to_string(channels) + ")");
-  const int ranges = comedi_get_n_ranges(dev, subdevice, c.channel);
-  if (c.range >= ranges)
-    throw DeviceError(where + ": range " + std::to_string(c.range) + " does not exist (channel " +
-                      std::to_string(c.channel) + " has " + std::to_string(ranges) + ")");
   if (std::find(locked_.begin(), locked_.end(), unsigned(subdevice)) == locked_.end()) {
     if (comedi_lock(dev, subdevice) != 0)
       throw DeviceError(where + ": subdevice " + std::to_string(subdevice) +
                         " is locked by another process (another forcelink daemon on this board?)");
     locked_.push_back(subdevice);
   }
+  return static_cast<unsigned>(subdevice);
+}
+
+ComediBoard::Channel ComediBoard::open_channel(const AnalogChannel& c, int type, bool to_physical,
+                                               const std::string& what) {
+  comedi_t* dev = as_dev(dev_);
+  const std::string where = path_ + ", " + what;
+  if (inputs_.size() + outputs_.size() >= kMaxChannels)
+    throw DeviceError(where + ": more than " + std::to_string(kMaxChannels) + " channels on one board");
+  const unsigned subdevice = checked_subdevice(c.subdevice, c.channel, false, type, where);
+  const int ranges = comedi_get_n_ranges(dev, subdevice, c.channel);
+  if (c.range >= ranges)
+    throw DeviceError(where + ": range " + std::to_string(c.range) + " does not exist (channel " +
+                      std::to_string(c.channel) + " has " + std::to_string(ranges) + ")");
   Channel ch;
   ch.subdevice = subdevice;
   ch.chanspec = CR_PACK(c.channel, c.range, aref_of(c.reference));
@@ -119,6 +136,25 @@ std::size_t ComediBoard::add_output(const AnalogChannel& c, double limit_v, cons
   outputs_.push_back(ch);
   zero_outputs();
   return outputs_.size() - 1;
+}
+
+std::size_t ComediBoard::add_line(const DigitalLine& line, const std::string& what) {
+  const std::string where = path_ + ", " + what;
+  const unsigned subdevice = checked_subdevice(line.subdevice, line.channel, true, COMEDI_SUBD_DIO, where);
+  const auto channel = static_cast<unsigned>(line.channel);
+  if (comedi_get_subdevice_type(as_dev(dev_), subdevice) == COMEDI_SUBD_DIO &&
+      comedi_dio_config(as_dev(dev_), subdevice, channel, COMEDI_OUTPUT) < 0)
+    throw DeviceError(where + ": line " + std::to_string(channel) +
+                      " cannot be made an output: " + comedi_strerror(comedi_errno()));
+  lines_.emplace_back(subdevice, channel);
+  if (!set_line(lines_.size() - 1, false))
+    throw DeviceError(where + ": line " + std::to_string(channel) + " cannot be written");
+  return lines_.size() - 1;
+}
+
+bool ComediBoard::set_line(std::size_t i, bool high) noexcept {
+  const auto [subdevice, channel] = lines_.at(i);
+  return comedi_dio_write(as_dev(dev_), subdevice, channel, high ? 1 : 0) >= 0;
 }
 
 void ComediBoard::exchange(std::span<const double> outputs_v, std::span<double> inputs_v) {

@@ -36,12 +36,25 @@ struct AnalogChannel {
   }
 };
 
+/// One digital line: an amplifier's enable input, as labs wire them.
+struct DigitalLine {
+  int subdevice = -1;  ///< −1: the board's first digital I/O (or output) subdevice
+  int channel = -1;    ///< −1: not wired
+
+  template <class V>
+  void visit(V& v) {
+    v.integer("subdevice", subdevice, -1, 255, "comedi subdevice (-1: the first digital one)");
+    v.integer("channel", channel, -1, 1023, "line on the subdevice (-1: not wired)");
+  }
+  [[nodiscard]] bool wired() const { return channel >= 0; }
+};
+
 class ComediBoard {
  public:
   /// Opens `path` (/dev/comediN); throws DeviceError naming it when it is missing, not a comedi device or
   /// not permitted.
   explicit ComediBoard(const std::string& path);
-  ~ComediBoard();  ///< every output to 0 V, then closed
+  ~ComediBoard();  ///< every output to 0 V and every line low, then closed
   ComediBoard(const ComediBoard&) = delete;
   ComediBoard& operator=(const ComediBoard&) = delete;
 
@@ -50,6 +63,11 @@ class ComediBoard {
   std::size_t add_input(const AnalogChannel& c, const std::string& what);
   /// An output starts at 0 V; `limit_v` bounds every value written to it.
   std::size_t add_output(const AnalogChannel& c, double limit_v, const std::string& what);
+
+  /// Adds a digital output line, configured as an output and low (the same checks as an analog channel).
+  std::size_t add_line(const DigitalLine& line, const std::string& what);
+  /// Sets line i high or low; false when the kernel refuses. Lines go low when the board is closed.
+  bool set_line(std::size_t i, bool high) noexcept;
 
   /// One tick: each output clamped to its limit and converted, then written; each input read and converted.
   /// Throws DeviceError when the kernel refuses the call.
@@ -73,12 +91,15 @@ class ComediBoard {
     double origin = 0;
   };
   Channel open_channel(const AnalogChannel& c, int type, bool to_physical, const std::string& what);
+  /// The subdevice of `type` (or, for digital lines, DIO or DO) a channel names, checked and locked.
+  unsigned checked_subdevice(int asked, int channel, bool digital, int type, const std::string& where);
   bool transfer(std::span<const double> outputs_v, std::span<double> inputs_v, bool read) noexcept;
 
   std::string path_;
   void* dev_ = nullptr;          // comedi_t*
   void* calibration_ = nullptr;  // comedi_calibration_t*, when the board has a calibration file
   std::vector<Channel> inputs_, outputs_;
+  std::vector<std::pair<unsigned, unsigned>> lines_;  // (subdevice, channel)
   std::vector<unsigned> locked_;
 };
 

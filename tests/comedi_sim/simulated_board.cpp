@@ -18,7 +18,7 @@ namespace forcelink::comedi_sim {
 namespace {
 constexpr unsigned kMaxData = 65535;
 constexpr double kRangeV = 10.0;
-constexpr int kInputs = 0, kOutputs = 1;  // the subdevices
+constexpr int kInputs = 0, kOutputs = 1, kDigital = 2;  // the subdevices
 
 double to_volts(unsigned raw) {
   return static_cast<double>(raw) / kMaxData * 2 * kRangeV - kRangeV;
@@ -38,6 +38,7 @@ class SimulatedBoard {
         plant_(std::move(plant)),
         inputs_(static_cast<std::size_t>(config.analog_inputs), 0.0),
         rng_(config.seed) {
+    lines_.resize(static_cast<std::size_t>(config.digital_lines));
     handler_ = umockdev_ioctl_base_new();
     g_signal_connect(handler_, "handle-ioctl", G_CALLBACK(&SimulatedBoard::on_ioctl), this);
   }
@@ -74,7 +75,7 @@ class SimulatedBoard {
             reinterpret_cast<comedi_devinfo*>(testing::resolve(arg, 0, sizeof(comedi_devinfo))->data);
         *info = {};
         info->version_code = 0x000761;
-        info->n_subdevs = 2;
+        info->n_subdevs = 3;
         std::strcpy(info->driver_name, "forcelink_sim");
         std::strcpy(info->board_name, "sim16");
         info->read_subdevice = info->write_subdevice = -1;
@@ -82,7 +83,7 @@ class SimulatedBoard {
       }
       case COMEDI_SUBDINFO: {
         auto* s =
-            reinterpret_cast<comedi_subdinfo*>(testing::resolve(arg, 0, 2 * sizeof(comedi_subdinfo))->data);
+            reinterpret_cast<comedi_subdinfo*>(testing::resolve(arg, 0, 3 * sizeof(comedi_subdinfo))->data);
         for (int i : {kInputs, kOutputs}) {
           s[i] = {};
           s[i].type = i == kInputs ? COMEDI_SUBD_AI : COMEDI_SUBD_AO;
@@ -94,6 +95,14 @@ class SimulatedBoard {
           s[i].len_chanlist = s[i].n_chan;
           s[i].insn_bits_support = COMEDI_UNSUPPORTED;
         }
+        s[kDigital] = {};
+        s[kDigital].type = COMEDI_SUBD_DIO;
+        s[kDigital].n_chan = static_cast<unsigned>(config_.digital_lines);
+        s[kDigital].subd_flags = SDF_READABLE | SDF_WRITABLE;
+        s[kDigital].maxdata = 1;
+        s[kDigital].range_type = (2u << 16) | 1;
+        s[kDigital].len_chanlist = s[kDigital].n_chan;
+        s[kDigital].insn_bits_support = COMEDI_SUPPORTED;
         return 0;
       }
       case COMEDI_CHANINFO:
@@ -130,7 +139,7 @@ class SimulatedBoard {
         // A list that reads is a tick of the plant; one that only writes (the 0 V of zero_outputs) is not.
         if (std::any_of(insns, insns + list.n_insns,
                         [](const comedi_insn& n) { return n.insn == INSN_READ; }))
-          plant_(outputs_, inputs_);
+          run_plant();
         for (unsigned i = 0; i < list.n_insns; ++i)
           if (insns[i].insn != INSN_WRITE && execute(insns[i], all, i * sizeof(comedi_insn), false) < 0)
             return -EINVAL;
@@ -151,18 +160,62 @@ class SimulatedBoard {
       v[0] = v[1] = 0;
       return 2;
     }
+    if (insn.subdev == kDigital) return digital(insn, v, chan);
     if (insn.insn == INSN_WRITE && insn.subdev == kOutputs && chan < outputs_.size()) {
       for (unsigned k = 0; k < insn.n; ++k) outputs_[chan] = to_volts(v[k]);
       return insn.n;
     }
     if (insn.insn == INSN_READ && insn.subdev == kInputs && chan < inputs_.size()) {
-      if (single) plant_(outputs_, inputs_);
+      if (single) run_plant();
       for (unsigned k = 0; k < insn.n; ++k) v[k] = to_raw(inputs_[chan] + config_.noise_v * noise_(rng_));
       return insn.n;
     }
     return -EINVAL;
   }
 
+  /// The digital subdevice: lines configured as inputs or outputs, written one at a time or as bits.
+  long digital(const comedi_insn& insn, lsampl_t* v, unsigned chan) {
+    if (insn.insn == INSN_CONFIG && chan < lines_.size() && insn.n >= 1) {
+      if (v[0] != COMEDI_OUTPUT && v[0] != COMEDI_INPUT) return -EINVAL;
+      lines_[chan].output = v[0] == COMEDI_OUTPUT;
+      return insn.n;
+    }
+    if (insn.insn == INSN_WRITE && chan < lines_.size() && insn.n >= 1) {
+      lines_[chan].high = v[insn.n - 1] != 0;
+      return insn.n;
+    }
+    if (insn.insn == INSN_BITS && insn.n == 2) {
+      for (std::size_t i = 0; i < lines_.size() && i < 32; ++i)
+        if (v[0] & (1u << i)) lines_[i].high = (v[1] >> i) & 1u;
+      v[1] = 0;
+      for (std::size_t i = 0; i < lines_.size() && i < 32; ++i) v[1] |= lines_[i].high ? 1u << i : 0u;
+      return insn.n;
+    }
+    return -EINVAL;
+  }
+
+  /// The plant, behind the amplifier: with its enable line low it sees 0 V.
+  void run_plant() {
+    if (!amplifier_enabled()) {
+      std::vector<double> off(outputs_.size(), 0.0);
+      plant_(off, inputs_);
+    } else {
+      plant_(outputs_, inputs_);
+    }
+  }
+
+ public:
+  struct Line {
+    bool output = false, high = false;
+  };
+  [[nodiscard]] bool amplifier_enabled() const {
+    if (config_.amplifier_enable < 0) return true;
+    const Line& l = lines_.at(static_cast<std::size_t>(config_.amplifier_enable));
+    return l.output && l.high;
+  }
+  std::vector<Line> lines_;
+
+ private:
   SimulatedBoardConfig config_;
   Plant plant_;
   std::vector<double> inputs_;
@@ -186,6 +239,12 @@ std::string ComediTestbed::add(SimulatedBoardConfig config, Plant plant) {
 double ComediTestbed::output_v(std::size_t index, int channel) const {
   std::lock_guard lock(boards_.at(index)->mutex);
   return boards_.at(index)->outputs_.at(static_cast<std::size_t>(channel));
+}
+
+bool ComediTestbed::line_high(std::size_t index, int channel) const {
+  std::lock_guard lock(boards_.at(index)->mutex);
+  const auto& l = boards_.at(index)->lines_.at(static_cast<std::size_t>(channel));
+  return l.output && l.high;
 }
 
 std::uint64_t ComediTestbed::instruction_lists(std::size_t index) const {

@@ -1,7 +1,9 @@
 #pragma once
 // Simulated DAQ boards at /dev/comediN, below comedilib (umockdev): each answers the ioctls comedilib makes —
 // device, subdevice, channel and range information, locks, single instructions and instruction lists — as
-// a board with 16-bit converters on ±10 V: an analog input subdevice (0) and an analog output one (1).
+// a board with 16-bit converters on ±10 V: an analog input subdevice (0), an analog output one (1) and
+// digital I/O lines (2), one of which may be wired to the amplifier's enable: while it is low, or not yet
+// configured as an output, the plant sees 0 V on every output.
 // Between an instruction list's writes and its reads (a list that reads is one tick; a list of writes alone,
 // such as the 0 V of zero_outputs, is not) the board calls its plant: the volts on its outputs
 // in, the volts its inputs see out (a wire, or an arm behind an amplifier and a potentiometer). The inputs
@@ -22,6 +24,8 @@ struct SimulatedBoardConfig {
   int analog_outputs = 2;
   double noise_v = 0.0;  ///< standard deviation of the inputs' noise [V]
   std::uint32_t seed = 1;
+  int digital_lines = 8;
+  int amplifier_enable = -1;      ///< the digital line that enables the amplifier (−1: always enabled)
   bool locked_elsewhere = false;  ///< every subdevice locked by another process
 };
 
@@ -41,6 +45,8 @@ class ComediTestbed {
   std::string add(SimulatedBoardConfig config, Plant plant);
   /// [V] what output `channel` of board `index` was last set to (what its DAC holds).
   [[nodiscard]] double output_v(std::size_t index, int channel) const;
+  /// Digital line `channel` of board `index` is a driven output and high.
+  [[nodiscard]] bool line_high(std::size_t index, int channel) const;
   [[nodiscard]] std::uint64_t instruction_lists(std::size_t index) const;
 
  private:

@@ -23,12 +23,17 @@ struct ArmOnABoard {
   master::AnalogArmSettings settings;
   RotaryArm arm{master::master_arm_defaults()};
   bool wire_broken = false;
+  double amplifier_saw_v = 0;
   comedi_sim::ComediTestbed bed;
-  std::string node = bed.add({}, [this](std::span<const double> out, std::span<double> in) {
-    arm.step(kOperatorNm + out[0] * settings.nm_per_volt, kDt);
-    in[0] = wire_broken ? 11.0 : (arm.angle() - settings.angle_offset_rad) / settings.rad_per_volt;
-  });
-  ArmOnABoard() { settings.board = node; }
+  std::string node;
+  explicit ArmOnABoard(comedi_sim::SimulatedBoardConfig board = {}) {
+    node = bed.add(board, [this](std::span<const double> out, std::span<double> in) {
+      amplifier_saw_v = out[0];
+      arm.step(kOperatorNm + out[0] * settings.nm_per_volt, kDt);
+      in[0] = wire_broken ? 11.0 : (arm.angle() - settings.angle_offset_rad) / settings.rad_per_volt;
+    });
+    settings.board = node;
+  }
 };
 }  // namespace
 
@@ -84,5 +89,38 @@ TEST(AnalogArm, AMissingBoardIsNamed) {
   master::AnalogArmSettings s;
   s.board = "/dev/comedi5";
   EXPECT_NE(error_of([&] { master::AnalogArmDevice(s, {}); }).find("/dev/comedi5: no such device"),
+            std::string::npos);
+}
+
+TEST(AnalogArm, TheAmplifierIsEnabledOnlyWhileTheDeviceRunsWithoutAFault) {
+  comedi_sim::SimulatedBoardConfig board;
+  board.amplifier_enable = 3;
+  ArmOnABoard rig(board);
+  rig.settings.amplifier_enable.channel = 3;
+  {
+    master::AnalogArmDevice analog(rig.settings, {});
+    EXPECT_TRUE(rig.bed.line_high(0, 3));
+    analog.render(Vec3(0.05, 0, 0), kDt);
+    EXPECT_NEAR(rig.amplifier_saw_v, 5.0, 1e-3);  // enabled: the amplifier passes the command
+  }
+  EXPECT_FALSE(rig.bed.line_high(0, 3));  // low on exit
+  master::AnalogArmDevice analog(rig.settings, {});
+  rig.wire_broken = true;
+  analog.render(Vec3(0.05, 0, 0), kDt);
+  ASSERT_TRUE(analog.fault());
+  EXPECT_FALSE(rig.bed.line_high(0, 3));  // low on a fault
+}
+
+TEST(AnalogArm, AnEnableLineTheBoardLacksIsNamed) {
+  ArmOnABoard rig;
+  rig.settings.amplifier_enable.channel = 9;
+  EXPECT_NE(error_of([&] {
+              master::AnalogArmDevice(rig.settings, {});
+            }).find("device.amplifier_enable: channel 9 does not exist (subdevice 2 has 8)"),
+            std::string::npos);
+  rig.settings.amplifier_enable = {0, 1};
+  EXPECT_NE(error_of([&] {
+              master::AnalogArmDevice(rig.settings, {});
+            }).find("subdevice 0 is not a digital output"),
             std::string::npos);
 }

@@ -1,0 +1,95 @@
+#pragma once
+// One joint of a ±10 V arm on a DAQ board, as seed 001's prototype wires it (docs/DEVICES.md): a
+// potentiometer on an analog input gives the angle, θ = rad_per_volt·V + angle_offset_rad; the torque goes
+// out on an analog output through the amplifier and the motor, V = τ / nm_per_volt, clamped to
+// output_limit_v before conversion; an optional torque sensor on a second input; an optional digital line
+// that enables the amplifier, high only while the joint runs without a fault. One board exchange a tick.
+// An input at the end of its range (a broken wire, the pot past its end) is a fault: 0 V, the enable line
+// low, and nothing more goes out. The master's analog_arm device and the slave's analog_arm environment are
+// both this joint.
+#include <string>
+
+#include "common/daq/comedi_board.hpp"
+
+namespace forcelink::daq {
+
+/// A torque sensor (or a current sense) on an analog input: τ = nm_per_volt·V + offset_nm.
+struct TorqueSensor {
+  bool wired = false;
+  AnalogChannel input{-1, 1, 0, Reference::kGround};
+  double nm_per_volt = 0.1;  ///< [N·m/V]
+  double offset_nm = 0.0;    ///< [N·m] the reading at 0 V
+
+  template <class V>
+  void visit(V& v) {
+    using namespace config;
+    v.flag("wired", wired, "a torque sensor is wired (otherwise the torque is estimated, if at all)");
+    v.section("input", input, "the sensor's analog input");
+    v.number("nm_per_volt", nm_per_volt, between(-1e3, 1e3), "sensor gain [N*m/V]");
+    v.number("offset_nm", offset_nm, between(-1e3, 1e3), "sensor reading at 0 V [N*m]");
+  }
+};
+
+struct AnalogJointSettings {
+  std::string board = "/dev/comedi0";
+  AnalogChannel angle_input;
+  double rad_per_volt = 0.3;      ///< [rad/V] the potentiometer's calibration
+  double angle_offset_rad = 0.0;  ///< [rad] the angle at 0 V
+  AnalogChannel torque_output;
+  double nm_per_volt = 0.01;     ///< [N·m/V] amplifier gain × motor torque constant
+  double output_limit_v = 10.0;  ///< [V] no command beyond this reaches the converter
+  DigitalLine amplifier_enable;
+  TorqueSensor torque_sensor;
+
+  template <class V>
+  void visit(V& v) {
+    using namespace config;
+    v.text("board", board, "the comedi device node");
+    v.section("angle_input", angle_input, "the potentiometer's analog input");
+    v.number("rad_per_volt", rad_per_volt, between(-1e3, 1e3), "angle calibration: gain [rad/V]");
+    v.require(rad_per_volt != 0 ? "" : "must not be 0", "rad_per_volt");
+    v.number("angle_offset_rad", angle_offset_rad, between(-100, 100),
+             "angle calibration: angle at 0 V [rad]");
+    v.section("torque_output", torque_output, "the amplifier's analog output");
+    v.number("nm_per_volt", nm_per_volt, between(-1e3, 1e3), "amplifier gain x torque constant [N*m/V]");
+    v.require(nm_per_volt != 0 ? "" : "must not be 0", "nm_per_volt");
+    v.number("output_limit_v", output_limit_v, positive(10), "largest output voltage [V]");
+    v.section("amplifier_enable", amplifier_enable,
+              "a digital line held high while the daemon runs (channel -1: not wired)");
+    v.section("torque_sensor", torque_sensor, "an optional torque sensor or current sense");
+  }
+};
+
+class AnalogJoint {
+ public:
+  /// Opens the board and its channels (0 V out, the enable line low), reads the first angle at 0 V, then
+  /// raises the enable line. Throws DeviceError naming what is missing or faulty.
+  AnalogJoint(const AnalogJointSettings& settings, const std::string& who);
+  ~AnalogJoint() = default;  // the board puts 0 V out and the line low when it closes
+
+  /// One tick: `torque_nm` out, the angle (and the sensor's torque) in. False on a fault: then 0 V is out,
+  /// the enable line is low, fault() says why, and later calls do nothing.
+  bool exchange(double torque_nm) noexcept;
+  /// 0 V on the output now, the joint still running (a disengaged master, a tripped watchdog).
+  void relax() noexcept { exchange(0.0); }
+
+  [[nodiscard]] double angle_rad() const { return angle_rad_; }
+  /// [N·m] the torque sensor's reading (0 when none is wired).
+  [[nodiscard]] double sensed_torque_nm() const { return sensed_nm_; }
+  [[nodiscard]] bool has_torque_sensor() const { return settings_.torque_sensor.wired; }
+  [[nodiscard]] const std::string& fault() const { return fault_; }
+  [[nodiscard]] double output_v() const { return board_.output_v(0); }
+  [[nodiscard]] const AnalogJointSettings& settings() const { return settings_; }
+
+ private:
+  void fail(std::string why) noexcept;
+
+  AnalogJointSettings settings_;
+  std::string who_;
+  ComediBoard board_;
+  bool has_line_ = false;
+  double angle_rad_ = 0.0, sensed_nm_ = 0.0;
+  std::string fault_;
+};
+
+}  // namespace forcelink::daq
