@@ -1,4 +1,5 @@
 add_library(forcelink_slave
+  analog_arm.cpp
   arm1dof.cpp
   realtime_engine.cpp
   scalpel_skin.cpp

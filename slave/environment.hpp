@@ -33,8 +33,15 @@ class Environment {
   [[nodiscard]] virtual std::string name() const = 0;
   /// Name → SI value of every model parameter, as sent in Welcome.
   [[nodiscard]] virtual ParameterList parameters() const = 0;
-  /// A new instance of the same model, at its initial state (one per independent lockstep session).
+  /// A new instance of the same model, at its initial state (one per independent lockstep session); null
+  /// for hardware, which cannot be copied.
   [[nodiscard]] virtual std::unique_ptr<Environment> fresh() const = 0;
+  /// One physical thing (a real arm): the real-time loop owns it and a lockstep controller borrows it
+  /// (RealtimeEngine::lockstep_environment) instead of getting a fresh copy.
+  [[nodiscard]] virtual bool is_hardware() const noexcept { return false; }
+  /// Why the environment cannot go on (a broken sensor wire, a lost board), or null. Once set it stays, and
+  /// the environment has already made itself safe (0 V out); every later feedback is flagged as a fault.
+  [[nodiscard]] virtual const char* fault() const noexcept { return nullptr; }
 };
 
 }  // namespace forcelink::slave

@@ -1,5 +1,6 @@
 #include "slave/environments.hpp"
 
+#include "slave/analog_arm.hpp"
 #include "slave/arm1dof.hpp"
 #include "slave/scalpel_skin.hpp"
 
@@ -10,6 +11,8 @@ config::Registry<EnvironmentKinds::Product, EnvironmentContext>& EnvironmentKind
       environment_kind<ScalpelSkin, ScalpelSkinParams>("scalpel_skin",
                                                        "flying scalpel against skin (seed 000)"),
       environment_kind<Arm1Dof, RotaryArmParams>("arm1dof", "1-DOF slave arm against a wall (seed 001)"),
+      environment_kind<AnalogArm, AnalogArmParams>(
+          "analog_arm", "seed 001's real 1-DOF slave arm on a +-10 V board (docs/DEVICES.md)"),
   });
   return kinds;
 }

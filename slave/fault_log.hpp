@@ -1,22 +1,30 @@
 #pragma once
-// Says in the slave's log when a model's state stops being finite and when it is finite again (once each,
-// not once a tick): the network thread sees every feedback, the loop thread cannot log.
+// Says in the slave's log when a model's state stops being finite and when it is finite again, or why a
+// hardware environment faulted (once each, not once a tick): the network thread sees every feedback, the
+// loop thread cannot log.
 #include <cstdint>
 #include <string>
 
 #include <spdlog/spdlog.h>
 
 #include "protocol/messages.hpp"
+#include "slave/environment.hpp"
 
 namespace forcelink::slave {
 
 class FaultLog {
  public:
   explicit FaultLog(std::string what) : what_(std::move(what)) {}
-  void see(const protocol::EnvFeedback& fb) {
+  /// `env`: the environment that answered; its fault() is asked only once a fault shows in the feedback,
+  /// which the environment's thread published after setting it.
+  void see(const protocol::EnvFeedback& fb, const Environment& env) {
     if (fb.model_fault == active_) return;
     active_ = fb.model_fault;
-    if (active_)
+    const char* why = active_ ? env.fault() : nullptr;
+    if (active_ && why)
+      spdlog::error("{}: {} (at tick {}): 0 V out, feedback flagged as a fault (the link stays up)", what_,
+                    why, fb.slave_tick);
+    else if (active_)
       spdlog::error(
           "{}: the model's state is not finite (or beyond the wire's +-1e6) at tick {}: demand held at zero, "
           "feedback flagged "

@@ -48,7 +48,56 @@ void RealtimeEngine::controller_left() {
   demand_box_.publish({});
 }
 
+/// A hardware environment as a lockstep controller sees it: each step under the lease's lock, the state
+/// copied out under it.
+class RealtimeEngine::Borrowed final : public Environment {
+ public:
+  Borrowed(Environment& env, std::shared_ptr<Lease> lease) : env_(env), lease_(std::move(lease)) {
+    state_ = env.state();
+  }
+  ~Borrowed() override { lease_->lent.store(false, std::memory_order_release); }
+
+  const EnvState& step(const Vec3& demand, double dt) noexcept override {
+    std::lock_guard hold(lease_->stepping);
+    state_ = env_.step(demand, dt);
+    fault_ = env_.fault();
+    lease_->last_step_ns.store(monotonic_ns(), std::memory_order_relaxed);
+    return state_;
+  }
+  [[nodiscard]] const EnvState& state() const noexcept override { return state_; }
+  [[nodiscard]] std::string name() const override { return env_.name(); }
+  [[nodiscard]] ParameterList parameters() const override { return env_.parameters(); }
+  [[nodiscard]] std::unique_ptr<Environment> fresh() const override { return nullptr; }
+  [[nodiscard]] bool is_hardware() const noexcept override { return true; }
+  [[nodiscard]] const char* fault() const noexcept override { return fault_; }
+
+ private:
+  Environment& env_;
+  std::shared_ptr<Lease> lease_;
+  EnvState state_;
+  const char* fault_ = nullptr;
+};
+
+std::unique_ptr<Environment> RealtimeEngine::lockstep_environment() {
+  Environment& env = core_.environment();
+  if (!env.is_hardware()) return env.fresh();
+  if (lease_->lent.exchange(true)) throw std::logic_error("the hardware environment is lent already");
+  lease_->last_step_ns.store(monotonic_ns());
+  { std::lock_guard wait_out(lease_->stepping); }  // a tick in flight finishes before the borrower steps
+  return std::make_unique<Borrowed>(env, lease_);
+}
+
+bool RealtimeEngine::lent_out(std::unique_lock<std::mutex>& hold, double period_s) noexcept {
+  if (!hold.try_lock()) return true;  // the borrower is stepping it
+  if (!lease_->lent.load(std::memory_order_acquire)) return false;
+  const std::uint64_t last = lease_->last_step_ns.load(std::memory_order_relaxed);
+  if (monotonic_ns() - last > watchdog_ns_) core_.step({}, true, 0, 0, period_s);  // a silent borrower: 0 V
+  return true;
+}
+
 TickResult RealtimeEngine::tick(double period_s) noexcept {
+  std::unique_lock hold(lease_->stepping, std::defer_lock);
+  if (core_.environment().is_hardware() && lent_out(hold, period_s)) return TickResult::kContinue;
   const DemandSample& d = demand_box_.read();
   const std::uint64_t now = monotonic_ns();
   // Safe state: no controller, or a demand older than the watchdog — silent controller, or a demand that

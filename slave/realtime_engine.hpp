@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <mutex>
 
 #include <boost/asio.hpp>
 
@@ -48,6 +49,11 @@ class RealtimeEngine {
   [[nodiscard]] const FixedRateLoop& loop() const { return loop_; }
   /// The environment the loop steps (its name and parameters are fixed: safe to read from any thread).
   [[nodiscard]] const Environment& environment() const { return core_.environment(); }
+  /// What a lockstep controller steps (network thread): a fresh copy of the environment, or, for hardware,
+  /// the loop's own, lent. While the lease lasts the loop does not step it — unless the borrower leaves it
+  /// unstepped for longer than the watchdog: then the loop steps it at zero demand (0 V), as it would for a
+  /// silent realtime controller. Dropping the lease gives it back. One lease at a time.
+  [[nodiscard]] std::unique_ptr<Environment> lockstep_environment();
 
  private:
   struct DemandSample {
@@ -60,6 +66,16 @@ class RealtimeEngine {
   };
 
   TickResult tick(double period_s) noexcept;
+  /// True when the loop must leave a lent hardware environment to its borrower this tick.
+  bool lent_out(std::unique_lock<std::mutex>& hold, double period_s) noexcept;
+
+  /// The lease of a hardware environment, shared with the borrower (which may outlive the engine).
+  struct Lease {
+    std::mutex stepping;  ///< held by whoever steps the hardware: the loop, or the borrower
+    std::atomic<bool> lent{false};
+    std::atomic<std::uint64_t> last_step_ns{0};
+  };
+  class Borrowed;
 
   SlaveCore core_;
   std::uint64_t period_ns_;
@@ -71,6 +87,7 @@ class RealtimeEngine {
   std::atomic<bool> publishing_{true};
   std::atomic<std::uint64_t> trips_{0};
   bool was_zeroed_ = true;  // loop thread only
+  std::shared_ptr<Lease> lease_ = std::make_shared<Lease>();
   FixedRateLoop loop_;
 };
 

@@ -36,6 +36,9 @@ Server::Server(asio::io_context& io, SlaveConfig config, const tcp::endpoint& en
               [this](const protocol::EnvFeedback& fb) { on_feedback(fb); }),
       running_{engine_.environment().name(), welcome_parameters(engine_.environment(), config_.max_demand)},
       accept_pause_(io) {
+  if (engine_.environment().is_hardware() && config_.sessions == Sessions::kIndependent)
+    throw ConfigError("sessions: independent gives each lockstep controller a copy of the model, and " +
+                      running_.name + " is one physical arm: use sessions: shared");
   boost::system::error_code ec;
   acceptor_.open(endpoint.protocol(), ec);
   if (!ec) acceptor_.set_option(tcp::acceptor::reuse_address(true), ec);
@@ -185,7 +188,7 @@ void Server::on_feedback(const protocol::EnvFeedback& fb) {
     spdlog::warn("watchdog: controller silent for more than {} ms, demand zeroed (trip {})",
                  config_.watchdog_ms, logged_trips_);
   }
-  fault_log_.see(fb);
+  fault_log_.see(fb, engine_.environment());
   // The controller first: it closes the control loop; observers only watch, so they never delay it.
   if (auto it = sessions_.find(controller_.session_id);
       it != sessions_.end() && it->second->is_controller() && it->second->mode() == protocol::Mode::kRealtime)

@@ -57,8 +57,8 @@ class Server final : public SessionHost {
   void left(const Session& s) override;
   [[nodiscard]] std::uint64_t period_ns_for(const protocol::Hello& hello) const override;
   [[nodiscard]] const EnvironmentDescription& running_environment() const override { return running_; }
-  [[nodiscard]] std::unique_ptr<Environment> fresh_environment() const override {
-    return engine_.environment().fresh();
+  [[nodiscard]] std::unique_ptr<Environment> lockstep_environment() override {
+    return engine_.lockstep_environment();
   }
   void realtime_demand(const protocol::ForceDemand& demand, std::uint32_t sequence,
                        std::uint64_t timestamp_ns, std::uint64_t queued_ns) override {

@@ -111,8 +111,9 @@ void Session::on_hello(const Hello& hello) {
   w.session_id = id_;
   w.control_period_ns = period_ns * (role_ == Role::kObserver ? observer_every_ : 1);  // what this peer gets
   if (role_ == Role::kController && mode_ == Mode::kLockstep) {
-    // Each lockstep controller starts a fresh model: a replay is reproducible bit for bit.
-    auto env = host_.fresh_environment();
+    // Each lockstep controller starts a fresh model: a replay is reproducible bit for bit (hardware is
+    // borrowed as it stands).
+    auto env = host_.lockstep_environment();
     const double max_demand = host_.session_settings().max_demand;
     w.environment_name = env->name();
     w.parameters = welcome_parameters(*env, max_demand);
@@ -140,7 +141,7 @@ void Session::on_demand(const FrameHeader& h, const ForceDemand& d) {
   last_sequence_ = h.sequence;
   if (lockstep_core_) {
     const EnvFeedback fb = lockstep_core_->step(d, false, h.sequence, h.timestamp_ns, lockstep_dt_);
-    fault_log_.see(fb);
+    fault_log_.see(fb, lockstep_core_->environment());
     conn_->send_ordered(fb);  // every demand gets its answer, in order, even when the peer pipelines
     host_.lockstep_feedback(fb, *this);
     return;

@@ -1,7 +1,8 @@
 #pragma once
 // What a Session needs of the server that holds it — and nothing else, so a session can be driven by a test
 // host or another server. The Welcome describes the environment that actually runs: the engine's in real
-// time (whatever built it: the config, a hardware backend, a test), a fresh instance for lockstep.
+// time (whatever built it: the config, a hardware backend, a test), a fresh instance (or the borrowed
+// hardware) for lockstep.
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -39,8 +40,8 @@ class SessionHost {
   [[nodiscard]] virtual std::uint64_t period_ns_for(const protocol::Hello& hello) const = 0;
   /// The environment the real-time loop runs.
   [[nodiscard]] virtual const EnvironmentDescription& running_environment() const = 0;
-  /// A new instance of it at its initial state, for a lockstep controller to step.
-  [[nodiscard]] virtual std::unique_ptr<Environment> fresh_environment() const = 0;
+  /// What a lockstep controller steps: a new instance at its initial state, or the hardware itself, lent.
+  [[nodiscard]] virtual std::unique_ptr<Environment> lockstep_environment() = 0;
   /// A realtime controller's demand, for the loop; queued_ns: its wait on the way (the watchdog counts it).
   virtual void realtime_demand(const protocol::ForceDemand& demand, std::uint32_t sequence,
                                std::uint64_t timestamp_ns, std::uint64_t queued_ns) = 0;

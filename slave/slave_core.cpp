@@ -35,10 +35,11 @@ protocol::EnvFeedback SlaveCore::step(const protocol::ForceDemand& demand, bool 
   fb.demand_zeroed = zeroed;
   // The finiteness guard: a model that diverged (or a sensor that broke) must not reach the wire, where a
   // NaN or a value beyond ±kMaxMagnitude is a protocol error that would drop the link. Its feedback says
-  // "fault", carries zeros, and the demand stays at zero until the state is back within bounds.
-  faulted_ = !(carried_by_the_wire(s.env_force) && carried_by_the_wire(s.position) &&
-               carried_by_the_wire(s.velocity) && std::isfinite(s.depth) &&
-               std::fabs(s.depth) <= protocol::kMaxMagnitude);
+  // "fault", carries zeros, and the demand stays at zero until the state is back within bounds. A hardware
+  // environment's fault is the same to the wire, and it lasts.
+  faulted_ = env_->fault() || !(carried_by_the_wire(s.env_force) && carried_by_the_wire(s.position) &&
+                                carried_by_the_wire(s.velocity) && std::isfinite(s.depth) &&
+                                std::fabs(s.depth) <= protocol::kMaxMagnitude);
   if (faulted_) {
     ++faults_;
     fb.model_fault = true;

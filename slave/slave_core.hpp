@@ -24,6 +24,7 @@ class SlaveCore {
                              std::uint64_t timestamp_ns, double dt) noexcept;
 
   [[nodiscard]] const Environment& environment() const noexcept { return *env_; }
+  [[nodiscard]] Environment& environment() noexcept { return *env_; }
   [[nodiscard]] std::uint64_t ticks() const noexcept { return tick_; }
   [[nodiscard]] std::uint64_t clamped() const noexcept { return clamped_; }
   /// Ticks whose model state was not finite (each answered with a zeroed, fault-flagged feedback).

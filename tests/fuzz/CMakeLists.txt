@@ -19,7 +19,8 @@ forcelink_fuzz(message_decode)
 # factories, so those link in too, though the fuzzer only loads).
 set(FORCELINK_KINDS
     ${PROJECT_SOURCE_DIR}/slave/environments.cpp ${PROJECT_SOURCE_DIR}/slave/scalpel_skin.cpp
-    ${PROJECT_SOURCE_DIR}/slave/arm1dof.cpp ${PROJECT_SOURCE_DIR}/master/devices.cpp
+    ${PROJECT_SOURCE_DIR}/slave/arm1dof.cpp ${PROJECT_SOURCE_DIR}/slave/analog_arm.cpp
+    ${PROJECT_SOURCE_DIR}/master/devices.cpp
     ${PROJECT_SOURCE_DIR}/master/scripted_operator.cpp ${PROJECT_SOURCE_DIR}/master/recorded_trajectory.cpp
     ${PROJECT_SOURCE_DIR}/master/arm_device.cpp ${PROJECT_SOURCE_DIR}/master/mapping.cpp
     ${PROJECT_SOURCE_DIR}/common/model/task.cpp ${PROJECT_SOURCE_DIR}/master/falcon/falcon_device.cpp

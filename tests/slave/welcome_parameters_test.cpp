@@ -1,40 +1,23 @@
 // The Welcome's parameters are what docs/PROTOCOL.md lists for each environment, no more and no fewer.
 #include <gtest/gtest.h>
 
-#include <cstdlib>
-#include <fstream>
-#include <string>
-#include <vector>
-
 #include "slave/arm1dof.hpp"
 #include "slave/scalpel_skin.hpp"
 #include "slave/slave_core.hpp"
+#include "support/protocol_doc.hpp"
 
 namespace forcelink::slave {
 namespace {
 
-/// The names in the table rows "| `environment` | `name` | …" of docs/PROTOCOL.md, in order.
-std::vector<std::string> documented(const std::string& environment) {
-  std::ifstream in(std::string(std::getenv("FORCELINK_SOURCE_DIR")) + "/docs/PROTOCOL.md");
-  const std::string prefix = "| `" + environment + "` | `";
-  std::vector<std::string> names;
-  for (std::string line; std::getline(in, line);)
-    if (line.rfind(prefix, 0) == 0)
-      names.push_back(line.substr(prefix.size(), line.find('`', prefix.size()) - prefix.size()));
-  return names;
-}
-
-std::vector<std::string> sent(const Environment& env) {
-  std::vector<std::string> names;
-  for (const auto& [name, value] : welcome_parameters(env, 9.0)) names.push_back(name);
-  return names;
-}
+using testing::documented_parameters;
+using testing::welcome_parameter_names;
 
 TEST(WelcomeParameters, AreTheOnesDocumentedForEachEnvironment) {
   ASSERT_NE(std::getenv("FORCELINK_SOURCE_DIR"), nullptr);
-  EXPECT_EQ(sent(ScalpelSkin(ScalpelSkinParams{})), documented("scalpel_skin"));
-  EXPECT_EQ(sent(Arm1Dof(RotaryArmParams{})), documented("arm1dof"));
-  EXPECT_FALSE(documented("arm1dof").empty());
+  EXPECT_EQ(welcome_parameter_names(ScalpelSkin(ScalpelSkinParams{})), documented_parameters("scalpel_skin"));
+  EXPECT_EQ(welcome_parameter_names(Arm1Dof(RotaryArmParams{})), documented_parameters("arm1dof"));
+  EXPECT_FALSE(documented_parameters("arm1dof").empty());
+  // analog_arm needs a board: tests/daq/analog_arm_env_test.cpp checks it.
 }
 
 TEST(WelcomeParameters, EndWithTheSlavesDemandLimit) {

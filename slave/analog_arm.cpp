@@ -1,0 +1,37 @@
+#include "slave/analog_arm.hpp"
+
+#include <cmath>
+
+namespace forcelink::slave {
+
+AnalogArm::AnalogArm(const AnalogArmParams& p)
+    : p_(p), joint_(p.joint, "environment.analog_arm"), observer_(p.observer) {
+  observer_.reset(joint_.angle_rad());
+  state_.position = {joint_.angle_rad(), 0, 0};
+}
+
+const EnvState& AnalogArm::step(const Vec3& demand, double dt) noexcept {
+  if (!joint_.exchange(demand.x())) return state_;  // faulted: 0 V is out, the feedback says fault
+  // The torque that reached the arm: the command after the clamp, so a saturated amplifier is not mistaken
+  // for a push from the environment.
+  const double applied = joint_.output_v() * p_.joint.nm_per_volt;
+  observer_.update(applied, joint_.angle_rad(), dt);
+  const double env = joint_.has_torque_sensor() ? joint_.sensed_torque_nm() : observer_.disturbance();
+  state_.position = {joint_.angle_rad(), 0, 0};
+  state_.velocity = {observer_.rate(), 0, 0};
+  state_.env_force = {env, 0, 0};
+  state_.in_contact = std::abs(env) > p_.contact_threshold_nm;
+  state_.depth = 0.0;  // where the environment begins is not known to a real arm
+  return state_;
+}
+
+ParameterList AnalogArm::parameters() const {
+  ParameterList list = config::collect_numbers(p_.observer);  // J and B under arm1dof's keys
+  list.emplace_back("rad_per_volt", p_.joint.rad_per_volt);
+  list.emplace_back("nm_per_volt", p_.joint.nm_per_volt);
+  list.emplace_back("output_limit_v", p_.joint.output_limit_v);
+  list.emplace_back("torque_sensor", p_.joint.torque_sensor.wired ? 1.0 : 0.0);
+  return list;
+}
+
+}  // namespace forcelink::slave

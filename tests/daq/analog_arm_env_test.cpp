@@ -1,0 +1,168 @@
+// The slave's analog_arm environment through the DAQ layer and a simulated board: the disturbance observer
+// against the known wall torque, the torque sensor, faults, and the server around it (0 V on a silent
+// controller and on exit, a lockstep controller borrowing the arm).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "common/error.hpp"
+#include "slave/analog_arm.hpp"
+#include "slave/slave_core.hpp"
+#include "support/protocol_doc.hpp"
+#include "support/slave_fixture.hpp"
+#include "tests/comedi_sim/arm_plant.hpp"
+#include "tests/comedi_sim/simulated_board.hpp"
+
+using namespace forcelink;
+
+namespace {
+constexpr double kDt = 0.001;
+
+/// Seed 001's slave arm (Table 1, its wall at 0.3 rad) on a simulated board, stepped once a list.
+struct SlaveArmOnABoard {
+  slave::AnalogArmParams params;
+  comedi_sim::ComediTestbed bed;
+  std::unique_ptr<comedi_sim::ArmPlant> plant;
+  explicit SlaveArmOnABoard(comedi_sim::SimulatedBoardConfig board = {}, bool wall_clock = false) {
+    params.joint.nm_per_volt = 0.1;  // 1 N·m at 10 V
+    params.joint.amplifier_enable.channel = board.amplifier_enable;
+    plant = std::make_unique<comedi_sim::ArmPlant>(RotaryArmParams{}, params.joint, kDt, wall_clock);
+    params.joint.board = bed.add(board, [this](auto out, auto in) { (*plant)(out, in); });
+  }
+};
+}  // namespace
+
+TEST(AnalogArmEnvironment, TheObserverGivesTheWallTorqueThroughItsThreeLags) {
+  SlaveArmOnABoard rig;
+  slave::AnalogArm env(rig.params);
+  const double w = 2 * std::numbers::pi * rig.params.observer.pole_hz;
+  double lag[3] = {0, 0, 0};  // the closed form: the true wall torque through p³/(s + p)³, per tick
+  double worst = 0, peak = 0;
+  for (int k = 0; k < 2000; ++k) {
+    const double demand = 0.5 + 0.4 * std::sin(2 * std::numbers::pi * 2.0 * k * kDt);  // [N·m] into the wall
+    const slave::EnvState& s = env.step(Vec3(demand, 0, 0), kDt);
+    const RotaryArm& arm = rig.plant->arm();
+    double in = arm.wall_torque(arm.angle(), arm.rate());
+    for (double& y : lag) in = y += (in - y) * (1 - std::exp(-w * kDt));
+    if (k > 200) worst = std::max(worst, std::abs(s.env_force.x() - lag[2]));  // past the first contact
+    peak = std::max(peak, lag[2]);
+    EXPECT_NEAR(s.position.x(), arm.angle(), 1e-4);  // within an input step (92 µrad)
+  }
+  std::printf("observer on the board: worst |tau_hat - lagged tau_wall| %.2e N*m of a peak %.3f\n", worst,
+              peak);
+  EXPECT_GT(peak, 0.5);
+  EXPECT_LT(worst, 0.03 * peak);
+  EXPECT_TRUE(env.state().in_contact);
+}
+
+TEST(AnalogArmEnvironment, AWiredTorqueSensorIsReportedAsIs) {
+  SlaveArmOnABoard rig;
+  rig.params.joint.torque_sensor.wired = true;
+  rig.params.joint.torque_sensor.nm_per_volt = 0.5;  // ±5 N·m: the first impact overshoots
+  rig.plant = std::make_unique<comedi_sim::ArmPlant>(RotaryArmParams{}, rig.params.joint, kDt, false);
+  slave::AnalogArm env(rig.params);
+  for (int k = 0; k < 500; ++k) env.step(Vec3(0.5, 0, 0), kDt);
+  const RotaryArm& arm = rig.plant->arm();
+  ASSERT_FALSE(env.fault()) << env.fault();
+  EXPECT_NEAR(env.state().env_force.x(), arm.wall_torque(arm.angle(), arm.rate()), 2e-4);  // a 16-bit step
+  EXPECT_NEAR(env.state().env_force.x(), 0.5, 0.01);  // at rest on the wall: all the push goes into it
+}
+
+TEST(AnalogArmEnvironment, ItsWelcomeParametersAreTheDocumentedOnes) {
+  ASSERT_NE(std::getenv("FORCELINK_SOURCE_DIR"), nullptr);
+  SlaveArmOnABoard rig;
+  EXPECT_EQ(forcelink::testing::welcome_parameter_names(slave::AnalogArm(rig.params)),
+            forcelink::testing::documented_parameters("analog_arm"));
+}
+
+TEST(AnalogArmEnvironment, ABrokenWireIsALastingFaultAtZeroVolts) {
+  SlaveArmOnABoard rig({.amplifier_enable = 2});
+  slave::SlaveCore core(std::make_unique<slave::AnalogArm>(rig.params), 1.0);
+  protocol::ForceDemand d;
+  d.force_n = {0.3, 0, 0};
+  EXPECT_FALSE(core.step(d, false, 1, 0, kDt).model_fault);
+  EXPECT_NEAR(rig.bed.output_v(0, 0), 3.0, 1e-3);
+  EXPECT_TRUE(rig.bed.line_high(0, 2));
+  rig.plant->wire_broken = true;
+  EXPECT_TRUE(core.step(d, false, 2, 0, kDt).model_fault);
+  EXPECT_NEAR(rig.bed.output_v(0, 0), 0.0, 1e-3);
+  EXPECT_FALSE(rig.bed.line_high(0, 2));
+  rig.plant->wire_broken = false;  // a fault lasts: a wire that touches again is not trusted
+  EXPECT_TRUE(core.step(d, false, 3, 0, kDt).model_fault);
+  EXPECT_NEAR(rig.bed.output_v(0, 0), 0.0, 1e-3);
+  EXPECT_NE(std::string(core.environment().fault()).find("environment.analog_arm.angle_input reads the end"),
+            std::string::npos);
+}
+
+namespace {
+slave::SlaveConfig slave_on(const slave::AnalogArmParams& params, double watchdog_ms) {
+  slave::SlaveConfig c;
+  c.environment.model.select("analog_arm");
+  c.environment.model.params<slave::AnalogArmParams>() = params;
+  c.max_demand = 1.0;
+  c.watchdog_ms = watchdog_ms;
+  return c;
+}
+
+std::uint32_t send_demand(FrameSocket& s, double torque) {
+  protocol::ForceDemand d;
+  d.force_n = {torque, 0, 0};
+  return s.send(d);
+}
+}  // namespace
+
+TEST(AnalogArmEnvironment, TheRealtimeSlaveGoesToZeroVoltsWhenItsControllerFallsSilentAndOnExit) {
+  SlaveArmOnABoard rig({.amplifier_enable = 0}, true);
+  {
+    forcelink::testing::SlaveFixture slave(slave_on(rig.params, 25));
+    EXPECT_TRUE(rig.bed.line_high(0, 0));
+    auto c = slave.join(protocol::Role::kController, protocol::Mode::kRealtime, "test");
+    for (int k = 0; k < 50; ++k) {
+      send_demand(*c, 0.2);
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    EXPECT_NEAR(rig.bed.output_v(0, 0), 2.0, 1e-3);
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));  // silent past the watchdog
+    EXPECT_NEAR(rig.bed.output_v(0, 0), 0.0, 1e-3);
+    send_demand(*c, 0.2);
+  }
+  EXPECT_NEAR(rig.bed.output_v(0, 0), 0.0, 1e-3);
+  EXPECT_FALSE(rig.bed.line_high(0, 0));
+}
+
+TEST(AnalogArmEnvironment, ALockstepControllerBorrowsTheArmFromTheLoop) {
+  SlaveArmOnABoard rig;
+  forcelink::testing::SlaveFixture slave(slave_on(rig.params, 2000));
+  protocol::Welcome w;
+  auto c = slave.join(protocol::Role::kController, protocol::Mode::kLockstep, "test", &w);
+  EXPECT_EQ(w.environment_name, "analog_arm");
+  const std::uint64_t before = rig.bed.instruction_lists(0);
+  for (int k = 0; k < 100; ++k) {
+    const std::uint32_t sequence = send_demand(*c, 0.2);
+    const auto fb = forcelink::testing::expect_message<protocol::EnvFeedback>(*c);
+    ASSERT_EQ(fb.echo_sequence, sequence);
+    ASSERT_FALSE(fb.model_fault);
+  }
+  // One board exchange per demand, none from the loop meanwhile: the arm moved in lockstep time.
+  EXPECT_EQ(rig.bed.instruction_lists(0) - before, 100u);
+  EXPECT_NEAR(rig.bed.output_v(0, 0), 2.0, 1e-3);
+  c.reset();  // the controller leaves: the loop takes the arm back at zero demand
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(2);
+  while (std::abs(rig.bed.output_v(0, 0)) > 1e-3 && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  EXPECT_NEAR(rig.bed.output_v(0, 0), 0.0, 1e-3);
+}
+
+TEST(AnalogArmEnvironment, OneArmCannotBeCopiedForIndependentSessions) {
+  SlaveArmOnABoard rig;
+  slave::SlaveConfig c = slave_on(rig.params, 25);
+  c.sessions = slave::Sessions::kIndependent;
+  std::string error = "(no error)";
+  try {
+    forcelink::testing::SlaveFixture slave(c);
+  } catch (const ConfigError& e) {
+    error = e.what();
+  }
+  EXPECT_NE(error.find("analog_arm is one physical arm: use sessions: shared"), std::string::npos) << error;
+}
