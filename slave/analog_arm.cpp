@@ -12,13 +12,17 @@ AnalogArm::AnalogArm(const AnalogArmParams& p)
 
 const EnvState& AnalogArm::step(const Vec3& demand, double dt) noexcept {
   if (!joint_.exchange(demand.x())) return state_;  // faulted: 0 V is out, the feedback says fault
+  const double angle = joint_.angle_rad();
   // The torque that reached the arm: the command after the clamp, so a saturated amplifier is not mistaken
   // for a push from the environment.
   const double applied = joint_.output_v() * p_.joint.nm_per_volt;
-  observer_.update(applied, joint_.angle_rad(), dt);
+  observer_.update(applied, angle, dt);
   const double env = joint_.has_torque_sensor() ? joint_.sensed_torque_nm() : observer_.disturbance();
-  state_.position = {joint_.angle_rad(), 0, 0};
-  state_.velocity = {observer_.rate(), 0, 0};
+  // The rate as the backward difference of the measured angle: its noise is one input step a tick
+  // (0.09 rad/s at 1 kHz), its lag half a tick. The observer's ω̂ is smoother but lags at every contact (its
+  // model has no wall), and the coupling's damper on a light arm needs the freshest rate.
+  state_.velocity = {dt > 0 ? (angle - state_.position.x()) / dt : 0.0, 0, 0};
+  state_.position = {angle, 0, 0};
   state_.env_force = {env, 0, 0};
   state_.in_contact = std::abs(env) > p_.contact_threshold_nm;
   state_.depth = 0.0;  // where the environment begins is not known to a real arm

@@ -88,7 +88,7 @@ add_dependencies(falcon_process_tests forcelink-falcon-sim forcelink-master forc
 # Simulated DAQ boards below comedilib (umockdev) and the DAQ layer's tests against them.
 add_library(forcelink_comedi_sim comedi_sim/simulated_board.cpp)
 target_link_libraries(forcelink_comedi_sim PUBLIC forcelink_common PkgConfig::UMOCKDEV PRIVATE PkgConfig::COMEDI forcelink_warnings)
-add_executable(daq_tests daq/comedi_board_test.cpp daq/analog_arm_test.cpp daq/analog_arm_env_test.cpp)
+add_executable(daq_tests daq/comedi_board_test.cpp daq/analog_arm_test.cpp daq/analog_arm_env_test.cpp daq/analog_split_test.cpp)
 target_link_libraries(daq_tests PRIVATE forcelink_comedi_sim forcelink_master forcelink_slave forcelink_warnings GTest::gtest)
 target_include_directories(daq_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 gtest_discover_tests(daq_tests DISCOVERY_TIMEOUT 30 PROPERTIES ENVIRONMENT "FORCELINK_SOURCE_DIR=${PROJECT_SOURCE_DIR}")

@@ -10,38 +10,11 @@
 #include "master/master_controller.hpp"
 #include "master/tcp_lockstep_link.hpp"
 #include "master/trial.hpp"
+#include "support/coupled_arms.hpp"
 #include "support/slave_fixture.hpp"
 
 namespace forcelink {
 namespace {
-
-struct WholeState {
-  double xm = 0, vm = 0, xs = 0, vs = 0;
-};
-
-/// Eqs. 1–2 as one system, semi-implicit Euler at 1 µs (2·10⁶ steps: converged to well below the tolerance).
-std::vector<WholeState> simulate_whole(const RotaryArmParams& m, const RotaryArmParams& s, double Kf,
-                                       double Bf, double torque, double dt, int ticks) {
-  RotaryArm slave_wall(s);  // for its wall torque only
-  WholeState x;
-  std::vector<WholeState> out;
-  const int sub = static_cast<int>(std::lround(dt / 1e-6));
-  const double h = dt / sub;
-  for (int k = 0; k < ticks; ++k) {
-    for (int i = 0; i < sub; ++i) {
-      const double coupling = Kf * (x.xm - x.xs) + Bf * (x.vm - x.vs);
-      const double am = (torque - m.friction_nms * x.vm - coupling) / m.inertia_kgm2;  // eq. 1
-      const double as =
-          (coupling - s.friction_nms * x.vs - slave_wall.wall_torque(x.xs, x.vs)) / s.inertia_kgm2;  // eq. 2
-      x.vm += h * am;
-      x.vs += h * as;
-      x.xm += h * x.vm;
-      x.xs += h * x.vs;
-    }
-    out.push_back(x);
-  }
-  return out;
-}
 
 TEST(SplitEqualsWhole, CoupledArmsOverTcpReproduceTheSingleSystem) {
   slave::SlaveConfig slave_config;
@@ -70,14 +43,14 @@ TEST(SplitEqualsWhole, CoupledArmsOverTcpReproduceTheSingleSystem) {
   options.sink = &sink;
   master::run_lockstep(link, parts, options);
 
-  const auto whole = simulate_whole(master_arm, slave_config.environment.model.params<RotaryArmParams>(),
-                                    mapping.coupling_stiffness, mapping.coupling_damping, torque, dt,
-                                    static_cast<int>(sink.rows.size()));
+  const auto whole = test::simulate_coupled_arms(
+      master_arm, slave_config.environment.model.params<RotaryArmParams>(), mapping.coupling_stiffness,
+      mapping.coupling_damping, [&](double) { return torque; }, dt, static_cast<int>(sink.rows.size()));
   double worst_m = 0, worst_s = 0, peak = 0;
   bool hit_wall = false;
   for (std::size_t k = 0; k < sink.rows.size(); ++k) {
     // Row k holds the master's state before tick k's render; the whole system's state after k ticks.
-    const WholeState& w = k == 0 ? WholeState{} : whole[k - 1];
+    const test::CoupledArmsState& w = k == 0 ? test::CoupledArmsState{} : whole[k - 1];
     worst_m = std::max(worst_m, std::fabs(sink.rows[k].master_position_m[0] - w.xm));
     worst_s = std::max(worst_s, std::fabs(sink.rows[k].slave_position_m[0] - w.xs));
     peak = std::max(peak, std::fabs(w.xm));
