@@ -1,6 +1,8 @@
 # forcelink-master: seed 001's 1-DOF master arm, the real one, on a +-10 V board (docs/DEVICES.md), coupled
-# to the slave arm by a spring-damper as in configs/master-arm1dof.yaml. A person moves the arm: the trial
-# ends on --duration or Ctrl-C. Calibrate rad_per_volt and angle_offset_rad for your potentiometer and
+# to the slave arm by a spring-damper as in configs/master-arm1dof.yaml, against
+#   forcelink-slave --config configs/slave-analog-arm.yaml
+# A person moves the arm: the trial ends on --duration or Ctrl-C. To try it without a board:
+#   forcelink-comedi-sim --arm master --config configs/master-analog-arm.yaml -- forcelink-master --config ... Calibrate rad_per_volt and angle_offset_rad for your potentiometer and
 # nm_per_volt for your amplifier and motor before the first run.
 rate_hz: 1000
 mapping:
@@ -16,5 +18,6 @@ device:
   rad_per_volt: 0.3           # [rad/V] the potentiometer: theta = rad_per_volt * V + angle_offset_rad
   angle_offset_rad: 0.0
   torque_output: {subdevice: -1, channel: 0, range: 0, reference: ground}
-  nm_per_volt: 0.01           # [N*m/V] amplifier gain x motor torque constant
+  nm_per_volt: 0.1            # [N*m/V] amplifier gain x motor torque constant
   output_limit_v: 10.0        # [V] the amplifier's input limit
+  amplifier_enable: {subdevice: -1, channel: -1}   # the amplifier's enable input (-1: not wired)

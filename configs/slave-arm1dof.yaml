@@ -4,6 +4,10 @@ listen: "127.0.0.1:7700"
 rate_hz: 1000
 watchdog_ms: 25
 max_demand: 1.0          # [N*m]
+coupling:                # closed here, on this tick's slave state: the light slave arm's loop sees no network
+  at_slave: true         # delay (docs/MODELS.md); the master's mapping must be the same coupling
+  stiffness: 1.0         # K_f [N*m/rad] (Table 1)
+  damping: 1.0e-3        # B_f [N*m*s/rad]
 environment:
   model: arm1dof
   arm1dof:

@@ -28,7 +28,29 @@ TaskConfig load_task(const MasterConfig& config) {
   return config::load_or_default<TaskConfig>(config.task_file);
 }
 
+void check_coupling_agrees(const MappingConfig& mapping, const protocol::Welcome& welcome) {
+  const auto value = [&](const std::string& key) -> const double* {
+    for (const auto& [name, v] : welcome.parameters)
+      if (name == key) return &v;
+    return nullptr;
+  };
+  const double* k = value("coupling_stiffness");
+  const double* b = value("coupling_damping");
+  if (!k || !b) return;  // the master closes the coupling, if any
+  if (mapping.kind != MappingKind::kCoupling || mapping.coupling_stiffness != *k ||
+      mapping.coupling_damping != *b) {
+    char buf[320];
+    std::snprintf(buf, sizeof buf,
+                  "the slave (%s) closes the coupling itself with K_f %g N*m/rad and B_f %g N*m*s/rad: set "
+                  "mapping.kind: coupling, coupling_stiffness: %g and coupling_damping: %g so both sides "
+                  "render the same coupling",
+                  welcome.environment_name.c_str(), *k, *b, *k, *b);
+    throw ConfigError(buf);
+  }
+}
+
 TrialParts make_trial_parts(const MasterConfig& config, const protocol::Welcome& welcome, double dt) {
+  check_coupling_agrees(config.mapping, welcome);
   const TaskConfig task = load_task(config);
   const DeviceContext context{config.device.limits(), welcome, dt, task, config.mapping};
   return TrialParts(config.device.kind.make(context), config.mapping);

@@ -54,6 +54,10 @@ struct TrialParts {
   MasterController controller;
 };
 
+/// Throws ConfigError when the slave closes the coupling itself (its Welcome names K_f and B_f) and the
+/// master's mapping is not that same coupling.
+void check_coupling_agrees(const MappingConfig& mapping, const protocol::Welcome& welcome);
+
 /// The task of the config (its task_file, or the built-in rectangle).
 TaskConfig load_task(const MasterConfig& config);
 

@@ -5,13 +5,13 @@
 namespace forcelink::slave {
 
 InProcessLink::InProcessLink(const SlaveConfig& config, double rate_hz)
-    : core_(make_environment(config.environment), config.max_demand) {
+    : core_(make_environment(config.environment), config.demand_rules()) {
   welcome_.version = {protocol::kVersionMajor, protocol::kVersionMinor};
   welcome_.session_id = 1;
   welcome_.control_period_ns = period_ns_of(rate_hz);
   period_s_ = static_cast<double>(welcome_.control_period_ns) * 1e-9;
   welcome_.environment_name = core_.environment().name();
-  welcome_.parameters = welcome_parameters(core_.environment(), config.max_demand);
+  welcome_.parameters = welcome_parameters(core_.environment(), config.demand_rules());
 }
 
 protocol::EnvFeedback InProcessLink::exchange(const protocol::ForceDemand& demand,

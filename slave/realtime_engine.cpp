@@ -12,7 +12,7 @@ RealtimeEngine::RealtimeEngine(asio::io_context& io, const SlaveConfig& config, 
 
 RealtimeEngine::RealtimeEngine(asio::io_context& io, const SlaveConfig& config,
                                std::unique_ptr<Environment> environment, FeedbackHandler on_feedback)
-    : core_(std::move(environment), config.max_demand),
+    : core_(std::move(environment), config.demand_rules()),
       period_ns_(period_ns_of(config.rate_hz)),
       watchdog_ns_(saturating_u64(config.watchdog_ms * 1e6)),
       on_feedback_(std::move(on_feedback)),

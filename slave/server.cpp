@@ -31,10 +31,11 @@ Server::Server(asio::io_context& io, SlaveConfig config, const tcp::endpoint& en
     : io_(io),
       config_(std::move(config)),
       acceptor_(io),
-      session_settings_{config_.handshake_timeout_s, config_.idle_timeout_s, config_.max_demand},
+      session_settings_{config_.handshake_timeout_s, config_.idle_timeout_s, config_.demand_rules()},
       engine_(io, config_, environment ? std::move(environment) : make_environment(config_.environment),
               [this](const protocol::EnvFeedback& fb) { on_feedback(fb); }),
-      running_{engine_.environment().name(), welcome_parameters(engine_.environment(), config_.max_demand)},
+      running_{engine_.environment().name(),
+               welcome_parameters(engine_.environment(), config_.demand_rules())},
       accept_pause_(io) {
   if (engine_.environment().is_hardware() && config_.sessions == Sessions::kIndependent)
     throw ConfigError("sessions: independent gives each lockstep controller a copy of the model, and " +

@@ -114,10 +114,10 @@ void Session::on_hello(const Hello& hello) {
     // Each lockstep controller starts a fresh model: a replay is reproducible bit for bit (hardware is
     // borrowed as it stands).
     auto env = host_.lockstep_environment();
-    const double max_demand = host_.session_settings().max_demand;
+    const DemandRules& rules = host_.session_settings().demand;
     w.environment_name = env->name();
-    w.parameters = welcome_parameters(*env, max_demand);
-    lockstep_core_.emplace(std::move(env), max_demand);
+    w.parameters = welcome_parameters(*env, rules);
+    lockstep_core_.emplace(std::move(env), rules);
     lockstep_dt_ = static_cast<double>(period_ns) * 1e-9;
   } else {
     w.environment_name = host_.running_environment().name;

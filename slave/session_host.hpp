@@ -10,6 +10,7 @@
 
 #include "protocol/messages.hpp"
 #include "slave/environment.hpp"
+#include "slave/slave_core.hpp"
 
 namespace forcelink::slave {
 
@@ -18,7 +19,7 @@ class Session;
 struct SessionSettings {
   double handshake_timeout_s = 2.0;  ///< time a new connection has to send Hello
   double idle_timeout_s = 5.0;       ///< silence after which a session is closed
-  double max_demand = 9.0;           ///< the limit lockstep demands are clamped to (and the Welcome says)
+  DemandRules demand;                ///< how lockstep demands are clamped (and coupled), as the Welcome says
 };
 
 /// An environment as a Welcome names it: its name and its parameters (max_demand included).

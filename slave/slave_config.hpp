@@ -5,6 +5,7 @@
 #include "common/config/schema.hpp"
 #include "common/net/endpoint.hpp"
 #include "slave/environments.hpp"
+#include "slave/slave_core.hpp"
 
 namespace forcelink::slave {
 
@@ -36,7 +37,10 @@ struct SlaveConfig {
   int realtime_priority = 0;
   int max_observers = 32;
   int max_connections = 256;
+  SlaveCoupling coupling;
   EnvironmentConfig environment;
+
+  [[nodiscard]] DemandRules demand_rules() const { return {max_demand, coupling}; }
 
   template <class V>
   void visit(V& v) {
@@ -59,6 +63,9 @@ struct SlaveConfig {
               "frame per tick");
     v.integer("max_connections", max_connections, 1, 65536,
               "connections held at once, in any state; more get Reject 6 and are closed");
+    v.section(
+        "coupling", coupling,
+        "seed 001's position-position coupling, closed here rather than on the master (docs/MODELS.md)");
     v.section("environment", environment, "the slave's dynamics");
   }
 };

@@ -12,20 +12,33 @@ bool carried_by_the_wire(const Vec3& v) {
 }
 }  // namespace
 
-ParameterList welcome_parameters(const Environment& env, double max_demand) {
+ParameterList welcome_parameters(const Environment& env, const DemandRules& rules) {
   ParameterList list = env.parameters();
-  list.emplace_back("max_demand", max_demand);
+  if (rules.coupling.at_slave) {
+    list.emplace_back("coupling_stiffness", rules.coupling.stiffness);
+    list.emplace_back("coupling_damping", rules.coupling.damping);
+  }
+  list.emplace_back("max_demand", rules.max_demand);
   return list;
 }
 
-SlaveCore::SlaveCore(std::unique_ptr<Environment> env, double max_demand)
-    : env_(std::move(env)), max_demand_(max_demand) {}
+SlaveCore::SlaveCore(std::unique_ptr<Environment> env, const DemandRules& rules)
+    : env_(std::move(env)), rules_(rules) {}
+
+Vec3 SlaveCore::coupling_torque(const protocol::ForceDemand& demand) const noexcept {
+  const SlaveCoupling& c = rules_.coupling;
+  const EnvState& now = env_->state();  // this tick's slave state: no network delay in the slave's loop
+  const Vec3 f = c.stiffness * (to_vec(demand.master_position_m) - now.position) +
+                 c.damping * (to_vec(demand.master_velocity_mps) - now.velocity);
+  return f.allFinite() ? f : Vec3::Zero();  // finite terms on the wire can still sum past a double
+}
 
 protocol::EnvFeedback SlaveCore::step(const protocol::ForceDemand& demand, bool zeroed,
                                       std::uint32_t sequence, std::uint64_t timestamp_ns,
                                       double dt) noexcept {
-  Vec3 f = zeroed || faulted_ ? Vec3::Zero() : to_vec(demand.force_n);
-  if (cap_magnitude(f, max_demand_)) ++clamped_;
+  Vec3 f = Vec3::Zero();
+  if (!zeroed && !faulted_) f = rules_.coupling.at_slave ? coupling_torque(demand) : to_vec(demand.force_n);
+  if (cap_magnitude(f, rules_.max_demand)) ++clamped_;
   const EnvState& s = env_->step(f, dt);
   ++tick_;
   protocol::EnvFeedback fb;

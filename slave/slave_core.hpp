@@ -6,18 +6,49 @@
 #include <cstdint>
 #include <memory>
 
+#include "common/config/schema.hpp"
 #include "protocol/messages.hpp"
 #include "slave/environment.hpp"
 
 namespace forcelink::slave {
 
-/// The Welcome's parameters: the environment's own, then "max_demand", the limit the slave clamps |F_s| to
-/// (in the demand's unit: N for the scalpel, N·m for the arm; docs/PROTOCOL.md lists them per environment).
-ParameterList welcome_parameters(const Environment& env, double max_demand);
+/// Seed 001's position-position coupling closed at the slave (docs/MODELS.md, "Where the coupling is
+/// closed"): the slave's input is τ_s = K_f·(X_m − X_s) + B_f·(Ẋ_m − Ẋ_s) from the demand's master state and
+/// the slave's own state of this tick, so the light slave arm's loop sees no network delay. The master's
+/// mapping must be the same coupling; the Welcome tells it K_f and B_f.
+struct SlaveCoupling {
+  bool at_slave = false;
+  double stiffness = 1.0;  ///< K_f [N·m/rad] (Table 1)
+  double damping = 1e-3;   ///< B_f [N·m·s/rad]
+
+  template <class V>
+  void visit(V& v) {
+    using namespace config;
+    v.flag(
+        "at_slave", at_slave,
+        "compute the coupling torque here from the demand's master state (the master's mapping must be the "
+        "same coupling)");
+    v.number("stiffness", stiffness, non_negative(1e4), "K_f [N*m/rad]");
+    v.number("damping", damping, non_negative(1e2), "B_f [N*m*s/rad]");
+  }
+};
+
+/// How every driver turns a ForceDemand into the environment's input.
+struct DemandRules {
+  DemandRules(double max = 9.0, SlaveCoupling c = {})
+      : max_demand(max), coupling(c) {}  // NOLINT: a limit alone
+  double max_demand;                     ///< |F_s| is clamped to this, keeping the direction
+  SlaveCoupling coupling;
+};
+
+/// The Welcome's parameters: the environment's own, then the coupling's "coupling_stiffness" and
+/// "coupling_damping" when the slave closes it, then "max_demand", the limit the slave clamps |F_s| to (in
+/// the demand's unit: N for the scalpel, N·m for the arm; docs/PROTOCOL.md lists them per environment).
+ParameterList welcome_parameters(const Environment& env, const DemandRules& rules);
 
 class SlaveCore {
  public:
-  SlaveCore(std::unique_ptr<Environment> env, double max_demand);
+  SlaveCore(std::unique_ptr<Environment> env, const DemandRules& rules);
 
   /// `zeroed`: the watchdog (or a lost controller) holds the demand at zero for this tick.
   protocol::EnvFeedback step(const protocol::ForceDemand& demand, bool zeroed, std::uint32_t sequence,
@@ -32,7 +63,9 @@ class SlaveCore {
 
  private:
   std::unique_ptr<Environment> env_;
-  double max_demand_;
+  [[nodiscard]] Vec3 coupling_torque(const protocol::ForceDemand& demand) const noexcept;
+
+  DemandRules rules_;
   std::uint64_t tick_ = 0;
   std::uint64_t clamped_ = 0;
   std::uint64_t faults_ = 0;

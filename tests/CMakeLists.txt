@@ -91,4 +91,7 @@ target_link_libraries(forcelink_comedi_sim PUBLIC forcelink_common PkgConfig::UM
 add_executable(daq_tests daq/comedi_board_test.cpp daq/analog_arm_test.cpp daq/analog_arm_env_test.cpp daq/analog_split_test.cpp)
 target_link_libraries(daq_tests PRIVATE forcelink_comedi_sim forcelink_master forcelink_slave forcelink_warnings GTest::gtest)
 target_include_directories(daq_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+add_executable(forcelink-comedi-sim comedi_sim/main.cpp)
+target_link_libraries(forcelink-comedi-sim PRIVATE forcelink_comedi_sim forcelink_master forcelink_slave CLI11::CLI11
+                      forcelink_warnings)
 gtest_discover_tests(daq_tests DISCOVERY_TIMEOUT 30 PROPERTIES ENVIRONMENT "FORCELINK_SOURCE_DIR=${PROJECT_SOURCE_DIR}")

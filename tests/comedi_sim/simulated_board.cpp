@@ -247,6 +247,13 @@ bool ComediTestbed::line_high(std::size_t index, int channel) const {
   return l.output && l.high;
 }
 
+std::string ComediTestbed::root() const {
+  char* r = umockdev_testbed_get_root_dir(testbed_);
+  std::string out = r;
+  g_free(r);
+  return out;
+}
+
 std::uint64_t ComediTestbed::instruction_lists(std::size_t index) const {
   std::lock_guard lock(boards_.at(index)->mutex);
   return boards_.at(index)->lists_;

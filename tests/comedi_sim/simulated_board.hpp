@@ -48,6 +48,8 @@ class ComediTestbed {
   /// Digital line `channel` of board `index` is a driven output and high.
   [[nodiscard]] bool line_high(std::size_t index, int channel) const;
   [[nodiscard]] std::uint64_t instruction_lists(std::size_t index) const;
+  /// The test bed's directory (UMOCKDEV_DIR for a program run under it).
+  [[nodiscard]] std::string root() const;
 
  private:
   UMockdevTestbed* testbed_ = nullptr;

@@ -2,9 +2,6 @@
 // practice forcelink-master with device.kind: falcon — that sees it below libusb, as it would see a real
 // one. The scripted operator's hand holds the handle: it homes the Falcon, watches the slave as an observer
 // (the screen of seed 000's setup), does the task, and presses the finish button when it is done.
-#include <signal.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <atomic>
 #include <cstdio>
@@ -32,11 +29,6 @@
 using namespace forcelink;
 
 namespace {
-std::atomic<int> g_signal{0};
-extern "C" void on_signal(int s) {
-  g_signal.store(s);
-}
-
 /// What the operator sees: the slave's newest feedback, from an observer session on its own thread.
 class SlaveWatcher {
  public:
@@ -135,28 +127,6 @@ std::vector<std::uint8_t> read_file(const std::string& path) {
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
-/// Runs argv under umockdev's preload library in this test bed; returns its exit status.
-int run_under_testbed(const std::vector<std::string>& argv, const std::string& root) {
-  const pid_t pid = ::fork();
-  if (pid < 0) throw Error("fork failed");
-  if (pid == 0) {
-    forcelink::testing::add_umockdev_preload();
-    ::setenv("UMOCKDEV_DIR", root.c_str(), 1);
-    std::vector<char*> args;
-    for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-    args.push_back(nullptr);
-    ::execvp(args[0], args.data());
-    std::fprintf(stderr, "forcelink-falcon-sim: cannot run %s: %s\n", args[0], std::strerror(errno));
-    ::_exit(127);
-  }
-  for (;;) {
-    int status = 0;
-    if (::waitpid(pid, &status, WNOHANG) == pid)
-      return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-    if (const int s = g_signal.exchange(0)) ::kill(pid, s);  // Ctrl-C reaches the master
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-}
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -219,8 +189,7 @@ int main(int argc, char** argv) {
     bed.add(sim, hand, serial);
     spdlog::info("falcon-sim: a simulated Falcon (serial {}) is plugged in; running {}", serial, command[0]);
 
-    for (int sig : {SIGINT, SIGTERM, SIGHUP}) std::signal(sig, on_signal);
-    const int status = run_under_testbed(command, bed.root());
+    const int status = forcelink::testing::run_under_testbed(command, bed.root(), "forcelink-falcon-sim");
     // What the Falcon was left with: a master that exits cleanly leaves it at zero torque, LEDs off.
     bed.with(0, [](falcon_sim::SimulatedFalcon& f) {
       const auto& c = f.last_command();

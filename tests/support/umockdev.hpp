@@ -2,14 +2,22 @@
 // What the simulated devices below their libraries (the Falcon below libusb, DAQ boards below comedilib)
 // share about umockdev: running a program under its preload library, a device node whose ioctls a handler
 // answers, and reading the client's memory behind an ioctl's pointers.
+#include <signal.h>
+#include <sys/wait.h>
 #include <umockdev.h>
 #include <unistd.h>
 
+#include <atomic>
+#include <cerrno>
+#include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <stdexcept>
 #include <string>
+#include <thread>
+#include <vector>
 
 namespace forcelink::testing {
 
@@ -58,6 +66,39 @@ inline UMockdevIoctlData* resolve(UMockdevIoctlData* d, std::size_t offset, std:
   UMockdevIoctlData* out = umockdev_ioctl_data_resolve(d, offset, len, &error);
   g_clear_error(&error);
   return out;
+}
+
+/// A signal the simulation received (SIGINT, SIGTERM, SIGHUP), to pass on to the program it runs.
+inline std::atomic<int> pending_signal{0};
+extern "C" inline void note_signal(int s) {
+  pending_signal.store(s);
+}
+
+/// Runs argv under umockdev's preload library in the test bed at `root`, passing on SIGINT, SIGTERM and
+/// SIGHUP (Ctrl-C reaches the program); returns its exit status (128 + the signal that ended it). `what`
+/// names the simulation in errors.
+inline int run_under_testbed(const std::vector<std::string>& argv, const std::string& root,
+                             const std::string& what) {
+  for (int sig : {SIGINT, SIGTERM, SIGHUP}) std::signal(sig, note_signal);
+  const pid_t pid = ::fork();
+  if (pid < 0) throw std::runtime_error(what + ": fork failed");
+  if (pid == 0) {
+    add_umockdev_preload();
+    ::setenv("UMOCKDEV_DIR", root.c_str(), 1);
+    std::vector<char*> args;
+    for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+    args.push_back(nullptr);
+    ::execvp(args[0], args.data());
+    std::fprintf(stderr, "%s: cannot run %s: %s\n", what.c_str(), args[0], std::strerror(errno));
+    ::_exit(127);
+  }
+  for (;;) {
+    int status = 0;
+    if (::waitpid(pid, &status, WNOHANG) == pid)
+      return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    if (const int s = pending_signal.exchange(0)) ::kill(pid, s);
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
 }
 
 }  // namespace forcelink::testing

@@ -1,0 +1,100 @@
+// forcelink-comedi-sim: plugs a simulated ±10 V board into /dev/comedi0, with seed 001's arm behind it, and
+// runs a command — forcelink-master with device.kind: analog_arm, or forcelink-slave with environment
+// analog_arm — that drives it below comedilib, as it would a real board. The config the command runs says how
+// the arm is wired (gains, the enable line, a torque sensor); --arm says which arm it is: the master arm
+// (Table 1: m_m, B_m, no wall) pushed by a person, or the slave arm (m_e, B_e, its wall at 0.3 rad).
+#include <cstdio>
+
+#include <spdlog/spdlog.h>
+#include <CLI/CLI.hpp>
+
+#include "common/app/cli.hpp"
+#include "common/config/loader.hpp"
+#include "common/error.hpp"
+#include "master/analog_arm_device.hpp"
+#include "master/arm_device.hpp"
+#include "master/master_config.hpp"
+#include "slave/analog_arm.hpp"
+#include "slave/slave_config.hpp"
+#include "tests/comedi_sim/arm_plant.hpp"
+#include "tests/comedi_sim/simulated_board.hpp"
+#include "tests/support/umockdev.hpp"
+
+using namespace forcelink;
+
+namespace {
+/// The wiring and the tick of the config the command runs.
+struct Wiring {
+  daq::AnalogJointSettings joint;
+  double rate_hz = 1000;
+};
+
+Wiring wiring_of(const std::string& arm, const std::string& path) {
+  if (arm == "master") {
+    const auto c = config::load_or_default<master::MasterConfig>(path);
+    if (c.device.kind.name() != "analog_arm")
+      throw ConfigError(path + ": device.kind is " + c.device.kind.name() +
+                        "; the simulated board needs analog_arm");
+    return {c.device.kind.params<master::AnalogArmSettings>(), c.rate_hz};
+  }
+  const auto c = config::load_or_default<slave::SlaveConfig>(path);
+  if (c.environment.model.name() != "analog_arm")
+    throw ConfigError(path + ": environment.model is " + c.environment.model.name() +
+                      "; the simulated board needs analog_arm");
+  return {c.environment.model.params<slave::AnalogArmParams>().joint, c.rate_hz};
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "forcelink-comedi-sim: a simulated +-10 V DAQ board at /dev/comedi0 (umockdev) with seed 001's 1-DOF "
+      "arm\n"
+      "behind it, for a command that drives it as a real one.\n"
+      "  forcelink-comedi-sim --arm slave --config configs/slave-analog-arm-sim.yaml -- forcelink-slave "
+      "--config configs/slave-analog-arm-sim.yaml"};
+  std::string config_path, arm = "master";
+  master::TorqueProfile push;
+  double noise_v = 0.0;
+  bool board_clock = false;
+  std::vector<std::string> command;
+  app.add_option("-c,--config", config_path, "the config of the command: how the arm is wired")->required();
+  app.add_option("--arm", arm, "master (pushed by a person) or slave (against its wall)")
+      ->check(CLI::IsMember({"master", "slave"}));
+  app.add_option("--push-nm", push.amplitude_nm, "the person's steady push on the master arm [N*m]")
+      ->capture_default_str();
+  app.add_option("--noise-v", noise_v, "standard deviation of the inputs' noise [V]");
+  app.add_flag(
+      "--board-clock", board_clock,
+      "each of the board's ticks is one period of the config's rate (for --lockstep; default: wall time)");
+  app.add_option("command", command, "the command to run against it (after --)");
+  CLI11_PARSE(app, argc, argv);
+
+  return run_main("forcelink-comedi-sim", [&] {
+    if (command.empty()) throw ConfigError("no command to run (give it after --)");
+    setup_logging("comedi-sim", "info");
+    const Wiring w = wiring_of(arm, config_path);
+    if (w.joint.board != "/dev/comedi0")
+      throw ConfigError(config_path + ": board is " + w.joint.board +
+                        "; the simulated board is /dev/comedi0");
+    const RotaryArmParams params = arm == "master" ? master::master_arm_defaults() : RotaryArmParams{};
+    comedi_sim::ArmPlant::Push person;
+    if (arm == "master") person = [push](double t) { return push.at(t); };
+    comedi_sim::ArmPlant plant(params, w.joint, 1.0 / w.rate_hz, !board_clock, person);
+    comedi_sim::SimulatedBoardConfig board;
+    board.noise_v = noise_v;
+    board.amplifier_enable = w.joint.amplifier_enable.wired() ? w.joint.amplifier_enable.channel : -1;
+    comedi_sim::ComediTestbed bed;
+    bed.add(board, [&](auto out, auto in) { plant(out, in); });
+    spdlog::info("comedi-sim: a simulated board at /dev/comedi0 with the {} arm behind it; running {}", arm,
+                 command[0]);
+    const int status = forcelink::testing::run_under_testbed(command, bed.root(), "forcelink-comedi-sim");
+    // What the board was left with: a daemon that exits cleanly leaves 0 V and the amplifier disabled.
+    spdlog::info(
+        "comedi-sim: {} instruction lists; the arm at {:.4f} rad; output 0 left at {:.4f} V{}",
+        bed.instruction_lists(0), plant.arm().angle(), bed.output_v(0, 0),
+        board.amplifier_enable >= 0
+            ? (bed.line_high(0, board.amplifier_enable) ? ", amplifier enabled" : ", amplifier disabled")
+            : "");
+    return status;
+  });
+}
