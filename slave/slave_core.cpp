@@ -26,6 +26,9 @@ SlaveCore::SlaveCore(std::unique_ptr<Environment> env, const DemandRules& rules)
     : env_(std::move(env)), rules_(rules) {}
 
 Vec3 SlaveCore::coupling_torque(const protocol::ForceDemand& demand) const noexcept {
+  // The master sends exactly zero while its controller is not engaged (aligning, disabled, its watchdog
+  // tripped): the slave arm is then free, as with the coupling closed on the master.
+  if (demand.force_n == protocol::Vec3{}) return Vec3::Zero();
   const SlaveCoupling& c = rules_.coupling;
   const EnvState& now = env_->state();  // this tick's slave state: no network delay in the slave's loop
   const Vec3 f = c.stiffness * (to_vec(demand.master_position_m) - now.position) +

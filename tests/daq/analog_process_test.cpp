@@ -1,0 +1,133 @@
+// Seed 001's prototype as processes, each daemon against its own simulated board (forcelink-comedi-sim):
+// forcelink-master with the analog_arm device ↔ TCP ↔ forcelink-slave with the analog_arm environment, in
+// real time and in lockstep; what the boards were left with when the daemons ended.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <regex>
+#include <sstream>
+
+#include "common/app/child_process.hpp"
+#include "support/process_helpers.hpp"
+
+using namespace forcelink;
+using namespace std::chrono_literals;
+using forcelink::testing::binary;
+using forcelink::testing::temp_file;
+using forcelink::testing::temp_text;
+
+namespace {
+std::string source(const std::string& relative) {
+  return std::string(std::getenv("FORCELINK_SOURCE_DIR")) + "/" + relative;
+}
+
+/// The shipped slave config with the amplifier's enable wired to line 0.
+std::string slave_config_with_enable_line() {
+  std::ifstream in(source("configs/slave-analog-arm.yaml"));
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  text = std::regex_replace(text, std::regex("amplifier_enable: \\{subdevice: -1, channel: -1\\}"),
+                            "amplifier_enable: {subdevice: -1, channel: 0}");
+  return temp_text("analog_slave.yaml", text);
+}
+
+/// [V] what a forcelink-comedi-sim log says output 0 was left at.
+double left_at_v(const std::string& log) {
+  std::smatch m;
+  if (!std::regex_search(log, m, std::regex("output 0 left at (-?[0-9.]+) V"))) return 99.0;
+  return std::stod(m[1]);
+}
+
+struct Rows {
+  double slave_low = 1e9, slave_high = -1e9, master_high = -1e9;
+  int contact = 0, rows = 0;
+};
+
+Rows read_recording(const std::string& path) {
+  std::ifstream in(path);
+  std::string line;
+  std::getline(in, line);  // header: t_s, pm_x_m, ..., ps_x_m is column 16, contact 22
+  Rows r;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    for (std::string cell; std::getline(ss, cell, ',');) f.push_back(cell);
+    if (f.size() < 23) continue;
+    const double pm = std::stod(f[1]), ps = std::stod(f[16]);
+    r.master_high = std::max(r.master_high, pm);
+    r.slave_low = std::min(r.slave_low, ps);
+    r.slave_high = std::max(r.slave_high, ps);
+    r.contact += f[22] == "1";
+    ++r.rows;
+  }
+  return r;
+}
+
+void run_the_prototype(bool lockstep) {
+  const std::uint16_t port = free_port();
+  const std::string address = "127.0.0.1:" + std::to_string(port), tag = std::to_string(port);
+  const std::string slave_config = slave_config_with_enable_line();
+  std::vector<std::string> slave_argv{binary("tests/forcelink-comedi-sim"), "--arm", "slave", "--config",
+                                      slave_config};
+  if (lockstep) slave_argv.emplace_back("--board-clock");
+  slave_argv.insert(slave_argv.end(),
+                    {"--", binary("slave/forcelink-slave"), "--config", slave_config, "--listen", address});
+  ChildProcess slave(slave_argv, temp_file("analog_slave_" + tag + ".log"));
+  ASSERT_TRUE(wait_for_port(port, 10s)) << slave.log();
+
+  const std::string master_config = source("configs/master-analog-arm.yaml");
+  const std::string recording = temp_file("analog_run_" + tag + ".csv");
+  std::vector<std::string> master_argv{binary("tests/forcelink-comedi-sim"), "--arm", "master", "--config",
+                                       master_config};
+  if (lockstep) master_argv.emplace_back("--board-clock");
+  master_argv.insert(master_argv.end(), {"--", binary("master/forcelink-master"), "--config", master_config,
+                                         "--slave", address, "--duration", "1.5", "--record", recording});
+  if (lockstep) master_argv.emplace_back("--lockstep");
+  ChildProcess master(master_argv, temp_file("analog_master_" + tag + ".log"));
+  ASSERT_EQ(master.wait(60s), 0) << master.log();
+  EXPECT_NE(master.log().find("trial: time limit"), std::string::npos) << master.log();
+  EXPECT_NEAR(left_at_v(master.log()), 0.0, 1e-3) << master.log();
+
+  const Rows r = read_recording(recording);
+  std::printf("%s: %d rows, master up to %.3f rad, slave within [%.3f, %.3f] rad, %d rows in contact\n",
+              lockstep ? "lockstep" : "real time", r.rows, r.master_high, r.slave_low, r.slave_high,
+              r.contact);
+  EXPECT_GT(r.rows, 1000);
+  EXPECT_GT(r.master_high, 0.35);  // the person pushed the master arm past the slave's wall
+  EXPECT_GT(r.contact, 100);       // the slave arm pressed on its wall, and the observer saw it
+  EXPECT_GT(r.slave_low, -0.1);    // and it stayed where the coupling put it: the wall at 0.3 rad, entered
+  EXPECT_LT(r.slave_high, 0.4);    // by a few hundredths
+
+  slave.signal(SIGTERM);  // forwarded to forcelink-slave
+  EXPECT_EQ(slave.wait(20s), 0) << slave.log();
+  EXPECT_NE(slave.log().find("shutting down: SIGTERM"), std::string::npos) << slave.log();
+  EXPECT_NEAR(left_at_v(slave.log()), 0.0, 1e-3) << slave.log();
+  EXPECT_NE(slave.log().find("amplifier disabled"), std::string::npos) << slave.log();
+}
+}  // namespace
+
+TEST(AnalogPrototype, MasterAndSlaveArmsOnTwoBoardsInRealTime) {
+  run_the_prototype(false);
+}
+
+TEST(AnalogPrototype, MasterAndSlaveArmsOnTwoBoardsInLockstep) {
+  run_the_prototype(true);
+}
+
+TEST(AnalogPrototype, ASlaveWithoutItsBoardSaysWhichAndExits) {
+  ChildProcess slave({binary("slave/forcelink-slave"), "--config", source("configs/slave-analog-arm.yaml"),
+                      "--listen", "127.0.0.1:" + std::to_string(free_port())},
+                     temp_file("analog_no_board.log"));
+  EXPECT_EQ(slave.wait(20s), 1);
+  EXPECT_NE(slave.log().find("/dev/comedi0: no such device"), std::string::npos) << slave.log();
+}
+
+TEST(AnalogPrototype, TheSimulationRefusesAConfigWithoutAnAnalogArm) {
+  ChildProcess sim({binary("tests/forcelink-comedi-sim"), "--arm", "slave", "--config",
+                    source("configs/slave-arm1dof.yaml"), "--", "/bin/true"},
+                   temp_file("analog_not.log"));
+  EXPECT_EQ(sim.wait(20s), 2);
+  EXPECT_NE(sim.log().find("environment.model is arm1dof; the simulated board needs analog_arm"),
+            std::string::npos)
+      << sim.log();
+}
