@@ -20,3 +20,7 @@ target_compile_options(forcelink_common PUBLIC -include utility)
 target_link_libraries(forcelink_common
   PUBLIC forcelink_protocol Eigen3::Eigen yaml-cpp Boost::headers spdlog::spdlog Threads::Threads
   PRIVATE PkgConfig::COMEDI forcelink_warnings)
+
+# forcelink-daq: list, watch and calibrate a DAQ board's inputs (docs/DEVICES.md).
+add_executable(forcelink-daq daq/daq_tool.cpp)
+target_link_libraries(forcelink-daq PRIVATE forcelink_common CLI11::CLI11 forcelink_warnings)

@@ -6,6 +6,7 @@
 #include <array>
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -155,6 +156,60 @@ std::size_t ComediBoard::add_line(const DigitalLine& line, const std::string& wh
 bool ComediBoard::set_line(std::size_t i, bool high) noexcept {
   const auto [subdevice, channel] = lines_.at(i);
   return comedi_dio_write(as_dev(dev_), subdevice, channel, high ? 1 : 0) >= 0;
+}
+
+double ComediBoard::input_step_v(std::size_t i) const {
+  const Channel& ch = inputs_.at(i);
+  const double mid = static_cast<double>(ch.maxdata) / 2;
+  return std::abs(evaluate(ch.coefficients, ch.origin, mid + 1) - evaluate(ch.coefficients, ch.origin, mid));
+}
+
+std::vector<std::string> ComediBoard::describe(const std::string& path) {
+  ComediBoard board(path);
+  comedi_t* dev = as_dev(board.dev_);
+  std::vector<std::string> lines{path + ": driver " + comedi_get_driver_name(dev) + ", board " +
+                                 comedi_get_board_name(dev)};
+  const auto kind = [](int type) -> std::string {
+    switch (type) {
+      case COMEDI_SUBD_AI:
+        return "analog input";
+      case COMEDI_SUBD_AO:
+        return "analog output";
+      case COMEDI_SUBD_DI:
+        return "digital input";
+      case COMEDI_SUBD_DO:
+        return "digital output";
+      case COMEDI_SUBD_DIO:
+        return "digital I/O";
+      case COMEDI_SUBD_COUNTER:
+        return "counter";
+      case COMEDI_SUBD_UNUSED:
+        return "unused";
+      default:
+        return "type " + std::to_string(type);
+    }
+  };
+  for (int s = 0; s < comedi_get_n_subdevices(dev); ++s) {
+    const int type = comedi_get_subdevice_type(dev, s);
+    std::string line = "  subdevice " + std::to_string(s) + ": " + kind(type);
+    if (type != COMEDI_SUBD_UNUSED) {
+      line += ", " + std::to_string(comedi_get_n_channels(dev, s)) + " channels";
+      if (type == COMEDI_SUBD_AI || type == COMEDI_SUBD_AO) {
+        line += ", " + std::to_string(comedi_get_maxdata(dev, s, 0) + 1) + " steps, ranges";
+        for (int r = 0; r < comedi_get_n_ranges(dev, s, 0); ++r)
+          if (const comedi_range* range = comedi_get_range(dev, s, 0, r)) {
+            char buf[64];
+            std::snprintf(buf, sizeof buf, " %d: [%g, %g]%s", r, range->min, range->max,
+                          range->unit == UNIT_volt ? " V"
+                          : range->unit == UNIT_mA ? " mA"
+                                                   : "");
+            line += buf;
+          }
+      }
+    }
+    lines.push_back(line);
+  }
+  return lines;
 }
 
 void ComediBoard::exchange(std::span<const double> outputs_v, std::span<double> inputs_v) {

@@ -80,6 +80,12 @@ class ComediBoard {
   void zero_outputs() noexcept;
 
   [[nodiscard]] const std::string& path() const { return path_; }
+  /// [V] one step of input i's converter, near 0 V.
+  [[nodiscard]] double input_step_v(std::size_t i) const;
+
+  /// What the board at `path` offers: driver, board, and each subdevice's kind, channels and ranges, one
+  /// line each (forcelink-daq list). Throws DeviceError as the constructor does.
+  static std::vector<std::string> describe(const std::string& path);
 
  private:
   struct Channel {

@@ -131,3 +131,24 @@ TEST(AnalogPrototype, TheSimulationRefusesAConfigWithoutAnAnalogArm) {
             std::string::npos)
       << sim.log();
 }
+
+TEST(AnalogPrototype, ForcelinkDaqListsTheBoardAndRefusesACalibrationWithoutMotion) {
+  const std::string config = source("configs/slave-analog-arm.yaml");
+  ChildProcess list({binary("tests/forcelink-comedi-sim"), "--arm", "slave", "--config", config, "--",
+                     binary("common/forcelink-daq"), "list"},
+                    temp_file("daq_list.log"));
+  EXPECT_EQ(list.wait(20s), 0) << list.log();
+  EXPECT_NE(list.log().find("/dev/comedi0: driver forcelink_sim, board sim16"), std::string::npos)
+      << list.log();
+  EXPECT_NE(list.log().find("subdevice 1: analog output, 2 channels, 65536 steps, ranges 0: [-10, 10] V"),
+            std::string::npos)
+      << list.log();
+  // The arm is left alone: both readings are the same, and the tool says so instead of dividing by zero.
+  const std::string answers = temp_text("daq_enter.txt", "\n\n");
+  ChildProcess calibrate({"/bin/sh", "-c",
+                          binary("tests/forcelink-comedi-sim") + " --arm slave --config " + config + " -- " +
+                              binary("common/forcelink-daq") + " calibrate --angles 0 1 < " + answers},
+                         temp_file("daq_calibrate.log"));
+  EXPECT_EQ(calibrate.wait(20s), 2) << calibrate.log();
+  EXPECT_NE(calibrate.log().find("did the arm move?"), std::string::npos) << calibrate.log();
+}

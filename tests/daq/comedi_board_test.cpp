@@ -5,6 +5,7 @@
 #include <cmath>
 #include <functional>
 
+#include "common/daq/calibration.hpp"
 #include "common/daq/comedi_board.hpp"
 #include "common/error.hpp"
 #include "support/error_of.hpp"
@@ -126,6 +127,37 @@ TEST(ComediBoard, SaysWhatIsMissingOrBusy) {
   ComediBoard busy(node);
   EXPECT_NE(error_of([&] { busy.add_input(channel(-1, 0), "angle"); }).find("locked by another process"),
             std::string::npos);
+}
+
+TEST(Calibration, TwoKnownAnglesGiveThePotentiometersGainAndOffset) {
+  comedi_sim::ComediTestbed bed;
+  double angle = 0;  // where the person holds the arm [rad]; the pot: V = (θ − 0.1 rad) / 0.25 rad/V
+  const std::string node =
+      bed.add({.noise_v = 2e-3}, [&](auto, std::span<double> in) { in[0] = (angle - 0.1) / 0.25; });
+  ComediBoard board(node);
+  board.add_input(channel(-1, 0), "pot");
+  const auto mean_v = [&] {
+    double sum = 0, v[1] = {};
+    for (int i = 0; i < 500; ++i) {
+      board.exchange({}, v);
+      sum += v[0];
+    }
+    return sum / 500;
+  };
+  angle = 0.2;
+  const double va = mean_v();
+  angle = 1.4;
+  const double vb = mean_v();
+  const auto c = daq::two_point_calibration(0.2, va, 1.4, vb, 10 * board.input_step_v(0));
+  EXPECT_NEAR(c.rad_per_volt, 0.25, 1e-4);
+  EXPECT_NEAR(c.angle_offset_rad, 0.1, 1e-4);
+  std::string error;
+  try {
+    daq::two_point_calibration(0.2, va, 1.4, va + 1e-5, 10 * board.input_step_v(0));
+  } catch (const ConfigError& e) {
+    error = e.what();
+  }
+  EXPECT_NE(error.find("did the arm move?"), std::string::npos) << error;
 }
 
 int main(int argc, char** argv) {
