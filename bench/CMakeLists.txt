@@ -40,3 +40,9 @@ endif()
 add_executable(forcelink-bench-falcon falcon_exchange.cpp)
 target_link_libraries(forcelink-bench-falcon PRIVATE forcelink_falcon_sim nlohmann_json::nlohmann_json forcelink_warnings)
 target_include_directories(forcelink-bench-falcon PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+
+# One tick's DAQ exchange against the simulated board (tests/comedi_sim) and its baselines.
+add_executable(forcelink-bench-daq daq_exchange.cpp)
+target_link_libraries(forcelink-bench-daq PRIVATE forcelink_comedi_sim PkgConfig::COMEDI nlohmann_json::nlohmann_json
+                      forcelink_warnings)
+target_include_directories(forcelink-bench-daq PRIVATE ${PROJECT_SOURCE_DIR}/tests)
