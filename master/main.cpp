@@ -160,8 +160,9 @@ int main(int argc, char** argv) {
     if (recorder) recorder->close(summary->ended_by);
     std::printf("%s\n", summary->line().c_str());
     if (recorder && recorder->failed()) return 1;
-    if (summary->ended_by.rfind("device lost", 0) == 0) {
-      std::fprintf(stderr, "forcelink-master: error: %s\n", summary->ended_by.c_str());
+    const std::string& end = summary->ended_by;
+    if (end.rfind("device lost", 0) == 0 || end.rfind("device fault", 0) == 0) {  // the device's fault()
+      std::fprintf(stderr, "forcelink-master: error: %s\n", end.c_str());
       return 1;
     }
     return 0;
