@@ -54,7 +54,7 @@ int main(int argc, char** argv) {
       "--config configs/slave-analog-arm-sim.yaml"};
   std::string config_path, arm = "master";
   master::TorqueProfile push;
-  double noise_v = 0.0;
+  double noise_v = 0.0, break_after_s = -1;
   bool board_clock = false;
   std::vector<std::string> command;
   app.add_option("-c,--config", config_path, "the config of the command: how the arm is wired")->required();
@@ -63,6 +63,9 @@ int main(int argc, char** argv) {
   app.add_option("--push-nm", push.amplitude_nm, "the person's steady push on the master arm [N*m]")
       ->capture_default_str();
   app.add_option("--noise-v", noise_v, "standard deviation of the inputs' noise [V]");
+  app.add_option(
+      "--break-wire-after", break_after_s,
+      "cut the potentiometer's wire after this much of the arm's time [s] (the input reads past +10 V)");
   app.add_flag(
       "--board-clock", board_clock,
       "each of the board's ticks is one period of the config's rate (for --lockstep; default: wall time)");
@@ -84,7 +87,10 @@ int main(int argc, char** argv) {
     board.noise_v = noise_v;
     board.amplifier_enable = w.joint.amplifier_enable.wired() ? w.joint.amplifier_enable.channel : -1;
     comedi_sim::ComediTestbed bed;
-    bed.add(board, [&](auto out, auto in) { plant(out, in); });
+    bed.add(board, [&](auto out, auto in) {
+      if (break_after_s >= 0 && plant.time() >= break_after_s) plant.wire_broken = true;
+      plant(out, in);
+    });
     spdlog::info("comedi-sim: a simulated board at /dev/comedi0 with the {} arm behind it; running {}", arm,
                  command[0]);
     const int status = forcelink::testing::run_under_testbed(command, bed.root(), "forcelink-comedi-sim");

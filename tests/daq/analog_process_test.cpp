@@ -152,3 +152,27 @@ TEST(AnalogPrototype, ForcelinkDaqListsTheBoardAndRefusesACalibrationWithoutMoti
   EXPECT_EQ(calibrate.wait(20s), 2) << calibrate.log();
   EXPECT_NE(calibrate.log().find("did the arm move?"), std::string::npos) << calibrate.log();
 }
+
+TEST(AnalogPrototype, ABrokenWireOnTheMasterArmEndsTheTrialWithAnErrorAtZeroVolts) {
+  const std::uint16_t port = free_port();
+  const std::string address = "127.0.0.1:" + std::to_string(port);
+  const std::string slave_config = source("configs/slave-analog-arm.yaml");
+  ChildProcess slave({binary("tests/forcelink-comedi-sim"), "--arm", "slave", "--config", slave_config, "--",
+                      binary("slave/forcelink-slave"), "--config", slave_config, "--listen", address},
+                     temp_file("analog_wire_slave.log"));
+  ASSERT_TRUE(wait_for_port(port, 10s)) << slave.log();
+  const std::string master_config = source("configs/master-analog-arm.yaml");
+  ChildProcess master({binary("tests/forcelink-comedi-sim"), "--arm", "master", "--config", master_config,
+                       "--break-wire-after", "0.5", "--", binary("master/forcelink-master"), "--config",
+                       master_config, "--slave", address, "--duration", "5"},
+                      temp_file("analog_wire_master.log"));
+  EXPECT_EQ(master.wait(60s), 1) << master.log();
+  EXPECT_NE(
+      master.log().find("forcelink-master: error: device fault: /dev/comedi0, device.angle_input reads the "
+                        "end of its range"),
+      std::string::npos)
+      << master.log();
+  EXPECT_NEAR(left_at_v(master.log()), 0.0, 1e-3) << master.log();
+  slave.signal(SIGTERM);
+  EXPECT_EQ(slave.wait(20s), 0) << slave.log();
+}
