@@ -11,6 +11,7 @@
 #include "common/app/cli.hpp"
 #include "common/config/loader.hpp"
 #include "common/config/printer.hpp"
+#include "common/daq/comedi_board.hpp"
 #include "common/net/endpoint.hpp"
 #include "common/rt/clock.hpp"
 #include "common/version_info.hpp"
@@ -74,17 +75,19 @@ std::optional<TrialSummary> realtime_trial(const boost::asio::ip::tcp::endpoint&
   return summary;
 }
 
-/// What --list-devices prints: each Falcon on the bus, and why one cannot be opened.
+/// What --list-devices prints: each Falcon on the bus and each DAQ board, and why one cannot be opened.
 int list_devices() {
   const auto falcons = falcon::list_falcons();
   if (falcons.empty()) {
     std::printf("no Novint Falcon (USB 0403:cb48) found: is it plugged in and powered?\n");
-    return 0;
+  } else {
+    std::printf("Novint Falcons (device.kind: falcon; choose one with device_index or serial):\n");
+    for (const auto& f : falcons)
+      std::printf("  %d  usb %s  %s  serial %s  %s\n", f.index, f.path.c_str(), f.node.c_str(),
+                  f.serial.empty() ? "?" : f.serial.c_str(), f.problem.empty() ? "ok" : f.problem.c_str());
   }
-  std::printf("Novint Falcons (device.kind: falcon; choose one with device_index or serial):\n");
-  for (const auto& f : falcons)
-    std::printf("  %d  usb %s  %s  serial %s  %s\n", f.index, f.path.c_str(), f.node.c_str(),
-                f.serial.empty() ? "?" : f.serial.c_str(), f.problem.empty() ? "ok" : f.problem.c_str());
+  std::printf("DAQ boards (device.kind: analog_arm; forcelink-daq reads and calibrates them):\n");
+  for (const auto& line : daq::ComediBoard::describe_all()) std::printf("  %s\n", line.c_str());
   return 0;
 }
 
@@ -116,7 +119,8 @@ int main(int argc, char** argv) {
           },
           "SECONDS"));
   app.add_flag("--print-config", print_config, "print the effective configuration as YAML and exit");
-  app.add_flag("--list-devices", list, "list the haptic devices plugged in (Falcons over USB) and exit");
+  app.add_flag("--list-devices", list,
+               "list the devices plugged in (Falcons over USB, DAQ boards at /dev/comedi*) and exit");
   app.add_option("--log-level", log_level, "debug, info, warn or error")
       ->check(CLI::IsMember({"debug", "info", "warn", "error"}));
   app.set_version_flag("--version", std::string("forcelink-master ") + kVersionString);

@@ -212,6 +212,24 @@ std::vector<std::string> ComediBoard::describe(const std::string& path) {
   return lines;
 }
 
+std::vector<std::string> ComediBoard::describe_all() {
+  std::vector<std::string> lines;
+  for (int i = 0; i < 16; ++i) {
+    const std::string path = "/dev/comedi" + std::to_string(i);
+    std::error_code ec;
+    if (!std::filesystem::exists(path, ec)) continue;
+    try {
+      const auto board = describe(path);
+      lines.insert(lines.end(), board.begin(), board.end());
+    } catch (const DeviceError& e) {
+      lines.emplace_back(e.what());
+    }
+  }
+  if (lines.empty())
+    lines.emplace_back("no /dev/comedi* board (is the board's comedi driver loaded and configured?)");
+  return lines;
+}
+
 void ComediBoard::exchange(std::span<const double> outputs_v, std::span<double> inputs_v) {
   if (!transfer(outputs_v, inputs_v, true))
     throw DeviceError(path_ +

@@ -86,6 +86,8 @@ class ComediBoard {
   /// What the board at `path` offers: driver, board, and each subdevice's kind, channels and ranges, one
   /// line each (forcelink-daq list). Throws DeviceError as the constructor does.
   static std::vector<std::string> describe(const std::string& path);
+  /// describe() of every /dev/comedi0…15 present (or why one cannot be opened), or one line saying none is.
+  static std::vector<std::string> describe_all();
 
  private:
   struct Channel {

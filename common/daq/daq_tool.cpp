@@ -3,7 +3,6 @@
 // from two known angles. It only reads: it never writes an output.
 #include <chrono>
 #include <cstdio>
-#include <filesystem>
 #include <iostream>
 #include <string>
 #include <thread>
@@ -62,22 +61,6 @@ Reading read(daq::ComediBoard& board, int n) {
   return r;
 }
 
-int list() {
-  int found = 0;
-  for (int i = 0; i < 16; ++i) {
-    const std::string path = "/dev/comedi" + std::to_string(i);
-    std::error_code ec;
-    if (!std::filesystem::exists(path, ec)) continue;
-    ++found;
-    try {
-      for (const auto& line : daq::ComediBoard::describe(path)) std::printf("%s\n", line.c_str());
-    } catch (const DeviceError& e) {
-      std::printf("%s\n", e.what());
-    }
-  }
-  if (!found) std::printf("no /dev/comedi* board (is the board's comedi driver loaded and configured?)\n");
-  return 0;
-}
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -102,7 +85,10 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   return run_main("forcelink-daq", [&] {
-    if (*list_cmd) return list();
+    if (*list_cmd) {
+      for (const auto& line : daq::ComediBoard::describe_all()) std::printf("%s\n", line.c_str());
+      return 0;
+    }
     if (*read_cmd) {
       auto board = watch_input.open();
       std::printf("%s channel %d: volts (mean  min  max), every 0.1 s\n", watch_input.board.c_str(),

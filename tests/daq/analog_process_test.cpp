@@ -143,6 +143,13 @@ TEST(AnalogPrototype, ForcelinkDaqListsTheBoardAndRefusesACalibrationWithoutMoti
   EXPECT_NE(list.log().find("subdevice 1: analog output, 2 channels, 65536 steps, ranges 0: [-10, 10] V"),
             std::string::npos)
       << list.log();
+  ChildProcess devices({binary("tests/forcelink-comedi-sim"), "--arm", "slave", "--config", config, "--",
+                        binary("master/forcelink-master"), "--list-devices"},
+                       temp_file("daq_list_devices.log"));
+  EXPECT_EQ(devices.wait(20s), 0) << devices.log();
+  EXPECT_NE(devices.log().find("DAQ boards (device.kind: analog_arm"), std::string::npos) << devices.log();
+  EXPECT_NE(devices.log().find("  /dev/comedi0: driver forcelink_sim, board sim16"), std::string::npos)
+      << devices.log();
   // The arm is left alone: both readings are the same, and the tool says so instead of dividing by zero.
   const std::string answers = temp_text("daq_enter.txt", "\n\n");
   ChildProcess calibrate({"/bin/sh", "-c",
