@@ -67,9 +67,13 @@ void run_the_prototype(bool lockstep) {
   const std::uint16_t port = free_port();
   const std::string address = "127.0.0.1:" + std::to_string(port), tag = std::to_string(port);
   const std::string slave_config = slave_config_with_enable_line();
+  // The slave arm moves one period per board tick, in real time too: the light arm's coupling has 35 degrees
+  // of phase margin, and on a loaded host the simulated board's ~0.4 ms ioctls make the loop late often
+  // enough that an arm moving in wall time under a held torque goes unstable — as a real arm would under a
+  // loop that misses its deadlines (docs/DEVICES.md: run a real slave with realtime_priority). The master
+  // arm, 324 times heavier, moves in wall time.
   std::vector<std::string> slave_argv{binary("tests/forcelink-comedi-sim"), "--arm", "slave", "--config",
-                                      slave_config};
-  if (lockstep) slave_argv.emplace_back("--board-clock");
+                                      slave_config, "--board-clock"};
   slave_argv.insert(slave_argv.end(),
                     {"--", binary("slave/forcelink-slave"), "--config", slave_config, "--listen", address});
   ChildProcess slave(slave_argv, temp_file("analog_slave_" + tag + ".log"));
