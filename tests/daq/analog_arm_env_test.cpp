@@ -56,6 +56,37 @@ TEST(AnalogArmEnvironment, TheObserverGivesTheWallTorqueThroughItsThreeLags) {
   EXPECT_TRUE(env.state().in_contact);
 }
 
+TEST(AnalogArmEnvironment, InputNoiseOfAMillivoltCostsTheEstimateLittle) {
+  // 1 mV of noise on the angle input (3 input steps, 0.3 mrad): the estimate's noise is the observer's
+  // J·p²·δθ (docs/MODELS.md) — about 3·10⁻⁵ N·m here, against a wall torque of 0.5 N·m.
+  SlaveArmOnABoard rig({.noise_v = 1e-3, .seed = 7});
+  slave::AnalogArm env(rig.params);
+  double worst = 0;
+  for (int k = 0; k < 1500; ++k) {
+    env.step(Vec3(0.5, 0, 0), kDt);
+    const RotaryArm& arm = rig.plant->arm();
+    if (k > 1000)
+      worst = std::max(worst, std::abs(env.state().env_force.x() - arm.wall_torque(arm.angle(), arm.rate())));
+  }
+  std::printf("with 1 mV of input noise, at rest on the wall: worst |tau_hat - tau_wall| %.2e N*m\n", worst);
+  EXPECT_LT(worst, 1e-4);  // three times the estimate above
+}
+
+TEST(AnalogArmEnvironment, AZeroDemandFromADisengagedMasterIsZeroVoltsWithTheCouplingAtTheSlave) {
+  SlaveArmOnABoard rig;
+  slave::SlaveCoupling coupling;
+  coupling.at_slave = true;
+  slave::SlaveCore core(std::make_unique<slave::AnalogArm>(rig.params), slave::DemandRules(1.0, coupling));
+  protocol::ForceDemand d;
+  d.master_position_m = {0.2, 0, 0};  // the master 0.2 rad away, engaged: the slave pulls toward it
+  d.force_n = {0.2, 0, 0};
+  core.step(d, false, 1, 0, kDt);
+  EXPECT_NEAR(rig.bed.output_v(0, 0), 2.0, 1e-3);  // K_f·0.2 rad = 0.2 N·m = 2 V
+  d.force_n = {0, 0, 0};                           // not engaged (aligning, disabled): the arm is left free
+  core.step(d, false, 2, 0, kDt);
+  EXPECT_NEAR(rig.bed.output_v(0, 0), 0.0, 1e-3);
+}
+
 TEST(AnalogArmEnvironment, AWiredTorqueSensorIsReportedAsIs) {
   SlaveArmOnABoard rig;
   rig.params.joint.torque_sensor.wired = true;
