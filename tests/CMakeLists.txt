@@ -14,7 +14,7 @@ target_link_libraries(protocol_tests PRIVATE forcelink_protocol)
 
 forcelink_test(common_tests common/config_test.cpp common/latest_value_test.cpp common/histogram_test.cpp
                common/one_way_delay_test.cpp common/disturbance_observer_test.cpp
-               common/manipulator3_kinematics_test.cpp)
+               common/manipulator3_kinematics_test.cpp common/manipulator3_test.cpp)
 target_link_libraries(common_tests PRIVATE forcelink_common)
 target_include_directories(common_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 
