@@ -1,6 +1,7 @@
 add_library(forcelink_slave
   analog_arm.cpp
   arm1dof.cpp
+  manipulator3.cpp
   realtime_engine.cpp
   scalpel_skin.cpp
   server.cpp
