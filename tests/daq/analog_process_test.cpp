@@ -72,8 +72,8 @@ void run_the_prototype(bool lockstep) {
   // enough that an arm moving in wall time under a held torque goes unstable — as a real arm would under a
   // loop that misses its deadlines (docs/DEVICES.md: run a real slave with realtime_priority). The master
   // arm, 324 times heavier, moves in wall time.
-  std::vector<std::string> slave_argv{binary("tests/forcelink-comedi-sim"), "--arm", "slave", "--config",
-                                      slave_config, "--board-clock"};
+  std::vector<std::string> slave_argv{
+      binary("tests/forcelink-comedi-sim"), "--arm", "slave", "--config", slave_config, "--board-clock"};
   slave_argv.insert(slave_argv.end(),
                     {"--", binary("slave/forcelink-slave"), "--config", slave_config, "--listen", address});
   ChildProcess slave(slave_argv, temp_file("analog_slave_" + tag + ".log"));
@@ -154,6 +154,19 @@ TEST(AnalogPrototype, ForcelinkDaqListsTheBoardAndRefusesACalibrationWithoutMoti
   EXPECT_NE(devices.log().find("DAQ boards (device.kind: analog_arm"), std::string::npos) << devices.log();
   EXPECT_NE(devices.log().find("  /dev/comedi0: driver forcelink_sim, board sim16"), std::string::npos)
       << devices.log();
+  ChildProcess read({binary("tests/forcelink-comedi-sim"), "--arm", "slave", "--config", config, "--",
+                     binary("common/forcelink-daq"), "read", "--channel", "0", "--seconds", "0.3"},
+                    temp_file("daq_read.log"));
+  EXPECT_EQ(read.wait(20s), 0) << read.log();
+  // The slave arm at rest at 0 rad: its pot reads the converter's code nearest 0 V, once every 0.1 s.
+  const std::string readings = read.log();
+  EXPECT_NE(readings.find("/dev/comedi0 channel 0: volts (mean  min  max), every 0.1 s"), std::string::npos)
+      << readings;
+  std::size_t lines = 0;
+  for (std::size_t at = 0; (at = readings.find("  0.00015    0.00015    0.00015", at)) != std::string::npos;
+       ++at)
+    ++lines;
+  EXPECT_EQ(lines, 3u) << readings;
   // The arm is left alone: both readings are the same, and the tool says so instead of dividing by zero.
   const std::string answers = temp_text("daq_enter.txt", "\n\n");
   ChildProcess calibrate({"/bin/sh", "-c",
