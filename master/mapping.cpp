@@ -11,8 +11,8 @@ Vec3 Mapping::demand(const Vec3& p, const Vec3& v, const protocol::EnvFeedback& 
     case MappingKind::kVelocityForce:
       return c_.damping_nspm * v;  // eq. 5
     case MappingKind::kCoupling:
-      return c_.coupling_stiffness * (p - to_vec(fb.slave_position_m)) +
-             c_.coupling_damping * (v - to_vec(fb.slave_velocity_mps));
+      return c_.coupling_stiffness.cwiseProduct(p - to_vec(fb.slave_position_m)) +
+             c_.coupling_damping.cwiseProduct(v - to_vec(fb.slave_velocity_mps));
   }
   return Vec3::Zero();
 }

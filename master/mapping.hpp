@@ -25,9 +25,11 @@ struct MappingConfig {
   double stiffness_npm = 20.0;       ///< k [N/m], position-force
   double damping_nspm = 10.0;        ///< c [N·s/m], velocity-force
   double velocity_cutoff_hz = 30.0;  ///< [Hz] of the velocity estimate from positions
-  double coupling_stiffness = seed::kCouplingStiffnessNmprad;  ///< K_f [N·m/rad] (seed 001, Table 1)
-  double coupling_damping = 1e-3;  ///< B_f [N·m·s/rad] (not in Table 1: see docs/MODELS.md)
-  double engage_below = 0.2;       ///< |F_s| [N] (coupling: [N·m]) under which the handle counts as neutral
+  /// K_f per axis [N·m/rad, or N/m on a prismatic joint] (seed 001, Table 1)
+  Vec3 coupling_stiffness = Vec3::Constant(seed::kCouplingStiffnessNmprad);
+  Vec3 coupling_damping =
+      Vec3::Constant(1e-3);   ///< B_f per axis [N·m·s/rad] (not in Table 1: docs/MODELS.md)
+  double engage_below = 0.2;  ///< |F_s| [N] (coupling: [N·m]) under which the handle counts as neutral
 
   template <class V>
   void visit(V& v) {
@@ -37,8 +39,10 @@ struct MappingConfig {
     v.number("damping_nspm", damping_nspm, non_negative(1e3), "c of velocity-force, eq. 5 [N*s/m]");
     v.number("velocity_cutoff_hz", velocity_cutoff_hz, positive(1e4),
              "cut-off of the velocity estimate [Hz]");
-    v.number("coupling_stiffness", coupling_stiffness, non_negative(1e4), "K_f of the coupling [N*m/rad]");
-    v.number("coupling_damping", coupling_damping, non_negative(1e2), "B_f of the coupling [N*m*s/rad]");
+    v.gains3("coupling_stiffness", coupling_stiffness, non_negative(1e5),
+             "K_f of the coupling, one for all axes or [x, y, z] [N*m/rad; N/m on a prismatic joint]");
+    v.gains3("coupling_damping", coupling_damping, non_negative(1e3),
+             "B_f of the coupling, one or [x, y, z] [N*m*s/rad; N*s/m on a prismatic joint]");
     v.number("engage_below", engage_below, positive(1e3),
              "|F_s| under which the handle is neutral [N or N*m]");
   }

@@ -1,6 +1,7 @@
 #include "master/trial.hpp"
 
 #include <cstdio>
+#include <optional>
 
 #include "common/config/loader.hpp"
 #include "common/rt/clock.hpp"
@@ -29,23 +30,28 @@ TaskConfig load_task(const MasterConfig& config) {
 }
 
 void check_coupling_agrees(const MappingConfig& mapping, const protocol::Welcome& welcome) {
-  const auto value = [&](const std::string& key) -> const double* {
+  // The slave's K_f and B_f per axis, if it closes the coupling itself.
+  const auto gains = [&](const std::string& key) -> std::optional<Vec3> {
+    Vec3 g;
+    int found = 0;
     for (const auto& [name, v] : welcome.parameters)
-      if (name == key) return &v;
-    return nullptr;
+      for (int i = 0; i < 3; ++i)
+        if (name == key + "_" + "xyz"[i]) g[i] = v, ++found;
+    return found == 3 ? std::optional<Vec3>(g) : std::nullopt;
   };
-  const double* k = value("coupling_stiffness");
-  const double* b = value("coupling_damping");
+  const auto k = gains("coupling_stiffness"), b = gains("coupling_damping");
   if (!k || !b) return;  // the master closes the coupling, if any
   if (mapping.kind != MappingKind::kCoupling || mapping.coupling_stiffness != *k ||
       mapping.coupling_damping != *b) {
-    char buf[320];
-    std::snprintf(buf, sizeof buf,
-                  "the slave (%s) closes the coupling itself with K_f %g N*m/rad and B_f %g N*m*s/rad: set "
-                  "mapping.kind: coupling, coupling_stiffness: %g and coupling_damping: %g so both sides "
-                  "render the same coupling",
-                  welcome.environment_name.c_str(), *k, *b, *k, *b);
-    throw ConfigError(buf);
+    const auto list = [](const Vec3& v) {
+      char buf[96];
+      std::snprintf(buf, sizeof buf, "[%g, %g, %g]", v.x(), v.y(), v.z());
+      return std::string(buf);
+    };
+    throw ConfigError("the slave (" + welcome.environment_name + ") closes the coupling itself with K_f " +
+                      list(*k) + " and B_f " + list(*b) +
+                      ": set mapping.kind: coupling, coupling_stiffness: " + list(*k) +
+                      " and coupling_damping: " + list(*b) + " so both sides render the same coupling");
   }
 }
 

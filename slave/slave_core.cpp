@@ -15,8 +15,10 @@ bool carried_by_the_wire(const Vec3& v) {
 ParameterList welcome_parameters(const Environment& env, const DemandRules& rules) {
   ParameterList list = env.parameters();
   if (rules.coupling.at_slave) {
-    list.emplace_back("coupling_stiffness", rules.coupling.stiffness);
-    list.emplace_back("coupling_damping", rules.coupling.damping);
+    for (int i = 0; i < 3; ++i)
+      list.emplace_back(std::string("coupling_stiffness_") + "xyz"[i], rules.coupling.stiffness[i]);
+    for (int i = 0; i < 3; ++i)
+      list.emplace_back(std::string("coupling_damping_") + "xyz"[i], rules.coupling.damping[i]);
   }
   list.emplace_back("max_demand", rules.max_demand);
   return list;
@@ -31,8 +33,8 @@ Vec3 SlaveCore::coupling_torque(const protocol::ForceDemand& demand) const noexc
   if (demand.force_n == protocol::Vec3{}) return Vec3::Zero();
   const SlaveCoupling& c = rules_.coupling;
   const EnvState& now = env_->state();  // this tick's slave state: no network delay in the slave's loop
-  const Vec3 f = c.stiffness * (to_vec(demand.master_position_m) - now.position) +
-                 c.damping * (to_vec(demand.master_velocity_mps) - now.velocity);
+  const Vec3 f = c.stiffness.cwiseProduct(to_vec(demand.master_position_m) - now.position) +
+                 c.damping.cwiseProduct(to_vec(demand.master_velocity_mps) - now.velocity);
   return f.allFinite() ? f : Vec3::Zero();  // finite terms on the wire can still sum past a double
 }
 

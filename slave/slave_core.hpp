@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "common/config/schema.hpp"
+#include "common/types.hpp"
 #include "protocol/messages.hpp"
 #include "slave/environment.hpp"
 
@@ -18,8 +19,8 @@ namespace forcelink::slave {
 /// mapping must be the same coupling; the Welcome tells it K_f and B_f.
 struct SlaveCoupling {
   bool at_slave = false;
-  double stiffness = 1.0;  ///< K_f [N·m/rad] (Table 1)
-  double damping = 1e-3;   ///< B_f [N·m·s/rad]
+  Vec3 stiffness = Vec3::Constant(1.0);  ///< K_f per axis [N·m/rad; N/m on a prismatic joint] (Table 1)
+  Vec3 damping = Vec3::Constant(1e-3);   ///< B_f per axis [N·m·s/rad; N·s/m]
 
   template <class V>
   void visit(V& v) {
@@ -28,8 +29,8 @@ struct SlaveCoupling {
         "at_slave", at_slave,
         "compute the coupling torque here from the demand's master state (the master's mapping must be the "
         "same coupling)");
-    v.number("stiffness", stiffness, non_negative(1e4), "K_f [N*m/rad]");
-    v.number("damping", damping, non_negative(1e2), "B_f [N*m*s/rad]");
+    v.gains3("stiffness", stiffness, non_negative(1e5), "K_f, one for all axes or [x, y, z] [N*m/rad; N/m]");
+    v.gains3("damping", damping, non_negative(1e3), "B_f, one or [x, y, z] [N*m*s/rad; N*s/m]");
   }
 };
 
@@ -41,9 +42,9 @@ struct DemandRules {
   SlaveCoupling coupling;
 };
 
-/// The Welcome's parameters: the environment's own, then the coupling's "coupling_stiffness" and
-/// "coupling_damping" when the slave closes it, then "max_demand", the limit the slave clamps |F_s| to (in
-/// the demand's unit: N for the scalpel, N·m for the arm; docs/PROTOCOL.md lists them per environment).
+/// The Welcome's parameters: the environment's own, then the coupling's "coupling_stiffness_x/y/z" and
+/// "coupling_damping_x/y/z" when the slave closes it, then "max_demand", the limit the slave clamps |F_s| to
+/// (in the demand's unit: N for the scalpel, N·m for the arm; docs/PROTOCOL.md lists them per environment).
 ParameterList welcome_parameters(const Environment& env, const DemandRules& rules);
 
 class SlaveCore {

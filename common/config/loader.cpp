@@ -108,6 +108,18 @@ void YamlLoader::choice(std::string_view key, std::string& value,
   value = v;
 }
 
+void YamlLoader::gains3(std::string_view key, Vec3& value, Range range, std::string_view doc) {
+  const YAML::Node& all = node_;
+  const YAML::Node n = all[std::string(key)];
+  if (n && n.IsScalar()) {
+    double v = value.x();
+    number(key, v, range, doc);
+    value = Vec3::Constant(v);
+    return;
+  }
+  vec3(key, value, range, doc);
+}
+
 void YamlLoader::vec3(std::string_view key, Vec3& value, Range range, std::string_view /*doc*/) {
   const YAML::Node n = take(key);
   if (!n) return;

@@ -28,6 +28,8 @@ class YamlLoader {
   void choice(std::string_view key, std::string& value, const std::vector<std::string_view>& choices,
               std::string_view doc);
   void vec3(std::string_view key, Vec3& value, Range range, std::string_view doc);
+  /// Per-axis gains: one number for all three axes, or a list of three [x, y, z].
+  void gains3(std::string_view key, Vec3& value, Range range, std::string_view doc);
   /// A rule across keys: a non-empty problem is an error at `key`'s line.
   void require(const std::string& problem, std::string_view key) const;
   void points2(std::string_view key, std::vector<Vec2>& value, std::size_t min_count, std::string_view doc);

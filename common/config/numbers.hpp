@@ -27,6 +27,8 @@ struct SkipsAllButNumbers {
   template <class... A>
   void vec3(A&&...) {}
   template <class... A>
+  void gains3(A&&...) {}
+  template <class... A>
   void points2(A&&...) {}
   void require(const std::string&, std::string_view) const {}
 };

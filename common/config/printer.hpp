@@ -30,6 +30,13 @@ class YamlPrinter {
   }
   void path(std::string_view key, const std::string& v, std::string_view doc) { emit(key, v, doc); }
   void vec3(std::string_view key, const Vec3& v, Range, std::string_view doc);
+  /// One number when the three axes agree, else the list.
+  void gains3(std::string_view key, const Vec3& v, Range r, std::string_view doc) {
+    if (v.x() == v.y() && v.y() == v.z())
+      emit(key, v.x(), doc);
+    else
+      vec3(key, v, r, doc);
+  }
   void require(const std::string&, std::string_view) const {}
   void points2(std::string_view key, const std::vector<Vec2>& v, std::size_t, std::string_view doc);
 

@@ -13,10 +13,12 @@ namespace {
 struct Inner {
   double mass_kg = 1.0;
   Vec3 start_m = Vec3::Zero();
+  Vec3 gains = Vec3::Constant(2.0);
   template <class V>
   void visit(V& v) {
     v.number("mass_kg", mass_kg, positive(), "mass [kg]");
     v.vec3("start_m", start_m, any(), "start [m]");
+    v.gains3("gains", gains, non_negative(), "per-axis gains");
   }
 };
 
@@ -95,6 +97,20 @@ TEST(Config, BadChoiceListsTheChoices) {
 TEST(Config, WrongVectorLengthIsRefused) {
   EXPECT_NE(error_of("inner:\n  start_m: [1, 2]\n").find("key 'inner.start_m': expected a list of 3"),
             std::string::npos);
+}
+
+TEST(Config, GainsAreOneNumberForAllAxesOrAListOfThree) {
+  EXPECT_EQ(load_file<Sample>(write_temp("inner:\n  gains: 5\n")).inner.gains, Vec3(5, 5, 5));
+  EXPECT_EQ(load_file<Sample>(write_temp("inner:\n  gains: [1, 2, 3]\n")).inner.gains, Vec3(1, 2, 3));
+  EXPECT_NE(error_of("inner:\n  gains: [1, 2]\n").find("key 'inner.gains': expected a list of 3"),
+            std::string::npos);
+  EXPECT_NE(error_of("inner:\n  gains: -1\n").find("key 'inner.gains'"), std::string::npos);
+  // Printed back: one number when the axes agree, the list when not; both load to the same values.
+  Sample s;
+  s.inner.gains = {1, 2, 3};
+  EXPECT_NE(to_yaml(s).find("gains: [1, 2, 3]"), std::string::npos) << to_yaml(s);
+  EXPECT_EQ(load_file<Sample>(write_temp(to_yaml(s))).inner.gains, Vec3(1, 2, 3));
+  EXPECT_NE(to_yaml(Sample{}).find("gains: 2"), std::string::npos) << to_yaml(Sample{});
 }
 
 TEST(Config, InvalidYamlNamesTheLine) {

@@ -53,8 +53,8 @@ SplitError split_against_whole(double rate_hz, bool coupling_at_slave) {
   master::run_lockstep(link, parts, options);
 
   const auto whole = test::simulate_coupled_arms(
-      master_arm, slave_config.environment.model.params<RotaryArmParams>(), mapping.coupling_stiffness,
-      mapping.coupling_damping, [&](double) { return torque; }, dt, static_cast<int>(sink.rows.size()));
+      master_arm, slave_config.environment.model.params<RotaryArmParams>(), mapping.coupling_stiffness.x(),
+      mapping.coupling_damping.x(), [&](double) { return torque; }, dt, static_cast<int>(sink.rows.size()));
   SplitError e;
   for (std::size_t k = 0; k < sink.rows.size(); ++k) {
     // Row k holds the master's state before tick k's render; the whole system's state after k ticks.

@@ -41,8 +41,8 @@ TEST(Mapping, OperatorForceAddsTheEnvironmentForce) {
 TEST(Mapping, CouplingIsASpringDamperBetweenMasterAndSlave) {
   MappingConfig c;
   c.kind = MappingKind::kCoupling;
-  c.coupling_stiffness = 1.0;
-  c.coupling_damping = 0.01;
+  c.coupling_stiffness.setConstant(1.0);
+  c.coupling_damping.setConstant(0.01);
   const Mapping m(c);
   protocol::EnvFeedback fb;
   fb.slave_position_m = {0.1, 0, 0};
