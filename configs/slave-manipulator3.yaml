@@ -5,6 +5,10 @@ listen: "127.0.0.1:7700"
 rate_hz: 1000
 watchdog_ms: 25
 max_demand: 20.0         # [N*m, N]
+coupling:                # joint-space position-position, closed here on this tick's slave state
+  at_slave: true
+  stiffness: [20, 20, 400]     # K per joint [N*m/rad, N*m/rad, N/m]
+  damping: [0.5, 0.5, 20]      # B per joint [N*m*s/rad, N*m*s/rad, N*s/m]
 environment:
   model: manipulator3
   manipulator3:

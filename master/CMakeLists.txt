@@ -1,5 +1,6 @@
 add_library(forcelink_master
   analog_arm_device.cpp
+  manipulator3_device.cpp
   arm_device.cpp
   devices.cpp
   falcon/falcon_device.cpp

@@ -3,6 +3,7 @@
 #include "master/analog_arm_device.hpp"
 #include "master/arm_device.hpp"
 #include "master/falcon/falcon_device.hpp"
+#include "master/manipulator3_device.hpp"
 #include "master/recorded_trajectory.hpp"
 #include "master/scripted_operator.hpp"
 
@@ -16,6 +17,8 @@ config::Registry<Rig, DeviceContext>& DeviceKinds::registry() {
                   &RecordedTrajectory::rig),
       device_kind("arm1dof", "seed 001's 1-DOF master arm under a torque profile", &ArmDevice::rig),
       device_kind("falcon", "a Novint Falcon over USB (docs/DEVICES.md)", &falcon::FalconDevice::rig),
+      device_kind("manipulator3", "seed 001's 3-DOF master arm, a scripted hand reaching targets at its tip",
+                  &Manipulator3Device::rig),
       device_kind("analog_arm", "seed 001's 1-DOF master arm on a +-10 V board (docs/DEVICES.md)",
                   &AnalogArmDevice::rig),
   });
