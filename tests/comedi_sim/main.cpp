@@ -50,8 +50,8 @@ int main(int argc, char** argv) {
       "forcelink-comedi-sim: a simulated +-10 V DAQ board at /dev/comedi0 (umockdev) with seed 001's 1-DOF "
       "arm\n"
       "behind it, for a command that drives it as a real one.\n"
-      "  forcelink-comedi-sim --arm slave --config configs/slave-analog-arm-sim.yaml -- forcelink-slave "
-      "--config configs/slave-analog-arm-sim.yaml"};
+      "  forcelink-comedi-sim --arm slave --config configs/slave-analog-arm.yaml -- forcelink-slave "
+      "--config configs/slave-analog-arm.yaml"};
   std::string config_path, arm = "master";
   master::TorqueProfile push;
   double noise_v = 0.0, break_after_s = -1;
