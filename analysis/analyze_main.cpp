@@ -6,6 +6,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "analysis/coupling_metrics.hpp"
 #include "analysis/metrics.hpp"
 #include "analysis/recording.hpp"
 #include "analysis/report.hpp"
@@ -131,13 +132,48 @@ int analyze_twoport(const std::string& config_path, bool json) {
   return 0;
 }
 
+std::string fixed3(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3f", v);
+  return buf;
+}
+
+/// forcelink-analyze coupling: tracking, contact and effort of a coupled-arm recording.
+int analyze_coupling(const std::string& run, bool json) {
+  std::ifstream in(run, std::ios::binary);
+  if (!in) throw DataError(run + ": cannot open recording");
+  analysis::CouplingAccumulator acc;
+  const analysis::RecordingFacts facts =
+      analysis::stream_recording(in, run, [&](const TrialRow& row) { acc.add(row); });
+  const analysis::CouplingMetrics m = acc.finish();
+  if (json) {
+    auto j = analysis::to_json(m);
+    j["ended_by"] = facts.ended_by.empty() ? nlohmann::json(nullptr) : nlohmann::json(facts.ended_by);
+    std::printf("%s\n", j.dump(2).c_str());
+    return 0;
+  }
+  std::printf("coupled arms, %llu rows over %.2f s (x, y, z: the joints; rad, or m for a prismatic one)\n",
+              static_cast<unsigned long long>(m.rows), m.duration_s);
+  std::printf("  tracking |q_m - q_s|  rms (%.3g, %.3g, %.3g)  max (%.3g, %.3g, %.3g)\n", m.tracking_rms.x(),
+              m.tracking_rms.y(), m.tracking_rms.z(), m.tracking_max.x(), m.tracking_max.y(),
+              m.tracking_max.z());
+  std::printf("  in contact %.1f %% of the rows%s; |F_e| peak %.3g, mean in contact %.3g\n",
+              100 * m.contact_share,
+              m.first_contact_s < 0 ? "" : (", first at " + fixed3(m.first_contact_s) + " s").c_str(),
+              m.peak_env_effort, m.mean_env_effort_in_contact);
+  std::printf("  trial ended: %s\n", ending(facts).c_str());
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{
       "forcelink-analyze: path distance d, depth error x, task time and error count of a recorded\n"
       "trial (seed 000, Tables 1-3), from the first contact of scalpel and skin on; or, with the twoport\n"
-      "subcommand, the hybrid two-port parameters of seed 001's 1-DOF teleoperator over frequency."};
+      "subcommand, the hybrid two-port parameters of seed 001's 1-DOF teleoperator over frequency; with\n"
+      "coupling, the tracking and contact of a coupled-arm trial (seed 001's 1-DOF arms or 3-DOF "
+      "manipulator)."};
   std::string run, task_path, twoport_config, series_path;
   bool json = false;
   app.add_option("recording", run, "a CSV written by forcelink-master --record");
@@ -148,10 +184,17 @@ int main(int argc, char** argv) {
       app.add_subcommand("twoport", "hybrid parameters h11..h22 of the 1-DOF teleoperator over frequency");
   twoport->add_option("-c,--config", twoport_config, "the two-port (YAML, e.g. configs/arm1dof.yaml)");
   twoport->add_flag("--json", json, "print JSON instead of a table");
+  std::string coupled_run;
+  auto* coupling = app.add_subcommand(
+      "coupling",
+      "tracking error per joint, contact and effort of a coupled-arm recording (seed 001's arms)");
+  coupling->add_option("recording", coupled_run, "a CSV written by forcelink-master --record")->required();
+  coupling->add_flag("--json", json, "print JSON instead of a table");
   CLI11_PARSE(app, argc, argv);
 
   return run_main("forcelink-analyze", [&] {
     if (*twoport) return analyze_twoport(twoport_config, json);
+    if (*coupling) return analyze_coupling(coupled_run, json);
     if (run.empty()) throw ConfigError("name a recording to analyse (or the twoport subcommand); see --help");
     return analyze_recording(run, task_path, series_path, json);
   });

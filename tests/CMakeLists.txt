@@ -44,7 +44,7 @@ target_include_directories(link_health_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
 target_compile_definitions(link_health_tests PRIVATE FORCELINK_BINARY_DIR="${PROJECT_BINARY_DIR}")
 add_dependencies(link_health_tests forcelink-master forcelink-slave)
 
-forcelink_test(analysis_tests analysis/metrics_test.cpp analysis/recording_test.cpp analysis/study_test.cpp
+forcelink_test(analysis_tests analysis/metrics_test.cpp analysis/coupling_metrics_test.cpp analysis/recording_test.cpp analysis/study_test.cpp
                analysis/twoport_test.cpp)
 target_link_libraries(analysis_tests PRIVATE forcelink_analysis)
 target_include_directories(analysis_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
