@@ -22,8 +22,6 @@ struct AnalogArmParams {
   DisturbanceObserverParams observer;
   double contact_threshold_nm = 0.005;  ///< [N·m] an environment torque above this is contact
 
-  AnalogArmParams() { joint.torque_sensor.input.channel = 1; }
-
   template <class V>
   void visit(V& v) {
     using namespace config;

@@ -13,6 +13,7 @@ RealtimeEngine::RealtimeEngine(asio::io_context& io, const SlaveConfig& config, 
 RealtimeEngine::RealtimeEngine(asio::io_context& io, const SlaveConfig& config,
                                std::unique_ptr<Environment> environment, FeedbackHandler on_feedback)
     : core_(std::move(environment), config.demand_rules()),
+      lease_(core_.environment().is_hardware() ? std::make_shared<Lease>() : nullptr),
       period_ns_(period_ns_of(config.rate_hz)),
       watchdog_ns_(saturating_u64(config.watchdog_ms * 1e6)),
       on_feedback_(std::move(on_feedback)),
@@ -80,7 +81,7 @@ class RealtimeEngine::Borrowed final : public Environment {
 
 std::unique_ptr<Environment> RealtimeEngine::lockstep_environment() {
   Environment& env = core_.environment();
-  if (!env.is_hardware()) return env.fresh();
+  if (!lease_) return env.fresh();
   if (lease_->lent.exchange(true)) throw std::logic_error("the hardware environment is lent already");
   lease_->last_step_ns.store(monotonic_ns());
   { std::lock_guard wait_out(lease_->stepping); }  // a tick in flight finishes before the borrower steps
@@ -96,8 +97,13 @@ bool RealtimeEngine::lent_out(std::unique_lock<std::mutex>& hold, double period_
 }
 
 TickResult RealtimeEngine::tick(double period_s) noexcept {
-  std::unique_lock hold(lease_->stepping, std::defer_lock);
-  if (core_.environment().is_hardware() && lent_out(hold, period_s)) return TickResult::kContinue;
+  // A hardware environment is stepped under its lease's lock, held for the whole tick, so that lending it
+  // waits for a tick in flight.
+  std::unique_lock<std::mutex> hold;
+  if (lease_) {
+    hold = std::unique_lock(lease_->stepping, std::defer_lock);
+    if (lent_out(hold, period_s)) return TickResult::kContinue;
+  }
   const DemandSample& d = demand_box_.read();
   const std::uint64_t now = monotonic_ns();
   // Safe state: no controller, or a demand older than the watchdog — silent controller, or a demand that

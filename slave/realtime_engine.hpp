@@ -78,6 +78,7 @@ class RealtimeEngine {
   class Borrowed;
 
   SlaveCore core_;
+  std::shared_ptr<Lease> lease_;  ///< a hardware environment's lease; null for a model (lockstep gets a copy)
   std::uint64_t period_ns_;
   std::uint64_t watchdog_ns_;
   FeedbackHandler on_feedback_;
@@ -87,7 +88,6 @@ class RealtimeEngine {
   std::atomic<bool> publishing_{true};
   std::atomic<std::uint64_t> trips_{0};
   bool was_zeroed_ = true;  // loop thread only
-  std::shared_ptr<Lease> lease_ = std::make_shared<Lease>();
   FixedRateLoop loop_;
 };
 

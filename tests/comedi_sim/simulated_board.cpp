@@ -248,10 +248,7 @@ bool ComediTestbed::line_high(std::size_t index, int channel) const {
 }
 
 std::string ComediTestbed::root() const {
-  char* r = umockdev_testbed_get_root_dir(testbed_);
-  std::string out = r;
-  g_free(r);
-  return out;
+  return testing::root_of(testbed_);
 }
 
 std::uint64_t ComediTestbed::instruction_lists(std::size_t index) const {

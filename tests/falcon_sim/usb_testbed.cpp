@@ -298,10 +298,7 @@ SimulatedFalcon& FalconTestbed::falcon_of(std::size_t index) {
 }
 
 std::string FalconTestbed::root() const {
-  char* r = umockdev_testbed_get_root_dir(testbed_);
-  std::string out = r;
-  g_free(r);
-  return out;
+  return testing::root_of(testbed_);
 }
 
 std::vector<std::uint8_t> synthetic_firmware(std::size_t bytes) {

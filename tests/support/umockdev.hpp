@@ -42,13 +42,19 @@ inline void rerun_under_umockdev(char** argv) {
   std::exit(1);
 }
 
+/// The test bed's directory (UMOCKDEV_DIR for a program run under it).
+inline std::string root_of(UMockdevTestbed* tb) {
+  char* root = umockdev_testbed_get_root_dir(tb);
+  std::string out = root;
+  g_free(root);
+  return out;
+}
+
 /// Creates the device node `node` (/dev/...) in the test bed — the file umockdev's preload opens — and routes
 /// its ioctls to `handler`. Returns the file's path (removing it unplugs the node). Throws naming `what`.
 inline std::string attach_node(UMockdevTestbed* tb, const std::string& node, UMockdevIoctlBase* handler,
                                const std::string& what) {
-  char* root = umockdev_testbed_get_root_dir(tb);
-  const std::string file = std::string(root) + node;
-  g_free(root);
+  const std::string file = root_of(tb) + node;
   g_mkdir_with_parents(file.substr(0, file.rfind('/')).c_str(), 0755);
   g_file_set_contents(file.c_str(), "", 0, nullptr);
   GError* error = nullptr;
