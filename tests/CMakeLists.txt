@@ -98,7 +98,7 @@ target_link_libraries(forcelink-comedi-sim PRIVATE forcelink_comedi_sim forcelin
                       forcelink_warnings)
 # Seed 001's prototype as processes (forcelink-comedi-sim runs each daemon against its board).
 forcelink_test(daq_process_tests daq/analog_process_test.cpp)
-target_link_libraries(daq_process_tests PRIVATE forcelink_common)
+target_link_libraries(daq_process_tests PRIVATE forcelink_analysis)
 target_include_directories(daq_process_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(daq_process_tests PRIVATE FORCELINK_BINARY_DIR="${PROJECT_BINARY_DIR}")
 add_dependencies(daq_process_tests forcelink-comedi-sim forcelink-master forcelink-slave forcelink-daq)

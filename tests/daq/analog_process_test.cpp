@@ -5,25 +5,23 @@
 
 #include <fstream>
 #include <regex>
-#include <sstream>
 
+#include "analysis/recording.hpp"
 #include "common/app/child_process.hpp"
 #include "support/process_helpers.hpp"
+#include "support/source_dir.hpp"
 
 using namespace forcelink;
 using namespace std::chrono_literals;
 using forcelink::testing::binary;
+using forcelink::testing::source_file;
 using forcelink::testing::temp_file;
 using forcelink::testing::temp_text;
 
 namespace {
-std::string source(const std::string& relative) {
-  return std::string(std::getenv("FORCELINK_SOURCE_DIR")) + "/" + relative;
-}
-
 /// The shipped slave config with the amplifier's enable wired to line 0.
 std::string slave_config_with_enable_line() {
-  std::ifstream in(source("configs/slave-analog-arm.yaml"));
+  std::ifstream in(source_file("configs/slave-analog-arm.yaml"));
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   text = std::regex_replace(text, std::regex("amplifier_enable: \\{subdevice: -1, channel: -1\\}"),
                             "amplifier_enable: {subdevice: -1, channel: 0}");
@@ -44,22 +42,14 @@ struct Rows {
 
 Rows read_recording(const std::string& path) {
   std::ifstream in(path);
-  std::string line;
-  std::getline(in, line);  // header: t_s, pm_x_m, ..., ps_x_m is column 16, contact 22
   Rows r;
-  while (std::getline(in, line)) {
-    if (line.empty() || line[0] == '#') continue;
-    std::vector<std::string> f;
-    std::stringstream ss(line);
-    for (std::string cell; std::getline(ss, cell, ',');) f.push_back(cell);
-    if (f.size() < 23) continue;
-    const double pm = std::stod(f[1]), ps = std::stod(f[16]);
-    r.master_high = std::max(r.master_high, pm);
-    r.slave_low = std::min(r.slave_low, ps);
-    r.slave_high = std::max(r.slave_high, ps);
-    r.contact += f[22] == "1";
+  analysis::stream_recording(in, path, [&](const TrialRow& row) {
+    r.master_high = std::max(r.master_high, row.master_position_m[0]);
+    r.slave_low = std::min(r.slave_low, row.slave_position_m[0]);
+    r.slave_high = std::max(r.slave_high, row.slave_position_m[0]);
+    r.contact += row.contact;
     ++r.rows;
-  }
+  });
   return r;
 }
 
@@ -79,7 +69,7 @@ void run_the_prototype(bool lockstep) {
   ChildProcess slave(slave_argv, temp_file("analog_slave_" + tag + ".log"));
   ASSERT_TRUE(wait_for_port(port, 10s)) << slave.log();
 
-  const std::string master_config = source("configs/master-analog-arm.yaml");
+  const std::string master_config = source_file("configs/master-analog-arm.yaml");
   const std::string recording = temp_file("analog_run_" + tag + ".csv");
   std::vector<std::string> master_argv{binary("tests/forcelink-comedi-sim"), "--arm", "master", "--config",
                                        master_config};
@@ -119,16 +109,17 @@ TEST(AnalogPrototype, MasterAndSlaveArmsOnTwoBoardsInLockstep) {
 }
 
 TEST(AnalogPrototype, ASlaveWithoutItsBoardSaysWhichAndExits) {
-  ChildProcess slave({binary("slave/forcelink-slave"), "--config", source("configs/slave-analog-arm.yaml"),
-                      "--listen", "127.0.0.1:" + std::to_string(free_port())},
-                     temp_file("analog_no_board.log"));
+  ChildProcess slave(
+      {binary("slave/forcelink-slave"), "--config", source_file("configs/slave-analog-arm.yaml"), "--listen",
+       "127.0.0.1:" + std::to_string(free_port())},
+      temp_file("analog_no_board.log"));
   EXPECT_EQ(slave.wait(20s), 1);
   EXPECT_NE(slave.log().find("/dev/comedi0: no such device"), std::string::npos) << slave.log();
 }
 
 TEST(AnalogPrototype, TheSimulationRefusesAConfigWithoutAnAnalogArm) {
   ChildProcess sim({binary("tests/forcelink-comedi-sim"), "--arm", "slave", "--config",
-                    source("configs/slave-arm1dof.yaml"), "--", "/bin/true"},
+                    source_file("configs/slave-arm1dof.yaml"), "--", "/bin/true"},
                    temp_file("analog_not.log"));
   EXPECT_EQ(sim.wait(20s), 2);
   EXPECT_NE(sim.log().find("environment.model is arm1dof; the simulated board needs analog_arm"),
@@ -137,7 +128,7 @@ TEST(AnalogPrototype, TheSimulationRefusesAConfigWithoutAnAnalogArm) {
 }
 
 TEST(AnalogPrototype, ForcelinkDaqListsTheBoardAndRefusesACalibrationWithoutMotion) {
-  const std::string config = source("configs/slave-analog-arm.yaml");
+  const std::string config = source_file("configs/slave-analog-arm.yaml");
   ChildProcess list({binary("tests/forcelink-comedi-sim"), "--arm", "slave", "--config", config, "--",
                      binary("common/forcelink-daq"), "list"},
                     temp_file("daq_list.log"));
@@ -180,12 +171,12 @@ TEST(AnalogPrototype, ForcelinkDaqListsTheBoardAndRefusesACalibrationWithoutMoti
 TEST(AnalogPrototype, ABrokenWireOnTheMasterArmEndsTheTrialWithAnErrorAtZeroVolts) {
   const std::uint16_t port = free_port();
   const std::string address = "127.0.0.1:" + std::to_string(port);
-  const std::string slave_config = source("configs/slave-analog-arm.yaml");
+  const std::string slave_config = source_file("configs/slave-analog-arm.yaml");
   ChildProcess slave({binary("tests/forcelink-comedi-sim"), "--arm", "slave", "--config", slave_config, "--",
                       binary("slave/forcelink-slave"), "--config", slave_config, "--listen", address},
                      temp_file("analog_wire_slave.log"));
   ASSERT_TRUE(wait_for_port(port, 10s)) << slave.log();
-  const std::string master_config = source("configs/master-analog-arm.yaml");
+  const std::string master_config = source_file("configs/master-analog-arm.yaml");
   ChildProcess master({binary("tests/forcelink-comedi-sim"), "--arm", "master", "--config", master_config,
                        "--break-wire-after", "0.5", "--", binary("master/forcelink-master"), "--config",
                        master_config, "--slave", address, "--duration", "5"},

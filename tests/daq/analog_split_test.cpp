@@ -6,7 +6,6 @@
 
 #include <cmath>
 
-#include "common/trial/vector_sink.hpp"
 #include "master/analog_arm_device.hpp"
 #include "master/arm_device.hpp"
 #include "master/master_controller.hpp"
@@ -14,6 +13,7 @@
 #include "master/trial.hpp"
 #include "slave/analog_arm.hpp"
 #include "support/coupled_arms.hpp"
+#include "support/lockstep_rows.hpp"
 #include "support/slave_fixture.hpp"
 #include "tests/comedi_sim/arm_plant.hpp"
 #include "tests/comedi_sim/simulated_board.hpp"
@@ -35,13 +35,7 @@ std::vector<TrialRow> run_split(const boost::asio::ip::tcp::endpoint& slave, mas
                                 double seconds) {
   master::TrialParts parts(std::move(rig), coupling());
   master::TcpLockstepLink link(slave, kRateHz, "split");
-  VectorSink sink;
-  master::TrialOptions options;
-  options.dt = kDt;
-  options.max_duration_s = seconds;
-  options.sink = &sink;
-  master::run_lockstep(link, parts, options);
-  return sink.rows;
+  return forcelink::testing::lockstep_rows(link, parts, kDt, seconds);
 }
 }  // namespace
 

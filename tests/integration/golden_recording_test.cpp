@@ -18,18 +18,15 @@
 #include "master/trial.hpp"
 #include "slave/in_process_link.hpp"
 #include "slave/slave_config.hpp"
+#include "support/source_dir.hpp"
 
 namespace forcelink {
 namespace {
 
-std::string source(const std::string& relative) {
-  return std::string(std::getenv("FORCELINK_SOURCE_DIR")) + "/" + relative;
-}
-
 /// FNV-1a, 64 bits, of the recording's CSV text with the measured columns zeroed; and its row count.
 std::string recording_digest(const std::string& master_config, const std::string& slave_config) {
-  const auto master = config::load_file<master::MasterConfig>(source(master_config));
-  const auto slave = config::load_file<slave::SlaveConfig>(source(slave_config));
+  const auto master = config::load_file<master::MasterConfig>(testing::source_file(master_config));
+  const auto slave = config::load_file<slave::SlaveConfig>(testing::source_file(slave_config));
   slave::InProcessLink link(slave, master.rate_hz);
   const double dt = 1.0 / master.rate_hz;
   master::TrialParts parts = master::make_trial_parts(master, link.welcome(), dt);
@@ -60,7 +57,7 @@ std::string recording_digest(const std::string& master_config, const std::string
 
 /// tests/golden/recordings.txt: "NAME DIGEST ..." lines.
 std::map<std::string, std::string> golden() {
-  std::ifstream in(source("tests/golden/recordings.txt"));
+  std::ifstream in(testing::source_file("tests/golden/recordings.txt"));
   std::map<std::string, std::string> out;
   for (std::string line; std::getline(in, line);) {
     if (line.empty() || line[0] == '#') continue;

@@ -6,38 +6,30 @@
 #include <cstring>
 
 #include "common/config/loader.hpp"
-#include "common/trial/vector_sink.hpp"
 #include "master/manipulator3_device.hpp"
 #include "master/master_config.hpp"
 #include "master/tcp_lockstep_link.hpp"
 #include "master/trial.hpp"
 #include "slave/in_process_link.hpp"
 #include "slave/slave_config.hpp"
+#include "support/lockstep_rows.hpp"
 #include "support/slave_fixture.hpp"
+#include "support/source_dir.hpp"
 
 namespace forcelink {
 namespace {
 
-std::string source(const std::string& relative) {
-  return std::string(std::getenv("FORCELINK_SOURCE_DIR")) + "/" + relative;
-}
-
 struct Configs {
   master::MasterConfig master =
-      config::load_file<master::MasterConfig>(source("configs/master-manipulator3.yaml"));
-  slave::SlaveConfig slave = config::load_file<slave::SlaveConfig>(source("configs/slave-manipulator3.yaml"));
+      config::load_file<master::MasterConfig>(testing::source_file("configs/master-manipulator3.yaml"));
+  slave::SlaveConfig slave =
+      config::load_file<slave::SlaveConfig>(testing::source_file("configs/slave-manipulator3.yaml"));
 };
 
 std::vector<TrialRow> run(LockstepLink& link, const master::MasterConfig& config, double seconds) {
   const double dt = 1.0 / config.rate_hz;
   master::TrialParts parts = master::make_trial_parts(config, link.welcome(), dt);
-  VectorSink sink;
-  master::TrialOptions options;
-  options.dt = dt;
-  options.max_duration_s = seconds;
-  options.sink = &sink;
-  master::run_lockstep(link, parts, options);
-  return sink.rows;
+  return testing::lockstep_rows(link, parts, dt, seconds);
 }
 }  // namespace
 
@@ -100,13 +92,8 @@ TEST(Manipulator3Trial, AnUnknownObstacleHoldsTheSlaveAndTheOperatorFeelsIt) {
   master::TrialParts parts = master::make_trial_parts(c.master, link.welcome(), dt);
   auto* arm = dynamic_cast<master::Manipulator3Device*>(parts.rig.device.get());
   ASSERT_NE(arm, nullptr);
-  VectorSink sink;
-  master::TrialOptions options;
-  options.dt = dt;
-  options.max_duration_s = 6.0;
-  options.sink = &sink;
-  master::run_lockstep(link, parts, options);
-  const TrialRow& last = sink.rows.back();
+  const auto rows = testing::lockstep_rows(link, parts, dt, 6.0);
+  const TrialRow& last = rows.back();
   const Vec3 third = c.master.device.kind.params<master::Manipulator3DeviceSettings>().hand.targets[2].at_m;
   std::printf(
       "blocked: %zu targets reached, tip %.3f m from the third, hand force %.2f N, F_e (%.3f, %.3f, %.3f)\n",

@@ -13,6 +13,7 @@
 #include "master/tcp_lockstep_link.hpp"
 #include "master/trial.hpp"
 #include "support/coupled_arms.hpp"
+#include "support/lockstep_rows.hpp"
 #include "support/slave_fixture.hpp"
 
 namespace forcelink {
@@ -45,24 +46,19 @@ SplitError split_against_whole(double rate_hz, bool coupling_at_slave) {
       mapping);
   master::TcpLockstepLink link(slave.endpoint(), rate_hz, "split");
   master::check_coupling_agrees(mapping, link.welcome());
-  VectorSink sink;
-  master::TrialOptions options;
-  options.dt = dt;
-  options.max_duration_s = 10;
-  options.sink = &sink;
-  master::run_lockstep(link, parts, options);
+  const std::vector<TrialRow> rows = testing::lockstep_rows(link, parts, dt, 10);
 
   const auto whole = test::simulate_coupled_arms(
       master_arm, slave_config.environment.model.params<RotaryArmParams>(), mapping.coupling_stiffness.x(),
-      mapping.coupling_damping.x(), [&](double) { return torque; }, dt, static_cast<int>(sink.rows.size()));
+      mapping.coupling_damping.x(), [&](double) { return torque; }, dt, static_cast<int>(rows.size()));
   SplitError e;
-  for (std::size_t k = 0; k < sink.rows.size(); ++k) {
+  for (std::size_t k = 0; k < rows.size(); ++k) {
     // Row k holds the master's state before tick k's render; the whole system's state after k ticks.
     const test::CoupledArmsState& w = k == 0 ? test::CoupledArmsState{} : whole[k - 1];
-    e.worst_m = std::max(e.worst_m, std::fabs(sink.rows[k].master_position_m[0] - w.xm));
-    e.worst_s = std::max(e.worst_s, std::fabs(sink.rows[k].slave_position_m[0] - w.xs));
+    e.worst_m = std::max(e.worst_m, std::fabs(rows[k].master_position_m[0] - w.xm));
+    e.worst_s = std::max(e.worst_s, std::fabs(rows[k].slave_position_m[0] - w.xs));
     e.peak = std::max(e.peak, std::fabs(w.xm));
-    e.hit_wall = e.hit_wall || sink.rows[k].contact;
+    e.hit_wall = e.hit_wall || rows[k].contact;
   }
   std::printf(
       "split at %.0f Hz, coupling closed %s: worst master %.2e rad, slave %.2e rad of a motion %.3f rad\n",

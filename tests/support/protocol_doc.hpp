@@ -1,18 +1,17 @@
 #pragma once
 // What docs/PROTOCOL.md says, for tests that hold the code to it (the run sets FORCELINK_SOURCE_DIR).
-#include <cstdlib>
 #include <fstream>
 #include <string>
 #include <vector>
 
 #include "slave/slave_core.hpp"
+#include "support/source_dir.hpp"
 
 namespace forcelink::testing {
 
 /// The names in the table rows "| `environment` | `name` | …" of docs/PROTOCOL.md, in order.
 inline std::vector<std::string> documented_parameters(const std::string& environment) {
-  const char* root = std::getenv("FORCELINK_SOURCE_DIR");
-  std::ifstream in(std::string(root ? root : ".") + "/docs/PROTOCOL.md");
+  std::ifstream in(source_file("docs/PROTOCOL.md"));
   const std::string prefix = "| `" + environment + "` | `";
   std::vector<std::string> names;
   for (std::string line; std::getline(in, line);)
