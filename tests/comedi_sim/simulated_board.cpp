@@ -34,11 +34,11 @@ class SimulatedBoard {
  public:
   SimulatedBoard(SimulatedBoardConfig config, Plant plant)
       : outputs_(static_cast<std::size_t>(config.analog_outputs), 0.0),
+        lines_(static_cast<std::size_t>(config.digital_lines)),
         config_(config),
         plant_(std::move(plant)),
         inputs_(static_cast<std::size_t>(config.analog_inputs), 0.0),
         rng_(config.seed) {
-    lines_.resize(static_cast<std::size_t>(config.digital_lines));
     handler_ = umockdev_ioctl_base_new();
     g_signal_connect(handler_, "handle-ioctl", G_CALLBACK(&SimulatedBoard::on_ioctl), this);
   }
@@ -57,6 +57,11 @@ class SimulatedBoard {
   std::string node_;
   std::vector<double> outputs_;
   std::uint64_t lists_ = 0;
+  struct Line {
+    bool output = false, high = false;
+    [[nodiscard]] bool driven_high() const { return output && high; }
+  };
+  std::vector<Line> lines_;
 
  private:
   static gboolean on_ioctl(UMockdevIoctlBase*, UMockdevIoctlClient* client, gpointer self) {
@@ -203,19 +208,11 @@ class SimulatedBoard {
       plant_(outputs_, inputs_);
     }
   }
-
- public:
-  struct Line {
-    bool output = false, high = false;
-  };
   [[nodiscard]] bool amplifier_enabled() const {
-    if (config_.amplifier_enable < 0) return true;
-    const Line& l = lines_.at(static_cast<std::size_t>(config_.amplifier_enable));
-    return l.output && l.high;
+    return config_.amplifier_enable < 0 ||
+           lines_.at(static_cast<std::size_t>(config_.amplifier_enable)).driven_high();
   }
-  std::vector<Line> lines_;
 
- private:
   SimulatedBoardConfig config_;
   Plant plant_;
   std::vector<double> inputs_;
@@ -243,8 +240,7 @@ double ComediTestbed::output_v(std::size_t index, int channel) const {
 
 bool ComediTestbed::line_high(std::size_t index, int channel) const {
   std::lock_guard lock(boards_.at(index)->mutex);
-  const auto& l = boards_.at(index)->lines_.at(static_cast<std::size_t>(channel));
-  return l.output && l.high;
+  return boards_.at(index)->lines_.at(static_cast<std::size_t>(channel)).driven_high();
 }
 
 std::string ComediTestbed::root() const {
