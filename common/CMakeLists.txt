@@ -6,6 +6,7 @@ add_library(forcelink_common
   daq/analog_joint.cpp
   daq/comedi_board.cpp
   model/task.cpp
+  model/reach_plan.cpp
   net/endpoint.cpp
   net/frame_connection.cpp
   net/frame_socket.cpp

@@ -28,6 +28,6 @@ environment:
     friction: [0.05, 0.05, 2.0]  # [N*m*s/rad, N*m*s/rad, N*s/m]
     gravity: false               # the seed's prototype lies flat
     obstacles:
-      - {name: block, shape: box, centre: [0.30, 0.10, 0.10], half_size: [0.03, 0.03, 0.05], stiffness_npm: 3000}
+      - {name: block, shape: box, centre: [0.32, 0.04, 0.10], half_size: [0.03, 0.03, 0.05], stiffness_npm: 5000}
       - {name: ball, shape: sphere, centre: [0.0, 0.32, 0.12], radius_m: 0.04}
       - {name: wall, shape: plane, centre: [-0.25, 0, 0], normal: [1, 0, 0], stiffness_npm: 5000}

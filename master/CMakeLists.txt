@@ -1,6 +1,7 @@
 add_library(forcelink_master
   analog_arm_device.cpp
   manipulator3_device.cpp
+  reach_operator.cpp
   arm_device.cpp
   devices.cpp
   falcon/falcon_device.cpp

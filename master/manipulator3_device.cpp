@@ -1,5 +1,8 @@
 #include "master/manipulator3_device.hpp"
 
+#include "common/error.hpp"
+#include "master/reach_operator.hpp"
+
 namespace forcelink::master {
 
 namespace {
@@ -10,11 +13,18 @@ Manipulator3Params without_obstacles(Manipulator3Params p) {
 }  // namespace
 
 Rig Manipulator3Device::rig(const Manipulator3DeviceSettings& settings, const DeviceContext& context) {
-  return simulated_rig<Manipulator3Device>(settings, context.limits);
+  require_arm_frame(context.welcome, /*cartesian=*/false, "device.kind manipulator3");
+  require_targets(context.task, "device.kind manipulator3");
+  return simulated_rig<Manipulator3Device>(settings, context.task, context.limits);
 }
 
-Manipulator3Device::Manipulator3Device(const Manipulator3DeviceSettings& settings, const DeviceLimits& limits)
-    : arm_(without_obstacles(settings.arm)), hand_(settings.hand), limits_(limits) {}
+Manipulator3Device::Manipulator3Device(const Manipulator3DeviceSettings& settings, const TaskConfig& task,
+                                       const DeviceLimits& limits)
+    : arm_(without_obstacles(settings.arm)),
+      hand_(settings.hand),
+      plan_(task, settings.hand.reach),
+      time_limit_s_(task.max_duration_s),
+      limits_(limits) {}
 
 HandleState Manipulator3Device::read() const {
   HandleState h;
@@ -27,13 +37,14 @@ HandleState Manipulator3Device::read() const {
 void Manipulator3Device::render(const Vec3& force, double dt) {
   const Vec3 q = arm_.joints();
   const Eigen::Matrix3d J = arm_.kinematics().jacobian(q);
+  const Vec3 tip = arm_.kinematics().tip(q);
   hand_force_.setZero();
-  if (next_ < hand_.targets.size()) {
-    const Vec3 error = hand_.targets[next_].at_m - arm_.kinematics().tip(q);
-    hand_force_ = hand_.stiffness_npm * error - hand_.damping_nspm * (J * arm_.rates());
-    cap_magnitude(hand_force_, hand_.max_force_n);
-    within_s_ = error.norm() <= hand_.tolerance_m ? within_s_ + dt : 0.0;
-    if (within_s_ >= hand_.dwell_s) ++next_, within_s_ = 0.0;
+  if (!plan_.done()) {
+    const Vec3 goal = plan_.update(tip, t_, dt);
+    if (!plan_.done()) {
+      hand_force_ = hand_.stiffness_npm * (goal - tip) - hand_.damping_nspm * (J * arm_.rates());
+      cap_magnitude(hand_force_, hand_.max_force_n);
+    }
   }
   // The hand's effort and the rendered one, both held over the tick.
   arm_.step(J.transpose() * hand_force_ + force, dt);
@@ -41,11 +52,11 @@ void Manipulator3Device::render(const Vec3& force, double dt) {
 }
 
 bool Manipulator3Device::finished() const {
-  return next_ >= hand_.targets.size() || t_ >= hand_.time_limit_s;
+  return plan_.done() || t_ >= time_limit_s_;
 }
 
 const char* Manipulator3Device::end_reason() const {
-  return next_ >= hand_.targets.size() ? kTaskFinished : "time limit of the reaching script";
+  return reach_end_reason(plan_);
 }
 
 }  // namespace forcelink::master

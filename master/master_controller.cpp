@@ -27,8 +27,8 @@ MasterTick MasterController::step(const HandleState& handle, const protocol::Env
 
   MasterTick out;
   out.engagement = engagement_;
-  out.demand.master_position_m = to_wire(handle.position);
-  out.demand.master_velocity_mps = to_wire(v);
+  out.demand.master_position_m = to_wire(mapping_.to_slave(handle.position));  // what the slave couples to
+  out.demand.master_velocity_mps = to_wire(mapping_.rate_to_slave(v));
   Vec3 fm = Vec3::Zero();
   if (engagement_ == Engagement::kEnabled) {
     out.demand.force_n = to_wire(candidate);

@@ -14,7 +14,7 @@ config::Registry<EnvironmentKinds::Product, EnvironmentContext>& EnvironmentKind
       environment_kind<Arm1Dof, RotaryArmParams>("arm1dof", "1-DOF slave arm against a wall (seed 001)"),
       environment_kind<AnalogArm, AnalogArmParams>(
           "analog_arm", "seed 001's real 1-DOF slave arm on a +-10 V board (docs/DEVICES.md)"),
-      environment_kind<Manipulator3Environment, Manipulator3Params>(
+      environment_kind<Manipulator3Environment, Manipulator3EnvParams>(
           "manipulator3", "seed 001's 3-DOF manipulator among obstacles it does not know (docs/MODELS.md)"),
   });
   return kinds;

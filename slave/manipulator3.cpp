@@ -2,38 +2,50 @@
 
 namespace forcelink::slave {
 
-Manipulator3Environment::Manipulator3Environment(const Manipulator3Params& p) : arm_(p) {
+Manipulator3Environment::Manipulator3Environment(const Manipulator3EnvParams& p) : params_(p), arm_(p) {
   publish();
 }
 
 const EnvState& Manipulator3Environment::step(const Vec3& demand, double dt) noexcept {
-  arm_.step(demand, dt);
+  if (params_.frame == ArmFrame::kJoint) {
+    arm_.step(demand, dt);
+  } else {
+    arm_.step(arm_.kinematics().jacobian(arm_.joints()).transpose() * demand, dt);
+  }
   publish();
   return state_;
 }
 
 void Manipulator3Environment::publish() noexcept {
-  state_.position = arm_.joints();
-  state_.velocity = arm_.rates();
-  state_.env_force = -arm_.contact_joint_force();
+  const Vec3& q = arm_.joints();
+  if (params_.frame == ArmFrame::kJoint) {
+    state_.position = q;
+    state_.velocity = arm_.rates();
+    state_.env_force = -arm_.contact_joint_force();
+  } else {
+    state_.position = arm_.kinematics().tip(q);
+    state_.velocity = arm_.kinematics().jacobian(q) * arm_.rates();
+    state_.env_force = -arm_.contact_force();
+  }
   state_.in_contact = arm_.contact().obstacle >= 0;
   state_.depth = arm_.contact().depth;
 }
 
 ParameterList Manipulator3Environment::parameters() const {
-  const Manipulator3Params& p = arm_.params();
-  ParameterList list = config::collect_numbers(p.geometry);  // what a master or a view draws the arm with
-  list.emplace_back("base_inertia_kgm2", p.base_inertia_kgm2);
-  list.emplace_back("shoulder_mass_kg", p.shoulder_mass_kg);
-  list.emplace_back("shoulder_inertia_kgm2", p.shoulder_inertia_kgm2);
-  list.emplace_back("tool_mass_kg", p.tool_mass_kg);
-  list.emplace_back("obstacles", static_cast<double>(p.obstacles.size()));  // how many, not where: unknown
+  ParameterList list =
+      config::collect_numbers(params_.geometry);  // what a master or a view draws the arm with
+  list.emplace_back("base_inertia_kgm2", params_.base_inertia_kgm2);
+  list.emplace_back("shoulder_mass_kg", params_.shoulder_mass_kg);
+  list.emplace_back("shoulder_inertia_kgm2", params_.shoulder_inertia_kgm2);
+  list.emplace_back("tool_mass_kg", params_.tool_mass_kg);
+  list.emplace_back("cartesian_frame", params_.frame == ArmFrame::kCartesian ? 1.0 : 0.0);
+  list.emplace_back("obstacles", static_cast<double>(params_.obstacles.size()));  // how many, not where
   list.emplace_back("substep_s", arm_.substep());
   return list;
 }
 
 std::unique_ptr<Environment> Manipulator3Environment::fresh() const {
-  return std::make_unique<Manipulator3Environment>(arm_.params());
+  return std::make_unique<Manipulator3Environment>(params_);
 }
 
 }  // namespace forcelink::slave

@@ -180,6 +180,8 @@ class Manipulator3 {
   [[nodiscard]] const Vec3& rates() const { return qd_; }
   /// Σ J_cᵀ·F_c of the last state: the generalised force the obstacles put on the arm.
   [[nodiscard]] const Vec3& contact_joint_force() const { return tau_c_; }
+  /// Σ F_c of the last state [N]: the obstacles' net force on the arm, in the base frame.
+  [[nodiscard]] const Vec3& contact_force() const { return f_c_; }
   /// The deepest contact of the last state (obstacle −1: none).
   [[nodiscard]] const Manipulator3Contact& contact() const { return deepest_; }
   [[nodiscard]] const Manipulator3Kinematics& kinematics() const { return kin_; }
@@ -191,6 +193,7 @@ class Manipulator3 {
   /// Σ J_cᵀ·F_c over link 3's points inside obstacles; remembers the deepest contact.
   Vec3 contact_torque(const Vec3& q, const Vec3& qd) noexcept {
     tau_c_.setZero();
+    f_c_.setZero();
     deepest_ = {};
     for (int k = 1; k <= kLinkPoints; ++k) {
       const double s = q[2] * k / kLinkPoints;  // from the shoulder's side to the tip
@@ -204,6 +207,7 @@ class Manipulator3 {
         const double vn = (Jc * qd).dot(n);  // the point's speed out of the obstacle
         const Vec3 f = std::max(0.0, ob.stiffness_npm * depth - ob.damping_nspm * vn) * n;
         tau_c_ += Jc.transpose() * f;
+        f_c_ += f;
         if (depth > deepest_.depth) deepest_ = {static_cast<int>(o), point, f, depth};
       }
     }
@@ -227,7 +231,7 @@ class Manipulator3 {
   Manipulator3Kinematics kin_;
   Eigen::Matrix3d d_;
   double h_limit_ = 1e-4;
-  Vec3 q_, qd_ = Vec3::Zero(), tau_c_ = Vec3::Zero();
+  Vec3 q_, qd_ = Vec3::Zero(), tau_c_ = Vec3::Zero(), f_c_ = Vec3::Zero();
   Manipulator3Contact deepest_;
 };
 

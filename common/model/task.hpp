@@ -1,13 +1,25 @@
 #pragma once
-// The cutting task of seed 000 (Fig. 7): a closed path of straight lines on the skin (the u2–u3 plane),
-// followed `rounds` times at a desired depth below the surface. Shared by the scripted operator, which
-// follows it, and by the analysis, which measures against it — never constants in code.
+// A task as a file (configs/tasks/), shared by the scripted operators, who do it, and by the analysis, which
+// measures against it — never constants in code. Two kinds:
+// - seed 000's cut (Fig. 7): a closed path of straight lines on the skin (the u2–u3 plane), followed
+//   `rounds` times at a desired depth below the surface;
+// - seed 001's reach: targets in the 3-DOF arm's base frame, each reached when the tip stays within the
+//   tolerance for the dwell, in order, among obstacles the operator is not told of.
 #include <vector>
 
 #include "common/config/schema.hpp"
 #include "common/types.hpp"
 
 namespace forcelink {
+
+struct ReachTarget {
+  Vec3 at_m = Vec3(0.25, 0.05, 0.10);  ///< [m] in the arm's base frame
+
+  template <class V>
+  void visit(V& v) {
+    v.vec3("at_m", at_m, config::between(-10, 10), "where the tip should go [m]");
+  }
+};
 
 struct TaskConfig {
   std::vector<Vec2> path_m{
@@ -17,7 +29,10 @@ struct TaskConfig {
   double error_threshold_m = 0.03;  ///< [m] d above this is an error excursion (seed 000, Fig. 11)
   double max_duration_s = 180.0;    ///< [s] a trial not finished by then is reported as unfinished
   double lost_control_distance_m =
-      0.5;  ///< [m] a scalpel this far from the path ends the trial: control lost
+      0.5;                           ///< [m] a scalpel this far from the path ends the trial: control lost
+  std::vector<ReachTarget> targets;  ///< the reach task's, in order (empty: not a reach task)
+  double target_tolerance_m = 0.01;  ///< [m] a target is reached within this of the tip...
+  double target_dwell_s = 0.2;       ///< [s] ...for this long
 
   template <class V>
   void visit(V& v) {
@@ -30,6 +45,10 @@ struct TaskConfig {
     v.number("max_duration_s", max_duration_s, positive(3600), "time limit of one trial [s]");
     v.number("lost_control_distance_m", lost_control_distance_m, positive(100),
              "distance from the path that ends a trial as lost control [m]");
+    v.list("targets", targets, 0, "reach task: the points the arm's tip goes to, in order");
+    v.number("target_tolerance_m", target_tolerance_m, positive(1),
+             "reach task: distance counted as reached [m]");
+    v.number("target_dwell_s", target_dwell_s, non_negative(60), "reach task: time to stay within it [s]");
   }
 
   /// [m] length of one round.

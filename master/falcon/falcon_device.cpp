@@ -5,6 +5,7 @@
 #include "common/error.hpp"
 #include "common/rt/clock.hpp"
 #include "master/falcon/falcon_firmware.hpp"
+#include "master/reach_operator.hpp"
 
 namespace forcelink::master::falcon {
 
@@ -15,6 +16,9 @@ constexpr std::uint64_t ns_of_ms(int ms) {
 }  // namespace
 
 Rig FalconDevice::rig(const FalconSettings& settings, const DeviceContext& context) {
+  // A Cartesian handle: on the 3-DOF arm it can only drive the tip, never joints.
+  if (context.welcome.environment_name == "manipulator3")
+    require_arm_frame(context.welcome, /*cartesian=*/true, "device.kind falcon");
   auto falcon = std::make_shared<FalconDevice>(settings, context.limits);
   if (settings.finish_button < 0)
     return {falcon, nullptr};  // a person holds it: --duration or a signal ends it

@@ -22,9 +22,11 @@ set(FORCELINK_KINDS
     ${PROJECT_SOURCE_DIR}/slave/arm1dof.cpp ${PROJECT_SOURCE_DIR}/slave/analog_arm.cpp
     ${PROJECT_SOURCE_DIR}/slave/manipulator3.cpp
     ${PROJECT_SOURCE_DIR}/master/devices.cpp ${PROJECT_SOURCE_DIR}/master/manipulator3_device.cpp
+    ${PROJECT_SOURCE_DIR}/master/reach_operator.cpp
     ${PROJECT_SOURCE_DIR}/master/scripted_operator.cpp ${PROJECT_SOURCE_DIR}/master/recorded_trajectory.cpp
     ${PROJECT_SOURCE_DIR}/master/arm_device.cpp ${PROJECT_SOURCE_DIR}/master/mapping.cpp
-    ${PROJECT_SOURCE_DIR}/common/model/task.cpp ${PROJECT_SOURCE_DIR}/master/falcon/falcon_device.cpp
+    ${PROJECT_SOURCE_DIR}/common/model/task.cpp ${PROJECT_SOURCE_DIR}/common/model/reach_plan.cpp
+    ${PROJECT_SOURCE_DIR}/master/falcon/falcon_device.cpp
     ${PROJECT_SOURCE_DIR}/master/falcon/falcon_firmware.cpp ${PROJECT_SOURCE_DIR}/master/falcon/falcon_kinematics.cpp
     ${PROJECT_SOURCE_DIR}/master/falcon/falcon_packet.cpp ${PROJECT_SOURCE_DIR}/master/falcon/ftdi_link.cpp
     ${PROJECT_SOURCE_DIR}/common/rt/latency_histogram.cpp ${PROJECT_SOURCE_DIR}/master/analog_arm_device.cpp

@@ -1,16 +1,22 @@
-// Seed 001's 3-DOF teleoperator (configs/master-manipulator3.yaml against configs/slave-manipulator3.yaml):
-// identical master and slave arms, joint-space position-position coupling closed at the slave, a scripted
-// hand reaching targets among obstacles it does not know of.
+// Seed 001's 3-DOF teleoperator: identical master and slave arms coupled joint by joint
+// (configs/master-manipulator3.yaml against configs/slave-manipulator3.yaml), and a Cartesian handle coupled
+// to the slave's tip (configs/master-reach-manipulator3.yaml against
+// configs/slave-manipulator3-cartesian.yaml); both do the reach task among obstacles the operator does not
+// know of.
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <filesystem>
+#include <fstream>
 
 #include "common/config/loader.hpp"
 #include "master/manipulator3_device.hpp"
 #include "master/master_config.hpp"
+#include "master/reach_operator.hpp"
 #include "master/tcp_lockstep_link.hpp"
 #include "master/trial.hpp"
 #include "slave/in_process_link.hpp"
+#include "slave/manipulator3.hpp"
 #include "slave/slave_config.hpp"
 #include "support/lockstep_rows.hpp"
 #include "support/slave_fixture.hpp"
@@ -20,27 +26,57 @@ namespace forcelink {
 namespace {
 
 struct Configs {
-  master::MasterConfig master =
-      config::load_file<master::MasterConfig>(testing::source_file("configs/master-manipulator3.yaml"));
-  slave::SlaveConfig slave =
-      config::load_file<slave::SlaveConfig>(testing::source_file("configs/slave-manipulator3.yaml"));
+  explicit Configs(const std::string& master_file = "configs/master-manipulator3.yaml",
+                   const std::string& slave_file = "configs/slave-manipulator3.yaml")
+      : master(config::load_file<master::MasterConfig>(testing::source_file(master_file))),
+        slave(config::load_file<slave::SlaveConfig>(testing::source_file(slave_file))) {}
+  master::MasterConfig master;
+  slave::SlaveConfig slave;
+  slave::Manipulator3EnvParams& arm() {
+    return slave.environment.model.params<slave::Manipulator3EnvParams>();
+  }
+  master::ReachHand& hand() { return master.device.kind.params<master::Manipulator3DeviceSettings>().hand; }
+  /// The task file with its text replaced (a file of the test's own).
+  void task(const std::string& yaml) {
+    const auto path =
+        std::filesystem::temp_directory_path() /
+        ("forcelink_m3_task_" + std::to_string(::getpid()) + "_" + std::to_string(files_++) + ".yaml");
+    std::ofstream(path) << yaml;
+    master.task_file = path.string();
+  }
+
+ private:
+  int files_ = 0;
 };
 
-std::vector<TrialRow> run(LockstepLink& link, const master::MasterConfig& config, double seconds) {
-  const double dt = 1.0 / config.rate_hz;
-  master::TrialParts parts = master::make_trial_parts(config, link.welcome(), dt);
-  return testing::lockstep_rows(link, parts, dt, seconds);
+Configs cartesian() {
+  return Configs("configs/master-reach-manipulator3.yaml", "configs/slave-manipulator3-cartesian.yaml");
 }
-}  // namespace
 
-TEST(Manipulator3Trial, OverTcpInLockstepItIsTheSameTrialAsInProcessBitForBit) {
-  ASSERT_NE(std::getenv("FORCELINK_SOURCE_DIR"), nullptr);
-  const Configs c;
+struct TrialRun {
+  master::TrialParts parts;
+  std::vector<TrialRow> rows;
+};
+
+TrialRun run(LockstepLink& link, const master::MasterConfig& config, double seconds) {
+  const double dt = 1.0 / config.rate_hz;
+  TrialRun r{master::make_trial_parts(config, link.welcome(), dt), {}};
+  r.rows = testing::lockstep_rows(link, r.parts, dt, seconds);
+  return r;
+}
+
+const ReachPlan& plan_of(const TrialRun& r) {
+  if (const auto* arm = dynamic_cast<const master::Manipulator3Device*>(r.parts.rig.device.get()))
+    return arm->plan();
+  return dynamic_cast<const master::ReachOperator&>(*r.parts.rig.device).plan();
+}
+
+void expect_same_trial(const Configs& c, double seconds) {
   testing::SlaveFixture slave(c.slave);
   master::TcpLockstepLink tcp(slave.endpoint(), c.master.rate_hz, "m3");
-  const auto over_tcp = run(tcp, c.master, 3.0);
+  const auto over_tcp = run(tcp, c.master, seconds).rows;
   slave::InProcessLink in_process(c.slave, c.master.rate_hz);
-  const auto local = run(in_process, c.master, 3.0);
+  const auto local = run(in_process, c.master, seconds).rows;
   ASSERT_EQ(over_tcp.size(), local.size());
   ASSERT_GT(over_tcp.size(), 2000u);
   int contacts = 0;
@@ -56,15 +92,24 @@ TEST(Manipulator3Trial, OverTcpInLockstepItIsTheSameTrialAsInProcessBitForBit) {
   }
   EXPECT_GT(contacts, 0) << "the run must reach an obstacle, or contact is untested";
 }
+}  // namespace
+
+TEST(Manipulator3Trial, OverTcpInLockstepItIsTheSameTrialAsInProcessBitForBit) {
+  ASSERT_NE(std::getenv("FORCELINK_SOURCE_DIR"), nullptr);
+  expect_same_trial(Configs(), 4.0);
+}
+
+TEST(Manipulator3Trial, TheCartesianTrialOverTcpInLockstepIsTheSameAsInProcessBitForBit) {
+  ASSERT_NE(std::getenv("FORCELINK_SOURCE_DIR"), nullptr);
+  expect_same_trial(cartesian(), 4.0);
+}
 
 TEST(Manipulator3Trial, TheSlaveFollowsTheMasterAndComesToItAtRest) {
   Configs c;
-  c.slave.environment.model.params<Manipulator3Params>().obstacles.clear();  // free space
-  auto& hand = c.master.device.kind.params<master::Manipulator3DeviceSettings>().hand;
-  hand.targets = {hand.targets[1]};  // one reach from the start, then the hand holds the tip there
-  hand.dwell_s = 100.0;
+  c.arm().obstacles.clear();                                              // free space
+  c.task("targets: [{at_m: [0.20, 0.25, 0.10]}]\ntarget_dwell_s: 60\n");  // one reach, then hold it
   slave::InProcessLink link(c.slave, c.master.rate_hz);
-  const auto rows = run(link, c.master, 5.0);
+  const auto rows = run(link, c.master, 5.0).rows;
   Vec3 worst = Vec3::Zero();
   for (const TrialRow& r : rows)
     for (int j = 0; j < 3; ++j)
@@ -77,43 +122,60 @@ TEST(Manipulator3Trial, TheSlaveFollowsTheMasterAndComesToItAtRest) {
   // The bound: the coupling K·e carries the slave's share of whatever accelerates the pair, and nothing
   // accelerates them but the hand, whose effort on a joint is at most F_max times its lever (the reach plus
   // the offset for θ1 and θ2, one for d3): |e_j| ≤ F_max·lever_j / K_j. At rest nothing is carried: e → 0.
-  const auto& g = c.slave.environment.model.params<Manipulator3Params>().geometry;
+  const auto& g = c.arm().geometry;
   const double lever = g.reach_max_m + std::abs(g.shoulder_offset_m);
-  const Vec3 bound = Vec3(hand.max_force_n * lever, hand.max_force_n * lever, hand.max_force_n)
-                         .cwiseQuotient(c.slave.coupling.stiffness);
+  const double f = c.hand().max_force_n;
+  const Vec3 bound = Vec3(f * lever, f * lever, f).cwiseQuotient(c.slave.coupling.stiffness);
   for (int j = 0; j < 3; ++j) EXPECT_LE(worst[j], bound[j]) << "joint " << j;
   EXPECT_LT(rest.maxCoeff(), 1e-4);
 }
 
 TEST(Manipulator3Trial, AnUnknownObstacleHoldsTheSlaveAndTheOperatorFeelsIt) {
-  const Configs c;
+  Configs c;
+  c.hand().reach.tries = 0;  // no detour: the hand keeps pushing toward the target behind the block
+  c.hand().reach.stall_s = 60;
   slave::InProcessLink link(c.slave, c.master.rate_hz);
-  const double dt = 1.0 / c.master.rate_hz;
-  master::TrialParts parts = master::make_trial_parts(c.master, link.welcome(), dt);
-  auto* arm = dynamic_cast<master::Manipulator3Device*>(parts.rig.device.get());
-  ASSERT_NE(arm, nullptr);
-  const auto rows = testing::lockstep_rows(link, parts, dt, 6.0);
-  const TrialRow& last = rows.back();
-  const Vec3 third = c.master.device.kind.params<master::Manipulator3DeviceSettings>().hand.targets[2].at_m;
+  const TrialRun r = run(link, c.master, 6.0);
+  const auto& arm = dynamic_cast<const master::Manipulator3Device&>(*r.parts.rig.device);
+  const TrialRow& last = r.rows.back();
+  const TaskConfig task = master::load_task(c.master);
+  const Vec3 third = task.targets[2].at_m;
   std::printf(
       "blocked: %zu targets reached, tip %.3f m from the third, hand force %.2f N, F_e (%.3f, %.3f, %.3f)\n",
-      arm->targets_reached(), (arm->tip() - third).norm(), arm->hand_force().norm(), last.env_force_n[0],
+      arm.plan().next_target(), (arm.tip() - third).norm(), arm.hand_force().norm(), last.env_force_n[0],
       last.env_force_n[1], last.env_force_n[2]);
-  EXPECT_EQ(arm->targets_reached(), 2u);  // the block stands before the third target
-  EXPECT_EQ(last.contact, 1);             // the slave's link is on it
+  EXPECT_EQ(arm.plan().next_target(), 2u);  // the block stands before the third target
+  EXPECT_EQ(last.contact, 1);               // the slave's link is on it
   // The master is held back too, and at rest the hand holds exactly what the obstacle does: on the master
   // Jᵀ·F_hand balances the rendered coupling, which at the slave balances the obstacle's effort F_e.
   const Vec3 fe(last.env_force_n[0], last.env_force_n[1], last.env_force_n[2]);
   const Vec3 felt =
       Manipulator3Kinematics(c.master.device.kind.params<master::Manipulator3DeviceSettings>().arm.geometry)
-          .jacobian(arm->read().position)
+          .jacobian(arm.read().position)
           .transpose() *
-      arm->hand_force();
+      arm.hand_force();
   std::printf("the hand holds J^T F_h = (%.3f, %.3f, %.3f) against F_e\n", felt.x(), felt.y(), felt.z());
   EXPECT_GT(fe.norm(), 0.1);
   EXPECT_LT((felt - fe).norm(), 0.02 * fe.norm());
-  EXPECT_GT((arm->tip() - third).norm(),
-            c.master.device.kind.params<master::Manipulator3DeviceSettings>().hand.tolerance_m);
+  EXPECT_GT((arm.tip() - third).norm(), task.target_tolerance_m);
+}
+
+TEST(Manipulator3Trial, BothOperatorsGoOverTheBlockAndReachEveryTarget) {
+  for (Configs c : {Configs(), cartesian()}) {
+    slave::InProcessLink link(c.slave, c.master.rate_hz);
+    const TrialRun r = run(link, c.master, 40.0);
+    const ReachPlan& plan = plan_of(r);
+    int contact_rows = 0;
+    for (const TrialRow& row : r.rows) contact_rows += row.contact;
+    std::printf("%s: %zu targets, %zu given up, %d detours, %d rows in contact, done at %.2f s\n",
+                c.master.device.kind.name().c_str(), plan.reached_at().size(), plan.given_up(),
+                plan.detours(), contact_rows, r.rows.back().t_s);
+    for (double t : plan.reached_at()) std::printf("  reached at %.2f s\n", t);
+    EXPECT_TRUE(plan.done());
+    EXPECT_EQ(plan.given_up(), 0u);
+    EXPECT_GE(plan.detours(), 1) << "the block stands in the way: the operator must have gone round it";
+    EXPECT_GT(contact_rows, 0) << "and it found the block by touching it";
+  }
 }
 
 }  // namespace forcelink

@@ -17,7 +17,7 @@ TEST(WelcomeParameters, AreTheOnesDocumentedForEachEnvironment) {
   ASSERT_NE(std::getenv("FORCELINK_SOURCE_DIR"), nullptr);
   EXPECT_EQ(welcome_parameter_names(ScalpelSkin(ScalpelSkinParams{})), documented_parameters("scalpel_skin"));
   EXPECT_EQ(welcome_parameter_names(Arm1Dof(RotaryArmParams{})), documented_parameters("arm1dof"));
-  EXPECT_EQ(welcome_parameter_names(Manipulator3Environment(Manipulator3Params{})),
+  EXPECT_EQ(welcome_parameter_names(Manipulator3Environment(Manipulator3EnvParams{})),
             documented_parameters("manipulator3"));
   EXPECT_FALSE(documented_parameters("arm1dof").empty());
   // analog_arm needs a board: tests/daq/analog_arm_env_test.cpp checks it.
