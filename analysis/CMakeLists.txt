@@ -4,7 +4,7 @@ target_link_libraries(forcelink_analysis
   PRIVATE forcelink_master forcelink_slave forcelink_warnings)
 
 add_executable(forcelink-analyze analyze_main.cpp)
-target_link_libraries(forcelink-analyze PRIVATE forcelink_analysis CLI11::CLI11 forcelink_warnings)
+target_link_libraries(forcelink-analyze PRIVATE forcelink_analysis forcelink_slave CLI11::CLI11 forcelink_warnings)
 
 add_executable(forcelink-study study_main.cpp)
 target_link_libraries(forcelink-study PRIVATE forcelink_analysis CLI11::CLI11 forcelink_warnings)

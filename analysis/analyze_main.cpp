@@ -8,12 +8,15 @@
 
 #include "analysis/coupling_metrics.hpp"
 #include "analysis/metrics.hpp"
+#include "analysis/reach_metrics.hpp"
 #include "analysis/recording.hpp"
 #include "analysis/report.hpp"
 #include "analysis/twoport.hpp"
 #include "common/app/cli.hpp"
 #include "common/config/loader.hpp"
 #include "common/error.hpp"
+#include "slave/manipulator3.hpp"
+#include "slave/slave_config.hpp"
 
 using namespace forcelink;
 
@@ -165,6 +168,59 @@ int analyze_coupling(const std::string& run, bool json) {
   return 0;
 }
 
+/// The arm's kinematics for a joint-frame recording, from the slave's config; none for a Cartesian one.
+std::optional<Manipulator3Kinematics> arm_kinematics(const std::string& slave_config) {
+  if (slave_config.empty()) return std::nullopt;
+  const auto config = config::load_file<slave::SlaveConfig>(slave_config);
+  if (config.environment.model.name() != "manipulator3")
+    throw ConfigError(slave_config + ": environment.model is " + config.environment.model.name() +
+                      "; the reach task is the manipulator3's");
+  const auto& arm = config.environment.model.params<slave::Manipulator3EnvParams>();
+  if (arm.frame == slave::ArmFrame::kCartesian) return std::nullopt;  // the recording has the tip already
+  return Manipulator3Kinematics(arm.geometry);
+}
+
+/// forcelink-analyze reach: time to each target, path, tracking and contact of a reach-task recording.
+int analyze_reach(const std::string& run, const std::string& task_path, const std::string& slave_config,
+                  bool json) {
+  const auto task = config::load_file<TaskConfig>(task_path);
+  if (task.targets.empty()) throw ConfigError(task_path + ": a reach task lists targets; this one has none");
+  std::ifstream in(run, std::ios::binary);
+  if (!in) throw DataError(run + ": cannot open recording");
+  analysis::ReachAccumulator acc(task, arm_kinematics(slave_config));
+  const analysis::RecordingFacts facts =
+      analysis::stream_recording(in, run, [&](const TrialRow& row) { acc.add(row); });
+  const analysis::ReachMetrics m = acc.finish();
+  if (json) {
+    auto j = analysis::to_json(m);
+    j["ended_by"] = facts.ended_by.empty() ? nlohmann::json(nullptr) : nlohmann::json(facts.ended_by);
+    std::printf("%s\n", j.dump(2).c_str());
+    return 0;
+  }
+  std::printf("reach task, %zu of %zu targets reached%s; the tip went %.3f m\n", m.reached, m.targets.size(),
+              m.task_time_s < 0 ? "" : (", all by " + fixed3(m.task_time_s) + " s").c_str(), m.path_length_m);
+  double previous = 0.0;
+  for (std::size_t i = 0; i < m.targets.size(); ++i) {
+    const auto& t = m.targets[i];
+    if (t.reached_s < 0) {
+      std::printf("  %zu (%.3f, %.3f, %.3f) m: not reached\n", i + 1, t.at_m.x(), t.at_m.y(), t.at_m.z());
+      continue;
+    }
+    std::printf("  %zu (%.3f, %.3f, %.3f) m: at %.2f s (%+.2f s after the one before)\n", i + 1, t.at_m.x(),
+                t.at_m.y(), t.at_m.z(), t.reached_s, t.reached_s - previous);
+    previous = t.reached_s;
+  }
+  std::printf("  tracking |x_d - x| at the tip  rms (%.3g, %.3g, %.3g) m  max (%.3g, %.3g, %.3g) m\n",
+              m.tip.tracking_rms.x(), m.tip.tracking_rms.y(), m.tip.tracking_rms.z(), m.tip.tracking_max.x(),
+              m.tip.tracking_max.y(), m.tip.tracking_max.z());
+  std::printf("  in contact %.1f %% of the rows%s; |F_e| peak %.3g, mean in contact %.3g\n",
+              100 * m.tip.contact_share,
+              m.tip.first_contact_s < 0 ? "" : (", first at " + fixed3(m.tip.first_contact_s) + " s").c_str(),
+              m.tip.peak_env_effort, m.tip.mean_env_effort_in_contact);
+  std::printf("  trial ended: %s\n", ending(facts).c_str());
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -173,7 +229,7 @@ int main(int argc, char** argv) {
       "trial (seed 000, Tables 1-3), from the first contact of scalpel and skin on; or, with the twoport\n"
       "subcommand, the hybrid two-port parameters of seed 001's 1-DOF teleoperator over frequency; with\n"
       "coupling, the tracking and contact of a coupled-arm trial (seed 001's 1-DOF arms or 3-DOF "
-      "manipulator)."};
+      "manipulator);\nwith reach, the times to the targets of seed 001's reach task."};
   std::string run, task_path, twoport_config, series_path;
   bool json = false;
   app.add_option("recording", run, "a CSV written by forcelink-master --record");
@@ -190,11 +246,21 @@ int main(int argc, char** argv) {
       "tracking error per joint, contact and effort of a coupled-arm recording (seed 001's arms)");
   coupling->add_option("recording", coupled_run, "a CSV written by forcelink-master --record")->required();
   coupling->add_flag("--json", json, "print JSON instead of a table");
+  std::string reach_run, reach_task, reach_slave;
+  auto* reach = app.add_subcommand(
+      "reach", "time to each target, path, tip tracking and contact of seed 001's reach task (3-DOF arm)");
+  reach->add_option("recording", reach_run, "a CSV written by forcelink-master --record")->required();
+  reach->add_option("-t,--task", reach_task, "the reach task (YAML, e.g. configs/tasks/reach-obstacles.yaml)")
+      ->required();
+  reach->add_option("--slave-config", reach_slave,
+                    "the slave's config, for a recording in the joint frame (its geometry gives the tip)");
+  reach->add_flag("--json", json, "print JSON instead of a table");
   CLI11_PARSE(app, argc, argv);
 
   return run_main("forcelink-analyze", [&] {
     if (*twoport) return analyze_twoport(twoport_config, json);
     if (*coupling) return analyze_coupling(coupled_run, json);
+    if (*reach) return analyze_reach(reach_run, reach_task, reach_slave, json);
     if (run.empty()) throw ConfigError("name a recording to analyse (or the twoport subcommand); see --help");
     return analyze_recording(run, task_path, series_path, json);
   });

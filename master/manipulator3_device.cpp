@@ -26,6 +26,12 @@ Manipulator3Device::Manipulator3Device(const Manipulator3DeviceSettings& setting
       time_limit_s_(task.max_duration_s),
       limits_(limits) {}
 
+void Manipulator3Device::observe(const protocol::EnvFeedback& feedback, double /*t*/) {
+  if (feedback.model_fault) return;  // no picture of the slave: keep the last
+  seen_tip_ = arm_.kinematics().tip(to_vec(feedback.slave_position_m));  // the arms are identical
+  seen_ = true;
+}
+
 HandleState Manipulator3Device::read() const {
   HandleState h;
   h.position = arm_.joints();
@@ -39,10 +45,10 @@ void Manipulator3Device::render(const Vec3& force, double dt) {
   const Eigen::Matrix3d J = arm_.kinematics().jacobian(q);
   const Vec3 tip = arm_.kinematics().tip(q);
   hand_force_.setZero();
-  if (!plan_.done()) {
-    const Vec3 goal = plan_.update(tip, t_, dt);
+  if (seen_ && !plan_.done()) {
+    const Vec3 reference = plan_.update(seen_tip_, t_, dt);  // what the operator sees decides the plan
     if (!plan_.done()) {
-      hand_force_ = hand_.stiffness_npm * (goal - tip) - hand_.damping_nspm * (J * arm_.rates());
+      hand_force_ = hand_.stiffness_npm * (reference - tip) - hand_.damping_nspm * (J * arm_.rates());
       cap_magnitude(hand_force_, hand_.max_force_n);
     }
   }

@@ -3,8 +3,9 @@
 // simulated manipulator (common/model/manipulator3.hpp, without obstacles) held at its tip by a scripted
 // hand that reaches a sequence of targets. The device reads and renders in joint space — θ1, θ2 [rad, N·m],
 // d3 [m, N] in x, y, z — so the coupling mapping is joint-space position-position, joint by joint, as the
-// 1-DOF prototype's. The hand does the task file's reach (common/model/reach_plan.hpp) with a Cartesian
-// spring-damper toward the plan's point,
+// 1-DOF prototype's. The operator watches the slave (its tip, from the joints the feedback reports) and does
+// the task file's reach with it (common/model/reach_plan.hpp); the hand is a Cartesian spring-damper that
+// pulls the master's tip toward the plan's point,
 //   F_h = sat(K_h·(x_goal − x_tip) − B_h·ẋ_tip),   τ_h = Jᵀ·F_h,
 // and the script ends when every target is reached or given up (or at the task's time limit). It knows
 // nothing of the slave's obstacles: it feels them only through the coupling, as the arm is held back, and
@@ -54,6 +55,7 @@ class Manipulator3Device final : public Device, public Scenario {
 
   [[nodiscard]] std::string name() const override { return "manipulator3-master"; }
   [[nodiscard]] DeviceLimits limits() const override { return limits_; }
+  void observe(const protocol::EnvFeedback& feedback, double t) override;
   [[nodiscard]] HandleState read() const override;
   void render(const Vec3& force, double dt) override;
   [[nodiscard]] bool finished() const override;
@@ -71,6 +73,8 @@ class Manipulator3Device final : public Device, public Scenario {
   double time_limit_s_;
   DeviceLimits limits_;
   double t_ = 0.0;
+  bool seen_ = false;
+  Vec3 seen_tip_ = Vec3::Zero();  // the slave's, as the operator sees it
   Vec3 hand_force_ = Vec3::Zero();
 };
 

@@ -14,12 +14,14 @@ target_link_libraries(protocol_tests PRIVATE forcelink_protocol)
 
 forcelink_test(common_tests common/config_test.cpp common/latest_value_test.cpp common/histogram_test.cpp
                common/one_way_delay_test.cpp common/disturbance_observer_test.cpp
-               common/manipulator3_kinematics_test.cpp common/manipulator3_test.cpp)
+               common/manipulator3_kinematics_test.cpp common/manipulator3_test.cpp
+               common/reach_plan_test.cpp)
 target_link_libraries(common_tests PRIVATE forcelink_common)
 target_include_directories(common_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 
 forcelink_test(slave_tests slave/scalpel_skin_test.cpp slave/arm1dof_test.cpp slave/server_test.cpp
-               slave/bad_input_test.cpp slave/contact_crossing_test.cpp slave/welcome_parameters_test.cpp)
+               slave/bad_input_test.cpp slave/contact_crossing_test.cpp slave/welcome_parameters_test.cpp
+               slave/manipulator3_env_test.cpp)
 target_link_libraries(slave_tests PRIVATE forcelink_slave)
 target_include_directories(slave_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 
@@ -44,7 +46,7 @@ target_include_directories(link_health_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
 target_compile_definitions(link_health_tests PRIVATE FORCELINK_BINARY_DIR="${PROJECT_BINARY_DIR}")
 add_dependencies(link_health_tests forcelink-master forcelink-slave)
 
-forcelink_test(analysis_tests analysis/metrics_test.cpp analysis/coupling_metrics_test.cpp analysis/recording_test.cpp analysis/study_test.cpp
+forcelink_test(analysis_tests analysis/metrics_test.cpp analysis/coupling_metrics_test.cpp analysis/reach_metrics_test.cpp analysis/recording_test.cpp analysis/study_test.cpp
                analysis/twoport_test.cpp)
 target_link_libraries(analysis_tests PRIVATE forcelink_analysis)
 target_include_directories(analysis_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -10,6 +10,7 @@
 #include <fstream>
 
 #include "common/config/loader.hpp"
+#include "common/error.hpp"
 #include "master/manipulator3_device.hpp"
 #include "master/master_config.hpp"
 #include "master/reach_operator.hpp"
@@ -176,6 +177,44 @@ TEST(Manipulator3Trial, BothOperatorsGoOverTheBlockAndReachEveryTarget) {
     EXPECT_GE(plan.detours(), 1) << "the block stands in the way: the operator must have gone round it";
     EXPECT_GT(contact_rows, 0) << "and it found the block by touching it";
   }
+}
+
+}  // namespace forcelink
+
+namespace forcelink {
+
+TEST(Manipulator3Trial, AMasterRefusesTheArmInTheOtherFrameNamingTheKey) {
+  Configs joint, tip = cartesian();
+  std::swap(joint.master.mapping.coupling_stiffness, tip.master.mapping.coupling_stiffness);  // they agree,
+  std::swap(joint.master.mapping.coupling_damping, tip.master.mapping.coupling_damping);      // the frame not
+  slave::InProcessLink joint_slave(joint.slave, 1000), tip_slave(tip.slave, 1000);
+  const auto refusal = [](const master::MasterConfig& m, const protocol::Welcome& w) -> std::string {
+    try {
+      master::make_trial_parts(m, w, 0.001);
+    } catch (const ConfigError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  // Joint angles read as metres, or metres as angles: never run.
+  const std::string a = refusal(joint.master, tip_slave.welcome()),
+                    b = refusal(tip.master, joint_slave.welcome());
+  std::printf("%s\n%s\n", a.c_str(), b.c_str());
+  EXPECT_NE(a.find("manipulator3.frame: joint"), std::string::npos) << a;
+  EXPECT_NE(b.find("manipulator3.frame: cartesian"), std::string::npos) << b;
+}
+
+TEST(Manipulator3Trial, AWorkspaceWithBadAxesIsRefusedWhereItIsWritten) {
+  const std::string path = std::filesystem::temp_directory_path() / "forcelink_m3_bad_axes.yaml";
+  std::ofstream(path) << "mapping:\n  kind: coupling\n  workspace: {axes: \"-z,x,x\"}\n";
+  try {
+    config::load_file<master::MasterConfig>(path);
+    ADD_FAILURE() << "loaded";
+  } catch (const ConfigError& e) {
+    std::printf("%s\n", e.what());
+    EXPECT_NE(std::string(e.what()).find("mapping.workspace.axes"), std::string::npos) << e.what();
+  }
+  std::filesystem::remove(path);
 }
 
 }  // namespace forcelink

@@ -142,5 +142,46 @@ TEST(MasterController, ResumesAfterReconnectOnlyWithTheHandleNearTheCentre) {
   EXPECT_NEAR(t.demand.force_n[0], 0.1, 1e-12);
 }
 
+TEST(HandleWorkspace, AxesAreASignedPermutationOrRefused) {
+  const auto r = HandleWorkspace::parse_axes("-z,-x,y");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(*r * Vec3(1, 2, 3), Vec3(-3, -1, 2));  // slave x = −handle z, y = −handle x, z = handle y
+  EXPECT_TRUE(HandleWorkspace::parse_axes("x y z"));
+  for (const char* bad : {"", "x,y", "x,x,z", "x,y,z,x", "x,y,w", "-,y,z", "x,y,zz"})
+    EXPECT_FALSE(HandleWorkspace::parse_axes(bad)) << bad;
+}
+
+TEST(Mapping, ACartesianCouplingMapsTheHandleIntoTheSlavesWorkspaceAndRendersInTheHandlesAxes) {
+  MappingConfig c;
+  c.kind = MappingKind::kCoupling;
+  c.coupling_stiffness = Vec3::Constant(300);
+  c.coupling_damping = Vec3::Zero();
+  c.workspace.origin_m = {0.2, 0.1, 0.15};
+  c.workspace.scale = 5;
+  c.workspace.axes = "-z,-x,y";
+  const Mapping m(c);
+  const Vec3 p(0.01, 0.02, -0.03);
+  const Vec3 x = m.to_slave(p);
+  EXPECT_TRUE(x.isApprox(Vec3(0.2 + 0.15, 0.1 - 0.05, 0.15 + 0.1))) << x.transpose();
+  EXPECT_TRUE(m.from_slave(x).isApprox(p));
+  EXPECT_TRUE(m.rate_to_slave(Vec3(1, 0, 0)).isApprox(Vec3(0, -5, 0)));
+  // The slave 1 cm further along its y than the handle asks: the spring pulls the slave by +3 N along y,
+  // and the operator holds 3 N along the handle axis that is the slave's y (−x), not scaled.
+  protocol::EnvFeedback fb;
+  fb.slave_position_m = to_wire(Vec3(x + Vec3(0, 0.01, 0)));
+  const Vec3 fs = m.demand(p, Vec3::Zero(), fb);
+  EXPECT_TRUE(fs.isApprox(Vec3(0, -3, 0))) << fs.transpose();
+  EXPECT_TRUE(m.operator_force(fs, fb).isApprox(Vec3(3, 0, 0)));
+}
+
+TEST(Mapping, TheWorkspaceIsOnlyTheCouplings) {
+  MappingConfig c;
+  c.kind = MappingKind::kPositionForce;
+  c.workspace.origin_m = {1, 1, 1};
+  c.workspace.scale = 3;
+  const Mapping m(c);
+  EXPECT_EQ(m.to_slave({0.01, 0, 0}), Vec3(0.01, 0, 0));  // the scalpel's handle is not a slave point
+}
+
 }  // namespace
 }  // namespace forcelink::master

@@ -1,0 +1,101 @@
+#pragma once
+// The measures of seed 001's reach task (forcelink-analyze reach): when the slave's tip reached each target
+// of the task file (within its tolerance for its dwell), the time between targets, how far the tip went,
+// and, in the tip's space, the coupling's tracking and the contacts (analysis/coupling_metrics.hpp).
+// Streamed, a row at a time. Rows in the joint frame are turned into tips with the arm's kinematics.
+#include <optional>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "analysis/coupling_metrics.hpp"
+#include "common/model/manipulator3_kinematics.hpp"
+#include "common/model/task.hpp"
+
+namespace forcelink::analysis {
+
+struct TargetReached {
+  Vec3 at_m = Vec3::Zero();
+  double reached_s =
+      -1.0;  ///< [s] first time the tip had stayed within the tolerance for the dwell; −1: never
+};
+
+struct ReachMetrics {
+  std::vector<TargetReached> targets;
+  std::size_t reached = 0;
+  double task_time_s = -1.0;  ///< [s] when the last target was reached; −1: not every target was
+  double path_length_m = 0.0;
+  CouplingMetrics tip;  ///< tracking |x_d − x| per axis [m], contact, F_e
+};
+
+class ReachAccumulator {
+ public:
+  /// kinematics: the arm's, for a recording in the joint frame; none for one in the Cartesian frame.
+  ReachAccumulator(const TaskConfig& task, std::optional<Manipulator3Kinematics> kinematics)
+      : kin_(std::move(kinematics)), tolerance_(task.target_tolerance_m), dwell_(task.target_dwell_s) {
+    for (const ReachTarget& t : task.targets) targets_.push_back({t.at_m, -1.0}), within_.push_back(-1.0);
+  }
+
+  void add(TrialRow r) {
+    if (kin_) {
+      put(r.master_position_m, kin_->tip(get(r.master_position_m)));
+      put(r.slave_position_m, kin_->tip(get(r.slave_position_m)));
+    }
+    const Vec3 tip = get(r.slave_position_m);
+    if (rows_++) path_ += (tip - last_).norm();
+    last_ = tip;
+    for (std::size_t i = 0; i < targets_.size(); ++i) {
+      if (targets_[i].reached_s >= 0) continue;
+      if ((tip - targets_[i].at_m).norm() > tolerance_) {
+        within_[i] = -1.0;
+      } else if (within_[i] < 0) {
+        within_[i] = r.t_s;
+      }
+      if (within_[i] >= 0 && r.t_s - within_[i] >= dwell_) targets_[i].reached_s = r.t_s;
+    }
+    tip_.add(r);  // velocities stay in the recording's frame: tracking and contact use positions and F_e
+  }
+
+  [[nodiscard]] ReachMetrics finish() const {
+    ReachMetrics m;
+    m.targets = targets_;
+    m.path_length_m = path_;
+    m.tip = tip_.finish();
+    double last = -1.0;
+    for (const TargetReached& t : targets_) {
+      if (t.reached_s < 0) continue;
+      ++m.reached;
+      last = std::max(last, t.reached_s);
+    }
+    m.task_time_s = m.reached == targets_.size() && !targets_.empty() ? last : -1.0;
+    return m;
+  }
+
+ private:
+  static Vec3 get(const std::array<double, 3>& a) { return {a[0], a[1], a[2]}; }
+  static void put(std::array<double, 3>& a, const Vec3& v) { a = {v.x(), v.y(), v.z()}; }
+
+  std::optional<Manipulator3Kinematics> kin_;
+  double tolerance_, dwell_;
+  std::vector<TargetReached> targets_;
+  std::vector<double> within_;  // [s] since when the tip is within each target's tolerance; −1: it is not
+  CouplingAccumulator tip_;
+  std::uint64_t rows_ = 0;
+  Vec3 last_ = Vec3::Zero();
+  double path_ = 0.0;
+};
+
+inline nlohmann::json to_json(const ReachMetrics& m) {
+  const auto v = [](const Vec3& x) { return nlohmann::json::array({x.x(), x.y(), x.z()}); };
+  const auto time = [](double t) { return t < 0 ? nlohmann::json(nullptr) : nlohmann::json(t); };
+  nlohmann::json targets = nlohmann::json::array();
+  for (const TargetReached& t : m.targets)
+    targets.push_back({{"at_m", v(t.at_m)}, {"reached_s", time(t.reached_s)}});
+  return {{"targets", targets},
+          {"reached", m.reached},
+          {"task_time_s", time(m.task_time_s)},
+          {"path_length_m", m.path_length_m},
+          {"tip", to_json(m.tip)}};
+}
+
+}  // namespace forcelink::analysis
