@@ -157,9 +157,11 @@ int analyze_coupling(const std::string& run, bool json) {
   }
   std::printf("coupled arms, %llu rows over %.2f s (x, y, z: the joints; rad, or m for a prismatic one)\n",
               static_cast<unsigned long long>(m.rows), m.duration_s);
-  std::printf("  tracking |q_m - q_s|  rms (%.3g, %.3g, %.3g)  max (%.3g, %.3g, %.3g)\n", m.tracking_rms.x(),
-              m.tracking_rms.y(), m.tracking_rms.z(), m.tracking_max.x(), m.tracking_max.y(),
-              m.tracking_max.z());
+  std::printf(
+      "  tracking |q_m - q_s| while engaged (%.1f %% of the rows)  rms (%.3g, %.3g, %.3g)  max (%.3g, "
+      "%.3g, %.3g)\n",
+      100 * m.engaged_share, m.tracking_rms.x(), m.tracking_rms.y(), m.tracking_rms.z(), m.tracking_max.x(),
+      m.tracking_max.y(), m.tracking_max.z());
   std::printf("  in contact %.1f %% of the rows%s; |F_e| peak %.3g, mean in contact %.3g\n",
               100 * m.contact_share,
               m.first_contact_s < 0 ? "" : (", first at " + fixed3(m.first_contact_s) + " s").c_str(),
@@ -210,9 +212,11 @@ int analyze_reach(const std::string& run, const std::string& task_path, const st
                 t.at_m.y(), t.at_m.z(), t.reached_s, t.reached_s - previous);
     previous = t.reached_s;
   }
-  std::printf("  tracking |x_d - x| at the tip  rms (%.3g, %.3g, %.3g) m  max (%.3g, %.3g, %.3g) m\n",
-              m.tip.tracking_rms.x(), m.tip.tracking_rms.y(), m.tip.tracking_rms.z(), m.tip.tracking_max.x(),
-              m.tip.tracking_max.y(), m.tip.tracking_max.z());
+  std::printf(
+      "  tracking |x_d - x| at the tip while engaged (%.1f %% of the rows)  rms (%.3g, %.3g, %.3g) m  "
+      "max (%.3g, %.3g, %.3g) m\n",
+      100 * m.tip.engaged_share, m.tip.tracking_rms.x(), m.tip.tracking_rms.y(), m.tip.tracking_rms.z(),
+      m.tip.tracking_max.x(), m.tip.tracking_max.y(), m.tip.tracking_max.z());
   std::printf("  in contact %.1f %% of the rows%s; |F_e| peak %.3g, mean in contact %.3g\n",
               100 * m.tip.contact_share,
               m.tip.first_contact_s < 0 ? "" : (", first at " + fixed3(m.tip.first_contact_s) + " s").c_str(),

@@ -14,8 +14,9 @@ namespace forcelink::analysis {
 struct CouplingMetrics {
   std::uint64_t rows = 0;
   double duration_s = 0.0;
-  Vec3 tracking_rms = Vec3::Zero();  ///< √mean((q_m − q_s)²) per axis [rad or m]
-  Vec3 tracking_max = Vec3::Zero();  ///< max |q_m − q_s| per axis
+  double engaged_share = 0.0;        ///< rows with the coupling engaged / rows
+  Vec3 tracking_rms = Vec3::Zero();  ///< √mean((q_m − q_s)²) per axis over the engaged rows [rad or m]
+  Vec3 tracking_max = Vec3::Zero();  ///< max |q_m − q_s| per axis over the engaged rows
   double contact_share = 0.0;        ///< rows in contact / rows
   double first_contact_s = -1.0;     ///< [s] −1: never
   double peak_env_effort = 0.0;      ///< max |F_e| (joint space: N·m and N together, as the wire's vec3)
@@ -26,9 +27,12 @@ class CouplingAccumulator {
  public:
   void add(const TrialRow& r) {
     ++rows_;
-    const Vec3 e = to_vec(r.master_position_m) - to_vec(r.slave_position_m);
-    sum_sq_ += e.cwiseProduct(e);
-    max_ = max_.cwiseMax(e.cwiseAbs());
+    if (r.engagement == 2) {  // tracking is the coupling's only while it is engaged (not homing, aligning)
+      ++engaged_;
+      const Vec3 e = to_vec(r.master_position_m) - to_vec(r.slave_position_m);
+      sum_sq_ += e.cwiseProduct(e);
+      max_ = max_.cwiseMax(e.cwiseAbs());
+    }
     const double fe = to_vec(r.env_force_n).norm();
     peak_ = std::max(peak_, fe);
     if (r.contact) {
@@ -45,7 +49,8 @@ class CouplingAccumulator {
     if (!rows_) return m;
     const double n = static_cast<double>(rows_);
     m.duration_s = t1_ - t0_;
-    m.tracking_rms = (sum_sq_ / n).cwiseSqrt();
+    m.engaged_share = static_cast<double>(engaged_) / n;
+    if (engaged_) m.tracking_rms = (sum_sq_ / static_cast<double>(engaged_)).cwiseSqrt();
     m.tracking_max = max_;
     m.contact_share = static_cast<double>(contact_) / n;
     m.first_contact_s = first_contact_;
@@ -56,7 +61,7 @@ class CouplingAccumulator {
 
  private:
   static Vec3 to_vec(const std::array<double, 3>& a) { return {a[0], a[1], a[2]}; }
-  std::uint64_t rows_ = 0, contact_ = 0;
+  std::uint64_t rows_ = 0, contact_ = 0, engaged_ = 0;
   Vec3 sum_sq_ = Vec3::Zero(), max_ = Vec3::Zero();
   double peak_ = 0, contact_effort_ = 0, first_contact_ = -1, t0_ = 0, t1_ = 0;
 };
@@ -65,6 +70,7 @@ inline nlohmann::json to_json(const CouplingMetrics& m) {
   const auto v = [](const Vec3& x) { return nlohmann::json::array({x.x(), x.y(), x.z()}); };
   return {{"rows", m.rows},
           {"duration_s", m.duration_s},
+          {"engaged_share", m.engaged_share},
           {"tracking_rms", v(m.tracking_rms)},
           {"tracking_max", v(m.tracking_max)},
           {"contact_share", m.contact_share},

@@ -10,6 +10,7 @@
 
 #include "analysis/coupling_metrics.hpp"
 #include "common/model/manipulator3_kinematics.hpp"
+#include "common/model/reach_plan.hpp"
 #include "common/model/task.hpp"
 
 namespace forcelink::analysis {
@@ -51,7 +52,7 @@ class ReachAccumulator {
       } else if (within_[i] < 0) {
         within_[i] = r.t_s;
       }
-      if (within_[i] >= 0 && r.t_s - within_[i] >= dwell_) targets_[i].reached_s = r.t_s;
+      if (within_[i] >= 0 && r.t_s - within_[i] >= dwell_ - kTimeEpsilon) targets_[i].reached_s = r.t_s;
     }
     tip_.add(r);  // velocities stay in the recording's frame: tracking and contact use positions and F_e
   }

@@ -26,7 +26,8 @@ Manipulator3Device::Manipulator3Device(const Manipulator3DeviceSettings& setting
       time_limit_s_(task.max_duration_s),
       limits_(limits) {}
 
-void Manipulator3Device::observe(const protocol::EnvFeedback& feedback, double /*t*/) {
+void Manipulator3Device::observe(const protocol::EnvFeedback& feedback, double t) {
+  t_ = t;
   if (feedback.model_fault) return;  // no picture of the slave: keep the last
   seen_tip_ = arm_.kinematics().tip(to_vec(feedback.slave_position_m));  // the arms are identical
   seen_ = true;
@@ -54,7 +55,6 @@ void Manipulator3Device::render(const Vec3& force, double dt) {
   }
   // The hand's effort and the rendered one, both held over the tick.
   arm_.step(J.transpose() * hand_force_ + force, dt);
-  t_ += dt;
 }
 
 bool Manipulator3Device::finished() const {

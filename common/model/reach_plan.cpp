@@ -23,11 +23,12 @@ const Vec3& ReachPlan::update(const Vec3& tip, double t, double dt) {
     reset_progress();
     if (!waypoints_.empty()) {
       waypoints_.pop_back();  // a detour's corner: pass it, no dwell
-    } else if ((within_s_ += dt) >= dwell_) {
-      advance(t, true);
+    } else {
+      if (within_since_ < 0) within_since_ = t;
+      if (t - within_since_ >= dwell_ - kTimeEpsilon) advance(t, true);
     }
   } else {
-    within_s_ = 0.0;
+    within_since_ = -1.0;
     // Progress: the best distance so far improved by progress_m within the last stall_s.
     if (best_ < 0 || distance < best_ - rule_.progress_m) {
       best_ = distance;
@@ -66,7 +67,7 @@ void ReachPlan::advance(double t, bool reached) {
   ++next_;
   waypoints_.clear();
   tries_ = 0;
-  within_s_ = 0.0;
+  within_since_ = -1.0;
   reset_progress();
 }
 

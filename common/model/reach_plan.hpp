@@ -35,6 +35,11 @@ struct ReachStyle {
   }
 };
 
+/// [s] what "at least the dwell" allows for the trial time being a sum of periods.
+inline constexpr double kTimeEpsilon = 1e-9;
+
+/// A target is reached once the tip has been within the tolerance for the dwell, on the trial's clock — the
+/// rule forcelink-analyze reach applies to the recording, so both find the same tick.
 class ReachPlan {
  public:
   ReachPlan(const TaskConfig& task, const ReachStyle& style);
@@ -65,7 +70,8 @@ class ReachPlan {
   std::size_t next_ = 0;
   std::vector<Vec3> waypoints_;  // the detour still ahead, the nearest last (a stack)
   int tries_ = 0, detours_ = 0;
-  double within_s_ = 0.0, best_ = -1.0, stalled_s_ = 0.0;
+  double within_since_ = -1.0;  // [s] since when the tip is within the tolerance of the target; −1: it is not
+  double best_ = -1.0, stalled_s_ = 0.0;
   std::vector<double> reached_at_;
 };
 

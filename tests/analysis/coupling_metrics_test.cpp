@@ -20,16 +20,22 @@ TEST(CouplingMetrics, TrackingContactAndEffortOfKnownRows) {
     r.slave_position_m = {1.0, 2.0, 0.28};
     r.env_force_n = {fe[k][0], fe[k][1], fe[k][2]};
     r.contact = k >= 2;
+    r.engagement = 2;
     acc.add(r);
   }
+  TrialRow aligning;  // not engaged: far apart, not counted in the tracking
+  aligning.t_s = 0.503;
+  aligning.master_position_m = {9, 9, 9};
+  acc.add(aligning);
   const analysis::CouplingMetrics m = acc.finish();
-  EXPECT_EQ(m.rows, 4u);
+  EXPECT_EQ(m.rows, 5u);
+  EXPECT_EQ(m.engaged_share, 0.8);
   EXPECT_NEAR(m.duration_s, 0.003, 1e-12);
   EXPECT_NEAR(m.tracking_rms.x(), std::sqrt(0.05), 1e-12);
   EXPECT_EQ(m.tracking_rms.y(), 0.0);
   EXPECT_NEAR(m.tracking_rms.z(), 0.02, 1e-12);
   EXPECT_NEAR(m.tracking_max.x(), 0.3, 1e-12);
-  EXPECT_EQ(m.contact_share, 0.5);
+  EXPECT_EQ(m.contact_share, 0.4);
   EXPECT_NEAR(m.first_contact_s, 0.502, 1e-12);
   EXPECT_EQ(m.peak_env_effort, 13.0);
   EXPECT_EQ(m.mean_env_effort_in_contact, 9.0);

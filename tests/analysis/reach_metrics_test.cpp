@@ -18,6 +18,7 @@ TrialRow at(double t, const Vec3& tip) {
   TrialRow r;
   r.t_s = t;
   r.slave_position_m = r.master_position_m = {tip.x(), tip.y(), tip.z()};
+  r.engagement = 2;
   return r;
 }
 }  // namespace
@@ -61,6 +62,7 @@ TEST(ReachMetrics, JointRowsAreTurnedIntoTipsWithTheArmsKinematics) {
   TrialRow r;
   r.slave_position_m = {q.x(), q.y(), q.z()};
   r.master_position_m = {q.x(), q.y(), q.z() + 0.01};  // the master's reach 1 cm longer
+  r.engagement = 2;
   acc.add(r);
   const analysis::ReachMetrics m = acc.finish();
   EXPECT_EQ(m.reached, 1u);

@@ -1,6 +1,7 @@
 // The whole path with the simulated Falcon, as processes: scripted operator → hand → simulated Falcon →
 // USB (umockdev) → the Falcon driver in forcelink-master → TCP → forcelink-slave, measured by
-// forcelink-analyze. One round of seed 000's rectangle, in real time and in lockstep.
+// forcelink-analyze. One round of seed 000's rectangle, in real time and in lockstep; and seed 001's reach
+// task with the Falcon driving the 3-DOF arm's tip (configs/master-falcon-manipulator3.yaml).
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
@@ -9,6 +10,7 @@
 
 #include "common/app/child_process.hpp"
 #include "support/process_helpers.hpp"
+#include "support/source_dir.hpp"
 
 using namespace forcelink;
 using namespace std::chrono_literals;
@@ -23,7 +25,9 @@ struct FalconRun {
   std::unique_ptr<ChildProcess> slave;
   std::string config, task;
 
-  FalconRun() {
+  /// arm: the slave is the 3-DOF arm in its Cartesian frame, the master the shipped Falcon-on-the-arm config
+  /// (at the simulation's 500 Hz, with its firmware); otherwise the scalpel's default slave and a Falcon.
+  explicit FalconRun(bool arm = false) {
     const std::string firmware = temp_file("falcon_e2e_firmware.bin");
     ChildProcess make({binary("tests/forcelink-falcon-sim"), "--make-firmware", firmware},
                       temp_file("falcon_make_firmware.log"));
@@ -38,9 +42,22 @@ struct FalconRun {
                            firmware +
                            "\n  finish_button: 2\n"
                            "  lost_after_ms: 2000\n");  // a shared CI host can stall the simulated bus
-    slave = std::make_unique<ChildProcess>(
-        std::vector<std::string>{binary("slave/forcelink-slave"), "--listen", address, "--log-level", "warn"},
-        temp_file("falcon_slave_" + std::to_string(port) + ".log"));
+    std::vector<std::string> slave_args{binary("slave/forcelink-slave"), "--listen", address, "--log-level",
+                                        "warn"};
+    if (arm) {
+      task = forcelink::testing::source_file("configs/tasks/reach-obstacles.yaml");
+      config = temp_text(
+          "falcon_arm_master.yaml",
+          "slave: \"" + address + "\"\nrate_hz: 500\ntask_file: " + task +
+              "\nmapping: {kind: coupling, coupling_stiffness: 300, coupling_damping: 10, "
+              "engage_below: 1.0, workspace: {origin_m: [0.20, 0.09, 0.16], scale: 6, axes: "
+              "\"-z,-x,y\"}}\ndevice:\n  kind: falcon\n  workspace_half_m: 0.04\n  firmware_file: " +
+              firmware + "\n  finish_button: 2\n  lost_after_ms: 2000\n");
+      slave_args.insert(slave_args.end(),
+                        {"--config", forcelink::testing::source_file("configs/slave-manipulator3-cartesian.yaml")});
+    }
+    slave = std::make_unique<ChildProcess>(slave_args,
+                                           temp_file("falcon_slave_" + std::to_string(port) + ".log"));
     EXPECT_TRUE(wait_for_port(port, 5s)) << slave->log();
   }
 
@@ -95,6 +112,25 @@ TEST(Falcon, TheSimulatedFalconDoesTheScalpelTaskEndToEndInRealTime) {
 TEST(Falcon, TheSimulatedFalconDoesTheScalpelTaskEndToEndInLockstep) {
   FalconRun run;
   run.task_completes({"--lockstep"});
+}
+
+TEST(Falcon, TheSimulatedFalconDrivesThe3DofArmsTipToEveryTargetInLockstep) {
+  ASSERT_NE(std::getenv("FORCELINK_SOURCE_DIR"), nullptr);
+  FalconRun run(/*arm=*/true);
+  const std::string recording = temp_file("falcon_arm_" + std::to_string(run.port) + ".csv");
+  const auto [status, log] = run.run({"--config", run.config, "--record", recording, "--lockstep"}, 120s);
+  ASSERT_EQ(status, 0) << log;
+  EXPECT_NE(log.find("trial: task finished"), std::string::npos) << log;
+  const std::string out = temp_file("falcon_arm_reach_" + std::to_string(run.port) + ".json");
+  ChildProcess a({binary("analysis/forcelink-analyze"), "reach", recording, "--task", run.task, "--json"},
+                 out);
+  ASSERT_EQ(a.wait(30s), 0) << a.log();
+  const auto json = nlohmann::json::parse(a.log());
+  std::printf("falcon on the arm: %s\n", json.dump().c_str());
+  EXPECT_EQ(json.at("reached"), 4);
+  EXPECT_GT(json.at("tip").at("contact_share").get<double>(), 0.0) << "it met the block on the way";
+  // And pushed on it: the block's force on the arm, which the spring carried back to the handle.
+  EXPECT_GT(json.at("tip").at("peak_env_effort").get<double>(), 1.0);
 }
 
 TEST(Falcon, SigtermMidTrialEndsTheMasterAndLeavesTheFalconAtZeroTorque) {

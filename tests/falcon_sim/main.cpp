@@ -21,6 +21,7 @@
 #include "common/net/handshake.hpp"
 #include "master/falcon/falcon_device.hpp"
 #include "master/master_config.hpp"
+#include "master/reach_operator.hpp"
 #include "master/scripted_operator.hpp"
 #include "master/trial.hpp"
 #include "tests/falcon_sim/usb_testbed.hpp"
@@ -90,26 +91,28 @@ class SlaveWatcher {
 };
 
 /// The scripted operator's hand on the Falcon's handle: it looks at the slave before each cycle and, once
-/// the task is done, presses the finish button.
+/// the task is done, presses the finish button. The operator is the one for the slave's task: the scalpel's
+/// (master/scripted_operator.hpp) or the 3-DOF arm's reach (master/reach_operator.hpp).
 class OperatorHand final : public master::Device {
  public:
-  OperatorHand(std::unique_ptr<master::ScriptedOperator> op, const SlaveWatcher& watcher, int finish_button)
+  OperatorHand(master::Rig op, const SlaveWatcher& watcher, int finish_button)
       : op_(std::move(op)), watcher_(watcher), finish_button_(finish_button) {}
-  [[nodiscard]] std::string name() const override { return op_->name(); }
-  [[nodiscard]] master::DeviceLimits limits() const override { return op_->limits(); }
+  [[nodiscard]] std::string name() const override { return op_.device->name(); }
+  [[nodiscard]] master::DeviceLimits limits() const override { return op_.device->limits(); }
   [[nodiscard]] master::HandleState read() const override {
-    master::HandleState h = op_->read();
-    if (op_->finished() && finish_button_ >= 0) h.buttons = static_cast<std::uint8_t>(1 << finish_button_);
+    master::HandleState h = op_.device->read();
+    if (op_.scenario->finished() && finish_button_ >= 0)
+      h.buttons = static_cast<std::uint8_t>(1 << finish_button_);
     return h;
   }
   void render(const Vec3& force, double dt) override {
-    op_->observe(watcher_.latest(), t_);
-    op_->render(force, dt);
+    op_.scenario->observe(watcher_.latest(), t_);
+    op_.device->render(force, dt);
     t_ += dt;
   }
 
  private:
-  std::unique_ptr<master::ScriptedOperator> op_;
+  master::Rig op_;
   const SlaveWatcher& watcher_;
   int finish_button_;
   double t_ = 0.0;
@@ -141,7 +144,10 @@ int main(int argc, char** argv) {
   app.add_option("-c,--config", config_path,
                  "the master's config: its slave, rate, mapping, task and device");
   app.add_option("-s,--slave", slave, "HOST:PORT of the slave the operator watches (default: the config's)");
-  app.add_option("--operator", operator_file, "the operator's parameters (default: the built-in operator)");
+  app.add_option(
+      "--operator", operator_file,
+      "the scalpel operator's parameters (default: the built-in operator; against the 3-DOF arm the "
+      "reach operator's defaults)");
   app.add_option("--firmware", firmware_path, "the image the simulated boot loader takes as its firmware");
   app.add_option("--make-firmware", make_firmware,
                  "write the simulation's synthetic firmware image and exit");
@@ -172,9 +178,12 @@ int main(int argc, char** argv) {
     const double dt = 1.0 / config.rate_hz;
 
     SlaveWatcher watcher(endpoint, config.rate_hz);
-    auto op = std::make_unique<master::ScriptedOperator>(
-        config::load_or_default<master::OperatorParams>(operator_file), master::load_task(config),
-        config.mapping, master::slave_model_from_welcome(watcher.welcome()), config.device.limits(), dt);
+    const TaskConfig task = master::load_task(config);
+    const master::DeviceContext context{config.device.limits(), watcher.welcome(), dt, task, config.mapping};
+    master::Rig op =
+        watcher.welcome().environment_name == "manipulator3"
+            ? master::ReachOperator::rig(master::ReachOperatorSettings{}, context)
+            : master::ScriptedOperator::rig(master::ScriptedOperatorSettings{operator_file}, context);
     auto hand = std::make_shared<OperatorHand>(std::move(op), watcher, falcon->finish_button);
 
     falcon_sim::SimulatedFalconConfig sim;
