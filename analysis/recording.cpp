@@ -18,6 +18,7 @@ RecordingFacts stream_recording(std::istream& in, const std::string& name,
   char buffer[kMaxLine];
   int line_no = 0;
   double last_t = 0;
+  int columns = kTrialCsvColumns;
   while (in.getline(buffer, kMaxLine) || in.gcount() > 0) {
     ++line_no;
     const bool terminated = !in.eof();
@@ -27,7 +28,9 @@ RecordingFacts stream_recording(std::istream& in, const std::string& name,
     std::string_view line(buffer, static_cast<std::size_t>(in.gcount() - (terminated ? 1 : 0)));
     if (!line.empty() && line.back() == '\r') line.remove_suffix(1);  // CRLF, as an editor may save it
     if (line_no == 1) {
-      if (line != kTrialCsvHeader)
+      if (line == kTrialCsvHeaderBefore13)
+        columns = kTrialCsvColumnsBefore13;  // an older recording: no contact detail
+      else if (line != kTrialCsvHeader)
         throw DataError(name +
                         ":1: not a forcelink recording (the header row does not name the expected columns)");
       continue;
@@ -39,7 +42,7 @@ RecordingFacts stream_recording(std::istream& in, const std::string& name,
       continue;
     }
     TrialRow row;
-    const RowParse r = parse_trial_row(line, row);
+    const RowParse r = parse_trial_row(line, row, columns);
     if (r == RowParse::kOk) {
       if (facts.rows > 0 && !(row.t_s > last_t))
         throw DataError(name + ":" + std::to_string(line_no) + ": time t_s = " + std::to_string(row.t_s) +

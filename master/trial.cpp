@@ -69,6 +69,10 @@ TrialRow make_row(double t, const MasterTick& tick, const protocol::EnvFeedback&
   r.master_velocity_mps = tick.demand.master_velocity_mps;
   r.demand_n = tick.demand.force_n;
   r.env_force_n = fb.env_force_n;
+  if (fb.contact_obstacle != protocol::kNoObstacle) {
+    r.contact_obstacle = fb.contact_obstacle;
+    r.contact_point_m = fb.contact_point_m;
+  }
   r.operator_force_n = to_wire(tick.operator_force);
   r.slave_position_m = fb.slave_position_m;
   r.slave_velocity_mps = fb.slave_velocity_mps;

@@ -14,6 +14,7 @@ void put_vec(WireWriter& w, const Vec3& v) {
 
 struct PayloadWriter {
   WireWriter& w;
+  std::uint8_t peer_minor;
   bool texts_fit = true;
 
   void text(const std::string& s, std::size_t max) {
@@ -51,15 +52,20 @@ struct PayloadWriter {
     put_vec(w, m.master_velocity_mps);
   }
   void operator()(const EnvFeedback& m) {
+    const bool detail = m.in_contact && m.contact_obstacle != kNoObstacle && peer_minor >= 3;
     put_vec(w, m.env_force_n);
     put_vec(w, m.slave_position_m);
     put_vec(w, m.slave_velocity_mps);
     w.u8(static_cast<std::uint8_t>((m.in_contact ? 1u : 0u) | (m.demand_zeroed ? 2u : 0u) |
-                                   (m.model_fault ? 4u : 0u)));
+                                   (m.model_fault ? 4u : 0u) | (detail ? 8u : 0u)));
     w.f64(m.depth_m);
     w.u64(m.slave_tick);
     w.u32(m.echo_sequence);
     w.u64(m.echo_timestamp_ns);
+    if (detail) {
+      w.u16(m.contact_obstacle);
+      put_vec(w, m.contact_point_m);
+    }
   }
   void operator()(const Heartbeat&) {}
   void operator()(const Bye& m) { text(m.reason, kMaxReasonBytes); }
@@ -187,7 +193,9 @@ Message read_message(MessageType type, PayloadReader& r) {
       m.slave_position_m = r.vec("slave_position_m");
       m.slave_velocity_mps = r.vec("slave_velocity_mps");
       const std::uint8_t flags = r.u8();
-      if (flags & ~0x07u) r.fail(ProtocolError::kInvalidEnum, "contact flags");
+      if (flags & ~0x0Fu) r.fail(ProtocolError::kInvalidEnum, "contact flags");
+      if ((flags & 8u) && !(flags & 1u))
+        r.fail(ProtocolError::kInvalidEnum, "contact detail without contact");
       m.in_contact = (flags & 1u) != 0;
       m.demand_zeroed = (flags & 2u) != 0;
       m.model_fault = (flags & 4u) != 0;
@@ -196,6 +204,11 @@ Message read_message(MessageType type, PayloadReader& r) {
       m.slave_tick = r.u64();
       m.echo_sequence = r.u32();
       m.echo_timestamp_ns = r.u64();
+      if (flags & 8u) {
+        m.contact_obstacle = r.u16();
+        if (m.contact_obstacle == kNoObstacle) r.fail(ProtocolError::kValueOutOfRange, "contact_obstacle");
+        m.contact_point_m = r.vec("contact_point_m");
+      }
       return m;
     }
     case MessageType::kHeartbeat:
@@ -220,7 +233,7 @@ MessageType type_of(const Message& m) noexcept {
 std::size_t encode(const Message& message, const FrameMeta& meta, std::span<std::uint8_t> out) noexcept {
   if (out.size() < kHeaderSize) return 0;
   WireWriter w(out.subspan(kHeaderSize, std::min(out.size() - kHeaderSize, kMaxPayload)));
-  PayloadWriter pw{w};
+  PayloadWriter pw{w, meta.peer_minor};
   std::visit(pw, message);
   if (!w.ok() || !pw.texts_fit) return 0;
   FrameHeader h;

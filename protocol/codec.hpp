@@ -17,6 +17,9 @@ struct FrameMeta {
   std::uint32_t sequence = 0;
   std::uint64_t timestamp_ns = 0;  ///< [ns] sender's monotonic clock
   std::uint8_t flags = 0;
+  /// The minor version the session negotiated: fields newer than it are left out, so an older peer's
+  /// strict decoder still reads every frame (docs/PROTOCOL.md, "Versions").
+  std::uint8_t peer_minor = kVersionMinor;
 };
 
 /// Encodes one whole frame into `out` (at least kMaxFrameSize bytes is always enough).

@@ -41,6 +41,8 @@ inline constexpr std::size_t kMaxReasonBytes = 1024;
 inline constexpr std::size_t kMaxParameters = 64;
 /// No physical field may exceed this magnitude (SI units): a sanity bound, not a device limit.
 inline constexpr double kMaxMagnitude = 1.0e6;
+/// EnvFeedback::contact_obstacle when there is no contact detail.
+inline constexpr std::uint16_t kNoObstacle = 0xFFFF;
 
 /// Client → server, first message. The version in it is the highest the client speaks.
 struct Hello {
@@ -92,6 +94,11 @@ struct EnvFeedback {
   /// model, a broken sensor): the demand is held at zero and every quantity of this feedback is zero, not
   /// data.
   bool model_fault = false;
+  /// Since protocol 1.3 (flag bit 3, and only with in_contact): which of the environment's obstacles the
+  /// slave touches, by index (kNoObstacle: no detail, as from a 1.2 peer or a one-surface environment), and
+  /// where [m], in the environment's frame — the deepest contact point of the 3-DOF arm.
+  std::uint16_t contact_obstacle = kNoObstacle;
+  Vec3 contact_point_m{};
   friend bool operator==(const EnvFeedback&, const EnvFeedback&) = default;
 };
 

@@ -6,7 +6,8 @@
 namespace forcelink::protocol {
 
 inline constexpr std::uint8_t kVersionMajor = 1;
-inline constexpr std::uint8_t kVersionMinor = 2;  // 1.1: Reject code 6 (server full); 1.2: model fault flag
+inline constexpr std::uint8_t kVersionMinor = 3;  // 1.1: Reject code 6 (server full); 1.2: model fault flag;
+                                                  // 1.3: EnvFeedback's contact detail
 
 struct ProtocolVersion {
   std::uint8_t major = kVersionMajor;

@@ -20,6 +20,9 @@ struct EnvState {
   Vec3 env_force = Vec3::Zero();  ///< F_e [N] (arm: x is the wall torque [N·m])
   bool in_contact = false;
   double depth = 0.0;  ///< [m] penetration below the surface (arm: [rad] past the wall), ≥ 0
+  /// Which of several obstacles, and where (the 3-DOF arm's deepest contact) [m]; −1: one surface, or none.
+  int contact_obstacle = -1;
+  Vec3 contact_point = Vec3::Zero();
 };
 
 using ParameterList = config::NamedValues;

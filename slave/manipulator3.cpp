@@ -27,8 +27,11 @@ void Manipulator3Environment::publish() noexcept {
     state_.velocity = arm_.kinematics().jacobian(q) * arm_.rates();
     state_.env_force = -arm_.contact_force();
   }
-  state_.in_contact = arm_.contact().obstacle >= 0;
-  state_.depth = arm_.contact().depth;
+  const Manipulator3Contact& c = arm_.contact();
+  state_.in_contact = c.obstacle >= 0;
+  state_.depth = c.depth;
+  state_.contact_obstacle = c.obstacle;
+  state_.contact_point = c.point;  // in the base frame, whichever frame the joints are reported in
 }
 
 ParameterList Manipulator3Environment::parameters() const {

@@ -95,6 +95,7 @@ void Session::on_hello(const Hello& hello) {
   if (!version)
     return refuse(RejectCode::kIncompatibleVersion,
                   incompatible_version_reason({kVersionMajor, kVersionMinor}, hello.version));
+  conn_->set_peer_minor(version->minor);  // a 1.2 peer gets feedback without the 1.3 contact detail
   role_ = hello.role;
   mode_ = hello.mode;
   if (const auto refusal = host_.admit(*this)) return refuse(refusal->code, refusal->reason);

@@ -68,6 +68,11 @@ protocol::EnvFeedback SlaveCore::step(const protocol::ForceDemand& demand, bool 
   fb.slave_velocity_mps = to_wire(s.velocity);
   fb.in_contact = s.in_contact;
   fb.depth_m = s.depth;
+  if (s.in_contact && s.contact_obstacle >= 0 && s.contact_obstacle < protocol::kNoObstacle &&
+      carried_by_the_wire(s.contact_point)) {
+    fb.contact_obstacle = static_cast<std::uint16_t>(s.contact_obstacle);
+    fb.contact_point_m = to_wire(s.contact_point);
+  }
   return fb;
 }
 

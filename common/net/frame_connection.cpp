@@ -97,7 +97,7 @@ void FrameConnection::resume_reading() {
 
 std::size_t FrameConnection::encode_into(const protocol::Message& m, std::span<std::uint8_t> out) {
   // Called only when the frame goes to the socket: the sequence counts frames on the wire.
-  return protocol::encode(m, {next_sequence_++, monotonic_ns(), 0}, out);
+  return protocol::encode(m, {next_sequence_++, monotonic_ns(), 0, peer_minor_}, out);
 }
 
 void FrameConnection::send(const protocol::Message& m) {

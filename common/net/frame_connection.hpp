@@ -67,6 +67,8 @@ class FrameConnection : public std::enable_shared_from_this<FrameConnection> {
   /// Stops reading, writes what is queued, then closes; after kCloseDeadline it closes hard regardless.
   void close_after_flush(const std::string& why);
 
+  /// The minor version the session negotiated: frames sent from now on leave out newer fields.
+  void set_peer_minor(std::uint8_t minor) { peer_minor_ = minor; }
   [[nodiscard]] bool is_open() const { return !closed_; }
   /// [ns] when the last *complete* frame arrived: a peer trickling bytes that never make a frame stays idle.
   [[nodiscard]] std::uint64_t last_frame_ns() const { return last_frame_ns_; }
@@ -115,6 +117,7 @@ class FrameConnection : public std::enable_shared_from_this<FrameConnection> {
   boost::asio::steady_timer close_timer_;
 
   std::uint32_t next_sequence_ = 0;
+  std::uint8_t peer_minor_ = protocol::kVersionMinor;
   std::uint64_t last_frame_ns_ = 0;
   std::uint64_t replaced_ = 0;
   bool closing_ = false;

@@ -11,26 +11,28 @@ int write_trial_row(std::FILE* out, const TrialRow& r) {
       out,
       "%.6f,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%"
       ".9g,%.9g,%.9g,%.9g,%.9g,"
-      "%d,%.9g,%.3f,%d,%d,%d,%.3f,%u\n",
+      "%d,%.9g,%.3f,%d,%d,%d,%.3f,%u,%d,%.9g,%.9g,%.9g\n",
       a.t_s, a.master_position_m[0], a.master_position_m[1], a.master_position_m[2], a.master_velocity_mps[0],
       a.master_velocity_mps[1], a.master_velocity_mps[2], a.demand_n[0], a.demand_n[1], a.demand_n[2],
       a.env_force_n[0], a.env_force_n[1], a.env_force_n[2], a.operator_force_n[0], a.operator_force_n[1],
       a.operator_force_n[2], a.slave_position_m[0], a.slave_position_m[1], a.slave_position_m[2],
       a.slave_velocity_mps[0], a.slave_velocity_mps[1], a.slave_velocity_mps[2], a.contact, a.depth_m,
-      a.rtt_us, a.engagement, a.saturated, a.link_ok, a.age_us, static_cast<unsigned>(a.missed));
+      a.rtt_us, a.engagement, a.saturated, a.link_ok, a.age_us, static_cast<unsigned>(a.missed),
+      static_cast<int>(a.contact_obstacle), a.contact_point_m[0], a.contact_point_m[1], a.contact_point_m[2]);
 }
 
-RowParse parse_trial_row(std::string_view line, TrialRow& out) {
-  double v[kTrialCsvColumns];
+RowParse parse_trial_row(std::string_view line, TrialRow& out, int columns) {
+  if (columns != kTrialCsvColumns && columns != kTrialCsvColumnsBefore13) return RowParse::kBad;
+  double v[kTrialCsvColumns] = {};
   int n = 0;
   const char* p = line.data();
   const char* end = line.data() + line.size();
-  while (n < kTrialCsvColumns) {
+  while (n < columns) {
     const auto [next, ec] = std::from_chars(p, end, v[n]);
     if (ec != std::errc() || !std::isfinite(v[n])) return (p == end) ? RowParse::kTruncated : RowParse::kBad;
     ++n;
     p = next;
-    if (n == kTrialCsvColumns) break;
+    if (n == columns) break;
     if (p == end) return RowParse::kTruncated;
     if (*p != ',') return RowParse::kBad;
     ++p;
@@ -44,6 +46,8 @@ RowParse parse_trial_row(std::string_view line, TrialRow& out) {
       !(engagement == 0.0 || engagement == 1.0 || engagement == 2.0) ||
       !(missed >= 0 && missed <= 4e9 && missed == std::floor(missed)))
     return RowParse::kBad;
+  const double obstacle = columns > kColumnContactObstacle ? v[kColumnContactObstacle] : -1.0;
+  if (!(obstacle >= -1 && obstacle < 65535 && obstacle == std::floor(obstacle))) return RowParse::kBad;
   int i = 0;
   auto vec = [&](std::array<double, 3>& a) {
     for (double& x : a) x = v[i++];
@@ -64,6 +68,9 @@ RowParse parse_trial_row(std::string_view line, TrialRow& out) {
   out.link_ok = static_cast<std::uint8_t>(v[i++] != 0);
   out.age_us = v[i++];
   out.missed = static_cast<std::uint32_t>(v[i++]);
+  out.contact_obstacle = static_cast<std::int32_t>(obstacle);
+  out.contact_point_m = {};
+  if (columns > kColumnContactObstacle) out.contact_point_m = {v[i + 1], v[i + 2], v[i + 3]};
   return RowParse::kOk;
 }
 

@@ -22,6 +22,8 @@ struct TrialRow {
   std::uint8_t link_ok = 0;
   double age_us = 0;         ///< age of the feedback acted on: now − the echoed demand's send time
   std::uint32_t missed = 0;  ///< control deadlines skipped right before this tick (the loop fell behind)
+  std::int32_t contact_obstacle = -1;  ///< which obstacle the slave touches (protocol 1.3); −1: no detail
+  std::array<double, 3> contact_point_m{};  ///< where, in the environment's frame [m]
   friend bool operator==(const TrialRow&, const TrialRow&) = default;
 };
 
@@ -35,8 +37,13 @@ inline bool same_physics(TrialRow a, TrialRow b) {
 inline constexpr std::string_view kTrialCsvHeader =
     "t_s,pm_x_m,pm_y_m,pm_z_m,vm_x_mps,vm_y_mps,vm_z_mps,fs_x_n,fs_y_n,fs_z_n,fe_x_n,fe_y_n,fe_z_n,"
     "fm_x_n,fm_y_n,fm_z_n,ps_x_m,ps_y_m,ps_z_m,vs_x_mps,vs_y_mps,vs_z_mps,contact,depth_m,rtt_us,engagement,"
-    "saturated,link_ok,age_us,missed";
-inline constexpr int kTrialCsvColumns = 30;
+    "saturated,link_ok,age_us,missed,contact_obstacle,pc_x_m,pc_y_m,pc_z_m";
+inline constexpr int kTrialCsvColumns = 34;
+/// Recordings made before the contact detail (forcelink with protocol 1.2) have the first 30 columns only;
+/// they are still read, with no contact detail.
+inline constexpr std::string_view kTrialCsvHeaderBefore13 =
+    kTrialCsvHeader.substr(0, kTrialCsvHeader.find(",contact_obstacle"));
+inline constexpr int kTrialCsvColumnsBefore13 = 30;
 /// The recording's last line, "# ended_by: REASON", written when the master finishes the trial (a comment
 /// to CSV readers; absent when the master was killed).
 inline constexpr std::string_view kEndedByPrefix = "# ended_by: ";
@@ -45,7 +52,7 @@ inline constexpr std::string_view kEndedByPrefix = "# ended_by: ";
 inline constexpr const char* kTaskFinished = "task finished";
 /// Zero-based positions of the columns that hold flags or counts (the parser checks their values).
 inline constexpr int kColumnContact = 22, kColumnEngagement = 25, kColumnSaturated = 26, kColumnLinkOk = 27,
-                     kColumnMissed = 29;
+                     kColumnMissed = 29, kColumnContactObstacle = 30;
 
 /// Writes one row (no allocation; %.9g keeps every value to float precision and more).
 int write_trial_row(std::FILE* out, const TrialRow& r);
@@ -62,6 +69,6 @@ class RowSink {
 enum class RowParse { kOk, kTruncated, kBad };
 /// Parses one CSV line. kTruncated: fewer fields than a row has (a crash cut the last line); kBad: anything
 /// else.
-RowParse parse_trial_row(std::string_view line, TrialRow& out);
+RowParse parse_trial_row(std::string_view line, TrialRow& out, int columns = kTrialCsvColumns);
 
 }  // namespace forcelink

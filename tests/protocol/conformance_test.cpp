@@ -38,13 +38,13 @@ void expect_reencodes(const Decoded& d, const std::vector<std::uint8_t>& bytes) 
 const std::string kHello =
     "464c4e4b"
     "01"
-    "02"
+    "03"
     "01"
     "00"
     "00000000"
     "e803000000000000"
     "0f000000"
-    "56336864"
+    "87b89c1a"
     "01"
     "01"
     "01"
@@ -55,13 +55,13 @@ const std::string kHello =
 // ForceDemand F_s = (1.5, -2, 0.25), p_m = (0.01, 0, 0), v_m = (0, 0, -0.5); sequence 1, timestamp 2000 ns.
 const std::string kDemand =
     "464c4e4b"
-    "0102"
+    "0103"
     "04"
     "00"
     "01000000"
     "d007000000000000"
     "48000000"
-    "5f4eae2a"
+    "7c0ee7a2"
     "000000000000f83f"
     "00000000000000c0"
     "000000000000d03f"
@@ -75,13 +75,13 @@ const std::string kDemand =
 // tick 42, echo sequence 1 and timestamp 2000 ns; its own sequence 7, timestamp 3000 ns.
 const std::string kFeedback =
     "464c4e4b"
-    "0102"
+    "0103"
     "05"
     "00"
     "07000000"
     "b80b000000000000"
     "65000000"
-    "c819b655"
+    "5a798d58"
     "000000000000e03f"
     "0000000000000000"
     "0000000000000000"
@@ -96,16 +96,45 @@ const std::string kFeedback =
     "2a00000000000000"
     "01000000"
     "d007000000000000";
+// The same feedback from a 1.3 slave to a 1.3 peer, with the contact detail (flag bit 3): obstacle 2 at
+// (0.3, 0.04, 0.1) m.
+const std::string kFeedbackWithContact =
+    "464c4e4b"
+    "0103"
+    "05"
+    "00"
+    "07000000"
+    "b80b000000000000"
+    "7f000000"
+    "f7a80399"
+    "000000000000e03f"
+    "0000000000000000"
+    "0000000000000000"
+    "fca9f1d24d62503f"
+    "fca9f1d24d62603f"
+    "fa7e6abc749368bf"
+    "0000000000000000"
+    "0000000000000000"
+    "0000000000000000"
+    "0b"
+    "fca9f1d24d62703f"
+    "2a00000000000000"
+    "01000000"
+    "d007000000000000"
+    "0200"
+    "333333333333d33f"
+    "7b14ae47e17aa43f"
+    "9a9999999999b93f";
 // Reject 6 "server full".
 const std::string kReject =
     "464c4e4b"
-    "0102"
+    "0103"
     "03"
     "00"
     "00000000"
     "0500000000000000"
     "0f000000"
-    "ebe96c35"
+    "3a62984b"
     "0600"
     "0b00"
     "7365727665722066756c6c";
@@ -120,7 +149,7 @@ TEST(Conformance, HelloAsTheSpecWritesIt) {
   const auto d = decode_one(bytes);
   ASSERT_TRUE(d.result.ok()) << d.result.detail;
   const auto& h = std::get<Hello>(d.result.message);
-  EXPECT_EQ(h.version, (ProtocolVersion{1, 1}));  // a 1.1 client's proposal, in a 1.2 header
+  EXPECT_EQ(h.version, (ProtocolVersion{1, 1}));  // a 1.1 client's proposal, in a 1.3 header
   EXPECT_EQ(h.role, Role::kController);
   EXPECT_EQ(h.mode, Mode::kLockstep);
   EXPECT_EQ(h.requested_rate_hz, 1000.0);
@@ -155,6 +184,36 @@ TEST(Conformance, EnvFeedbackAsTheSpecWritesIt) {
   EXPECT_EQ(m.echo_sequence, 1u);
   EXPECT_EQ(m.echo_timestamp_ns, 2000u);
   expect_reencodes(d, bytes);
+}
+
+TEST(Conformance, EnvFeedbackWithTheContactDetailAsTheSpecWritesIt) {
+  const auto bytes = hex(strip(kFeedbackWithContact));
+  const auto d = decode_one(bytes);
+  ASSERT_TRUE(d.result.ok()) << d.result.detail;
+  const auto& m = std::get<EnvFeedback>(d.result.message);
+  EXPECT_TRUE(m.in_contact);
+  EXPECT_EQ(m.contact_obstacle, 2);
+  EXPECT_EQ(m.contact_point_m, (Vec3{0.3, 0.04, 0.1}));
+  expect_reencodes(d, bytes);
+  // To a 1.2 peer the same feedback goes without the detail: exactly the 1.2 frame, which its strict
+  // decoder reads (a reserved flag bit or a trailing byte would make it close).
+  EXPECT_EQ(encode(d.result.message, {d.header.sequence, d.header.timestamp_ns, d.header.flags, 2}),
+            hex(strip(kFeedback)));
+}
+
+TEST(Conformance, AContactDetailWithoutContactOrWithoutItsBytesIsRefused) {
+  auto bytes = hex(strip(kFeedbackWithContact));
+  FrameHeader h;
+  h.type = static_cast<std::uint8_t>(MessageType::kEnvFeedback);
+  std::vector<std::uint8_t> payload(bytes.begin() + kHeaderSize, bytes.end());
+  payload[72] = 0x0a;  // the detail's bit without the contact's
+  EXPECT_EQ(decode(h, payload).error, ProtocolError::kInvalidEnum);
+  payload[72] = 0x0b;
+  payload.resize(payload.size() - 26);  // the bit, not the bytes
+  EXPECT_EQ(decode(h, payload).error, ProtocolError::kTruncatedPayload);
+  payload.resize(payload.size() + 26, 0);
+  payload[101] = payload[102] = 0xff;  // obstacle 0xFFFF: "none" cannot be a detail
+  EXPECT_EQ(decode(h, payload).error, ProtocolError::kValueOutOfRange);
 }
 
 TEST(Conformance, RejectServerFullAsTheSpecWritesIt) {

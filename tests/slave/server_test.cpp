@@ -3,6 +3,8 @@
 
 #include "slave/scalpel_skin.hpp"
 
+#include "slave/manipulator3.hpp"
+
 #include <thread>
 
 #include "common/error.hpp"
@@ -165,7 +167,7 @@ TEST(SlaveServer, RefusesAnotherMajorVersionNamingBothVersions) {
   const Reject r = expect_message<Reject>(*s);
   EXPECT_EQ(r.code, RejectCode::kIncompatibleVersion);
   EXPECT_NE(r.reason.find("2.0"), std::string::npos) << r.reason;
-  EXPECT_NE(r.reason.find("1.2"), std::string::npos) << r.reason;
+  EXPECT_NE(r.reason.find(to_string(ProtocolVersion{})), std::string::npos) << r.reason;
 }
 
 TEST(SlaveServer, RefusesADemandBeforeHello) {
@@ -272,6 +274,40 @@ TEST(SlaveServer, ObserversPastTheCapGetRejectServerFull) {
   EXPECT_EQ(r.code, RejectCode::kServerFull);
   EXPECT_NE(r.reason.find("max_observers"), std::string::npos) << r.reason;
   EXPECT_NO_THROW(slave.join(Role::kController, Mode::kLockstep, "master"));  // control is never crowded out
+}
+
+TEST(SlaveServer, SaysWhichObstacleAndWhereToA13PeerAndLeavesItOutForA12One) {
+  Manipulator3EnvParams arm;
+  Obstacle ball;
+  ball.shape = ObstacleShape::kSphere;
+  ball.centre = Manipulator3Kinematics(arm.geometry).tip(arm.initial_joints);  // the tip starts inside it
+  ball.radius_m = 0.03;
+  Obstacle far = ball;
+  far.centre = {-1, -1, -1};
+  arm.obstacles = {far, ball};  // the first far away: the detail names the second
+  SlaveFixture slave({}, std::make_unique<Manipulator3Environment>(arm));
+  for (const std::uint8_t minor : {std::uint8_t{2}, kVersionMinor}) {
+    auto s = slave.connect();
+    Hello hello = forcelink::make_hello(Role::kController, Mode::kLockstep, 1000, "minor");
+    hello.version.minor = minor;
+    s->send(hello);
+    const Welcome w = expect_message<Welcome>(*s);
+    EXPECT_EQ(w.version.minor, minor);
+    s->send(ForceDemand{});
+    FrameHeader h;
+    const EnvFeedback fb = expect_message<EnvFeedback>(*s, milliseconds(2000), &h);
+    ASSERT_TRUE(fb.in_contact);
+    if (minor < 3) {
+      EXPECT_EQ(h.payload_length, 101u);  // the 1.2 layout, byte for byte
+      EXPECT_EQ(fb.contact_obstacle, kNoObstacle);
+    } else {
+      EXPECT_EQ(h.payload_length, 127u);
+      EXPECT_EQ(fb.contact_obstacle, 1);
+      const forcelink::Vec3 point = to_vec(fb.contact_point_m);
+      EXPECT_LT((point - ball.centre).norm(), ball.radius_m) << "the contact point is inside the ball";
+    }
+    s->send(Bye{"done"});
+  }
 }
 
 }  // namespace
