@@ -55,6 +55,7 @@ add_subdirectory(common)
 add_subdirectory(slave)
 add_subdirectory(master)
 add_subdirectory(analysis)
+add_subdirectory(view)
 add_subdirectory(bench)
 
 enable_testing()

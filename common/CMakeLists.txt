@@ -11,6 +11,7 @@ add_library(forcelink_common
   net/frame_connection.cpp
   net/frame_socket.cpp
   net/handshake.cpp
+  net/slave_watcher.cpp
   rt/fixed_rate_loop.cpp
   rt/latency_histogram.cpp
   rt/loop_wakeup.cpp

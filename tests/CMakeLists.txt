@@ -105,3 +105,17 @@ target_include_directories(daq_process_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
 target_compile_definitions(daq_process_tests PRIVATE FORCELINK_BINARY_DIR="${PROJECT_BINARY_DIR}")
 add_dependencies(daq_process_tests forcelink-comedi-sim forcelink-master forcelink-slave forcelink-daq)
 gtest_discover_tests(daq_tests DISCOVERY_TIMEOUT 30 PROPERTIES ENVIRONMENT "FORCELINK_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+
+# forcelink-view: its server against bad input (in process), and the page in headless chromium (processes).
+forcelink_test(view_tests view/view_server_test.cpp)
+target_link_libraries(view_tests PRIVATE forcelink_view forcelink_slave)
+target_include_directories(view_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+# Software WebGL takes both cores for a while: these run alone (RUN_SERIAL), so neither the browser's update
+# rate nor the other tests' timing suffers.
+add_executable(view_process_tests view/view_process_test.cpp)
+target_link_libraries(view_process_tests PRIVATE forcelink_common forcelink_warnings GTest::gtest_main)
+gtest_discover_tests(view_process_tests DISCOVERY_TIMEOUT 30 PROPERTIES RUN_SERIAL TRUE ENVIRONMENT
+                     "FORCELINK_SOURCE_DIR=${PROJECT_SOURCE_DIR};FORCELINK_BINARY_DIR=${PROJECT_BINARY_DIR}")
+target_include_directories(view_process_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(view_process_tests PRIVATE FORCELINK_BINARY_DIR="${PROJECT_BINARY_DIR}")
+add_dependencies(view_process_tests forcelink-view forcelink-master forcelink-slave)

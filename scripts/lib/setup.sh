@@ -31,9 +31,25 @@ forcelink_ensure_packages() {
   forcelink_as_root env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${missing[@]}"
 }
 
+# The view's page needs three.js (and its browser test playwright-core), from npm, pinned by
+# view/web/package-lock.json, into view/web/node_modules (git ignores it). Node 18 or later.
+forcelink_setup_web() {
+  local web="$FORCELINK_ROOT/view/web"
+  if ! command -v node >/dev/null || ! command -v npm >/dev/null; then
+    forcelink_ensure_packages nodejs npm
+  fi
+  # A copy of the lock file it was installed from says node_modules is up to date.
+  if ! cmp -s "$web/package-lock.json" "$web/node_modules/.forcelink-lock.json"; then
+    forcelink_log "installing the view's JavaScript packages (npm ci, from view/web/package-lock.json)"
+    (cd "$web" && npm ci --no-audit --no-fund --loglevel=error >&2)
+    cp "$web/package-lock.json" "$web/node_modules/.forcelink-lock.json"
+  fi
+}
+
 # Configures (once) and builds the project into $FORCELINK_BUILD.
 forcelink_build() {
   forcelink_ensure_packages "${FORCELINK_PACKAGES[@]}"
+  forcelink_setup_web
   if [ ! -f "$FORCELINK_BUILD/build.ninja" ]; then
     forcelink_log "configuring $FORCELINK_BUILD"
     cmake -S "$FORCELINK_ROOT" -B "$FORCELINK_BUILD" -G Ninja "$@" >/dev/null

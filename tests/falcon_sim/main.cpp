@@ -19,6 +19,7 @@
 #include "common/net/endpoint.hpp"
 #include "common/net/frame_socket.hpp"
 #include "common/net/handshake.hpp"
+#include "common/net/slave_watcher.hpp"
 #include "master/falcon/falcon_device.hpp"
 #include "master/master_config.hpp"
 #include "master/reach_operator.hpp"
@@ -30,66 +31,6 @@
 using namespace forcelink;
 
 namespace {
-/// What the operator sees: the slave's newest feedback, from an observer session on its own thread.
-class SlaveWatcher {
- public:
-  SlaveWatcher(const boost::asio::ip::tcp::endpoint& slave, double rate_hz) {
-    // The slave may still be starting: try for a few seconds.
-    for (int attempt = 0;; ++attempt) {
-      try {
-        socket_ = std::make_unique<FrameSocket>(slave, std::chrono::milliseconds(1000));
-        break;
-      } catch (const NetworkError&) {
-        if (attempt >= 50) throw;
-        std::this_thread::sleep_for(std::chrono::milliseconds(100));
-      }
-    }
-    socket_->send(
-        make_hello(protocol::Role::kObserver, protocol::Mode::kRealtime, rate_hz, "falcon-sim hand"));
-    auto reply = socket_->receive(std::chrono::seconds(5));
-    if (!reply) throw NetworkError("the slave did not answer the observer's Hello");
-    welcome_ = accept_welcome(reply->message);
-    thread_ = std::thread([this] { run(); });
-  }
-  ~SlaveWatcher() {
-    stop_ = true;
-    thread_.join();
-  }
-  [[nodiscard]] const protocol::Welcome& welcome() const { return welcome_; }
-  [[nodiscard]] protocol::EnvFeedback latest() const {
-    std::lock_guard lock(mutex_);
-    return latest_;
-  }
-
- private:
-  void run() {
-    auto beat = std::chrono::steady_clock::now();
-    while (!stop_) {
-      try {
-        if (auto m = socket_->receive(std::chrono::milliseconds(50))) {
-          if (const auto* fb = std::get_if<protocol::EnvFeedback>(&m->message)) {
-            std::lock_guard lock(mutex_);
-            latest_ = *fb;
-          }
-        }
-        if (std::chrono::steady_clock::now() - beat > std::chrono::milliseconds(200)) {
-          socket_->send(protocol::Heartbeat{});  // an observer that says nothing is dropped as idle
-          beat = std::chrono::steady_clock::now();
-        }
-      } catch (const std::exception& e) {
-        spdlog::warn("falcon-sim: the observer session ended: {}", e.what());
-        return;  // the operator keeps the last view
-      }
-    }
-  }
-  std::unique_ptr<FrameSocket> socket_;
-  protocol::Welcome welcome_;
-  mutable std::mutex mutex_;
-  protocol::EnvFeedback latest_;
-  std::thread thread_;
-  std::atomic<bool> stop_{false};
-};
-
 /// The scripted operator's hand on the Falcon's handle: it looks at the slave before each cycle and, once
 /// the task is done, presses the finish button. The operator is the one for the slave's task: the scalpel's
 /// (master/scripted_operator.hpp) or the 3-DOF arm's reach (master/reach_operator.hpp).
@@ -177,11 +118,12 @@ int main(int argc, char** argv) {
     const auto endpoint = resolve(parse_host_port(config.slave, source), source);
     const double dt = 1.0 / config.rate_hz;
 
-    SlaveWatcher watcher(endpoint, config.rate_hz);
+    SlaveWatcher watcher(endpoint, config.rate_hz, "falcon-sim hand");
     const TaskConfig task = master::load_task(config);
-    const master::DeviceContext context{config.device.limits(), watcher.welcome(), dt, task, config.mapping};
+    const protocol::Welcome welcome = watcher.welcome();
+    const master::DeviceContext context{config.device.limits(), welcome, dt, task, config.mapping};
     master::Rig op =
-        watcher.welcome().environment_name == "manipulator3"
+        welcome.environment_name == "manipulator3"
             ? master::ReachOperator::rig(master::ReachOperatorSettings{}, context)
             : master::ScriptedOperator::rig(master::ScriptedOperatorSettings{operator_file}, context);
     auto hand = std::make_shared<OperatorHand>(std::move(op), watcher, falcon->finish_button);

@@ -1,0 +1,70 @@
+// The view in a real browser (tests/view/view_process_test.cpp runs this against a live slave and master):
+// headless Debian chromium driven by playwright-core. Usage:
+//   node browser_check.mjs URL SCREENSHOT.png [--no-webgl]
+// Prints one JSON line of what it measured and exits 0, or prints why and exits 1. playwright-core is the
+// page's dev dependency, installed in view/web/node_modules (FORCELINK_WEB names that folder).
+import { createRequire } from 'node:module';
+
+const require = createRequire(`${process.env.FORCELINK_WEB}/package.json`);
+const { chromium } = require('playwright-core');
+
+const [url, screenshot, mode] = process.argv.slice(2);
+const noWebgl = mode === '--no-webgl';
+const args = ['--no-sandbox', '--headless=new'];
+args.push(...(noWebgl ? ['--disable-webgl', '--disable-3d-apis', '--disable-gpu']
+                      : ['--use-angle=swiftshader', '--enable-unsafe-swiftshader']));
+const browser = await chromium.launch({ executablePath: process.env.CHROMIUM || '/usr/bin/chromium', args });
+const failures = [];
+try {
+  const page = await browser.newPage({ viewport: { width: 1280, height: 800 } });
+  const consoleErrors = [];
+  page.on('console', (m) => { if (m.type() === 'error') consoleErrors.push(m.text()); });
+  page.on('pageerror', (e) => consoleErrors.push(String(e)));
+  await page.goto(url, { waitUntil: 'load' });
+  if (noWebgl) {
+    const message = await page.locator('#message').textContent({ timeout: 5000 });
+    const visible = await page.locator('#message').isVisible();
+    await page.screenshot({ path: screenshot });
+    console.log(JSON.stringify({ message, visible }));
+    if (!visible || !/WebGL/.test(message)) failures.push('no clear message without WebGL');
+  } else {
+    await page.waitForFunction(() => window.forcelinkView && window.forcelinkView.ready, null, { timeout: 15000 });
+    const u0 = await page.evaluate(() => window.forcelinkView.updates);
+    const first = await page.evaluate(() => window.forcelinkView.drawn());
+    await page.waitForTimeout(2000);
+    const result = await page.evaluate(() => {
+      const v = window.forcelinkView;
+      // What the page drew for the last state it received, against that state's position.
+      const drawn = v.drawn(), fed = v.last.position;
+      const scene = document.getElementById('scene');
+      // Not blank: the WebGL canvas (drawing buffer preserved) has many distinct colours.
+      const probe = document.createElement('canvas');
+      probe.width = 160; probe.height = 100;
+      const g = probe.getContext('2d');
+      g.drawImage(scene, 0, 0, probe.width, probe.height);
+      const px = g.getImageData(0, 0, probe.width, probe.height).data, colours = new Set();
+      for (let i = 0; i < px.length; i += 4) colours.add((px[i] << 16) | (px[i + 1] << 8) | px[i + 2]);
+      return { updates: v.updates, drawn, fed, colours: colours.size, environment: v.welcome.environment,
+               errors: v.errors, hud: document.getElementById('measures').innerText };
+    });
+    const u1 = result.updates;
+    result.rate_hz = (u1 - u0) / 2;
+    result.first_drawn = first;
+    result.console_errors = consoleErrors;
+    await page.screenshot({ path: screenshot });
+    console.log(JSON.stringify(result));
+    if (consoleErrors.length) failures.push(`console errors: ${consoleErrors.join(' | ')}`);
+    if (result.rate_hz < 50) failures.push(`updates at ${result.rate_hz} Hz, under 50`);
+    const off = Math.max(...result.drawn.map((d, i) => Math.abs(d - result.fed[i])));
+    if (!(off < 1e-6)) failures.push(`drawn ${result.drawn} is not the fed ${result.fed}`);
+    const moved = Math.max(...result.drawn.map((d, i) => Math.abs(d - first[i])));
+    if (!(moved > 1e-4)) failures.push(`the drawn slave did not move in 2 s (${first} -> ${result.drawn})`);
+    if (result.colours < 20) failures.push(`the canvas looks blank (${result.colours} colours)`);
+  }
+} finally {
+  await browser.close();
+}
+if (failures.length) {
+  console.log(`FAILED: ${failures.join('; ')}`);
+  process.exit(1);
+}

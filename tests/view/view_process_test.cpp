@@ -1,0 +1,121 @@
+// forcelink-view in a real browser (headless Debian chromium, driven by tests/view/browser_check.mjs with
+// playwright-core) against a live slave and master in real time: the page loads with no console error,
+// receives updates at ≥ 50 Hz, draws the slave where the feed puts it and follows it, is not blank, and a
+// screenshot is saved under out/view/. Without WebGL it says so instead of showing a blank page.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <thread>
+
+#include "common/app/child_process.hpp"
+#include "support/process_helpers.hpp"
+#include "support/source_dir.hpp"
+
+using namespace forcelink;
+using namespace std::chrono_literals;
+using forcelink::testing::binary;
+using forcelink::testing::source_file;
+using forcelink::testing::temp_file;
+
+namespace {
+/// The browser and the page's packages: installed by ./scripts/setup-web, which ./scripts/test runs first.
+std::string missing_browser() {
+  if (!std::filesystem::exists("/usr/bin/chromium")) return "/usr/bin/chromium";
+  if (!std::filesystem::exists(source_file("view/web/node_modules/playwright-core/package.json")))
+    return "view/web/node_modules (./scripts/setup-web)";
+  return "";
+}
+
+struct LiveTrial {
+  std::uint16_t slave_port = free_port(), view_port = free_port();
+  std::unique_ptr<ChildProcess> slave, master, view;
+
+  /// master_config: in the source tree, or an absolute path; view_args: more for forcelink-view.
+  LiveTrial(const std::string& slave_config, const std::string& master_config, const std::string& task,
+            const std::vector<std::string>& view_args = {}) {
+    const std::string master_file = master_config.front() == '/' ? master_config : source_file(master_config);
+    const std::string slave_address = "127.0.0.1:" + std::to_string(slave_port);
+    slave = std::make_unique<ChildProcess>(
+        std::vector<std::string>{binary("slave/forcelink-slave"), "--config", source_file(slave_config),
+                                 "--listen", slave_address, "--log-level", "warn"},
+        temp_file("view_slave_" + std::to_string(slave_port) + ".log"));
+    EXPECT_TRUE(wait_for_port(slave_port, 5s)) << slave->log();
+    master = std::make_unique<ChildProcess>(
+        std::vector<std::string>{binary("master/forcelink-master"), "--config", master_file, "--slave",
+                                 slave_address, "--duration", "30", "--log-level", "warn"},
+        temp_file("view_master_" + std::to_string(slave_port) + ".log"));
+    std::vector<std::string> view_argv{binary("view/forcelink-view"),
+                                       "--slave",
+                                       slave_address,
+                                       "--listen",
+                                       "127.0.0.1:" + std::to_string(view_port),
+                                       "--task",
+                                       source_file(task)};
+    view_argv.insert(view_argv.end(), view_args.begin(), view_args.end());
+    view = std::make_unique<ChildProcess>(view_argv,
+                                          temp_file("view_view_" + std::to_string(view_port) + ".log"));
+    EXPECT_TRUE(wait_for_port(view_port, 10s)) << view->log();
+  }
+
+  /// browser_check.mjs on the page; its exit status and what it printed.
+  std::pair<int, std::string> check(const std::string& screenshot, bool webgl = true) {
+    std::filesystem::create_directories(source_file("out/view"));
+    std::vector<std::string> argv{"/usr/bin/env",
+                                  "FORCELINK_WEB=" + source_file("view/web"),
+                                  "node",
+                                  source_file("tests/view/browser_check.mjs"),
+                                  "http://127.0.0.1:" + std::to_string(view_port) + "/",
+                                  source_file("out/view/" + screenshot)};
+    if (!webgl) argv.emplace_back("--no-webgl");
+    ChildProcess browser(argv, temp_file("view_browser_" + std::to_string(view_port) + ".log"));
+    const int status = browser.wait(90s);
+    if (status < 0) browser.signal(SIGKILL);
+    return {status, browser.log()};
+  }
+};
+}  // namespace
+
+TEST(ViewInBrowser, TheScalpelIsDrawnWhereTheFeedPutsItAtOver50Hz) {
+  ASSERT_NE(std::getenv("FORCELINK_SOURCE_DIR"), nullptr);
+  ASSERT_EQ(missing_browser(), "") << "missing: " << missing_browser();
+  LiveTrial trial("configs/slave-scalpel.yaml", "configs/master-scalpel.yaml",
+                  "configs/tasks/scalpel-rectangle.yaml");
+  std::this_thread::sleep_for(2s);  // the operator at work, the scalpel moving
+  const auto [status, log] = trial.check("scalpel.png");
+  std::printf("%s\n", log.c_str());
+  EXPECT_EQ(status, 0) << log << trial.view->log();
+  EXPECT_TRUE(std::filesystem::file_size(source_file("out/view/scalpel.png")) > 10000);
+}
+
+TEST(ViewInBrowser, The3DofArmIsDrawnFromItsWelcomeAndFollowsItsTip) {
+  ASSERT_NE(std::getenv("FORCELINK_SOURCE_DIR"), nullptr);
+  ASSERT_EQ(missing_browser(), "") << "missing: " << missing_browser();
+  // The shipped reach, three times over (a trial long enough to be watched while it runs).
+  std::string targets;
+  for (int round = 0; round < 3; ++round)
+    targets +=
+        "  - {at_m: [0.30, -0.12, 0.10]}\n  - {at_m: [0.30, 0.20, 0.10]}\n  - {at_m: [0.08, 0.30, 0.16]}\n";
+  const std::string task = forcelink::testing::temp_text("view_reach_task.yaml", "targets:\n" + targets);
+  const std::string master = forcelink::testing::temp_text(
+      "view_reach_master.yaml",
+      "rate_hz: 1000\ntask_file: " + task +
+          "\nmapping: {kind: coupling, coupling_stiffness: 300, coupling_damping: 10, engage_below: 1.0, "
+          "workspace: {origin_m: [0.20, 0.09, 0.16], scale: 6, axes: \"-z,-x,y\"}}\n"
+          "device: {kind: reach_operator, max_force_n: 9.0, workspace_half_m: 0.04}\n");
+  LiveTrial trial("configs/slave-manipulator3-cartesian.yaml", master, "configs/tasks/reach-obstacles.yaml",
+                  {"--slave-config", source_file("configs/slave-manipulator3-cartesian.yaml")});
+  std::this_thread::sleep_for(2s);
+  const auto [status, log] = trial.check("manipulator3.png");
+  std::printf("%s\n", log.c_str());
+  EXPECT_EQ(status, 0) << log << trial.view->log();
+}
+
+TEST(ViewInBrowser, WithoutWebGlThePageSaysSoInsteadOfStayingBlank) {
+  ASSERT_NE(std::getenv("FORCELINK_SOURCE_DIR"), nullptr);
+  ASSERT_EQ(missing_browser(), "") << "missing: " << missing_browser();
+  LiveTrial trial("configs/slave-scalpel.yaml", "configs/master-scalpel.yaml",
+                  "configs/tasks/scalpel-rectangle.yaml");
+  const auto [status, log] = trial.check("no-webgl.png", /*webgl=*/false);
+  std::printf("%s\n", log.c_str());
+  EXPECT_EQ(status, 0) << log;
+}

@@ -1,0 +1,203 @@
+// forcelink-view's server in process against a real slave (an observer session) and real sockets: the page's
+// files and nothing else, the Welcome then states, and bad input refused without touching other views.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <thread>
+
+#include <boost/beast/core.hpp>
+#include <boost/beast/http.hpp>
+#include <boost/beast/websocket.hpp>
+#include <nlohmann/json.hpp>
+
+#include "support/slave_fixture.hpp"
+#include "support/source_dir.hpp"
+#include "view/view_server.hpp"
+
+namespace forcelink::view {
+namespace {
+
+namespace beast = boost::beast;
+namespace http = beast::http;
+namespace websocket = beast::websocket;
+using tcp = boost::asio::ip::tcp;
+using namespace std::chrono_literals;
+
+/// A web folder of the test's own: the page's files and a fake three.js build.
+struct WebFolder {
+  std::filesystem::path root =
+      std::filesystem::temp_directory_path() / ("forcelink_view_" + std::to_string(::getpid()));
+  WebFolder() {
+    std::filesystem::create_directories(root / "three");
+    std::ofstream(root / "index.html") << "<!doctype html><title>view</title>";
+    std::ofstream(root / "view.js") << "// the page";
+    std::ofstream(root / "three" / "three.module.js") << "// three";
+    std::error_code ec;
+    std::filesystem::create_symlink("/etc/hostname", root / "escape.txt", ec);  // a link out of the folder
+  }
+  ~WebFolder() { std::filesystem::remove_all(root); }
+};
+
+struct ViewFixture {
+  WebFolder web;
+  testing::SlaveFixture slave;
+  SlaveWatcher watcher{slave.endpoint(), 60.0, "view test"};
+  boost::asio::io_context io;
+  std::unique_ptr<ViewServer> server;
+  std::thread thread;
+
+  explicit ViewFixture(ViewOptions o = {}) {
+    o.listen = {boost::asio::ip::make_address("127.0.0.1"), 0};
+    o.web_root = web.root;
+    o.three_dir = web.root / "three";
+    server = std::make_unique<ViewServer>(io, o, watcher);
+    server->start();
+    thread = std::thread([this] { io.run(); });
+  }
+  ~ViewFixture() {
+    boost::asio::post(io, [this] {
+      server->stop();
+      io.stop();
+    });
+    thread.join();
+  }
+  tcp::endpoint endpoint() const { return {boost::asio::ip::make_address("127.0.0.1"), server->port()}; }
+
+  /// One HTTP request, its status (0: the connection closed without an answer).
+  int get(const std::string& target, http::verb verb = http::verb::get) {
+    boost::asio::io_context ctx;
+    beast::tcp_stream s(ctx);
+    s.connect(endpoint());
+    http::request<http::empty_body> req{verb, target, 11};
+    req.set(http::field::host, "localhost");
+    http::write(s, req);
+    beast::flat_buffer b;
+    http::response<http::string_body> res;
+    beast::error_code ec;
+    http::read(s, b, res, ec);
+    return ec ? 0 : static_cast<int>(res.result_int());
+  }
+};
+
+/// A view's WebSocket, blocking.
+struct Client {
+  boost::asio::io_context ctx;
+  websocket::stream<tcp::socket> ws{ctx};
+  explicit Client(const tcp::endpoint& at) {
+    ws.next_layer().connect(at);
+    ws.handshake("localhost", "/ws");
+  }
+  nlohmann::json next() {
+    beast::flat_buffer b;
+    ws.read(b);
+    return nlohmann::json::parse(beast::buffers_to_string(b.data()));
+  }
+  /// Reads until the server closes; the close code (0: it did not within the reads allowed).
+  int until_closed(int reads = 1000) {
+    for (int i = 0; i < reads; ++i) {
+      beast::flat_buffer b;
+      beast::error_code ec;
+      ws.read(b, ec);
+      if (ec == websocket::error::closed) return ws.reason().code;
+      if (ec) return -1;
+    }
+    return 0;
+  }
+};
+}  // namespace
+
+TEST(ViewServer, ServesThePagesFilesAndNothingElse) {
+  ViewFixture f;
+  EXPECT_EQ(f.get("/"), 200);
+  EXPECT_EQ(f.get("/view.js"), 200);
+  EXPECT_EQ(f.get("/three/three.module.js"), 200);
+  EXPECT_EQ(f.get("/view.js?v=2"), 200);
+  for (const char* bad : {"/../../etc/passwd", "/three/../../../etc/passwd", "/%2e%2e/etc/passwd",
+                          "/escape.txt", "/nope.js", "//etc/passwd", "/three/", "/view.js%00.html"})
+    EXPECT_EQ(f.get(bad), 404) << bad;
+  EXPECT_EQ(f.get("/", http::verb::post), 405);
+}
+
+TEST(ViewServer, AViewGetsTheWelcomeThenStatesAtTheRate) {
+  ViewFixture f;
+  Client c(f.endpoint());
+  const auto welcome = c.next();
+  EXPECT_EQ(welcome.at("type"), "welcome");
+  EXPECT_EQ(welcome.at("environment"), "scalpel_skin");
+  EXPECT_EQ(welcome.at("parameters").at("mass_kg"), 0.05);
+  EXPECT_EQ(welcome.at("task").at("path_m").size(), 4u);
+  const auto t0 = std::chrono::steady_clock::now();
+  int states = 0;
+  while (std::chrono::steady_clock::now() - t0 < 1s) states += c.next().at("type") == "state";
+  std::printf("%d states in 1 s\n", states);
+  EXPECT_GE(states, 50);  // the observer's 62.5 Hz (every 16th of the slave's 1000 ticks), sent at 60 Hz
+}
+
+TEST(ViewServer, ABadRequestClosesOnlyItsOwnView) {
+  ViewFixture f;
+  Client good(f.endpoint()), unknown(f.endpoint()), oversize(f.endpoint()), garbage(f.endpoint());
+  EXPECT_EQ(good.next().at("type"), "welcome");
+  unknown.ws.write(boost::asio::buffer(std::string(R"({"type":"subscribe","channels":["secrets"]})")));
+  EXPECT_EQ(unknown.until_closed(), websocket::close_code::policy_error);
+  garbage.ws.write(boost::asio::buffer(std::string("not json")));
+  EXPECT_EQ(garbage.until_closed(), websocket::close_code::policy_error);
+  oversize.ws.write(boost::asio::buffer(std::string(64 * 1024, 'x')));
+  EXPECT_NE(oversize.until_closed(), 0);  // over the 4 KiB a view may send: closed (too big)
+  good.ws.write(boost::asio::buffer(std::string(R"({"type":"subscribe","channels":["state"]})")));
+  int states = 0;
+  for (int i = 0; i < 20; ++i) states += good.next().at("type") == "state";
+  EXPECT_EQ(states, 20);
+}
+
+TEST(ViewServer, ViewsBeyondTheLimitAreRefusedAndTheOthersGoOn) {
+  ViewOptions o;
+  o.max_views = 2;
+  ViewFixture f(o);
+  Client a(f.endpoint()), b(f.endpoint());
+  a.next(), b.next();
+  std::this_thread::sleep_for(100ms);                         // both admitted
+  EXPECT_THROW(Client c(f.endpoint()), beast::system_error);  // HTTP 503 instead of the upgrade
+  EXPECT_EQ(a.next().at("type"), "state");
+}
+
+TEST(ViewServer, AFloodOfSilentConnectionsNeitherStarvesTheViewsNorOutlivesTheRequestTimeout) {
+  ViewOptions o;
+  o.max_connections = 8;
+  o.request_timeout = 300ms;
+  ViewFixture f(o);
+  Client view(f.endpoint());
+  view.next();
+  boost::asio::io_context ctx;
+  std::vector<std::unique_ptr<tcp::socket>> flood;
+  for (int i = 0; i < 30; ++i) {
+    flood.push_back(std::make_unique<tcp::socket>(ctx));
+    flood.back()->connect(f.endpoint());
+    boost::asio::write(*flood.back(), boost::asio::buffer(std::string("GET / HT")));  // and never the rest
+  }
+  for (int i = 0; i < 20; ++i) EXPECT_EQ(view.next().at("type"), "state");
+  // Past the request timeout every silent connection has been dropped: each reads end of file.
+  std::this_thread::sleep_for(600ms);
+  int closed = 0;
+  for (auto& s : flood) {
+    char byte;
+    boost::system::error_code ec;
+    s->read_some(boost::asio::buffer(&byte, 1), ec);
+    closed += ec == boost::asio::error::eof || ec == boost::asio::error::connection_reset;
+  }
+  EXPECT_EQ(closed, 30);
+  EXPECT_EQ(f.get("/"), 200);  // and the server serves again
+}
+
+TEST(ViewServer, ResolvesOnlyPlainNamesInsideItsFolders) {
+  WebFolder web;
+  ViewOptions o;
+  o.web_root = web.root;
+  o.three_dir = web.root / "three";
+  EXPECT_EQ(resolve_target(o, "/"), std::filesystem::canonical(web.root / "index.html"));
+  EXPECT_TRUE(resolve_target(o, "/escape.txt").empty()) << "a symbolic link out of the folder";
+  EXPECT_TRUE(resolve_target(o, "relative").empty());
+  EXPECT_TRUE(resolve_target(o, "/a b.js").empty());
+}
+
+}  // namespace forcelink::view

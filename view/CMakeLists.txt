@@ -1,0 +1,6 @@
+add_library(forcelink_view view_server.cpp)
+target_link_libraries(forcelink_view PUBLIC forcelink_common PRIVATE nlohmann_json::nlohmann_json forcelink_warnings)
+
+add_executable(forcelink-view main.cpp)
+target_link_libraries(forcelink-view PRIVATE forcelink_view forcelink_slave CLI11::CLI11 forcelink_warnings)
+target_compile_definitions(forcelink-view PRIVATE FORCELINK_VIEW_WEB_DIR="${CMAKE_CURRENT_SOURCE_DIR}/web")

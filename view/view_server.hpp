@@ -1,0 +1,70 @@
+#pragma once
+// forcelink-view's server (docs/VIEW.md): HTTP for the page and its files, WebSocket for the data, on one
+// port (Boost.Beast). It reads the slave only through a SlaveWatcher — an observer session — so no number of
+// views slows or steers the loop. Every client is bounded: request size and time, WebSocket message size,
+// how many clients, what files (only the page's folder and three.js's build).
+#include <atomic>
+#include <filesystem>
+#include <memory>
+#include <set>
+#include <string>
+
+#include <boost/asio.hpp>
+
+#include "common/model/manipulator3.hpp"
+#include "common/model/task.hpp"
+#include "common/net/slave_watcher.hpp"
+
+namespace forcelink::view {
+
+struct ViewOptions {
+  boost::asio::ip::tcp::endpoint listen;
+  std::filesystem::path web_root;   ///< index.html, view.js, view.css
+  std::filesystem::path three_dir;  ///< three.js's build folder (node_modules/three/build), served as /three/
+  double rate_hz = 60.0;            ///< updates sent to each view [Hz]
+  std::size_t max_views = 16;       ///< WebSocket clients at once; more are refused (HTTP 503)
+  std::size_t max_connections = 64;                 ///< HTTP connections at once; more are closed at once
+  std::chrono::milliseconds request_timeout{5000};  ///< a request not complete by then is dropped (slowloris)
+  TaskConfig task;  ///< what the page draws: the path to cut, the targets to reach
+  /// The 3-DOF arm's obstacles, from the slave's config when the view is given it: the scripted operator
+  /// does not know them, but the researcher watching may.
+  std::vector<Obstacle> obstacles;
+};
+
+class WsSession;
+
+class ViewServer {
+ public:
+  ViewServer(boost::asio::io_context& io, ViewOptions options, const SlaveWatcher& watcher);
+  ~ViewServer();
+  void start();
+  void stop();
+  [[nodiscard]] std::uint16_t port() const { return acceptor_.local_endpoint().port(); }
+  [[nodiscard]] std::size_t views() const { return views_.size(); }
+
+  // For the sessions (same thread: the io_context's).
+  [[nodiscard]] const ViewOptions& options() const { return options_; }
+  [[nodiscard]] std::string welcome_json() const;
+  bool admit(const std::shared_ptr<WsSession>& s);
+  void leave(const std::shared_ptr<WsSession>& s);
+  std::atomic<std::size_t> connections{0};
+
+ private:
+  void accept();
+  void tick();
+
+  boost::asio::io_context& io_;
+  ViewOptions options_;
+  const SlaveWatcher& watcher_;
+  boost::asio::ip::tcp::acceptor acceptor_;
+  boost::asio::steady_timer timer_;
+  std::set<std::shared_ptr<WsSession>> views_;
+  std::uint64_t last_updates_ = 0, sent_ = 0;
+  bool stopped_ = false;
+};
+
+/// The page's file for a request target, or empty when the target is not one of its files (outside the
+/// folders, `..`, odd characters): the server answers 404 without touching the disk beyond them.
+std::filesystem::path resolve_target(const ViewOptions& o, std::string_view target);
+
+}  // namespace forcelink::view
