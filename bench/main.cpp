@@ -98,6 +98,12 @@ void measure_replay_and_scale(double seconds, bool quiet, const json& rt_forceli
                   {"observers_100_p99_ratio", ratio(observers[2]["p99_us"], observers[0]["p99_us"])},
                   {"observers_10_one_way_p99_ratio", ratio(observers[1]["feedback_one_way"]["p99_us"],
                                                            observers[0]["feedback_one_way"]["p99_us"])}};
+
+  say(quiet, "forcelink-view: the slave loop's lateness with five views open and with none");
+  const json none = view_load(0, seconds), five = view_load(5, seconds);
+  out["view"] = {{"none", none},
+                 {"five", five},
+                 {"loop_p99_ratio", ratio(five["slave_loop"]["p99_us"], none["slave_loop"]["p99_us"])}};
 }
 
 void row(const char* name, const json& j) {
@@ -151,6 +157,12 @@ void print_throughput(const json& out) {
   for (const auto& o : out["scale"]["observers"])
     std::printf("%-12d %14.1f %14.1f %22.1f\n", o["observers"].get<int>(), o["p50_us"].get<double>(),
                 o["p99_us"].get<double>(), o["feedback_one_way"]["p99_us"].get<double>());
+  std::printf(
+      "slave loop lateness p99 with five forcelink-views / none: %.1f / %.1f us = %.2fx (target <= 1.1x); "
+      "%.1f states/s to each view\n",
+      out["view"]["five"]["slave_loop"]["p99_us"].get<double>(),
+      out["view"]["none"]["slave_loop"]["p99_us"].get<double>(), out["view"]["loop_p99_ratio"].get<double>(),
+      out["view"]["five"]["view_messages_per_s"].get<double>());
   std::printf("p99 with 10 observers / none: %.2fx (target <= 1.1x); with 100: %.2fx\n\n",
               out["scale"]["observers_10_p99_ratio"].get<double>(),
               out["scale"]["observers_100_p99_ratio"].get<double>());
