@@ -146,10 +146,11 @@ namespace {
 /// One HTTP request: a file of the page, or the upgrade to a view's WebSocket. Connection: close after it.
 class HttpSession : public std::enable_shared_from_this<HttpSession> {
  public:
-  HttpSession(tcp::socket socket, ViewServer& server) : stream_(std::move(socket)), server_(server) {
-    ++server_.connections;
+  HttpSession(tcp::socket socket, ViewServer& server)
+      : stream_(std::move(socket)), server_(server), connections_(server.connections) {
+    ++*connections_;
   }
-  ~HttpSession() { --server_.connections; }
+  ~HttpSession() { --*connections_; }
 
   void run() {
     parser_.emplace();
@@ -203,6 +204,7 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
   ViewServer& server_;
   beast::flat_buffer buffer_;
   std::optional<http::request_parser<http::string_body>> parser_;
+  std::shared_ptr<std::atomic<std::size_t>> connections_;
 };
 }  // namespace
 
@@ -228,7 +230,7 @@ void ViewServer::stop() {
 void ViewServer::accept() {
   acceptor_.async_accept([this](beast::error_code ec, tcp::socket socket) {
     if (ec || stopped_) return;
-    if (connections.load() >= options_.max_connections) {
+    if (connections->load() >= options_.max_connections) {
       beast::error_code ignored;
       socket.close(ignored);  // a flood: the slots stay with those who have them
     } else {

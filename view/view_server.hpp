@@ -47,7 +47,8 @@ class ViewServer {
   [[nodiscard]] std::string welcome_json() const;
   bool admit(const std::shared_ptr<WsSession>& s);
   void leave(const std::shared_ptr<WsSession>& s);
-  std::atomic<std::size_t> connections{0};
+  /// HTTP connections open; shared with them, as one may end after the server (in the io_context's teardown).
+  std::shared_ptr<std::atomic<std::size_t>> connections = std::make_shared<std::atomic<std::size_t>>(0);
 
  private:
   void accept();
