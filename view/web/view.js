@@ -327,7 +327,8 @@ function connect() {
       model = make(m);
       scene.add(model.group);
       hook.drawn = model.drawn;
-      document.getElementById('title').textContent = `forcelink — ${m.environment} at ${Math.round(1e9 / m.period_ns)} Hz`;
+      // An observer's period is its feed's (every n-th slave tick), not the slave's own.
+      document.getElementById('title').textContent = `forcelink — ${m.environment} (feed ${Math.round(1e9 / m.period_ns)} Hz)`;
     } else if (m.type === 'state' && model) {
       const now = performance.now();
       model.update(m);
