@@ -141,6 +141,21 @@ std::string fixed3(double v) {
   return buf;
 }
 
+/// The --json answer of the coupled-arm measures: the measures and how the trial ended.
+void print_json(nlohmann::json j, const analysis::RecordingFacts& facts) {
+  j["ended_by"] = facts.ended_by.empty() ? nlohmann::json(nullptr) : nlohmann::json(facts.ended_by);
+  std::printf("%s\n", j.dump(2).c_str());
+}
+
+/// The table's lines that coupling and reach share: the contacts, and how the trial ended.
+void print_contact_and_ending(const analysis::CouplingMetrics& m, const analysis::RecordingFacts& facts) {
+  std::printf("  in contact %.1f %% of the rows%s; |F_e| peak %.3g, mean in contact %.3g\n",
+              100 * m.contact_share,
+              m.first_contact_s < 0 ? "" : (", first at " + fixed3(m.first_contact_s) + " s").c_str(),
+              m.peak_env_effort, m.mean_env_effort_in_contact);
+  std::printf("  trial ended: %s\n", ending(facts).c_str());
+}
+
 /// forcelink-analyze coupling: tracking, contact and effort of a coupled-arm recording.
 int analyze_coupling(const std::string& run, bool json) {
   std::ifstream in(run, std::ios::binary);
@@ -150,9 +165,7 @@ int analyze_coupling(const std::string& run, bool json) {
       analysis::stream_recording(in, run, [&](const TrialRow& row) { acc.add(row); });
   const analysis::CouplingMetrics m = acc.finish();
   if (json) {
-    auto j = analysis::to_json(m);
-    j["ended_by"] = facts.ended_by.empty() ? nlohmann::json(nullptr) : nlohmann::json(facts.ended_by);
-    std::printf("%s\n", j.dump(2).c_str());
+    print_json(analysis::to_json(m), facts);
     return 0;
   }
   std::printf("coupled arms, %llu rows over %.2f s (x, y, z: the joints; rad, or m for a prismatic one)\n",
@@ -162,11 +175,7 @@ int analyze_coupling(const std::string& run, bool json) {
       "%.3g, %.3g)\n",
       100 * m.engaged_share, m.tracking_rms.x(), m.tracking_rms.y(), m.tracking_rms.z(), m.tracking_max.x(),
       m.tracking_max.y(), m.tracking_max.z());
-  std::printf("  in contact %.1f %% of the rows%s; |F_e| peak %.3g, mean in contact %.3g\n",
-              100 * m.contact_share,
-              m.first_contact_s < 0 ? "" : (", first at " + fixed3(m.first_contact_s) + " s").c_str(),
-              m.peak_env_effort, m.mean_env_effort_in_contact);
-  std::printf("  trial ended: %s\n", ending(facts).c_str());
+  print_contact_and_ending(m, facts);
   return 0;
 }
 
@@ -194,9 +203,7 @@ int analyze_reach(const std::string& run, const std::string& task_path, const st
       analysis::stream_recording(in, run, [&](const TrialRow& row) { acc.add(row); });
   const analysis::ReachMetrics m = acc.finish();
   if (json) {
-    auto j = analysis::to_json(m);
-    j["ended_by"] = facts.ended_by.empty() ? nlohmann::json(nullptr) : nlohmann::json(facts.ended_by);
-    std::printf("%s\n", j.dump(2).c_str());
+    print_json(analysis::to_json(m), facts);
     return 0;
   }
   std::printf("reach task, %zu of %zu targets reached%s; the tip went %.3f m\n", m.reached, m.targets.size(),
@@ -217,11 +224,7 @@ int analyze_reach(const std::string& run, const std::string& task_path, const st
       "max (%.3g, %.3g, %.3g) m\n",
       100 * m.tip.engaged_share, m.tip.tracking_rms.x(), m.tip.tracking_rms.y(), m.tip.tracking_rms.z(),
       m.tip.tracking_max.x(), m.tip.tracking_max.y(), m.tip.tracking_max.z());
-  std::printf("  in contact %.1f %% of the rows%s; |F_e| peak %.3g, mean in contact %.3g\n",
-              100 * m.tip.contact_share,
-              m.tip.first_contact_s < 0 ? "" : (", first at " + fixed3(m.tip.first_contact_s) + " s").c_str(),
-              m.tip.peak_env_effort, m.tip.mean_env_effort_in_contact);
-  std::printf("  trial ended: %s\n", ending(facts).c_str());
+  print_contact_and_ending(m.tip, facts);
   return 0;
 }
 

@@ -60,7 +60,6 @@ class CouplingAccumulator {
   }
 
  private:
-  static Vec3 to_vec(const std::array<double, 3>& a) { return {a[0], a[1], a[2]}; }
   std::uint64_t rows_ = 0, contact_ = 0, engaged_ = 0;
   Vec3 sum_sq_ = Vec3::Zero(), max_ = Vec3::Zero();
   double peak_ = 0, contact_effort_ = 0, first_contact_ = -1, t0_ = 0, t1_ = 0;

@@ -33,26 +33,22 @@ class ReachAccumulator {
  public:
   /// kinematics: the arm's, for a recording in the joint frame; none for one in the Cartesian frame.
   ReachAccumulator(const TaskConfig& task, std::optional<Manipulator3Kinematics> kinematics)
-      : kin_(std::move(kinematics)), tolerance_(task.target_tolerance_m), dwell_(task.target_dwell_s) {
-    for (const ReachTarget& t : task.targets) targets_.push_back({t.at_m, -1.0}), within_.push_back(-1.0);
+      : kin_(std::move(kinematics)), tolerance_(task.target_tolerance_m) {
+    for (const ReachTarget& t : task.targets)
+      targets_.push_back({t.at_m, -1.0}), dwell_.emplace_back(task.target_dwell_s);
   }
 
   void add(TrialRow r) {
     if (kin_) {
-      put(r.master_position_m, kin_->tip(get(r.master_position_m)));
-      put(r.slave_position_m, kin_->tip(get(r.slave_position_m)));
+      r.master_position_m = to_wire(kin_->tip(to_vec(r.master_position_m)));
+      r.slave_position_m = to_wire(kin_->tip(to_vec(r.slave_position_m)));
     }
-    const Vec3 tip = get(r.slave_position_m);
+    const Vec3 tip = to_vec(r.slave_position_m);
     if (rows_++) path_ += (tip - last_).norm();
     last_ = tip;
     for (std::size_t i = 0; i < targets_.size(); ++i) {
-      if (targets_[i].reached_s >= 0) continue;
-      if ((tip - targets_[i].at_m).norm() > tolerance_) {
-        within_[i] = -1.0;
-      } else if (within_[i] < 0) {
-        within_[i] = r.t_s;
-      }
-      if (within_[i] >= 0 && r.t_s - within_[i] >= dwell_ - kTimeEpsilon) targets_[i].reached_s = r.t_s;
+      if (targets_[i].reached_s < 0 && dwell_[i].update((tip - targets_[i].at_m).norm() <= tolerance_, r.t_s))
+        targets_[i].reached_s = r.t_s;
     }
     tip_.add(r);  // velocities stay in the recording's frame: tracking and contact use positions and F_e
   }
@@ -73,13 +69,10 @@ class ReachAccumulator {
   }
 
  private:
-  static Vec3 get(const std::array<double, 3>& a) { return {a[0], a[1], a[2]}; }
-  static void put(std::array<double, 3>& a, const Vec3& v) { a = {v.x(), v.y(), v.z()}; }
-
   std::optional<Manipulator3Kinematics> kin_;
-  double tolerance_, dwell_;
+  double tolerance_;
   std::vector<TargetReached> targets_;
-  std::vector<double> within_;  // [s] since when the tip is within each target's tolerance; −1: it is not
+  std::vector<DwellTimer> dwell_;  // one a target
   CouplingAccumulator tip_;
   std::uint64_t rows_ = 0;
   Vec3 last_ = Vec3::Zero();

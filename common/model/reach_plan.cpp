@@ -24,11 +24,10 @@ const Vec3& ReachPlan::update(const Vec3& tip, double t, double dt) {
     if (!waypoints_.empty()) {
       waypoints_.pop_back();  // a detour's corner: pass it, no dwell
     } else {
-      if (within_since_ < 0) within_since_ = t;
-      if (t - within_since_ >= dwell_ - kTimeEpsilon) advance(t, true);
+      if (dwell_.update(true, t)) advance(t, true);
     }
   } else {
-    within_since_ = -1.0;
+    dwell_.reset();
     // Progress: the best distance so far improved by progress_m within the last stall_s.
     if (best_ < 0 || distance < best_ - rule_.progress_m) {
       best_ = distance;
@@ -67,7 +66,7 @@ void ReachPlan::advance(double t, bool reached) {
   ++next_;
   waypoints_.clear();
   tries_ = 0;
-  within_since_ = -1.0;
+  dwell_.reset();
   reset_progress();
 }
 

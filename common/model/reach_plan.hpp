@@ -35,11 +35,25 @@ struct ReachStyle {
   }
 };
 
-/// [s] what "at least the dwell" allows for the trial time being a sum of periods.
-inline constexpr double kTimeEpsilon = 1e-9;
+/// A target is reached once the tip has been within the tolerance for the dwell, on the trial's clock: the
+/// one rule the reach plan and forcelink-analyze reach both apply, so both find the same tick.
+class DwellTimer {
+ public:
+  explicit DwellTimer(double dwell_s) : dwell_(dwell_s) {}
+  /// True from the tick the tip has been within for the dwell; `within` false starts it over.
+  bool update(bool within, double t) {
+    if (!within) return reset(), false;
+    if (since_ < 0) since_ = t;
+    return t - since_ >= dwell_ - kTimeEpsilon;
+  }
+  void reset() { since_ = -1.0; }
 
-/// A target is reached once the tip has been within the tolerance for the dwell, on the trial's clock — the
-/// rule forcelink-analyze reach applies to the recording, so both find the same tick.
+ private:
+  static constexpr double kTimeEpsilon = 1e-9;  // [s] "at least the dwell", for a clock that sums periods
+  double dwell_;
+  double since_ = -1.0;  // [s] since when the tip is within; −1: it is not
+};
+
 class ReachPlan {
  public:
   ReachPlan(const TaskConfig& task, const ReachStyle& style);
@@ -63,14 +77,14 @@ class ReachPlan {
   void reset_progress() { best_ = -1.0, stalled_s_ = 0.0; }
 
   std::vector<Vec3> targets_;
-  double tolerance_, dwell_;
+  double tolerance_;
+  DwellTimer dwell_;
   ReachStyle rule_;
   Vec3 reference_ = Vec3::Zero();
   bool started_ = false;
   std::size_t next_ = 0;
   std::vector<Vec3> waypoints_;  // the detour still ahead, the nearest last (a stack)
   int tries_ = 0, detours_ = 0;
-  double within_since_ = -1.0;  // [s] since when the tip is within the tolerance of the target; −1: it is not
   double best_ = -1.0, stalled_s_ = 0.0;
   std::vector<double> reached_at_;
 };
