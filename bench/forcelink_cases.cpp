@@ -9,6 +9,8 @@
 #include <vector>
 
 #include <spdlog/spdlog.h>
+#include <boost/beast/core.hpp>
+#include <boost/beast/websocket.hpp>
 
 #include "common/app/child_process.hpp"
 #include "common/error.hpp"
@@ -21,6 +23,7 @@
 #include "master/trial.hpp"
 #include "slave/in_process_link.hpp"
 #include "slave/server.hpp"
+#include "view/view_server.hpp"
 
 namespace forcelink::bench {
 namespace {
@@ -74,6 +77,16 @@ ReplayCount replay(const std::function<std::unique_ptr<LockstepLink>()>& connect
   }
   c.seconds = static_cast<double>(monotonic_ns() - start) * 1e-9;
   return c;
+}
+
+/// A real-time controller's demands for `seconds`, at 1 kHz on absolute deadlines, as a master's loop sends.
+void send_demands_at_1khz(FrameSocket& controller, double seconds) {
+  std::uint64_t next = monotonic_ns();
+  for (Deadline d(seconds); !d.passed();) {
+    controller.send(ForceDemand{{0.1, 0, 0}, {}, {}});
+    next += 1'000'000;
+    sleep_until_ns(next);
+  }
 }
 
 }  // namespace
@@ -210,19 +223,81 @@ json scale_observers(int observers, double seconds) {
     } catch (const std::exception&) {
     }
   });
-  // The controller sends at 1 kHz on absolute deadlines, as a master's loop would.
-  std::uint64_t next = monotonic_ns();
-  for (Deadline d(seconds); !d.passed();) {
-    controller.send(ForceDemand{{0.1, 0, 0}, {}, {}});
-    next += 1'000'000;
-    sleep_until_ns(next);
-  }
+  send_demands_at_1khz(controller, seconds);
   done.store(true);
   reader.join();
   for (auto& t : readers) t.join();
   json j = distribution_us(rtt);
   j["observers"] = observers;
   j["feedback_one_way"] = distribution_us(one_way);
+  return j;
+}
+
+/// The slave loop's lateness with `views` forcelink-views open — each its own observer session and view
+/// server, as separate forcelink-view processes would be, each with a browser's WebSocket reading its 60 Hz
+/// states — against none in the same run (docs/PERFORMANCE.md §10).
+json view_load(int views, double seconds) {
+  using tcp = boost::asio::ip::tcp;
+  namespace websocket = boost::beast::websocket;
+  LocalSlave slave;
+
+  // The views: watcher → server → one WebSocket client each.
+  boost::asio::io_context view_io;
+  auto guard = boost::asio::make_work_guard(view_io);
+  std::vector<std::unique_ptr<SlaveWatcher>> watchers;
+  std::vector<std::unique_ptr<view::ViewServer>> servers;
+  for (int i = 0; i < views; ++i) {
+    watchers.push_back(std::make_unique<SlaveWatcher>(slave.endpoint(), 120.0, "bench-view"));
+    view::ViewOptions o;
+    o.listen = loopback(0);
+    o.web_root = std::filesystem::temp_directory_path();
+    servers.push_back(std::make_unique<view::ViewServer>(view_io, o, *watchers.back()));
+    servers.back()->start();
+  }
+  std::thread view_thread([&] { view_io.run(); });
+  std::atomic<bool> done{false};
+  std::atomic<std::uint64_t> messages{0};
+  std::vector<std::thread> browsers;
+  for (const auto& s : servers)
+    browsers.emplace_back([&, port = s->port()] {
+      try {
+        boost::asio::io_context ctx;
+        websocket::stream<tcp::socket> ws(ctx);
+        ws.next_layer().connect({boost::asio::ip::make_address("127.0.0.1"), port});
+        ws.handshake("localhost", "/ws");
+        while (!done.load()) {
+          boost::beast::flat_buffer b;
+          ws.read(b);
+          ++messages;
+        }
+        ws.close(websocket::close_code::normal);
+      } catch (const std::exception&) {
+      }
+    });
+
+  // A real-time controller at 1 kHz on absolute deadlines, as a master's loop.
+  FrameSocket controller(slave.endpoint(), milliseconds(2000));
+  controller.send(make_hello(Role::kController, Mode::kRealtime, 0, "bench-controller"));
+  std::thread drain([&] {
+    try {
+      while (!done.load()) controller.receive(milliseconds(50));
+    } catch (const std::exception&) {
+    }
+  });
+  send_demands_at_1khz(controller, seconds);
+  done.store(true);
+  drain.join();
+  for (auto& b : browsers) b.join();  // each read ends with the next state, at most 1/60 s away
+  boost::asio::post(view_io, [&] {
+    for (auto& s : servers) s->stop();
+    guard.reset();
+  });
+  view_thread.join();
+  servers.clear();
+  watchers.clear();
+  slave.stop();
+  json j = {{"views", views}, {"slave_loop", distribution_us(slave.loop_lateness())}};
+  j["view_messages_per_s"] = static_cast<double>(messages.load()) / seconds / std::max(views, 1);
   return j;
 }
 

@@ -17,7 +17,7 @@ json loop_timing(double seconds, const std::function<json()>& baseline, int prio
 json scale_sessions(int sessions, double seconds);
 /// A real-time controller's round trip with `observers` observers attached.
 json scale_observers(int observers, double seconds);
-/// The slave loop's lateness with `views` forcelink-views open (bench/view_load.cpp).
+/// The slave loop's lateness with `views` forcelink-views open, against none in the same run.
 json view_load(int views, double seconds);
 /// Peak RSS and file descriptors of forcelink-slave and forcelink-master processes in a real-time session.
 json footprint(const std::string& build_dir, const std::string& master_config, double seconds);
