@@ -22,6 +22,7 @@
 #include "support/lockstep_rows.hpp"
 #include "support/slave_fixture.hpp"
 #include "support/source_dir.hpp"
+#include "support/temp_files.hpp"
 
 namespace forcelink {
 namespace {
@@ -37,17 +38,14 @@ struct Configs {
     return slave.environment.model.params<slave::Manipulator3EnvParams>();
   }
   master::ReachHand& hand() { return master.device.kind.params<master::Manipulator3DeviceSettings>().hand; }
-  /// The task file with its text replaced (a file of the test's own).
+  /// The task file with its text replaced (a temporary file of the test's own, removed at exit).
   void task(const std::string& yaml) {
-    const auto path =
-        std::filesystem::temp_directory_path() /
-        ("forcelink_m3_task_" + std::to_string(::getpid()) + "_" + std::to_string(files_++) + ".yaml");
-    std::ofstream(path) << yaml;
-    master.task_file = path.string();
+    master.task_file = testing::temp_file("m3_task_" + std::to_string(tasks_++) + ".yaml");
+    std::ofstream(master.task_file) << yaml;
   }
 
  private:
-  int files_ = 0;
+  int tasks_ = 0;
 };
 
 Configs cartesian() {
