@@ -245,13 +245,15 @@ json view_load(int views, double seconds) {
   boost::asio::io_context view_io;
   auto guard = boost::asio::make_work_guard(view_io);
   std::vector<std::unique_ptr<SlaveWatcher>> watchers;
+  std::vector<std::unique_ptr<view::WatcherSource>> sources;
   std::vector<std::unique_ptr<view::ViewServer>> servers;
   for (int i = 0; i < views; ++i) {
     watchers.push_back(std::make_unique<SlaveWatcher>(slave.endpoint(), 120.0, "bench-view"));
     view::ViewOptions o;
     o.listen = loopback(0);
     o.web_root = std::filesystem::temp_directory_path();
-    servers.push_back(std::make_unique<view::ViewServer>(view_io, o, *watchers.back()));
+    sources.push_back(std::make_unique<view::WatcherSource>(*watchers.back()));
+    servers.push_back(std::make_unique<view::ViewServer>(view_io, o, *sources.back()));
     servers.back()->start();
   }
   std::thread view_thread([&] { view_io.run(); });

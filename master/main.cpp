@@ -21,6 +21,7 @@
 #include "master/realtime_trial.hpp"
 #include "master/recorder.hpp"
 #include "master/tcp_lockstep_link.hpp"
+#include "view/view_thread.hpp"
 
 using namespace forcelink;
 using namespace forcelink::master;
@@ -31,6 +32,23 @@ extern "C" void on_signal(int) {
   g_stop.store(true);
 }
 
+/// The operator's screen (--view): the master's own ticks, served from when the slave's Welcome is known
+/// until the trial is over.
+struct Screen {
+  std::optional<view::ViewOptions> options;  // none: no --view
+  LiveRows* rows = nullptr;
+  std::unique_ptr<view::MasterSource> source;
+  std::unique_ptr<view::ViewThread> thread;
+
+  void open(const protocol::Welcome& welcome) {
+    if (!options) return;
+    source = std::make_unique<view::MasterSource>(*rows, welcome);
+    thread = std::make_unique<view::ViewThread>(*options, *source);
+    const std::string at = options->listen.address().to_string() + ":" + std::to_string(thread->port());
+    spdlog::info("the operator's view: open http://{}/ (Foxglove: ws://{}/)", at, at);
+  }
+};
+
 void log_trial(const char* mode, const TrialParts& parts, const MasterConfig& config,
                const protocol::Welcome& welcome) {
   spdlog::info("{} trial: {} with {} against {} at {} Hz", mode, parts.rig.device->name(),
@@ -38,8 +56,9 @@ void log_trial(const char* mode, const TrialParts& parts, const MasterConfig& co
 }
 
 TrialSummary lockstep_trial(const boost::asio::ip::tcp::endpoint& endpoint, const MasterConfig& config,
-                            const TrialOptions& options) {
+                            const TrialOptions& options, Screen& screen) {
   TcpLockstepLink link(endpoint, config.rate_hz, config.name);
+  screen.open(link.welcome());
   TrialParts parts = make_trial_parts(config, link.welcome(), options.dt);
   log_trial("lockstep", parts, config, link.welcome());
   TrialSummary summary = run_lockstep(link, parts, options);
@@ -49,7 +68,8 @@ TrialSummary lockstep_trial(const boost::asio::ip::tcp::endpoint& endpoint, cons
 
 /// Empty when a signal came before the slave answered (no trial, not even one tick of control).
 std::optional<TrialSummary> realtime_trial(const boost::asio::ip::tcp::endpoint& endpoint,
-                                           const MasterConfig& config, const TrialOptions& options) {
+                                           const MasterConfig& config, const TrialOptions& options,
+                                           Screen& screen) {
   RealtimeClient client(endpoint, config.name, config.rate_hz, config.reconnect_max_s);
   client.start();
   // Wait for the Welcome in short slices, so that a signal meanwhile ends the master at once.
@@ -59,6 +79,7 @@ std::optional<TrialSummary> realtime_trial(const boost::asio::ip::tcp::endpoint&
     return std::nullopt;
   }
   if (!connected) throw NetworkError(client.error());
+  screen.open(client.welcome());
   TrialParts parts = make_trial_parts(config, client.welcome(), options.dt);
   log_trial("real-time", parts, config, client.welcome());
   TrialSummary summary =
@@ -99,9 +120,9 @@ int main(int argc, char** argv) {
       "device (by default a scripted operator on the scalpel task), turns the handle's motion into a\n"
       "force demand (velocity-force by default), sends it to forcelink-slave and renders the returned\n"
       "forces. A trial ends when the device's script is over, after --duration, or on SIGINT/SIGTERM."};
-  std::string config_path, slave, record, log_level = "info";
+  std::string config_path, slave, record, view_at, log_level = "info";
   double duration = 0.0;
-  bool lockstep = false, print_config = false, list = false;
+  bool lockstep = false, print_config = false, list = false, view_remote = false;
   app.add_option("-c,--config", config_path,
                  "YAML configuration (default: scripted operator, scalpel task, velocity-force)");
   app.add_option("-s,--slave", slave,
@@ -118,6 +139,9 @@ int main(int argc, char** argv) {
                                                           : "must be a number of seconds, 0 to 1e6";
           },
           "SECONDS"));
+  app.add_option("--view", view_at,
+                 "HOST:PORT: serve the operator's live view of the trial there (a browser, or Foxglove)");
+  app.add_flag("--view-allow-remote", view_remote, "let other machines open --view (not only loopback)");
   app.add_flag("--print-config", print_config, "print the effective configuration as YAML and exit");
   app.add_flag("--list-devices", list,
                "list the devices plugged in (Falcons over USB, DAQ boards at /dev/comedi*) and exit");
@@ -151,12 +175,21 @@ int main(int argc, char** argv) {
     std::unique_ptr<Recorder> recorder;
     if (!record.empty()) recorder = std::make_unique<Recorder>(record, !lockstep);
     options.sink = recorder.get();
+    Screen screen;
+    LiveRows live(recorder.get());
+    if (!view_at.empty()) {
+      screen.options =
+          view::serve_options(view_at, "--view", view_remote, "--view-allow-remote", FORCELINK_VIEW_WEB_DIR);
+      screen.options->task = task;
+      screen.rows = &live;
+      options.sink = &live;
+    }
 
     std::optional<TrialSummary> summary;
     if (lockstep)
-      summary = lockstep_trial(endpoint, config, options);
+      summary = lockstep_trial(endpoint, config, options, screen);
     else
-      summary = realtime_trial(endpoint, config, options);
+      summary = realtime_trial(endpoint, config, options, screen);
     if (!summary) {
       std::printf("trial: signal before the trial started\n");
       return 0;

@@ -50,42 +50,32 @@ int main(int argc, char** argv) {
 
   return run_main("forcelink-view", [&] {
     setup_logging("view", log_level);
-    view::ViewOptions options;
+    view::ViewOptions options =
+        view::serve_options(listen, "--listen", allow_remote, "--allow-remote", web, three);
     options.rate_hz = rate_hz;
-    options.web_root = web;
-    options.three_dir = three.empty() ? std::filesystem::path(web) / "node_modules/three/build"
-                                      : std::filesystem::path(three);
-    if (!std::filesystem::is_regular_file(options.web_root / "index.html"))
-      throw ConfigError("--web " + web + ": no index.html there (the page is view/web in the source tree)");
-    if (!std::filesystem::is_regular_file(options.three_dir / "three.module.js"))
-      throw ConfigError("three.js is not installed at " + options.three_dir.string() +
-                        " (./scripts/setup-web installs it from the lock file, or pass --three)");
     options.task = config::load_or_default<TaskConfig>(task_path);
     if (!slave_config.empty()) {
       const auto s = config::load_file<slave::SlaveConfig>(slave_config);
       if (s.environment.model.name() == "manipulator3")
         options.obstacles = s.environment.model.params<slave::Manipulator3EnvParams>().obstacles;
     }
-    options.listen = resolve(parse_host_port(listen, "--listen"), "--listen");
-    if (!options.listen.address().is_loopback() && !allow_remote)
-      throw ConfigError(
-          "--listen " + listen +
-          " is not a loopback address; pass --allow-remote to serve the page to other machines");
     const auto slave_endpoint = resolve(parse_host_port(slave, "--slave"), "--slave");
     // Twice the view's rate from the slave, so each send has a fresh state even when the slave's loop runs
     // late (on a loaded machine the slave's 1 kHz becomes a few per cent less, and a 1:1 decimation would
     // leave some sends with nothing new).
     SlaveWatcher watcher(slave_endpoint, 2 * rate_hz, "forcelink-view");
+    view::WatcherSource source(watcher);
     boost::asio::io_context io;
-    view::ViewServer server(io, options, watcher);
+    view::ViewServer server(io, options, source);
     boost::asio::signal_set signals(io, SIGINT, SIGTERM);
     signals.async_wait([&](const boost::system::error_code& ec, int) {
       if (!ec) server.stop();
       io.stop();
     });
     server.start();
-    spdlog::info("watching {} ({}) at {} Hz: open http://{}:{}/", slave, watcher.welcome().environment_name,
-                 rate_hz, options.listen.address().to_string(), server.port());
+    const std::string at = options.listen.address().to_string() + ":" + std::to_string(server.port());
+    spdlog::info("watching {} ({}) at {} Hz: open http://{}/ (Foxglove: ws://{}/)", slave,
+                 watcher.welcome().environment_name, rate_hz, at, at);
     io.run();
     return 0;
   });

@@ -1,5 +1,7 @@
 #include "view/view_server.hpp"
 
+#include <chrono>
+#include <deque>
 #include <fstream>
 #include <optional>
 
@@ -8,6 +10,10 @@
 #include <boost/beast/http.hpp>
 #include <boost/beast/websocket.hpp>
 #include <nlohmann/json.hpp>
+
+#include "common/error.hpp"
+#include "common/net/endpoint.hpp"
+#include "view/foxglove.hpp"
 
 namespace forcelink::view {
 
@@ -34,6 +40,12 @@ const char* content_type(const std::filesystem::path& p) {
 }
 }  // namespace
 
+/// One WebSocket message to write.
+struct Outgoing {
+  std::string data;
+  bool binary = false;
+};
+
 std::filesystem::path resolve_target(const ViewOptions& o, std::string_view target) {
   namespace fs = std::filesystem;
   target = target.substr(0, target.find('?'));
@@ -59,51 +71,85 @@ std::filesystem::path resolve_target(const ViewOptions& o, std::string_view targ
   return file;
 }
 
-/// One view's WebSocket: the Welcome first, then the newest state at the server's rate (a state not yet
-/// written is replaced by a newer one, so a slow view never queues).
+/// One view's WebSocket, the page's own or a Foxglove client's: its greeting first (the Welcome, or
+/// Foxglove's serverInfo and advertise), then the newest state at the server's rate. Greetings and errors are
+/// queued; states are latest-wins (a batch not yet written is replaced by the next), so a slow view never
+/// queues.
 class WsSession : public std::enable_shared_from_this<WsSession> {
  public:
-  WsSession(tcp::socket socket, ViewServer& server) : ws_(std::move(socket)), server_(server) {}
+  WsSession(tcp::socket socket, ViewServer& server, bool foxglove)
+      : ws_(std::move(socket)), server_(server), foxglove_(foxglove), client_(server.has_master()) {}
 
   void run(http::request<http::string_body> request) {
     ws_.set_option(websocket::stream_base::timeout::suggested(beast::role_type::server));
+    if (foxglove_)
+      ws_.set_option(websocket::stream_base::decorator([](websocket::response_type& res) {
+        res.set(http::field::sec_websocket_protocol, foxglove::kSubprotocol);
+      }));
     ws_.read_message_max(kMaxWsMessageBytes);
     ws_.async_accept(request, [self = shared_from_this()](beast::error_code ec) {
       if (ec || !self->server_.admit(self)) return;
-      self->send(self->server_.welcome_json());
+      if (self->foxglove_) {
+        self->queue(foxglove::server_info(self->server_.server_name(), self->server_.session_id()));
+        self->queue(foxglove::advertise(self->server_.has_master()));
+      } else {
+        self->queue(self->server_.welcome_json());
+      }
       self->read();
     });
   }
 
-  void send(std::string message) {
-    if (closing_) return;
-    if (writing_) {
-      pending_ = std::move(message);
-      has_pending_ = true;
-      return;
-    }
-    writing_ = true;
-    out_ = std::move(message);
-    ws_.text(true);
-    ws_.async_write(boost::asio::buffer(out_),
-                    [self = shared_from_this()](beast::error_code ec, std::size_t) {
-                      self->writing_ = false;
-                      if (ec) return self->server_.leave(self);
-                      if (self->has_pending_) {
-                        self->has_pending_ = false;
-                        self->send(std::move(self->pending_));
-                      }
-                    });
+  [[nodiscard]] bool foxglove() const { return foxglove_; }
+  [[nodiscard]] const foxglove::Client& client() const { return client_; }
+
+  /// A greeting or an error: always written, in order.
+  void queue(std::string text) {
+    control_.push_back({std::move(text), false});
+    write_next();
+  }
+  /// This tick's states: replace any not yet written.
+  void send_states(std::vector<Outgoing> batch) {
+    states_ = std::move(batch);
+    next_state_ = 0;
+    write_next();
   }
 
+  /// Closes after what is queued (an error says why first).
   void close(const std::string& why) {
     if (closing_) return;
     closing_ = true;
-    ws_.async_close({websocket::close_code::policy_error, why},
-                    [self = shared_from_this()](beast::error_code) { self->server_.leave(self); });
+    close_reason_ = why;
+    write_next();
   }
 
  private:
+  void write_next() {
+    if (writing_ || closed_) return;
+    if (!control_.empty()) {
+      out_ = std::move(control_.front());
+      control_.pop_front();
+    } else if (closing_) {
+      closed_ = true;
+      return ws_.async_close({websocket::close_code::policy_error, close_reason_},
+                             [self = shared_from_this()](beast::error_code) { self->server_.leave(self); });
+    } else if (next_state_ < states_.size()) {
+      out_ = std::move(states_[next_state_++]);
+    } else {
+      return;
+    }
+    writing_ = true;
+    ws_.binary(out_.binary);
+    ws_.async_write(boost::asio::buffer(out_.data),
+                    [self = shared_from_this()](beast::error_code ec, std::size_t) {
+                      self->writing_ = false;
+                      if (ec) {
+                        self->closed_ = true;
+                        return self->server_.leave(self);
+                      }
+                      self->write_next();
+                    });
+  }
+
   void read() {
     ws_.async_read(in_, [self = shared_from_this()](beast::error_code ec, std::size_t) {
       if (ec) {  // closed, or a message over the limit (beast refuses it: message_too_big)
@@ -111,20 +157,34 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
           spdlog::warn("view: a message over {} bytes: closed", kMaxWsMessageBytes);
         return self->server_.leave(self);
       }
+      const bool binary = self->ws_.got_binary();
       const std::string text = beast::buffers_to_string(self->in_.data());
       self->in_.consume(self->in_.size());
-      if (const std::string problem = self->request(text); !problem.empty()) {
+      if (self->foxglove_) {
+        // Binary client messages are publishing and service calls: this server advertises neither.
+        foxglove::Client::Reply reply =
+            binary ? foxglove::Client::Reply{{foxglove::status(2,
+                                                               "binary client messages are not accepted "
+                                                               "(no clientPublish, no services)")},
+                                             true}
+                   : self->client_.handle(text);
+        for (auto& s : reply.statuses) {
+          spdlog::warn("view: a Foxglove client: {}", nlohmann::json::parse(s).value("message", ""));
+          self->queue(std::move(s));
+        }
+        if (reply.close) return self->close("not a Foxglove message");
+      } else if (const std::string problem = self->request(text); !problem.empty()) {
         spdlog::warn("view: {}: closed", problem);
-        self->send(nlohmann::json{{"type", "error"}, {"reason", problem}}.dump());
+        self->queue(nlohmann::json{{"type", "error"}, {"reason", problem}}.dump());
         return self->close(problem);
       }
       self->read();
     });
   }
 
-  /// What a view may ask: {"type": "subscribe", "channels": ["state"]} (the only channel there is, and the
+  /// What the page may ask: {"type": "subscribe", "channels": ["state"]} (the only channel there is, and the
   /// default). Anything else is refused, naming it.
-  std::string request(const std::string& text) {
+  static std::string request(const std::string& text) {
     const auto j = nlohmann::json::parse(text, nullptr, false);
     if (j.is_discarded() || !j.is_object()) return "a message that is not a JSON object";
     if (j.value("type", "") != "subscribe") return "an unknown request type";
@@ -137,9 +197,15 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
 
   websocket::stream<beast::tcp_stream> ws_;
   ViewServer& server_;
+  bool foxglove_;
+  foxglove::Client client_;
   beast::flat_buffer in_;
-  std::string out_, pending_;
-  bool writing_ = false, has_pending_ = false, closing_ = false;
+  Outgoing out_;
+  std::deque<Outgoing> control_;
+  std::vector<Outgoing> states_;
+  std::size_t next_state_ = 0;
+  std::string close_reason_;
+  bool writing_ = false, closing_ = false, closed_ = false;
 };
 
 namespace {
@@ -166,12 +232,20 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
  private:
   void answer(http::request<http::string_body> req) {
     if (websocket::is_upgrade(req)) {
-      if (req.target() != "/ws")
+      // Foxglove asks for its subprotocol (at whatever path the user typed: "/" usually); the page asks for
+      // none, at /ws. A client asking only for subprotocols this server does not speak is told so.
+      const std::string protocols(req[http::field::sec_websocket_protocol]);
+      const bool foxglove = protocols.find(foxglove::kSubprotocol) != std::string::npos;
+      if (!foxglove && !protocols.empty())
+        return respond(
+            req, http::status::bad_request,
+            "no such WebSocket subprotocol: this server speaks foxglove.websocket.v1, or none at /ws\n");
+      if (!foxglove && req.target() != "/ws")
         return respond(req, http::status::not_found, "no such WebSocket: /ws is the view's\n");
       if (server_.views() >= server_.options().max_views)
         return respond(req, http::status::service_unavailable, "too many views open\n");
       stream_.expires_never();
-      return std::make_shared<WsSession>(stream_.release_socket(), server_)->run(std::move(req));
+      return std::make_shared<WsSession>(stream_.release_socket(), server_, foxglove)->run(std::move(req));
     }
     if (req.method() != http::verb::get && req.method() != http::verb::head)
       return respond(req, http::status::method_not_allowed, "GET only\n");
@@ -208,8 +282,27 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
 };
 }  // namespace
 
-ViewServer::ViewServer(boost::asio::io_context& io, ViewOptions options, const SlaveWatcher& watcher)
-    : io_(io), options_(std::move(options)), watcher_(watcher), acceptor_(io, options_.listen), timer_(io) {}
+ViewServer::ViewServer(boost::asio::io_context& io, ViewOptions options, StateSource& source)
+    : io_(io),
+      options_(std::move(options)),
+      source_(source),
+      acceptor_(io, options_.listen),
+      timer_(io),
+      session_id_(std::to_string(std::chrono::system_clock::now().time_since_epoch().count())) {
+  const protocol::Welcome w = source_.welcome();
+  scene_.environment = w.environment_name;
+  scene_.parameters = {w.parameters.begin(), w.parameters.end()};
+  scene_.task = options_.task;
+  scene_.obstacles = options_.obstacles;
+}
+
+bool ViewServer::has_master() const {
+  return std::string_view(source_.side()) == "master";
+}
+
+std::string ViewServer::server_name() const {
+  return std::string("forcelink-") + (has_master() ? "master" : "view") + " (" + scene_.environment + ")";
+}
 
 ViewServer::~ViewServer() = default;
 
@@ -255,7 +348,7 @@ void ViewServer::leave(const std::shared_ptr<WsSession>& s) {
 }
 
 std::string ViewServer::welcome_json() const {
-  const protocol::Welcome w = watcher_.welcome();
+  const protocol::Welcome w = source_.welcome();
   nlohmann::json params = nlohmann::json::object();
   for (const auto& [k, v] : w.parameters) params[k] = v;
   nlohmann::json path = nlohmann::json::array(), targets = nlohmann::json::array();
@@ -275,6 +368,7 @@ std::string ViewServer::welcome_json() const {
                         {"period_ns", w.control_period_ns},
                         {"parameters", params},
                         {"rate_hz", options_.rate_hz},
+                        {"side", source_.side()},
                         {"obstacles", obstacles},
                         {"task",
                          {{"path_m", path},
@@ -292,30 +386,89 @@ void ViewServer::tick() {
                     std::chrono::nanoseconds(static_cast<std::int64_t>(1e9 / options_.rate_hz)));
   timer_.async_wait([this](beast::error_code ec) {
     if (ec || stopped_) return;
-    const std::uint64_t updates = watcher_.updates();
+    const std::uint64_t updates = source_.updates();
     if (!views_.empty() && updates != last_updates_) {
       last_updates_ = updates;
-      const protocol::EnvFeedback fb = watcher_.latest();
-      const std::string state = nlohmann::json{
-          {"type", "state"},
-          {"seq", ++sent_},
-          {"tick", fb.slave_tick},
-          {"position", vec(fb.slave_position_m)},
-          {"velocity", vec(fb.slave_velocity_mps)},
-          {"env_force", vec(fb.env_force_n)},
-          {"contact", fb.in_contact},
-          {"depth_m", fb.depth_m},
-          {"demand_zeroed", fb.demand_zeroed},
-          {"model_fault", fb.model_fault},
-          {"obstacle", fb.contact_obstacle == protocol::kNoObstacle ? -1 : fb.contact_obstacle},
-          {"contact_point", vec(fb.contact_point_m)},
-          {"slave_connected", watcher_.connected()},
-          {"feedback_frames",
-           updates}}.dump();
-      for (const auto& v : views_) v->send(state);
+      send(source_.latest());
     }
     tick();
   });
+}
+
+void ViewServer::send(const ViewState& s) {
+  bool page = false, foxglove = false;
+  for (const auto& v : views_) (v->foxglove() ? foxglove : page) = true;
+  const std::uint64_t now_ns =
+      static_cast<std::uint64_t>(std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                     std::chrono::system_clock::now().time_since_epoch())
+                                     .count());
+  std::string state;
+  if (page) state = page_state_json(s, ++sent_);
+  std::map<foxglove::Channel, std::string> payloads;
+  if (foxglove) payloads = foxglove::payloads(s, scene_, now_ns);
+  for (const auto& v : views_) {
+    std::vector<Outgoing> batch;
+    if (!v->foxglove()) {
+      batch.push_back({state, false});
+    } else {
+      for (const auto& [id, channel] : v->client().subscriptions())
+        if (const auto p = payloads.find(channel); p != payloads.end())
+          batch.push_back({foxglove::message_data(id, now_ns, p->second), true});
+    }
+    if (!batch.empty()) v->send_states(std::move(batch));
+  }
+}
+
+ViewOptions serve_options(const std::string& listen, const std::string& flag, bool allow_remote,
+                          const std::string& allow_flag, const std::filesystem::path& web,
+                          const std::filesystem::path& three) {
+  ViewOptions o;
+  o.web_root = web;
+  o.three_dir = three.empty() ? web / "node_modules/three/build" : three;
+  if (!std::filesystem::is_regular_file(o.web_root / "index.html"))
+    throw ConfigError("the view's page is not at " + web.string() +
+                      " (no index.html: it is view/web in the source tree)");
+  if (!std::filesystem::is_regular_file(o.three_dir / "three.module.js"))
+    throw ConfigError("three.js is not installed at " + o.three_dir.string() +
+                      " (./scripts/setup-web installs it from the lock file)");
+  o.listen = resolve(parse_host_port(listen, flag), flag);
+  if (!o.listen.address().is_loopback() && !allow_remote)
+    throw ConfigError(flag + " " + listen + " is not a loopback address; pass " + allow_flag +
+                      " to serve the page to other machines");
+  return o;
+}
+
+std::string page_state_json(const ViewState& s, std::uint64_t seq) {
+  const protocol::EnvFeedback& fb = s.slave;
+  nlohmann::json j = {{"type", "state"},
+                      {"seq", seq},
+                      {"tick", fb.slave_tick},
+                      {"position", vec(fb.slave_position_m)},
+                      {"velocity", vec(fb.slave_velocity_mps)},
+                      {"env_force", vec(fb.env_force_n)},
+                      {"contact", fb.in_contact},
+                      {"depth_m", fb.depth_m},
+                      {"demand_zeroed", fb.demand_zeroed},
+                      {"model_fault", fb.model_fault},
+                      {"obstacle", fb.contact_obstacle == protocol::kNoObstacle ? -1 : fb.contact_obstacle},
+                      {"contact_point", vec(fb.contact_point_m)},
+                      {"slave_connected", s.slave_connected},
+                      {"feedback_frames", s.updates}};
+  if (s.has_master) {
+    const TrialRow& m = s.master;
+    j["master"] = {{"t_s", m.t_s},
+                   {"handle", vec(m.master_position_m)},
+                   {"demand", vec(m.demand_n)},
+                   {"operator_force", vec(m.operator_force_n)},
+                   {"engagement", m.engagement == 2   ? "enabled"
+                                  : m.engagement == 1 ? "aligning"
+                                                      : "disabled"},
+                   {"saturated", m.saturated != 0},
+                   {"link_ok", m.link_ok != 0},
+                   {"rtt_us", m.rtt_us},
+                   {"age_us", m.age_us}};
+  }
+  return j.dump();
 }
 
 }  // namespace forcelink::view

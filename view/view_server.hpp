@@ -1,8 +1,10 @@
 #pragma once
 // forcelink-view's server (docs/VIEW.md): HTTP for the page and its files, WebSocket for the data, on one
-// port (Boost.Beast). It reads the slave only through a SlaveWatcher — an observer session — so no number of
-// views slows or steers the loop. Every client is bounded: request size and time, WebSocket message size,
-// how many clients, what files (only the page's folder and three.js's build).
+// port (Boost.Beast), and the same socket speaks Foxglove's protocol to a client that asks for it
+// (view/foxglove.hpp). It reads a StateSource — an observer session of the slave, or the master's own ticks
+// through a latest-value slot — so no number of views slows or steers the loop. Every client is bounded:
+// request size and time, WebSocket message size, how many clients, what files (only the page's folder and
+// three.js's build).
 #include <atomic>
 #include <filesystem>
 #include <memory>
@@ -13,7 +15,8 @@
 
 #include "common/model/manipulator3.hpp"
 #include "common/model/task.hpp"
-#include "common/net/slave_watcher.hpp"
+#include "view/foxglove.hpp"
+#include "view/state_source.hpp"
 
 namespace forcelink::view {
 
@@ -35,7 +38,7 @@ class WsSession;
 
 class ViewServer {
  public:
-  ViewServer(boost::asio::io_context& io, ViewOptions options, const SlaveWatcher& watcher);
+  ViewServer(boost::asio::io_context& io, ViewOptions options, StateSource& source);
   ~ViewServer();
   void start();
   void stop();
@@ -45,6 +48,9 @@ class ViewServer {
   // For the sessions (same thread: the io_context's).
   [[nodiscard]] const ViewOptions& options() const { return options_; }
   [[nodiscard]] std::string welcome_json() const;
+  [[nodiscard]] bool has_master() const;  ///< served by forcelink-master: the master's state is there too
+  [[nodiscard]] std::string server_name() const;
+  [[nodiscard]] const std::string& session_id() const { return session_id_; }
   bool admit(const std::shared_ptr<WsSession>& s);
   void leave(const std::shared_ptr<WsSession>& s);
   /// HTTP connections open; shared with them, as one may end after the server (in the io_context's teardown).
@@ -53,16 +59,30 @@ class ViewServer {
  private:
   void accept();
   void tick();
+  void send(const ViewState& state);
 
   boost::asio::io_context& io_;
   ViewOptions options_;
-  const SlaveWatcher& watcher_;
+  StateSource& source_;
   boost::asio::ip::tcp::acceptor acceptor_;
   boost::asio::steady_timer timer_;
   std::set<std::shared_ptr<WsSession>> views_;
   std::uint64_t last_updates_ = 0, sent_ = 0;
   bool stopped_ = false;
+  std::string session_id_;  // Foxglove's: tells a reconnecting client this is another server
+  foxglove::SceneSetup scene_;
 };
+
+/// Options to serve at `listen` (HOST:PORT, given as `flag`) the page in `web`, with three.js in `three`
+/// (default: web/node_modules/three/build). Throws ConfigError, naming the flag or the folder, when the
+/// address is not loopback and allow_remote (the flag allow_flag) is false, or the page or three.js is not
+/// there.
+ViewOptions serve_options(const std::string& listen, const std::string& flag, bool allow_remote,
+                          const std::string& allow_flag, const std::filesystem::path& web,
+                          const std::filesystem::path& three = {});
+
+/// The page's state message (docs/VIEW.md).
+std::string page_state_json(const ViewState& state, std::uint64_t seq);
 
 /// The page's file for a request target, or empty when the target is not one of its files (outside the
 /// folders, `..`, odd characters): the server answers 404 without touching the disk beyond them.

@@ -43,6 +43,7 @@ struct ViewFixture {
   WebFolder web;
   testing::SlaveFixture slave;
   SlaveWatcher watcher{slave.endpoint(), 60.0, "view test"};
+  WatcherSource source{watcher};
   boost::asio::io_context io;
   std::unique_ptr<ViewServer> server;
   std::thread thread;
@@ -51,7 +52,7 @@ struct ViewFixture {
     o.listen = {boost::asio::ip::make_address("127.0.0.1"), 0};
     o.web_root = web.root;
     o.three_dir = web.root / "three";
-    server = std::make_unique<ViewServer>(io, o, watcher);
+    server = std::make_unique<ViewServer>(io, o, source);
     server->start();
     thread = std::thread([this] { io.run(); });
   }
