@@ -27,12 +27,13 @@ std::string missing_browser() {
 }
 
 struct LiveTrial {
-  std::uint16_t slave_port = free_port(), view_port = free_port();
+  std::uint16_t slave_port = free_port(), view_port = free_port(), master_view_port = free_port();
   std::unique_ptr<ChildProcess> slave, master, view;
 
   /// master_config: in the source tree, or an absolute path; view_args: more for forcelink-view.
+  /// master_view: the master serves its own view too (--view), at master_view_port.
   LiveTrial(const std::string& slave_config, const std::string& master_config, const std::string& task,
-            const std::vector<std::string>& view_args = {}) {
+            const std::vector<std::string>& view_args = {}, bool master_view = false) {
     const std::string master_file = master_config.front() == '/' ? master_config : source_file(master_config);
     const std::string slave_address = "127.0.0.1:" + std::to_string(slave_port);
     slave = std::make_unique<ChildProcess>(
@@ -40,10 +41,22 @@ struct LiveTrial {
                                  "--listen", slave_address, "--log-level", "warn"},
         temp_file("view_slave_" + std::to_string(slave_port) + ".log"));
     EXPECT_TRUE(wait_for_port(slave_port, 5s)) << slave->log();
-    master = std::make_unique<ChildProcess>(
-        std::vector<std::string>{binary("master/forcelink-master"), "--config", master_file, "--slave",
-                                 slave_address, "--duration", "30", "--log-level", "warn"},
-        temp_file("view_master_" + std::to_string(slave_port) + ".log"));
+    std::vector<std::string> master_argv{binary("master/forcelink-master"),
+                                         "--config",
+                                         master_file,
+                                         "--slave",
+                                         slave_address,
+                                         "--duration",
+                                         "30",
+                                         "--log-level",
+                                         "warn"};
+    if (master_view)
+      master_argv.insert(master_argv.end(), {"--view", "127.0.0.1:" + std::to_string(master_view_port)});
+    master = std::make_unique<ChildProcess>(master_argv,
+                                            temp_file("view_master_" + std::to_string(slave_port) + ".log"));
+    if (master_view) {
+      EXPECT_TRUE(wait_for_port(master_view_port, 10s)) << master->log();
+    }
     std::vector<std::string> view_argv{binary("view/forcelink-view"),
                                        "--slave",
                                        slave_address,
@@ -57,17 +70,28 @@ struct LiveTrial {
     EXPECT_TRUE(wait_for_port(view_port, 10s)) << view->log();
   }
 
-  /// browser_check.mjs on the page; its exit status and what it printed.
-  std::pair<int, std::string> check(const std::string& screenshot, bool webgl = true) {
+  /// browser_check.mjs on the page (the observer's, or with `port` the master's); its exit status and output.
+  std::pair<int, std::string> check(const std::string& screenshot, bool webgl = true,
+                                    std::uint16_t port = 0) {
     std::filesystem::create_directories(source_file("out/view"));
-    std::vector<std::string> argv{"/usr/bin/env",
-                                  "FORCELINK_WEB=" + source_file("view/web"),
-                                  "node",
-                                  source_file("tests/view/browser_check.mjs"),
-                                  "http://127.0.0.1:" + std::to_string(view_port) + "/",
+    std::vector<std::string> args{"http://127.0.0.1:" + std::to_string(port ? port : view_port) + "/",
                                   source_file("out/view/" + screenshot)};
-    if (!webgl) argv.emplace_back("--no-webgl");
-    ChildProcess browser(argv, temp_file("view_browser_" + std::to_string(view_port) + ".log"));
+    if (!webgl) args.emplace_back("--no-webgl");
+    return node("browser_check.mjs", args);
+  }
+  /// foxglove_check.mjs against the observer's server, or with `port` (and --master) the master's.
+  std::pair<int, std::string> foxglove(std::uint16_t port = 0) {
+    std::vector<std::string> args{"ws://127.0.0.1:" + std::to_string(port ? port : view_port) + "/"};
+    if (port) args.emplace_back("--master");
+    return node("foxglove_check.mjs", args);
+  }
+
+ private:
+  std::pair<int, std::string> node(const std::string& script, const std::vector<std::string>& args) {
+    std::vector<std::string> argv{"/usr/bin/env", "FORCELINK_WEB=" + source_file("view/web"), "node",
+                                  source_file("tests/view/" + script)};
+    argv.insert(argv.end(), args.begin(), args.end());
+    ChildProcess browser(argv, temp_file("view_" + script + "_" + std::to_string(view_port) + ".log"));
     const int status = browser.wait(90s);
     if (status < 0) browser.signal(SIGKILL);
     return {status, browser.log()};
@@ -118,4 +142,46 @@ TEST(ViewInBrowser, WithoutWebGlThePageSaysSoInsteadOfStayingBlank) {
   const auto [status, log] = trial.check("no-webgl.png", /*webgl=*/false);
   std::printf("%s\n", log.c_str());
   EXPECT_EQ(status, 0) << log;
+}
+
+TEST(ViewInBrowser, TheOperatorsViewOnTheMasterShowsItsEngagementAndRoundTrip) {
+  ASSERT_NE(std::getenv("FORCELINK_SOURCE_DIR"), nullptr);
+  ASSERT_EQ(missing_browser(), "") << "missing: " << missing_browser();
+  LiveTrial trial("configs/slave-scalpel.yaml", "configs/master-scalpel.yaml",
+                  "configs/tasks/scalpel-rectangle.yaml", {}, /*master_view=*/true);
+  std::this_thread::sleep_for(1s);
+  const auto [status, log] = trial.check("operator.png", true, trial.master_view_port);
+  std::printf("%s\n", log.c_str());
+  EXPECT_EQ(status, 0) << log << trial.master->log();
+  EXPECT_NE(log.find("engaged"), std::string::npos) << log;
+  EXPECT_NE(log.find("round trip"), std::string::npos) << log;
+}
+
+// Foxglove's own client (@foxglove/ws-protocol) on both servers: every channel on its advertised schema and
+// on Foxglove's published one, ≥ 50 Hz, /tf where the state puts the tip, and bad requests answered by a
+// status.
+TEST(FoxgloveProtocol, TheProtocolsOwnClientGetsEveryChannelOnItsSchemaFromTheObserver) {
+  ASSERT_NE(std::getenv("FORCELINK_SOURCE_DIR"), nullptr);
+  ASSERT_EQ(missing_browser(), "") << "missing: " << missing_browser();
+  LiveTrial trial("configs/slave-scalpel.yaml", "configs/master-scalpel.yaml",
+                  "configs/tasks/scalpel-rectangle.yaml");
+  const auto [status, log] = trial.foxglove();
+  std::printf("%s\n", log.c_str());
+  EXPECT_EQ(status, 0) << log << trial.view->log();
+}
+
+TEST(FoxgloveProtocol, TheMastersServerAddsTheMastersStateAndTheDemand) {
+  ASSERT_NE(std::getenv("FORCELINK_SOURCE_DIR"), nullptr);
+  ASSERT_EQ(missing_browser(), "") << "missing: " << missing_browser();
+  // The 1-DOF arms, the operator's torque a 0.5 Hz sine for 30 s (the shipped step is over in 2 s).
+  const std::string master = forcelink::testing::temp_text(
+      "view_arm_master.yaml",
+      "rate_hz: 1000\nmapping: {kind: coupling, coupling_stiffness: 1.0, coupling_damping: 1.0e-3, "
+      "engage_below: 0.05}\ndevice: {kind: arm1dof, max_force_n: 1.0, torque: {shape: sine, amplitude_nm: "
+      "0.02, frequency_hz: 0.5, duration_s: 30}}\n");
+  LiveTrial trial("configs/slave-arm1dof.yaml", master, "configs/tasks/scalpel-rectangle.yaml", {},
+                  /*master_view=*/true);
+  const auto [status, log] = trial.foxglove(trial.master_view_port);
+  std::printf("%s\n", log.c_str());
+  EXPECT_EQ(status, 0) << log << trial.master->log();
 }

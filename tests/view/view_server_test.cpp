@@ -202,3 +202,44 @@ TEST(ViewServer, ResolvesOnlyPlainNamesInsideItsFolders) {
 }
 
 }  // namespace forcelink::view
+
+// Foxglove's framing and request rules (view/foxglove.hpp), byte for byte and case by case.
+TEST(Foxglove, MessageDataIsOpcodeSubscriptionAndTimestampLittleEndianThenThePayload) {
+  const std::string m = forcelink::view::foxglove::message_data(0x01020304, 0x1122334455667788ULL, "{}");
+  const std::string expected("\x01\x04\x03\x02\x01\x88\x77\x66\x55\x44\x33\x22\x11{}", 15);
+  EXPECT_EQ(m, expected);
+}
+
+TEST(Foxglove, SubscriptionsNeedAnAdvertisedChannelAndAFreshIdAndTheMastersOnlyFromTheMaster) {
+  forcelink::view::foxglove::Client observer(/*with_master=*/false);
+  auto r =
+      observer.handle(R"({"op":"subscribe","subscriptions":[{"id":7,"channelId":1},{"id":8,"channelId":3},)"
+                      R"({"id":7,"channelId":2},{"id":-1,"channelId":2},{"id":9,"channelId":99}]})");
+  EXPECT_FALSE(r.close);
+  ASSERT_EQ(r.statuses.size(), 4u);  // the master's channel, a reused id, a negative id, an unknown channel
+  EXPECT_NE(r.statuses[0].find("no channel 3"), std::string::npos) << r.statuses[0];
+  EXPECT_NE(r.statuses[1].find("already in use"), std::string::npos) << r.statuses[1];
+  EXPECT_EQ(observer.subscriptions().size(), 1u);
+  EXPECT_EQ(observer.subscriptions().at(7), forcelink::view::foxglove::Channel::kSlave);
+  r = observer.handle(R"({"op":"unsubscribe","subscriptionIds":[7, 12]})");
+  EXPECT_TRUE(observer.subscriptions().empty());
+  ASSERT_EQ(r.statuses.size(), 1u);  // 12 was never made
+  EXPECT_TRUE(observer.handle("[1,2]").close);
+  EXPECT_TRUE(observer.handle("{\"op\": 5}").close);
+  EXPECT_FALSE(observer.handle(R"({"op":"getParameters","parameterNames":[]})").close);
+  forcelink::view::foxglove::Client master(/*with_master=*/true);
+  master.handle(R"({"op":"subscribe","subscriptions":[{"id":1,"channelId":3}]})");
+  EXPECT_EQ(master.subscriptions().size(), 1u);
+}
+
+TEST(Foxglove, TheAdvertisedChannelsCarryJsonSchemasAndTheMastersOnlyWhenThereIsOne) {
+  const auto observer = nlohmann::json::parse(forcelink::view::foxglove::advertise(false));
+  const auto master = nlohmann::json::parse(forcelink::view::foxglove::advertise(true));
+  EXPECT_EQ(observer["channels"].size(), 4u);
+  EXPECT_EQ(master["channels"].size(), 5u);
+  for (const auto& c : master["channels"]) {
+    EXPECT_EQ(c["encoding"], "json");
+    EXPECT_EQ(c["schemaEncoding"], "jsonschema");
+    EXPECT_EQ(nlohmann::json::parse(c["schema"].get<std::string>())["type"], "object") << c["topic"];
+  }
+}

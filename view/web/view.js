@@ -256,10 +256,19 @@ function hud(w, s, now) {
   const fmt = (v, d = 3) => Number(v).toFixed(d);
   live.rateTimes.push(now);
   while (live.rateTimes.length && now - live.rateTimes[0] > 1000) live.rateTimes.shift();
-  rows.push(['updates', `${live.rateTimes.length} /s (slave tick ${s.tick})`]);
-  rows.push(['slave', s.slave_connected ? 'connected' : 'LOST', !s.slave_connected]);
-  rows.push(['link', s.model_fault ? 'MODEL FAULT' : s.demand_zeroed ? 'demand zeroed (watchdog)' : 'demand applied',
-    s.model_fault || s.demand_zeroed]);
+  rows.push(['updates', `${live.rateTimes.length} /s (${s.master ? `t ${fmt(s.master.t_s, 2)} s` : `slave tick ${s.tick}`})`]);
+  if (s.master) {
+    // The operator's view (forcelink-master --view): the master's own tick, as its loop acted on it.
+    const m = s.master;
+    rows.push(['engaged', m.engagement, m.engagement !== 'enabled']);
+    rows.push(['link', m.link_ok ? `fresh, round trip ${fmt(m.rtt_us, 0)} µs` : 'STALE: force zeroed', !m.link_ok]);
+    rows.push(['handle', `(${m.handle.map((v) => fmt(v)).join(', ')})`]);
+    rows.push(['|F_s|', `${fmt(Math.hypot(...m.demand))} N${m.saturated ? ' (saturated)' : ''}`, m.saturated]);
+  } else {
+    rows.push(['slave', s.slave_connected ? 'connected' : 'LOST', !s.slave_connected]);
+    rows.push(['link', s.model_fault ? 'MODEL FAULT' : s.demand_zeroed ? 'demand zeroed (watchdog)' : 'demand applied',
+      s.model_fault || s.demand_zeroed]);
+  }
   const fe = Math.hypot(...s.env_force);
   rows.push(['|F_e|', `${fmt(fe)} ${w.environment === 'arm1dof' ? 'N·m' : 'N'}`]);
   rows.push(['contact', s.contact ? (s.obstacle >= 0 ? `obstacle ${s.obstacle}` : 'yes') : 'no', s.contact]);
@@ -328,7 +337,8 @@ function connect() {
       scene.add(model.group);
       hook.drawn = model.drawn;
       // An observer's period is its feed's (every n-th slave tick), not the slave's own.
-      document.getElementById('title').textContent = `forcelink — ${m.environment} (feed ${Math.round(1e9 / m.period_ns)} Hz)`;
+      const who = m.side === 'master' ? "operator's view" : 'observer';
+      document.getElementById('title').textContent = `forcelink — ${m.environment}, ${who} (feed ${Math.round(1e9 / m.period_ns)} Hz)`;
     } else if (m.type === 'state' && model) {
       const now = performance.now();
       model.update(m);
