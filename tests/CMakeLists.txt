@@ -110,6 +110,17 @@ gtest_discover_tests(daq_tests DISCOVERY_TIMEOUT 30 PROPERTIES ENVIRONMENT "FORC
 forcelink_test(view_tests view/view_server_test.cpp)
 target_link_libraries(view_tests PRIVATE forcelink_view forcelink_slave)
 target_include_directories(view_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+# The OpenIGTLink bridge against libopenigtlink's own parser and client (skipped, saying so, without it).
+forcelink_test(igtl_tests view/igtl_test.cpp)
+target_link_libraries(igtl_tests PRIVATE forcelink_view forcelink_slave)
+target_include_directories(igtl_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+find_package(OpenIGTLink QUIET PATHS /usr/lib/openigtlink)
+if(OpenIGTLink_FOUND)
+  target_link_libraries(igtl_tests PRIVATE ${OpenIGTLink_LIBRARIES})
+  target_include_directories(igtl_tests SYSTEM PRIVATE ${OpenIGTLink_INCLUDE_DIRS})
+  target_link_directories(igtl_tests PRIVATE ${OpenIGTLink_LIBRARY_DIRS})
+  target_compile_definitions(igtl_tests PRIVATE FORCELINK_HAVE_OPENIGTLINK)
+endif()
 # Software WebGL takes both cores for a while: these run alone (RUN_SERIAL), so neither the browser's update
 # rate nor the other tests' timing suffers.
 add_executable(view_process_tests view/view_process_test.cpp)

@@ -396,6 +396,10 @@ std::map<Channel, std::string> payloads(const ViewState& s, const SceneSetup& se
   return out;
 }
 
+Vec3 world_tip(const ViewState& state, const SceneSetup& scene) {
+  return draw(state, scene, 0).tip;
+}
+
 std::string message_data(std::uint32_t subscription, std::uint64_t time_ns, const std::string& payload) {
   std::string out(13 + payload.size(), '\0');
   out[0] = 0x01;

@@ -41,6 +41,9 @@ std::string status(int level, const std::string& message);
 std::map<Channel, std::string> payloads(const ViewState& state, const SceneSetup& scene,
                                         std::uint64_t time_ns);
 
+/// Where the slave's tip is in the scene's frame "world" [m] (what /tf says; the OpenIGTLink bridge too).
+Vec3 world_tip(const ViewState& state, const SceneSetup& scene);
+
 /// A Message Data frame (binary): opcode 1, subscription id, timestamp [ns] (little-endian), payload.
 std::string message_data(std::uint32_t subscription, std::uint64_t time_ns, const std::string& payload);
 

@@ -41,6 +41,10 @@ int main(int argc, char** argv) {
   app.add_option("--rate", rate_hz, "updates a second to each view [Hz]")
       ->check(CLI::Range(1.0, 250.0))
       ->capture_default_str();
+  std::string igtl;
+  app.add_option("--igtl", igtl,
+                 "HOST:PORT: also serve OpenIGTLink there (3D Slicer's OpenIGTLinkIF connects; 18944 is its "
+                 "usual port): the tip as TRANSFORM, the forces as STRING");
   app.add_option("--web", web, "the page's folder")->capture_default_str();
   app.add_option("--three", three, "three.js's build folder (default: WEB/node_modules/three/build)");
   app.add_option("--log-level", log_level, "debug, info, warn or error")
@@ -54,6 +58,12 @@ int main(int argc, char** argv) {
         view::serve_options(listen, "--listen", allow_remote, "--allow-remote", web, three);
     options.rate_hz = rate_hz;
     options.task = config::load_or_default<TaskConfig>(task_path);
+    if (!igtl.empty()) {
+      options.igtl_listen = resolve(parse_host_port(igtl, "--igtl"), "--igtl");
+      if (!options.igtl_listen->address().is_loopback() && !allow_remote)
+        throw ConfigError("--igtl " + igtl +
+                          " is not a loopback address; pass --allow-remote to serve other machines");
+    }
     if (!slave_config.empty()) {
       const auto s = config::load_file<slave::SlaveConfig>(slave_config);
       if (s.environment.model.name() == "manipulator3")
@@ -76,6 +86,9 @@ int main(int argc, char** argv) {
     const std::string at = options.listen.address().to_string() + ":" + std::to_string(server.port());
     spdlog::info("watching {} ({}) at {} Hz: open http://{}/ (Foxglove: ws://{}/)", slave,
                  watcher.welcome().environment_name, rate_hz, at, at);
+    if (server.igtl_port())
+      spdlog::info("OpenIGTLink: connect to {}:{} (TRANSFORM forcelink_tip, STRING forcelink_forces)",
+                   options.igtl_listen->address().to_string(), server.igtl_port());
     io.run();
     return 0;
   });

@@ -294,6 +294,7 @@ ViewServer::ViewServer(boost::asio::io_context& io, ViewOptions options, StateSo
   scene_.parameters = {w.parameters.begin(), w.parameters.end()};
   scene_.task = options_.task;
   scene_.obstacles = options_.obstacles;
+  if (options_.igtl_listen) igtl_ = std::make_unique<IgtlBridge>(io, *options_.igtl_listen);
 }
 
 bool ViewServer::has_master() const {
@@ -308,6 +309,7 @@ ViewServer::~ViewServer() = default;
 
 void ViewServer::start() {
   accept();
+  if (igtl_) igtl_->start();
   timer_.expires_after(std::chrono::milliseconds(0));
   tick();
 }
@@ -317,6 +319,7 @@ void ViewServer::stop() {
   beast::error_code ignored;
   acceptor_.close(ignored);
   timer_.cancel();
+  if (igtl_) igtl_->stop();
   for (const auto& v : std::set(views_)) v->close("the view server stops");
 }
 
@@ -387,7 +390,8 @@ void ViewServer::tick() {
   timer_.async_wait([this](beast::error_code ec) {
     if (ec || stopped_) return;
     const std::uint64_t updates = source_.updates();
-    if (!views_.empty() && updates != last_updates_) {
+    const bool watched = !views_.empty() || (igtl_ && igtl_->clients() > 0);
+    if (watched && updates != last_updates_) {
       last_updates_ = updates;
       send(source_.latest());
     }
@@ -406,6 +410,7 @@ void ViewServer::send(const ViewState& s) {
   if (page) state = page_state_json(s, ++sent_);
   std::map<foxglove::Channel, std::string> payloads;
   if (foxglove) payloads = foxglove::payloads(s, scene_, now_ns);
+  if (igtl_) igtl_->send(s, scene_, now_ns);
   for (const auto& v : views_) {
     std::vector<Outgoing> batch;
     if (!v->foxglove()) {

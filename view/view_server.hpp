@@ -8,6 +8,7 @@
 #include <atomic>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <set>
 #include <string>
 
@@ -16,6 +17,7 @@
 #include "common/model/manipulator3.hpp"
 #include "common/model/task.hpp"
 #include "view/foxglove.hpp"
+#include "view/igtl_bridge.hpp"
 #include "view/state_source.hpp"
 
 namespace forcelink::view {
@@ -32,6 +34,8 @@ struct ViewOptions {
   /// The 3-DOF arm's obstacles, from the slave's config when the view is given it: the scripted operator
   /// does not know them, but the researcher watching may.
   std::vector<Obstacle> obstacles;
+  /// Where the OpenIGTLink bridge listens (view/igtl_bridge.hpp), if at all.
+  std::optional<boost::asio::ip::tcp::endpoint> igtl_listen;
 };
 
 class WsSession;
@@ -44,6 +48,8 @@ class ViewServer {
   void stop();
   [[nodiscard]] std::uint16_t port() const { return acceptor_.local_endpoint().port(); }
   [[nodiscard]] std::size_t views() const { return views_.size(); }
+  /// The OpenIGTLink bridge's port (0: none).
+  [[nodiscard]] std::uint16_t igtl_port() const { return igtl_ ? igtl_->port() : 0; }
 
   // For the sessions (same thread: the io_context's).
   [[nodiscard]] const ViewOptions& options() const { return options_; }
@@ -71,6 +77,7 @@ class ViewServer {
   bool stopped_ = false;
   std::string session_id_;  // Foxglove's: tells a reconnecting client this is another server
   foxglove::SceneSetup scene_;
+  std::unique_ptr<IgtlBridge> igtl_;
 };
 
 /// Options to serve at `listen` (HOST:PORT, given as `flag`) the page in `web`, with three.js in `three`
