@@ -23,7 +23,7 @@
 #include "master/trial.hpp"
 #include "slave/in_process_link.hpp"
 #include "slave/server.hpp"
-#include "view/view_server.hpp"
+#include "view/view_thread.hpp"
 
 namespace forcelink::bench {
 namespace {
@@ -50,6 +50,7 @@ class LocalSlave {
   [[nodiscard]] boost::asio::ip::tcp::endpoint endpoint() const { return loopback(server_.port()); }
   /// Valid after stop().
   [[nodiscard]] const LatencyHistogram& loop_lateness() { return server_.engine().loop().lateness(); }
+  [[nodiscard]] bool priority_applied() { return server_.engine().loop().priority_applied(); }
 
  private:
   boost::asio::io_context io_;
@@ -233,35 +234,33 @@ json scale_observers(int observers, double seconds) {
   return j;
 }
 
-/// The slave loop's lateness with `views` forcelink-views open — each its own observer session and view
-/// server, as separate forcelink-view processes would be, each with a browser's WebSocket reading its 60 Hz
-/// states — against none in the same run (docs/PERFORMANCE.md §10).
-json view_load(int views, double seconds) {
+/// The slave loop's lateness with `browsers` views open — WebSocket clients each reading the 60 Hz states of
+/// one view server that watches the slave through one observer session, as one forcelink-view serves five
+/// browser tabs — while a real-time controller drives the slave at 1 kHz; the slave's loop at SCHED_FIFO
+/// `priority` (0: normal scheduling). Against none in the same run (docs/PERFORMANCE.md §10).
+ViewLoad view_load(int browsers, double seconds, int priority) {
   using tcp = boost::asio::ip::tcp;
   namespace websocket = boost::beast::websocket;
-  LocalSlave slave;
+  slave::SlaveConfig config;
+  config.realtime_priority = priority;
+  LocalSlave slave(config);
 
-  // The views: watcher → server → one WebSocket client each.
-  boost::asio::io_context view_io;
-  auto guard = boost::asio::make_work_guard(view_io);
-  std::vector<std::unique_ptr<SlaveWatcher>> watchers;
-  std::vector<std::unique_ptr<view::WatcherSource>> sources;
-  std::vector<std::unique_ptr<view::ViewServer>> servers;
-  for (int i = 0; i < views; ++i) {
-    watchers.push_back(std::make_unique<SlaveWatcher>(slave.endpoint(), 120.0, "bench-view"));
+  std::unique_ptr<SlaveWatcher> watcher;
+  std::unique_ptr<view::WatcherSource> source;
+  std::unique_ptr<view::ViewThread> server;
+  if (browsers > 0) {
+    watcher = std::make_unique<SlaveWatcher>(slave.endpoint(), 120.0, "bench-view");
+    source = std::make_unique<view::WatcherSource>(*watcher);
     view::ViewOptions o;
     o.listen = loopback(0);
     o.web_root = std::filesystem::temp_directory_path();
-    sources.push_back(std::make_unique<view::WatcherSource>(*watchers.back()));
-    servers.push_back(std::make_unique<view::ViewServer>(view_io, o, *sources.back()));
-    servers.back()->start();
+    server = std::make_unique<view::ViewThread>(o, *source);
   }
-  std::thread view_thread([&] { view_io.run(); });
   std::atomic<bool> done{false};
   std::atomic<std::uint64_t> messages{0};
-  std::vector<std::thread> browsers;
-  for (const auto& s : servers)
-    browsers.emplace_back([&, port = s->port()] {
+  std::vector<std::thread> readers;
+  for (int i = 0; i < browsers; ++i)
+    readers.emplace_back([&, port = server->port()] {
       try {
         boost::asio::io_context ctx;
         websocket::stream<tcp::socket> ws(ctx);
@@ -289,18 +288,12 @@ json view_load(int views, double seconds) {
   send_demands_at_1khz(controller, seconds);
   done.store(true);
   drain.join();
-  for (auto& b : browsers) b.join();  // each read ends with the next state, at most 1/60 s away
-  boost::asio::post(view_io, [&] {
-    for (auto& s : servers) s->stop();
-    guard.reset();
-  });
-  view_thread.join();
-  servers.clear();
-  watchers.clear();
+  for (auto& r : readers) r.join();  // each read ends with the next state, at most 1/60 s away
+  server.reset();
+  watcher.reset();
   slave.stop();
-  json j = {{"views", views}, {"slave_loop", distribution_us(slave.loop_lateness())}};
-  j["view_messages_per_s"] = static_cast<double>(messages.load()) / seconds / std::max(views, 1);
-  return j;
+  return {slave.loop_lateness(), static_cast<double>(messages.load()) / seconds / std::max(browsers, 1),
+          slave.priority_applied()};
 }
 
 json footprint(const std::string& build_dir, const std::string& master_config, double seconds) {

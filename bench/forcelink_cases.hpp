@@ -18,7 +18,13 @@ json scale_sessions(int sessions, double seconds);
 /// A real-time controller's round trip with `observers` observers attached.
 json scale_observers(int observers, double seconds);
 /// The slave loop's lateness with `views` forcelink-views open, against none in the same run.
-json view_load(int views, double seconds);
+/// The slave loop with `browsers` views open (docs/PERFORMANCE.md §10).
+struct ViewLoad {
+  LatencyHistogram lateness;      ///< the slave loop's, against its absolute deadlines
+  double messages_per_s = 0;      ///< states each view received a second
+  bool priority_applied = false;  ///< the slave's loop got the SCHED_FIFO priority asked for
+};
+ViewLoad view_load(int browsers, double seconds, int priority = 0);
 /// Peak RSS and file descriptors of forcelink-slave and forcelink-master processes in a real-time session.
 json footprint(const std::string& build_dir, const std::string& master_config, double seconds);
 

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <thread>
 
+#include <fmt/format.h>
 #include <spdlog/spdlog.h>
 #include <CLI/CLI.hpp>
 
@@ -98,12 +99,36 @@ void measure_replay_and_scale(double seconds, bool quiet, const json& rt_forceli
                   {"observers_100_p99_ratio", ratio(observers[2]["p99_us"], observers[0]["p99_us"])},
                   {"observers_10_one_way_p99_ratio", ratio(observers[1]["feedback_one_way"]["p99_us"],
                                                            observers[0]["feedback_one_way"]["p99_us"])}};
+}
 
+void measure_view(double seconds, bool quiet, json& out) {
   say(quiet, "forcelink-view: the slave loop's lateness with five views open and with none");
-  const json none = view_load(0, seconds), five = view_load(5, seconds);
-  out["view"] = {{"none", none},
-                 {"five", five},
-                 {"loop_p99_ratio", ratio(five["slave_loop"]["p99_us"], none["slave_loop"]["p99_us"])}};
+  // Host noise (another tenant, the hypervisor) comes and goes over seconds and would land in one arm or the
+  // other: the arms alternate in short rounds and each pools its rounds.
+  json& v = out["view"];
+  constexpr int kRounds = 6;
+  for (const int priority : {0, 80}) {
+    ViewLoad arms[2];
+    for (int round = 0; round < kRounds; ++round)
+      for (int arm = 0; arm < 2; ++arm) {
+        const ViewLoad r = view_load(arm ? 5 : 0, seconds / kRounds, priority);
+        arms[arm].lateness.merge(r.lateness);
+        arms[arm].messages_per_s += r.messages_per_s / kRounds;
+        arms[arm].priority_applied =
+            round == 0 ? r.priority_applied : arms[arm].priority_applied && r.priority_applied;
+      }
+    const std::string suffix = priority ? "_fifo" + std::to_string(priority) : "";
+    for (int arm = 0; arm < 2; ++arm)
+      v[(arm ? "five" : "none") + suffix] = {{"slave_loop", distribution_us(arms[arm].lateness)},
+                                             {"priority_applied", arms[arm].priority_applied},
+                                             {"view_messages_per_s", arms[arm].messages_per_s}};
+    if (priority && !(arms[0].priority_applied && arms[1].priority_applied)) {
+      v["loop_p99" + suffix] = "skipped: SCHED_FIFO refused (needs root or CAP_SYS_NICE)";
+      continue;
+    }
+    v["loop_p99" + suffix + "_ratio"] =
+        ratio(v["five" + suffix]["slave_loop"]["p99_us"], v["none" + suffix]["slave_loop"]["p99_us"]);
+  }
 }
 
 void row(const char* name, const json& j) {
@@ -157,12 +182,16 @@ void print_throughput(const json& out) {
   for (const auto& o : out["scale"]["observers"])
     std::printf("%-12d %14.1f %14.1f %22.1f\n", o["observers"].get<int>(), o["p50_us"].get<double>(),
                 o["p99_us"].get<double>(), o["feedback_one_way"]["p99_us"].get<double>());
+  const json& v = out["view"];
   std::printf(
-      "slave loop lateness p99 with five forcelink-views / none: %.1f / %.1f us = %.2fx (target <= 1.1x); "
-      "%.1f states/s to each view\n",
-      out["view"]["five"]["slave_loop"]["p99_us"].get<double>(),
-      out["view"]["none"]["slave_loop"]["p99_us"].get<double>(), out["view"]["loop_p99_ratio"].get<double>(),
-      out["view"]["five"]["view_messages_per_s"].get<double>());
+      "slave loop lateness p99 with five views / none: %.1f / %.1f us = %.2fx at normal priority, %s at "
+      "SCHED_FIFO 80 (target <= 1.1x); %.1f states/s to each view\n",
+      v["five"]["slave_loop"]["p99_us"].get<double>(), v["none"]["slave_loop"]["p99_us"].get<double>(),
+      v["loop_p99_ratio"].get<double>(),
+      v.contains("loop_p99_fifo80_ratio")
+          ? fmt::format("{:.2f}x", v["loop_p99_fifo80_ratio"].get<double>()).c_str()
+          : "not measured",
+      v["five"]["view_messages_per_s"].get<double>());
   std::printf("p99 with 10 observers / none: %.2fx (target <= 1.1x); with 100: %.2fx\n\n",
               out["scale"]["observers_10_p99_ratio"].get<double>(),
               out["scale"]["observers_100_p99_ratio"].get<double>());
@@ -197,6 +226,9 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_flag("--soak", soak, "a 10-minute footprint run: RSS and file descriptors at start and end");
   app.add_flag("--quick", quick, "a fraction of a second per case (a smoke run, not a measurement)");
+  std::string only;
+  app.add_option("--only", only, "measure one part alone and print its JSON: loops or view")
+      ->check(CLI::IsMember({"loops", "view"}));
   CLI11_PARSE(app, argc, argv);
   if (quick) seconds = 0.3, footprint_seconds = 3.0;
   if (soak) footprint_seconds = 600.0;
@@ -206,9 +238,15 @@ int main(int argc, char** argv) {
     json out;
     out["machine"] = {{"nproc", std::thread::hardware_concurrency()}, {"cpu", cpu_model()}};
     out["seconds_per_case"] = seconds;
+    if (!only.empty()) {
+      (only == "view" ? measure_view : measure_loops)(seconds, true, out);
+      std::printf("%s\n", out.dump(2).c_str());
+      return 0;
+    }
     const json rt_forcelink = measure_round_trips(seconds, json_out, out);
     measure_loops(seconds, json_out, out);
     measure_replay_and_scale(seconds, json_out, rt_forcelink, out);
+    measure_view(seconds, json_out, out);
     say(json_out,
         soak ? "soak: a 10-minute real-time session" : "footprint: a real-time session of both daemons");
     out["footprint"] = footprint(build_dir, source_dir + "/configs/master-soak.yaml", footprint_seconds);
