@@ -297,10 +297,6 @@ Drawn draw(const ViewState& s, const SceneSetup& setup, std::uint64_t ns) {
   return arm(s, setup, ns);  // arm1dof and analog_arm: one angle
 }
 
-const char* engagement_name(std::uint8_t e) {
-  return e == 2 ? "enabled" : e == 1 ? "aligning" : "disabled";
-}
-
 struct ChannelInfo {
   Channel id;
   const char* topic;

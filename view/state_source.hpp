@@ -19,6 +19,11 @@ struct ViewState {
   TrialRow master;
 };
 
+/// The recording's engagement column (0, 1, 2) by name.
+inline const char* engagement_name(std::uint8_t e) {
+  return e == 2 ? "enabled" : e == 1 ? "aligning" : "disabled";
+}
+
 class StateSource {
  public:
   virtual ~StateSource() = default;

@@ -465,9 +465,7 @@ std::string page_state_json(const ViewState& s, std::uint64_t seq) {
                    {"handle", vec(m.master_position_m)},
                    {"demand", vec(m.demand_n)},
                    {"operator_force", vec(m.operator_force_n)},
-                   {"engagement", m.engagement == 2   ? "enabled"
-                                  : m.engagement == 1 ? "aligning"
-                                                      : "disabled"},
+                   {"engagement", engagement_name(m.engagement)},
                    {"saturated", m.saturated != 0},
                    {"link_ok", m.link_ok != 0},
                    {"rtt_us", m.rtt_us},
