@@ -55,6 +55,7 @@ StudyTrial run_one(LockstepLink& link, const master::MasterConfig& config) {
   options.dt = dt;
   options.max_duration_s = task.max_duration_s;
   options.sink = &sink;
+  options.delay = config.delay;
   const master::TrialSummary summary = master::run_lockstep(link, parts, options);
   StudyTrial t;
   t.operator_name = config::load_or_default<master::OperatorParams>(

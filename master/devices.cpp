@@ -20,9 +20,10 @@ config::Registry<Rig, DeviceContext>& DeviceKinds::registry() {
       device_kind("falcon", "a Novint Falcon over USB (docs/DEVICES.md)", &falcon::FalconDevice::rig),
       device_kind("manipulator3", "seed 001's 3-DOF master arm, a scripted hand reaching targets at its tip",
                   &Manipulator3Device::rig),
-      device_kind("reach_operator",
-                  "a simulated person reaching targets with a Cartesian handle coupled to the 3-DOF arm's tip",
-                  &ReachOperator::rig),
+      device_kind(
+          "reach_operator",
+          "a simulated person reaching targets with a Cartesian handle coupled to the 3-DOF arm's tip",
+          &ReachOperator::rig),
       device_kind("analog_arm", "seed 001's 1-DOF master arm on a +-10 V board (docs/DEVICES.md)",
                   &AnalogArmDevice::rig),
   });

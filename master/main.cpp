@@ -168,7 +168,11 @@ int main(int argc, char** argv) {
     for (int sig : {SIGINT, SIGTERM, SIGHUP}) std::signal(sig, on_signal);
     std::signal(SIGPIPE, SIG_IGN);
 
+    if (config.delay.any() && !lockstep)
+      throw ConfigError(
+          "delay: emulates the link in lockstep only (--lockstep); in real time, delay the network itself");
     TrialOptions options;
+    options.delay = config.delay;
     options.dt = static_cast<double>(period_ns_of(config.rate_hz)) * 1e-9;
     options.max_duration_s = duration > 0 ? duration : task.max_duration_s;
     options.stop = &g_stop;

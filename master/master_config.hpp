@@ -2,7 +2,9 @@
 #include <string>
 
 #include "common/config/schema.hpp"
+#include "common/model/passivity.hpp"
 #include "common/net/endpoint.hpp"
+#include "common/trial/delay_line.hpp"
 #include "master/devices.hpp"
 #include "master/mapping.hpp"
 
@@ -34,6 +36,8 @@ struct MasterConfig {
   std::string task_file;  ///< empty: the built-in three-round rectangle
   MappingConfig mapping;
   DeviceConfig device;
+  PassivityMode passivity = PassivityMode::kNone;
+  LinkDelayConfig delay;
 
   template <class V>
   void visit(V& v) {
@@ -50,6 +54,11 @@ struct MasterConfig {
     v.path("task_file", task_file, "the task (YAML, configs/tasks/)");
     v.section("mapping", mapping, "how handle motion becomes the force demand F_s");
     v.section("device", device, "the haptic device backend");
+    choose(v, "passivity", passivity, kPassivityNames,
+           "none, or tdpa: keep the delayed link passive (docs/MODELS.md); the slave must say the same");
+    v.section(
+        "delay", delay,
+        "lockstep only: an emulated link delay, whole ticks each way with seeded jitter (docs/DELAY.md)");
   }
 };
 

@@ -2,8 +2,9 @@
 
 namespace forcelink::master {
 
-MasterController::MasterController(const MappingConfig& mapping, const DeviceLimits& limits)
-    : mapping_(mapping), limits_(limits), velocity_(mapping.velocity_cutoff_hz) {}
+MasterController::MasterController(const MappingConfig& mapping, const DeviceLimits& limits,
+                                   PassivityMode passivity)
+    : mapping_(mapping), limits_(limits), velocity_(mapping.velocity_cutoff_hz), passivity_(passivity) {}
 
 MasterTick MasterController::step(const HandleState& handle, const protocol::EnvFeedback& feedback,
                                   bool link_ok, double dt) noexcept {
@@ -29,11 +30,25 @@ MasterTick MasterController::step(const HandleState& handle, const protocol::Env
   out.engagement = engagement_;
   out.demand.master_position_m = to_wire(mapping_.to_slave(handle.position));  // what the slave couples to
   out.demand.master_velocity_mps = to_wire(mapping_.rate_to_slave(v));
-  Vec3 fm = Vec3::Zero();
-  if (engagement_ == Engagement::kEnabled) {
-    out.demand.force_n = to_wire(candidate);
+  // A W_in of the slave's smaller than the last is a new slave process: the channels start afresh with it.
+  if (feedback.energy_in_j < energy_.backward_in) forward_ = {}, backward_ = {};
+  const bool enabled = engagement_ == Engagement::kEnabled;
+  Vec3 fm = Vec3::Zero(), fs = Vec3::Zero();
+  if (enabled) {
+    fs = candidate;
     fm = mapping_.operator_force(candidate, feedback);
   }
+  out.demand.force_n = to_wire(fs);
+  out.demand.energy_in_j = forward_.add(fs, to_vec(feedback.slave_velocity_mps), dt);
+  if (mapping_.kind() != MappingKind::kCoupling) {
+    // The handle gets −F_m = −F_s − F_e: the F_e part is the backward channel's output, at v_m.
+    const Vec3 channel = enabled ? Vec3(-to_vec(feedback.env_force_n)) : Vec3::Zero();
+    const Vec3 out_force =
+        backward_.output(channel, v, feedback.energy_in_j, dt, passivity_ == PassivityMode::kTdpa);
+    out.passivity_alpha = backward_.alpha();
+    if (enabled) fm = fs - out_force;
+  }
+  energy_ = {forward_.energy(), feedback.energy_out_j, feedback.energy_in_j, backward_.energy()};
   if (cap_magnitude(fm, limits_.max_force_n)) {
     out.saturated = true;
     ++saturations_;

@@ -11,6 +11,7 @@
 // so the slave never jumps when the link comes back.
 #include <cstdint>
 
+#include "common/model/passivity.hpp"
 #include "master/device.hpp"
 #include "master/mapping.hpp"
 #include "master/velocity_estimator.hpp"
@@ -24,12 +25,24 @@ struct MasterTick {
   Vec3 operator_force = Vec3::Zero();  ///< F_m after saturation [N]
   Vec3 render_force = Vec3::Zero();    ///< what the device renders: −F_m [N]
   Engagement engagement = Engagement::kDisabled;
-  bool saturated = false;  ///< |F_m| was cut to the device's maximum this tick
+  bool saturated = false;      ///< |F_m| was cut to the device's maximum this tick
+  double passivity_alpha = 0;  ///< the backward channel's passivity damping this tick [N·s/m]
+};
+
+/// The link's energy as the master last knew it (docs/MODELS.md, "Passivity under delay") [J].
+struct LinkEnergy {
+  double forward_in = 0;    ///< W_in of F_s, the master's
+  double forward_out = 0;   ///< W_out of F_s, the slave's (from its latest feedback)
+  double backward_in = 0;   ///< W_in of F_e, the slave's (from its latest feedback)
+  double backward_out = 0;  ///< W_out of F_e, the master's
+  /// What the link made beyond what it was given, both channels: ≤ 0 for a passive link.
+  [[nodiscard]] double created() const { return (forward_out - forward_in) + (backward_out - backward_in); }
 };
 
 class MasterController {
  public:
-  MasterController(const MappingConfig& mapping, const DeviceLimits& limits);
+  MasterController(const MappingConfig& mapping, const DeviceLimits& limits,
+                   PassivityMode passivity = PassivityMode::kNone);
 
   /// link_ok: the feedback is younger than the watchdog. Pure but for the controller's own state
   /// (engagement, the velocity estimate, counters).
@@ -41,6 +54,9 @@ class MasterController {
   [[nodiscard]] std::uint64_t engagements() const noexcept { return engagements_; }
   [[nodiscard]] Engagement engagement() const noexcept { return engagement_; }
   [[nodiscard]] const Mapping& mapping() const noexcept { return mapping_; }
+  [[nodiscard]] const LinkEnergy& energy() const noexcept { return energy_; }
+  /// Ticks the backward channel's passivity controller damped the rendered F_e.
+  [[nodiscard]] std::uint64_t passivity_ticks() const noexcept { return backward_.active_ticks(); }
 
  private:
   Mapping mapping_;
@@ -50,6 +66,11 @@ class MasterController {
   std::uint64_t saturations_ = 0;
   std::uint64_t watchdog_trips_ = 0;
   std::uint64_t engagements_ = 0;
+  // The master's ends of the two channels (the force mappings: the coupling has no F_e channel).
+  PassivityMode passivity_;
+  EnergyInput forward_;           // F_s put in at the slave's v_s (as the feedback reports it)
+  PassivityController backward_;  // −F_e let out onto the handle at v_m
+  LinkEnergy energy_;
 };
 
 }  // namespace forcelink::master

@@ -143,6 +143,7 @@ void RealtimeClient::on_message(Message&& m) {
   if (!welcomed_) {
     try {
       const Welcome w = accept_welcome(m);
+      conn_->set_peer_minor(w.version.minor);  // a 1.3 slave gets 1.3 demands
       welcomed_ = true;
       backoff_s_ = 0.05;
       {

@@ -15,6 +15,7 @@ TcpLockstepLink::TcpLockstepLink(const boost::asio::ip::tcp::endpoint& slave, do
   if (!reply)
     throw NetworkError("slave did not answer Hello within " + std::to_string(timeout.count()) + " ms");
   welcome_ = accept_welcome(reply->message);
+  socket_.set_peer_minor(welcome_.version.minor);  // a 1.3 slave gets 1.3 demands
 }
 
 TcpLockstepLink::~TcpLockstepLink() {

@@ -14,13 +14,15 @@ std::string TrialSummary::line() const {
       buf, sizeof buf,
       "trial: %s after %.2f s; ticks %llu, late %llu, saturations %llu, watchdog trips %llu, reconnects "
       "%llu, "
-      "RTT p50 %.1f us p99 %.1f us, age p99 %.1f us, stale renders %llu, missed %llu%s",
+      "RTT p50 %.1f us p99 %.1f us, age p99 %.1f us, stale renders %llu, missed %llu, link energy created "
+      "%.3g J%s%s",
       ended_by.c_str(), duration_s, static_cast<unsigned long long>(ticks),
       static_cast<unsigned long long>(late_ticks), static_cast<unsigned long long>(saturations),
       static_cast<unsigned long long>(watchdog_trips), static_cast<unsigned long long>(reconnects),
       static_cast<double>(rtt.quantile(0.5)) * 1e-3, static_cast<double>(rtt.quantile(0.99)) * 1e-3,
       static_cast<double>(age.quantile(0.99)) * 1e-3, static_cast<unsigned long long>(stale_renders),
-      static_cast<unsigned long long>(missed_ticks),
+      static_cast<unsigned long long>(missed_ticks), energy.created(),
+      passivity_ticks ? (" (TDPA damped " + std::to_string(passivity_ticks) + " ticks)").c_str() : "",
       dropped_rows ? (", recording dropped " + std::to_string(dropped_rows) + " rows").c_str() : "");
   return buf;
 }
@@ -55,11 +57,32 @@ void check_coupling_agrees(const MappingConfig& mapping, const protocol::Welcome
   }
 }
 
+void check_passivity_agrees(const MasterConfig& config, const protocol::Welcome& welcome) {
+  const bool master_tdpa = config.passivity == PassivityMode::kTdpa;
+  bool slave_tdpa = false;
+  for (const auto& [name, v] : welcome.parameters)
+    if (name == "passivity_tdpa") slave_tdpa = v == 1.0;
+  if (master_tdpa && config.mapping.kind == MappingKind::kCoupling)
+    throw ConfigError(
+        "passivity: tdpa is built for the force mappings (velocity_force, position_force); the coupling's "
+        "passivity controller is not yet (docs/MODELS.md)");
+  if (master_tdpa && !slave_tdpa)
+    throw ConfigError(
+        "passivity: tdpa here, but the slave (" + welcome.environment_name + ", protocol 1." +
+        std::to_string(welcome.version.minor) +
+        ") does not run it: set passivity: tdpa in the slave's config too (protocol 1.4 or later)");
+  if (!master_tdpa && slave_tdpa)
+    throw ConfigError(
+        "the slave runs passivity: tdpa and waits for this master's energies: set passivity: "
+        "tdpa in the master's config too");
+}
+
 TrialParts make_trial_parts(const MasterConfig& config, const protocol::Welcome& welcome, double dt) {
   check_coupling_agrees(config.mapping, welcome);
+  check_passivity_agrees(config, welcome);
   const TaskConfig task = load_task(config);
   const DeviceContext context{config.device.limits(), welcome, dt, task, config.mapping};
-  return TrialParts(config.device.kind.make(context), config.mapping);
+  return TrialParts(config.device.kind.make(context), config.mapping, config.passivity);
 }
 
 TrialRow make_row(double t, const MasterTick& tick, const protocol::EnvFeedback& fb, const LinkSample& link) {
@@ -127,10 +150,15 @@ void TrialRunner::summarize(TrialSummary& summary, std::uint64_t ticks) const {
   summary.ticks = ticks;
   summary.saturations = parts_.controller.saturations();
   summary.watchdog_trips = parts_.controller.watchdog_trips();
+  summary.energy = parts_.controller.energy();
+  summary.passivity_ticks = parts_.controller.passivity_ticks();
   if (options_.sink) summary.dropped_rows = options_.sink->dropped();
 }
 
-TrialSummary run_lockstep(LockstepLink& link, TrialParts& parts, const TrialOptions& options) {
+TrialSummary run_lockstep(LockstepLink& direct, TrialParts& parts, const TrialOptions& options) {
+  std::optional<DelayedLink> delayed;
+  if (options.delay.any()) delayed.emplace(direct, options.delay);
+  LockstepLink& link = delayed ? static_cast<LockstepLink&>(*delayed) : direct;
   TrialSummary summary;
   TrialRunner runner(parts, options, saturating_u64(options.max_duration_s / options.dt));
   // One zero step first: the master learns the slave's state before it computes its first demand.
@@ -150,6 +178,10 @@ TrialSummary run_lockstep(LockstepLink& link, TrialParts& parts, const TrialOpti
   }
   runner.summarize(summary, k + 1);
   summary.duration_s = static_cast<double>(summary.ticks) * options.dt;
+  if (delayed) {  // the slave's side as it is now, not as the delayed feedback last told it
+    summary.energy.forward_out = delayed->slave_latest().energy_out_j;
+    summary.energy.backward_in = delayed->slave_latest().energy_in_j;
+  }
   return summary;
 }
 

@@ -21,6 +21,7 @@ struct TrialOptions {
   double max_duration_s = 180.0;            ///< [s]
   const std::atomic<bool>* stop = nullptr;  ///< set by a signal handler
   RowSink* sink = nullptr;                  ///< the recording, if any
+  LinkDelayConfig delay;                    ///< lockstep only: the link emulated with this delay
 };
 
 struct TrialSummary {
@@ -30,14 +31,16 @@ struct TrialSummary {
   std::uint64_t watchdog_trips = 0;
   std::uint64_t reconnects = 0;
   std::uint64_t dropped_rows = 0;
-  std::uint64_t missed_ticks = 0;   ///< real time only: deadlines skipped because the loop fell behind
-  std::uint64_t stale_renders = 0;  ///< real time only: ticks that rendered force on stale data (must be 0)
-  LatencyHistogram rtt;             ///< [ns] demand sent → its feedback received
-  LatencyHistogram age;             ///< [ns] real time only: each tick's age of the feedback it acted on
-  LatencyHistogram lateness;        ///< [ns] real time only: each tick's wake-up after its deadline
-  double duration_s = 0.0;          ///< [s] simulated (lockstep) or wall-clock (real time) length
-  bool priority_applied = false;    ///< real time only: the loop got the SCHED_FIFO priority it asked for
-  std::string ended_by;             ///< "task finished", "time limit", "signal", "link lost: ..."
+  std::uint64_t missed_ticks = 0;     ///< real time only: deadlines skipped because the loop fell behind
+  std::uint64_t stale_renders = 0;    ///< real time only: ticks that rendered force on stale data (must be 0)
+  LatencyHistogram rtt;               ///< [ns] demand sent → its feedback received
+  LatencyHistogram age;               ///< [ns] real time only: each tick's age of the feedback it acted on
+  LatencyHistogram lateness;          ///< [ns] real time only: each tick's wake-up after its deadline
+  double duration_s = 0.0;            ///< [s] simulated (lockstep) or wall-clock (real time) length
+  bool priority_applied = false;      ///< real time only: the loop got the SCHED_FIFO priority it asked for
+  std::string ended_by;               ///< "task finished", "time limit", "signal", "link lost: ..."
+  LinkEnergy energy;                  ///< the channels' energies at the end, as the master knew them
+  std::uint64_t passivity_ticks = 0;  ///< ticks the master's passivity controller damped F_e
 
   /// The operator completed the task (not a time limit, a signal or lost control).
   [[nodiscard]] bool task_finished() const { return ended_by == kTaskFinished; }
@@ -48,8 +51,8 @@ struct TrialSummary {
 
 /// What a trial drives: the device, what drives it, and the controller between it and the link.
 struct TrialParts {
-  TrialParts(Rig rig_, const MappingConfig& mapping)
-      : rig(std::move(rig_)), controller(mapping, rig.device->limits()) {}
+  TrialParts(Rig rig_, const MappingConfig& mapping, PassivityMode passivity = PassivityMode::kNone)
+      : rig(std::move(rig_)), controller(mapping, rig.device->limits(), passivity) {}
   Rig rig;
   MasterController controller;
 };
@@ -57,6 +60,10 @@ struct TrialParts {
 /// Throws ConfigError when the slave closes the coupling itself (its Welcome names K_f and B_f) and the
 /// master's mapping is not that same coupling.
 void check_coupling_agrees(const MappingConfig& mapping, const protocol::Welcome& welcome);
+
+/// Throws ConfigError when the two sides do not agree on passivity control (the Welcome's passivity_tdpa),
+/// or the master asks for TDPA on a mapping it is not built for.
+void check_passivity_agrees(const MasterConfig& config, const protocol::Welcome& welcome);
 
 /// The task of the config (its task_file, or the built-in rectangle).
 TaskConfig load_task(const MasterConfig& config);

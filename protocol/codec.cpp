@@ -50,14 +50,16 @@ struct PayloadWriter {
     put_vec(w, m.force_n);
     put_vec(w, m.master_position_m);
     put_vec(w, m.master_velocity_mps);
+    if (peer_minor >= 4) w.f64(m.energy_in_j);
   }
   void operator()(const EnvFeedback& m) {
     const bool detail = m.in_contact && m.contact_obstacle != kNoObstacle && peer_minor >= 3;
+    const bool energies = peer_minor >= 4;
     put_vec(w, m.env_force_n);
     put_vec(w, m.slave_position_m);
     put_vec(w, m.slave_velocity_mps);
     w.u8(static_cast<std::uint8_t>((m.in_contact ? 1u : 0u) | (m.demand_zeroed ? 2u : 0u) |
-                                   (m.model_fault ? 4u : 0u) | (detail ? 8u : 0u)));
+                                   (m.model_fault ? 4u : 0u) | (detail ? 8u : 0u) | (energies ? 16u : 0u)));
     w.f64(m.depth_m);
     w.u64(m.slave_tick);
     w.u32(m.echo_sequence);
@@ -65,6 +67,10 @@ struct PayloadWriter {
     if (detail) {
       w.u16(m.contact_obstacle);
       put_vec(w, m.contact_point_m);
+    }
+    if (energies) {
+      w.f64(m.energy_in_j);
+      w.f64(m.energy_out_j);
     }
   }
   void operator()(const Heartbeat&) {}
@@ -91,6 +97,13 @@ class PayloadReader {
       fail(ProtocolError::kValueOutOfRange, field);
     return v;
   }
+  /// An energy an observer integrated: finite, ≥ 0, within ±max.
+  double energy(const char* field) {
+    const double v = quantity(field);
+    if (r_.ok() && v < 0) fail(ProtocolError::kValueOutOfRange, field);
+    return v;
+  }
+  [[nodiscard]] std::size_t remaining() const { return r_.remaining(); }
   Vec3 vec(const char* field) {
     Vec3 v{};
     for (double& x : v) x = quantity(field);
@@ -185,6 +198,8 @@ Message read_message(MessageType type, PayloadReader& r) {
       m.force_n = r.vec("force_n");
       m.master_position_m = r.vec("master_position_m");
       m.master_velocity_mps = r.vec("master_velocity_mps");
+      // 72 bytes up to 1.3; a 1.4 peer adds W_in (the only optional field, so its presence is the length).
+      if (r.remaining() > 0) m.energy_in_j = r.energy("energy_in_j");
       return m;
     }
     case MessageType::kEnvFeedback: {
@@ -193,7 +208,7 @@ Message read_message(MessageType type, PayloadReader& r) {
       m.slave_position_m = r.vec("slave_position_m");
       m.slave_velocity_mps = r.vec("slave_velocity_mps");
       const std::uint8_t flags = r.u8();
-      if (flags & ~0x0Fu) r.fail(ProtocolError::kInvalidEnum, "contact flags");
+      if (flags & ~0x1Fu) r.fail(ProtocolError::kInvalidEnum, "feedback flags");
       if ((flags & 8u) && !(flags & 1u))
         r.fail(ProtocolError::kInvalidEnum, "contact detail without contact");
       m.in_contact = (flags & 1u) != 0;
@@ -208,6 +223,10 @@ Message read_message(MessageType type, PayloadReader& r) {
         m.contact_obstacle = r.u16();
         if (m.contact_obstacle == kNoObstacle) r.fail(ProtocolError::kValueOutOfRange, "contact_obstacle");
         m.contact_point_m = r.vec("contact_point_m");
+      }
+      if (flags & 16u) {
+        m.energy_in_j = r.energy("energy_in_j");
+        m.energy_out_j = r.energy("energy_out_j");
       }
       return m;
     }

@@ -6,8 +6,9 @@
 namespace forcelink::protocol {
 
 inline constexpr std::uint8_t kVersionMajor = 1;
-inline constexpr std::uint8_t kVersionMinor = 3;  // 1.1: Reject code 6 (server full); 1.2: model fault flag;
-                                                  // 1.3: EnvFeedback's contact detail
+inline constexpr std::uint8_t kVersionMinor =
+    4;  // 1.1: Reject code 6 (server full); 1.2: model fault flag;
+        // 1.3: EnvFeedback's contact detail; 1.4: passivity energies
 
 struct ProtocolVersion {
   std::uint8_t major = kVersionMajor;

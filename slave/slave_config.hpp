@@ -38,9 +38,10 @@ struct SlaveConfig {
   int max_observers = 32;
   int max_connections = 256;
   SlaveCoupling coupling;
+  PassivityMode passivity = PassivityMode::kNone;
   EnvironmentConfig environment;
 
-  [[nodiscard]] DemandRules demand_rules() const { return {max_demand, coupling}; }
+  [[nodiscard]] DemandRules demand_rules() const { return {max_demand, coupling, passivity}; }
 
   template <class V>
   void visit(V& v) {
@@ -66,6 +67,8 @@ struct SlaveConfig {
     v.section(
         "coupling", coupling,
         "seed 001's position-position coupling, closed here rather than on the master (docs/MODELS.md)");
+    choose(v, "passivity", passivity, kPassivityNames,
+           "none, or tdpa: keep the delayed link passive (docs/MODELS.md); the master must say the same");
     v.section("environment", environment, "the slave's dynamics");
   }
 };

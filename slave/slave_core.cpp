@@ -20,6 +20,7 @@ ParameterList welcome_parameters(const Environment& env, const DemandRules& rule
     for (int i = 0; i < 3; ++i)
       list.emplace_back(std::string("coupling_damping_") + "xyz"[i], rules.coupling.damping[i]);
   }
+  if (rules.passivity == PassivityMode::kTdpa) list.emplace_back("passivity_tdpa", 1.0);
   list.emplace_back("max_demand", rules.max_demand);
   return list;
 }
@@ -44,13 +45,22 @@ protocol::EnvFeedback SlaveCore::step(const protocol::ForceDemand& demand, bool 
   Vec3 f = Vec3::Zero();
   if (!zeroed && !faulted_) f = rules_.coupling.at_slave ? coupling_torque(demand) : to_vec(demand.force_n);
   if (cap_magnitude(f, rules_.max_demand)) ++clamped_;
+  // The channels' slave ends. A W_in smaller than the last is a new master (its observer starts at 0): the
+  // channels start afresh with it.
+  if (demand.energy_in_j < master_energy_in_) forward_ = {}, backward_ = {};
+  master_energy_in_ = demand.energy_in_j;
+  f = forward_.output(f, env_->state().velocity, demand.energy_in_j, dt,
+                      rules_.passivity == PassivityMode::kTdpa);
   const EnvState& s = env_->step(f, dt);
+  backward_.add(-s.env_force, to_vec(demand.master_velocity_mps), dt);
   ++tick_;
   protocol::EnvFeedback fb;
   fb.slave_tick = tick_;
   fb.echo_sequence = sequence;
   fb.echo_timestamp_ns = timestamp_ns;
   fb.demand_zeroed = zeroed;
+  fb.energy_in_j = backward_.energy();
+  fb.energy_out_j = forward_.energy();
   // The finiteness guard: a model that diverged (or a sensor that broke) must not reach the wire, where a
   // NaN or a value beyond ±kMaxMagnitude is a protocol error that would drop the link. Its feedback says
   // "fault", carries zeros, and the demand stays at zero until the state is back within bounds. A hardware

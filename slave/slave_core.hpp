@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "common/config/schema.hpp"
+#include "common/model/passivity.hpp"
 #include "common/types.hpp"
 #include "protocol/messages.hpp"
 #include "slave/environment.hpp"
@@ -36,10 +37,11 @@ struct SlaveCoupling {
 
 /// How every driver turns a ForceDemand into the environment's input.
 struct DemandRules {
-  DemandRules(double max = 9.0, SlaveCoupling c = {})
-      : max_demand(max), coupling(c) {}  // NOLINT: a limit alone
-  double max_demand;                     ///< |F_s| is clamped to this, keeping the direction
+  DemandRules(double max = 9.0, SlaveCoupling c = {}, PassivityMode p = PassivityMode::kNone)
+      : max_demand(max), coupling(c), passivity(p) {}  // NOLINT: a limit alone
+  double max_demand;                                   ///< |F_s| is clamped to this, keeping the direction
   SlaveCoupling coupling;
+  PassivityMode passivity;  ///< tdpa: the forward channel's passivity controller acts on F_s here
 };
 
 /// The Welcome's parameters: the environment's own, then the coupling's "coupling_stiffness_x/y/z" and
@@ -61,6 +63,8 @@ class SlaveCore {
   [[nodiscard]] std::uint64_t clamped() const noexcept { return clamped_; }
   /// Ticks whose model state was not finite (each answered with a zeroed, fault-flagged feedback).
   [[nodiscard]] std::uint64_t faults() const noexcept { return faults_; }
+  /// Ticks the forward channel's passivity controller damped F_s.
+  [[nodiscard]] std::uint64_t passivity_ticks() const noexcept { return forward_.active_ticks(); }
 
  private:
   std::unique_ptr<Environment> env_;
@@ -71,6 +75,10 @@ class SlaveCore {
   std::uint64_t clamped_ = 0;
   std::uint64_t faults_ = 0;
   bool faulted_ = false;  // the last step left a non-finite state: hold the demand at zero
+  // The slave's ends of the two channels (docs/MODELS.md, "Passivity under delay").
+  PassivityController forward_;  // F_s let out onto the slave at v_s
+  EnergyInput backward_;         // −F_e put in at the master's v_m (as the demand reports it)
+  double master_energy_in_ = 0;  // the last W_in received: a smaller one is a new master
 };
 
 }  // namespace forcelink::slave

@@ -15,7 +15,7 @@ target_link_libraries(protocol_tests PRIVATE forcelink_protocol)
 forcelink_test(common_tests common/config_test.cpp common/latest_value_test.cpp common/histogram_test.cpp
                common/one_way_delay_test.cpp common/disturbance_observer_test.cpp
                common/manipulator3_kinematics_test.cpp common/manipulator3_test.cpp
-               common/reach_plan_test.cpp)
+               common/reach_plan_test.cpp common/delay_line_test.cpp common/passivity_test.cpp)
 target_link_libraries(common_tests PRIVATE forcelink_common)
 target_include_directories(common_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 
@@ -30,7 +30,7 @@ target_link_libraries(master_tests PRIVATE forcelink_master)
 
 forcelink_test(integration_tests integration/closed_loop_test.cpp integration/split_equals_whole_test.cpp
                integration/manipulator3_trial_test.cpp
-               integration/golden_recording_test.cpp integration/registry_test.cpp)
+               integration/golden_recording_test.cpp integration/registry_test.cpp integration/delay_test.cpp)
 target_link_libraries(integration_tests PRIVATE forcelink_master forcelink_slave forcelink_analysis)
 target_include_directories(integration_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 

@@ -34,7 +34,7 @@ FrameSocket::FrameSocket(const tcp::endpoint& endpoint, std::chrono::millisecond
 
 std::uint32_t FrameSocket::send(const protocol::Message& m, std::uint8_t flags) {
   const std::uint32_t seq = next_sequence_++;
-  const std::size_t n = protocol::encode(m, {seq, monotonic_ns(), flags}, out_);
+  const std::size_t n = protocol::encode(m, {seq, monotonic_ns(), flags, peer_minor_}, out_);
   if (n == 0) throw ProtocolViolation("cannot encode message: a field exceeds its maximum");
   send_raw(std::span<const std::uint8_t>(out_.data(), n));
   return seq;

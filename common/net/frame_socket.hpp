@@ -39,6 +39,8 @@ class FrameSocket {
 
   void close();
   [[nodiscard]] bool peer_closed() const { return peer_closed_; }
+  /// The minor the handshake settled on: frames are encoded in its layout from then on.
+  void set_peer_minor(std::uint8_t minor) { peer_minor_ = minor; }
 
  private:
   bool wait_readable(std::chrono::milliseconds timeout);
@@ -50,6 +52,7 @@ class FrameSocket {
   std::size_t buf_begin_ = 0, buf_end_ = 0;
   std::array<std::uint8_t, protocol::kMaxFrameSize> out_{};
   std::uint32_t next_sequence_ = 0;
+  std::uint8_t peer_minor_ = protocol::kVersionMinor;
   bool peer_closed_ = false;
 };
 

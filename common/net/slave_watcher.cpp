@@ -34,6 +34,7 @@ void SlaveWatcher::connect(std::chrono::milliseconds patience) {
   auto reply = socket_->receive(std::chrono::seconds(5));
   if (!reply) throw NetworkError("the slave did not answer the observer's Hello");
   const protocol::Welcome w = accept_welcome(reply->message);
+  socket_->set_peer_minor(w.version.minor);
   {
     std::lock_guard lock(mutex_);
     welcome_ = w;

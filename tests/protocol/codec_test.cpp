@@ -33,22 +33,26 @@ TEST(Codec, EveryMessageTypeRoundTripsFieldByField) {
 }
 
 TEST(Codec, ForceDemandHasTheDocumentedByteLayout) {
-  // docs/PROTOCOL.md: header 28 bytes + 9 little-endian doubles = 100 bytes; F_s.x starts at byte 28.
-  const auto frame = encode(ForceDemand{{1.0, 0, 0}, {}, {}}, {0x01020304u, 0, 0});
-  ASSERT_EQ(frame.size(), 28u + 72u);
+  // docs/PROTOCOL.md: header 28 bytes + 10 little-endian doubles = 108 bytes; F_s.x starts at byte 28, the
+  // energy (since 1.4) at 100; to a 1.3 peer the first 9 only.
+  const auto frame = encode(ForceDemand{{1.0, 0, 0}, {}, {}, 2.0}, {0x01020304u, 0, 0});
+  ASSERT_EQ(frame.size(), 28u + 80u);
+  EXPECT_EQ(frame[28 + 72 + 7], 0x40);  // 2.0 is 0x4000000000000000
+  EXPECT_EQ(encode(ForceDemand{{1.0, 0, 0}, {}, {}, 2.0}, {0x01020304u, 0, 0, 3}).size(), 28u + 72u);
   EXPECT_EQ(frame[0], 'F');
   EXPECT_EQ(frame[3], 'K');
   EXPECT_EQ(frame[6], 4);     // type ForceDemand
   EXPECT_EQ(frame[8], 0x04);  // sequence, least significant byte first
   EXPECT_EQ(frame[11], 0x01);
-  EXPECT_EQ(frame[20], 72);  // payload length
+  EXPECT_EQ(frame[20], 80);  // payload length
   // 1.0 as IEEE-754 binary64 is 0x3FF0000000000000: little-endian, the last byte is 0x3F.
   EXPECT_EQ(frame[28 + 7], 0x3F);
   EXPECT_EQ(frame[28 + 6], 0xF0);
 }
 
 TEST(Codec, EnvFeedbackHasTheDocumentedSize) {
-  EXPECT_EQ(encode(EnvFeedback{}, {}).size(), 28u + 72u + 1u + 8u + 8u + 4u + 8u);
+  EXPECT_EQ(encode(EnvFeedback{}, {}).size(), 28u + 72u + 1u + 8u + 8u + 4u + 8u + 16u);  // 1.4: energies
+  EXPECT_EQ(encode(EnvFeedback{}, {0, 0, 0, 3}).size(), 28u + 72u + 1u + 8u + 8u + 4u + 8u);
 }
 
 TEST(Codec, RefusesToEncodeAnOverlongName) {

@@ -34,26 +34,118 @@ void expect_reencodes(const Decoded& d, const std::vector<std::uint8_t>& bytes) 
   EXPECT_EQ(encode(d.result.message, {d.header.sequence, d.header.timestamp_ns, d.header.flags}), bytes);
 }
 
-// Hello: controller, lockstep, 1000 Hz, name "m"; sequence 0, timestamp 1000 ns.
+// Hello: controller, lockstep, 1000 Hz, name "m", proposing 1.1, in a 1.4 header; sequence 0, timestamp
+// 1000 ns.
 const std::string kHello =
     "464c4e4b"
-    "01"
-    "03"
+    "0104"
     "01"
     "00"
     "00000000"
     "e803000000000000"
     "0f000000"
-    "87b89c1a"
+    "417dbf67"
     "01"
     "01"
     "01"
     "02"
-    "000000000040 8f40"
+    "0000000000408f40"
     "0100"
     "6d";
-// ForceDemand F_s = (1.5, -2, 0.25), p_m = (0.01, 0, 0), v_m = (0, 0, -0.5); sequence 1, timestamp 2000 ns.
+// ForceDemand F_s = (1.5, -2, 0.25), p_m = (0.01, 0, 0), v_m = (0, 0, -0.5), W_in = 0.75 J (since 1.4);
+// sequence 1, timestamp 2000 ns.
 const std::string kDemand =
+    "464c4e4b"
+    "0104"
+    "04"
+    "00"
+    "01000000"
+    "d007000000000000"
+    "50000000"
+    "30c36e64"
+    "000000000000f83f"
+    "00000000000000c0"
+    "000000000000d03f"
+    "7b14ae47e17a843f"
+    "0000000000000000"
+    "0000000000000000"
+    "0000000000000000"
+    "0000000000000000"
+    "000000000000e0bf"
+    "000000000000e83f";
+// EnvFeedback F_e = (0.5, 0, 0), position (1, 2, -3) mm, at rest, in contact and zeroed, depth 4 mm,
+// tick 42, echo sequence 1 and timestamp 2000 ns, W_in 0.125 J and W_out 0.0625 J (flag bit 4, since 1.4);
+// its own sequence 7, timestamp 3000 ns.
+const std::string kFeedback =
+    "464c4e4b"
+    "0104"
+    "05"
+    "00"
+    "07000000"
+    "b80b000000000000"
+    "75000000"
+    "bd416a65"
+    "000000000000e03f"
+    "0000000000000000"
+    "0000000000000000"
+    "fca9f1d24d62503f"
+    "fca9f1d24d62603f"
+    "fa7e6abc749368bf"
+    "0000000000000000"
+    "0000000000000000"
+    "0000000000000000"
+    "13"
+    "fca9f1d24d62703f"
+    "2a00000000000000"
+    "01000000"
+    "d007000000000000"
+    "000000000000c03f"
+    "000000000000b03f";
+// The same feedback with the contact detail (flag bit 3, since 1.3): obstacle 2 at (0.3, 0.04, 0.1) m.
+const std::string kFeedbackWithContact =
+    "464c4e4b"
+    "0104"
+    "05"
+    "00"
+    "07000000"
+    "b80b000000000000"
+    "8f000000"
+    "aad41b49"
+    "000000000000e03f"
+    "0000000000000000"
+    "0000000000000000"
+    "fca9f1d24d62503f"
+    "fca9f1d24d62603f"
+    "fa7e6abc749368bf"
+    "0000000000000000"
+    "0000000000000000"
+    "0000000000000000"
+    "1b"
+    "fca9f1d24d62703f"
+    "2a00000000000000"
+    "01000000"
+    "d007000000000000"
+    "0200"
+    "333333333333d33f"
+    "7b14ae47e17aa43f"
+    "9a9999999999b93f"
+    "000000000000c03f"
+    "000000000000b03f";
+// Reject 6 "server full".
+const std::string kReject =
+    "464c4e4b"
+    "0104"
+    "03"
+    "00"
+    "00000000"
+    "0500000000000000"
+    "0f000000"
+    "fca7bb36"
+    "0600"
+    "0b00"
+    "7365727665722066756c6c";
+// The demand and the feedback (without the energies) as a 1.3 peer sends them: a 1.4 peer reads both.
+const std::string kDemand13 =
     "464c4e4b"
     "0103"
     "04"
@@ -71,9 +163,8 @@ const std::string kDemand =
     "0000000000000000"
     "0000000000000000"
     "000000000000e0bf";
-// EnvFeedback F_e = (0.5, 0, 0), position (1, 2, -3) mm, at rest, in contact and zeroed, depth 4 mm,
-// tick 42, echo sequence 1 and timestamp 2000 ns; its own sequence 7, timestamp 3000 ns.
-const std::string kFeedback =
+// The feedback of a 1.3 slave to a 1.3 peer (no energies).
+const std::string kFeedback13 =
     "464c4e4b"
     "0103"
     "05"
@@ -96,49 +187,6 @@ const std::string kFeedback =
     "2a00000000000000"
     "01000000"
     "d007000000000000";
-// The same feedback from a 1.3 slave to a 1.3 peer, with the contact detail (flag bit 3): obstacle 2 at
-// (0.3, 0.04, 0.1) m.
-const std::string kFeedbackWithContact =
-    "464c4e4b"
-    "0103"
-    "05"
-    "00"
-    "07000000"
-    "b80b000000000000"
-    "7f000000"
-    "f7a80399"
-    "000000000000e03f"
-    "0000000000000000"
-    "0000000000000000"
-    "fca9f1d24d62503f"
-    "fca9f1d24d62603f"
-    "fa7e6abc749368bf"
-    "0000000000000000"
-    "0000000000000000"
-    "0000000000000000"
-    "0b"
-    "fca9f1d24d62703f"
-    "2a00000000000000"
-    "01000000"
-    "d007000000000000"
-    "0200"
-    "333333333333d33f"
-    "7b14ae47e17aa43f"
-    "9a9999999999b93f";
-// Reject 6 "server full".
-const std::string kReject =
-    "464c4e4b"
-    "0103"
-    "03"
-    "00"
-    "00000000"
-    "0500000000000000"
-    "0f000000"
-    "3a62984b"
-    "0600"
-    "0b00"
-    "7365727665722066756c6c";
-
 std::string strip(std::string s) {
   std::erase(s, ' ');
   return s;
@@ -149,7 +197,7 @@ TEST(Conformance, HelloAsTheSpecWritesIt) {
   const auto d = decode_one(bytes);
   ASSERT_TRUE(d.result.ok()) << d.result.detail;
   const auto& h = std::get<Hello>(d.result.message);
-  EXPECT_EQ(h.version, (ProtocolVersion{1, 1}));  // a 1.1 client's proposal, in a 1.3 header
+  EXPECT_EQ(h.version, (ProtocolVersion{1, 1}));  // a 1.1 client's proposal, in a 1.4 header
   EXPECT_EQ(h.role, Role::kController);
   EXPECT_EQ(h.mode, Mode::kLockstep);
   EXPECT_EQ(h.requested_rate_hz, 1000.0);
@@ -166,8 +214,29 @@ TEST(Conformance, ForceDemandAsTheSpecWritesIt) {
   EXPECT_EQ(m.force_n, (Vec3{1.5, -2.0, 0.25}));
   EXPECT_EQ(m.master_position_m, (Vec3{0.01, 0, 0}));
   EXPECT_EQ(m.master_velocity_mps, (Vec3{0, 0, -0.5}));
+  EXPECT_EQ(m.energy_in_j, 0.75);
   EXPECT_EQ(d.header.sequence, 1u);
   expect_reencodes(d, bytes);
+}
+
+std::vector<std::uint8_t> payload_of(const std::vector<std::uint8_t>& frame) {
+  return {frame.begin() + kHeaderSize, frame.end()};
+}
+
+TEST(Conformance, A13PeersFramesAreReadAndA13PeerGetsTheirLayoutByteForByte) {
+  // Read: the 1.3 demand has no energy (W_in 0), the 1.3 feedback no flag bit 4.
+  const auto demand = decode_one(hex(strip(kDemand13)));
+  ASSERT_TRUE(demand.result.ok()) << demand.result.detail;
+  EXPECT_EQ(std::get<ForceDemand>(demand.result.message).energy_in_j, 0.0);
+  const auto feedback = decode_one(hex(strip(kFeedback13)));
+  ASSERT_TRUE(feedback.result.ok()) << feedback.result.detail;
+  EXPECT_EQ(std::get<EnvFeedback>(feedback.result.message).energy_out_j, 0.0);
+  // Written for a 1.3 peer, the 1.4 examples lose exactly their energies: the 1.3 payloads, byte for byte
+  // (the header's minor stays the sender's own, 4: informational, docs/PROTOCOL.md).
+  const auto d = decode_one(hex(strip(kDemand)));
+  EXPECT_EQ(payload_of(encode(d.result.message, {1, 2000, 0, 3})), payload_of(hex(strip(kDemand13))));
+  const auto f = decode_one(hex(strip(kFeedback)));
+  EXPECT_EQ(payload_of(encode(f.result.message, {7, 3000, 0, 3})), payload_of(hex(strip(kFeedback13))));
 }
 
 TEST(Conformance, EnvFeedbackAsTheSpecWritesIt) {
@@ -183,6 +252,8 @@ TEST(Conformance, EnvFeedbackAsTheSpecWritesIt) {
   EXPECT_EQ(m.slave_tick, 42u);
   EXPECT_EQ(m.echo_sequence, 1u);
   EXPECT_EQ(m.echo_timestamp_ns, 2000u);
+  EXPECT_EQ(m.energy_in_j, 0.125);
+  EXPECT_EQ(m.energy_out_j, 0.0625);
   expect_reencodes(d, bytes);
 }
 
@@ -195,10 +266,11 @@ TEST(Conformance, EnvFeedbackWithTheContactDetailAsTheSpecWritesIt) {
   EXPECT_EQ(m.contact_obstacle, 2);
   EXPECT_EQ(m.contact_point_m, (Vec3{0.3, 0.04, 0.1}));
   expect_reencodes(d, bytes);
-  // To a 1.2 peer the same feedback goes without the detail: exactly the 1.2 frame, which its strict
-  // decoder reads (a reserved flag bit or a trailing byte would make it close).
-  EXPECT_EQ(encode(d.result.message, {d.header.sequence, d.header.timestamp_ns, d.header.flags, 2}),
-            hex(strip(kFeedback)));
+  // To a 1.2 peer the same feedback goes without the detail and the energies: exactly the 1.2 payload,
+  // which its strict decoder reads (a reserved flag bit or a trailing byte would make it close).
+  EXPECT_EQ(
+      payload_of(encode(d.result.message, {d.header.sequence, d.header.timestamp_ns, d.header.flags, 2})),
+      payload_of(hex(strip(kFeedback13))));
 }
 
 TEST(Conformance, AContactDetailWithoutContactOrWithoutItsBytesIsRefused) {

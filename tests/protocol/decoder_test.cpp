@@ -167,9 +167,22 @@ TEST(FrameDecoder, StaysInErrorAfterAnError) {
 
 TEST(Decode, RefusesATruncatedPayload) {
   auto f = frame_of(ForceDemand{});
-  f.resize(f.size() - 8);
+  f.resize(f.size() - 4);  // half the 1.4 energy (without all of it, it is a 1.3 demand)
   reseal(f);
   EXPECT_EQ(decode_one(f).error, ProtocolError::kTruncatedPayload);
+}
+
+TEST(Decode, TakesA13DemandWithoutItsEnergyAndRefusesANegativeEnergy) {
+  const auto old = encode(ForceDemand{{1, 0, 0}, {}, {}, 5.0}, {1, 2, 0, 3});  // a 1.3 peer's layout
+  const auto d = decode_one(old);
+  ASSERT_EQ(d.error, ProtocolError::kNone);
+  EXPECT_EQ(std::get<ForceDemand>(d.message).energy_in_j, 0.0);
+  EXPECT_EQ(decode_one(frame_of(ForceDemand{{}, {}, {}, -1e-3})).error, ProtocolError::kValueOutOfRange);
+  EnvFeedback fb;
+  fb.energy_out_j = -1.0;
+  const auto bad = decode_one(frame_of(fb));
+  EXPECT_EQ(bad.error, ProtocolError::kValueOutOfRange);
+  EXPECT_NE(bad.detail.find("energy_out_j"), std::string::npos) << bad.detail;
 }
 
 TEST(Decode, RefusesAnOverlongPayload) {

@@ -286,13 +286,14 @@ TEST(SlaveServer, SaysWhichObstacleAndWhereToA13PeerAndLeavesItOutForA12One) {
   far.centre = {-1, -1, -1};
   arm.obstacles = {far, ball};  // the first far away: the detail names the second
   SlaveFixture slave({}, std::make_unique<Manipulator3Environment>(arm));
-  for (const std::uint8_t minor : {std::uint8_t{2}, kVersionMinor}) {
+  for (const std::uint8_t minor : {std::uint8_t{2}, std::uint8_t{3}, kVersionMinor}) {
     auto s = slave.connect();
     Hello hello = forcelink::make_hello(Role::kController, Mode::kLockstep, 1000, "minor");
     hello.version.minor = minor;
     s->send(hello);
     const Welcome w = expect_message<Welcome>(*s);
     EXPECT_EQ(w.version.minor, minor);
+    s->set_peer_minor(minor);  // and the demands in that minor's layout
     s->send(ForceDemand{});
     FrameHeader h;
     const EnvFeedback fb = expect_message<EnvFeedback>(*s, milliseconds(2000), &h);
@@ -301,7 +302,7 @@ TEST(SlaveServer, SaysWhichObstacleAndWhereToA13PeerAndLeavesItOutForA12One) {
       EXPECT_EQ(h.payload_length, 101u);  // the 1.2 layout, byte for byte
       EXPECT_EQ(fb.contact_obstacle, kNoObstacle);
     } else {
-      EXPECT_EQ(h.payload_length, 127u);
+      EXPECT_EQ(h.payload_length, minor < 4 ? 127u : 143u);  // 1.4 adds the two passivity energies
       EXPECT_EQ(fb.contact_obstacle, 1);
       const forcelink::Vec3 point = to_vec(fb.contact_point_m);
       EXPECT_LT((point - ball.centre).norm(), ball.radius_m) << "the contact point is inside the ball";

@@ -47,7 +47,7 @@ struct LiveTrial {
                                          "--slave",
                                          slave_address,
                                          "--duration",
-                                         "30",
+                                         "120",
                                          "--log-level",
                                          "warn"};
     if (master_view)
@@ -178,7 +178,7 @@ TEST(FoxgloveProtocol, TheMastersServerAddsTheMastersStateAndTheDemand) {
       "view_arm_master.yaml",
       "rate_hz: 1000\nmapping: {kind: coupling, coupling_stiffness: 1.0, coupling_damping: 1.0e-3, "
       "engage_below: 0.05}\ndevice: {kind: arm1dof, max_force_n: 1.0, torque: {shape: sine, amplitude_nm: "
-      "0.02, frequency_hz: 0.5, duration_s: 30}}\n");
+      "0.02, frequency_hz: 0.5, duration_s: 120}}\n");
   LiveTrial trial("configs/slave-arm1dof.yaml", master, "configs/tasks/scalpel-rectangle.yaml", {},
                   /*master_view=*/true);
   const auto [status, log] = trial.foxglove(trial.master_view_port);

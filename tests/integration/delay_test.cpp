@@ -1,0 +1,179 @@
+// The link under delay, in lockstep (common/trial/delay_line.hpp) with and without TDPA
+// (docs/MODELS.md, "Passivity under delay"): the plain force-force link makes energy beyond some delay, and
+// with TDPA on both sides the link's energy stays ≤ 0 at every delay and every seed of jitter. The trial is
+// the default one (scripted operator, velocity-force, scalpel and skin), cut to 30 s.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+
+#include "master/master_config.hpp"
+#include "master/tcp_lockstep_link.hpp"
+#include "master/trial.hpp"
+#include "slave/in_process_link.hpp"
+#include "support/slave_fixture.hpp"
+
+namespace forcelink {
+namespace {
+
+struct Delayed {
+  int round_trip_ms = 0;
+  PassivityMode passivity = PassivityMode::kNone;
+  int jitter_ticks = 0;
+  int seed = 1;
+  master::MappingKind mapping = master::MappingKind::kVelocityForce;
+};
+
+master::TrialSummary run(const Delayed& d, LockstepLink* over = nullptr) {
+  master::MasterConfig m;
+  m.passivity = d.passivity;
+  m.mapping.kind = d.mapping;
+  m.delay = {d.round_trip_ms / 2, d.round_trip_ms - d.round_trip_ms / 2, d.jitter_ticks, d.seed};  // 1 kHz
+  slave::SlaveConfig s;
+  s.passivity = d.passivity;
+  slave::InProcessLink in_process(s, m.rate_hz);
+  LockstepLink& link = over ? *over : in_process;
+  const double dt = 1.0 / m.rate_hz;
+  master::TrialParts parts = master::make_trial_parts(m, link.welcome(), dt);
+  master::TrialOptions options;
+  options.dt = dt;
+  options.max_duration_s = 30.0;
+  options.delay = m.delay;
+  return master::run_lockstep(link, parts, options);
+}
+
+TEST(Delay, ThePlainForceForceLinkMakesEnergyBeyondSomeDelay) {
+  double most = -1e9;
+  int at = -1;
+  for (const int rt : {0, 20, 50, 100, 200, 500}) {
+    const auto s = run({rt});
+    std::printf("plain, round trip %3d ms: created %+.4f J, %s\n", rt, s.energy.created(),
+                s.ended_by.c_str());
+    if (s.energy.created() > most) most = s.energy.created(), at = rt;
+  }
+  EXPECT_GT(most, 1e-3) << "no delay up to 500 ms made the plain link create energy (largest at " << at
+                        << " ms)";
+}
+
+TEST(Delay, WithTdpaTheLinksEnergyStaysAtOrBelowZeroAtEveryDelay) {
+  for (const int rt : {0, 10, 20, 50, 100, 200, 500}) {
+    const auto s = run({rt, PassivityMode::kTdpa});
+    std::printf("TDPA, round trip %3d ms: created %+.6f J, damped %llu ticks, %s\n", rt, s.energy.created(),
+                static_cast<unsigned long long>(s.passivity_ticks), s.ended_by.c_str());
+    EXPECT_LE(s.energy.created(), 1e-9) << rt << " ms";
+  }
+}
+
+TEST(Delay, WithTdpaTheLinksEnergyStaysAtOrBelowZeroForEverySeedOfJitter) {
+  for (const int seed : {1, 2, 3, 4, 5}) {
+    const auto s = run({100, PassivityMode::kTdpa, 40, seed});
+    EXPECT_LE(s.energy.created(), 1e-9) << "seed " << seed;
+  }
+}
+
+TEST(Delay, ADelayedTrialReplaysBitForBitOverTcpAndInProcess) {
+  forcelink::testing::SlaveFixture slave;  // the default slave, as in process
+  master::TcpLockstepLink tcp(slave.endpoint(), 1000.0, "delay test");
+  const auto a = run({60, PassivityMode::kNone, 7, 3}, &tcp), b = run({60, PassivityMode::kNone, 7, 3});
+  EXPECT_EQ(a.ticks, b.ticks);
+  EXPECT_EQ(a.energy.created(), b.energy.created());
+}
+
+TEST(Delay, BothSidesMustAgreeOnPassivityAndTheCouplingIsRefusedForNow) {
+  master::MasterConfig m;
+  m.passivity = PassivityMode::kTdpa;
+  slave::InProcessLink plain(slave::SlaveConfig{}, 1000.0);
+  EXPECT_THROW(master::check_passivity_agrees(m, plain.welcome()), ConfigError);
+  slave::SlaveConfig s;
+  s.passivity = PassivityMode::kTdpa;
+  slave::InProcessLink tdpa(s, 1000.0);
+  EXPECT_NO_THROW(master::check_passivity_agrees(m, tdpa.welcome()));
+  EXPECT_THROW(master::check_passivity_agrees(master::MasterConfig{}, tdpa.welcome()), ConfigError);
+  m.mapping.kind = master::MappingKind::kCoupling;
+  EXPECT_THROW(master::check_passivity_agrees(m, tdpa.welcome()), ConfigError);
+}
+
+}  // namespace
+}  // namespace forcelink
+
+namespace forcelink {
+namespace {
+
+/// A slave of protocol 1.3 (as an older forcelink would be), one lockstep session: it welcomes in 1.3, and
+/// records each demand's payload length and answers it in the 1.3 layout.
+class Slave13 {
+ public:
+  Slave13() : acceptor_(io_, {boost::asio::ip::make_address("127.0.0.1"), 0}) {
+    thread_ = std::thread([this] { serve(); });
+  }
+  ~Slave13() { thread_.join(); }
+  [[nodiscard]] boost::asio::ip::tcp::endpoint endpoint() const { return acceptor_.local_endpoint(); }
+  std::vector<std::uint32_t> demand_lengths;
+
+ private:
+  void serve() {
+    boost::asio::ip::tcp::socket s = acceptor_.accept();
+    protocol::FrameDecoder decoder;
+    std::array<std::uint8_t, 4096> buf{};
+    std::uint32_t seq = 0;
+    for (;;) {
+      boost::system::error_code ec;
+      const std::size_t n = s.read_some(boost::asio::buffer(buf), ec);
+      if (ec) return;
+      std::span<const std::uint8_t> in(buf.data(), n);
+      while (!in.empty()) {
+        in = in.subspan(decoder.feed(in));
+        if (decoder.status() != protocol::FrameDecoder::Status::kFrameReady) break;
+        const auto d = protocol::decode(decoder.header(), decoder.payload());
+        const auto reply = [&](const protocol::Message& m) {
+          const auto bytes = protocol::encode(m, {seq++, 0, 0, 3});
+          boost::asio::write(s, boost::asio::buffer(bytes));
+        };
+        if (std::holds_alternative<protocol::Hello>(d.message)) {
+          protocol::Welcome w;
+          w.version = {1, 3};
+          w.control_period_ns = 1'000'000;
+          w.environment_name = "scalpel_skin";
+          reply(w);
+        } else if (std::holds_alternative<protocol::ForceDemand>(d.message)) {
+          demand_lengths.push_back(decoder.header().payload_length);
+          protocol::EnvFeedback fb;
+          fb.echo_sequence = decoder.header().sequence;
+          reply(fb);
+        } else {
+          return;  // Bye
+        }
+        decoder.next();
+      }
+    }
+  }
+  boost::asio::io_context io_;
+  boost::asio::ip::tcp::acceptor acceptor_;
+  std::thread thread_;
+};
+
+TEST(Delay, A14MasterSpeaks13ToA13SlaveAndA13MasterIsAnsweredIn13) {
+  {  // this master, an older slave: 72-byte demands, no energies expected
+    Slave13 old;
+    master::TcpLockstepLink link(old.endpoint(), 1000.0, "new master");
+    EXPECT_EQ(link.welcome().version.minor, 3);
+    for (int i = 0; i < 3; ++i) link.exchange(protocol::ForceDemand{{1, 0, 0}, {}, {}, 0.5}, 0);
+    link.close("done");
+    EXPECT_EQ(old.demand_lengths, (std::vector<std::uint32_t>{72, 72, 72}));
+  }
+  // An older master, this slave: the 1.3 feedback, 101 bytes, no energy bit.
+  forcelink::testing::SlaveFixture slave;
+  auto s = slave.connect();
+  protocol::Hello hello =
+      make_hello(protocol::Role::kController, protocol::Mode::kLockstep, 1000, "old master");
+  hello.version.minor = 3;
+  s->send(hello);
+  s->set_peer_minor(3);
+  ASSERT_TRUE(s->receive(std::chrono::seconds(2)));
+  s->send(protocol::ForceDemand{});
+  const auto fb = s->receive(std::chrono::seconds(2));
+  ASSERT_TRUE(fb);
+  EXPECT_EQ(fb->header.payload_length, 101u);
+}
+
+}  // namespace
+}  // namespace forcelink
