@@ -19,9 +19,14 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (decoder.status() == FrameDecoder::Status::kFrameReady) {
       const DecodeResult r = decode(decoder.header(), decoder.payload());
       if (r.ok()) {
-        // A message that decoded must encode again to the same payload.
-        const auto again = encode(r.message, {decoder.header().sequence, decoder.header().timestamp_ns, 0});
-        if (again.size() != kHeaderSize + decoder.payload().size()) __builtin_trap();
+        // A message that decoded must encode again to the same payload, in the layout of some minor (a
+        // 1.3 peer's demand has no energy; a 1.4 sender writes that layout to a 1.3 peer too).
+        bool same = false;
+        for (int minor = kVersionMinor; minor >= 0 && !same; --minor)
+          same = encode(r.message, {decoder.header().sequence, decoder.header().timestamp_ns, 0,
+                                    static_cast<std::uint8_t>(minor)})
+                     .size() == kHeaderSize + decoder.payload().size();
+        if (!same) __builtin_trap();
       }
       decoder.next();
     }
