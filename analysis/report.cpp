@@ -1,5 +1,6 @@
 #include "analysis/report.hpp"
 
+#include <algorithm>
 #include <cstdio>
 
 namespace forcelink::analysis {
@@ -42,6 +43,8 @@ nlohmann::json to_json(const std::vector<ConditionResult>& study) {
       j["operator"] = t.operator_name;
       j["finished"] = t.finished;
       j["ended_by"] = t.ended_by;
+      j["energy_created_j"] = t.energy_created_j;
+      j["force_swing_n"] = t.force_swing_n;
       trials.push_back(j);
     }
     auto avg = to_json(c.average);
@@ -51,6 +54,9 @@ nlohmann::json to_json(const std::vector<ConditionResult>& study) {
     conditions.push_back({{"name", c.condition.name},
                           {"mapping", config::name_of(c.condition.mapping, master::kMappingNames)},
                           {"free_damping_nspm", c.condition.free_damping_nspm},
+                          {"round_trip_ms", c.condition.round_trip_ms},
+                          {"jitter_ms", c.condition.jitter_ms},
+                          {"passivity", config::name_of(c.condition.passivity, kPassivityNames)},
                           {"trials", trials},
                           {"average", avg},
                           {"finished", c.finished}});
@@ -100,6 +106,28 @@ std::string study_tables(const std::vector<ConditionResult>& study) {
   out += printf_string("%-14s", "finished");
   for (const auto& c : study) out += printf_string(" %17d/%zu", c.finished, c.trials.size());
   out += "\n";
+  bool delayed = false;
+  for (const auto& c : study)
+    delayed |= c.condition.round_trip_ms > 0 || c.condition.passivity != PassivityMode::kNone;
+  if (delayed) {
+    // docs/DELAY.md: per condition, how many finished, the energy the link created (mean and largest over
+    // the operators) and the largest contact-force swing, beside the paper's measures.
+    out += printf_string("\nThe link under delay\n%-28s %8s %5s %9s %11s %11s %10s %9s %9s %9s\n",
+                         "condition", "RTT (ms)", "TDPA", "finished", "E mean (J)", "E max (J)", "swing (N)",
+                         "d (mm)", "x (mm)", "time (s)");
+    for (const auto& c : study) {
+      double e_mean = 0, e_max = -1e300, swing = 0;
+      for (const auto& t : c.trials) {
+        e_mean += t.energy_created_j / static_cast<double>(c.trials.size());
+        e_max = std::max(e_max, t.energy_created_j);
+        swing = std::max(swing, t.force_swing_n);
+      }
+      out += printf_string(
+          "%-28s %8.0f %5s %6d/%-2zu %11.4f %11.4f %10.2f %9.2f %9.2f %9.2f\n", c.condition.name.c_str(),
+          c.condition.round_trip_ms, c.condition.passivity == PassivityMode::kTdpa ? "yes" : "no", c.finished,
+          c.trials.size(), e_mean, e_max, swing, c.average.mean_d_mm, c.average.mean_x_mm, c.average.time_s);
+    }
+  }
   if (study.size() >= 2) {
     const auto& base = study.front();
     for (std::size_t i = 1; i < study.size(); ++i) {

@@ -1,6 +1,7 @@
 #include "analysis/study.hpp"
 
 #include <atomic>
+#include <deque>
 #include <filesystem>
 #include <fstream>
 #include <mutex>
@@ -32,6 +33,8 @@ master::MasterConfig master_for(const StudyConfig& study, const StudyCondition& 
   auto m = config::load_or_default<master::MasterConfig>(study.master_config);
   m.rate_hz = study.rate_hz;
   m.mapping.kind = c.mapping;
+  m.passivity = c.passivity;
+  m.delay = c.delay(study.rate_hz);
   m.device.kind.select("scripted_operator");
   m.device.kind.params<master::ScriptedOperatorSettings>().operator_file = op;
   return m;
@@ -42,8 +45,28 @@ slave::SlaveConfig slave_for(const StudyConfig& study, const StudyCondition& c) 
   if (s.environment.model.name() != "scalpel_skin")
     throw ConfigError(study.slave_config + ": the study needs the scalpel_skin environment");
   s.environment.model.params<slave::ScalpelSkinParams>().free_damping_nspm = c.free_damping_nspm;
+  s.passivity = c.passivity;
   s.sessions = slave::Sessions::kIndependent;  // over TCP every operator gets a model of their own
   return s;
+}
+
+/// The largest peak-to-peak change of |F_e| within any `window_s` [s] of the trial [N]: how hard the contact
+/// force oscillates (a monotonic-queue sliding maximum and minimum, O(rows)).
+double largest_force_swing(const std::vector<TrialRow>& rows, double window_s) {
+  std::deque<std::size_t> hi, lo;
+  double largest = 0;
+  const auto norm = [&](std::size_t i) { return to_vec(rows[i].env_force_n).norm(); };
+  for (std::size_t i = 0, first = 0; i < rows.size(); ++i) {
+    while (rows[i].t_s - rows[first].t_s > window_s) ++first;
+    while (!hi.empty() && norm(hi.back()) <= norm(i)) hi.pop_back();
+    while (!lo.empty() && norm(lo.back()) >= norm(i)) lo.pop_back();
+    hi.push_back(i);
+    lo.push_back(i);
+    while (hi.front() < first) hi.pop_front();
+    while (lo.front() < first) lo.pop_front();
+    largest = std::max(largest, norm(hi.front()) - norm(lo.front()));
+  }
+  return largest;
 }
 
 StudyTrial run_one(LockstepLink& link, const master::MasterConfig& config) {
@@ -64,6 +87,8 @@ StudyTrial run_one(LockstepLink& link, const master::MasterConfig& config) {
   t.metrics = compute_metrics(sink.rows, task);
   t.finished = summary.task_finished();
   t.ended_by = summary.ended_by;
+  t.energy_created_j = summary.energy.created();
+  t.force_swing_n = largest_force_swing(sink.rows, 0.25);
   return t;
 }
 

@@ -14,6 +14,8 @@ struct StudyTrial {
   TrialMetrics metrics;
   bool finished = false;  ///< the operator completed every round before the time limit
   std::string ended_by;
+  double energy_created_j = 0;  ///< by the link, both channels (docs/MODELS.md, "Passivity under delay")
+  double force_swing_n = 0;     ///< the largest peak-to-peak of |F_e| within 0.25 s
 };
 
 struct ConditionResult {

@@ -1,10 +1,13 @@
 #pragma once
 // A study: a population of scripted operators, each running the task once per condition (seed 000,
 // section IV: 10 operators, velocity-force with B = 0 and B = 2; position-force for comparison).
+#include <cmath>
 #include <string>
 #include <vector>
 
 #include "common/config/schema.hpp"
+#include "common/model/passivity.hpp"
+#include "common/trial/delay_line.hpp"
 #include "master/mapping.hpp"
 
 namespace forcelink::analysis {
@@ -18,6 +21,12 @@ struct StudyCondition {
   std::string name = "velocity-force B=2";
   master::MappingKind mapping = master::MappingKind::kVelocityForce;
   double free_damping_nspm = 2.0;  ///< B of the slave in this condition [N·s/m]
+  /// The link (docs/DELAY.md): a round trip split evenly each way, and up to jitter_ms more each message,
+  /// both in whole ticks of the study's rate; the passivity control on both sides.
+  double round_trip_ms = 0;
+  double jitter_ms = 0;
+  int jitter_seed = 1;
+  PassivityMode passivity = PassivityMode::kNone;
 
   template <class V>
   void visit(V& v) {
@@ -25,6 +34,17 @@ struct StudyCondition {
     v.text("name", name, "the condition's label in tables");
     choose(v, "mapping", mapping, kStudyMappings, "the master's mapping");
     v.number("free_damping_nspm", free_damping_nspm, non_negative(1e4), "the slave's B [N*s/m]");
+    v.number("round_trip_ms", round_trip_ms, non_negative(10000),
+             "the link's round trip, half each way [ms]");
+    v.number("jitter_ms", jitter_ms, non_negative(10000), "up to this more for each message, each way [ms]");
+    v.integer("jitter_seed", jitter_seed, 0, 2147483647, "seed of the jitter");
+    choose(v, "passivity", passivity, kPassivityNames, "none, or tdpa on both sides (docs/MODELS.md)");
+  }
+  /// The delay line this condition asks for at `rate_hz`.
+  [[nodiscard]] LinkDelayConfig delay(double rate_hz) const {
+    const int ticks = static_cast<int>(std::lround(round_trip_ms * rate_hz / 1000.0));
+    return {ticks / 2, ticks - ticks / 2, static_cast<int>(std::lround(jitter_ms * rate_hz / 1000.0)),
+            jitter_seed};
   }
 };
 

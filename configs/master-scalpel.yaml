@@ -15,3 +15,5 @@ device:
   max_force_n: 9.0         # a Novint Falcon renders about 9 N
   workspace_half_m: 0.05   # the Falcon's workspace is about 0.1 m a side
   operator_file: operators/default.yaml
+# passivity: tdpa                       # keep a delayed link passive (docs/DELAY.md); the slave must say the same
+# delay: {forward_ticks: 50, backward_ticks: 50, jitter_ticks: 0, seed: 1}   # --lockstep only: 100 ms round trip

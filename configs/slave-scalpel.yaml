@@ -14,3 +14,4 @@ environment:
     skin_damping_nspm: 1.5        # c_e
     cutting_damping_nspm: 3.0     # b
     initial_position_m: [0.02, 0.0, 0.0]
+# passivity: tdpa     # keep a delayed link passive (docs/DELAY.md); the master must say the same

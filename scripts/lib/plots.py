@@ -113,6 +113,34 @@ def plot_study(results_json, out_dir):
     fig.suptitle("Overall averages per condition (Table 3 analogue); finished: " +
                  ", ".join(f"{c['name']} {c['finished']}/{len(c['trials'])}" for c in conditions))
     save(fig, out_dir, "study_comparison.png")
+    if any(c.get("round_trip_ms", 0) > 0 for c in conditions):
+        plot_delay(conditions, out_dir)
+
+
+def plot_delay(conditions, out_dir):
+    """The measures against the round trip, one line per mapping and passivity (docs/DELAY.md)."""
+    groups = {}
+    for c in conditions:
+        groups.setdefault((c["mapping"], c.get("passivity", "none")), []).append(c)
+    panels = [("energy created (J, mean)", lambda c: sum(t["energy_created_j"] for t in c["trials"]) / len(c["trials"])),
+              ("finished", lambda c: c["finished"]),
+              ("largest |F_e| swing in 0.25 s (N)", lambda c: max(t["force_swing_n"] for t in c["trials"])),
+              ("mean x (mm)", lambda c: c["average"]["mean_x_mm"]),
+              ("mean d (mm)", lambda c: c["average"]["mean_d_mm"]),
+              ("time (s)", lambda c: c["average"]["time_s"])]
+    fig, axes = plt.subplots(2, 3, figsize=(13, 7))
+    for ax, (label, value) in zip(axes.flat, panels):
+        for (mapping, passivity), cs in sorted(groups.items()):
+            cs = sorted(cs, key=lambda c: c["round_trip_ms"])
+            ax.plot([c["round_trip_ms"] for c in cs], [value(c) for c in cs], marker="o",
+                    linestyle="-" if passivity == "none" else "--", label=f"{mapping}, {passivity}")
+        ax.set_xscale("symlog", linthresh=10)
+        ax.set_xlabel("round trip (ms)")
+        ax.set_title(label, fontsize=10)
+        ax.grid(alpha=0.3)
+    axes.flat[0].legend(fontsize=8)
+    fig.suptitle("The link under delay: plain (solid) and TDPA (dashed)")
+    save(fig, out_dir, "study_delay.png")
 
 
 if __name__ == "__main__":

@@ -11,7 +11,8 @@
 namespace forcelink::analysis {
 namespace {
 
-/// Two operators, one round of a small path, two conditions: a short study.
+/// Two operators, one round of a small path, three conditions (the last through a delayed link with TDPA):
+/// a short study.
 StudyConfig short_study() {
   const std::filesystem::path dir =
       std::filesystem::temp_directory_path() / ("forcelink_study_" + std::to_string(::getpid()));
@@ -26,7 +27,9 @@ StudyConfig short_study() {
                                     << "  - " << src << "/configs/operators/op02.yaml\n"
                                     << "conditions:\n"
                                     << "  - {name: vf-B2, mapping: velocity_force, free_damping_nspm: 2}\n"
-                                    << "  - {name: pf-B2, mapping: position_force, free_damping_nspm: 2}\n";
+                                    << "  - {name: pf-B2, mapping: position_force, free_damping_nspm: 2}\n"
+                                    << "  - {name: vf-100ms, mapping: velocity_force, round_trip_ms: 100, "
+                                       "jitter_ms: 10, passivity: tdpa}\n";
   return config::load_file<StudyConfig>(dir / "study.yaml");
 }
 
@@ -36,7 +39,7 @@ TEST(Study, InProcessAndOverTcpProduceTheSameJson) {
   const auto over_tcp =
       to_json(run_study(study, {true, std::string(FORCELINK_BINARY_DIR) + "/slave/forcelink-slave", 2}));
   EXPECT_EQ(in_process.dump(), over_tcp.dump());
-  ASSERT_EQ(in_process["conditions"].size(), 2u);
+  ASSERT_EQ(in_process["conditions"].size(), 3u);
   EXPECT_EQ(in_process["conditions"][0]["trials"].size(), 2u);
   EXPECT_EQ(in_process["conditions"][0]["trials"][0]["operator"], "op01");
 }
@@ -53,6 +56,25 @@ TEST(Study, ResultsDoNotDependOnTheNumberOfThreads) {
   const StudyConfig study = short_study();
   EXPECT_EQ(to_json(run_study(study, {false, "", 1})).dump(),
             to_json(run_study(study, {false, "", 4})).dump());
+}
+
+TEST(Study, ADelayedConditionReportsItsLinkAndTdpaKeepsItsEnergyAtOrBelowZero) {
+  const auto results = run_study(short_study(), {false, "", 2});
+  const auto j = to_json(results);
+  EXPECT_EQ(j["conditions"][2]["round_trip_ms"], 100.0);
+  EXPECT_EQ(j["conditions"][2]["passivity"], "tdpa");
+  for (const auto& t : results[2].trials) EXPECT_LE(t.energy_created_j, 1e-9) << t.operator_name;
+  EXPECT_NE(study_tables(results).find("The link under delay"), std::string::npos);
+}
+
+TEST(Study, TheShippedDelayStudyHasItsTwentyEightConditions) {
+  const auto study =
+      config::load_file<StudyConfig>(std::string(FORCELINK_SOURCE_DIR) + "/configs/study/delay.yaml");
+  ASSERT_EQ(study.conditions.size(), 28u);  // 7 round trips × {plain, TDPA} × {VF, PF}
+  EXPECT_EQ(study.operators.size(), 10u);
+  const auto d = study.conditions[6].delay(study.rate_hz);  // VF 500 ms at 500 Hz: 250 ticks, half each way
+  EXPECT_EQ(d.forward_ticks + d.backward_ticks, 250);
+  EXPECT_EQ(study.conditions[13].passivity, PassivityMode::kTdpa);
 }
 
 }  // namespace

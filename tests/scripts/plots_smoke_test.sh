@@ -15,11 +15,12 @@ cat >"$work/study.yaml" <<YAML
 slave_config: $src/configs/slave-scalpel.yaml
 master_config: $src/configs/master-scalpel.yaml
 operators: [$src/configs/operators/op01.yaml, $src/configs/operators/op02.yaml]
-conditions: [{name: vf-B2, mapping: velocity_force, free_damping_nspm: 2}]
+conditions: [{name: vf-B2, mapping: velocity_force, free_damping_nspm: 2},
+             {name: vf-50ms, mapping: velocity_force, round_trip_ms: 50}]
 YAML
 "$bin/analysis/forcelink-study" --config "$work/study.yaml" --json >"$work/study.json" 2>/dev/null
 FORCELINK_BUILD="$bin" "$src/scripts/plot-study" "$work/study.json" >/dev/null
-for png in fig8_forces fig9_path fig11_distance twoport_bode study_comparison; do
+for png in fig8_forces fig9_path fig11_distance twoport_bode study_comparison study_delay; do
   head -c 8 "$work/$png.png" | od -An -tx1 | grep -q "89 50 4e 47 0d 0a 1a 0a" || { echo "not a PNG: $png"; exit 1; }
 done
-echo "all five figures written"
+echo "all six figures written"
