@@ -98,6 +98,14 @@ void Session::on_hello(const Hello& hello) {
   conn_->set_peer_minor(version->minor);  // a 1.2 peer gets feedback without the 1.3 contact detail
   role_ = hello.role;
   mode_ = hello.mode;
+  // Under TDPA the forward channel lets out only what the master says it put in: a controller that cannot
+  // say it (before 1.4) would have every demand damped to nothing. Refused, saying why.
+  if (role_ == Role::kController && version->minor < 4 &&
+      host_.session_settings().demand.passivity == PassivityMode::kTdpa)
+    return refuse(RejectCode::kUnsupported,
+                  "this slave runs passivity: tdpa, which needs a controller of protocol 1.4 or later (it "
+                  "sends its energy with each demand); this one speaks 1." +
+                      std::to_string(version->minor));
   if (const auto refusal = host_.admit(*this)) return refuse(refusal->code, refusal->reason);
   const std::uint64_t period_ns = host_.period_ns_for(hello);
   if (role_ == Role::kObserver && hello.requested_rate_hz > 0) {

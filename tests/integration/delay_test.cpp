@@ -177,3 +177,32 @@ TEST(Delay, A14MasterSpeaks13ToA13SlaveAndA13MasterIsAnsweredIn13) {
 
 }  // namespace
 }  // namespace forcelink
+
+namespace forcelink {
+namespace {
+
+TEST(Delay, ATdpaSlaveRefusesAControllerTooOldToSendItsEnergy) {
+  slave::SlaveConfig s;
+  s.passivity = PassivityMode::kTdpa;
+  forcelink::testing::SlaveFixture slave(s);
+  auto old = slave.connect();
+  protocol::Hello hello = make_hello(protocol::Role::kController, protocol::Mode::kRealtime, 0, "1.3 master");
+  hello.version.minor = 3;
+  old->send(hello);
+  const auto reply = old->receive(std::chrono::seconds(2));
+  ASSERT_TRUE(reply);
+  const auto* reject = std::get_if<protocol::Reject>(&reply->message);
+  ASSERT_NE(reject, nullptr);
+  EXPECT_EQ(reject->code, protocol::RejectCode::kUnsupported);
+  EXPECT_NE(reject->reason.find("1.4"), std::string::npos) << reject->reason;
+  // An observer of 1.3 is still welcome: it sends no demands.
+  auto observer = slave.connect();
+  hello.role = protocol::Role::kObserver;
+  observer->send(hello);
+  const auto welcome = observer->receive(std::chrono::seconds(2));
+  ASSERT_TRUE(welcome);
+  EXPECT_TRUE(std::holds_alternative<protocol::Welcome>(welcome->message));
+}
+
+}  // namespace
+}  // namespace forcelink
