@@ -56,6 +56,7 @@ add_subdirectory(slave)
 add_subdirectory(master)
 add_subdirectory(analysis)
 add_subdirectory(view)
+add_subdirectory(link)
 add_subdirectory(bench)
 
 enable_testing()

@@ -110,6 +110,11 @@ gtest_discover_tests(daq_tests DISCOVERY_TIMEOUT 30 PROPERTIES ENVIRONMENT "FORC
 forcelink_test(view_tests view/view_server_test.cpp)
 target_link_libraries(view_tests PRIVATE forcelink_view forcelink_slave)
 target_include_directories(view_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+# forcelink-link's proxy: delay, jitter, bandwidth, holds and resets with real sockets and a real slave.
+forcelink_test(link_tests link/link_proxy_test.cpp)
+target_link_libraries(link_tests PRIVATE forcelink_link forcelink_master forcelink_slave)
+target_include_directories(link_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+
 # The OpenIGTLink bridge against libopenigtlink's own parser and client (skipped, saying so, without it).
 forcelink_test(igtl_tests view/igtl_test.cpp)
 target_link_libraries(igtl_tests PRIVATE forcelink_view forcelink_slave)
