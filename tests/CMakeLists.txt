@@ -58,6 +58,11 @@ add_dependencies(analysis_tests forcelink-slave)
 add_test(NAME Scripts.PlotsARecordingATwoPortAndAStudy
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/plots_smoke_test.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
 
+# Master and slave as two hosts: two network namespaces and a veth pair (root; skipped, saying so, without).
+add_test(NAME Scripts.TwoHostsAcrossNetworkNamespaces
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/two_hosts_test.sh ${PROJECT_BINARY_DIR})
+set_tests_properties(Scripts.TwoHostsAcrossNetworkNamespaces PROPERTIES RUN_SERIAL TRUE SKIP_RETURN_CODE 77)
+
 # Its own program: it replaces the global allocator to count allocations on the loop threads.
 forcelink_test(no_allocation_tests common/no_allocation_test.cpp)
 target_link_libraries(no_allocation_tests PRIVATE forcelink_master forcelink_slave)

@@ -1,0 +1,91 @@
+#!/usr/bin/env bash
+# Master and slave as two hosts on this machine: two network namespaces joined by a veth pair, the slave
+# with --allow-remote on its own address. A trial across them; the cable pulled for 2 s in the middle of one
+# (the force zero on both sides through the outage, the trial going on after it, no hang); the link
+# throttled with tbf; and the same link through forcelink-link at 50 ms each way. Needs root (CI runs as
+# root): without network namespaces it says so and exits 77, which ctest reports as skipped.
+set -euo pipefail
+bin="$1"
+id=$$
+m="flm$id" s="fls$id" vm="vm$id" vs="vs$id" # interface names stay under 15 characters
+work=$(mktemp -d)
+skip() { echo "SKIPPED: $*"; exit 77; }
+fail() { echo "FAILED: $*"; for f in "$work"/*.log "$work"/*.txt; do echo "--- $f"; tail -20 "$f"; done; exit 1; }
+cleanup() {
+  for ns in "$m" "$s"; do
+    for p in $(ip netns pids "$ns" 2>/dev/null); do kill -9 "$p" 2>/dev/null || true; done
+    ip netns del "$ns" 2>/dev/null || true
+  done
+  rm -rf "$work"
+}
+trap cleanup EXIT
+[ "$(id -u)" = 0 ] || skip "network namespaces need root"
+command -v ip >/dev/null || skip "no ip command (iproute2)"
+ip netns add "$m" 2>/dev/null || skip "ip netns add is not permitted here"
+ip netns add "$s"
+ip link add "$vm" type veth peer name "$vs"
+ip link set "$vm" netns "$m"
+ip link set "$vs" netns "$s"
+ip -n "$m" addr add 10.213.7.1/24 dev "$vm"
+ip -n "$s" addr add 10.213.7.2/24 dev "$vs"
+for ns in "$m" "$s"; do ip -n "$ns" link set lo up; done
+ip -n "$m" link set "$vm" up
+ip -n "$s" link set "$vs" up
+
+ip netns exec "$s" "$bin/slave/forcelink-slave" --listen 10.213.7.2:7700 --allow-remote >"$work/slave.log" 2>&1 &
+for _ in $(seq 50); do
+  ip netns exec "$m" bash -c 'exec 3<>/dev/tcp/10.213.7.2/7700' 2>/dev/null && break
+  sleep 0.1
+done
+master() { ip netns exec "$m" "$bin/master/forcelink-master" --log-level warn "$@"; }
+summary_field() { sed -n "s/.*$1 \([0-9.]*\).*/\1/p" "$2"; }
+
+# 1. A trial across the two hosts.
+master --slave 10.213.7.2:7700 --duration 3 >"$work/across.txt" 2>&1 || fail "the trial across failed"
+grep -q "time limit after 3" "$work/across.txt" || fail "the trial across did not run to its end"
+grep -q "stale renders 0" "$work/across.txt" || fail "force rendered on stale feedback across"
+# (no "watchdog trips 0": a loaded host can stall a tick past 25 ms; what must hold is no force on it)
+echo "across: $(grep trial: "$work/across.txt")"
+
+# 2. The cable pulled for 2 s from t = 2 s of a 7 s trial.
+(sleep 2; ip -n "$m" link set "$vm" down; sleep 2; ip -n "$m" link set "$vm" up) &
+puller=$!
+timeout 30 ip netns exec "$m" "$bin/master/forcelink-master" --log-level warn --slave 10.213.7.2:7700 \
+  --duration 7 --record "$work/pulled.csv" >"$work/pulled.txt" 2>&1 || fail "the trial with the cable pulled did not end by itself"
+wait "$puller"
+grep -q "time limit after 7" "$work/pulled.txt" || fail "the trial did not run to its end after the outage"
+trips=$(summary_field "watchdog trips" "$work/pulled.txt")
+[ "${trips:-0}" -ge 1 ] || fail "the master's watchdog did not trip while the cable was out"
+grep -q "stale renders 0" "$work/pulled.txt" || fail "force rendered on stale feedback"
+grep -q "watchdog: controller silent" "$work/slave.log" || fail "the slave did not zero the demand when the master went silent"
+# Every row whose feedback was stale renders no force on the handle (fm columns 13-15, link_ok column 27).
+awk -F, 'NR > 1 && $1 !~ /^#/ && $28 == 0 && ($14 != 0 || $15 != 0 || $16 != 0) { bad++ } NR > 1 && $28 == 0 { stale++ }
+         END { if (bad > 0 || stale < 1000) { print "stale rows " stale ", with force " bad; exit 1 } }' \
+  "$work/pulled.csv" || fail "the handle's force during the outage"
+# After the outage the link is healthy again and the operator engages anew.
+tail -n 200 "$work/pulled.csv" | awk -F, '$1 !~ /^#/ && $28 != 1 { exit 1 }' || fail "the link did not come back"
+echo "cable pulled 2 s: $(grep trial: "$work/pulled.txt")"
+
+# 3. Throttled with tbf: 256 kbit/s.
+ip netns exec "$m" tc qdisc add dev "$vm" root tbf rate 256kbit burst 4kb latency 200ms 2>/dev/null \
+  || skip "tc tbf is not available here"
+echo "watchdog_ms: 500" >"$work/patient.yaml"  # the throttled and the delayed link: a round trip past 25 ms
+master --slave 10.213.7.2:7700 --duration 3 --config "$work/patient.yaml" >"$work/tbf.txt" 2>&1 \
+  || fail "the throttled trial failed"
+ip netns exec "$m" tc qdisc del dev "$vm" root
+rtt_free=$(summary_field "RTT p50" "$work/across.txt") rtt_tbf=$(summary_field "RTT p50" "$work/tbf.txt")
+awk -v a="$rtt_free" -v b="$rtt_tbf" 'BEGIN { exit !(b > 2 * a) }' || fail "tbf did not slow the link ($rtt_free -> $rtt_tbf us)"
+echo "tbf 256 kbit/s: $(grep trial: "$work/tbf.txt")"
+# The throttled session's goodbye drains through the queue: the next controller waits for the slave to let go.
+for _ in $(seq 100); do [ "$(grep -c "released control" "$work/slave.log")" -ge 3 ] && break; sleep 0.1; done
+
+# 4. Through forcelink-link at 50 ms each way, in the master's namespace.
+ip netns exec "$m" "$bin/link/forcelink-link" --listen 127.0.0.1:7701 --upstream 10.213.7.2:7700 --delay-ms 50 \
+  >"$work/link.log" 2>&1 &
+for _ in $(seq 50); do ip netns exec "$m" bash -c 'exec 3<>/dev/tcp/127.0.0.1/7701' 2>/dev/null && break; sleep 0.1; done
+master --slave 127.0.0.1:7701 --duration 3 --config "$work/patient.yaml" >"$work/proxied.txt" 2>&1 \
+  || fail "the trial through forcelink-link failed"
+rtt=$(summary_field "RTT p50" "$work/proxied.txt")
+awk -v r="$rtt" 'BEGIN { exit !(r >= 100000 && r < 200000) }' || fail "RTT p50 $rtt us through a 50 ms link"
+echo "forcelink-link 50 ms: $(grep trial: "$work/proxied.txt")"
+echo "two hosts: all four cases passed"
