@@ -14,8 +14,13 @@ namespace {
 /// Two operators, one round of a small path, three conditions (the last through a delayed link with TDPA):
 /// a short study.
 StudyConfig short_study() {
-  const std::filesystem::path dir =
-      std::filesystem::temp_directory_path() / ("forcelink_study_" + std::to_string(::getpid()));
+  // The files are read while the study runs; the folder goes when the test program ends.
+  static const struct Folder {
+    std::filesystem::path path =
+        std::filesystem::temp_directory_path() / ("forcelink_study_" + std::to_string(::getpid()));
+    ~Folder() { std::filesystem::remove_all(path); }
+  } folder;
+  const std::filesystem::path& dir = folder.path;
   std::filesystem::create_directories(dir);
   const std::string src = FORCELINK_SOURCE_DIR;
   std::ofstream(dir / "task.yaml")

@@ -159,6 +159,7 @@ TEST(Config, ASymlinkLoopIsAConfigErrorNotACrash) {
     EXPECT_NE(std::string(e.what()).find("a.yaml: cannot open configuration file"), std::string::npos)
         << e.what();
   }
+  std::filesystem::remove_all(dir);
 }
 
 TEST(Config, AFileOverTheSizeLimitIsRefusedBeforeItIsRead) {

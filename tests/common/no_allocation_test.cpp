@@ -133,6 +133,7 @@ TEST(NoAllocation, TheMastersRealtimeLoopAllocatesNothingInSteadyState) {
     io.stop();
   });
   slave_thread.join();
+  std::filesystem::remove(csv);  // the recording was only the loop's work to count
   ASSERT_GT(summary.ticks, static_cast<std::uint64_t>(kWarmUpTicks + 100));
   EXPECT_EQ(g_allocations.load(), 0u);
 }
