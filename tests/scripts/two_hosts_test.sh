@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Master and slave as two hosts on this machine: two network namespaces joined by a veth pair, the slave
 # with --allow-remote on its own address. A trial across them; the cable pulled for 2 s in the middle of one
-# (the force zero on both sides through the outage, the trial going on after it, no hang); the link
+# (the force zero on both sides through the outage, the trial going on after it, no hang) and for 30 s (the
+# half-open session closed by the slave, the master reconnecting and engaging again only at rest); the link
 # throttled with tbf; and the same link through forcelink-link at 50 ms each way. Needs root (CI runs as
 # root): without network namespaces it says so and exits 77, which ctest reports as skipped.
 set -euo pipefail
@@ -65,6 +66,25 @@ awk -F, 'NR > 1 && $1 !~ /^#/ && $28 == 0 && ($14 != 0 || $15 != 0 || $16 != 0) 
 # After the outage the link is healthy again and the operator engages anew.
 tail -n 200 "$work/pulled.csv" | awk -F, '$1 !~ /^#/ && $28 != 1 { exit 1 }' || fail "the link did not come back"
 echo "cable pulled 2 s: $(grep trial: "$work/pulled.txt")"
+
+# 2b. The cable pulled for 30 s from t = 2 s of a 40 s trial: longer than the slave's idle timeout (5 s), which
+# closes the half-open session; when the cable is back the master's next bytes meet a closed connection, it
+# reconnects, and it engages again only with the handle at rest (|F_s| = c·|v_m| under engage_below).
+(sleep 2; ip -n "$m" link set "$vm" down; sleep 30; ip -n "$m" link set "$vm" up) &
+puller=$!
+timeout 90 ip netns exec "$m" "$bin/master/forcelink-master" --log-level warn --slave 10.213.7.2:7700 \
+  --duration 40 --record "$work/long.csv" >"$work/long.txt" 2>&1 || fail "the trial with a 30 s outage did not end by itself"
+wait "$puller"
+grep -q "time limit after 40" "$work/long.txt" || fail "the trial did not run to its end after the 30 s outage"
+reconnects=$(summary_field "reconnects" "$work/long.txt")
+[ "${reconnects:-0}" -ge 1 ] || fail "the master did not reconnect after the 30 s outage"
+grep -q "stale renders 0" "$work/long.txt" || fail "force rendered on stale feedback in the 30 s outage"
+grep -q "idle timeout" "$work/slave.log" || fail "the slave did not close the half-open session"
+# The first engagement after the outage (t > 32 s) happens at rest: |F_s| under engage_below (0.2 N).
+awk -F, '$1 !~ /^#/ && NR > 1 && $1 > 32 && $26 == 2 { f = sqrt($8*$8 + $9*$9 + $10*$10); print f; exit !(f < 0.2) }
+         END { if (NR < 2) exit 1 }' "$work/long.csv" >"$work/engage.txt" || fail "re-engaged away from rest ($(cat "$work/engage.txt"))"
+[ -s "$work/engage.txt" ] || fail "never engaged again after the 30 s outage"
+echo "cable pulled 30 s: $(grep trial: "$work/long.txt"); re-engaged at |F_s| = $(cat "$work/engage.txt") N"
 
 # 3. Throttled with tbf: 256 kbit/s.
 ip netns exec "$m" tc qdisc add dev "$vm" root tbf rate 256kbit burst 4kb latency 200ms 2>/dev/null \
