@@ -151,8 +151,7 @@ class LinkSession : public std::enable_shared_from_this<LinkSession> {
 
 LinkProxy::LinkProxy(boost::asio::io_context& io, const tcp::endpoint& listen, const tcp::endpoint& upstream,
                      LinkConfig config)
-    : io_(io),
-      acceptor_(io, listen),
+    : acceptor_(io, listen),
       upstream_(upstream),
       config_(std::move(config)),
       start_(Clock::now()),

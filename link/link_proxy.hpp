@@ -91,7 +91,6 @@ class LinkProxy {
   void accept();
   void schedule(std::size_t next_event);
 
-  boost::asio::io_context& io_;
   tcp::acceptor acceptor_;
   tcp::endpoint upstream_;
   LinkConfig config_;

@@ -191,9 +191,6 @@ struct Entity {
   }
 };
 
-Vec3 to_vec(const protocol::Vec3& v) {
-  return {v[0], v[1], v[2]};
-}
 double parameter(const SceneSetup& s, const char* name, double fallback) {
   const auto it = s.parameters.find(name);
   return it == s.parameters.end() ? fallback : it->second;

@@ -40,6 +40,17 @@ for _ in $(seq 50); do
 done
 master() { ip netns exec "$m" "$bin/master/forcelink-master" --log-level warn "$@"; }
 summary_field() { sed -n "s/.*$1 \([0-9.]*\).*/\1/p" "$2"; }
+# A real-time trial of $1 s, recorded as $2.csv and summarized in $2.txt, with the cable pulled from t = 2 s
+# for $3 s; it must end by itself within $4 s.
+trial_with_cable_pulled() {
+  (sleep 2; ip -n "$m" link set "$vm" down; sleep "$3"; ip -n "$m" link set "$vm" up) &
+  local puller=$!
+  timeout "$4" ip netns exec "$m" "$bin/master/forcelink-master" --log-level warn --slave 10.213.7.2:7700 \
+    --duration "$1" --record "$work/$2.csv" >"$work/$2.txt" 2>&1 || fail "the trial with the cable pulled for $3 s did not end by itself"
+  wait "$puller"
+  grep -q "time limit after $1" "$work/$2.txt" || fail "the trial did not run to its end after the $3 s outage"
+  grep -q "stale renders 0" "$work/$2.txt" || fail "force rendered on stale feedback in the $3 s outage"
+}
 
 # 1. A trial across the two hosts.
 master --slave 10.213.7.2:7700 --duration 3 >"$work/across.txt" 2>&1 || fail "the trial across failed"
@@ -49,15 +60,9 @@ grep -q "stale renders 0" "$work/across.txt" || fail "force rendered on stale fe
 echo "across: $(grep trial: "$work/across.txt")"
 
 # 2. The cable pulled for 2 s from t = 2 s of a 7 s trial.
-(sleep 2; ip -n "$m" link set "$vm" down; sleep 2; ip -n "$m" link set "$vm" up) &
-puller=$!
-timeout 30 ip netns exec "$m" "$bin/master/forcelink-master" --log-level warn --slave 10.213.7.2:7700 \
-  --duration 7 --record "$work/pulled.csv" >"$work/pulled.txt" 2>&1 || fail "the trial with the cable pulled did not end by itself"
-wait "$puller"
-grep -q "time limit after 7" "$work/pulled.txt" || fail "the trial did not run to its end after the outage"
+trial_with_cable_pulled 7 pulled 2 30
 trips=$(summary_field "watchdog trips" "$work/pulled.txt")
 [ "${trips:-0}" -ge 1 ] || fail "the master's watchdog did not trip while the cable was out"
-grep -q "stale renders 0" "$work/pulled.txt" || fail "force rendered on stale feedback"
 grep -q "watchdog: controller silent" "$work/slave.log" || fail "the slave did not zero the demand when the master went silent"
 # Every row whose feedback was stale renders no force on the handle (fm columns 13-15, link_ok column 27).
 awk -F, 'NR > 1 && $1 !~ /^#/ && $28 == 0 && ($14 != 0 || $15 != 0 || $16 != 0) { bad++ } NR > 1 && $28 == 0 { stale++ }
@@ -70,15 +75,9 @@ echo "cable pulled 2 s: $(grep trial: "$work/pulled.txt")"
 # 2b. The cable pulled for 30 s from t = 2 s of a 40 s trial: longer than the slave's idle timeout (5 s), which
 # closes the half-open session; when the cable is back the master's next bytes meet a closed connection, it
 # reconnects, and it engages again only with the handle at rest (|F_s| = c·|v_m| under engage_below).
-(sleep 2; ip -n "$m" link set "$vm" down; sleep 30; ip -n "$m" link set "$vm" up) &
-puller=$!
-timeout 90 ip netns exec "$m" "$bin/master/forcelink-master" --log-level warn --slave 10.213.7.2:7700 \
-  --duration 40 --record "$work/long.csv" >"$work/long.txt" 2>&1 || fail "the trial with a 30 s outage did not end by itself"
-wait "$puller"
-grep -q "time limit after 40" "$work/long.txt" || fail "the trial did not run to its end after the 30 s outage"
+trial_with_cable_pulled 40 long 30 90
 reconnects=$(summary_field "reconnects" "$work/long.txt")
 [ "${reconnects:-0}" -ge 1 ] || fail "the master did not reconnect after the 30 s outage"
-grep -q "stale renders 0" "$work/long.txt" || fail "force rendered on stale feedback in the 30 s outage"
 grep -q "idle timeout" "$work/slave.log" || fail "the slave did not close the half-open session"
 # The first engagement after the outage (t > 32 s) happens at rest: |F_s| under engage_below (0.2 N).
 awk -F, '$1 !~ /^#/ && NR > 1 && $1 > 32 && $26 == 2 { f = sqrt($8*$8 + $9*$9 + $10*$10); print f; exit !(f < 0.2) }
@@ -89,6 +88,7 @@ echo "cable pulled 30 s: $(grep trial: "$work/long.txt"); re-engaged at |F_s| = 
 # 3. Throttled with tbf: 256 kbit/s.
 ip netns exec "$m" tc qdisc add dev "$vm" root tbf rate 256kbit burst 4kb latency 200ms 2>/dev/null \
   || skip "tc tbf is not available here"
+released=$(grep -c "released control" "$work/slave.log")
 echo "watchdog_ms: 500" >"$work/patient.yaml"  # the throttled and the delayed link: a round trip past 25 ms
 master --slave 10.213.7.2:7700 --duration 3 --config "$work/patient.yaml" >"$work/tbf.txt" 2>&1 \
   || fail "the throttled trial failed"
@@ -97,7 +97,7 @@ rtt_free=$(summary_field "RTT p50" "$work/across.txt") rtt_tbf=$(summary_field "
 awk -v a="$rtt_free" -v b="$rtt_tbf" 'BEGIN { exit !(b > 2 * a) }' || fail "tbf did not slow the link ($rtt_free -> $rtt_tbf us)"
 echo "tbf 256 kbit/s: $(grep trial: "$work/tbf.txt")"
 # The throttled session's goodbye drains through the queue: the next controller waits for the slave to let go.
-for _ in $(seq 100); do [ "$(grep -c "released control" "$work/slave.log")" -ge 3 ] && break; sleep 0.1; done
+for _ in $(seq 100); do [ "$(grep -c "released control" "$work/slave.log")" -gt "$released" ] && break; sleep 0.1; done
 
 # 4. Through forcelink-link at 50 ms each way, in the master's namespace.
 ip netns exec "$m" "$bin/link/forcelink-link" --listen 127.0.0.1:7701 --upstream 10.213.7.2:7700 --delay-ms 50 \
