@@ -45,6 +45,7 @@ nlohmann::json to_json(const std::vector<ConditionResult>& study) {
       j["ended_by"] = t.ended_by;
       j["energy_created_j"] = t.energy_created_j;
       j["force_swing_n"] = t.force_swing_n;
+      if (c.condition.mapping == master::MappingKind::kCoupling) j["coupling"] = to_json(t.coupling);
       trials.push_back(j);
     }
     auto avg = to_json(c.average);
@@ -81,9 +82,50 @@ std::string printf_string(const char* fmt, auto... args) {
   return buf;
 }
 
+std::string arms_table(const std::vector<ConditionResult>& arms) {
+  // docs/DELAY.md: seed 001's arms (the coupling) under delay, one trial per condition.
+  std::string out =
+      printf_string("\nThe arms under delay (the coupling)\n%-28s %8s %5s %9s %11s %12s %10s %10s %9s %9s\n",
+                    "condition", "RTT (ms)", "TDPA", "finished", "E (J)", "swing (N*m)", "track rms",
+                    "track max", "peak F_e", "contact");
+  for (const auto& c : arms) {
+    double e = -1e300, swing = 0, rms = 0, max = 0, peak = 0, contact = -1;
+    for (const auto& t : c.trials) {
+      e = std::max(e, t.energy_created_j);
+      swing = std::max(swing, t.force_swing_n);
+      rms = std::max(rms, t.coupling.tracking_rms.norm());
+      max = std::max(max, t.coupling.tracking_max.norm());
+      peak = std::max(peak, t.coupling.peak_env_effort);
+      contact = std::max(contact, t.coupling.first_contact_s);
+    }
+    out += printf_string("%-28s %8.0f %5s %6d/%-2zu %11.4f %12.4f %10.4f %10.4f %9.4f %9s\n",
+                         c.condition.name.c_str(), c.condition.round_trip_ms,
+                         c.condition.passivity == PassivityMode::kTdpa ? "yes" : "no", c.finished,
+                         c.trials.size(), e, swing, rms, max, peak,
+                         contact < 0 ? "never" : printf_string("%.2f s", contact).c_str());
+  }
+  return out +
+         "(track: |q_m - q_s| while engaged [rad or m]; peak F_e: the environment's largest effort; contact: "
+         "the first with it)\n";
+}
+
+std::string scalpel_tables(const std::vector<ConditionResult>& study);
+
 }  // namespace
 
 std::string study_tables(const std::vector<ConditionResult>& study) {
+  std::vector<ConditionResult> scalpel, arms;
+  for (const auto& c : study)
+    (c.condition.mapping == master::MappingKind::kCoupling ? arms : scalpel).push_back(c);
+  std::string out;
+  if (!scalpel.empty()) out += scalpel_tables(scalpel);
+  if (!arms.empty()) out += arms_table(arms);
+  return out;
+}
+
+namespace {
+
+std::string scalpel_tables(const std::vector<ConditionResult>& study) {
   std::string out;
   int number = 1;
   for (const auto& c : study) {
@@ -142,4 +184,5 @@ std::string study_tables(const std::vector<ConditionResult>& study) {
   return out;
 }
 
+}  // namespace
 }  // namespace forcelink::analysis

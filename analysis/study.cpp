@@ -35,6 +35,7 @@ master::MasterConfig master_for(const StudyConfig& study, const StudyCondition& 
   m.mapping.kind = c.mapping;
   m.passivity = c.passivity;
   m.delay = c.delay(study.rate_hz);
+  if (op.empty()) return m;  // no operators: the config's own device and its script
   m.device.kind.select("scripted_operator");
   m.device.kind.params<master::ScriptedOperatorSettings>().operator_file = op;
   return m;
@@ -42,9 +43,12 @@ master::MasterConfig master_for(const StudyConfig& study, const StudyCondition& 
 
 slave::SlaveConfig slave_for(const StudyConfig& study, const StudyCondition& c) {
   auto s = config::load_or_default<slave::SlaveConfig>(study.slave_config);
-  if (s.environment.model.name() != "scalpel_skin")
-    throw ConfigError(study.slave_config + ": the study needs the scalpel_skin environment");
-  s.environment.model.params<slave::ScalpelSkinParams>().free_damping_nspm = c.free_damping_nspm;
+  const bool scalpel = s.environment.model.name() == "scalpel_skin";
+  if (!study.operators.empty() && !scalpel)
+    throw ConfigError(study.slave_config +
+                      ": scripted operators cut the skin: the study needs the "
+                      "scalpel_skin environment (or no operators, for the master config's own device)");
+  if (scalpel) s.environment.model.params<slave::ScalpelSkinParams>().free_damping_nspm = c.free_damping_nspm;
   s.passivity = c.passivity;
   s.sessions = slave::Sessions::kIndependent;  // over TCP every operator gets a model of their own
   return s;
@@ -81,10 +85,15 @@ StudyTrial run_one(LockstepLink& link, const master::MasterConfig& config) {
   options.delay = config.delay;
   const master::TrialSummary summary = master::run_lockstep(link, parts, options);
   StudyTrial t;
-  t.operator_name = config::load_or_default<master::OperatorParams>(
-                        config.device.kind.params<master::ScriptedOperatorSettings>().operator_file)
-                        .name;
+  t.operator_name = config.device.kind.name();
+  if (t.operator_name == "scripted_operator")
+    t.operator_name = config::load_or_default<master::OperatorParams>(
+                          config.device.kind.params<master::ScriptedOperatorSettings>().operator_file)
+                          .name;
   t.metrics = compute_metrics(sink.rows, task);
+  CouplingAccumulator coupling;
+  for (const auto& row : sink.rows) coupling.add(row);
+  t.coupling = coupling.finish();
   t.finished = summary.task_finished();
   t.ended_by = summary.ended_by;
   t.energy_created_j = summary.energy.created();
@@ -154,8 +163,9 @@ std::vector<ConditionResult> run_study(const StudyConfig& study, const StudyOpti
   std::vector<TrialJob> jobs;
   for (std::size_t c = 0; c < study.conditions.size(); ++c) {
     results[c].condition = study.conditions[c];
-    results[c].trials.resize(study.operators.size());
-    for (std::size_t o = 0; o < study.operators.size(); ++o) jobs.push_back({c, o});
+    const std::size_t trials = std::max<std::size_t>(1, study.operators.size());
+    results[c].trials.resize(trials);
+    for (std::size_t o = 0; o < trials; ++o) jobs.push_back({c, o});
   }
   std::unique_ptr<SlaveFleet> fleet;
   if (options.over_tcp) fleet = std::make_unique<SlaveFleet>(study, options.slave_binary);
@@ -168,7 +178,8 @@ std::vector<ConditionResult> run_study(const StudyConfig& study, const StudyOpti
       const auto& job = jobs[j];
       const auto& condition = study.conditions[job.condition];
       try {
-        const auto master = master_for(study, condition, study.operators[job.op]);
+        const std::string op = study.operators.empty() ? "" : study.operators[job.op];
+        const auto master = master_for(study, condition, op);
         StudyTrial t;
         if (fleet) {
           master::TcpLockstepLink link(fleet->endpoint(job.condition), study.rate_hz, "study");
@@ -181,7 +192,8 @@ std::vector<ConditionResult> run_study(const StudyConfig& study, const StudyOpti
       } catch (const std::exception& e) {
         std::lock_guard lock(error_mutex);
         if (first_error.empty())
-          first_error = "trial '" + condition.name + "' / " + study.operators[job.op] + ": " + e.what();
+          first_error = "trial '" + condition.name + "'" +
+                        (study.operators.empty() ? "" : " / " + study.operators[job.op]) + ": " + e.what();
       }
     }
   };

@@ -4,23 +4,26 @@
 #include <string>
 #include <vector>
 
+#include "analysis/coupling_metrics.hpp"
 #include "analysis/metrics.hpp"
 #include "analysis/study_config.hpp"
 
 namespace forcelink::analysis {
 
 struct StudyTrial {
-  std::string operator_name;
-  TrialMetrics metrics;
-  bool finished = false;  ///< the operator completed every round before the time limit
+  std::string
+      operator_name;         ///< the operator's name, or the master device's kind (a study without operators)
+  TrialMetrics metrics;      ///< seed 000's measures (the scalpel)
+  CouplingMetrics coupling;  ///< tracking and contact (the arms)
+  bool finished = false;     ///< the operator completed every round before the time limit
   std::string ended_by;
   double energy_created_j = 0;  ///< by the link, both channels (docs/MODELS.md, "Passivity under delay")
-  double force_swing_n = 0;     ///< the largest peak-to-peak of |F_e| within 0.25 s
+  double force_swing_n = 0;     ///< the largest peak-to-peak of |F_e| within 0.25 s [N; N·m on an arm]
 };
 
 struct ConditionResult {
   StudyCondition condition;
-  std::vector<StudyTrial> trials;  ///< in the order of the study's operators
+  std::vector<StudyTrial> trials;  ///< in the order of the study's operators (one without operators)
   TrialMetrics average;            ///< means over all trials of each measure
   int finished = 0;
 };

@@ -1,6 +1,8 @@
 #pragma once
 // A study: a population of scripted operators, each running the task once per condition (seed 000,
-// section IV: 10 operators, velocity-force with B = 0 and B = 2; position-force for comparison).
+// section IV: 10 operators, velocity-force with B = 0 and B = 2; position-force for comparison). Without
+// operators, each condition runs the master config's own device once: seed 001's arms and their torque
+// script (configs/study/delay-arms.yaml).
 #include <cmath>
 #include <string>
 #include <vector>
@@ -12,10 +14,11 @@
 
 namespace forcelink::analysis {
 
-/// The mappings of seed 000's study (the coupling is seed 001's arm, not a scalpel condition).
+/// The mappings of seed 000's study, and seed 001's coupling for a study of the arms.
 inline constexpr config::Name<master::MappingKind> kStudyMappings[] = {
     {"position_force", master::MappingKind::kPositionForce},
-    {"velocity_force", master::MappingKind::kVelocityForce}};
+    {"velocity_force", master::MappingKind::kVelocityForce},
+    {"coupling", master::MappingKind::kCoupling}};
 
 struct StudyCondition {
   std::string name = "velocity-force B=2";
@@ -33,7 +36,7 @@ struct StudyCondition {
     using namespace config;
     v.text("name", name, "the condition's label in tables");
     choose(v, "mapping", mapping, kStudyMappings, "the master's mapping");
-    v.number("free_damping_nspm", free_damping_nspm, non_negative(1e4), "the slave's B [N*s/m]");
+    v.number("free_damping_nspm", free_damping_nspm, non_negative(1e4), "the scalpel's B [N*s/m]");
     v.number("round_trip_ms", round_trip_ms, non_negative(10000),
              "the link's round trip, half each way [ms]");
     v.number("jitter_ms", jitter_ms, non_negative(10000), "up to this more for each message, each way [ms]");
@@ -49,8 +52,8 @@ struct StudyCondition {
 };
 
 struct StudyConfig {
-  std::string slave_config;   ///< base slave configuration (its B is set per condition)
-  std::string master_config;  ///< base master configuration (its mapping and operator are set per trial)
+  std::string slave_config;   ///< base slave configuration (the scalpel's B is set per condition)
+  std::string master_config;  ///< base master configuration (its mapping, and operator if any, set per trial)
   double rate_hz = 500.0;     ///< the paper's sampling rate
   std::vector<std::string> operators;
   std::vector<StudyCondition> conditions{StudyCondition{}};
@@ -61,7 +64,9 @@ struct StudyConfig {
     v.path("slave_config", slave_config, "base forcelink-slave configuration");
     v.path("master_config", master_config, "base forcelink-master configuration");
     v.number("rate_hz", rate_hz, between(1, 20000), "lockstep control rate [Hz]");
-    v.path_list("operators", operators, 1, "one operator file per participant");
+    v.path_list(
+        "operators", operators, 0,
+        "one operator file per participant; none: the master config's own device, once per condition");
     v.list("conditions", conditions, 1, "the conditions every operator runs");
   }
 };

@@ -19,7 +19,9 @@ int main(int argc, char** argv) {
       "forcelink-study: a population of scripted operators runs the three-round cutting task once per\n"
       "condition (velocity-force with B = 0 and B = 2, position-force for comparison), and the analogues of\n"
       "seed 000's Tables 1-3 are printed. In process by default (seconds); --over-tcp runs the very same\n"
-      "trials against forcelink-slave processes in lockstep over loopback, with identical numbers."};
+      "trials against forcelink-slave processes in lockstep over loopback, with identical numbers. A study\n"
+      "without operators runs the master config's own device once per condition (seed 001's arms under\n"
+      "delay: configs/study/delay-arms.yaml)."};
   std::string config_path;
   bool json = false, over_tcp = false;
   unsigned threads = 0;
@@ -45,9 +47,10 @@ int main(int argc, char** argv) {
     } else {
       std::printf("%s", analysis::study_tables(results).c_str());
     }
-    std::fprintf(stderr, "forcelink-study: %zu trials %s in %.1f s\n",
-                 results.size() * study.operators.size(), over_tcp ? "over loopback TCP" : "in process",
-                 seconds);
+    std::size_t trials = 0;
+    for (const auto& r : results) trials += r.trials.size();
+    std::fprintf(stderr, "forcelink-study: %zu trials %s in %.1f s\n", trials,
+                 over_tcp ? "over loopback TCP" : "in process", seconds);
     return 0;
   });
 }

@@ -9,7 +9,9 @@
 // Disabled and aligning send zero demand and render zero force; "neutral" means the demand the mapping would
 // send is below engage_below — for position-force the handle is near the centre, for velocity-force at rest —
 // so the slave never jumps when the link comes back.
+#include <cmath>
 #include <cstdint>
+#include <optional>
 
 #include "common/model/passivity.hpp"
 #include "master/device.hpp"
@@ -20,29 +22,37 @@ namespace forcelink::master {
 
 enum class Engagement : std::uint8_t { kDisabled = 0, kAligning = 1, kEnabled = 2 };
 
+/// The link's energy as the master last knew it (docs/MODELS.md, "Passivity under delay") [J].
+/// Forward is master → slave, backward slave → master; for the force mappings the channels of F_s and F_e,
+/// for the coupling closed at the slave the whole link's flow each way (EnergyPorts).
+struct LinkEnergy {
+  double forward_in = 0;    ///< W_in forward, the master's
+  double forward_out = 0;   ///< W_out forward, the slave's (from its latest feedback)
+  double backward_in = 0;   ///< W_in backward, the slave's (from its latest feedback)
+  double backward_out = 0;  ///< W_out backward, the master's
+  bool observed = true;     ///< false: the coupling is closed at the master, and the slave reports no input
+  /// What the link made beyond what it was given, both ways: ≤ 0 for a passive link; NaN if not observed.
+  [[nodiscard]] double created() const {
+    return observed ? (forward_out - forward_in) + (backward_out - backward_in) : std::nan("");
+  }
+};
+
 struct MasterTick {
   protocol::ForceDemand demand;        ///< what goes to the slave (F_s, p_m, v_m)
   Vec3 operator_force = Vec3::Zero();  ///< F_m after saturation [N]
   Vec3 render_force = Vec3::Zero();    ///< what the device renders: −F_m [N]
   Engagement engagement = Engagement::kDisabled;
   bool saturated = false;      ///< |F_m| was cut to the device's maximum this tick
-  double passivity_alpha = 0;  ///< the backward channel's passivity damping this tick [N·s/m]
-};
-
-/// The link's energy as the master last knew it (docs/MODELS.md, "Passivity under delay") [J].
-struct LinkEnergy {
-  double forward_in = 0;    ///< W_in of F_s, the master's
-  double forward_out = 0;   ///< W_out of F_s, the slave's (from its latest feedback)
-  double backward_in = 0;   ///< W_in of F_e, the slave's (from its latest feedback)
-  double backward_out = 0;  ///< W_out of F_e, the master's
-  /// What the link made beyond what it was given, both channels: ≤ 0 for a passive link.
-  [[nodiscard]] double created() const { return (forward_out - forward_in) + (backward_out - backward_in); }
+  double passivity_alpha = 0;  ///< the master's passivity damping this tick [N·s/m]
+  LinkEnergy energy;           ///< after this tick
 };
 
 class MasterController {
  public:
+  /// `ports`: where the link's energy is taken; by default the force channels for a force mapping and the
+  /// whole link for the coupling (closed at the slave; make_trial_parts tells from the Welcome).
   MasterController(const MappingConfig& mapping, const DeviceLimits& limits,
-                   PassivityMode passivity = PassivityMode::kNone);
+                   PassivityMode passivity = PassivityMode::kNone, std::optional<EnergyPorts> ports = {});
 
   /// link_ok: the feedback is younger than the watchdog. Pure but for the controller's own state
   /// (engagement, the velocity estimate, counters).
@@ -55,7 +65,8 @@ class MasterController {
   [[nodiscard]] Engagement engagement() const noexcept { return engagement_; }
   [[nodiscard]] const Mapping& mapping() const noexcept { return mapping_; }
   [[nodiscard]] const LinkEnergy& energy() const noexcept { return energy_; }
-  /// Ticks the backward channel's passivity controller damped the rendered F_e.
+  [[nodiscard]] EnergyPorts ports() const noexcept { return ports_; }
+  /// Ticks the master's passivity controller damped the rendered force (F_e's part, or the coupling's).
   [[nodiscard]] std::uint64_t passivity_ticks() const noexcept { return backward_.active_ticks(); }
 
  private:
@@ -66,10 +77,11 @@ class MasterController {
   std::uint64_t saturations_ = 0;
   std::uint64_t watchdog_trips_ = 0;
   std::uint64_t engagements_ = 0;
-  // The master's ends of the two channels (the force mappings: the coupling has no F_e channel).
+  // The master's ends of the link (docs/MODELS.md, "Passivity under delay").
   PassivityMode passivity_;
-  EnergyInput forward_;           // F_s put in at the slave's v_s (as the feedback reports it)
-  PassivityController backward_;  // −F_e let out onto the handle at v_m
+  EnergyPorts ports_;
+  EnergyInput forward_;           // channels: F_s put in at the slave's v_s; coupling: F_m put in at v_m
+  PassivityController backward_;  // channels: −F_e let out onto the handle; coupling: −F_m; both at v_m
   LinkEnergy energy_;
 };
 

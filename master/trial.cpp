@@ -14,16 +14,22 @@ std::string TrialSummary::line() const {
       buf, sizeof buf,
       "trial: %s after %.2f s; ticks %llu, late %llu, saturations %llu, watchdog trips %llu, reconnects "
       "%llu, "
-      "RTT p50 %.1f us p99 %.1f us, age p99 %.1f us, stale renders %llu, missed %llu, link energy created "
-      "%.3g J%s%s",
+      "RTT p50 %.1f us p99 %.1f us, age p99 %.1f us, stale renders %llu, missed %llu, link energy %s%s%s",
       ended_by.c_str(), duration_s, static_cast<unsigned long long>(ticks),
       static_cast<unsigned long long>(late_ticks), static_cast<unsigned long long>(saturations),
       static_cast<unsigned long long>(watchdog_trips), static_cast<unsigned long long>(reconnects),
       static_cast<double>(rtt.quantile(0.5)) * 1e-3, static_cast<double>(rtt.quantile(0.99)) * 1e-3,
       static_cast<double>(age.quantile(0.99)) * 1e-3, static_cast<unsigned long long>(stale_renders),
-      static_cast<unsigned long long>(missed_ticks), energy.created(),
+      static_cast<unsigned long long>(missed_ticks), energy_text().c_str(),
       passivity_ticks ? (" (TDPA damped " + std::to_string(passivity_ticks) + " ticks)").c_str() : "",
       dropped_rows ? (", recording dropped " + std::to_string(dropped_rows) + " rows").c_str() : "");
+  return buf;
+}
+
+std::string TrialSummary::energy_text() const {
+  if (!energy.observed) return "not observed (the coupling is closed at this master)";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "created %.3g J", energy.created());
   return buf;
 }
 
@@ -31,17 +37,24 @@ TaskConfig load_task(const MasterConfig& config) {
   return config::load_or_default<TaskConfig>(config.task_file);
 }
 
+namespace {
+/// The slave's K_f and B_f per axis, if it closes the coupling itself.
+std::optional<Vec3> slave_gains(const protocol::Welcome& welcome, const std::string& key) {
+  Vec3 g;
+  int found = 0;
+  for (const auto& [name, v] : welcome.parameters)
+    for (int i = 0; i < 3; ++i)
+      if (name == key + "_" + "xyz"[i]) g[i] = v, ++found;
+  return found == 3 ? std::optional<Vec3>(g) : std::nullopt;
+}
+
+bool slave_closes_coupling(const protocol::Welcome& welcome) {
+  return slave_gains(welcome, "coupling_stiffness") && slave_gains(welcome, "coupling_damping");
+}
+}  // namespace
+
 void check_coupling_agrees(const MappingConfig& mapping, const protocol::Welcome& welcome) {
-  // The slave's K_f and B_f per axis, if it closes the coupling itself.
-  const auto gains = [&](const std::string& key) -> std::optional<Vec3> {
-    Vec3 g;
-    int found = 0;
-    for (const auto& [name, v] : welcome.parameters)
-      for (int i = 0; i < 3; ++i)
-        if (name == key + "_" + "xyz"[i]) g[i] = v, ++found;
-    return found == 3 ? std::optional<Vec3>(g) : std::nullopt;
-  };
-  const auto k = gains("coupling_stiffness"), b = gains("coupling_damping");
+  const auto k = slave_gains(welcome, "coupling_stiffness"), b = slave_gains(welcome, "coupling_damping");
   if (!k || !b) return;  // the master closes the coupling, if any
   if (mapping.kind != MappingKind::kCoupling || mapping.coupling_stiffness != *k ||
       mapping.coupling_damping != *b) {
@@ -62,10 +75,11 @@ void check_passivity_agrees(const MasterConfig& config, const protocol::Welcome&
   bool slave_tdpa = false;
   for (const auto& [name, v] : welcome.parameters)
     if (name == "passivity_tdpa") slave_tdpa = v == 1.0;
-  if (master_tdpa && config.mapping.kind == MappingKind::kCoupling)
+  if (master_tdpa && config.mapping.kind == MappingKind::kCoupling && !slave_closes_coupling(welcome))
     throw ConfigError(
-        "passivity: tdpa is built for the force mappings (velocity_force, position_force); the coupling's "
-        "passivity controller is not yet (docs/MODELS.md)");
+        "passivity: tdpa with the coupling needs it closed at the slave (coupling.at_slave: true in the "
+        "slave's config), whose arm reports its port's energy; the slave (" +
+        welcome.environment_name + ") leaves it to this master (docs/MODELS.md)");
   if (master_tdpa && !slave_tdpa)
     throw ConfigError(
         "passivity: tdpa here, but the slave (" + welcome.environment_name + ", protocol 1." +
@@ -82,7 +96,10 @@ TrialParts make_trial_parts(const MasterConfig& config, const protocol::Welcome&
   check_passivity_agrees(config, welcome);
   const TaskConfig task = load_task(config);
   const DeviceContext context{config.device.limits(), welcome, dt, task, config.mapping};
-  return TrialParts(config.device.kind.make(context), config.mapping, config.passivity);
+  EnergyPorts ports = EnergyPorts::kForceChannels;
+  if (config.mapping.kind == MappingKind::kCoupling)
+    ports = slave_closes_coupling(welcome) ? EnergyPorts::kCouplingLink : EnergyPorts::kUnobserved;
+  return TrialParts(config.device.kind.make(context), config.mapping, config.passivity, ports);
 }
 
 TrialRow make_row(double t, const MasterTick& tick, const protocol::EnvFeedback& fb, const LinkSample& link) {
@@ -107,6 +124,11 @@ TrialRow make_row(double t, const MasterTick& tick, const protocol::EnvFeedback&
   r.link_ok = link.ok ? 1 : 0;
   r.age_us = link.age_us;
   r.missed = link.missed;
+  if (tick.energy.observed) {
+    r.energy_in_j = tick.energy.forward_in + tick.energy.backward_in;
+    r.energy_out_j = tick.energy.forward_out + tick.energy.backward_out;
+  }
+  r.passivity_alpha = tick.passivity_alpha;
   return r;
 }
 

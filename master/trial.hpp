@@ -5,6 +5,7 @@
 // one demand, one answer) and run_realtime (any RealtimeLink on a fixed-rate loop, master/realtime_trial).
 #include <atomic>
 #include <cstdint>
+#include <optional>
 #include <string>
 
 #include "common/model/task.hpp"
@@ -47,12 +48,15 @@ struct TrialSummary {
 
   /// The one-line summary the daemon prints.
   [[nodiscard]] std::string line() const;
+  /// "created X J", or why the link's energy is not known.
+  [[nodiscard]] std::string energy_text() const;
 };
 
 /// What a trial drives: the device, what drives it, and the controller between it and the link.
 struct TrialParts {
-  TrialParts(Rig rig_, const MappingConfig& mapping, PassivityMode passivity = PassivityMode::kNone)
-      : rig(std::move(rig_)), controller(mapping, rig.device->limits(), passivity) {}
+  TrialParts(Rig rig_, const MappingConfig& mapping, PassivityMode passivity = PassivityMode::kNone,
+             std::optional<EnergyPorts> ports = {})
+      : rig(std::move(rig_)), controller(mapping, rig.device->limits(), passivity, ports) {}
   Rig rig;
   MasterController controller;
 };

@@ -76,8 +76,9 @@ struct ForceDemand {
   Vec3 force_n{};              ///< F_s [N] (1-DOF arm: x carries the torque [N·m])
   Vec3 master_position_m{};    ///< p_m [m] for logging (arm: x is the angle [rad])
   Vec3 master_velocity_mps{};  ///< v_m [m/s] for logging (arm: x is [rad/s])
-  /// Since 1.4: W_in of the forward channel [J], the energy the master has put into it so far
-  /// (docs/MODELS.md, "Passivity under delay"); 0 from an older peer.
+  /// Since 1.4: W_in of the forward channel [J], the energy the master has put into it so far (with the
+  /// coupling closed at the slave: into the whole link at the handle; docs/MODELS.md, "Passivity under
+  /// delay"); 0 from an older peer.
   double energy_in_j = 0.0;
   friend bool operator==(const ForceDemand&, const ForceDemand&) = default;
 };
@@ -104,7 +105,7 @@ struct EnvFeedback {
   Vec3 contact_point_m{};
   /// Since 1.4 (flag bit 4): the slave's side of the passivity observers [J] — W_in of the backward channel
   /// (the energy the slave has put into it) and W_out of the forward channel (what the slave has let out);
-  /// 0 from an older peer.
+  /// with the coupling closed at the slave, its arm's port of the whole link. 0 from an older peer.
   double energy_in_j = 0.0;
   double energy_out_j = 0.0;
   friend bool operator==(const EnvFeedback&, const EnvFeedback&) = default;

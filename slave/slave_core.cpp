@@ -49,10 +49,13 @@ protocol::EnvFeedback SlaveCore::step(const protocol::ForceDemand& demand, bool 
   // channels start afresh with it.
   if (demand.energy_in_j < master_energy_in_) forward_ = {}, backward_ = {};
   master_energy_in_ = demand.energy_in_j;
-  f = forward_.output(f, env_->state().velocity, demand.energy_in_j, dt,
-                      rules_.passivity == PassivityMode::kTdpa);
+  const Vec3 v_s = env_->state().velocity;  // at the start of the tick, as the controller acts on it
+  f = forward_.output(f, v_s, demand.energy_in_j, dt, rules_.passivity == PassivityMode::kTdpa);
   const EnvState& s = env_->step(f, dt);
-  backward_.add(-s.env_force, to_vec(demand.master_velocity_mps), dt);
+  if (rules_.coupling.at_slave)
+    backward_.add(-f, v_s, dt);  // the whole link: the arm puts energy in where it moves against τ_s
+  else
+    backward_.add(-s.env_force, to_vec(demand.master_velocity_mps), dt);  // the F_e channel
   ++tick_;
   protocol::EnvFeedback fb;
   fb.slave_tick = tick_;

@@ -75,9 +75,10 @@ class SlaveCore {
   std::uint64_t clamped_ = 0;
   std::uint64_t faults_ = 0;
   bool faulted_ = false;  // the last step left a non-finite state: hold the demand at zero
-  // The slave's ends of the two channels (docs/MODELS.md, "Passivity under delay").
-  PassivityController forward_;  // F_s let out onto the slave at v_s
-  EnergyInput backward_;         // −F_e put in at the master's v_m (as the demand reports it)
+  // The slave's ends of the link (docs/MODELS.md, "Passivity under delay"): the force channels, or with the
+  // coupling closed here the whole link's slave port (τ_s, v_s).
+  PassivityController forward_;  // F_s (or τ_s) let out onto the slave at v_s
+  EnergyInput backward_;  // −F_e put in at the master's v_m (as the demand reports it); or −τ_s at v_s
   double master_energy_in_ = 0;  // the last W_in received: a smaller one is a new master
 };
 

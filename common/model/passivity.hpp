@@ -23,6 +23,13 @@ enum class PassivityMode { kNone, kTdpa };
 inline constexpr config::Name<PassivityMode> kPassivityNames[] = {{"none", PassivityMode::kNone},
                                                                   {"tdpa", PassivityMode::kTdpa}};
 
+/// Where the link's energy is taken (docs/MODELS.md, "Passivity under delay"):
+/// - kForceChannels: the force mappings' two channels, F_s forward at v_s and F_e backward at v_m;
+/// - kCouplingLink: the coupling closed at the slave, the whole link from the handle's port (F_m, v_m) to
+///   the slave arm's port (τ_s, v_s), its two springs included;
+/// - kUnobserved: the coupling closed at the master, whose slave does not report its port's input.
+enum class EnergyPorts { kForceChannels, kCouplingLink, kUnobserved };
+
 /// The sending side's observer.
 class EnergyInput {
  public:

@@ -11,18 +11,21 @@ int write_trial_row(std::FILE* out, const TrialRow& r) {
       out,
       "%.6f,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%"
       ".9g,%.9g,%.9g,%.9g,%.9g,"
-      "%d,%.9g,%.3f,%d,%d,%d,%.3f,%u,%d,%.9g,%.9g,%.9g\n",
+      "%d,%.9g,%.3f,%d,%d,%d,%.3f,%u,%d,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n",
       a.t_s, a.master_position_m[0], a.master_position_m[1], a.master_position_m[2], a.master_velocity_mps[0],
       a.master_velocity_mps[1], a.master_velocity_mps[2], a.demand_n[0], a.demand_n[1], a.demand_n[2],
       a.env_force_n[0], a.env_force_n[1], a.env_force_n[2], a.operator_force_n[0], a.operator_force_n[1],
       a.operator_force_n[2], a.slave_position_m[0], a.slave_position_m[1], a.slave_position_m[2],
       a.slave_velocity_mps[0], a.slave_velocity_mps[1], a.slave_velocity_mps[2], a.contact, a.depth_m,
       a.rtt_us, a.engagement, a.saturated, a.link_ok, a.age_us, static_cast<unsigned>(a.missed),
-      static_cast<int>(a.contact_obstacle), a.contact_point_m[0], a.contact_point_m[1], a.contact_point_m[2]);
+      static_cast<int>(a.contact_obstacle), a.contact_point_m[0], a.contact_point_m[1], a.contact_point_m[2],
+      a.energy_in_j, a.energy_out_j, a.passivity_alpha);
 }
 
 RowParse parse_trial_row(std::string_view line, TrialRow& out, int columns) {
-  if (columns != kTrialCsvColumns && columns != kTrialCsvColumnsBefore13) return RowParse::kBad;
+  if (columns != kTrialCsvColumns && columns != kTrialCsvColumnsBefore14 &&
+      columns != kTrialCsvColumnsBefore13)
+    return RowParse::kBad;
   double v[kTrialCsvColumns] = {};
   int n = 0;
   const char* p = line.data();
@@ -71,6 +74,12 @@ RowParse parse_trial_row(std::string_view line, TrialRow& out, int columns) {
   out.contact_obstacle = static_cast<std::int32_t>(obstacle);
   out.contact_point_m = {};
   if (columns > kColumnContactObstacle) out.contact_point_m = {v[i + 1], v[i + 2], v[i + 3]};
+  out.energy_in_j = out.energy_out_j = out.passivity_alpha = 0;
+  if (columns > kTrialCsvColumnsBefore14) {
+    out.energy_in_j = v[kTrialCsvColumnsBefore14];
+    out.energy_out_j = v[kTrialCsvColumnsBefore14 + 1];
+    out.passivity_alpha = v[kTrialCsvColumnsBefore14 + 2];
+  }
   return RowParse::kOk;
 }
 

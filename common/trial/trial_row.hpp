@@ -24,6 +24,11 @@ struct TrialRow {
   std::uint32_t missed = 0;  ///< control deadlines skipped right before this tick (the loop fell behind)
   std::int32_t contact_obstacle = -1;  ///< which obstacle the slave touches (protocol 1.3); −1: no detail
   std::array<double, 3> contact_point_m{};  ///< where, in the environment's frame [m]
+  /// The link's energy as the master knows it this tick (docs/MODELS.md, "Passivity under delay"): what it
+  /// was given and what it let out, both ways, the slave's side as its latest feedback told [J]; 0 and 0
+  /// when not observed (the coupling closed at the master). energy_out_j − energy_in_j is what it created.
+  double energy_in_j = 0, energy_out_j = 0;
+  double passivity_alpha = 0;  ///< the master's passivity damping this tick [N*s/m; N*m*s/rad]
   friend bool operator==(const TrialRow&, const TrialRow&) = default;
 };
 
@@ -37,8 +42,14 @@ inline bool same_physics(TrialRow a, TrialRow b) {
 inline constexpr std::string_view kTrialCsvHeader =
     "t_s,pm_x_m,pm_y_m,pm_z_m,vm_x_mps,vm_y_mps,vm_z_mps,fs_x_n,fs_y_n,fs_z_n,fe_x_n,fe_y_n,fe_z_n,"
     "fm_x_n,fm_y_n,fm_z_n,ps_x_m,ps_y_m,ps_z_m,vs_x_mps,vs_y_mps,vs_z_mps,contact,depth_m,rtt_us,engagement,"
-    "saturated,link_ok,age_us,missed,contact_obstacle,pc_x_m,pc_y_m,pc_z_m";
-inline constexpr int kTrialCsvColumns = 34;
+    "saturated,link_ok,age_us,missed,contact_obstacle,pc_x_m,pc_y_m,pc_z_m,energy_in_j,energy_out_j,"
+    "passivity_alpha";
+inline constexpr int kTrialCsvColumns = 37;
+/// Recordings made before the link's energy (forcelink with protocol 1.3) have the first 34 columns; they
+/// are still read, with energies of 0.
+inline constexpr std::string_view kTrialCsvHeaderBefore14 =
+    kTrialCsvHeader.substr(0, kTrialCsvHeader.find(",energy_in_j"));
+inline constexpr int kTrialCsvColumnsBefore14 = 34;
 /// Recordings made before the contact detail (forcelink with protocol 1.2) have the first 30 columns only;
 /// they are still read, with no contact detail.
 inline constexpr std::string_view kTrialCsvHeaderBefore13 =

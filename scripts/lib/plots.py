@@ -79,6 +79,31 @@ def plot_run(run_csv, analysis_json, series_csv, out_dir):
     save(fig, out_dir, "fig11_distance.png")
 
 
+def plot_link(out_dir, *run_csvs):
+    """The link's energy and the contact force against time, one line per recording (docs/DELAY.md)."""
+    fig, axes = plt.subplots(3, 1, sharex=True, figsize=(9, 7))
+    for path in run_csvs:
+        run = read_csv(path)
+        if "energy_in_j" not in run:
+            sys.exit(f"scripts/plot-link: {path} has no energy columns (recorded before protocol 1.4)")
+        label = os.path.splitext(os.path.basename(path))[0]
+        t = run["t_s"]
+        axes[0].plot(t, [o - i for o, i in zip(run["energy_out_j"], run["energy_in_j"])], lw=0.9, label=label)
+        axes[1].plot(t, [(x * x + y * y + z * z) ** 0.5 for x, y, z in zip(run["fe_x_n"], run["fe_y_n"], run["fe_z_n"])],
+                     lw=0.7, label=label)
+        axes[2].plot(t, run["passivity_alpha"], lw=0.7, label=label)
+    axes[0].axhline(0, color="k", lw=0.6)
+    axes[0].set_ylabel("energy created (J)")
+    axes[1].set_ylabel("|F_e| (N or N*m)")
+    axes[2].set_ylabel("master's TDPA damping")
+    axes[2].set_xlabel("time (s)")
+    axes[0].legend(fontsize=8)
+    for ax in axes:
+        ax.grid(alpha=0.3)
+    fig.suptitle("The link's energy (out - in, as the master knew it) and the contact force")
+    save(fig, out_dir, "link_energy.png")
+
+
 def plot_twoport(twoport_json, out_dir):
     data = json.load(open(twoport_json))["twoport"]
     f = [p["frequency_hz"] for p in data]
@@ -98,7 +123,12 @@ def plot_twoport(twoport_json, out_dir):
 
 
 def plot_study(results_json, out_dir):
-    conditions = json.load(open(results_json))["conditions"]
+    every = json.load(open(results_json))["conditions"]
+    if any(c.get("round_trip_ms", 0) > 0 for c in every):
+        plot_delay(every, out_dir)
+    conditions = [c for c in every if c["mapping"] != "coupling"]  # seed 000's measures are the scalpel's
+    if not conditions:
+        return
     measures = [("mean_d_mm", "mean d (mm)"), ("mean_x_mm", "mean x (mm)"), ("std_d_mm", "std d (mm)"),
                 ("std_x_mm", "std x (mm)"), ("time_s", "time (s)"), ("errors", "error")]
     fig, axes = plt.subplots(1, len(measures), figsize=(3 * len(measures), 4))
@@ -113,21 +143,39 @@ def plot_study(results_json, out_dir):
     fig.suptitle("Overall averages per condition (Table 3 analogue); finished: " +
                  ", ".join(f"{c['name']} {c['finished']}/{len(c['trials'])}" for c in conditions))
     save(fig, out_dir, "study_comparison.png")
-    if any(c.get("round_trip_ms", 0) > 0 for c in conditions):
-        plot_delay(conditions, out_dir)
 
 
 def plot_delay(conditions, out_dir):
-    """The measures against the round trip, one line per mapping and passivity (docs/DELAY.md)."""
+    """The measures against the round trip, one line per mapping and passivity (docs/DELAY.md): the scalpel's
+    conditions in study_delay.png, the arms' (the coupling) in study_delay_arms.png."""
+    def mean(key):
+        return lambda c: sum(t[key] for t in c["trials"]) / len(c["trials"])
+
+    scalpel = [c for c in conditions if c["mapping"] != "coupling"]
+    arms = [c for c in conditions if c["mapping"] == "coupling"]
+    if scalpel:
+        delay_figure(scalpel, [("energy created (J, mean)", mean("energy_created_j")),
+                               ("finished", lambda c: c["finished"]),
+                               ("largest |F_e| swing in 0.25 s (N)", lambda c: max(t["force_swing_n"] for t in c["trials"])),
+                               ("mean x (mm)", lambda c: c["average"]["mean_x_mm"]),
+                               ("mean d (mm)", lambda c: c["average"]["mean_d_mm"]),
+                               ("time (s)", lambda c: c["average"]["time_s"])],
+                     "The link under delay: plain (solid) and TDPA (dashed)", out_dir, "study_delay.png")
+    if arms:
+        coupling = lambda key: (lambda c: max(t["coupling"][key] for t in c["trials"]))
+        delay_figure(arms, [("energy created (J)", mean("energy_created_j")),
+                            ("largest |F_e| swing in 0.25 s (N*m)", lambda c: max(t["force_swing_n"] for t in c["trials"])),
+                            ("peak wall torque (N*m)", coupling("peak_env_effort")),
+                            ("tracking rms |q_m - q_s| (rad)", lambda c: max(t["coupling"]["tracking_rms"][0] for t in c["trials"])),
+                            ("tracking max (rad)", lambda c: max(t["coupling"]["tracking_max"][0] for t in c["trials"])),
+                            ("first contact (s; -1 never)", lambda c: max(t["coupling"]["first_contact_s"] if t["coupling"]["first_contact_s"] is not None else -1 for t in c["trials"]))],
+                     "Seed 001's arms under delay: plain (solid) and TDPA (dashed)", out_dir, "study_delay_arms.png")
+
+
+def delay_figure(conditions, panels, title, out_dir, name):
     groups = {}
     for c in conditions:
         groups.setdefault((c["mapping"], c.get("passivity", "none")), []).append(c)
-    panels = [("energy created (J, mean)", lambda c: sum(t["energy_created_j"] for t in c["trials"]) / len(c["trials"])),
-              ("finished", lambda c: c["finished"]),
-              ("largest |F_e| swing in 0.25 s (N)", lambda c: max(t["force_swing_n"] for t in c["trials"])),
-              ("mean x (mm)", lambda c: c["average"]["mean_x_mm"]),
-              ("mean d (mm)", lambda c: c["average"]["mean_d_mm"]),
-              ("time (s)", lambda c: c["average"]["time_s"])]
     fig, axes = plt.subplots(2, 3, figsize=(13, 7))
     for ax, (label, value) in zip(axes.flat, panels):
         for (mapping, passivity), cs in sorted(groups.items()):
@@ -139,10 +187,10 @@ def plot_delay(conditions, out_dir):
         ax.set_title(label, fontsize=10)
         ax.grid(alpha=0.3)
     axes.flat[0].legend(fontsize=8)
-    fig.suptitle("The link under delay: plain (solid) and TDPA (dashed)")
-    save(fig, out_dir, "study_delay.png")
+    fig.suptitle(title)
+    save(fig, out_dir, name)
 
 
 if __name__ == "__main__":
     kind, *args = sys.argv[1:]
-    {"run": plot_run, "twoport": plot_twoport, "study": plot_study}[kind](*args)
+    {"run": plot_run, "twoport": plot_twoport, "study": plot_study, "link": plot_link}[kind](*args)

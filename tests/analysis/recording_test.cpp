@@ -24,20 +24,31 @@ std::string good_row(double t) {
   return r + "\n";
 }
 
-TEST(Recording, ReadsTheContactDetailAndStillReadsARecordingMadeBeforeIt) {
+TEST(Recording, ReadsTheEnergiesAndTheContactDetailAndStillReadsRecordingsMadeBeforeThem) {
   std::string row = "0.5";
   for (int i = 1; i < kColumnContactObstacle; ++i) row += ",0";
-  const auto rec = read_recording(write(std::string(kTrialCsvHeader) + "\n" + row + ",2,0.3,0.04,0.1\n"));
+  const auto rec =
+      read_recording(write(std::string(kTrialCsvHeader) + "\n" + row + ",2,0.3,0.04,0.1,1.5,1.25,0.75\n"));
   ASSERT_EQ(rec.rows.size(), 1u);
   EXPECT_EQ(rec.rows[0].contact_obstacle, 2);
   EXPECT_EQ(rec.rows[0].contact_point_m, (std::array<double, 3>{0.3, 0.04, 0.1}));
+  EXPECT_EQ(rec.rows[0].energy_in_j, 1.5);
+  EXPECT_EQ(rec.rows[0].energy_out_j, 1.25);
+  EXPECT_EQ(rec.rows[0].passivity_alpha, 0.75);
+  // 34 columns under the header of protocol 1.3: the contact detail, no energies.
+  const auto rec13 =
+      read_recording(write(std::string(kTrialCsvHeaderBefore14) + "\n" + row + ",2,0.3,0.04,0.1\n"));
+  ASSERT_EQ(rec13.rows.size(), 1u);
+  EXPECT_EQ(rec13.rows[0].contact_obstacle, 2);
+  EXPECT_EQ(rec13.rows[0].energy_out_j, 0.0);
   // 30 columns under the header of the time: no detail, nothing else lost.
   const auto old = read_recording(write(std::string(kTrialCsvHeaderBefore13) + "\n" + row + "\n"));
   ASSERT_EQ(old.rows.size(), 1u);
   EXPECT_EQ(old.rows[0].contact_obstacle, -1);
   EXPECT_DOUBLE_EQ(old.rows[0].t_s, 0.5);
   // A contact obstacle that is no index is not a forcelink row.
-  EXPECT_THROW(read_recording(write(std::string(kTrialCsvHeader) + "\n" + row + ",2.5,0,0,0\n")), DataError);
+  EXPECT_THROW(read_recording(write(std::string(kTrialCsvHeader) + "\n" + row + ",2.5,0,0,0,0,0,0\n")),
+               DataError);
 }
 
 TEST(Recording, ReadsEveryRow) {

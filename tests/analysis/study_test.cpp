@@ -82,5 +82,32 @@ TEST(Study, TheShippedDelayStudyHasItsTwentyEightConditions) {
   EXPECT_EQ(study.conditions[13].passivity, PassivityMode::kTdpa);
 }
 
+TEST(Study, TheArmsStudyRunsTheMastersOwnDeviceOncePerConditionAndReportsItsTracking) {
+  const auto study =
+      config::load_file<StudyConfig>(std::string(FORCELINK_SOURCE_DIR) + "/configs/study/delay-arms.yaml");
+  ASSERT_EQ(study.conditions.size(), 14u);  // 7 round trips × {plain, TDPA}
+  EXPECT_TRUE(study.operators.empty());
+  const auto results = run_study(study, {false, "", 2});
+  for (const auto& c : results) {
+    ASSERT_EQ(c.trials.size(), 1u) << c.condition.name;
+    EXPECT_EQ(c.trials[0].operator_name, "arm1dof");
+    EXPECT_GT(c.trials[0].coupling.engaged_share, 0.5) << c.condition.name;
+    if (c.condition.passivity == PassivityMode::kTdpa) {
+      EXPECT_LE(c.trials[0].energy_created_j, 1e-9) << c.condition.name;
+    }
+  }
+  EXPECT_LT(results[0].trials[0].coupling.tracking_max.x(), 0.2);  // no delay: the slave follows
+  const std::string tables = study_tables(results);
+  EXPECT_NE(tables.find("The arms under delay"), std::string::npos);
+  EXPECT_EQ(tables.find("Table 1 analogue"), std::string::npos);  // seed 000's tables are the scalpel's
+  EXPECT_TRUE(to_json(results)["conditions"][0]["trials"][0].contains("coupling"));
+}
+
+TEST(Study, ScriptedOperatorsNeedTheScalpel) {
+  auto study = short_study();
+  study.slave_config = std::string(FORCELINK_SOURCE_DIR) + "/configs/slave-arm1dof.yaml";
+  EXPECT_THROW(run_study(study, {false, "", 1}), Error);
+}
+
 }  // namespace
 }  // namespace forcelink::analysis

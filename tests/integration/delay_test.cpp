@@ -1,16 +1,19 @@
 // The link under delay, in lockstep (common/trial/delay_line.hpp) with and without TDPA
 // (docs/MODELS.md, "Passivity under delay"): the plain force-force link makes energy beyond some delay, and
-// with TDPA on both sides the link's energy stays ≤ 0 at every delay and every seed of jitter. The trial is
-// the default one (scripted operator, velocity-force, scalpel and skin), cut to 30 s.
+// with TDPA on both sides the link's energy stays ≤ 0 at every delay and every seed of jitter. The trials are
+// the default one (scripted operator, velocity-force, scalpel and skin), cut to 30 s, and seed 001's arms
+// (the coupling closed at the slave, its whole link's ports).
 #include <gtest/gtest.h>
 
 #include <cstdio>
 
+#include "common/config/loader.hpp"
 #include "master/master_config.hpp"
 #include "master/tcp_lockstep_link.hpp"
 #include "master/trial.hpp"
 #include "slave/in_process_link.hpp"
 #include "support/slave_fixture.hpp"
+#include "support/source_dir.hpp"
 
 namespace forcelink {
 namespace {
@@ -23,13 +26,12 @@ struct Delayed {
   master::MappingKind mapping = master::MappingKind::kVelocityForce;
 };
 
-master::TrialSummary run(const Delayed& d, LockstepLink* over = nullptr) {
-  master::MasterConfig m;
-  m.passivity = d.passivity;
-  m.mapping.kind = d.mapping;
-  m.delay = {d.round_trip_ms / 2, d.round_trip_ms - d.round_trip_ms / 2, d.jitter_ticks, d.seed};  // 1 kHz
-  slave::SlaveConfig s;
-  s.passivity = d.passivity;
+/// The trial of master config m against slave config s through the delay line d (at 1 kHz), over `over`
+/// or in process, for at most 30 s.
+master::TrialSummary run(master::MasterConfig m, slave::SlaveConfig s, const Delayed& d,
+                         LockstepLink* over = nullptr) {
+  m.passivity = s.passivity = d.passivity;
+  m.delay = {d.round_trip_ms / 2, d.round_trip_ms - d.round_trip_ms / 2, d.jitter_ticks, d.seed};
   slave::InProcessLink in_process(s, m.rate_hz);
   LockstepLink& link = over ? *over : in_process;
   const double dt = 1.0 / m.rate_hz;
@@ -39,6 +41,44 @@ master::TrialSummary run(const Delayed& d, LockstepLink* over = nullptr) {
   options.max_duration_s = 30.0;
   options.delay = m.delay;
   return master::run_lockstep(link, parts, options);
+}
+
+/// The default trial (scripted operator, scalpel and skin) with d's mapping.
+master::TrialSummary run(const Delayed& d, LockstepLink* over = nullptr) {
+  master::MasterConfig m;
+  m.mapping.kind = d.mapping;
+  return run(m, slave::SlaveConfig{}, d, over);
+}
+
+/// Seed 001's arm pair (configs/master-arm1dof.yaml against configs/slave-arm1dof.yaml: the coupling
+/// closed at the slave, the operator's torque step toward the wall for 2 s).
+master::TrialSummary run_arms(const Delayed& d) {
+  return run(config::load_file<master::MasterConfig>(testing::source_file("configs/master-arm1dof.yaml")),
+             config::load_file<slave::SlaveConfig>(testing::source_file("configs/slave-arm1dof.yaml")), d);
+}
+
+TEST(Delay, ThePlainCouplingOfTheArmsMakesEnergyBeyondSomeDelay) {
+  ASSERT_NE(std::getenv("FORCELINK_SOURCE_DIR"), nullptr);
+  double most = -1e9;
+  for (const int rt : {0, 10, 20, 50, 100, 200, 500}) {
+    const auto s = run_arms({rt});
+    std::printf("arms plain, round trip %3d ms: created %+.6f J, %s\n", rt, s.energy.created(),
+                s.ended_by.c_str());
+    most = std::max(most, s.energy.created());
+  }
+  EXPECT_GT(most, 1e-4) << "no delay up to 500 ms made the plain coupling create energy";
+}
+
+TEST(Delay, WithTdpaTheArmsLinkEnergyStaysAtOrBelowZeroAtEveryDelayAndSeed) {
+  ASSERT_NE(std::getenv("FORCELINK_SOURCE_DIR"), nullptr);
+  for (const int rt : {0, 10, 20, 50, 100, 200, 500}) {
+    const auto s = run_arms({rt, PassivityMode::kTdpa});
+    std::printf("arms TDPA, round trip %3d ms: created %+.6f J, damped %llu ticks, %s\n", rt,
+                s.energy.created(), static_cast<unsigned long long>(s.passivity_ticks), s.ended_by.c_str());
+    EXPECT_LE(s.energy.created(), 1e-9) << rt << " ms";
+  }
+  for (const int seed : {1, 2, 3, 4, 5})
+    EXPECT_LE(run_arms({100, PassivityMode::kTdpa, 40, seed}).energy.created(), 1e-9) << "seed " << seed;
 }
 
 TEST(Delay, ThePlainForceForceLinkMakesEnergyBeyondSomeDelay) {
@@ -78,7 +118,7 @@ TEST(Delay, ADelayedTrialReplaysBitForBitOverTcpAndInProcess) {
   EXPECT_EQ(a.energy.created(), b.energy.created());
 }
 
-TEST(Delay, BothSidesMustAgreeOnPassivityAndTheCouplingIsRefusedForNow) {
+TEST(Delay, BothSidesMustAgreeOnPassivityAndTheCouplingNeedsClosingAtTheSlave) {
   master::MasterConfig m;
   m.passivity = PassivityMode::kTdpa;
   slave::InProcessLink plain(slave::SlaveConfig{}, 1000.0);
@@ -89,7 +129,10 @@ TEST(Delay, BothSidesMustAgreeOnPassivityAndTheCouplingIsRefusedForNow) {
   EXPECT_NO_THROW(master::check_passivity_agrees(m, tdpa.welcome()));
   EXPECT_THROW(master::check_passivity_agrees(master::MasterConfig{}, tdpa.welcome()), ConfigError);
   m.mapping.kind = master::MappingKind::kCoupling;
-  EXPECT_THROW(master::check_passivity_agrees(m, tdpa.welcome()), ConfigError);
+  EXPECT_THROW(master::check_passivity_agrees(m, tdpa.welcome()), ConfigError);  // closed at the master
+  s.coupling.at_slave = true;
+  slave::InProcessLink closing(s, 1000.0);
+  EXPECT_NO_THROW(master::check_passivity_agrees(m, closing.welcome()));
 }
 
 }  // namespace

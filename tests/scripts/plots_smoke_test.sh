@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# Runs a short lockstep trial, a two-port sweep and a two-operator study, plots each, and checks that every
-# figure is a PNG file.
+# Runs a short lockstep trial, a two-port sweep, a two-operator study and the arms' delay study, plots each
+# (the trial also as its link's energy), and checks that every figure is a PNG file.
 set -euo pipefail
 src="$1"; bin="$2"
 work=$(mktemp -d); trap 'rm -rf "$work"; kill "${slave:-0}" 2>/dev/null || true' EXIT
@@ -20,7 +20,11 @@ conditions: [{name: vf-B2, mapping: velocity_force, free_damping_nspm: 2},
 YAML
 "$bin/analysis/forcelink-study" --config "$work/study.yaml" --json >"$work/study.json" 2>/dev/null
 FORCELINK_BUILD="$bin" "$src/scripts/plot-study" "$work/study.json" >/dev/null
-for png in fig8_forces fig9_path fig11_distance twoport_bode study_comparison study_delay; do
+"$bin/analysis/forcelink-study" --config "$src/configs/study/delay-arms.yaml" --json >"$work/arms.json" 2>/dev/null
+FORCELINK_BUILD="$bin" "$src/scripts/plot-study" "$work/arms.json" >/dev/null
+FORCELINK_BUILD="$bin" "$src/scripts/plot-link" "$work/run.csv" >/dev/null
+for png in fig8_forces fig9_path fig11_distance twoport_bode study_comparison study_delay study_delay_arms \
+  link_energy; do
   head -c 8 "$work/$png.png" | od -An -tx1 | grep -q "89 50 4e 47 0d 0a 1a 0a" || { echo "not a PNG: $png"; exit 1; }
 done
-echo "all six figures written"
+echo "all eight figures written"
