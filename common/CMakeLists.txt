@@ -12,6 +12,7 @@ add_library(forcelink_common
   net/frame_socket.cpp
   net/handshake.cpp
   net/slave_watcher.cpp
+  net/tls.cpp
   rt/fixed_rate_loop.cpp
   rt/latency_histogram.cpp
   rt/loop_wakeup.cpp
@@ -20,7 +21,7 @@ target_include_directories(forcelink_common PUBLIC ${PROJECT_SOURCE_DIR} ${PROJE
 # Boost.Asio 1.74's awaitable.hpp uses std::exchange without <utility>; include it first everywhere.
 target_compile_options(forcelink_common PUBLIC -include utility)
 target_link_libraries(forcelink_common
-  PUBLIC forcelink_protocol Eigen3::Eigen yaml-cpp Boost::headers spdlog::spdlog Threads::Threads
+  PUBLIC forcelink_protocol Eigen3::Eigen yaml-cpp Boost::headers spdlog::spdlog Threads::Threads OpenSSL::SSL
   PRIVATE PkgConfig::COMEDI forcelink_warnings)
 
 # forcelink-daq: list, watch and calibrate a DAQ board's inputs (docs/DEVICES.md).

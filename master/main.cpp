@@ -56,8 +56,8 @@ void log_trial(const char* mode, const TrialParts& parts, const MasterConfig& co
 }
 
 TrialSummary lockstep_trial(const boost::asio::ip::tcp::endpoint& endpoint, const MasterConfig& config,
-                            const TrialOptions& options, Screen& screen) {
-  TcpLockstepLink link(endpoint, config.rate_hz, config.name);
+                            const TlsClient* tls, const TrialOptions& options, Screen& screen) {
+  TcpLockstepLink link(endpoint, config.rate_hz, config.name, std::chrono::milliseconds(2000), tls);
   screen.open(link.welcome());
   TrialParts parts = make_trial_parts(config, link.welcome(), options.dt);
   log_trial("lockstep", parts, config, link.welcome());
@@ -68,9 +68,9 @@ TrialSummary lockstep_trial(const boost::asio::ip::tcp::endpoint& endpoint, cons
 
 /// Empty when a signal came before the slave answered (no trial, not even one tick of control).
 std::optional<TrialSummary> realtime_trial(const boost::asio::ip::tcp::endpoint& endpoint,
-                                           const MasterConfig& config, const TrialOptions& options,
-                                           Screen& screen) {
-  RealtimeClient client(endpoint, config.name, config.rate_hz, config.reconnect_max_s);
+                                           const MasterConfig& config, std::shared_ptr<const TlsClient> tls,
+                                           const TrialOptions& options, Screen& screen) {
+  RealtimeClient client(endpoint, config.name, config.rate_hz, config.reconnect_max_s, std::move(tls));
   client.start();
   // Wait for the Welcome in short slices, so that a signal meanwhile ends the master at once.
   const bool connected = client.wait_connected(std::chrono::seconds(5), &g_stop);
@@ -161,7 +161,12 @@ int main(int argc, char** argv) {
     }
     setup_logging("master", log_level);
     const std::string source = address_source("--slave", slave, config_path, "slave");
-    const auto endpoint = resolve(parse_host_port(config.slave, source), source);
+    const auto host_port = parse_host_port(config.slave, source);
+    const auto endpoint = resolve(host_port, source);
+    const auto tls = make_tls_client(config.tls, host_port.host);
+    if (!tls && !endpoint.address().is_loopback())
+      spdlog::warn("the slave at {} is reached IN THE CLEAR: set tls: in this config (docs/SECURITY.md)",
+                   config.slave);
     const TaskConfig task = load_task(config);
     // SIGHUP (the terminal went away) ends the trial like SIGTERM; a closed pipe (--record /dev/stdout |
     // head) is a write error the recorder reports, not a reason to die.
@@ -191,9 +196,9 @@ int main(int argc, char** argv) {
 
     std::optional<TrialSummary> summary;
     if (lockstep)
-      summary = lockstep_trial(endpoint, config, options, screen);
+      summary = lockstep_trial(endpoint, config, tls.get(), options, screen);
     else
-      summary = realtime_trial(endpoint, config, options, screen);
+      summary = realtime_trial(endpoint, config, tls, options, screen);
     if (!summary) {
       std::printf("trial: signal before the trial started\n");
       return 0;

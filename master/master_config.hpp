@@ -4,6 +4,7 @@
 #include "common/config/schema.hpp"
 #include "common/model/passivity.hpp"
 #include "common/net/endpoint.hpp"
+#include "common/net/tls.hpp"
 #include "common/trial/delay_line.hpp"
 #include "master/devices.hpp"
 #include "master/mapping.hpp"
@@ -38,6 +39,7 @@ struct MasterConfig {
   DeviceConfig device;
   PassivityMode passivity = PassivityMode::kNone;
   LinkDelayConfig delay;
+  TlsSettings tls;
 
   template <class V>
   void visit(V& v) {
@@ -59,6 +61,7 @@ struct MasterConfig {
     v.section(
         "delay", delay,
         "lockstep only: an emulated link delay, whole ticks each way with seeded jitter (docs/DELAY.md)");
+    v.section("tls", tls, "TLS 1.3 to the slave with this master's certificate (docs/SECURITY.md)");
   }
 };
 

@@ -12,11 +12,12 @@ namespace asio = boost::asio;
 using namespace protocol;
 
 RealtimeClient::RealtimeClient(const asio::ip::tcp::endpoint& slave, std::string name, double rate_hz,
-                               double reconnect_max_s)
+                               double reconnect_max_s, std::shared_ptr<const TlsClient> tls)
     : slave_(slave),
       name_(std::move(name)),
       rate_hz_(rate_hz),
       reconnect_max_s_(reconnect_max_s),
+      tls_(std::move(tls)),
       timer_(io_),
       wakeup_(io_) {}
 
@@ -112,19 +113,58 @@ void RealtimeClient::connect() {
       schedule_reconnect();
       return;
     }
-    welcomed_ = false;
-    {
-      std::lock_guard lock(mutex_);
-      link_open_ = true;
-    }
-    conn_ = std::make_shared<FrameConnection>(std::move(*socket));
-    conn_->start({[this](const FrameHeader&, Message&& m) { on_message(std::move(m)); },
-                  [](ProtocolError, const std::string& detail, const FrameHeader&) {
-                    spdlog::error("protocol error from the slave: {}", detail);
-                  },
-                  [this](const std::string& why) { on_closed(why); }});
-    conn_->send(make_hello(Role::kController, Mode::kRealtime, rate_hz_, name_));
+    if (tls_) return handshake(socket);
+    open(NetStream(std::move(*socket)));
   });
+}
+
+void RealtimeClient::handshake(std::shared_ptr<asio::ip::tcp::socket> socket) {
+  using TlsStream = NetStream::TlsStream;
+  auto stream = std::make_shared<std::unique_ptr<TlsStream>>(
+      std::make_unique<TlsStream>(std::move(*socket), *tls_->context));
+  expect_peer_name((*stream)->native_handle(), tls_->server_name);
+  timer_.expires_after(std::chrono::seconds(2));
+  timer_.async_wait([stream](const boost::system::error_code& ec) {
+    boost::system::error_code ignored;
+    if (!ec) (*stream)->next_layer().close(ignored);  // a handshake that hangs is abandoned after 2 s
+  });
+  (*stream)->async_handshake(asio::ssl::stream_base::client, [this,
+                                                              stream](const boost::system::error_code& ec) {
+    timer_.cancel();
+    if (stopping_) return;
+    if (ec) {
+      const std::string where = slave_.address().to_string() + ":" + std::to_string(slave_.port());
+      if (ec.category() == asio::error::get_ssl_category()) {
+        // A certificate refused (theirs or ours) stays refused: say so once, do not hammer the slave.
+        const long verify = SSL_get_verify_result((*stream)->native_handle());
+        return set_fatal("TLS handshake with " + where + " failed: " + ec.message() +
+                         (verify != X509_V_OK ? " (the slave's certificate: " +
+                                                    std::string(X509_verify_cert_error_string(verify)) + ")"
+                                              : std::string()));
+      }
+      {
+        std::lock_guard lock(mutex_);
+        error_ = "TLS handshake with " + where + ": " + ec.message();
+      }
+      return schedule_reconnect();
+    }
+    open(NetStream(std::move(*stream), certificate_identities((*stream)->native_handle())));
+  });
+}
+
+void RealtimeClient::open(NetStream stream) {
+  welcomed_ = false;
+  {
+    std::lock_guard lock(mutex_);
+    link_open_ = true;
+  }
+  conn_ = std::make_shared<FrameConnection>(std::move(stream));
+  conn_->start({[this](const FrameHeader&, Message&& m) { on_message(std::move(m)); },
+                [](ProtocolError, const std::string& detail, const FrameHeader&) {
+                  spdlog::error("protocol error from the slave: {}", detail);
+                },
+                [this](const std::string& why) { on_closed(why); }});
+  conn_->send(make_hello(Role::kController, Mode::kRealtime, rate_hz_, name_));
 }
 
 void RealtimeClient::schedule_reconnect() {

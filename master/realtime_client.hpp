@@ -15,6 +15,7 @@
 #include <boost/asio.hpp>
 
 #include "common/net/frame_connection.hpp"
+#include "common/net/tls.hpp"
 #include "common/rt/latest_value.hpp"
 #include "common/rt/loop_wakeup.hpp"
 #include "master/realtime_link.hpp"
@@ -24,8 +25,9 @@ namespace forcelink::master {
 
 class RealtimeClient final : public RealtimeLink {
  public:
+  /// `tls`: TLS to the slave (docs/SECURITY.md); nullptr: in the clear.
   RealtimeClient(const boost::asio::ip::tcp::endpoint& slave, std::string name, double rate_hz,
-                 double reconnect_max_s);
+                 double reconnect_max_s, std::shared_ptr<const TlsClient> tls = nullptr);
   ~RealtimeClient();
 
   void start();
@@ -44,6 +46,8 @@ class RealtimeClient final : public RealtimeLink {
 
  private:
   void connect();
+  void handshake(std::shared_ptr<boost::asio::ip::tcp::socket> socket);
+  void open(NetStream stream);
   void schedule_reconnect();
   void on_message(protocol::Message&& m);
   void on_closed(const std::string& why);
@@ -54,6 +58,7 @@ class RealtimeClient final : public RealtimeLink {
   std::string name_;
   double rate_hz_;
   double reconnect_max_s_;
+  std::shared_ptr<const TlsClient> tls_;
   double backoff_s_ = 0.05;
   std::shared_ptr<FrameConnection> conn_;
   boost::asio::steady_timer timer_;

@@ -8,8 +8,9 @@ namespace forcelink::master {
 using namespace protocol;
 
 TcpLockstepLink::TcpLockstepLink(const boost::asio::ip::tcp::endpoint& slave, double rate_hz,
-                                 const std::string& name, std::chrono::milliseconds timeout)
-    : socket_(slave, timeout), timeout_(timeout) {
+                                 const std::string& name, std::chrono::milliseconds timeout,
+                                 const TlsClient* tls)
+    : socket_(slave, timeout, tls), timeout_(timeout) {
   socket_.send(make_hello(Role::kController, Mode::kLockstep, rate_hz, name));
   auto reply = socket_.receive(timeout);
   if (!reply)

@@ -12,8 +12,10 @@ class TcpLockstepLink final : public LockstepLink {
  public:
   /// Connects and handshakes as a lockstep controller asking for rate_hz. Throws NetworkError,
   /// IncompatibleVersionError, RejectedError.
+  /// `tls`: TLS to the slave (docs/SECURITY.md); nullptr: in the clear.
   TcpLockstepLink(const boost::asio::ip::tcp::endpoint& slave, double rate_hz, const std::string& name,
-                  std::chrono::milliseconds timeout = std::chrono::milliseconds(2000));
+                  std::chrono::milliseconds timeout = std::chrono::milliseconds(2000),
+                  const TlsClient* tls = nullptr);
   ~TcpLockstepLink() override;
 
   [[nodiscard]] const protocol::Welcome& welcome() const override { return welcome_; }

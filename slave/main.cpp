@@ -21,12 +21,15 @@ int main(int argc, char** argv) {
       "dynamics (a scalpel against skin, or a 1-DOF arm against a wall) and serves them over TCP to one\n"
       "controller (real time or lockstep) and any number of observers."};
   std::string config_path, listen, log_level = "info";
-  bool allow_remote = false, print_config = false, self_check = false;
+  bool allow_remote = false, insecure = false, print_config = false, self_check = false;
   app.add_option("-c,--config", config_path, "YAML configuration (default: the built-in scalpel/skin slave)");
   app.add_option("-l,--listen", listen,
                  "HOST:PORT to listen on (default 127.0.0.1:7700, or the config's 'listen')");
   app.add_flag("--allow-remote", allow_remote,
-               "allow a non-loopback --listen address (the link is not authenticated)");
+               "allow a non-loopback --listen address (needs the config's tls: section, or --insecure)");
+  app.add_flag("--insecure", insecure,
+               "with --allow-remote: serve other machines in the clear, unauthenticated (a trusted network "
+               "only; docs/SECURITY.md)");
   app.add_flag("--print-config", print_config, "print the effective configuration as YAML and exit");
   app.add_flag("--self-check", self_check, "run the protocol self-check and exit");
   app.add_option("--log-level", log_level, "debug, info, warn or error")
@@ -58,8 +61,16 @@ int main(int argc, char** argv) {
         throw ConfigError(
             source + ": " + config.listen +
             " is not a loopback address; pass --allow-remote to accept masters from other machines");
-      spdlog::warn("listening on {}: the link is NOT authenticated or encrypted; use a trusted network only",
-                   config.listen);
+      if (!config.tls.settings.enabled() && !insecure)
+        throw ConfigError(source + ": " + config.listen +
+                          ": other machines are served over TLS only: set tls.ca_file, tls.cert_file, "
+                          "tls.key_file and tls.roles in the config (./scripts/certs makes them; "
+                          "docs/SECURITY.md), or pass --insecure for a trusted network");
+      if (!config.tls.settings.enabled())
+        spdlog::warn(
+            "--insecure: listening on {} IN THE CLEAR: anyone who reaches this port can move the slave; "
+            "nothing is authenticated or encrypted",
+            config.listen);
     }
     boost::asio::io_context io;
     slave::Server server(io, config, endpoint);

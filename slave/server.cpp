@@ -6,6 +6,7 @@
 
 #include "common/error.hpp"
 #include "common/net/frame_connection.hpp"
+#include "common/net/tls.hpp"
 #include "common/rt/clock.hpp"
 #include "slave/session.hpp"
 
@@ -49,6 +50,7 @@ Server::Server(asio::io_context& io, SlaveConfig config, const tcp::endpoint& en
     throw NetworkError("cannot listen on " + endpoint.address().to_string() + ":" +
                        std::to_string(endpoint.port()) + ": " + ec.message());
   port_ = acceptor_.local_endpoint().port();
+  if (config_.tls.settings.enabled()) tls_ = make_tls_context(config_.tls.settings, TlsSide::kServer);
 }
 
 Server::~Server() {
@@ -64,21 +66,78 @@ void Server::accept() {
   acceptor_.async_accept([this](const boost::system::error_code& ec, tcp::socket socket) {
     if (stopping_) return;
     if (ec) return on_accept_error(ec);
-    if (sessions_.size() >= static_cast<std::size_t>(config_.max_connections)) {
+    if (sessions_.size() + handshaking_ >= static_cast<std::size_t>(config_.max_connections)) {
       refuse_over_capacity(std::move(socket));
       return accept();
     }
-    const std::uint64_t id = next_session_id_++;
-    auto session = std::make_shared<Session>(
-        *this, io_,
-        std::make_shared<FrameConnection>(
-            std::move(socket),
-            std::chrono::milliseconds(static_cast<std::int64_t>(config_.idle_timeout_s * 1e3))),
-        id);
-    sessions_.emplace(id, session);
-    session->start();
+    if (tls_)
+      accept_tls(std::move(socket));
+    else
+      open_session(std::make_shared<FrameConnection>(std::move(socket), idle_timeout()));
     accept();
   });
+}
+
+void Server::open_session(std::shared_ptr<FrameConnection> connection) {
+  const std::uint64_t id = next_session_id_++;
+  auto session = std::make_shared<Session>(*this, io_, std::move(connection), id);
+  sessions_.emplace(id, session);
+  session->start();
+}
+
+void Server::accept_tls(tcp::socket socket) {
+  using TlsStream = NetStream::TlsStream;
+  ++handshaking_;
+  boost::system::error_code ec;
+  const auto ep = socket.remote_endpoint(ec);
+  const std::string peer = ec ? "?" : ep.address().to_string() + ":" + std::to_string(ep.port());
+  auto stream =
+      std::make_shared<std::unique_ptr<TlsStream>>(std::make_unique<TlsStream>(std::move(socket), *tls_));
+  auto timer = std::make_shared<asio::steady_timer>(io_);
+  auto done = std::make_shared<bool>(false);
+  // One ending per connection: the handshake's or the timer's, whichever comes first.
+  const auto finish = [this, done, timer](const std::string& refusal, const std::string& peer_name) {
+    if (*done) return false;
+    *done = true;
+    --handshaking_;
+    timer->cancel();
+    if (!refusal.empty() && tls_refusals_.due())
+      spdlog::warn("TLS: {} refused: {} ({} refusal(s) since the last report)", peer_name, refusal,
+                   tls_refusals_.take());
+    return true;
+  };
+  timer->expires_after(
+      std::chrono::nanoseconds(static_cast<std::int64_t>(config_.handshake_timeout_s * 1e9)));
+  timer->async_wait([stream, finish, peer, this](const boost::system::error_code& e) {
+    if (e || !finish("no TLS handshake within " + std::to_string(config_.handshake_timeout_s) + " s", peer))
+      return;
+    boost::system::error_code ignored;
+    (*stream)->next_layer().close(ignored);  // the pending wait or handshake ends with an error
+  });
+  (*stream)->next_layer().async_wait(
+      tcp::socket::wait_read, [this, stream, finish, peer](const boost::system::error_code& e) {
+        if (e || stopping_) return void(finish(e ? e.message() : "shutting down", peer));
+        std::uint8_t first = 0;
+        const ssize_t n = ::recv((*stream)->next_layer().native_handle(), &first, 1, MSG_PEEK);
+        if (n == 1 && first != 0x16) {  // not a TLS handshake record: a client in the clear
+          if (!finish("a client in the clear", peer)) return;
+          auto conn = std::make_shared<FrameConnection>(std::move((*stream)->next_layer()));
+          conn->send(protocol::Reject{protocol::RejectCode::kBadHandshake,
+                                      "this slave accepts TLS connections only: give the master tls.ca_file, "
+                                      "tls.cert_file and tls.key_file (docs/SECURITY.md)"});
+          conn->close_after_flush("client in the clear");
+          return;
+        }
+        (*stream)->async_handshake(
+            asio::ssl::stream_base::server, [this, stream, finish, peer](const boost::system::error_code& h) {
+              if (h) return void(finish(h.message(), peer));
+              if (!finish("", peer)) return;
+              if (stopping_) return;
+              auto identities = certificate_identities((*stream)->native_handle());
+              open_session(std::make_shared<FrameConnection>(
+                  NetStream(std::move(*stream), std::move(identities)), idle_timeout()));
+            });
+      });
 }
 
 void Server::on_accept_error(const boost::system::error_code& ec) {
@@ -148,6 +207,20 @@ std::optional<protocol::Reject> Server::admit(const Session& s) {
   if (!s.is_controller_candidate() && observer_count() >= max_observers)
     return protocol::Reject{RejectCode::kServerFull,
                             "server full: " + std::to_string(max_observers) + " observers (max_observers)"};
+  if (tls_) {
+    // Roles from certificates: an identity the config does not grant the role it asks for is refused.
+    const Permission may = config_.tls.permission(s.identities());
+    const bool wants_control = s.is_controller_candidate();
+    if (may < (wants_control ? Permission::kControl : Permission::kObserve)) {
+      std::string who;
+      for (const auto& id : s.identities()) who += (who.empty() ? "'" : ", '") + id + "'";
+      return protocol::Reject{RejectCode::kBadHandshake,
+                              "certificate " + (who.empty() ? std::string("without a name") : who) + " may " +
+                                  (may == Permission::kObserve ? "only observe" : "do nothing here") +
+                                  ", and asked to " + (wants_control ? "control" : "observe") +
+                                  " (tls.roles in the slave's config)"};
+    }
+  }
   std::string refusal;
   if (s.is_controller_candidate() && !take_control(s, refusal))
     return protocol::Reject{RejectCode::kControllerBusy, refusal};

@@ -13,11 +13,16 @@
 #include <string>
 
 #include <boost/asio.hpp>
+#include <boost/asio/ssl.hpp>
 
 #include "slave/fault_log.hpp"
 #include "slave/realtime_engine.hpp"
 #include "slave/session_host.hpp"
 #include "slave/slave_config.hpp"
+
+namespace forcelink {
+class FrameConnection;
+}  // namespace forcelink
 
 namespace forcelink::slave {
 
@@ -68,6 +73,13 @@ class Server final : public SessionHost {
 
  private:
   void accept();
+  void open_session(std::shared_ptr<FrameConnection> connection);
+  [[nodiscard]] std::chrono::milliseconds idle_timeout() const {
+    return std::chrono::milliseconds(static_cast<std::int64_t>(config_.idle_timeout_s * 1e3));
+  }
+  /// TLS: peeks at the first byte (a client in the clear gets a Reject it can read), then the handshake,
+  /// both within handshake_timeout_s; the session opens once the client's certificate is verified.
+  void accept_tls(tcp::socket socket);
   void on_accept_error(const boost::system::error_code& ec);
   void refuse_over_capacity(tcp::socket socket);
   void on_feedback(const protocol::EnvFeedback& fb);
@@ -85,6 +97,8 @@ class Server final : public SessionHost {
   RealtimeEngine engine_;
   EnvironmentDescription running_;
   std::map<std::uint64_t, std::shared_ptr<Session>> sessions_;
+  std::shared_ptr<boost::asio::ssl::context> tls_;  // null: in the clear
+  std::size_t handshaking_ = 0;                     // TLS handshakes under way (they count as connections)
   std::uint64_t next_session_id_ = 1;
   ControllerSlot controller_;
   std::uint64_t logged_trips_ = 0;
@@ -106,7 +120,7 @@ class Server final : public SessionHost {
   };
   // Accept errors (EMFILE: out of descriptors) pause accepting; each kind is logged at most once a second.
   boost::asio::steady_timer accept_pause_;
-  ThrottledWarning accept_errors_, over_capacity_;
+  ThrottledWarning accept_errors_, over_capacity_, tls_refusals_;
   FaultLog fault_log_{"real-time environment"};
 };
 

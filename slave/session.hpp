@@ -33,6 +33,9 @@ class Session : public std::enable_shared_from_this<Session> {
   [[nodiscard]] protocol::Mode mode() const { return mode_; }
   /// Said Hello as a controller, not yet welcomed (what the host admits or refuses).
   [[nodiscard]] bool is_controller_candidate() const { return role_ == protocol::Role::kController; }
+  [[nodiscard]] bool is_tls() const { return conn_->is_tls(); }
+  /// The peer certificate's identities (TLS; empty in the clear).
+  [[nodiscard]] const std::vector<std::string>& identities() const { return conn_->peer_identities(); }
 
  private:
   void on_message(const protocol::FrameHeader& h, protocol::Message&& m);

@@ -4,12 +4,50 @@
 
 #include "common/config/schema.hpp"
 #include "common/net/endpoint.hpp"
+#include "common/net/tls.hpp"
 #include "slave/environments.hpp"
 #include "slave/slave_core.hpp"
 
 namespace forcelink::slave {
 
 using EnvironmentChoice = config::KindChoice<EnvironmentKinds>;
+
+/// What a certificate identity may do (docs/SECURITY.md): control the slave (and observe), only observe,
+/// or nothing.
+enum class Permission { kNone, kObserve, kControl };
+inline constexpr config::Name<Permission> kPermissionNames[] = {
+    {"none", Permission::kNone}, {"observe", Permission::kObserve}, {"control", Permission::kControl}};
+
+struct RoleGrant {
+  std::string identity;  ///< a certificate's subject CN or one of its SAN DNS names
+  Permission role = Permission::kNone;
+  template <class V>
+  void visit(V& v) {
+    using namespace config;
+    v.text("identity", identity, "a client certificate's subject CN or SAN DNS name");
+    v.require(identity.empty() ? "must not be empty" : "", "identity");
+    choose(v, "role", role, kPermissionNames, "control, observe or none");
+  }
+};
+
+/// The slave's TLS: its certificate and the CA its clients' must chain to, and who may do what.
+struct SlaveTls {
+  TlsSettings settings;
+  std::vector<RoleGrant> roles;  ///< identities not listed may do nothing
+  template <class V>
+  void visit(V& v) {
+    settings.visit(v);
+    v.list("roles", roles, 0, "client certificate identities and what each may do (others: nothing)");
+  }
+  /// The most an identity in `identities` is granted.
+  [[nodiscard]] Permission permission(const std::vector<std::string>& identities) const {
+    Permission best = Permission::kNone;
+    for (const auto& g : roles)
+      for (const auto& id : identities)
+        if (g.identity == id && g.role > best) best = g.role;
+    return best;
+  }
+};
 
 struct EnvironmentConfig {
   EnvironmentChoice model{"scalpel_skin"};
@@ -39,6 +77,7 @@ struct SlaveConfig {
   int max_connections = 256;
   SlaveCoupling coupling;
   PassivityMode passivity = PassivityMode::kNone;
+  SlaveTls tls;
   EnvironmentConfig environment;
 
   [[nodiscard]] DemandRules demand_rules() const { return {max_demand, coupling, passivity}; }
@@ -69,6 +108,7 @@ struct SlaveConfig {
         "seed 001's position-position coupling, closed here rather than on the master (docs/MODELS.md)");
     choose(v, "passivity", passivity, kPassivityNames,
            "none, or tdpa: keep the delayed link passive (docs/MODELS.md); the master must say the same");
+    v.section("tls", tls, "TLS 1.3 with client certificates, and the roles they grant (docs/SECURITY.md)");
     v.section("environment", environment, "the slave's dynamics");
   }
 };

@@ -34,6 +34,10 @@ forcelink_test(integration_tests integration/closed_loop_test.cpp integration/sp
 target_link_libraries(integration_tests PRIVATE forcelink_master forcelink_slave forcelink_analysis)
 target_include_directories(integration_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 
+forcelink_test(tls_tests net/tls_test.cpp)
+target_link_libraries(tls_tests PRIVATE forcelink_master forcelink_slave)
+target_include_directories(tls_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+
 forcelink_test(process_tests integration/process_test.cpp)
 target_link_libraries(process_tests PRIVATE forcelink_analysis)
 target_include_directories(process_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -45,6 +45,12 @@ int main(int argc, char** argv) {
   app.add_option("--igtl", igtl,
                  "HOST:PORT: also serve OpenIGTLink there (3D Slicer's OpenIGTLinkIF connects; 18944 is its "
                  "usual port): the tip as TRANSFORM, the forces as STRING");
+  TlsSettings tls;
+  app.add_option("--tls-ca", tls.ca_file, "TLS to the slave: the lab's CA (PEM; docs/SECURITY.md)");
+  app.add_option("--tls-cert", tls.cert_file, "TLS: this observer's certificate (PEM)");
+  app.add_option("--tls-key", tls.key_file, "TLS: its private key (PEM, mode 0600)");
+  app.add_option("--tls-server-name", tls.server_name,
+                 "TLS: the name the slave's certificate must carry (default: the --slave host)");
   app.add_option("--web", web, "the page's folder")->capture_default_str();
   app.add_option("--three", three, "three.js's build folder (default: WEB/node_modules/three/build)");
   app.add_option("--log-level", log_level, "debug, info, warn or error")
@@ -69,11 +75,14 @@ int main(int argc, char** argv) {
       if (s.environment.model.name() == "manipulator3")
         options.obstacles = s.environment.model.params<slave::Manipulator3EnvParams>().obstacles;
     }
-    const auto slave_endpoint = resolve(parse_host_port(slave, "--slave"), "--slave");
+    const auto slave_host_port = parse_host_port(slave, "--slave");
+    const auto slave_endpoint = resolve(slave_host_port, "--slave");
+    auto slave_tls = make_tls_client(tls, slave_host_port.host);
     // Twice the view's rate from the slave, so each send has a fresh state even when the slave's loop runs
     // late (on a loaded machine the slave's 1 kHz becomes a few per cent less, and a 1:1 decimation would
     // leave some sends with nothing new).
-    SlaveWatcher watcher(slave_endpoint, 2 * rate_hz, "forcelink-view");
+    SlaveWatcher watcher(slave_endpoint, 2 * rate_hz, "forcelink-view", std::chrono::seconds(5),
+                         std::move(slave_tls));
     view::WatcherSource source(watcher);
     boost::asio::io_context io;
     view::ViewServer server(io, options, source);

@@ -19,18 +19,19 @@ namespace {
 constexpr std::chrono::milliseconds kRoomRetry{1};
 }  // namespace
 
-FrameConnection::FrameConnection(tcp::socket socket, std::chrono::milliseconds stall_timeout)
-    : socket_(std::move(socket)),
+FrameConnection::FrameConnection(NetStream stream, std::chrono::milliseconds stall_timeout)
+    : stream_(std::move(stream)),
       stall_timeout_(stall_timeout),
-      stall_timer_(socket_.get_executor()),
-      room_timer_(socket_.get_executor()),
-      close_timer_(socket_.get_executor()) {
+      stall_timer_(stream_.socket().get_executor()),
+      room_timer_(stream_.socket().get_executor()),
+      close_timer_(stream_.socket().get_executor()) {
+  tcp::socket& socket = stream_.socket();
   boost::system::error_code ec;
-  socket_.set_option(tcp::no_delay(true), ec);  // one small frame per tick: never wait for Nagle
+  socket.set_option(tcp::no_delay(true), ec);  // one small frame per tick: never wait for Nagle
   // Wake a writer only when the unsent queue has drained below our bound (see pump()).
   const int lowat = kMaxUnsentBytes;
-  ::setsockopt(socket_.native_handle(), IPPROTO_TCP, TCP_NOTSENT_LOWAT, &lowat, sizeof lowat);
-  const auto ep = socket_.remote_endpoint(ec);
+  ::setsockopt(socket.native_handle(), IPPROTO_TCP, TCP_NOTSENT_LOWAT, &lowat, sizeof lowat);
+  const auto ep = socket.remote_endpoint(ec);
   peer_ = ec ? std::string("?") : ep.address().to_string() + ":" + std::to_string(ep.port());
   last_frame_ns_ = monotonic_ns();
 }
@@ -42,7 +43,7 @@ void FrameConnection::start(Handlers handlers) {
 
 void FrameConnection::read_more() {
   if (closed_ || closing_) return;
-  socket_.async_read_some(asio::buffer(read_buf_),
+  stream_.async_read_some(asio::buffer(read_buf_),
                           [self = shared_from_this()](const boost::system::error_code& ec, std::size_t n) {
                             self->on_read(ec, n);
                           });
@@ -130,7 +131,8 @@ void FrameConnection::send_ordered(const protocol::Message& m) {
 
 int FrameConnection::unsent_bytes() const {
   int unsent = 0;
-  if (::ioctl(const_cast<tcp::socket&>(socket_).native_handle(), SIOCOUTQNSD, &unsent) != 0) return 0;
+  // Under TLS these are the encrypted bytes: each frame a record, 22 bytes more than in the clear.
+  if (::ioctl(const_cast<NetStream&>(stream_).socket().native_handle(), SIOCOUTQNSD, &unsent) != 0) return 0;
   return unsent;
 }
 
@@ -182,17 +184,16 @@ void FrameConnection::write_message(const protocol::Message& m) {
 void FrameConnection::write(asio::const_buffer out) {
   writing_ = true;
   if (blocked_since_ns_ == 0) blocked_since_ns_ = monotonic_ns();
-  asio::async_write(socket_, out,
-                    [self = shared_from_this()](const boost::system::error_code& ec, std::size_t) {
-                      self->writing_ = false;
-                      self->blocked_since_ns_ = 0;
-                      if (ec) {
-                        self->close("write failed: " + ec.message());
-                        return;
-                      }
-                      self->resume_reading();
-                      self->pump();
-                    });
+  stream_.async_write(out, [self = shared_from_this()](const boost::system::error_code& ec, std::size_t) {
+    self->writing_ = false;
+    self->blocked_since_ns_ = 0;
+    if (ec) {
+      self->close("write failed: " + ec.message());
+      return;
+    }
+    self->resume_reading();
+    self->pump();
+  });
   if (writing_) watch_stall();  // the write did not complete at once
 }
 
@@ -229,7 +230,7 @@ void FrameConnection::close_after_flush(const std::string& why) {
   closing_ = true;
   close_reason_ = why;
   boost::system::error_code ec;
-  socket_.shutdown(tcp::socket::shutdown_receive, ec);
+  stream_.socket().shutdown(tcp::socket::shutdown_receive, ec);
   close_timer_.expires_after(kCloseDeadline);
   close_timer_.async_wait([self = shared_from_this()](const boost::system::error_code& e) {
     if (!e)
@@ -243,7 +244,7 @@ void FrameConnection::close_hard(const std::string& why) {
   if (closed_) return;
   // Unsent bytes for a dead peer would keep the kernel's socket alive for minutes: drop them (RST).
   boost::system::error_code ec;
-  socket_.set_option(asio::socket_base::linger(true, 0), ec);
+  stream_.socket().set_option(asio::socket_base::linger(true, 0), ec);
   close(why);
 }
 
@@ -257,8 +258,8 @@ void FrameConnection::close(const std::string& why) {
   room_timer_.cancel();
   close_timer_.cancel();
   boost::system::error_code ec;
-  socket_.shutdown(tcp::socket::shutdown_both, ec);
-  socket_.close(ec);
+  stream_.socket().shutdown(tcp::socket::shutdown_both, ec);
+  stream_.socket().close(ec);
   auto on_close = std::move(handlers_.on_close);
   handlers_.on_close = nullptr;
   if (on_close) on_close(why);

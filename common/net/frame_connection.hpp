@@ -30,6 +30,7 @@
 
 #include <boost/asio.hpp>
 
+#include "common/net/net_stream.hpp"
 #include "protocol/codec.hpp"
 
 namespace forcelink {
@@ -55,8 +56,11 @@ class FrameConnection : public std::enable_shared_from_this<FrameConnection> {
   };
 
   /// stall_timeout: a write (or the wait for room to write) that lasts longer closes the connection.
-  explicit FrameConnection(tcp::socket socket,
+  explicit FrameConnection(NetStream stream,
                            std::chrono::milliseconds stall_timeout = std::chrono::milliseconds(5000));
+  explicit FrameConnection(tcp::socket socket,
+                           std::chrono::milliseconds stall_timeout = std::chrono::milliseconds(5000))
+      : FrameConnection(NetStream(std::move(socket)), stall_timeout) {}
 
   void start(Handlers handlers);
   void send(const protocol::Message& m);
@@ -74,7 +78,10 @@ class FrameConnection : public std::enable_shared_from_this<FrameConnection> {
   [[nodiscard]] std::uint64_t last_frame_ns() const { return last_frame_ns_; }
   [[nodiscard]] std::uint64_t replaced_frames() const { return replaced_; }
   [[nodiscard]] std::string peer() const { return peer_; }
-  tcp::socket& socket() { return socket_; }
+  tcp::socket& socket() { return stream_.socket(); }
+  [[nodiscard]] bool is_tls() const { return stream_.is_tls(); }
+  /// The verified peer certificate's identities (TLS only; empty in the clear).
+  [[nodiscard]] const std::vector<std::string>& peer_identities() const { return stream_.peer_identities(); }
 
  private:
   void read_more();
@@ -90,7 +97,7 @@ class FrameConnection : public std::enable_shared_from_this<FrameConnection> {
   std::size_t encode_into(const protocol::Message& m, std::span<std::uint8_t> out);
   void write_message(const protocol::Message& m);
 
-  tcp::socket socket_;
+  NetStream stream_;
   std::string peer_;
   Handlers handlers_;
   protocol::FrameDecoder decoder_;

@@ -2,6 +2,9 @@
 
 #include <poll.h>
 
+#include <openssl/err.h>
+#include <openssl/ssl.h>
+
 #include "common/error.hpp"
 #include "common/rt/clock.hpp"
 
@@ -9,7 +12,19 @@ namespace forcelink {
 
 namespace asio = boost::asio;
 
-FrameSocket::FrameSocket(const tcp::endpoint& endpoint, std::chrono::milliseconds timeout) : socket_(io_) {
+namespace {
+std::uint64_t deadline_after(std::chrono::milliseconds t) {
+  return monotonic_ns() + static_cast<std::uint64_t>(t.count()) * 1'000'000ull;
+}
+int ms_until(std::uint64_t deadline_ns) {
+  const std::uint64_t now = monotonic_ns();
+  return now >= deadline_ns ? 0 : static_cast<int>((deadline_ns - now + 999'999ull) / 1'000'000ull);
+}
+}  // namespace
+
+FrameSocket::FrameSocket(const tcp::endpoint& endpoint, std::chrono::milliseconds timeout,
+                         const TlsClient* tls)
+    : socket_(io_) {
   const std::string where = endpoint.address().to_string() + ":" + std::to_string(endpoint.port());
   boost::system::error_code ec;
   socket_.open(endpoint.protocol(), ec);
@@ -28,8 +43,49 @@ FrameSocket::FrameSocket(const tcp::endpoint& endpoint, std::chrono::millisecond
     ec = boost::system::error_code(err, boost::system::system_category());
   }
   if (ec) throw NetworkError("cannot connect to " + where + ": " + ec.message());
-  socket_.non_blocking(false, ec);
   socket_.set_option(tcp::no_delay(true), ec);
+  if (tls) {
+    handshake(*tls, timeout, where);  // the descriptor stays non-blocking: OpenSSL's waits are ours
+  } else {
+    socket_.non_blocking(false, ec);
+  }
+}
+
+FrameSocket::~FrameSocket() {
+  if (ssl_) SSL_free(ssl_);
+}
+
+void FrameSocket::handshake(const TlsClient& tls, std::chrono::milliseconds timeout,
+                            const std::string& where) {
+  ssl_ = SSL_new(tls.context->native_handle());
+  if (!ssl_) throw NetworkError("TLS with " + where + ": " + tls_error_text());
+  SSL_set_fd(ssl_, socket_.native_handle());
+  expect_peer_name(ssl_, tls.server_name);  // the slave's certificate must name the host we meant
+  const std::uint64_t deadline = deadline_after(timeout);
+  ERR_clear_error();
+  for (;;) {
+    const int r = SSL_connect(ssl_);
+    if (r == 1) return;
+    if (wait_tls(r, deadline)) continue;
+    const long verify = SSL_get_verify_result(ssl_);
+    std::string why =
+        SSL_get_error(ssl_, r) == SSL_ERROR_WANT_READ || SSL_get_error(ssl_, r) == SSL_ERROR_WANT_WRITE
+            ? "timed out after " + std::to_string(timeout.count()) + " ms"
+            : tls_error_text();
+    if (verify != X509_V_OK)
+      why += " (the slave's certificate: " + std::string(X509_verify_cert_error_string(verify)) + ")";
+    if (why.find("wrong version number") != std::string::npos ||
+        why.find("packet length") != std::string::npos)
+      why += " (is the slave running without TLS?)";
+    throw NetworkError("TLS handshake with " + where + " failed: " + why);
+  }
+}
+
+bool FrameSocket::wait_tls(int ssl_result, std::uint64_t deadline_ns) {
+  const int e = SSL_get_error(ssl_, ssl_result);
+  if (e != SSL_ERROR_WANT_READ && e != SSL_ERROR_WANT_WRITE) return false;
+  pollfd p{socket_.native_handle(), static_cast<short>(e == SSL_ERROR_WANT_READ ? POLLIN : POLLOUT), 0};
+  return ::poll(&p, 1, ms_until(deadline_ns)) == 1;
 }
 
 std::uint32_t FrameSocket::send(const protocol::Message& m, std::uint8_t flags) {
@@ -41,6 +97,21 @@ std::uint32_t FrameSocket::send(const protocol::Message& m, std::uint8_t flags) 
 }
 
 void FrameSocket::send_raw(std::span<const std::uint8_t> bytes) {
+  if (ssl_) {
+    // A peer that takes nothing for 5 s is gone (the clear socket's blocking write has no bound; TLS's has).
+    const std::uint64_t deadline = deadline_after(std::chrono::milliseconds(5000));
+    ERR_clear_error();
+    while (!bytes.empty()) {
+      std::size_t written = 0;
+      const int r = SSL_write_ex(ssl_, bytes.data(), bytes.size(), &written);
+      if (r == 1) {
+        bytes = bytes.subspan(written);
+        continue;
+      }
+      if (!wait_tls(r, deadline)) throw NetworkError("send failed: " + tls_error_text());
+    }
+    return;
+  }
   boost::system::error_code ec;
   asio::write(socket_, asio::buffer(bytes.data(), bytes.size()), ec);
   if (ec) throw NetworkError("send failed: " + ec.message());
@@ -52,7 +123,7 @@ bool FrameSocket::wait_readable(std::chrono::milliseconds timeout) {
 }
 
 std::optional<ReceivedMessage> FrameSocket::receive(std::chrono::milliseconds timeout) {
-  const std::uint64_t deadline = monotonic_ns() + static_cast<std::uint64_t>(timeout.count()) * 1'000'000ull;
+  const std::uint64_t deadline = deadline_after(timeout);
   for (;;) {
     while (buf_begin_ < buf_end_) {
       buf_begin_ +=
@@ -72,20 +143,39 @@ std::optional<ReceivedMessage> FrameSocket::receive(std::chrono::milliseconds ti
       }
     }
     // A zero or spent timeout still takes bytes that are already waiting.
-    const std::uint64_t now = monotonic_ns();
-    const auto left =
-        std::chrono::milliseconds(now >= deadline ? 0 : (deadline - now + 999'999ull) / 1'000'000ull);
-    if (!wait_readable(left)) return std::nullopt;
-    boost::system::error_code ec;
-    const std::size_t n = socket_.read_some(asio::buffer(buf_), ec);
-    if (ec) {
-      peer_closed_ = true;
-      throw NetworkError(ec == asio::error::eof ? "peer closed the connection"
-                                                : "receive failed: " + ec.message());
-    }
+    const std::size_t n = read_some(std::chrono::milliseconds(ms_until(deadline)));
+    if (n == 0) return std::nullopt;
     buf_begin_ = 0;
     buf_end_ = n;
   }
+}
+
+std::size_t FrameSocket::read_some(std::chrono::milliseconds timeout) {
+  const auto closed = [&](const std::string& why) {
+    peer_closed_ = true;
+    throw NetworkError(why);
+  };
+  if (ssl_) {
+    // OpenSSL may hold decrypted bytes the descriptor no longer shows; and a record half arrived is waited
+    // for within the same deadline.
+    const std::uint64_t deadline = deadline_after(timeout);
+    ERR_clear_error();
+    for (;;) {
+      std::size_t n = 0;
+      const int r = SSL_read_ex(ssl_, buf_.data(), buf_.size(), &n);
+      if (r == 1) return n;
+      const int e = SSL_get_error(ssl_, r);
+      if (e == SSL_ERROR_ZERO_RETURN) closed("peer closed the connection");
+      if (e != SSL_ERROR_WANT_READ && e != SSL_ERROR_WANT_WRITE)
+        closed(e == SSL_ERROR_SYSCALL ? "peer closed the connection" : "receive failed: " + tls_error_text());
+      if (!wait_tls(r, deadline)) return 0;
+    }
+  }
+  if (!wait_readable(timeout)) return 0;
+  boost::system::error_code ec;
+  const std::size_t n = socket_.read_some(asio::buffer(buf_), ec);
+  if (ec) closed(ec == asio::error::eof ? "peer closed the connection" : "receive failed: " + ec.message());
+  return n;
 }
 
 void FrameSocket::set_receive_buffer(int bytes) {
@@ -94,6 +184,7 @@ void FrameSocket::set_receive_buffer(int bytes) {
 }
 
 void FrameSocket::close() {
+  if (ssl_) SSL_shutdown(ssl_);  // close_notify, best effort: the socket closes next regardless
   boost::system::error_code ec;
   socket_.shutdown(tcp::socket::shutdown_both, ec);
   socket_.close(ec);

@@ -10,6 +10,7 @@
 
 #include <boost/asio.hpp>
 
+#include "common/net/tls.hpp"
 #include "protocol/codec.hpp"
 
 namespace forcelink {
@@ -23,8 +24,13 @@ class FrameSocket {
  public:
   using tcp = boost::asio::ip::tcp;
 
-  /// Connects within `timeout`; throws NetworkError naming the endpoint.
-  FrameSocket(const tcp::endpoint& endpoint, std::chrono::milliseconds timeout);
+  /// Connects within `timeout` — and with `tls`, completes TLS within it, verifying the slave's
+  /// certificate and name; throws NetworkError naming the endpoint (and OpenSSL's reason).
+  FrameSocket(const tcp::endpoint& endpoint, std::chrono::milliseconds timeout,
+              const TlsClient* tls = nullptr);
+  ~FrameSocket();
+  FrameSocket(const FrameSocket&) = delete;
+  FrameSocket& operator=(const FrameSocket&) = delete;
 
   /// Sends one message; returns its sequence number. Throws NetworkError.
   std::uint32_t send(const protocol::Message& m, std::uint8_t flags = 0);
@@ -44,6 +50,10 @@ class FrameSocket {
 
  private:
   bool wait_readable(std::chrono::milliseconds timeout);
+  void handshake(const TlsClient& tls, std::chrono::milliseconds timeout, const std::string& where);
+  /// Waits until OpenSSL's last call can go on (it wanted to read or to write), or the deadline.
+  bool wait_tls(int ssl_result, std::uint64_t deadline_ns);
+  std::size_t read_some(std::chrono::milliseconds timeout);  // 0: nothing within the timeout
 
   boost::asio::io_context io_;
   tcp::socket socket_;
@@ -54,6 +64,9 @@ class FrameSocket {
   std::uint32_t next_sequence_ = 0;
   std::uint8_t peer_minor_ = protocol::kVersionMinor;
   bool peer_closed_ = false;
+  // TLS: OpenSSL on the socket's descriptor itself (non-blocking, waited on with poll), so that every wait
+  // keeps its deadline; nullptr in the clear.
+  SSL* ssl_ = nullptr;
 };
 
 }  // namespace forcelink

@@ -8,8 +8,8 @@
 namespace forcelink {
 
 SlaveWatcher::SlaveWatcher(const boost::asio::ip::tcp::endpoint& slave, double rate_hz, std::string name,
-                           std::chrono::milliseconds patience)
-    : slave_(slave), rate_hz_(rate_hz), name_(std::move(name)) {
+                           std::chrono::milliseconds patience, std::shared_ptr<const TlsClient> tls)
+    : slave_(slave), rate_hz_(rate_hz), name_(std::move(name)), tls_(std::move(tls)) {
   connect(patience);
   thread_ = std::thread([this] { run(); });
 }
@@ -23,7 +23,7 @@ void SlaveWatcher::connect(std::chrono::milliseconds patience) {
   const auto give_up = std::chrono::steady_clock::now() + patience;
   for (;;) {
     try {
-      socket_ = std::make_unique<FrameSocket>(slave_, std::chrono::milliseconds(1000));
+      socket_ = std::make_unique<FrameSocket>(slave_, std::chrono::milliseconds(1000), tls_.get());
       break;
     } catch (const NetworkError&) {
       if (std::chrono::steady_clock::now() >= give_up) throw;  // the slave may still be starting: retry

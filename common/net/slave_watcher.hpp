@@ -20,8 +20,10 @@ class SlaveWatcher {
  public:
   /// Connects (trying for `patience` while the slave starts) and completes an observer's handshake; throws
   /// NetworkError (or the handshake's errors) if it cannot.
+  /// `tls`: TLS to the slave with an observer's certificate (docs/SECURITY.md); nullptr: in the clear.
   SlaveWatcher(const boost::asio::ip::tcp::endpoint& slave, double rate_hz, std::string name,
-               std::chrono::milliseconds patience = std::chrono::seconds(5));
+               std::chrono::milliseconds patience = std::chrono::seconds(5),
+               std::shared_ptr<const TlsClient> tls = nullptr);
   ~SlaveWatcher();
   SlaveWatcher(const SlaveWatcher&) = delete;
   SlaveWatcher& operator=(const SlaveWatcher&) = delete;
@@ -41,6 +43,7 @@ class SlaveWatcher {
   boost::asio::ip::tcp::endpoint slave_;
   double rate_hz_;
   std::string name_;
+  std::shared_ptr<const TlsClient> tls_;
   std::unique_ptr<FrameSocket> socket_;  // the watcher's thread's only, after construction
   mutable std::mutex mutex_;
   protocol::Welcome welcome_;

@@ -7,6 +7,7 @@
 #include "common/error.hpp"
 #include "protocol/wire_io.hpp"
 #include "support/slave_fixture.hpp"
+#include "support/test_certs.hpp"
 
 namespace forcelink::slave {
 namespace {
@@ -154,11 +155,21 @@ const std::vector<BadInput>& cases() {
   return all;
 }
 
-class BadInputTest : public ::testing::TestWithParam<BadInput> {};
+/// Each case in the clear and over TLS (docs/SECURITY.md): the frame layer under TLS is the same code.
+class BadInputTest : public ::testing::TestWithParam<std::tuple<BadInput, bool>> {};
 
 TEST_P(BadInputTest, GetsItsDocumentedOutcomeAndTheServerGoesOn) {
-  const BadInput& c = GetParam();
-  SlaveFixture slave;
+  const BadInput& c = std::get<0>(GetParam());
+  std::optional<testing::TlsLab> lab;
+  SlaveConfig config;
+  std::shared_ptr<const TlsClient> client;
+  if (std::get<1>(GetParam())) {
+    lab.emplace();
+    config.tls.settings = lab->slave_settings();
+    config.tls.roles = {{"ctl", Permission::kControl}, {"obs", Permission::kObserve}};
+    client = lab->client(c.before == Before::kObserver ? "obs" : "ctl");
+  }
+  SlaveFixture slave(config, nullptr, client);
   std::unique_ptr<FrameSocket> s;
   std::uint32_t next_sequence = 0;
   if (c.before == Before::kNothing) {
@@ -197,14 +208,17 @@ TEST_P(BadInputTest, GetsItsDocumentedOutcomeAndTheServerGoesOn) {
   // The daemon still serves a valid session: a new controller (the bad one's slot is free again) is answered.
   s.reset();
   std::this_thread::sleep_for(milliseconds(20));
-  auto good = slave.join(Role::kController, Mode::kLockstep, "good");
+  SlaveFixture::Client controller = lab ? lab->client("ctl") : nullptr;
+  auto good = slave.join(Role::kController, Mode::kLockstep, "good", nullptr, 0.0, controller);
   good->send(ForceDemand{{0, 0.1, 0}, {}, {}});
   EXPECT_NO_THROW(testing::expect_message<EnvFeedback>(*good));
 }
 
-INSTANTIATE_TEST_SUITE_P(EveryClass, BadInputTest, ::testing::ValuesIn(cases()),
-                         [](const ::testing::TestParamInfo<BadInput>& i) {
-                           return std::string(i.param.name);
+INSTANTIATE_TEST_SUITE_P(EveryClass, BadInputTest,
+                         ::testing::Combine(::testing::ValuesIn(cases()), ::testing::Bool()),
+                         [](const ::testing::TestParamInfo<std::tuple<BadInput, bool>>& i) {
+                           return std::string(std::get<0>(i.param).name) +
+                                  (std::get<1>(i.param) ? "OverTls" : "");
                          });
 
 TEST(SlowPeers, AConnectionThatNeverSendsHelloIsDropped) {

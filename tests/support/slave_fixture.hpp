@@ -15,8 +15,11 @@ namespace forcelink::testing {
 
 class SlaveFixture {
  public:
+  /// `tls`: the clients' TLS (connect() and join() use it); the config's tls: section is the server's.
   explicit SlaveFixture(slave::SlaveConfig config = {},
-                        std::unique_ptr<slave::Environment> environment = nullptr) {
+                        std::unique_ptr<slave::Environment> environment = nullptr,
+                        std::shared_ptr<const TlsClient> tls = nullptr)
+      : tls_(std::move(tls)) {
     spdlog::set_level(spdlog::level::warn);
     server_ = std::make_unique<slave::Server>(
         io_, config, boost::asio::ip::tcp::endpoint(boost::asio::ip::make_address("127.0.0.1"), 0),
@@ -35,13 +38,17 @@ class SlaveFixture {
   [[nodiscard]] boost::asio::ip::tcp::endpoint endpoint() const {
     return {boost::asio::ip::make_address("127.0.0.1"), server_->port()};
   }
-  std::unique_ptr<FrameSocket> connect() {
-    return std::make_unique<FrameSocket>(endpoint(), std::chrono::milliseconds(2000));
+  using Client = std::shared_ptr<const TlsClient>;
+  /// With the fixture's TLS, or `tls` if given.
+  std::unique_ptr<FrameSocket> connect(const Client& tls = nullptr) {
+    return std::make_unique<FrameSocket>(endpoint(), std::chrono::milliseconds(2000),
+                                         tls ? tls.get() : tls_.get());
   }
   /// Connects and completes a handshake; returns the socket and the Welcome.
   std::unique_ptr<FrameSocket> join(protocol::Role role, protocol::Mode mode, const std::string& name,
-                                    protocol::Welcome* welcome = nullptr, double rate_hz = 0.0) {
-    auto s = connect();
+                                    protocol::Welcome* welcome = nullptr, double rate_hz = 0.0,
+                                    const Client& tls = nullptr) {
+    auto s = connect(tls);
     s->send(make_hello(role, mode, rate_hz, name));
     auto reply = s->receive(std::chrono::milliseconds(2000));
     if (!reply) throw std::runtime_error("no answer to Hello");
@@ -51,6 +58,7 @@ class SlaveFixture {
   }
 
  private:
+  std::shared_ptr<const TlsClient> tls_;
   boost::asio::io_context io_;
   std::unique_ptr<slave::Server> server_;
   std::thread thread_;

@@ -1,0 +1,60 @@
+#pragma once
+// TLS 1.3 with mutual authentication for the frame connection (docs/SECURITY.md): a lab's own CA signs the
+// slave's certificate and every client's; each side verifies the other's against it, the client also the
+// slave's host name. The same settings serve both daemons and forcelink-view; the contexts are OpenSSL's
+// through Boost.Asio. Certificate identities are the subject's CN and the DNS names of its SAN.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <boost/asio/ssl.hpp>
+
+#include "common/config/schema.hpp"
+
+namespace forcelink {
+
+struct TlsSettings {
+  std::string ca_file;      ///< PEM: the CA every peer's certificate must chain to; empty: TLS is off
+  std::string cert_file;    ///< PEM: this side's certificate (and chain)
+  std::string key_file;     ///< PEM: its private key, readable by its owner only
+  std::string server_name;  ///< client: the name the slave's certificate must carry (default: the host given)
+
+  template <class V>
+  void visit(V& v) {
+    v.path("ca_file", ca_file, "PEM file of the lab's CA (docs/SECURITY.md); empty: no TLS");
+    v.path("cert_file", cert_file, "PEM file of this side's certificate");
+    v.path("key_file", key_file, "PEM file of its private key (mode 0600 or stricter)");
+    v.text("server_name", server_name,
+           "client only: the host name the slave's certificate must carry (default: the slave's host)");
+  }
+  [[nodiscard]] bool enabled() const { return !ca_file.empty(); }
+};
+
+enum class TlsSide { kServer, kClient };
+
+/// A TLS 1.3-only context that requires and verifies the peer's certificate. Throws ConfigError naming the
+/// file and what is wrong with it (missing, unreadable, not PEM, a key readable by others, a key that does
+/// not match its certificate).
+std::shared_ptr<boost::asio::ssl::context> make_tls_context(const TlsSettings& settings, TlsSide side);
+
+/// The identities a verified peer certificate carries: its subject CN, then its SAN's DNS names.
+std::vector<std::string> certificate_identities(SSL* ssl);
+
+/// OpenSSL's reason for the last failure on this thread (and clears its queue), for error messages.
+std::string tls_error_text();
+
+/// A client's TLS: the context and the name to verify the slave's certificate against.
+struct TlsClient {
+  std::shared_ptr<boost::asio::ssl::context> context;
+  std::string server_name;
+};
+
+/// Makes the handshake on `ssl` verify that the slave's certificate names `name` (a DNS name, checked
+/// against its SAN and CN; or an address, against its SAN's IP entries) and sends it as SNI.
+void expect_peer_name(SSL* ssl, const std::string& name);
+
+/// The client side of `settings` for a slave reached as `host` (a name or an address), or nothing when
+/// TLS is off.
+std::shared_ptr<const TlsClient> make_tls_client(const TlsSettings& settings, const std::string& host);
+
+}  // namespace forcelink

@@ -1,0 +1,202 @@
+// TLS on the link (docs/SECURITY.md): mutual authentication, roles from certificates, and every way a
+// client can be wrong — each refused with a message that names the problem, and the slave still serving.
+#include <gtest/gtest.h>
+
+#include <sys/stat.h>
+
+#include <thread>
+
+#include "common/error.hpp"
+#include "common/net/slave_watcher.hpp"
+#include "master/realtime_client.hpp"
+#include "master/tcp_lockstep_link.hpp"
+#include "support/slave_fixture.hpp"
+#include "support/test_certs.hpp"
+
+namespace forcelink {
+namespace {
+
+using namespace std::chrono_literals;
+using protocol::Mode;
+using protocol::Role;
+using testing::TlsLab;
+
+slave::SlaveConfig tls_slave(const TlsLab& lab) {
+  slave::SlaveConfig c;
+  c.tls.settings = lab.slave_settings();
+  c.tls.roles = {{"ctl", slave::Permission::kControl}, {"obs", slave::Permission::kObserve}};
+  c.handshake_timeout_s = 0.5;
+  return c;
+}
+
+/// What goes wrong when `client` tries a lockstep session: the exception's text ("" if it worked).
+std::string failure_of(testing::SlaveFixture& slave, const testing::SlaveFixture::Client& client,
+                       Role role = Role::kController) {
+  try {
+    auto s = slave.join(role, Mode::kLockstep, "probe", nullptr, 0.0, client);
+    s->send(protocol::ForceDemand{});
+    testing::expect_message<protocol::EnvFeedback>(*s);
+    return "";
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+}
+
+/// The slave still serves a good controller.
+void expect_still_serving(testing::SlaveFixture& slave, TlsLab& lab) {
+  EXPECT_EQ(failure_of(slave, lab.client("ctl")), "") << "the slave should still serve";
+}
+
+TEST(Tls, AControllerAndAnObserverWorkOverMutualTls) {
+  TlsLab lab;
+  testing::SlaveFixture slave(tls_slave(lab));
+  {  // the real-time loop publishes to observers while no lockstep controller holds the slave
+    SlaveWatcher watcher(slave.endpoint(), 100.0, "tls observer", 2s, lab.client("obs"));
+    for (int i = 0; i < 100 && watcher.updates() < 3; ++i) std::this_thread::sleep_for(10ms);
+    EXPECT_GE(watcher.updates(), 3u);
+  }
+  const auto ctl = lab.client("ctl");
+  master::TcpLockstepLink link(slave.endpoint(), 1000.0, "tls controller", 2000ms, ctl.get());
+  const auto fb = link.exchange(protocol::ForceDemand{{0, 0.1, 0}, {}, {}}, 0);
+  EXPECT_EQ(fb.slave_tick, 1u);
+}
+
+TEST(Tls, TheRealtimeClientRunsOverTls) {
+  TlsLab lab;
+  testing::SlaveFixture slave(tls_slave(lab));
+  master::RealtimeClient client(slave.endpoint(), "tls realtime", 1000.0, 0.5, lab.client("ctl"));
+  client.start();
+  ASSERT_TRUE(client.wait_connected(3s)) << client.error();
+  bool fresh = false;
+  for (int i = 0; i < 200 && !fresh; ++i) {
+    client.send(protocol::ForceDemand{});
+    client.feedback(&fresh);
+    std::this_thread::sleep_for(1ms);
+  }
+  EXPECT_TRUE(fresh);
+  client.stop("test over");
+}
+
+TEST(Tls, ClientsWithoutAValidCertificateAreRefusedAndTheSlaveGoesOn) {
+  TlsLab lab;
+  testing::SlaveFixture slave(tls_slave(lab));
+  testing::TestCa other(lab.dir() / "other", "other");
+  struct Case {
+    const char* what;
+    testing::SlaveFixture::Client client;
+    const char* says;  // in the client's error
+  };
+  auto no_certificate = std::make_shared<TlsClient>();
+  no_certificate->context =
+      std::make_shared<boost::asio::ssl::context>(boost::asio::ssl::context::tls_client);
+  SSL_CTX_load_verify_locations(no_certificate->context->native_handle(), lab.ca().ca_file().c_str(),
+                                nullptr);
+  SSL_CTX_set_verify(no_certificate->context->native_handle(), SSL_VERIFY_PEER, nullptr);
+  no_certificate->server_name = "127.0.0.1";
+  auto tls12 = std::make_shared<TlsClient>(*lab.client("ctl"));
+  tls12->context = make_tls_context(lab.ca().leaf("ctl12", {"DNS:ctl"}), TlsSide::kClient);
+  SSL_CTX_set_min_proto_version(tls12->context->native_handle(), TLS1_2_VERSION);
+  SSL_CTX_set_max_proto_version(tls12->context->native_handle(), TLS1_2_VERSION);
+  const Case cases[] = {
+      {"no certificate", no_certificate, "certificate required"},
+      {"another CA's certificate",
+       make_tls_client(other.leaf("ctl", {"DNS:ctl"}, -60, 3600, lab.ca().ca_file()), "127.0.0.1"),
+       "unknown ca"},
+      {"an expired certificate", make_tls_client(lab.ca().leaf("ctl", {}, -7200, -3600), "127.0.0.1"),
+       "certificate expired"},
+      {"a certificate not yet valid", make_tls_client(lab.ca().leaf("ctl", {}, 3600, 7200), "127.0.0.1"),
+       "certificate"},
+      {"TLS 1.2", tls12, "protocol version"},
+  };
+  for (const auto& c : cases) {
+    const std::string why = failure_of(slave, c.client);
+    EXPECT_NE(why.find(c.says), std::string::npos) << c.what << ": " << why;
+    expect_still_serving(slave, lab);
+  }
+}
+
+TEST(Tls, TheMasterRefusesASlaveWhoseCertificateIsWrong) {
+  TlsLab lab;
+  const auto ctl = lab.client("ctl");
+  struct Case {
+    const char* what;
+    TlsSettings slave;
+    const char* says;
+  };
+  testing::TestCa other(lab.dir() / "other", "other");
+  const Case cases[] = {
+      {"the wrong host", lab.ca().leaf("elsewhere", {"DNS:elsewhere.example"}), "IP address mismatch"},
+      {"an expired slave", lab.ca().leaf("old", {"IP:127.0.0.1"}, -7200, -3600), "certificate has expired"},
+      {"another CA's slave", other.leaf("impostor", {"IP:127.0.0.1"}, -60, 3600, lab.ca().ca_file()),
+       "unable to get local issuer certificate"},
+  };
+  for (const auto& c : cases) {
+    auto config = tls_slave(lab);
+    config.tls.settings = c.slave;
+    testing::SlaveFixture slave(config);
+    const std::string why = failure_of(slave, ctl);
+    EXPECT_NE(why.find(c.says), std::string::npos) << c.what << ": " << why;
+  }
+}
+
+TEST(Tls, RolesComeFromTheCertificate) {
+  TlsLab lab;
+  testing::SlaveFixture slave(tls_slave(lab));
+  const std::string observer = failure_of(slave, lab.client("obs"), Role::kController);
+  EXPECT_NE(observer.find("'obs'"), std::string::npos) << observer;
+  EXPECT_NE(observer.find("may only observe, and asked to control"), std::string::npos) << observer;
+  EXPECT_EQ(failure_of(slave, lab.client("obs"), Role::kObserver).find("refused"), std::string::npos);
+  const std::string nobody = failure_of(slave, lab.client("nobody"), Role::kObserver);
+  EXPECT_NE(nobody.find("may do nothing here"), std::string::npos) << nobody;
+  expect_still_serving(slave, lab);
+}
+
+TEST(Tls, TheClearAndTlsMeetOnlyToBeToldSo) {
+  TlsLab lab;
+  {
+    testing::SlaveFixture tls_only(tls_slave(lab));
+    const std::string plain = failure_of(tls_only, nullptr);
+    EXPECT_NE(plain.find("accepts TLS connections only"), std::string::npos) << plain;
+    expect_still_serving(tls_only, lab);
+  }
+  testing::SlaveFixture clear;
+  const std::string tls = failure_of(clear, lab.client("ctl"));
+  EXPECT_NE(tls.find("TLS handshake"), std::string::npos) << tls;
+  EXPECT_NE(tls.find("without TLS?"), std::string::npos) << tls;
+}
+
+TEST(Tls, GarbageAndAHandshakeThatNeverEndsAreDroppedWhileOthersAreServed) {
+  TlsLab lab;
+  testing::SlaveFixture slave(tls_slave(lab));
+  auto garbage = std::make_unique<FrameSocket>(slave.endpoint(), 1000ms);
+  const std::uint8_t bytes[] = {0x16, 0x03, 0x01, 0x00, 0x05, 'h', 'e', 'l', 'l', 'o', 0x99, 0x99};
+  garbage->send_raw(bytes);
+  // The slave answers with a TLS alert (not a frame) and closes.
+  EXPECT_ANY_THROW(while (garbage->receive(2000ms)){}) << "garbage in the handshake is dropped";
+  // Slowloris: the record header of a ClientHello, then nothing. Another client is served meanwhile, and
+  // the slot goes after handshake_timeout_s (0.5 s).
+  auto slow = std::make_unique<FrameSocket>(slave.endpoint(), 1000ms);
+  slow->send_raw(std::span<const std::uint8_t>(bytes, 3));
+  expect_still_serving(slave, lab);
+  const auto t0 = std::chrono::steady_clock::now();
+  EXPECT_THROW((void)slow->receive(5000ms), NetworkError);
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, 3s) << "the stalled handshake holds its slot";
+}
+
+TEST(Tls, APrivateKeyOthersCanReadIsRefused) {
+  TlsLab lab;
+  auto s = lab.slave_settings();
+  ::chmod(s.key_file.c_str(), 0644);
+  try {
+    make_tls_context(s, TlsSide::kServer);
+    FAIL() << "a world-readable key was accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find(s.key_file), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("0644"), std::string::npos) << e.what();
+  }
+  s.cert_file = (lab.dir() / "missing.pem").string();
+  EXPECT_THROW(make_tls_context(s, TlsSide::kServer), ConfigError);
+}
+
+}  // namespace
+}  // namespace forcelink
