@@ -16,6 +16,7 @@
 #include "common/error.hpp"
 #include "common/net/frame_socket.hpp"
 #include "common/net/handshake.hpp"
+#include "common/net/tls.hpp"
 #include "master/master_config.hpp"
 #include "master/realtime_client.hpp"
 #include "master/realtime_trial.hpp"
@@ -109,6 +110,51 @@ json forcelink_round_trip(double seconds) {
   j["request_bytes"] = encode(demand, {}).size();
   j["reply_bytes"] = encode(EnvFeedback{}, {}).size();
   return j;
+}
+
+json tls_round_trip(double seconds, const std::string& source_dir) {
+  const auto dir = std::filesystem::temp_directory_path() / ("forcelink-bench-tls-" + std::to_string(::getpid()));
+  const std::string certs = source_dir + "/scripts/certs '" + dir.string() + "' --controller bench >/dev/null";
+  if (std::system(certs.c_str()) != 0) return {{"skipped", "scripts/certs failed (openssl missing?)"}};
+  const auto file = [&](const char* name) { return (dir / name).string(); };
+  slave::SlaveConfig config;
+  config.tls.settings = {file("ca.pem"), file("slave.pem"), file("slave.key"), ""};
+  config.tls.roles = {{"bench", slave::Permission::kControl}};
+  LocalSlave clear, tls_slave(config);
+  const auto tls = make_tls_client({file("ca.pem"), file("bench.pem"), file("bench.key"), ""}, "127.0.0.1");
+  const ForceDemand demand{{0.1, 0.2, -0.1}, {0.01, 0.0, 0.0}, {0.0, 0.05, 0.0}};
+  LatencyHistogram rtt_clear, rtt_tls, connect_clear, connect_tls;
+  // Six rounds, the two alternating, so that a machine's drift falls on both alike.
+  for (int round = 0; round < 6; ++round) {
+    const bool over_tls = round % 2 == 1;
+    const auto t_connect = monotonic_ns();
+    master::TcpLockstepLink link(over_tls ? tls_slave.endpoint() : clear.endpoint(), 1000.0, "bench",
+                                 milliseconds(2000), over_tls ? tls.get() : nullptr);
+    (over_tls ? connect_tls : connect_clear).add(monotonic_ns() - t_connect);
+    for (Deadline d(seconds / 6); !d.passed();) {
+      const std::uint64_t t0 = monotonic_ns();
+      link.exchange(demand, t0);
+      (over_tls ? rtt_tls : rtt_clear).add(monotonic_ns() - t0);
+    }
+  }
+  for (int i = 0; i < 20; ++i)  // more connections, for the handshake's distribution
+    for (const bool over_tls : {false, true}) {
+      const auto t = monotonic_ns();
+      master::TcpLockstepLink link(over_tls ? tls_slave.endpoint() : clear.endpoint(), 1000.0, "bench",
+                                   milliseconds(2000), over_tls ? tls.get() : nullptr);
+      (over_tls ? connect_tls : connect_clear).add(monotonic_ns() - t);
+    }
+  std::error_code ec;
+  std::filesystem::remove_all(dir, ec);
+  const auto ms = [](const LatencyHistogram& h) { return static_cast<double>(h.quantile(0.5)) * 1e-6; };
+  json out = {{"tls", distribution_us(rtt_tls)},
+              {"clear", distribution_us(rtt_clear)},
+              {"connect_tls_p50_ms", ms(connect_tls)},
+              {"connect_clear_p50_ms", ms(connect_clear)}};
+  out["p50_ratio"] = ratio(out["tls"]["p50_us"], out["clear"]["p50_us"]);
+  out["p99_ratio"] = ratio(out["tls"]["p99_us"], out["clear"]["p99_us"]);
+  out["connect_p50_ratio"] = ratio(out["connect_tls_p50_ms"], out["connect_clear_p50_ms"]);
+  return out;
 }
 
 json replay_throughput(double seconds) {

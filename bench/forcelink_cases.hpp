@@ -10,6 +10,10 @@ namespace forcelink::bench {
 json forcelink_round_trip(double seconds);
 /// The scripted operator against the scalpel/skin slave in lockstep: over loopback TCP and in process.
 json replay_throughput(double seconds);
+
+/// The lockstep round trip over TLS 1.3 (certificates from scripts/certs in source_dir) against the same in
+/// the clear, alternating in rounds; and the time to connect (TCP, TLS, Hello, Welcome) each way.
+json tls_round_trip(double seconds, const std::string& source_dir);
 /// The master's and the slave's 1 kHz loops during a real-time trial over loopback, with `baseline` (the bare
 /// loop) run on a thread of its own at the same time.
 json loop_timing(double seconds, const std::function<json()>& baseline, int priority = 0);

@@ -48,6 +48,8 @@ json measure_round_trips(double seconds, bool quiet, json& out) {
                        {"forcelink", rt_forcelink},
                        {"p50_ratio", ratio(rt_forcelink["p50_us"], rt_floor["p50_us"])},
                        {"p99_ratio", ratio(rt_forcelink["p99_us"], rt_floor["p99_us"])}};
+  say(quiet, "round trip over TLS 1.3 against the clear");
+  out["tls"] = tls_round_trip(seconds, FORCELINK_SOURCE_DIR);  // FORCELINK_SOURCE_DIR: scripts/certs
   say(quiet, "peers: ZeroMQ and OpenIGTLink");
   json peers = json::object();
   add_peer(peers, "zeromq",
@@ -149,8 +151,16 @@ void print_latency(const json& out) {
   row("forcelink lockstep (demand -> step -> feedback)", r["forcelink"]);
   row("ZeroMQ PAIR, same sizes", out["peers"]["zeromq"]);
   row("OpenIGTLink TRANSFORM, 106 bytes each way", out["peers"]["openigtlink"]);
-  std::printf("forcelink / floor: p50 %.2fx, p99 %.2fx (targets 1.25x, 1.5x)\n\n",
+  std::printf("forcelink / floor: p50 %.2fx, p99 %.2fx (targets 1.25x, 1.5x)\n",
               r["p50_ratio"].get<double>(), r["p99_ratio"].get<double>());
+  if (const auto& t = out["tls"]; !t.contains("skipped")) {
+    row("forcelink lockstep over TLS 1.3", t["tls"]);
+    row("  the same in the clear, alternating", t["clear"]);
+    std::printf("TLS / clear: p50 %.2fx (target 1.3x), p99 %.2fx; connect p50 %.2f ms against %.2f ms\n",
+                t["p50_ratio"].get<double>(), t["p99_ratio"].get<double>(),
+                t["connect_tls_p50_ms"].get<double>(), t["connect_clear_p50_ms"].get<double>());
+  }
+  std::printf("\n");
   const auto& l = out["loop_timing"];
   std::printf("%-44s %10s %10s %10s %10s\n", "1 kHz loop lateness (us)", "p50", "p99", "p99.9", "max");
   row("bare clock_nanosleep loop", l["bare"]);
@@ -227,8 +237,8 @@ int main(int argc, char** argv) {
   app.add_flag("--soak", soak, "a 10-minute footprint run: RSS and file descriptors at start and end");
   app.add_flag("--quick", quick, "a fraction of a second per case (a smoke run, not a measurement)");
   std::string only;
-  app.add_option("--only", only, "measure one part alone and print its JSON: loops or view")
-      ->check(CLI::IsMember({"loops", "view"}));
+  app.add_option("--only", only, "measure one part alone and print its JSON: loops, view or tls")
+      ->check(CLI::IsMember({"loops", "view", "tls"}));
   CLI11_PARSE(app, argc, argv);
   if (quick) seconds = 0.3, footprint_seconds = 3.0;
   if (soak) footprint_seconds = 600.0;
@@ -238,8 +248,12 @@ int main(int argc, char** argv) {
     json out;
     out["machine"] = {{"nproc", std::thread::hardware_concurrency()}, {"cpu", cpu_model()}};
     out["seconds_per_case"] = seconds;
-    if (!only.empty()) {
+    if (only == "tls") {
+      out["tls"] = tls_round_trip(seconds, source_dir);
+    } else if (!only.empty()) {
       (only == "view" ? measure_view : measure_loops)(seconds, true, out);
+    }
+    if (!only.empty()) {
       std::printf("%s\n", out.dump(2).c_str());
       return 0;
     }

@@ -37,7 +37,8 @@ std::unique_ptr<ChildProcess> start_slave(const std::vector<std::string>& argv, 
 }
 
 std::vector<std::string> slave_argv(const std::string& listen, const std::string& config = "") {
-  std::vector<std::string> a{binary("slave/forcelink-slave"), "--listen", listen, "--allow-remote"};
+  std::vector<std::string> a{binary("slave/forcelink-slave"), "--listen", listen, "--allow-remote",
+                             "--insecure"};
   if (!config.empty()) a.insert(a.end(), {"--config", config});
   return a;
 }

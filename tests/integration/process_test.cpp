@@ -333,20 +333,27 @@ TEST(Processes, AFullDiskStopsTheRecordingAndNothingElse) {
 namespace forcelink {
 namespace {
 
-TEST(Processes, ANonLoopbackListenAddressNeedsAllowRemote) {
+TEST(Processes, ANonLoopbackListenAddressNeedsAllowRemoteAndTlsOrInsecure) {
   Process refused({binary("slave/forcelink-slave"), "--listen", "0.0.0.0:" + std::to_string(free_port())},
                   temp_file("remote_refused.log"));
   EXPECT_EQ(refused.wait(5s), 2);
   EXPECT_NE(refused.log().find("--allow-remote"), std::string::npos) << refused.log();
 
+  Process clear({binary("slave/forcelink-slave"), "--listen", "0.0.0.0:" + std::to_string(free_port()),
+                 "--allow-remote"},
+                temp_file("remote_clear.log"));
+  EXPECT_EQ(clear.wait(5s), 2);
+  EXPECT_NE(clear.log().find("over TLS only"), std::string::npos) << clear.log();
+  EXPECT_NE(clear.log().find("--insecure"), std::string::npos) << clear.log();
+
   const std::uint16_t port = free_port();
-  Process allowed(
-      {binary("slave/forcelink-slave"), "--listen", "0.0.0.0:" + std::to_string(port), "--allow-remote"},
-      temp_file("remote_allowed.log"));
+  Process allowed({binary("slave/forcelink-slave"), "--listen", "0.0.0.0:" + std::to_string(port),
+                   "--allow-remote", "--insecure"},
+                  temp_file("remote_allowed.log"));
   ASSERT_TRUE(wait_for_port(port, 5s)) << allowed.log();
   allowed.signal(SIGTERM);
   EXPECT_EQ(allowed.wait(5s), 0);
-  EXPECT_NE(allowed.log().find("NOT authenticated"), std::string::npos) << allowed.log();
+  EXPECT_NE(allowed.log().find("IN THE CLEAR"), std::string::npos) << allowed.log();
 }
 
 }  // namespace

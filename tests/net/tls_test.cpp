@@ -110,6 +110,7 @@ TEST(Tls, ClientsWithoutAValidCertificateAreRefusedAndTheSlaveGoesOn) {
   };
   for (const auto& c : cases) {
     const std::string why = failure_of(slave, c.client);
+    std::printf("%s: %s\n", c.what, why.c_str());
     EXPECT_NE(why.find(c.says), std::string::npos) << c.what << ": " << why;
     expect_still_serving(slave, lab);
   }
@@ -135,6 +136,7 @@ TEST(Tls, TheMasterRefusesASlaveWhoseCertificateIsWrong) {
     config.tls.settings = c.slave;
     testing::SlaveFixture slave(config);
     const std::string why = failure_of(slave, ctl);
+    std::printf("%s: %s\n", c.what, why.c_str());
     EXPECT_NE(why.find(c.says), std::string::npos) << c.what << ": " << why;
   }
 }

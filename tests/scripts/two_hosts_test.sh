@@ -1,12 +1,14 @@
 #!/usr/bin/env bash
 # Master and slave as two hosts on this machine: two network namespaces joined by a veth pair, the slave
-# with --allow-remote on its own address. A trial across them; the cable pulled for 2 s in the middle of one
+# with --allow-remote (--insecure: in the clear) on its own address. A trial across them; the cable pulled for 2 s in the middle of one
 # (the force zero on both sides through the outage, the trial going on after it, no hang) and for 30 s (the
 # half-open session closed by the slave, the master reconnecting and engaging again only at rest); the link
-# throttled with tbf; and the same link through forcelink-link at 50 ms each way. Needs root (CI runs as
+# throttled with tbf; the same link through forcelink-link at 50 ms each way; and a trial over TLS with a
+# lab's certificates (an observer's certificate and a master in the clear refused). Needs root (CI runs as
 # root): without network namespaces it says so and exits 77, which ctest reports as skipped.
 set -euo pipefail
 bin="$1"
+src="$(cd "$(dirname "$0")/../.." && pwd)"
 id=$$
 m="flm$id" s="fls$id" vm="vm$id" vs="vs$id" # interface names stay under 15 characters
 work=$(mktemp -d)
@@ -33,7 +35,8 @@ for ns in "$m" "$s"; do ip -n "$ns" link set lo up; done
 ip -n "$m" link set "$vm" up
 ip -n "$s" link set "$vs" up
 
-ip netns exec "$s" "$bin/slave/forcelink-slave" --listen 10.213.7.2:7700 --allow-remote >"$work/slave.log" 2>&1 &
+ip netns exec "$s" "$bin/slave/forcelink-slave" --listen 10.213.7.2:7700 --allow-remote --insecure \
+  >"$work/slave.log" 2>&1 &
 for _ in $(seq 50); do
   ip netns exec "$m" bash -c 'exec 3<>/dev/tcp/10.213.7.2/7700' 2>/dev/null && break
   sleep 0.1
@@ -108,4 +111,28 @@ master --slave 127.0.0.1:7701 --duration 3 --config "$work/patient.yaml" >"$work
 rtt=$(summary_field "RTT p50" "$work/proxied.txt")
 awk -v r="$rtt" 'BEGIN { exit !(r >= 100000 && r < 200000) }' || fail "RTT p50 $rtt us through a 50 ms link"
 echo "forcelink-link 50 ms: $(grep trial: "$work/proxied.txt")"
-echo "two hosts: all four cases passed"
+
+# 5. Over TLS across the two hosts (docs/SECURITY.md): a lab's certificates from scripts/certs, the slave's
+# naming its address; a trial across; an observer's certificate asking to control is refused; a master in the
+# clear is told the slave speaks TLS only.
+"$src/scripts/certs" "$work/lab" --slave 10.213.7.2 --controller lab-master --observer lab-view >"$work/lab.txt" \
+  || fail "scripts/certs failed"
+printf 'tls:\n  ca_file: %s\n  cert_file: %s\n  key_file: %s\n  roles:\n    - {identity: lab-master, role: control}\n    - {identity: lab-view, role: observe}\n' \
+  "$work/lab/ca.pem" "$work/lab/slave.pem" "$work/lab/slave.key" >"$work/slave-tls.yaml"
+tls_client() { printf 'tls:\n  ca_file: %s\n  cert_file: %s\n  key_file: %s\n' "$work/lab/ca.pem" "$work/lab/$1.pem" "$work/lab/$1.key"; }
+tls_client lab-master >"$work/master-tls.yaml"
+tls_client lab-view >"$work/view-as-master.yaml"
+ip netns exec "$s" "$bin/slave/forcelink-slave" --config "$work/slave-tls.yaml" --listen 10.213.7.2:7702 \
+  --allow-remote >"$work/slave-tls.log" 2>&1 &
+for _ in $(seq 50); do ip netns exec "$m" bash -c 'exec 3<>/dev/tcp/10.213.7.2/7702' 2>/dev/null && break; sleep 0.1; done
+master --slave 10.213.7.2:7702 --config "$work/master-tls.yaml" --duration 3 >"$work/tls.txt" 2>&1 \
+  || fail "the trial over TLS failed: $(tail -3 "$work/tls.txt")"
+grep -q "time limit after 3" "$work/tls.txt" || fail "the trial over TLS did not run to its end"
+grep -q "stale renders 0" "$work/tls.txt" || fail "force rendered on stale feedback over TLS"
+echo "TLS across: $(grep trial: "$work/tls.txt")"
+master --slave 10.213.7.2:7702 --config "$work/view-as-master.yaml" --duration 1 >"$work/tls-observer.txt" 2>&1 \
+  && fail "an observer's certificate took control"
+grep -q "may only observe, and asked to control" "$work/tls-observer.txt" || fail "the observer's refusal: $(cat "$work/tls-observer.txt")"
+master --slave 10.213.7.2:7702 --duration 1 >"$work/tls-clear.txt" 2>&1 && fail "a master in the clear was served"
+grep -q "accepts TLS connections only" "$work/tls-clear.txt" || fail "the clear master's refusal: $(cat "$work/tls-clear.txt")"
+echo "two hosts: all five cases passed"
