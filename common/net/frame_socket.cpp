@@ -1,6 +1,8 @@
 #include "common/net/frame_socket.hpp"
 
 #include <poll.h>
+#include <pthread.h>
+#include <signal.h>
 
 #include <openssl/err.h>
 #include <openssl/ssl.h>
@@ -51,27 +53,23 @@ FrameSocket::FrameSocket(const tcp::endpoint& endpoint, std::chrono::millisecond
   }
 }
 
-FrameSocket::~FrameSocket() {
-  if (ssl_) SSL_free(ssl_);
-}
-
 void FrameSocket::handshake(const TlsClient& tls, std::chrono::milliseconds timeout,
                             const std::string& where) {
-  ssl_ = SSL_new(tls.context->native_handle());
+  ssl_.reset(SSL_new(tls.context->native_handle()));
   if (!ssl_) throw NetworkError("TLS with " + where + ": " + tls_error_text());
-  SSL_set_fd(ssl_, socket_.native_handle());
-  expect_peer_name(ssl_, tls.server_name);  // the slave's certificate must name the host we meant
+  SSL_set_fd(ssl_.get(), socket_.native_handle());
+  expect_peer_name(ssl_.get(), tls.server_name);  // the slave's certificate must name the host we meant
   const std::uint64_t deadline = deadline_after(timeout);
   ERR_clear_error();
   for (;;) {
-    const int r = SSL_connect(ssl_);
+    const int r = SSL_connect(ssl_.get());
     if (r == 1) return;
     if (wait_tls(r, deadline)) continue;
-    const long verify = SSL_get_verify_result(ssl_);
-    std::string why =
-        SSL_get_error(ssl_, r) == SSL_ERROR_WANT_READ || SSL_get_error(ssl_, r) == SSL_ERROR_WANT_WRITE
-            ? "timed out after " + std::to_string(timeout.count()) + " ms"
-            : tls_error_text();
+    const long verify = SSL_get_verify_result(ssl_.get());
+    std::string why = SSL_get_error(ssl_.get(), r) == SSL_ERROR_WANT_READ ||
+                              SSL_get_error(ssl_.get(), r) == SSL_ERROR_WANT_WRITE
+                          ? "timed out after " + std::to_string(timeout.count()) + " ms"
+                          : tls_error_text();
     if (verify != X509_V_OK)
       why += " (the slave's certificate: " + std::string(X509_verify_cert_error_string(verify)) + ")";
     if (why.find("wrong version number") != std::string::npos ||
@@ -82,7 +80,7 @@ void FrameSocket::handshake(const TlsClient& tls, std::chrono::milliseconds time
 }
 
 bool FrameSocket::wait_tls(int ssl_result, std::uint64_t deadline_ns) {
-  const int e = SSL_get_error(ssl_, ssl_result);
+  const int e = SSL_get_error(ssl_.get(), ssl_result);
   if (e != SSL_ERROR_WANT_READ && e != SSL_ERROR_WANT_WRITE) return false;
   pollfd p{socket_.native_handle(), static_cast<short>(e == SSL_ERROR_WANT_READ ? POLLIN : POLLOUT), 0};
   return ::poll(&p, 1, ms_until(deadline_ns)) == 1;
@@ -98,12 +96,27 @@ std::uint32_t FrameSocket::send(const protocol::Message& m, std::uint8_t flags) 
 
 void FrameSocket::send_raw(std::span<const std::uint8_t> bytes) {
   if (ssl_) {
+    // OpenSSL writes to the descriptor with write(2): a peer gone would raise SIGPIPE (asio's own sends say
+    // MSG_NOSIGNAL). Hold it blocked on this thread while writing, and take any it left pending.
+    sigset_t pipe, old;
+    sigemptyset(&pipe);
+    sigaddset(&pipe, SIGPIPE);
+    pthread_sigmask(SIG_BLOCK, &pipe, &old);
+    struct Restore {
+      sigset_t pipe, old;
+      ~Restore() {
+        const timespec none{0, 0};
+        while (sigtimedwait(&pipe, nullptr, &none) > 0) {
+        }
+        pthread_sigmask(SIG_SETMASK, &old, nullptr);
+      }
+    } restore{pipe, old};
     // A peer that takes nothing for 5 s is gone (the clear socket's blocking write has no bound; TLS's has).
     const std::uint64_t deadline = deadline_after(std::chrono::milliseconds(5000));
     ERR_clear_error();
     while (!bytes.empty()) {
       std::size_t written = 0;
-      const int r = SSL_write_ex(ssl_, bytes.data(), bytes.size(), &written);
+      const int r = SSL_write_ex(ssl_.get(), bytes.data(), bytes.size(), &written);
       if (r == 1) {
         bytes = bytes.subspan(written);
         continue;
@@ -162,9 +175,9 @@ std::size_t FrameSocket::read_some(std::chrono::milliseconds timeout) {
     ERR_clear_error();
     for (;;) {
       std::size_t n = 0;
-      const int r = SSL_read_ex(ssl_, buf_.data(), buf_.size(), &n);
+      const int r = SSL_read_ex(ssl_.get(), buf_.data(), buf_.size(), &n);
       if (r == 1) return n;
-      const int e = SSL_get_error(ssl_, r);
+      const int e = SSL_get_error(ssl_.get(), r);
       if (e == SSL_ERROR_ZERO_RETURN) closed("peer closed the connection");
       if (e != SSL_ERROR_WANT_READ && e != SSL_ERROR_WANT_WRITE)
         closed(e == SSL_ERROR_SYSCALL ? "peer closed the connection" : "receive failed: " + tls_error_text());
@@ -184,7 +197,7 @@ void FrameSocket::set_receive_buffer(int bytes) {
 }
 
 void FrameSocket::close() {
-  if (ssl_) SSL_shutdown(ssl_);  // close_notify, best effort: the socket closes next regardless
+  if (ssl_) SSL_shutdown(ssl_.get());  // close_notify, best effort: the socket closes next regardless
   boost::system::error_code ec;
   socket_.shutdown(tcp::socket::shutdown_both, ec);
   socket_.close(ec);

@@ -4,6 +4,7 @@
 // wait), and so do the tests' scripted peers, which also need to send raw, deliberately broken bytes.
 #include <chrono>
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <span>
 #include <string>
@@ -28,7 +29,6 @@ class FrameSocket {
   /// certificate and name; throws NetworkError naming the endpoint (and OpenSSL's reason).
   FrameSocket(const tcp::endpoint& endpoint, std::chrono::milliseconds timeout,
               const TlsClient* tls = nullptr);
-  ~FrameSocket();
   FrameSocket(const FrameSocket&) = delete;
   FrameSocket& operator=(const FrameSocket&) = delete;
 
@@ -66,7 +66,11 @@ class FrameSocket {
   bool peer_closed_ = false;
   // TLS: OpenSSL on the socket's descriptor itself (non-blocking, waited on with poll), so that every wait
   // keeps its deadline; nullptr in the clear.
-  SSL* ssl_ = nullptr;
+  struct SslFree {
+    void operator()(SSL* s) const { SSL_free(s); }
+  };
+  std::unique_ptr<SSL, SslFree>
+      ssl_;  // a member, so that a handshake that throws in the constructor frees it
 };
 
 }  // namespace forcelink
