@@ -66,7 +66,7 @@ void Server::accept() {
   acceptor_.async_accept([this](const boost::system::error_code& ec, tcp::socket socket) {
     if (stopping_) return;
     if (ec) return on_accept_error(ec);
-    if (sessions_.size() + handshaking_ >= static_cast<std::size_t>(config_.max_connections)) {
+    if (sessions_.size() + handshakes_.size() >= static_cast<std::size_t>(config_.max_connections)) {
       refuse_over_capacity(std::move(socket));
       return accept();
     }
@@ -87,19 +87,20 @@ void Server::open_session(std::shared_ptr<FrameConnection> connection) {
 
 void Server::accept_tls(tcp::socket socket) {
   using TlsStream = NetStream::TlsStream;
-  ++handshaking_;
   boost::system::error_code ec;
   const auto ep = socket.remote_endpoint(ec);
   const std::string peer = ec ? "?" : ep.address().to_string() + ":" + std::to_string(ep.port());
   auto stream =
       std::make_shared<std::unique_ptr<TlsStream>>(std::make_unique<TlsStream>(std::move(socket), *tls_));
+  const std::uint64_t id = next_handshake_++;
+  handshakes_.emplace(id, stream);
   auto timer = std::make_shared<asio::steady_timer>(io_);
   auto done = std::make_shared<bool>(false);
   // One ending per connection: the handshake's or the timer's, whichever comes first.
-  const auto finish = [this, done, timer](const std::string& refusal, const std::string& peer_name) {
+  const auto finish = [this, done, timer, id](const std::string& refusal, const std::string& peer_name) {
     if (*done) return false;
     *done = true;
-    --handshaking_;
+    handshakes_.erase(id);
     timer->cancel();
     if (!refusal.empty() && tls_refusals_.due())
       spdlog::warn("TLS: {} refused: {} ({} refusal(s) since the last report)", peer_name, refusal,
@@ -172,6 +173,11 @@ void Server::stop(const std::string& why) {
   acceptor_.close(ec);
   accept_pause_.cancel();
   engine_.stop();
+  for (const auto& [id, weak] : std::map(handshakes_))  // each ends with an error, and its handler with it
+    if (auto stream = weak.lock()) {
+      boost::system::error_code ignored;
+      (*stream)->next_layer().close(ignored);
+    }
   auto sessions = sessions_;  // shutdown() removes sessions from the map
   for (auto& [id, s] : sessions) s->shutdown(why);
 }

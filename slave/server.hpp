@@ -15,6 +15,7 @@
 #include <boost/asio.hpp>
 #include <boost/asio/ssl.hpp>
 
+#include "common/net/net_stream.hpp"
 #include "slave/fault_log.hpp"
 #include "slave/realtime_engine.hpp"
 #include "slave/session_host.hpp"
@@ -98,7 +99,9 @@ class Server final : public SessionHost {
   EnvironmentDescription running_;
   std::map<std::uint64_t, std::shared_ptr<Session>> sessions_;
   std::shared_ptr<boost::asio::ssl::context> tls_;  // null: in the clear
-  std::size_t handshaking_ = 0;                     // TLS handshakes under way (they count as connections)
+  // TLS handshakes under way: they count as connections, and stop() ends them.
+  std::map<std::uint64_t, std::weak_ptr<std::unique_ptr<NetStream::TlsStream>>> handshakes_;
+  std::uint64_t next_handshake_ = 0;
   std::uint64_t next_session_id_ = 1;
   ControllerSlot controller_;
   std::uint64_t logged_trips_ = 0;
