@@ -65,7 +65,6 @@ class MasterController {
   [[nodiscard]] Engagement engagement() const noexcept { return engagement_; }
   [[nodiscard]] const Mapping& mapping() const noexcept { return mapping_; }
   [[nodiscard]] const LinkEnergy& energy() const noexcept { return energy_; }
-  [[nodiscard]] EnergyPorts ports() const noexcept { return ports_; }
   /// Ticks the master's passivity controller damped the rendered force (F_e's part, or the coupling's).
   [[nodiscard]] std::uint64_t passivity_ticks() const noexcept { return backward_.active_ticks(); }
 
