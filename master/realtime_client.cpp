@@ -1,4 +1,5 @@
 #include "master/realtime_client.hpp"
+#include "common/net/endpoint.hpp"
 
 #include <spdlog/spdlog.h>
 
@@ -65,8 +66,8 @@ bool RealtimeClient::wait_connected(std::chrono::milliseconds timeout, const std
     changed_.wait_for(lock, std::chrono::milliseconds(50), [this] { return welcome_.has_value() || fatal_; });
   if (stopped()) return false;
   if (!welcome_ && error_.empty())
-    error_ = "no Welcome from " + slave_.address().to_string() + ":" + std::to_string(slave_.port()) +
-             " within " + std::to_string(timeout.count()) + " ms";
+    error_ =
+        "no Welcome from " + endpoint_text(slave_) + " within " + std::to_string(timeout.count()) + " ms";
   return welcome_.has_value() && !fatal_;
 }
 
@@ -107,8 +108,7 @@ void RealtimeClient::connect() {
     if (ec) {
       {
         std::lock_guard lock(mutex_);
-        error_ = "cannot connect to " + slave_.address().to_string() + ":" + std::to_string(slave_.port()) +
-                 ": " + ec.message();
+        error_ = "cannot connect to " + endpoint_text(slave_) + ": " + ec.message();
       }
       schedule_reconnect();
       return;
@@ -133,7 +133,7 @@ void RealtimeClient::handshake(std::shared_ptr<asio::ip::tcp::socket> socket) {
     timer_.cancel();
     if (stopping_) return;
     if (ec) {
-      const std::string where = slave_.address().to_string() + ":" + std::to_string(slave_.port());
+      const std::string where = endpoint_text(slave_);
       if (ec.category() == asio::error::get_ssl_category()) {
         // A certificate refused (theirs or ours) stays refused: say so once, do not hammer the slave.
         const long verify = SSL_get_verify_result((*stream)->native_handle());

@@ -1,4 +1,5 @@
 #include "slave/server.hpp"
+#include "common/net/endpoint.hpp"
 
 #include <ctime>
 
@@ -46,9 +47,7 @@ Server::Server(asio::io_context& io, SlaveConfig config, const tcp::endpoint& en
   if (!ec) acceptor_.set_option(tcp::acceptor::reuse_address(true), ec);
   if (!ec) acceptor_.bind(endpoint, ec);
   if (!ec) acceptor_.listen(asio::socket_base::max_listen_connections, ec);
-  if (ec)
-    throw NetworkError("cannot listen on " + endpoint.address().to_string() + ":" +
-                       std::to_string(endpoint.port()) + ": " + ec.message());
+  if (ec) throw NetworkError("cannot listen on " + endpoint_text(endpoint) + ": " + ec.message());
   port_ = acceptor_.local_endpoint().port();
   if (config_.tls.settings.enabled()) tls_ = make_tls_context(config_.tls.settings, TlsSide::kServer);
 }
@@ -89,7 +88,7 @@ void Server::accept_tls(tcp::socket socket) {
   using TlsStream = NetStream::TlsStream;
   boost::system::error_code ec;
   const auto ep = socket.remote_endpoint(ec);
-  const std::string peer = ec ? "?" : ep.address().to_string() + ":" + std::to_string(ep.port());
+  const std::string peer = ec ? "?" : endpoint_text(ep);
   auto stream =
       std::make_shared<std::unique_ptr<TlsStream>>(std::make_unique<TlsStream>(std::move(socket), *tls_));
   const std::uint64_t id = next_handshake_++;

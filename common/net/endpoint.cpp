@@ -50,6 +50,10 @@ std::string address_source(const std::string& flag, const std::string& flag_valu
   return key + " (default)";
 }
 
+std::string endpoint_text(const boost::asio::ip::tcp::endpoint& endpoint) {
+  return endpoint.address().to_string() + ":" + std::to_string(endpoint.port());
+}
+
 boost::asio::ip::tcp::endpoint resolve(const HostPort& hp, const std::string& what) {
   boost::system::error_code ec;
   const auto addr = boost::asio::ip::make_address(hp.host, ec);

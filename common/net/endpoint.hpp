@@ -22,6 +22,9 @@ HostPort parse_host_port(const std::string& text, const std::string& what);
 std::string address_source(const std::string& flag, const std::string& flag_value,
                            const std::string& config_path, const std::string& key);
 
+/// "ADDRESS:PORT", as logs and errors name a peer or a listening socket.
+std::string endpoint_text(const boost::asio::ip::tcp::endpoint& endpoint);
+
 /// Resolves to one TCP endpoint (numeric addresses or names such as "localhost").
 boost::asio::ip::tcp::endpoint resolve(const HostPort& hp, const std::string& what);
 

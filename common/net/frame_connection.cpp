@@ -1,4 +1,5 @@
 #include "common/net/frame_connection.hpp"
+#include "common/net/endpoint.hpp"
 
 #include <linux/sockios.h>
 #include <netinet/in.h>
@@ -32,7 +33,7 @@ FrameConnection::FrameConnection(NetStream stream, std::chrono::milliseconds sta
   const int lowat = kMaxUnsentBytes;
   ::setsockopt(socket.native_handle(), IPPROTO_TCP, TCP_NOTSENT_LOWAT, &lowat, sizeof lowat);
   const auto ep = socket.remote_endpoint(ec);
-  peer_ = ec ? std::string("?") : ep.address().to_string() + ":" + std::to_string(ep.port());
+  peer_ = ec ? std::string("?") : endpoint_text(ep);
   last_frame_ns_ = monotonic_ns();
 }
 

@@ -1,4 +1,5 @@
 #include "common/net/frame_socket.hpp"
+#include "common/net/endpoint.hpp"
 
 #include <poll.h>
 #include <pthread.h>
@@ -27,7 +28,7 @@ int ms_until(std::uint64_t deadline_ns) {
 FrameSocket::FrameSocket(const tcp::endpoint& endpoint, std::chrono::milliseconds timeout,
                          const TlsClient* tls)
     : socket_(io_) {
-  const std::string where = endpoint.address().to_string() + ":" + std::to_string(endpoint.port());
+  const std::string where = endpoint_text(endpoint);
   boost::system::error_code ec;
   socket_.open(endpoint.protocol(), ec);
   if (ec) throw NetworkError("cannot open a socket for " + where + ": " + ec.message());
