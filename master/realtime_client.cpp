@@ -128,28 +128,25 @@ void RealtimeClient::handshake(std::shared_ptr<asio::ip::tcp::socket> socket) {
     boost::system::error_code ignored;
     if (!ec) (*stream)->next_layer().close(ignored);  // a handshake that hangs is abandoned after 2 s
   });
-  (*stream)->async_handshake(asio::ssl::stream_base::client, [this,
-                                                              stream](const boost::system::error_code& ec) {
-    timer_.cancel();
-    if (stopping_) return;
-    if (ec) {
-      const std::string where = endpoint_text(slave_);
-      if (ec.category() == asio::error::get_ssl_category()) {
-        // A certificate refused (theirs or ours) stays refused: say so once, do not hammer the slave.
-        const long verify = SSL_get_verify_result((*stream)->native_handle());
-        return set_fatal("TLS handshake with " + where + " failed: " + ec.message() +
-                         (verify != X509_V_OK ? " (the slave's certificate: " +
-                                                    std::string(X509_verify_cert_error_string(verify)) + ")"
-                                              : std::string()));
-      }
-      {
-        std::lock_guard lock(mutex_);
-        error_ = "TLS handshake with " + where + ": " + ec.message();
-      }
-      return schedule_reconnect();
-    }
-    open(NetStream(std::move(*stream), certificate_identities((*stream)->native_handle())));
-  });
+  (*stream)->async_handshake(
+      asio::ssl::stream_base::client, [this, stream](const boost::system::error_code& ec) {
+        timer_.cancel();
+        if (stopping_) return;
+        if (ec) {
+          const std::string where = endpoint_text(slave_);
+          if (ec.category() == asio::error::get_ssl_category()) {
+            // A certificate refused (theirs or ours) stays refused: say so once, do not hammer the slave.
+            return set_fatal("TLS handshake with " + where + " failed: " + ec.message() +
+                             peer_certificate_note((*stream)->native_handle()));
+          }
+          {
+            std::lock_guard lock(mutex_);
+            error_ = "TLS handshake with " + where + ": " + ec.message();
+          }
+          return schedule_reconnect();
+        }
+        open(NetStream(std::move(*stream), certificate_identities((*stream)->native_handle())));
+      });
 }
 
 void RealtimeClient::open(NetStream stream) {

@@ -66,13 +66,11 @@ void FrameSocket::handshake(const TlsClient& tls, std::chrono::milliseconds time
     const int r = SSL_connect(ssl_.get());
     if (r == 1) return;
     if (wait_tls(r, deadline)) continue;
-    const long verify = SSL_get_verify_result(ssl_.get());
-    std::string why = SSL_get_error(ssl_.get(), r) == SSL_ERROR_WANT_READ ||
-                              SSL_get_error(ssl_.get(), r) == SSL_ERROR_WANT_WRITE
+    const int e = SSL_get_error(ssl_.get(), r);
+    std::string why = e == SSL_ERROR_WANT_READ || e == SSL_ERROR_WANT_WRITE
                           ? "timed out after " + std::to_string(timeout.count()) + " ms"
                           : tls_error_text();
-    if (verify != X509_V_OK)
-      why += " (the slave's certificate: " + std::string(X509_verify_cert_error_string(verify)) + ")";
+    why += peer_certificate_note(ssl_.get());
     if (why.find("wrong version number") != std::string::npos ||
         why.find("packet length") != std::string::npos)
       why += " (is the slave running without TLS?)";

@@ -26,19 +26,25 @@ std::string tls_error_text() {
   return out.empty() ? "unknown TLS error" : out;
 }
 
+std::string peer_certificate_note(SSL* ssl) {
+  const long verify = SSL_get_verify_result(ssl);
+  if (verify == X509_V_OK) return "";
+  return " (the slave's certificate: " + std::string(X509_verify_cert_error_string(verify)) + ")";
+}
+
 namespace {
 
-void require_readable(const std::string& what, const std::string& path) {
+/// The file's status; throws ConfigError when it is not set or not there.
+struct stat require_readable(const std::string& what, const std::string& path) {
   struct stat st {};
   if (path.empty())
     throw ConfigError("tls." + what + ": not set (TLS needs ca_file, cert_file and key_file)");
   if (::stat(path.c_str(), &st) != 0) throw ConfigError("tls." + what + ": " + path + ": no such file");
+  return st;
 }
 
 void require_private_key(const std::string& path) {
-  require_readable("key_file", path);
-  struct stat st {};
-  ::stat(path.c_str(), &st);
+  const struct stat st = require_readable("key_file", path);
   // As ssh does for its keys: a private key that others may read is no longer private.
   if ((st.st_mode & (S_IRWXG | S_IRWXO)) != 0) {
     char mode[8];

@@ -43,6 +43,9 @@ std::vector<std::string> certificate_identities(SSL* ssl);
 /// OpenSSL's reason for the last failure on this thread (and clears its queue), for error messages.
 std::string tls_error_text();
 
+/// " (the slave's certificate: WHY)" when the handshake on `ssl` refused the peer's certificate, else "".
+std::string peer_certificate_note(SSL* ssl);
+
 /// A client's TLS: the context and the name to verify the slave's certificate against.
 struct TlsClient {
   std::shared_ptr<boost::asio::ssl::context> context;
