@@ -11,6 +11,7 @@ add_library(forcelink_master
   falcon/ftdi_link.cpp
   mapping.cpp
   master_controller.cpp
+  phase_lock.cpp
   realtime_client.cpp
   realtime_trial.cpp
   recorded_trajectory.cpp

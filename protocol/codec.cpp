@@ -55,11 +55,13 @@ struct PayloadWriter {
   void operator()(const EnvFeedback& m) {
     const bool detail = m.in_contact && m.contact_obstacle != kNoObstacle && peer_minor >= 3;
     const bool energies = peer_minor >= 4;
+    const bool wait = m.demand_wait_ns != kNoDemandWait && peer_minor >= 5;
     put_vec(w, m.env_force_n);
     put_vec(w, m.slave_position_m);
     put_vec(w, m.slave_velocity_mps);
     w.u8(static_cast<std::uint8_t>((m.in_contact ? 1u : 0u) | (m.demand_zeroed ? 2u : 0u) |
-                                   (m.model_fault ? 4u : 0u) | (detail ? 8u : 0u) | (energies ? 16u : 0u)));
+                                   (m.model_fault ? 4u : 0u) | (detail ? 8u : 0u) | (energies ? 16u : 0u) |
+                                   (wait ? 32u : 0u)));
     w.f64(m.depth_m);
     w.u64(m.slave_tick);
     w.u32(m.echo_sequence);
@@ -72,6 +74,7 @@ struct PayloadWriter {
       w.f64(m.energy_in_j);
       w.f64(m.energy_out_j);
     }
+    if (wait) w.u32(m.demand_wait_ns);
   }
   void operator()(const Heartbeat&) {}
   void operator()(const Bye& m) { text(m.reason, kMaxReasonBytes); }
@@ -208,7 +211,7 @@ Message read_message(MessageType type, PayloadReader& r) {
       m.slave_position_m = r.vec("slave_position_m");
       m.slave_velocity_mps = r.vec("slave_velocity_mps");
       const std::uint8_t flags = r.u8();
-      if (flags & ~0x1Fu) r.fail(ProtocolError::kInvalidEnum, "feedback flags");
+      if (flags & ~0x3Fu) r.fail(ProtocolError::kInvalidEnum, "feedback flags");
       if ((flags & 8u) && !(flags & 1u))
         r.fail(ProtocolError::kInvalidEnum, "contact detail without contact");
       m.in_contact = (flags & 1u) != 0;
@@ -227,6 +230,10 @@ Message read_message(MessageType type, PayloadReader& r) {
       if (flags & 16u) {
         m.energy_in_j = r.energy("energy_in_j");
         m.energy_out_j = r.energy("energy_out_j");
+      }
+      if (flags & 32u) {
+        m.demand_wait_ns = r.u32();
+        if (m.demand_wait_ns == kNoDemandWait) r.fail(ProtocolError::kValueOutOfRange, "demand_wait_ns");
       }
       return m;
     }

@@ -43,6 +43,7 @@ inline constexpr std::size_t kMaxParameters = 64;
 inline constexpr double kMaxMagnitude = 1.0e6;
 /// EnvFeedback::contact_obstacle when there is no contact detail.
 inline constexpr std::uint16_t kNoObstacle = 0xFFFF;
+inline constexpr std::uint32_t kNoDemandWait = 0xFFFFFFFF;
 
 /// Client → server, first message. The version in it is the highest the client speaks.
 struct Hello {
@@ -108,6 +109,11 @@ struct EnvFeedback {
   /// with the coupling closed at the slave, its arm's port of the whole link. 0 from an older peer.
   double energy_in_j = 0.0;
   double energy_out_j = 0.0;
+  /// Since 1.5 (flag bit 5): how long the echoed demand waited at the slave between its arrival and the
+  /// tick that first applied it [ns], on the slave's clock — what a real-time master phase-locks its loop
+  /// with (docs/LATENCY.md). kNoDemandWait: not sent (lockstep, a tick that applied no new demand, an older
+  /// peer).
+  std::uint32_t demand_wait_ns = kNoDemandWait;
   friend bool operator==(const EnvFeedback&, const EnvFeedback&) = default;
 };
 

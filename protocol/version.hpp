@@ -7,8 +7,8 @@ namespace forcelink::protocol {
 
 inline constexpr std::uint8_t kVersionMajor = 1;
 inline constexpr std::uint8_t kVersionMinor =
-    4;  // 1.1: Reject code 6 (server full); 1.2: model fault flag;
-        // 1.3: EnvFeedback's contact detail; 1.4: passivity energies
+    5;  // 1.1: Reject code 6 (server full); 1.2: model fault flag;
+        // 1.3: EnvFeedback's contact detail; 1.4: passivity energies; 1.5: the demand's wait for its tick
 
 struct ProtocolVersion {
   std::uint8_t major = kVersionMajor;

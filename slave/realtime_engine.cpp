@@ -1,5 +1,7 @@
 #include "slave/realtime_engine.hpp"
 
+#include <algorithm>
+
 #include "common/error.hpp"
 #include "common/rt/clock.hpp"
 
@@ -18,8 +20,13 @@ RealtimeEngine::RealtimeEngine(asio::io_context& io, const SlaveConfig& config,
       watchdog_ns_(saturating_u64(config.watchdog_ms * 1e6)),
       on_feedback_(std::move(on_feedback)),
       wakeup_(io),
+      // An emulated clock skew makes the loop tick faster or slower in true time; the model's dt stays the
+      // period the slave believes it keeps, as on a machine whose clock is off.
       loop_(
-          config.rate_hz, [this](std::uint64_t, double period_s) { return tick(period_s); },
+          config.rate_hz * (1.0 + config.clock_skew_ppm * 1e-6),
+          [this, dt = static_cast<double>(period_ns_of(config.rate_hz)) * 1e-9](std::uint64_t, double) {
+            return tick(dt);
+          },
           config.realtime_priority) {}
 
 RealtimeEngine::~RealtimeEngine() {
@@ -111,7 +118,12 @@ TickResult RealtimeEngine::tick(double period_s) noexcept {
   const bool zeroed = !d.controller_present || now - d.received_ns + d.queued_ns > watchdog_ns_;
   if (zeroed && !was_zeroed_ && d.controller_present) trips_.fetch_add(1, std::memory_order_relaxed);
   was_zeroed_ = zeroed;
-  const protocol::EnvFeedback fb = core_.step(d.demand, zeroed, d.sequence, d.timestamp_ns, period_s);
+  protocol::EnvFeedback fb = core_.step(d.demand, zeroed, d.sequence, d.timestamp_ns, period_s);
+  // The master's phase lock aims its demands just before this tick: say how long this one waited for it.
+  const bool new_demand = d.controller_present && d.received_ns != applied_received_ns_;
+  applied_received_ns_ = d.received_ns;
+  if (new_demand && now >= d.received_ns)
+    fb.demand_wait_ns = static_cast<std::uint32_t>(std::min<std::uint64_t>(now - d.received_ns, 0xFFFFFFFEu));
   if (publishing_.load(std::memory_order_acquire)) {
     feedback_box_.publish(fb);
     wakeup_.notify();

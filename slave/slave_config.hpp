@@ -73,6 +73,7 @@ struct SlaveConfig {
   double handshake_timeout_s = 2.0;
   double idle_timeout_s = 5.0;
   int realtime_priority = 0;
+  double clock_skew_ppm = 0.0;
   int max_observers = 32;
   int max_connections = 256;
   SlaveCoupling coupling;
@@ -98,6 +99,9 @@ struct SlaveConfig {
     v.number("idle_timeout_s", idle_timeout_s, positive(3600), "silence after which a session is closed [s]");
     v.integer("realtime_priority", realtime_priority, 0, 99,
               "SCHED_FIFO priority of the control loop (0: normal scheduling; needs CAP_SYS_NICE)");
+    v.number("clock_skew_ppm", clock_skew_ppm, between(-1000, 1000),
+             "emulates a slave whose clock runs this much fast (negative: slow) [ppm]: the loop ticks at "
+             "rate_hz*(1+skew), as another machine's would (a test of the master's phase lock)");
     v.integer("max_observers", max_observers, 0, 4096,
               "observers served at once; more get Reject 6 (server full). Each costs the network thread a "
               "frame per tick");

@@ -2,8 +2,10 @@
 
 #include <pthread.h>
 #include <sched.h>
+#include <sys/prctl.h>
 
 #include <ctime>
+#include <utility>
 
 #include "common/rt/clock.hpp"
 
@@ -37,6 +39,9 @@ void FixedRateLoop::run() {
     priority_applied_.store(pthread_setschedparam(pthread_self(), SCHED_FIFO, &p) == 0,
                             std::memory_order_release);
   }
+  // A normal thread's sleeps end up to 50 µs late by design (the kernel's timer slack, which lets it batch
+  // wake-ups); a control loop wants its deadline. SCHED_FIFO threads have no slack anyway.
+  ::prctl(PR_SET_TIMERSLACK, 1UL, 0UL, 0UL, 0UL);
   const double period_s = static_cast<double>(period_ns_) * 1e-9;
   std::uint64_t deadline = monotonic_ns() + period_ns_;
   std::uint64_t k = 0;  // the deadline's index
@@ -54,6 +59,7 @@ void FixedRateLoop::run() {
     }
     ticks_.store(n, std::memory_order_relaxed);
     if (tick_(k, period_s) == TickResult::kFinished) break;
+    deadline = static_cast<std::uint64_t>(static_cast<std::int64_t>(deadline) + std::exchange(shift_ns_, 0));
     const std::uint64_t next = next_deadline(deadline, period_ns_, monotonic_ns());
     const std::uint64_t advanced = (next - deadline) / period_ns_;
     if (advanced > 1) missed_.fetch_add(advanced - 1, std::memory_order_relaxed);

@@ -29,6 +29,10 @@ class FixedRateLoop {
   FixedRateLoop& operator=(const FixedRateLoop&) = delete;
 
   void start();
+  /// Moves every later deadline by `ns` (negative: earlier): a phase lock's correction (master/phase_lock).
+  /// Loop thread only, from the tick. k keeps counting periods, so k·period is then the time of the clock
+  /// the loop follows (the slave's), not of its own.
+  void shift_phase(std::int64_t ns) noexcept { shift_ns_ += ns; }
   /// Asks the loop to end after the current tick and joins it. Idempotent.
   void stop();
   /// Blocks until the callback has returned kFinished or stop() was called.
@@ -58,6 +62,7 @@ class FixedRateLoop {
   std::atomic<std::uint64_t> late_{0};
   std::atomic<std::uint64_t> missed_{0};
   LatencyHistogram lateness_;
+  std::int64_t shift_ns_ = 0;  // loop thread only
 };
 
 }  // namespace forcelink

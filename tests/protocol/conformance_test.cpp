@@ -38,13 +38,13 @@ void expect_reencodes(const Decoded& d, const std::vector<std::uint8_t>& bytes) 
 // 1000 ns.
 const std::string kHello =
     "464c4e4b"
-    "0104"
+    "0105"
     "01"
     "00"
     "00000000"
     "e803000000000000"
     "0f000000"
-    "417dbf67"
+    "90f64b19"
     "01"
     "01"
     "01"
@@ -56,13 +56,13 @@ const std::string kHello =
 // sequence 1, timestamp 2000 ns.
 const std::string kDemand =
     "464c4e4b"
-    "0104"
+    "0105"
     "04"
     "00"
     "01000000"
     "d007000000000000"
     "50000000"
-    "30c36e64"
+    "9ad06ae2"
     "000000000000f83f"
     "00000000000000c0"
     "000000000000d03f"
@@ -78,13 +78,13 @@ const std::string kDemand =
 // its own sequence 7, timestamp 3000 ns.
 const std::string kFeedback =
     "464c4e4b"
-    "0104"
+    "0105"
     "05"
     "00"
     "07000000"
     "b80b000000000000"
     "75000000"
-    "bd416a65"
+    "7dbc06ac"
     "000000000000e03f"
     "0000000000000000"
     "0000000000000000"
@@ -101,16 +101,44 @@ const std::string kFeedback =
     "d007000000000000"
     "000000000000c03f"
     "000000000000b03f";
+// The same feedback from a real-time slave (flag bit 5, since 1.5): the demand it echoes waited 250 µs
+// between its arrival and the tick that applied it.
+const std::string kFeedbackWithWait =
+    "464c4e4b"
+    "0105"
+    "05"
+    "00"
+    "07000000"
+    "b80b000000000000"
+    "79000000"
+    "cc387040"
+    "000000000000e03f"
+    "0000000000000000"
+    "0000000000000000"
+    "fca9f1d24d62503f"
+    "fca9f1d24d62603f"
+    "fa7e6abc749368bf"
+    "0000000000000000"
+    "0000000000000000"
+    "0000000000000000"
+    "33"
+    "fca9f1d24d62703f"
+    "2a00000000000000"
+    "01000000"
+    "d007000000000000"
+    "000000000000c03f"
+    "000000000000b03f"
+    "90d00300";
 // The same feedback with the contact detail (flag bit 3, since 1.3): obstacle 2 at (0.3, 0.04, 0.1) m.
 const std::string kFeedbackWithContact =
     "464c4e4b"
-    "0104"
+    "0105"
     "05"
     "00"
     "07000000"
     "b80b000000000000"
     "8f000000"
-    "aad41b49"
+    "0670c364"
     "000000000000e03f"
     "0000000000000000"
     "0000000000000000"
@@ -134,13 +162,13 @@ const std::string kFeedbackWithContact =
 // Reject 6 "server full".
 const std::string kReject =
     "464c4e4b"
-    "0104"
+    "0105"
     "03"
     "00"
     "00000000"
     "0500000000000000"
     "0f000000"
-    "fca7bb36"
+    "2d2c4f48"
     "0600"
     "0b00"
     "7365727665722066756c6c";
@@ -255,6 +283,30 @@ TEST(Conformance, EnvFeedbackAsTheSpecWritesIt) {
   EXPECT_EQ(m.energy_in_j, 0.125);
   EXPECT_EQ(m.energy_out_j, 0.0625);
   expect_reencodes(d, bytes);
+}
+
+TEST(Conformance, EnvFeedbackWithTheDemandsWaitAsTheSpecWritesIt) {
+  const auto bytes = hex(strip(kFeedbackWithWait));
+  const auto d = decode_one(bytes);
+  ASSERT_TRUE(d.result.ok()) << d.result.detail;
+  const auto& m = std::get<EnvFeedback>(d.result.message);
+  EXPECT_EQ(m.demand_wait_ns, 250'000u);
+  EXPECT_EQ(m.energy_out_j, 0.0625);
+  expect_reencodes(d, bytes);
+  // A 1.4 peer gets the 1.4 feedback, byte for byte: its strict decoder would refuse bit 5.
+  EXPECT_EQ(payload_of(encode(d.result.message, {7, 3000, 0, 4})), payload_of(hex(strip(kFeedback))));
+  // Without a wait to say (a tick that applied no new demand) the bit is clear, for a 1.5 peer too.
+  EnvFeedback none = m;
+  none.demand_wait_ns = kNoDemandWait;
+  EXPECT_EQ(encode(none, {7, 3000, 0}), hex(strip(kFeedback)));
+  // The absent value cannot be sent as a value.
+  FrameHeader h;
+  h.type = static_cast<std::uint8_t>(MessageType::kEnvFeedback);
+  std::vector<std::uint8_t> payload(bytes.begin() + kHeaderSize, bytes.end());
+  std::fill(payload.end() - 4, payload.end(), 0xff);
+  EXPECT_EQ(decode(h, payload).error, ProtocolError::kValueOutOfRange);
+  payload.resize(payload.size() - 2);
+  EXPECT_EQ(decode(h, payload).error, ProtocolError::kTruncatedPayload);
 }
 
 TEST(Conformance, EnvFeedbackWithTheContactDetailAsTheSpecWritesIt) {
