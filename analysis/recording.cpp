@@ -32,6 +32,8 @@ RecordingFacts stream_recording(std::istream& in, const std::string& name,
         columns = kTrialCsvColumnsBefore13;  // an older recording: no contact detail
       else if (line == kTrialCsvHeaderBefore14)
         columns = kTrialCsvColumnsBefore14;  // no link energy
+      else if (line == kTrialCsvHeaderBefore15)
+        columns = kTrialCsvColumnsBefore15;  // no phase lock
       else if (line != kTrialCsvHeader)
         throw DataError(name +
                         ":1: not a forcelink recording (the header row does not name the expected columns)");

@@ -169,6 +169,37 @@ json replay_throughput(double seconds) {
           {"in_process_steps", mem.steps}};
 }
 
+json realtime_round_trip(double seconds, bool phase_lock, int priority) {
+  slave::SlaveConfig slave_config;
+  slave_config.realtime_priority = priority;
+  LocalSlave slave(slave_config);
+  master::MasterConfig config;
+  master::RealtimeClient client(slave.endpoint(), "bench", config.rate_hz, config.reconnect_max_s);
+  client.start();
+  if (!client.wait_connected(std::chrono::seconds(5))) throw NetworkError(client.error());
+  const double dt = 1.0 / config.rate_hz;
+  master::TrialParts parts = master::make_trial_parts(config, client.welcome(), dt);
+  master::TrialOptions options;
+  options.dt = dt;
+  options.max_duration_s = seconds;
+  const auto summary = master::run_realtime(
+      client, parts, options,
+      {config.rate_hz, config.watchdog_ms, priority,
+       phase_lock ? master::LoopPhase::kLock : master::LoopPhase::kFree});
+  client.stop("benchmark over");
+  slave.stop();
+  json j = distribution_us(summary.rtt);
+  const master::PhaseReport& p = *summary.phase;
+  j["phase"] = {{"state", master::to_string(p.state)},
+                {"error_p50_us", static_cast<double>(p.error_ns.quantile(0.5)) * 1e-3},
+                {"error_p99_us", static_cast<double>(p.error_ns.quantile(0.99)) * 1e-3},
+                {"margin_us", p.margin_ns * 1e-3},
+                {"misses", p.misses},
+                {"slave_clock_ppm", p.slave_clock_ppm}};
+  j["priority_applied"] = summary.priority_applied;
+  return j;
+}
+
 json loop_timing(double seconds, const std::function<json()>& baseline, int priority) {
   slave::SlaveConfig slave_config;
   slave_config.realtime_priority = priority;

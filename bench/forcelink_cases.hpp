@@ -11,6 +11,9 @@ json forcelink_round_trip(double seconds);
 /// The scripted operator against the scalpel/skin slave in lockstep: over loopback TCP and in process.
 json replay_throughput(double seconds);
 
+/// A real-time trial's demand round trip (sent → its feedback received) over loopback at 1 kHz, with the
+/// master's loop phase-locked to the slave's or free running, and how the lock did.
+json realtime_round_trip(double seconds, bool phase_lock, int priority = 0);
 /// The lockstep round trip over TLS 1.3 (certificates from scripts/certs in source_dir) against the same in
 /// the clear, alternating in rounds; and the time to connect (TCP, TLS, Hello, Welcome) each way.
 json tls_round_trip(double seconds, const std::string& source_dir);

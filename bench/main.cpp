@@ -1,10 +1,12 @@
 // forcelink-bench: every figure beside its baseline, measured in the same run, with the ratio to it.
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <thread>
+#include <vector>
 
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
@@ -58,6 +60,47 @@ json measure_round_trips(double seconds, bool quiet, json& out) {
   add_peer(peers, "openigtlink", openigtlink_ping_pong(seconds), rt_forcelink);
   out["peers"] = peers;
   return rt_forcelink;
+}
+
+/// Issue 19's figures side by side, each arm in alternating rounds (this host's load moves over seconds):
+/// the lockstep round trip against the bare floor and OpenIGTLink, and the real-time round trip, locked and
+/// free, against that lockstep round trip.
+json measure_latency(double seconds, bool quiet) {
+  say(quiet, "latency: lockstep against the floor and OpenIGTLink; real time locked and free against lockstep");
+  constexpr int kRounds = 3;
+  const double each = seconds / kRounds;
+  json out;
+  std::vector<json> lockstep, floor, igtl, locked, free_running;
+  for (int round = 0; round < kRounds; ++round) {
+    lockstep.push_back(forcelink_round_trip(each));
+    floor.push_back(bare_ping_pong(lockstep.back()["request_bytes"], lockstep.back()["reply_bytes"], each));
+    igtl.push_back(openigtlink_ping_pong(each));
+    locked.push_back(realtime_round_trip(std::max(each, 2.0), true));
+    free_running.push_back(realtime_round_trip(std::max(each, 2.0), false));
+  }
+  // The median round of each arm: one noisy round does not decide.
+  const auto median_of = [](std::vector<json> v) {
+    std::sort(v.begin(), v.end(), [](const json& a, const json& b) { return a["p50_us"] < b["p50_us"]; });
+    return v[v.size() / 2];
+  };
+  out["lockstep"] = median_of(lockstep);
+  out["floor"] = median_of(floor);
+  out["realtime_locked"] = median_of(locked);
+  out["realtime_free"] = median_of(free_running);
+  const json igtl_median = median_of(igtl);
+  out["openigtlink"] = igtl_median;
+  for (const char* q : {"p50", "p99"}) {
+    const std::string k = std::string(q) + "_us";
+    out[std::string("lockstep_vs_floor_") + q + "_ratio"] = ratio(out["lockstep"][k], out["floor"][k]);
+    if (!igtl_median.contains("skipped"))
+      out[std::string("lockstep_vs_openigtlink_") + q + "_ratio"] = ratio(out["lockstep"][k], igtl_median[k]);
+    out[std::string("realtime_locked_vs_lockstep_") + q + "_ratio"] =
+        ratio(out["realtime_locked"][k], out["lockstep"][k]);
+    out[std::string("realtime_free_vs_lockstep_") + q + "_ratio"] =
+        ratio(out["realtime_free"][k], out["lockstep"][k]);
+  }
+  out["rounds"] = kRounds;
+  return out;
 }
 
 json loop_block(const json& loops) {
@@ -237,8 +280,8 @@ int main(int argc, char** argv) {
   app.add_flag("--soak", soak, "a 10-minute footprint run: RSS and file descriptors at start and end");
   app.add_flag("--quick", quick, "a fraction of a second per case (a smoke run, not a measurement)");
   std::string only;
-  app.add_option("--only", only, "measure one part alone and print its JSON: loops, view or tls")
-      ->check(CLI::IsMember({"loops", "view", "tls"}));
+  app.add_option("--only", only, "measure one part alone and print its JSON: latency, loops, view or tls")
+      ->check(CLI::IsMember({"latency", "loops", "view", "tls"}));
   CLI11_PARSE(app, argc, argv);
   if (quick) seconds = 0.3, footprint_seconds = 3.0;
   if (soak) footprint_seconds = 600.0;
@@ -250,6 +293,8 @@ int main(int argc, char** argv) {
     out["seconds_per_case"] = seconds;
     if (only == "tls") {
       out["tls"] = tls_round_trip(seconds, source_dir);
+    } else if (only == "latency") {
+      out["latency"] = measure_latency(seconds, true);
     } else if (!only.empty()) {
       (only == "view" ? measure_view : measure_loops)(seconds, true, out);
     }
@@ -258,6 +303,7 @@ int main(int argc, char** argv) {
       return 0;
     }
     const json rt_forcelink = measure_round_trips(seconds, json_out, out);
+    out["latency"] = measure_latency(seconds, json_out);
     measure_loops(seconds, json_out, out);
     measure_replay_and_scale(seconds, json_out, rt_forcelink, out);
     measure_view(seconds, json_out, out);

@@ -83,7 +83,8 @@ std::optional<TrialSummary> realtime_trial(const boost::asio::ip::tcp::endpoint&
   TrialParts parts = make_trial_parts(config, client.welcome(), options.dt);
   log_trial("real-time", parts, config, client.welcome());
   TrialSummary summary =
-      run_realtime(client, parts, options, {config.rate_hz, config.watchdog_ms, config.realtime_priority});
+      run_realtime(client, parts, options,
+                   {config.rate_hz, config.watchdog_ms, config.realtime_priority, config.loop_phase});
   if (config.realtime_priority > 0 && !summary.priority_applied)
     spdlog::warn(
         "realtime_priority {}: SCHED_FIFO was refused (needs root or CAP_SYS_NICE); ran at normal "

@@ -8,6 +8,7 @@
 #include "common/trial/delay_line.hpp"
 #include "master/devices.hpp"
 #include "master/mapping.hpp"
+#include "master/phase_lock.hpp"
 
 namespace forcelink::master {
 
@@ -34,6 +35,7 @@ struct MasterConfig {
   double watchdog_ms = 25.0;
   double reconnect_max_s = 2.0;
   int realtime_priority = 0;
+  LoopPhase loop_phase = LoopPhase::kLock;
   std::string task_file;  ///< empty: the built-in three-round rectangle
   MappingConfig mapping;
   DeviceConfig device;
@@ -53,6 +55,9 @@ struct MasterConfig {
     v.number("reconnect_max_s", reconnect_max_s, positive(60), "longest wait between reconnect attempts [s]");
     v.integer("realtime_priority", realtime_priority, 0, 99,
               "SCHED_FIFO priority of the control loop (0: normal scheduling; needs CAP_SYS_NICE)");
+    choose(v, "loop_phase", loop_phase, kLoopPhaseNames,
+           "real time: lock, move this loop's ticks so that each demand reaches the slave just before its "
+           "tick (docs/LATENCY.md); free, tick on this machine's clock alone");
     v.path("task_file", task_file, "the task (YAML, configs/tasks/)");
     v.section("mapping", mapping, "how handle motion becomes the force demand F_s");
     v.section("device", device, "the haptic device backend");

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 namespace forcelink::master {
 
@@ -27,6 +28,23 @@ const char* to_string(LockProblem p) noexcept {
       return "the phase did not settle within the margin (arrivals jitter too much)";
   }
   return "?";
+}
+
+std::string PhaseReport::text() const {
+  if (!enabled) return "phase free running (loop_phase: free)";
+  char buf[256];
+  if (state == LockState::kFree && locks == 0) {
+    std::snprintf(buf, sizeof buf, "phase free running: %s",
+                  problem == LockProblem::kNone ? "no wait measured yet" : to_string(problem));
+    return buf;
+  }
+  std::snprintf(buf, sizeof buf,
+                "phase %s (error p50 %.1f us p99 %.1f us, margin %.1f us, slave clock %+.1f ppm, %llu misses, "
+                "locked %llu times)",
+                to_string(state), static_cast<double>(error_ns.quantile(0.5)) * 1e-3,
+                static_cast<double>(error_ns.quantile(0.99)) * 1e-3, margin_ns * 1e-3, slave_clock_ppm,
+                static_cast<unsigned long long>(misses), static_cast<unsigned long long>(locks));
+  return buf;
 }
 
 PhaseLock::PhaseLock(std::uint64_t period_ns) : period_ns_(static_cast<double>(period_ns)) {}

@@ -10,8 +10,17 @@
 // docs/LATENCY.md gives the derivation.
 #include <array>
 #include <cstdint>
+#include <string>
+
+#include "common/config/schema.hpp"
+#include "common/rt/latency_histogram.hpp"
 
 namespace forcelink::master {
+
+/// The master config's loop_phase: lock to the slave's tick, or run on the master's own clock.
+enum class LoopPhase { kLock, kFree };
+inline constexpr config::Name<LoopPhase> kLoopPhaseNames[] = {{"lock", LoopPhase::kLock},
+                                                              {"free", LoopPhase::kFree}};
 
 enum class LockState : std::uint8_t {
   kFree = 0,       ///< not correcting: before the first wait, or it cannot lock (lock_problem() says why)
@@ -26,6 +35,20 @@ enum class LockProblem : std::uint8_t {
   kTooNoisy,  ///< the arrivals jitter by more than a quarter period, or it did not settle within kAcquireLimit
 };
 const char* to_string(LockProblem p) noexcept;
+
+/// How a real-time trial's phase lock did, for its summary.
+struct PhaseReport {
+  bool enabled = false;  ///< loop_phase: lock
+  LockState state = LockState::kFree;
+  LockProblem problem = LockProblem::kNone;
+  LatencyHistogram error_ns;  ///< |phase error| of each wait measured while locked
+  double margin_ns = 0;
+  double slave_clock_ppm = 0;
+  std::uint64_t misses = 0;
+  std::uint64_t locks = 0;
+  /// "phase locked (error p50 … us, p99 … us, margin … us, slave clock +… ppm, … misses)", or why not.
+  [[nodiscard]] std::string text() const;
+};
 
 class PhaseLock {
  public:

@@ -32,7 +32,7 @@ void RealtimeClient::start() {
     wakeup_.wait([this] {
       bool fresh = false;
       const ForceDemand& d = demand_box_.read(&fresh);
-      if (fresh && conn_ && welcomed_ && conn_->is_open()) conn_->send_latest(d);
+      if (fresh && conn_ && welcomed_ && conn_->is_open() && !conn_->direct()) conn_->send_latest(d);
     });
   });
   thread_ = std::thread([this] { io_.run(); });
@@ -44,6 +44,7 @@ void RealtimeClient::stop(const std::string& reason) {
     stopping_ = true;
     timer_.cancel();
     wakeup_.close();
+    set_direct(nullptr);
     if (conn_) {
       conn_->send(Bye{reason});
       conn_->close_after_flush(reason);
@@ -92,6 +93,10 @@ void RealtimeClient::set_fatal(const std::string& why) {
 }
 
 void RealtimeClient::send(const ForceDemand& demand) noexcept {
+  {
+    std::lock_guard hold(direct_mutex_);
+    if (direct_ && direct_->send_direct(demand)) return;
+  }
   demand_box_.publish(demand);
   wakeup_.notify();
 }
@@ -182,6 +187,8 @@ void RealtimeClient::on_message(Message&& m) {
       const Welcome w = accept_welcome(m);
       conn_->set_peer_minor(w.version.minor);  // a 1.3 slave gets 1.3 demands
       welcomed_ = true;
+      conn_->enable_direct();
+      set_direct(conn_);
       backoff_s_ = 0.05;
       {
         std::lock_guard lock(mutex_);
@@ -206,6 +213,7 @@ void RealtimeClient::on_message(Message&& m) {
 }
 
 void RealtimeClient::on_closed(const std::string& why) {
+  set_direct(nullptr);
   feedback_box_.publish({});  // no connection: the loop sees invalid feedback and renders zero at once
   {
     std::lock_guard lock(mutex_);

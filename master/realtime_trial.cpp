@@ -1,15 +1,55 @@
 #include "master/realtime_trial.hpp"
 
+#include <atomic>
+#include <cmath>
 #include <limits>
+#include <thread>
+
+#include <spdlog/spdlog.h>
 
 #include "common/rt/clock.hpp"
 #include "common/rt/fixed_rate_loop.hpp"
+#include "master/phase_lock.hpp"
 
 namespace forcelink::master {
 
 namespace {
 /// The age of feedback that answers no demand yet: never fresh.
 constexpr std::uint64_t kNoAge = std::numeric_limits<std::uint64_t>::max();
+/// The lock's state as the loop publishes it, so that another thread logs its changes (the loop does not log).
+struct PublishedLock {
+  std::atomic<LockState> state{LockState::kFree};
+  std::atomic<LockProblem> problem{LockProblem::kNone};
+  std::atomic<double> margin_ns{0}, ppm{0};
+
+  void publish(const PhaseLock& lock) noexcept {
+    margin_ns.store(lock.margin_ns(), std::memory_order_relaxed);
+    ppm.store(lock.slave_clock_ppm(), std::memory_order_relaxed);
+    problem.store(lock.problem(), std::memory_order_relaxed);
+    state.store(lock.state(), std::memory_order_release);
+  }
+};
+
+/// Logs each change of the lock's state, once.
+class LockLog {
+ public:
+  void look(const PublishedLock& p) {
+    const LockState now = p.state.load(std::memory_order_acquire);
+    if (now == last_) return;
+    if (now == LockState::kLocked)
+      spdlog::info("phase lock: locked to the slave's tick (margin {:.1f} us, slave clock {:+.1f} ppm)",
+                   p.margin_ns.load() * 1e-3, p.ppm.load());
+    else if (now == LockState::kFree)
+      spdlog::warn("phase lock: cannot lock ({}); free running", to_string(p.problem.load()));
+    else if (last_ == LockState::kLocked)
+      spdlog::warn("phase lock: lost (the slave's tick moved, or the link's timing did); acquiring again");
+    last_ = now;
+  }
+
+ private:
+  LockState last_ = LockState::kFree;
+};
+
 }  // namespace
 
 std::uint64_t feedback_age_ns(const protocol::EnvFeedback& fb, std::uint64_t now_ns) noexcept {
@@ -25,21 +65,44 @@ TrialSummary run_realtime(RealtimeLink& link, TrialParts& parts, const TrialOpti
   LinkSample sample;
   std::uint64_t last_echo = 0;
   std::uint64_t last_k = 0;
+  const bool locking = realtime.loop_phase == LoopPhase::kLock;
+  PhaseLock lock(period_ns_of(realtime.rate_hz));
+  PhaseReport phase;
+  PublishedLock published;
+  std::uint64_t reconnects_seen = link.reconnects();
   FixedRateLoop loop(
       realtime.rate_hz,
       [&](std::uint64_t k, double dt) {
         bool fresh = false;
         const RealtimeLink::Feedback& f = link.feedback(&fresh);
-        const std::uint64_t age = f.valid ? feedback_age_ns(f.message, monotonic_ns()) : kNoAge;
+        const std::uint64_t now = monotonic_ns();
+        const std::uint64_t age = f.valid ? feedback_age_ns(f.message, now) : kNoAge;
         // A fault-flagged feedback is no data (its quantities are zeros), however young.
         sample.ok = f.valid && !f.message.model_fault && age <= watchdog_ns;
-        if (fresh && f.valid && f.message.echo_timestamp_ns != 0 &&
-            f.message.echo_timestamp_ns != last_echo) {
+        const bool answered = fresh && f.valid && f.message.echo_timestamp_ns != 0 &&
+                              f.message.echo_timestamp_ns != last_echo;
+        if (answered) {
           last_echo = f.message.echo_timestamp_ns;
           const std::uint64_t rtt = f.received_ns - f.message.echo_timestamp_ns;
           summary.rtt.add(rtt);
           sample.rtt_us = static_cast<double>(rtt) * 1e-3;
         }
+        if (locking && fresh && f.valid) {
+          if (const std::uint64_t r = link.reconnects(); r != reconnects_seen) {
+            reconnects_seen = r;
+            lock.restart();  // another connection: the slave's tick may be anywhere now
+          }
+          if (answered && f.message.demand_wait_ns != protocol::kNoDemandWait) {
+            loop.shift_phase(lock.observe(f.message.demand_wait_ns, f.message.echo_timestamp_ns, now));
+            if (lock.state() == LockState::kLocked)
+              phase.error_ns.add(static_cast<std::uint64_t>(std::fabs(lock.phase_error_ns())));
+          } else {
+            lock.observe_without_wait();
+          }
+          published.publish(lock);
+        }
+        sample.phase_lock = static_cast<std::uint8_t>(lock.state());
+        sample.phase_error_us = lock.phase_error_ns() * 1e-3;
         if (age != kNoAge) summary.age.add(age);
         sample.age_us = age == kNoAge ? -1.0 : static_cast<double>(age) * 1e-3;
         sample.missed =
@@ -53,8 +116,21 @@ TrialSummary run_realtime(RealtimeLink& link, TrialParts& parts, const TrialOpti
       },
       realtime.priority);
   loop.start();
+  LockLog log;
+  while (loop.running()) {
+    if (locking) log.look(published);
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
   loop.join();
   runner.summarize(summary, loop.ticks());
+  phase.enabled = locking;
+  phase.state = lock.state();
+  phase.problem = lock.problem();
+  phase.margin_ns = lock.margin_ns();
+  phase.slave_clock_ppm = lock.slave_clock_ppm();
+  phase.misses = lock.misses();
+  phase.locks = lock.locks();
+  summary.phase = phase;
   summary.priority_applied = loop.priority_applied();
   summary.late_ticks = loop.late_ticks();
   summary.missed_ticks = loop.missed_ticks();

@@ -5,6 +5,9 @@
 // timestamp, both on the master's own clock, so no clock offset enters). Feedback older than watchdog_ms —
 // or none at all — means link_ok = false, and the controller renders zero force on that very tick. Feedback
 // that waited in a congested network or in a paused master's socket buffer is therefore no data.
+//
+// The loop's ticks are phase-locked to the slave's (master/phase_lock.hpp) unless loop_phase is free: each
+// wait the slave reports moves the next deadline, so that the demands reach it just before its tick.
 #include "master/realtime_link.hpp"
 #include "master/trial.hpp"
 
@@ -17,6 +20,7 @@ struct RealtimeOptions {
   double rate_hz = 1000.0;
   double watchdog_ms = 25.0;
   int priority = 0;  ///< SCHED_FIFO priority of the loop (0: normal scheduling)
+  LoopPhase loop_phase = LoopPhase::kLock;
 };
 
 TrialSummary run_realtime(RealtimeLink& link, TrialParts& parts, const TrialOptions& options,

@@ -23,7 +23,7 @@ std::string TrialSummary::line() const {
       static_cast<unsigned long long>(missed_ticks), energy_text().c_str(),
       passivity_ticks ? (" (TDPA damped " + std::to_string(passivity_ticks) + " ticks)").c_str() : "",
       dropped_rows ? (", recording dropped " + std::to_string(dropped_rows) + " rows").c_str() : "");
-  return buf;
+  return phase ? std::string(buf) + ", " + phase->text() : std::string(buf);
 }
 
 std::string TrialSummary::energy_text() const {
@@ -129,6 +129,8 @@ TrialRow make_row(double t, const MasterTick& tick, const protocol::EnvFeedback&
     r.energy_out_j = tick.energy.forward_out + tick.energy.backward_out;
   }
   r.passivity_alpha = tick.passivity_alpha;
+  r.phase_lock = link.phase_lock;
+  r.phase_error_us = link.phase_error_us;
   return r;
 }
 

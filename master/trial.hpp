@@ -42,6 +42,7 @@ struct TrialSummary {
   std::string ended_by;               ///< "task finished", "time limit", "signal", "link lost: ..."
   LinkEnergy energy;                  ///< the channels' energies at the end, as the master knew them
   std::uint64_t passivity_ticks = 0;  ///< ticks the master's passivity controller damped F_e
+  std::optional<PhaseReport> phase;   ///< real time only: how the loop's phase lock did
 
   /// The operator completed the task (not a time limit, a signal or lost control).
   [[nodiscard]] bool task_finished() const { return ended_by == kTaskFinished; }
@@ -83,6 +84,8 @@ struct LinkSample {
   double rtt_us = 0.0;       ///< round trip of the latest answered demand
   double age_us = 0.0;       ///< the feedback's age (−1: none answers a demand yet; lockstep: 0)
   std::uint32_t missed = 0;  ///< deadlines skipped right before this tick
+  std::uint8_t phase_lock = 0;   ///< real time: LockState (master/phase_lock.hpp)
+  double phase_error_us = 0;     ///< real time: the latest demand's arrival against its aim
 };
 
 /// The body of every tick, the end conditions and the summary, for both drivers.

@@ -10,6 +10,7 @@
 
 #include <boost/asio.hpp>
 
+#include "common/net/frame_connection.hpp"
 #include "common/rt/fixed_rate_loop.hpp"
 #include "common/rt/latest_value.hpp"
 #include "common/rt/loop_wakeup.hpp"
@@ -41,6 +42,10 @@ class RealtimeEngine {
   void set_demand(const protocol::ForceDemand& demand, std::uint32_t sequence, std::uint64_t timestamp_ns,
                   std::uint64_t queued_ns = 0);
   void controller_left();
+  /// The realtime controller's connection: each tick writes its feedback onto it from the loop's thread,
+  /// before the observers' go to the network thread (FrameConnection::send_direct). nullptr: none. Returns
+  /// once no tick uses the previous one.
+  void set_direct_controller(std::shared_ptr<FrameConnection> connection);
   /// While false the loop keeps stepping but publishes nothing (a lockstep controller feeds the observers).
   void set_publishing(bool on) { publishing_.store(on, std::memory_order_release); }
 
@@ -84,6 +89,8 @@ class RealtimeEngine {
   FeedbackHandler on_feedback_;
   LatestValue<DemandSample> demand_box_;
   LatestValue<protocol::EnvFeedback> feedback_box_;
+  std::mutex direct_mutex_;  // held by the loop while it writes; by the network thread to change direct_
+  std::shared_ptr<FrameConnection> direct_;
   LoopWakeup wakeup_;
   std::atomic<bool> publishing_{true};
   std::atomic<std::uint64_t> trips_{0};

@@ -199,6 +199,7 @@ bool Server::take_control(const Session& s, std::string& refusal) {
 
 void Server::release_control(const Session& s) {
   if (controller_.session_id != s.id()) return;
+  engine_.set_direct_controller(nullptr);
   if (controller_.mode == protocol::Mode::kRealtime) engine_.controller_left();
   engine_.set_publishing(true);
   spdlog::info("session {}: '{}' released control; demand is zero", s.id(), s.name());

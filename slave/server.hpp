@@ -71,6 +71,9 @@ class Server final : public SessionHost {
     engine_.set_demand(demand, sequence, timestamp_ns, queued_ns);
   }
   void lockstep_feedback(const protocol::EnvFeedback& fb, const Session& from) override;
+  void direct_controller(std::shared_ptr<FrameConnection> connection) override {
+    engine_.set_direct_controller(std::move(connection));
+  }
 
  private:
   void accept();

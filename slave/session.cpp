@@ -134,6 +134,10 @@ void Session::on_hello(const Hello& hello) {
   }
   active_ = true;
   conn_->send(w);
+  if (role_ == Role::kController && mode_ == Mode::kRealtime) {
+    conn_->enable_direct();  // once the Welcome is written; in the clear only
+    host_.direct_controller(conn_);
+  }
   spdlog::info("session {}: '{}' joined as {} ({}), protocol {}", id_, name_,
                role_ == Role::kController ? "controller" : "observer",
                mode_ == Mode::kLockstep ? "lockstep" : "realtime", to_string(*version));
@@ -160,6 +164,7 @@ void Session::on_demand(const FrameHeader& h, const ForceDemand& d) {
 }
 
 void Session::deliver(const EnvFeedback& fb) {
+  if (conn_->direct()) return;  // the loop wrote it already
   if (role_ == Role::kObserver && last_delivered_tick_ != 0 &&
       fb.slave_tick - last_delivered_tick_ < observer_every_)
     return;

@@ -48,6 +48,9 @@ class SessionHost {
                                std::uint64_t timestamp_ns, std::uint64_t queued_ns) = 0;
   /// A lockstep controller's feedback: observers see it when the slave's sessions are shared.
   virtual void lockstep_feedback(const protocol::EnvFeedback& fb, const Session& from) = 0;
+  /// The realtime controller's connection, for the loop to write its feedback onto directly (the fast path,
+  /// FrameConnection::send_direct); nullptr when it leaves.
+  virtual void direct_controller(std::shared_ptr<FrameConnection> connection) = 0;
 };
 
 }  // namespace forcelink::slave

@@ -30,7 +30,8 @@ target_link_libraries(master_tests PRIVATE forcelink_master)
 
 forcelink_test(integration_tests integration/closed_loop_test.cpp integration/split_equals_whole_test.cpp
                integration/manipulator3_trial_test.cpp
-               integration/golden_recording_test.cpp integration/registry_test.cpp integration/delay_test.cpp)
+               integration/golden_recording_test.cpp integration/registry_test.cpp integration/delay_test.cpp
+               integration/phase_lock_loop_test.cpp)
 target_link_libraries(integration_tests PRIVATE forcelink_master forcelink_slave forcelink_analysis)
 target_include_directories(integration_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 

@@ -5,6 +5,7 @@
 #include <netinet/in.h>
 #include <netinet/tcp.h>
 #include <sys/ioctl.h>
+#include <sys/socket.h>
 
 #include <utility>
 
@@ -104,6 +105,7 @@ std::size_t FrameConnection::encode_into(const protocol::Message& m, std::span<s
 
 void FrameConnection::send(const protocol::Message& m) {
   if (closed_ || closing_) return;
+  if (!leave_direct()) return;
   if (control_.size() >= kMaxControlQueue) {
     close_hard("peer does not read: control queue full");
     return;
@@ -114,6 +116,7 @@ void FrameConnection::send(const protocol::Message& m) {
 
 void FrameConnection::send_latest(const protocol::Message& m) {
   if (closed_ || closing_) return;
+  if (!leave_direct()) return;
   if (have_latest_) ++replaced_;
   latest_ = m;  // same alternative as before: a copy, no allocation
   have_latest_ = true;
@@ -122,6 +125,7 @@ void FrameConnection::send_latest(const protocol::Message& m) {
 
 void FrameConnection::send_ordered(const protocol::Message& m) {
   if (closed_ || closing_) return;
+  if (!leave_direct()) return;
   if (ordered_size_ == kOrderedCapacity) {  // reading pauses before this can happen; never drop an answer
     close_hard("lockstep answer queue overflow");
     return;
@@ -131,9 +135,13 @@ void FrameConnection::send_ordered(const protocol::Message& m) {
 }
 
 int FrameConnection::unsent_bytes() const {
+  return unsent_bytes_of(const_cast<NetStream&>(stream_).socket().native_handle());
+}
+
+int FrameConnection::unsent_bytes_of(int fd) noexcept {
   int unsent = 0;
   // Under TLS these are the encrypted bytes: each frame a record, 22 bytes more than in the clear.
-  if (::ioctl(const_cast<NetStream&>(stream_).socket().native_handle(), SIOCOUTQNSD, &unsent) != 0) return 0;
+  if (::ioctl(fd, SIOCOUTQNSD, &unsent) != 0) return 0;
   return unsent;
 }
 
@@ -141,7 +149,15 @@ void FrameConnection::pump() {
   if (writing_ || closed_) return;
   if (control_.empty() && ordered_size_ == 0 && !have_latest_) {
     blocked_since_ns_ = 0;
-    if (closing_) close(close_reason_);
+    if (closing_) return close(close_reason_);
+    if (direct_wanted_ && !direct_on_.load(std::memory_order_relaxed)) {
+      {
+        std::lock_guard hold(direct_mutex_);
+        direct_fd_ = stream_.socket().native_handle();
+        direct_on_.store(true, std::memory_order_release);
+      }
+      watch_direct();
+    }
     return;
   }
   if (unsent_bytes() >= kMaxUnsentBytes) {
@@ -226,8 +242,71 @@ void FrameConnection::watch_stall() {
   });
 }
 
+void FrameConnection::enable_direct() {
+  if (stream_.is_tls() || closed_ || closing_) return;
+  direct_wanted_ = true;
+  pump();
+}
+
+bool FrameConnection::send_direct(const protocol::Message& m) noexcept {
+  std::lock_guard hold(direct_mutex_);
+  if (!direct_on_.load(std::memory_order_relaxed)) return false;
+  const auto put = [this] {
+    const ssize_t n = ::send(direct_fd_, direct_out_.data() + direct_begin_, direct_end_ - direct_begin_,
+                             MSG_DONTWAIT | MSG_NOSIGNAL);
+    if (n > 0) direct_begin_ += static_cast<std::size_t>(n);
+    // An error other than a full buffer is the io thread's to see: its read fails and it closes.
+    return direct_begin_ == direct_end_;
+  };
+  const auto blocked = [this] {
+    std::uint64_t none = 0;
+    direct_blocked_since_ns_.compare_exchange_strong(none, monotonic_ns(), std::memory_order_relaxed);
+    return true;
+  };
+  if (direct_begin_ != direct_end_ && !put()) return blocked();  // the last frame's rest goes first
+  if (unsent_bytes_of(direct_fd_) >= kMaxUnsentBytes) return blocked();  // dropped: a newer one comes
+  direct_begin_ = 0;
+  direct_end_ = encode_into(m, direct_out_);
+  if (!put()) return blocked();
+  direct_blocked_since_ns_.store(0, std::memory_order_relaxed);
+  return true;
+}
+
+bool FrameConnection::leave_direct() {
+  if (!direct_wanted_) return true;
+  if (end_direct()) {
+    close_hard("a direct frame was left half written");
+    return false;
+  }
+  return true;
+}
+
+bool FrameConnection::end_direct() {
+  direct_wanted_ = false;
+  std::lock_guard hold(direct_mutex_);
+  direct_on_.store(false, std::memory_order_release);
+  return direct_begin_ != direct_end_;
+}
+
+void FrameConnection::watch_direct() {
+  // The writer thread cannot arm a timer: the io thread looks at its progress a few times per stall timeout.
+  stall_timer_.expires_after(stall_timeout_ / 8);
+  stall_timer_.async_wait([self = shared_from_this()](const boost::system::error_code& ec) {
+    if (ec || self->closed_ || !self->direct()) return;
+    const std::uint64_t since = self->direct_blocked_since_ns_.load(std::memory_order_relaxed);
+    const auto blocked = std::chrono::nanoseconds(since == 0 ? 0 : monotonic_ns() - since);
+    if (blocked >= self->stall_timeout_)
+      return self->close_hard(
+          "peer does not read: no frame could be written for " +
+          std::to_string(std::chrono::duration_cast<std::chrono::milliseconds>(blocked).count()) + " ms");
+    self->watch_direct();
+  });
+}
+
 void FrameConnection::close_after_flush(const std::string& why) {
   if (closed_ || closing_) return;
+  // A frame the direct writer left half written cannot be followed by a Bye: the stream is torn.
+  if (!leave_direct()) return;
   closing_ = true;
   close_reason_ = why;
   boost::system::error_code ec;
@@ -251,6 +330,7 @@ void FrameConnection::close_hard(const std::string& why) {
 
 void FrameConnection::close(const std::string& why) {
   if (closed_) return;
+  end_direct();  // before the descriptor closes: no direct write may meet it closed, or reused
   closed_ = true;
   control_.clear();
   ordered_size_ = 0;

@@ -16,6 +16,12 @@
 // (two stream frames) wait unsent in its send queue (TCP_NOTSENT_LOWAT wakes the writer when that falls), so
 // under congestion the newest state goes next, not a backlog of old ones.
 //
+// The direct stream (the controller's fast path, docs/LATENCY.md): a real-time loop may write its stream
+// frames onto the socket itself, from its own thread, instead of handing each to the io thread (one
+// wake-up less per frame). enable_direct() turns it on once everything queued is written; from then on the
+// io thread writes nothing until close, which turns it off first (so no direct write can meet a closed or
+// reused descriptor). In the clear only: a TLS stream's state belongs to the io thread.
+//
 // Every close has a deadline: close_after_flush() closes hard (RST, unsent bytes dropped) after
 // kCloseDeadline, and a write that makes no progress for the stall timeout closes the connection, so a dead
 // peer never holds a slot or a shutdown.
@@ -24,7 +30,9 @@
 #include <cstdint>
 #include <deque>
 #include <functional>
+#include <atomic>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -71,6 +79,17 @@ class FrameConnection : public std::enable_shared_from_this<FrameConnection> {
   /// Stops reading, writes what is queued, then closes; after kCloseDeadline it closes hard regardless.
   void close_after_flush(const std::string& why);
 
+  /// Io thread: let send_direct() write stream frames from another thread, once the queues are empty (a
+  /// no-op over TLS).
+  void enable_direct();
+  /// Any one other thread (a real-time loop): writes a stream frame at once, without blocking — or drops it
+  /// while the kernel holds kMaxUnsentBytes unsent (the newest goes next, as with send_latest()). False
+  /// while the direct stream is off: then the caller sends the ordinary way.
+  bool send_direct(const protocol::Message& m) noexcept;
+  /// While it is on, the io thread closes the connection when direct frames find no room for longer than the
+  /// stall timeout, as it does for its own writes.
+  [[nodiscard]] bool direct() const noexcept { return direct_on_.load(std::memory_order_acquire); }
+
   /// The minor version the session negotiated: frames sent from now on leave out newer fields.
   void set_peer_minor(std::uint8_t minor) { peer_minor_ = minor; }
   [[nodiscard]] bool is_open() const { return !closed_; }
@@ -92,10 +111,16 @@ class FrameConnection : public std::enable_shared_from_this<FrameConnection> {
   void write(boost::asio::const_buffer out);
   void retry_when_room();
   void watch_stall();
+  void watch_direct();
   void close_hard(const std::string& why);
   [[nodiscard]] int unsent_bytes() const;
+  static int unsent_bytes_of(int fd) noexcept;
   std::size_t encode_into(const protocol::Message& m, std::span<std::uint8_t> out);
   void write_message(const protocol::Message& m);
+  /// Turns the direct stream off; true when a direct frame was left half written (the stream is torn).
+  bool end_direct();
+  /// Before the io thread writes: the direct stream off; false (and closed hard) when it was torn.
+  bool leave_direct();
 
   NetStream stream_;
   std::string peer_;
@@ -130,6 +155,15 @@ class FrameConnection : public std::enable_shared_from_this<FrameConnection> {
   bool closing_ = false;
   bool closed_ = false;
   std::string close_reason_;
+
+  // The direct stream. The mutex orders the writer thread's frames against end_direct().
+  std::mutex direct_mutex_;
+  std::atomic<bool> direct_on_{false};
+  bool direct_wanted_ = false;                     // io thread
+  std::array<std::uint8_t, 256> direct_out_{};     // the frame being written (writer thread)
+  std::size_t direct_begin_ = 0, direct_end_ = 0;  // its unwritten part
+  int direct_fd_ = -1;
+  std::atomic<std::uint64_t> direct_blocked_since_ns_{0};
 };
 
 }  // namespace forcelink

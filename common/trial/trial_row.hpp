@@ -29,6 +29,10 @@ struct TrialRow {
   /// when not observed (the coupling closed at the master). energy_out_j − energy_in_j is what it created.
   double energy_in_j = 0, energy_out_j = 0;
   double passivity_alpha = 0;  ///< the master's passivity damping this tick [N*s/m; N*m*s/rad]
+  /// The real-time loop's phase lock (docs/LATENCY.md): 0 free running (lockstep too), 1 acquiring, 2 locked;
+  /// and the latest demand's arrival against its aim [µs] (+: that much earlier than aimed; 0: none).
+  std::uint8_t phase_lock = 0;
+  double phase_error_us = 0;
   friend bool operator==(const TrialRow&, const TrialRow&) = default;
 };
 
@@ -36,6 +40,8 @@ struct TrialRow {
 inline bool same_physics(TrialRow a, TrialRow b) {
   a.rtt_us = b.rtt_us = 0;
   a.age_us = b.age_us = 0;
+  a.phase_lock = b.phase_lock = 0;
+  a.phase_error_us = b.phase_error_us = 0;
   return a == b;
 }
 
@@ -43,8 +49,13 @@ inline constexpr std::string_view kTrialCsvHeader =
     "t_s,pm_x_m,pm_y_m,pm_z_m,vm_x_mps,vm_y_mps,vm_z_mps,fs_x_n,fs_y_n,fs_z_n,fe_x_n,fe_y_n,fe_z_n,"
     "fm_x_n,fm_y_n,fm_z_n,ps_x_m,ps_y_m,ps_z_m,vs_x_mps,vs_y_mps,vs_z_mps,contact,depth_m,rtt_us,engagement,"
     "saturated,link_ok,age_us,missed,contact_obstacle,pc_x_m,pc_y_m,pc_z_m,energy_in_j,energy_out_j,"
-    "passivity_alpha";
-inline constexpr int kTrialCsvColumns = 37;
+    "passivity_alpha,phase_lock,phase_error_us";
+inline constexpr int kTrialCsvColumns = 39;
+/// Recordings made before the phase lock (protocol 1.4) have the first 37 columns; they are still read, free
+/// running.
+inline constexpr std::string_view kTrialCsvHeaderBefore15 =
+    kTrialCsvHeader.substr(0, kTrialCsvHeader.find(",phase_lock"));
+inline constexpr int kTrialCsvColumnsBefore15 = 37;
 /// Recordings made before the link's energy (forcelink with protocol 1.3) have the first 34 columns; they
 /// are still read, with energies of 0.
 inline constexpr std::string_view kTrialCsvHeaderBefore14 =
@@ -63,7 +74,7 @@ inline constexpr std::string_view kEndedByPrefix = "# ended_by: ";
 inline constexpr const char* kTaskFinished = "task finished";
 /// Zero-based positions of the columns that hold flags or counts (the parser checks their values).
 inline constexpr int kColumnContact = 22, kColumnEngagement = 25, kColumnSaturated = 26, kColumnLinkOk = 27,
-                     kColumnMissed = 29, kColumnContactObstacle = 30;
+                     kColumnMissed = 29, kColumnContactObstacle = 30, kColumnPhaseLock = 37;
 
 /// Writes one row (no allocation; %.9g keeps every value to float precision and more).
 int write_trial_row(std::FILE* out, const TrialRow& r);

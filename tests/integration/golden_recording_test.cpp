@@ -1,7 +1,8 @@
 // The shipped lockstep trials — the scripted operator on the scalpel (configs/master-scalpel.yaml against
 // configs/slave-scalpel.yaml) and seed 001's arm pair (configs/master-arm1dof.yaml against
 // configs/slave-arm1dof.yaml) — must keep producing the very same recording, byte for byte, through any
-// refactoring. The recording is hashed without its measured columns (rtt_us, age_us): those are the clock's,
+// refactoring. The recording is hashed without its measured columns (rtt_us, age_us, phase_lock,
+// phase_error_us): those are the clock's,
 // not the model's. A change of the physics on purpose updates tests/golden/recordings.txt, with the reason in
 // the commit (run this test with FORCELINK_PRINT_GOLDEN=1 to print the new lines).
 #include <gtest/gtest.h>
@@ -41,7 +42,8 @@ std::string recording_digest(const std::string& master_config, const std::string
   std::size_t size = 0;
   std::FILE* out = open_memstream(&text, &size);
   for (TrialRow row : sink.rows) {
-    row.rtt_us = row.age_us = 0;
+    row.rtt_us = row.age_us = row.phase_error_us = 0;
+    row.phase_lock = 0;
     write_trial_row(out, row);
   }
   std::fclose(out);
