@@ -2,6 +2,11 @@
 #include "common/net/endpoint.hpp"
 
 #include <poll.h>
+#include <sys/socket.h>
+#include <sys/time.h>
+
+#include <cerrno>
+#include <system_error>
 #include <pthread.h>
 #include <signal.h>
 
@@ -129,11 +134,6 @@ void FrameSocket::send_raw(std::span<const std::uint8_t> bytes) {
   if (ec) throw NetworkError("send failed: " + ec.message());
 }
 
-bool FrameSocket::wait_readable(std::chrono::milliseconds timeout) {
-  pollfd p{socket_.native_handle(), POLLIN, 0};
-  return ::poll(&p, 1, static_cast<int>(timeout.count())) == 1;
-}
-
 std::optional<ReceivedMessage> FrameSocket::receive(std::chrono::milliseconds timeout) {
   const std::uint64_t deadline = deadline_after(timeout);
   for (;;) {
@@ -183,11 +183,21 @@ std::size_t FrameSocket::read_some(std::chrono::milliseconds timeout) {
       if (!wait_tls(r, deadline)) return 0;
     }
   }
-  if (!wait_readable(timeout)) return 0;
-  boost::system::error_code ec;
-  const std::size_t n = socket_.read_some(asio::buffer(buf_), ec);
-  if (ec) closed(ec == asio::error::eof ? "peer closed the connection" : "receive failed: " + ec.message());
-  return n;
+  // One system call per wait, as the floor's: a blocking recv whose timeout is the socket's own (SO_RCVTIMEO,
+  // set again only when it changes); a zero timeout takes what is there.
+  const int fd = socket_.native_handle();
+  if (timeout.count() > 0 && timeout != receive_timeout_) {
+    const timeval tv{static_cast<time_t>(timeout.count() / 1000),
+                     static_cast<suseconds_t>(timeout.count() % 1000 * 1000)};
+    ::setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
+    receive_timeout_ = timeout;
+  }
+  const ssize_t n = ::recv(fd, buf_.data(), buf_.size(), timeout.count() > 0 ? 0 : MSG_DONTWAIT);
+  if (n > 0) return static_cast<std::size_t>(n);
+  if (n == 0) closed("peer closed the connection");
+  if (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR) return 0;
+  closed("receive failed: " + std::system_category().message(errno));
+  return 0;
 }
 
 void FrameSocket::set_receive_buffer(int bytes) {

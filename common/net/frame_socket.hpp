@@ -49,7 +49,6 @@ class FrameSocket {
   void set_peer_minor(std::uint8_t minor) { peer_minor_ = minor; }
 
  private:
-  bool wait_readable(std::chrono::milliseconds timeout);
   void handshake(const TlsClient& tls, std::chrono::milliseconds timeout, const std::string& where);
   /// Waits until OpenSSL's last call can go on (it wanted to read or to write), or the deadline.
   bool wait_tls(int ssl_result, std::uint64_t deadline_ns);
@@ -64,6 +63,7 @@ class FrameSocket {
   std::uint32_t next_sequence_ = 0;
   std::uint8_t peer_minor_ = protocol::kVersionMinor;
   bool peer_closed_ = false;
+  std::chrono::milliseconds receive_timeout_{-1};  // the SO_RCVTIMEO set last
   // TLS: OpenSSL on the socket's descriptor itself (non-blocking, waited on with poll), so that every wait
   // keeps its deadline; nullptr in the clear.
   struct SslFree {
