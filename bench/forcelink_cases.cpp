@@ -113,8 +113,10 @@ json forcelink_round_trip(double seconds) {
 }
 
 json tls_round_trip(double seconds, const std::string& source_dir) {
-  const auto dir = std::filesystem::temp_directory_path() / ("forcelink-bench-tls-" + std::to_string(::getpid()));
-  const std::string certs = source_dir + "/scripts/certs '" + dir.string() + "' --controller bench >/dev/null";
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("forcelink-bench-tls-" + std::to_string(::getpid()));
+  const std::string certs =
+      source_dir + "/scripts/certs '" + dir.string() + "' --controller bench >/dev/null";
   if (std::system(certs.c_str()) != 0) return {{"skipped", "scripts/certs failed (openssl missing?)"}};
   const auto file = [&](const char* name) { return (dir / name).string(); };
   slave::SlaveConfig config;
@@ -182,10 +184,10 @@ json realtime_round_trip(double seconds, bool phase_lock, int priority) {
   master::TrialOptions options;
   options.dt = dt;
   options.max_duration_s = seconds;
-  const auto summary = master::run_realtime(
-      client, parts, options,
-      {config.rate_hz, config.watchdog_ms, priority,
-       phase_lock ? master::LoopPhase::kLock : master::LoopPhase::kFree});
+  const auto summary =
+      master::run_realtime(client, parts, options,
+                           {config.rate_hz, config.watchdog_ms, priority,
+                            phase_lock ? master::LoopPhase::kLock : master::LoopPhase::kFree});
   client.stop("benchmark over");
   slave.stop();
   json j = distribution_us(summary.rtt);

@@ -66,7 +66,8 @@ json measure_round_trips(double seconds, bool quiet, json& out) {
 /// the lockstep round trip against the bare floor and OpenIGTLink, and the real-time round trip, locked and
 /// free, against that lockstep round trip.
 json measure_latency(double seconds, bool quiet) {
-  say(quiet, "latency: lockstep against the floor and OpenIGTLink; real time locked and free against lockstep");
+  say(quiet,
+      "latency: lockstep against the floor and OpenIGTLink; real time locked and free against lockstep");
   constexpr int kRounds = 3;
   const double each = seconds / kRounds;
   json out;
@@ -75,8 +76,8 @@ json measure_latency(double seconds, bool quiet) {
     lockstep.push_back(forcelink_round_trip(each));
     floor.push_back(bare_ping_pong(lockstep.back()["request_bytes"], lockstep.back()["reply_bytes"], each));
     igtl.push_back(openigtlink_ping_pong(each));
-    locked.push_back(realtime_round_trip(std::max(each, 2.0), true));
-    free_running.push_back(realtime_round_trip(std::max(each, 2.0), false));
+    locked.push_back(realtime_round_trip(std::max(each, 0.5), true));
+    free_running.push_back(realtime_round_trip(std::max(each, 0.5), false));
   }
   // The median round of each arm: one noisy round does not decide.
   const auto median_of = [](std::vector<json> v) {
@@ -194,8 +195,8 @@ void print_latency(const json& out) {
   row("forcelink lockstep (demand -> step -> feedback)", r["forcelink"]);
   row("ZeroMQ PAIR, same sizes", out["peers"]["zeromq"]);
   row("OpenIGTLink TRANSFORM, 106 bytes each way", out["peers"]["openigtlink"]);
-  std::printf("forcelink / floor: p50 %.2fx, p99 %.2fx (targets 1.25x, 1.5x)\n",
-              r["p50_ratio"].get<double>(), r["p99_ratio"].get<double>());
+  std::printf("forcelink / floor: p50 %.2fx, p99 %.2fx (targets 1.25x, 1.5x)\n", r["p50_ratio"].get<double>(),
+              r["p99_ratio"].get<double>());
   if (const auto& t = out["tls"]; !t.contains("skipped")) {
     row("forcelink lockstep over TLS 1.3", t["tls"]);
     row("  the same in the clear, alternating", t["clear"]);
@@ -203,6 +204,14 @@ void print_latency(const json& out) {
                 t["p50_ratio"].get<double>(), t["p99_ratio"].get<double>(),
                 t["connect_tls_p50_ms"].get<double>(), t["connect_clear_p50_ms"].get<double>());
   }
+  const auto& lat = out["latency"];
+  row("real time, phase-locked (demand -> its feedback)", lat["realtime_locked"]);
+  row("real time, free running", lat["realtime_free"]);
+  row("  lockstep, the same rounds", lat["lockstep"]);
+  std::printf("real time locked / lockstep: p50 %.2fx (target 2x), p99 %.2fx (target 3x); free: p50 %.2fx\n",
+              lat["realtime_locked_vs_lockstep_p50_ratio"].get<double>(),
+              lat["realtime_locked_vs_lockstep_p99_ratio"].get<double>(),
+              lat["realtime_free_vs_lockstep_p50_ratio"].get<double>());
   std::printf("\n");
   const auto& l = out["loop_timing"];
   std::printf("%-44s %10s %10s %10s %10s\n", "1 kHz loop lateness (us)", "p50", "p99", "p99.9", "max");

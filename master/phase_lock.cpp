@@ -38,12 +38,13 @@ std::string PhaseReport::text() const {
                   problem == LockProblem::kNone ? "no wait measured yet" : to_string(problem));
     return buf;
   }
-  std::snprintf(buf, sizeof buf,
-                "phase %s (error p50 %.1f us p99 %.1f us, margin %.1f us, slave clock %+.1f ppm, %llu misses, "
-                "locked %llu times)",
-                to_string(state), static_cast<double>(error_ns.quantile(0.5)) * 1e-3,
-                static_cast<double>(error_ns.quantile(0.99)) * 1e-3, margin_ns * 1e-3, slave_clock_ppm,
-                static_cast<unsigned long long>(misses), static_cast<unsigned long long>(locks));
+  std::snprintf(
+      buf, sizeof buf,
+      "phase %s (error p50 %.1f us p99 %.1f us, margin %.1f us, slave clock %+.1f ppm, %llu misses, "
+      "locked %llu times)",
+      to_string(state), static_cast<double>(error_ns.quantile(0.5)) * 1e-3,
+      static_cast<double>(error_ns.quantile(0.99)) * 1e-3, margin_ns * 1e-3, slave_clock_ppm,
+      static_cast<unsigned long long>(misses), static_cast<unsigned long long>(locks));
   return buf;
 }
 
@@ -92,7 +93,8 @@ void PhaseLock::restart() noexcept {
 }
 
 void PhaseLock::observe_without_wait() noexcept {
-  if (++without_wait_ >= kNoTimingAfter && problem_ != LockProblem::kNoTiming) give_up(LockProblem::kNoTiming);
+  if (++without_wait_ >= kNoTimingAfter && problem_ != LockProblem::kNoTiming)
+    give_up(LockProblem::kNoTiming);
 }
 
 std::int64_t PhaseLock::observe(std::uint32_t wait_ns, std::uint64_t sent_ns, std::uint64_t now_ns) noexcept {

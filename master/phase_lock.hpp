@@ -32,7 +32,8 @@ const char* to_string(LockState s) noexcept;
 enum class LockProblem : std::uint8_t {
   kNone,
   kNoTiming,  ///< the slave sends no waits (protocol 1.4 or older)
-  kTooNoisy,  ///< the arrivals jitter by more than a quarter period, or it did not settle within kAcquireLimit
+  kTooNoisy,  ///< the arrivals jitter by more than a quarter period, or it did not settle within
+              ///< kAcquireLimit
 };
 const char* to_string(LockProblem p) noexcept;
 
@@ -63,7 +64,8 @@ class PhaseLock {
   explicit PhaseLock(std::uint64_t period_ns);
 
   /// A fresh feedback's wait [ns] for the demand sent at sent_ns (the master's clock; its echo timestamp),
-  /// seen at now_ns. Returns the shift to add to the master's next deadline [ns] (FixedRateLoop::shift_phase).
+  /// seen at now_ns. Returns the shift to add to the master's next deadline [ns]
+  /// (FixedRateLoop::shift_phase).
   std::int64_t observe(std::uint32_t wait_ns, std::uint64_t sent_ns, std::uint64_t now_ns) noexcept;
   /// A fresh feedback that carries no wait.
   void observe_without_wait() noexcept;

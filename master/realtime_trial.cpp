@@ -16,7 +16,8 @@ namespace forcelink::master {
 namespace {
 /// The age of feedback that answers no demand yet: never fresh.
 constexpr std::uint64_t kNoAge = std::numeric_limits<std::uint64_t>::max();
-/// The lock's state as the loop publishes it, so that another thread logs its changes (the loop does not log).
+/// The lock's state as the loop publishes it, so that another thread logs its changes (the loop does not
+/// log).
 struct PublishedLock {
   std::atomic<LockState> state{LockState::kFree};
   std::atomic<LockProblem> problem{LockProblem::kNone};
@@ -79,8 +80,8 @@ TrialSummary run_realtime(RealtimeLink& link, TrialParts& parts, const TrialOpti
         const std::uint64_t age = f.valid ? feedback_age_ns(f.message, now) : kNoAge;
         // A fault-flagged feedback is no data (its quantities are zeros), however young.
         sample.ok = f.valid && !f.message.model_fault && age <= watchdog_ns;
-        const bool answered = fresh && f.valid && f.message.echo_timestamp_ns != 0 &&
-                              f.message.echo_timestamp_ns != last_echo;
+        const bool answered =
+            fresh && f.valid && f.message.echo_timestamp_ns != 0 && f.message.echo_timestamp_ns != last_echo;
         if (answered) {
           last_echo = f.message.echo_timestamp_ns;
           const std::uint64_t rtt = f.received_ns - f.message.echo_timestamp_ns;

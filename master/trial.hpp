@@ -80,12 +80,12 @@ TrialParts make_trial_parts(const MasterConfig& config, const protocol::Welcome&
 
 /// How the link looked on one tick: its health and the recording's link columns.
 struct LinkSample {
-  bool ok = true;            ///< the feedback is fresh: the controller may act on it
-  double rtt_us = 0.0;       ///< round trip of the latest answered demand
-  double age_us = 0.0;       ///< the feedback's age (−1: none answers a demand yet; lockstep: 0)
-  std::uint32_t missed = 0;  ///< deadlines skipped right before this tick
-  std::uint8_t phase_lock = 0;   ///< real time: LockState (master/phase_lock.hpp)
-  double phase_error_us = 0;     ///< real time: the latest demand's arrival against its aim
+  bool ok = true;               ///< the feedback is fresh: the controller may act on it
+  double rtt_us = 0.0;          ///< round trip of the latest answered demand
+  double age_us = 0.0;          ///< the feedback's age (−1: none answers a demand yet; lockstep: 0)
+  std::uint32_t missed = 0;     ///< deadlines skipped right before this tick
+  std::uint8_t phase_lock = 0;  ///< real time: LockState (master/phase_lock.hpp)
+  double phase_error_us = 0;    ///< real time: the latest demand's arrival against its aim
 };
 
 /// The body of every tick, the end conditions and the summary, for both drivers.

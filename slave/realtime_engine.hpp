@@ -94,7 +94,7 @@ class RealtimeEngine {
   LoopWakeup wakeup_;
   std::atomic<bool> publishing_{true};
   std::atomic<std::uint64_t> trips_{0};
-  bool was_zeroed_ = true;                // loop thread only
+  bool was_zeroed_ = true;                 // loop thread only
   std::uint64_t applied_received_ns_ = 0;  // loop thread only: the arrival of the demand last applied
   FixedRateLoop loop_;
 };

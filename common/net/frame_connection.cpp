@@ -263,7 +263,7 @@ bool FrameConnection::send_direct(const protocol::Message& m) noexcept {
     direct_blocked_since_ns_.compare_exchange_strong(none, monotonic_ns(), std::memory_order_relaxed);
     return true;
   };
-  if (direct_begin_ != direct_end_ && !put()) return blocked();  // the last frame's rest goes first
+  if (direct_begin_ != direct_end_ && !put()) return blocked();          // the last frame's rest goes first
   if (unsent_bytes_of(direct_fd_) >= kMaxUnsentBytes) return blocked();  // dropped: a newer one comes
   direct_begin_ = 0;
   direct_end_ = encode_into(m, direct_out_);

@@ -26,11 +26,11 @@
 // kCloseDeadline, and a write that makes no progress for the stall timeout closes the connection, so a dead
 // peer never holds a slot or a shutdown.
 #include <array>
+#include <atomic>
 #include <chrono>
 #include <cstdint>
 #include <deque>
 #include <functional>
-#include <atomic>
 #include <memory>
 #include <mutex>
 #include <string>

@@ -5,10 +5,10 @@
 #include <sys/socket.h>
 #include <sys/time.h>
 
-#include <cerrno>
-#include <system_error>
 #include <pthread.h>
 #include <signal.h>
+#include <cerrno>
+#include <system_error>
 
 #include <openssl/err.h>
 #include <openssl/ssl.h>

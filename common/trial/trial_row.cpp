@@ -23,8 +23,8 @@ int write_trial_row(std::FILE* out, const TrialRow& r) {
 }
 
 RowParse parse_trial_row(std::string_view line, TrialRow& out, int columns) {
-  if (columns != kTrialCsvColumns && columns != kTrialCsvColumnsBefore15 && columns != kTrialCsvColumnsBefore14 &&
-      columns != kTrialCsvColumnsBefore13)
+  if (columns != kTrialCsvColumns && columns != kTrialCsvColumnsBefore15 &&
+      columns != kTrialCsvColumnsBefore14 && columns != kTrialCsvColumnsBefore13)
     return RowParse::kBad;
   double v[kTrialCsvColumns] = {};
   int n = 0;

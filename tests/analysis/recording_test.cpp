@@ -39,8 +39,8 @@ TEST(Recording, ReadsTheEnergiesAndTheContactDetailAndStillReadsRecordingsMadeBe
   EXPECT_EQ(rec14.rows[0].energy_out_j, 1.25);
   EXPECT_EQ(rec14.rows[0].phase_lock, 0);
   // A lock state that is none of the three is not a forcelink row.
-  EXPECT_THROW(read_recording(write(std::string(kTrialCsvHeader) + "\n" + row +
-                                    ",2,0.3,0.04,0.1,1.5,1.25,0.75,3,0\n")),
+  EXPECT_THROW(read_recording(
+                   write(std::string(kTrialCsvHeader) + "\n" + row + ",2,0.3,0.04,0.1,1.5,1.25,0.75,3,0\n")),
                DataError);
   EXPECT_EQ(rec.rows[0].contact_obstacle, 2);
   EXPECT_EQ(rec.rows[0].contact_point_m, (std::array<double, 3>{0.3, 0.04, 0.1}));

@@ -1,6 +1,6 @@
-// The phase lock with the real loops over real sockets: forcelink's master loop (RealtimeClient, run_realtime)
-// against a slave server whose loop ticks 100 ppm fast (clock_skew_ppm), as another machine's clock would.
-// The simulated-time tests of the lock's mechanisms are tests/master/phase_lock_test.cpp.
+// The phase lock with the real loops over real sockets: forcelink's master loop (RealtimeClient,
+// run_realtime) against a slave server whose loop ticks 100 ppm fast (clock_skew_ppm), as another machine's
+// clock would. The simulated-time tests of the lock's mechanisms are tests/master/phase_lock_test.cpp.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -64,7 +64,8 @@ TEST(PhaseLockLoop, LocksToASlaveWhoseClockRuns100PpmFastAndTheRecordingSaysSo) 
   const LockedTrial t = run_trial(100.0, 3.0, false);
   ASSERT_TRUE(t.summary.phase.has_value());
   const master::PhaseReport& p = *t.summary.phase;
-  std::printf("%s\nRTT p50 %.1f us\n", p.text().c_str(), static_cast<double>(t.summary.rtt.quantile(0.5)) * 1e-3);
+  std::printf("%s\nRTT p50 %.1f us\n", p.text().c_str(),
+              static_cast<double>(t.summary.rtt.quantile(0.5)) * 1e-3);
   EXPECT_TRUE(p.enabled);
   EXPECT_GE(p.locks, 1u) << p.text();
   EXPECT_NE(t.summary.line().find("phase "), std::string::npos);

@@ -21,9 +21,9 @@ constexpr double kPeriod = 1e6;  // [ns] 1 kHz
 struct Link {
   double slave_ppm = 0;  // the slave's clock runs this much fast
   double up_ns = 15'000, down_ns = 15'000;
-  double send_after_ns = 10'000;  // the master's tick to its demand on the wire
+  double send_after_ns = 10'000;                             // the master's tick to its demand on the wire
   double master_jitter_ns = 5'000, slave_jitter_ns = 5'000;  // mean of an exponential lateness
-  double slave_start_ns = 0.37 * kPeriod;                      // the slave's phase at start
+  double slave_start_ns = 0.37 * kPeriod;                    // the slave's phase at start
 };
 
 struct LockRun {
@@ -33,8 +33,8 @@ struct LockRun {
 };
 
 /// `ticks` master ticks; waits are collected from tick `collect_from` on.
-void simulate(const Link& link, std::uint64_t ticks, LockRun& run, std::uint64_t collect_from, unsigned seed = 1,
-              bool send_waits = true) {
+void simulate(const Link& link, std::uint64_t ticks, LockRun& run, std::uint64_t collect_from,
+              unsigned seed = 1, bool send_waits = true) {
   std::mt19937 rng(seed);
   std::exponential_distribution<double> master_late(1.0 / link.master_jitter_ns),
       slave_late(1.0 / link.slave_jitter_ns);
@@ -58,8 +58,8 @@ void simulate(const Link& link, std::uint64_t ticks, LockRun& run, std::uint64_t
     }
     std::int64_t shift = 0;
     if (newest && send_waits) {
-      shift = run.lock.observe(static_cast<std::uint32_t>(newest->wait), static_cast<std::uint64_t>(newest->sent),
-                               static_cast<std::uint64_t>(now));
+      shift = run.lock.observe(static_cast<std::uint32_t>(newest->wait),
+                               static_cast<std::uint64_t>(newest->sent), static_cast<std::uint64_t>(now));
       if (run.lock.state() == LockState::kLocked && run.first_lock_tick == 0) run.first_lock_tick = k;
       if (k >= collect_from) run.waits.push_back(newest->wait);
     } else if (newest) {
