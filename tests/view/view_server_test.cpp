@@ -143,8 +143,15 @@ TEST(ViewServer, ABadRequestClosesOnlyItsOwnView) {
   EXPECT_EQ(unknown.until_closed(), websocket::close_code::policy_error);
   garbage.ws.write(boost::asio::buffer(std::string("not json")));
   EXPECT_EQ(garbage.until_closed(), websocket::close_code::policy_error);
-  oversize.ws.write(boost::asio::buffer(std::string(64 * 1024, 'x')));
-  EXPECT_NE(oversize.until_closed(), 0);  // over the 4 KiB a view may send: closed (too big)
+  // Over the 4 KiB a view may send: closed (too big). The server may close while the 64 KiB are still being
+  // written, and then the write itself fails (broken pipe, reset): that is the close, seen sooner.
+  boost::system::error_code written;
+  oversize.ws.write(boost::asio::buffer(std::string(64 * 1024, 'x')), written);
+  if (!written)
+    EXPECT_NE(oversize.until_closed(), 0);
+  else
+    EXPECT_TRUE(written == boost::asio::error::broken_pipe || written == boost::asio::error::connection_reset)
+        << written.message();
   good.ws.write(boost::asio::buffer(std::string(R"({"type":"subscribe","channels":["state"]})")));
   int states = 0;
   for (int i = 0; i < 20; ++i) states += good.next().at("type") == "state";
