@@ -66,6 +66,11 @@ int analyze_recording(const std::string& run, const std::string& task_path, cons
         "  d to the infinite lines of eq. 10: mean %.2f mm, std %.2f mm; %zu rows after first contact at "
         "%.2f s\n",
         m.mean_d_line_mm, m.std_d_line_mm, m.samples, m.first_contact_s);
+    if (m.touched_skin)
+      std::printf(
+          "  in the skin on %.1f %% of those rows; x there %.2f mm, above it %.2f mm; %.1f %% of x accrued in "
+          "the skin\n",
+          100 * m.in_skin_share, m.mean_x_in_skin_mm, m.mean_x_above_mm, 100 * m.x_in_skin_share);
     std::printf("  trial ended: %s%s\n", ending(facts).c_str(),
                 facts.ended_by == kTaskFinished ? "" : " (the time is not a completion time)");
     if (!m.touched_skin) std::printf("  the scalpel never touched the skin: nothing to measure\n");

@@ -54,6 +54,7 @@ void MetricsAccumulator::add(const TrialRow& row) {
   d_.add(dist);
   d_line_.add(dist_line);
   x_.add(depth_error);
+  (row.contact ? x_in_ : x_above_).add(depth_error);
   if (on_sample_) on_sample_({row.t_s, dist, dist_line, depth_error});
   out_.max_d_mm = std::max(out_.max_d_mm, dist * 1e3);
   if (dist > task_.error_threshold_m) {
@@ -78,6 +79,10 @@ TrialMetrics MetricsAccumulator::finish() const {
   out.std_d_line_mm = d_line_.stdev() * 1e3;
   out.mean_x_mm = x_.mean() * 1e3;
   out.std_x_mm = x_.stdev() * 1e3;
+  out.in_skin_share = d_.n ? static_cast<double>(x_in_.n) / static_cast<double>(d_.n) : 0.0;
+  out.mean_x_in_skin_mm = x_in_.mean() * 1e3;
+  out.mean_x_above_mm = x_above_.mean() * 1e3;
+  out.x_in_skin_share = x_.sum > 0 ? x_in_.sum / x_.sum : 0.0;
   return out;
 }
 

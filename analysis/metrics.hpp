@@ -7,6 +7,8 @@
 //      to the infinite lines of eq. 10 as printed (d_line; it underestimates beyond a corner).
 //   x: |depth − desired depth|, depth = −u1 (negative above the surface).
 //   errors: excursions of d above the threshold (0.03 m); a contiguous excursion counts once (Fig. 11).
+//   in the skin: the share of those rows with the scalpel in contact (the task is to cut, not to trace the
+//      path in the air), and x split into its part inside the skin and its part above it.
 #include <functional>
 #include <vector>
 
@@ -33,6 +35,10 @@ struct TrialMetrics {
   double first_contact_s = 0;
   double max_d_mm = 0;
   std::vector<double> error_peaks_s;  ///< [s] time of each excursion's highest d (the red dots of Fig. 11)
+  double in_skin_share = 0;           ///< of the rows from first contact on, those in contact with the skin
+  double mean_x_in_skin_mm = 0;       ///< x over the rows in the skin only
+  double mean_x_above_mm = 0;         ///< x over the rows above it only (the height above the skin + depth)
+  double x_in_skin_share = 0;         ///< the part of Σx that accrued inside the skin
 };
 
 /// One sample of the measures, for plots (forcelink-analyze --series).
@@ -62,7 +68,7 @@ class MetricsAccumulator {
   std::function<void(const MeasureSample&)> on_sample_;
   TrialMetrics out_;
   double last_t_ = 0;
-  MeanStd d_, d_line_, x_;
+  MeanStd d_, d_line_, x_, x_in_, x_above_;
   bool above_ = false;  // inside an excursion of d above the threshold
   double peak_ = 0, peak_at_ = 0;
 };

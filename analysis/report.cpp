@@ -17,7 +17,11 @@ nlohmann::json to_json(const TrialMetrics& m) {
           {"max_d_mm", m.max_d_mm},
           {"samples", m.samples},
           {"touched_skin", m.touched_skin},
-          {"first_contact_s", m.first_contact_s}};
+          {"first_contact_s", m.first_contact_s},
+          {"in_skin_share", m.in_skin_share},
+          {"mean_x_in_skin_mm", m.mean_x_in_skin_mm},
+          {"mean_x_above_mm", m.mean_x_above_mm},
+          {"x_in_skin_share", m.x_in_skin_share}};
 }
 
 std::string table_header() {
@@ -33,6 +37,25 @@ std::string table_row(const std::string& label, const TrialMetrics& m) {
                 m.mean_x_mm, m.std_d_mm, m.std_x_mm, m.time_s, m.errors);
   return buf;
 }
+
+namespace {
+
+/// The paper's measures, in its tables' order.
+struct Measure {
+  const char* label;
+  const char* key;
+  double TrialMetrics::*field;
+  double PaperValues::*paper;
+};
+constexpr Measure kMeasures[] = {
+    {"mean d (mm)", "mean_d_mm", &TrialMetrics::mean_d_mm, &PaperValues::mean_d_mm},
+    {"mean x (mm)", "mean_x_mm", &TrialMetrics::mean_x_mm, &PaperValues::mean_x_mm},
+    {"std d (mm)", "std_d_mm", &TrialMetrics::std_d_mm, &PaperValues::std_d_mm},
+    {"std x (mm)", "std_x_mm", &TrialMetrics::std_x_mm, &PaperValues::std_x_mm},
+    {"time (s)", "time_s", &TrialMetrics::time_s, &PaperValues::time_s},
+    {"error", "errors", &TrialMetrics::errors, &PaperValues::errors}};
+
+}  // namespace
 
 nlohmann::json to_json(const std::vector<ConditionResult>& study) {
   nlohmann::json conditions = nlohmann::json::array();
@@ -52,7 +75,17 @@ nlohmann::json to_json(const std::vector<ConditionResult>& study) {
     avg.erase("samples");
     avg.erase("touched_skin");
     avg.erase("first_contact_s");
+    nlohmann::json paper = nullptr;
+    if (c.condition.paper.given()) {
+      paper = {{"source", c.condition.paper.source}};
+      for (const auto& m : kMeasures) {
+        const double p = c.condition.paper.*m.paper;
+        paper[m.key] = p;
+        paper[std::string(m.key) + "_ratio"] = p > 0 ? nlohmann::json(c.average.*m.field / p) : nullptr;
+      }
+    }
     conditions.push_back({{"name", c.condition.name},
+                          {"paper", paper},
                           {"mapping", config::name_of(c.condition.mapping, master::kMappingNames)},
                           {"free_damping_nspm", c.condition.free_damping_nspm},
                           {"round_trip_ms", c.condition.round_trip_ms},
@@ -67,14 +100,7 @@ nlohmann::json to_json(const std::vector<ConditionResult>& study) {
 
 namespace {
 
-struct Measure {
-  const char* label;
-  double TrialMetrics::*field;
-};
-constexpr Measure kMeasures[] = {
-    {"mean d (mm)", &TrialMetrics::mean_d_mm}, {"mean x (mm)", &TrialMetrics::mean_x_mm},
-    {"std d (mm)", &TrialMetrics::std_d_mm},   {"std x (mm)", &TrialMetrics::std_x_mm},
-    {"time (s)", &TrialMetrics::time_s},       {"error", &TrialMetrics::errors}};
+
 
 std::string printf_string(const char* fmt, auto... args) {
   char buf[512];
@@ -137,16 +163,38 @@ std::string scalpel_tables(const std::vector<ConditionResult>& study) {
     out += table_row("Avg.", c.average) + "\n";
   }
   out += "(* did not finish the task within its time limit)\n";
+  bool any_paper = false;
+  for (const auto& c : study) any_paper |= c.condition.paper.given();
   out += printf_string("\nTable %d analogue: overall averages\n%-14s", number, "");
-  for (const auto& c : study) out += printf_string(" %20s", c.condition.name.c_str());
+  for (const auto& c : study) out += printf_string(any_paper ? " %29s" : " %20s", c.condition.name.c_str());
   out += "\n";
+  // Beside each measure, when the study names them, the paper's value and the ratio to it: a finding either
+  // way, never a target (docs/OPERATOR_MODEL.md).
+  const auto cell = [&](const ConditionResult& c, const Measure& m) {
+    const double v = c.average.*m.field;
+    if (!any_paper) return printf_string(" %20.2f", v);
+    if (!c.condition.paper.given()) return printf_string(" %29.2f", v);
+    const double p = c.condition.paper.*m.paper;
+    return p > 0 ? printf_string(" %8.2f (paper %6.2f, x%4.2f)", v, p, v / p)
+                 : printf_string(" %8.2f (paper %6.2f)       ", v, p);
+  };
   for (const auto& m : kMeasures) {
     out += printf_string("%-14s", m.label);
-    for (const auto& c : study) out += printf_string(" %20.2f", c.average.*m.field);
+    for (const auto& c : study) out += cell(c, m);
     out += "\n";
   }
+  out += printf_string("%-14s", "in skin (%)");
+  for (const auto& c : study) out += printf_string(any_paper ? " %29.1f" : " %20.1f", 100 * c.average.in_skin_share);
+  out += "\n";
+  std::vector<std::string> sources;  // each named once
+  for (const auto& c : study)
+    if (c.condition.paper.given() &&
+        std::find(sources.begin(), sources.end(), c.condition.paper.source) == sources.end())
+      sources.push_back(c.condition.paper.source);
+  for (const auto& source : sources) out += "(paper: " + source + "; x: this study's value over the paper's)\n";
   out += printf_string("%-14s", "finished");
-  for (const auto& c : study) out += printf_string(" %17d/%zu", c.finished, c.trials.size());
+  for (const auto& c : study)
+    out += printf_string(any_paper ? " %26d/%zu" : " %17d/%zu", c.finished, c.trials.size());
   out += "\n";
   bool delayed = false;
   for (const auto& c : study)

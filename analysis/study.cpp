@@ -152,6 +152,10 @@ TrialMetrics mean_of(const std::vector<StudyTrial>& trials) {
     m.time_s += t.metrics.time_s / n;
     m.max_d_mm += t.metrics.max_d_mm / n;
     m.errors += t.metrics.errors / n;
+    m.in_skin_share += t.metrics.in_skin_share / n;
+    m.mean_x_in_skin_mm += t.metrics.mean_x_in_skin_mm / n;
+    m.mean_x_above_mm += t.metrics.mean_x_above_mm / n;
+    m.x_in_skin_share += t.metrics.x_in_skin_share / n;
   }
   return m;
 }

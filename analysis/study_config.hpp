@@ -20,6 +20,26 @@ inline constexpr config::Name<master::MappingKind> kStudyMappings[] = {
     {"velocity_force", master::MappingKind::kVelocityForce},
     {"coupling", master::MappingKind::kCoupling}};
 
+/// What a paper reports for a condition, to print beside the study's measures with their ratio (never to
+/// fit anything to). Given when `source` names where the values come from.
+struct PaperValues {
+  std::string source;
+  double mean_d_mm = 0, mean_x_mm = 0, std_d_mm = 0, std_x_mm = 0, time_s = 0, errors = 0;
+
+  template <class V>
+  void visit(V& v) {
+    using namespace config;
+    v.text("source", source, "where the values are published (e.g. \"seed 000, Table 3\"); empty: none");
+    v.number("mean_d_mm", mean_d_mm, non_negative(1e6), "mean d [mm]");
+    v.number("mean_x_mm", mean_x_mm, non_negative(1e6), "mean x [mm]");
+    v.number("std_d_mm", std_d_mm, non_negative(1e6), "std d [mm]");
+    v.number("std_x_mm", std_x_mm, non_negative(1e6), "std x [mm]");
+    v.number("time_s", time_s, non_negative(1e6), "task time [s]");
+    v.number("errors", errors, non_negative(1e6), "errors (excursions of d over the threshold)");
+  }
+  [[nodiscard]] bool given() const { return !source.empty(); }
+};
+
 struct StudyCondition {
   std::string name = "velocity-force B=2";
   master::MappingKind mapping = master::MappingKind::kVelocityForce;
@@ -30,6 +50,7 @@ struct StudyCondition {
   double jitter_ms = 0;
   int jitter_seed = 1;
   PassivityMode passivity = PassivityMode::kNone;
+  PaperValues paper;
 
   template <class V>
   void visit(V& v) {
@@ -42,6 +63,7 @@ struct StudyCondition {
     v.number("jitter_ms", jitter_ms, non_negative(10000), "up to this more for each message, each way [ms]");
     v.integer("jitter_seed", jitter_seed, 0, 2147483647, "seed of the jitter");
     choose(v, "passivity", passivity, kPassivityNames, "none, or tdpa on both sides (docs/MODELS.md)");
+    v.section("paper", paper, "what the paper reports for this condition, printed beside the measures");
   }
   /// The delay line this condition asks for at `rate_hz`.
   [[nodiscard]] LinkDelayConfig delay(double rate_hz) const {

@@ -51,6 +51,21 @@ TEST(Metrics, DepthErrorCountsAScalpelAboveTheSurface) {
   EXPECT_NEAR(m.mean_x_mm, (0.0 + 5.0) / 2, 1e-9);
 }
 
+TEST(Metrics, SaysHowMuchOfTheTrialWasInTheSkinAndWhereTheDepthErrorAccrued) {
+  // After the first contact: in the skin at 4 mm (x = 1 mm) and at 3 mm (x = 0), then 2 mm above it twice
+  // (x = 5 mm each): half the rows in the skin, x 0.5 mm there and 5 mm above, 1 of the 11 mm of x inside.
+  const auto m = compute_metrics({row(0, 0.05, 0, -0.004), row(1, 0.05, 0, -0.003),
+                                  row(2, 0.05, 0, 0.002, false), row(3, 0.05, 0, 0.002, false)},
+                                 square());
+  EXPECT_DOUBLE_EQ(m.in_skin_share, 0.5);
+  EXPECT_NEAR(m.mean_x_in_skin_mm, 0.5, 1e-9);
+  EXPECT_NEAR(m.mean_x_above_mm, 5.0, 1e-9);
+  EXPECT_NEAR(m.x_in_skin_share, 1.0 / 11.0, 1e-9);
+  // Rows before the first contact are not the trial's.
+  const auto late = compute_metrics({row(0, 0.05, 0, 0.01, false), row(1, 0.05, 0, -0.003)}, square());
+  EXPECT_DOUBLE_EQ(late.in_skin_share, 1.0);
+}
+
 TEST(Metrics, AnExcursionCountsOnceHoweverLong) {
   // Outside the square at 40 mm from the bottom side for three samples: one error.
   const auto m = compute_metrics(

@@ -57,6 +57,28 @@ TEST(Study, AveragesAreTheMeansOfTheTrials) {
   EXPECT_DOUBLE_EQ(c.average.time_s, (c.trials[0].metrics.time_s + c.trials[1].metrics.time_s) / 2);
 }
 
+TEST(Study, PrintsThePapersValueAndTheRatioBesideEachMeasureWhenTheStudyNamesThem) {
+  ConditionResult c;
+  c.condition.name = "vf-B2";
+  c.condition.paper = {"seed 000, Table 3", 10.0, 20.0, 8.0, 4.0, 40.0, 2.0};
+  c.average.mean_d_mm = 5.0;
+  c.average.time_s = 60.0;
+  c.average.in_skin_share = 0.25;
+  ConditionResult without;
+  without.condition.name = "pf-B2";
+  const auto j = to_json(std::vector<ConditionResult>{c, without});
+  const auto& paper = j["conditions"][0]["paper"];
+  EXPECT_EQ(paper["source"], "seed 000, Table 3");
+  EXPECT_DOUBLE_EQ(paper["mean_d_mm"].get<double>(), 10.0);
+  EXPECT_DOUBLE_EQ(paper["mean_d_mm_ratio"].get<double>(), 0.5);
+  EXPECT_DOUBLE_EQ(paper["time_s_ratio"].get<double>(), 1.5);
+  EXPECT_TRUE(j["conditions"][1]["paper"].is_null());
+  EXPECT_DOUBLE_EQ(j["conditions"][0]["average"]["in_skin_share"].get<double>(), 0.25);
+  const std::string tables = study_tables({c, without});
+  EXPECT_NE(tables.find("5.00 (paper  10.00, x0.50)"), std::string::npos) << tables;
+  EXPECT_NE(tables.find("in skin (%)"), std::string::npos);
+}
+
 TEST(Study, ResultsDoNotDependOnTheNumberOfThreads) {
   const StudyConfig study = short_study();
   EXPECT_EQ(to_json(run_study(study, {false, "", 1})).dump(),
