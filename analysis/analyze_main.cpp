@@ -68,7 +68,8 @@ int analyze_recording(const std::string& run, const std::string& task_path, cons
         m.mean_d_line_mm, m.std_d_line_mm, m.samples, m.first_contact_s);
     if (m.touched_skin)
       std::printf(
-          "  in the skin on %.1f %% of those rows; x there %.2f mm, above it %.2f mm; %.1f %% of x accrued in "
+          "  in the skin on %.1f %% of those rows; x there %.2f mm, above it %.2f mm; %.1f %% of x accrued "
+          "in "
           "the skin\n",
           100 * m.in_skin_share, m.mean_x_in_skin_mm, m.mean_x_above_mm, 100 * m.x_in_skin_share);
     std::printf("  trial ended: %s%s\n", ending(facts).c_str(),

@@ -100,8 +100,6 @@ nlohmann::json to_json(const std::vector<ConditionResult>& study) {
 
 namespace {
 
-
-
 std::string printf_string(const char* fmt, auto... args) {
   char buf[512];
   std::snprintf(buf, sizeof buf, fmt, args...);
@@ -184,14 +182,16 @@ std::string scalpel_tables(const std::vector<ConditionResult>& study) {
     out += "\n";
   }
   out += printf_string("%-14s", "in skin (%)");
-  for (const auto& c : study) out += printf_string(any_paper ? " %29.1f" : " %20.1f", 100 * c.average.in_skin_share);
+  for (const auto& c : study)
+    out += printf_string(any_paper ? " %29.1f" : " %20.1f", 100 * c.average.in_skin_share);
   out += "\n";
   std::vector<std::string> sources;  // each named once
   for (const auto& c : study)
     if (c.condition.paper.given() &&
         std::find(sources.begin(), sources.end(), c.condition.paper.source) == sources.end())
       sources.push_back(c.condition.paper.source);
-  for (const auto& source : sources) out += "(paper: " + source + "; x: this study's value over the paper's)\n";
+  for (const auto& source : sources)
+    out += "(paper: " + source + "; x: this study's value over the paper's)\n";
   out += printf_string("%-14s", "finished");
   for (const auto& c : study)
     out += printf_string(any_paper ? " %26d/%zu" : " %17d/%zu", c.finished, c.trials.size());

@@ -91,6 +91,32 @@ TEST(SlaveServer, AcceptsANewControllerAfterTheFirstLeaves) {
   EXPECT_NO_THROW(slave.join(Role::kController, Mode::kRealtime, "bob"));
 }
 
+TEST(SlaveServer, ARealtimeControllerThatStopsReadingIsClosedAndFreesTheSlot) {
+  // Its feedback goes from the loop straight onto its socket (docs/LATENCY.md): the loop must neither block
+  // on a peer that does not read nor keep its slot. On loopback the peer's own demands stop soon after its
+  // receive buffer fills (its TCP no longer gets the slave's acknowledgements through), so the slave sees
+  // it fall silent and closes it by the idle timeout; with the acknowledgements flowing, the stall timeout
+  // (the same idle_timeout_s) closes it instead. Either way: closed, and the next controller is served.
+  SlaveConfig config;
+  config.idle_timeout_s = 1.0;
+  SlaveFixture slave(config);
+  auto stuck = slave.connect();
+  stuck->set_receive_buffer(16384);  // small enough to fill, large enough for the ACKs of its own demands
+  stuck->send(make_hello(Role::kController, Mode::kRealtime, 0, "stuck"));
+  bool closed = false;
+  for (const auto start = std::chrono::steady_clock::now();
+       !closed && std::chrono::steady_clock::now() - start < std::chrono::seconds(10);) {
+    try {
+      stuck->send(ForceDemand{{0.1, 0, 0}, {}, {}});
+    } catch (const NetworkError&) {
+      closed = true;
+    }
+    std::this_thread::sleep_for(milliseconds(1));
+  }
+  EXPECT_TRUE(closed) << "a controller that never reads was still connected after 10 s";
+  EXPECT_NO_THROW(slave.join(Role::kController, Mode::kRealtime, "next"));
+}
+
 TEST(SlaveServer, ObserverReceivesRealtimeFeedback) {
   SlaveFixture slave;
   auto obs = slave.join(Role::kObserver, Mode::kRealtime, "viewer");
