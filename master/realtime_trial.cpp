@@ -40,6 +40,8 @@ class LockLog {
     if (now == LockState::kLocked)
       spdlog::info("phase lock: locked to the slave's tick (margin {:.1f} us, slave clock {:+.1f} ppm)",
                    p.margin_ns.load() * 1e-3, p.ppm.load());
+    else if (now == LockState::kFree && p.problem.load() == LockProblem::kNone)
+      spdlog::info("phase lock: the link reconnected; acquiring again from the next wait");
     else if (now == LockState::kFree)
       spdlog::warn("phase lock: cannot lock ({}); free running", to_string(p.problem.load()));
     else if (last_ == LockState::kLocked)
