@@ -44,7 +44,7 @@ void RealtimeClient::stop(const std::string& reason) {
     stopping_ = true;
     timer_.cancel();
     wakeup_.close();
-    set_direct(nullptr);
+    direct_.set(nullptr);
     if (conn_) {
       conn_->send(Bye{reason});
       conn_->close_after_flush(reason);
@@ -93,10 +93,7 @@ void RealtimeClient::set_fatal(const std::string& why) {
 }
 
 void RealtimeClient::send(const ForceDemand& demand) noexcept {
-  {
-    std::lock_guard hold(direct_mutex_);
-    if (direct_ && direct_->send_direct(demand)) return;
-  }
+  if (direct_.send(demand)) return;
   demand_box_.publish(demand);
   wakeup_.notify();
 }
@@ -188,7 +185,7 @@ void RealtimeClient::on_message(Message&& m) {
       conn_->set_peer_minor(w.version.minor);  // a 1.3 slave gets 1.3 demands
       welcomed_ = true;
       conn_->enable_direct();
-      set_direct(conn_);
+      direct_.set(conn_);
       backoff_s_ = 0.05;
       {
         std::lock_guard lock(mutex_);
@@ -213,7 +210,7 @@ void RealtimeClient::on_message(Message&& m) {
 }
 
 void RealtimeClient::on_closed(const std::string& why) {
-  set_direct(nullptr);
+  direct_.set(nullptr);
   feedback_box_.publish({});  // no connection: the loop sees invalid feedback and renders zero at once
   {
     std::lock_guard lock(mutex_);

@@ -67,12 +67,7 @@ class RealtimeClient final : public RealtimeLink {
 
   // The fast path: in the clear, the loop writes each demand onto the socket itself (FrameConnection::
   // send_direct); the mailbox and the wake-up of the network thread are the way over TLS.
-  std::mutex direct_mutex_;
-  std::shared_ptr<FrameConnection> direct_;
-  void set_direct(std::shared_ptr<FrameConnection> c) {
-    std::lock_guard hold(direct_mutex_);
-    direct_ = std::move(c);
-  }
+  DirectSlot direct_;
 
   LatestValue<protocol::ForceDemand> demand_box_;
   LatestValue<Feedback> feedback_box_;

@@ -53,8 +53,7 @@ void RealtimeEngine::set_demand(const protocol::ForceDemand& demand, std::uint32
 }
 
 void RealtimeEngine::set_direct_controller(std::shared_ptr<FrameConnection> connection) {
-  std::lock_guard hold(direct_mutex_);
-  direct_ = std::move(connection);
+  direct_.set(std::move(connection));
 }
 
 void RealtimeEngine::controller_left() {
@@ -129,11 +128,7 @@ TickResult RealtimeEngine::tick(double period_s) noexcept {
   applied_received_ns_ = d.received_ns;
   if (new_demand && now >= d.received_ns)
     fb.demand_wait_ns = static_cast<std::uint32_t>(std::min<std::uint64_t>(now - d.received_ns, 0xFFFFFFFEu));
-  {
-    // The controller first, straight from this thread: no wake-up of the network thread in its path.
-    std::lock_guard hold(direct_mutex_);
-    if (direct_) direct_->send_direct(fb);
-  }
+  direct_.send(fb);  // the controller first, straight from this thread: no wake-up of the network thread
   if (publishing_.load(std::memory_order_acquire)) {
     feedback_box_.publish(fb);
     wakeup_.notify();

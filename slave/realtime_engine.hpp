@@ -89,8 +89,7 @@ class RealtimeEngine {
   FeedbackHandler on_feedback_;
   LatestValue<DemandSample> demand_box_;
   LatestValue<protocol::EnvFeedback> feedback_box_;
-  std::mutex direct_mutex_;  // held by the loop while it writes; by the network thread to change direct_
-  std::shared_ptr<FrameConnection> direct_;
+  DirectSlot direct_;  // the realtime controller's connection, written from the loop
   LoopWakeup wakeup_;
   std::atomic<bool> publishing_{true};
   std::atomic<std::uint64_t> trips_{0};

@@ -166,4 +166,24 @@ class FrameConnection : public std::enable_shared_from_this<FrameConnection> {
   std::atomic<std::uint64_t> direct_blocked_since_ns_{0};
 };
 
+/// Where a real-time loop finds the connection it writes its frames onto (FrameConnection::send_direct): the
+/// network thread sets and clears it, the loop sends through it. A clear returns once no send uses the
+/// connection it held.
+class DirectSlot {
+ public:
+  void set(std::shared_ptr<FrameConnection> connection) {
+    std::lock_guard hold(mutex_);
+    connection_ = std::move(connection);
+  }
+  /// False when there is no connection or its direct stream is off: then the caller sends the ordinary way.
+  bool send(const protocol::Message& m) noexcept {
+    std::lock_guard hold(mutex_);
+    return connection_ && connection_->send_direct(m);
+  }
+
+ private:
+  std::mutex mutex_;
+  std::shared_ptr<FrameConnection> connection_;
+};
+
 }  // namespace forcelink
