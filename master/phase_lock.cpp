@@ -48,6 +48,10 @@ std::string PhaseReport::text() const {
   return buf;
 }
 
+PhaseReport PhaseLock::report(bool enabled) const {
+  return {enabled, state_, problem_, locked_error_ns_, margin_ns_, slave_clock_ppm(), misses_, locks_};
+}
+
 PhaseLock::PhaseLock(std::uint64_t period_ns) : period_ns_(static_cast<double>(period_ns)) {}
 
 double PhaseLock::wrap(double ns) const noexcept {
@@ -115,7 +119,10 @@ std::int64_t PhaseLock::observe(std::uint32_t wait_ns, std::uint64_t sent_ns, st
   if (sent_ns < settle_after_ns_) return 0;
   // The wait this demand would have had under every shift issued so far; +: it arrived that much too early.
   error_ns_ = wrap(static_cast<double>(wait_ns) - in_flight_since(sent_ns) - margin_ns_);
-  if (state_ == LockState::kLocked && error_ns_ < -margin_ns_) ++misses_;  // it arrived after its tick
+  if (state_ == LockState::kLocked) {
+    locked_error_ns_.add(static_cast<std::uint64_t>(std::fabs(error_ns_)));
+    if (error_ns_ < -margin_ns_) ++misses_;  // it arrived after its tick
+  }
   // One outlier (a late wake-up on either side) moves the loop by a bounded step only.
   const double e = std::clamp(error_ns_, -period_ns_ / 4, period_ns_ / 4);
   mean_abs_error_ns_ += (std::fabs(e) - mean_abs_error_ns_) / 256;

@@ -83,6 +83,8 @@ class PhaseLock {
   [[nodiscard]] std::uint64_t misses() const noexcept { return misses_; }
   /// Times the lock was gained.
   [[nodiscard]] std::uint64_t locks() const noexcept { return locks_; }
+  /// All of the above for a trial's summary; `enabled`: the trial ran with loop_phase: lock.
+  [[nodiscard]] PhaseReport report(bool enabled) const;
 
  private:
   /// The shifts issued since sent_ns took effect later, so that demand did not see them [ns].
@@ -105,6 +107,7 @@ class PhaseLock {
   std::uint64_t without_wait_ = 0;
   std::uint64_t misses_ = 0;
   std::uint64_t locks_ = 0;
+  LatencyHistogram locked_error_ns_;   // |phase error| of each wait measured while locked
   std::uint64_t settle_after_ns_ = 0;  // after a jump, waits of demands sent before this are old news
 
   struct Shift {

@@ -1,7 +1,6 @@
 #include "master/realtime_trial.hpp"
 
 #include <atomic>
-#include <cmath>
 #include <limits>
 #include <thread>
 
@@ -70,7 +69,6 @@ TrialSummary run_realtime(RealtimeLink& link, TrialParts& parts, const TrialOpti
   std::uint64_t last_k = 0;
   const bool locking = realtime.loop_phase == LoopPhase::kLock;
   PhaseLock lock(period_ns_of(realtime.rate_hz));
-  PhaseReport phase;
   PublishedLock published;
   std::uint64_t reconnects_seen = link.reconnects();
   FixedRateLoop loop(
@@ -97,8 +95,6 @@ TrialSummary run_realtime(RealtimeLink& link, TrialParts& parts, const TrialOpti
           }
           if (answered && f.message.demand_wait_ns != protocol::kNoDemandWait) {
             loop.shift_phase(lock.observe(f.message.demand_wait_ns, f.message.echo_timestamp_ns, now));
-            if (lock.state() == LockState::kLocked)
-              phase.error_ns.add(static_cast<std::uint64_t>(std::fabs(lock.phase_error_ns())));
           } else {
             lock.observe_without_wait();
           }
@@ -126,14 +122,7 @@ TrialSummary run_realtime(RealtimeLink& link, TrialParts& parts, const TrialOpti
   }
   loop.join();
   runner.summarize(summary, loop.ticks());
-  phase.enabled = locking;
-  phase.state = lock.state();
-  phase.problem = lock.problem();
-  phase.margin_ns = lock.margin_ns();
-  phase.slave_clock_ppm = lock.slave_clock_ppm();
-  phase.misses = lock.misses();
-  phase.locks = lock.locks();
-  summary.phase = phase;
+  summary.phase = lock.report(locking);
   summary.priority_applied = loop.priority_applied();
   summary.late_ticks = loop.late_ticks();
   summary.missed_ticks = loop.missed_ticks();
