@@ -171,7 +171,17 @@ json replay_throughput(double seconds) {
           {"in_process_steps", mem.steps}};
 }
 
-json realtime_round_trip(double seconds, bool phase_lock, int priority) {
+namespace {
+
+struct RealtimeRun {
+  master::TrialSummary summary;
+  LatencyHistogram slave_lateness;
+};
+
+/// A real-time trial of the scripted operator against a slave in this process over loopback, `seconds`
+/// long; `alongside` runs on a thread of its own for the trial's length (a baseline meeting the same load).
+RealtimeRun realtime_trial(double seconds, int priority, master::LoopPhase phase,
+                           const std::function<void()>& alongside = {}) {
   slave::SlaveConfig slave_config;
   slave_config.realtime_priority = priority;
   LocalSlave slave(slave_config);
@@ -184,12 +194,24 @@ json realtime_round_trip(double seconds, bool phase_lock, int priority) {
   master::TrialOptions options;
   options.dt = dt;
   options.max_duration_s = seconds;
-  const auto summary =
-      master::run_realtime(client, parts, options,
-                           {config.rate_hz, config.watchdog_ms, priority,
-                            phase_lock ? master::LoopPhase::kLock : master::LoopPhase::kFree});
+  std::thread beside;
+  if (alongside) beside = std::thread(alongside);
+  RealtimeRun run;
+  run.summary =
+      master::run_realtime(client, parts, options, {config.rate_hz, config.watchdog_ms, priority, phase});
+  if (beside.joinable()) beside.join();
   client.stop("benchmark over");
   slave.stop();
+  run.slave_lateness = slave.loop_lateness();
+  return run;
+}
+
+}  // namespace
+
+json realtime_round_trip(double seconds, bool phase_lock, int priority) {
+  const master::TrialSummary summary =
+      realtime_trial(seconds, priority, phase_lock ? master::LoopPhase::kLock : master::LoopPhase::kFree)
+          .summary;
   json j = distribution_us(summary.rtt);
   const master::PhaseReport& p = *summary.phase;
   j["phase"] = {{"state", master::to_string(p.state)},
@@ -203,29 +225,14 @@ json realtime_round_trip(double seconds, bool phase_lock, int priority) {
 }
 
 json loop_timing(double seconds, const std::function<json()>& baseline, int priority) {
-  slave::SlaveConfig slave_config;
-  slave_config.realtime_priority = priority;
-  LocalSlave slave(slave_config);
-  master::MasterConfig config;
-  master::RealtimeClient client(slave.endpoint(), "bench", config.rate_hz, config.reconnect_max_s);
-  client.start();
-  if (!client.wait_connected(std::chrono::seconds(5))) throw NetworkError(client.error());
-  const double dt = 1.0 / config.rate_hz;
-  master::TrialParts parts = master::make_trial_parts(config, client.welcome(), dt);
-  master::TrialOptions options;
-  options.dt = dt;
-  options.max_duration_s = seconds;
   // The bare loop runs at the same time, so it meets the same load from the daemons' threads.
   json bare;
-  std::thread bare_thread([&] { bare = baseline(); });
-  const auto summary =
-      master::run_realtime(client, parts, options, {config.rate_hz, config.watchdog_ms, priority});
-  bare_thread.join();
-  client.stop("benchmark over");
-  slave.stop();
+  const RealtimeRun run =
+      realtime_trial(seconds, priority, master::LoopPhase::kLock, [&] { bare = baseline(); });
+  const master::TrialSummary& summary = run.summary;
   json master = distribution_us(summary.lateness);
   master["late_ticks"] = summary.late_ticks;
-  json slave_loop = distribution_us(slave.loop_lateness());
+  json slave_loop = distribution_us(run.slave_lateness);
   json rtt = distribution_us(summary.rtt);
   return {{"bare", bare},        {"master", master},     {"slave", slave_loop},
           {"realtime_rtt", rtt}, {"priority", priority}, {"priority_applied", summary.priority_applied}};
