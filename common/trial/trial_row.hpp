@@ -36,13 +36,17 @@ struct TrialRow {
   friend bool operator==(const TrialRow&, const TrialRow&) = default;
 };
 
-/// Rows equal in every recorded quantity but the measured round-trip time: what two replays must share.
-inline bool same_physics(TrialRow a, TrialRow b) {
-  a.rtt_us = b.rtt_us = 0;
-  a.age_us = b.age_us = 0;
-  a.phase_lock = b.phase_lock = 0;
-  a.phase_error_us = b.phase_error_us = 0;
-  return a == b;
+/// The row without what the clock measured (round trip, age, the phase lock's state and error): the part
+/// a model's replay must reproduce exactly.
+inline TrialRow without_timing(TrialRow r) {
+  r.rtt_us = r.age_us = r.phase_error_us = 0;
+  r.phase_lock = 0;
+  return r;
+}
+
+/// Rows equal in every recorded quantity but the measured timing: what two replays must share.
+inline bool same_physics(const TrialRow& a, const TrialRow& b) {
+  return without_timing(a) == without_timing(b);
 }
 
 inline constexpr std::string_view kTrialCsvHeader =

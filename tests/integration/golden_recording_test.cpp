@@ -41,11 +41,7 @@ std::string recording_digest(const std::string& master_config, const std::string
   char* text = nullptr;
   std::size_t size = 0;
   std::FILE* out = open_memstream(&text, &size);
-  for (TrialRow row : sink.rows) {
-    row.rtt_us = row.age_us = row.phase_error_us = 0;
-    row.phase_lock = 0;
-    write_trial_row(out, row);
-  }
+  for (const TrialRow& row : sink.rows) write_trial_row(out, without_timing(row));
   std::fclose(out);
   std::uint64_t hash = 14695981039346656037ull;
   for (std::size_t i = 0; i < size; ++i)
