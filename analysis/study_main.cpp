@@ -3,6 +3,7 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 
 #include <CLI/CLI.hpp>
 
@@ -11,6 +12,7 @@
 #include "common/app/cli.hpp"
 #include "common/config/loader.hpp"
 #include "common/rt/clock.hpp"
+#include "master/operator_population.hpp"
 
 using namespace forcelink;
 
@@ -27,8 +29,19 @@ int main(int argc, char** argv) {
   unsigned threads = 0;
   const auto self = std::filesystem::read_symlink("/proc/self/exe");
   std::string slave_binary = (self.parent_path().parent_path() / "slave" / "forcelink-slave").string();
-  app.add_option("-c,--config", config_path, "the study (YAML, e.g. configs/study/paper-tables.yaml)")
-      ->required();
+  std::string draw_dir;
+  int population_seed = master::kDefaultPopulationSeed, population_count = 10;
+  auto* config_option =
+      app.add_option("-c,--config", config_path, "the study (YAML, e.g. configs/study/paper-tables.yaml)");
+  auto* draw_option = app.add_option("--draw-operators", draw_dir,
+                                     "write a population of operator files (op01.yaml, ...) drawn from the "
+                                     "published ranges into this folder, "
+                                     "and exit");
+  app.add_option("--population-seed", population_seed, "the draw's seed")->capture_default_str();
+  app.add_option("--population-count", population_count, "how many operators to draw")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 99));
+  config_option->excludes(draw_option);
   app.add_flag("--json", json, "print the results as JSON");
   app.add_flag("--over-tcp", over_tcp, "run every trial over loopback TCP against forcelink-slave");
   app.add_option("--slave-binary", slave_binary, "forcelink-slave to start for --over-tcp")
@@ -36,7 +49,20 @@ int main(int argc, char** argv) {
   app.add_option("-j,--threads", threads, "trials run at once (default: every core)");
   CLI11_PARSE(app, argc, argv);
 
+  if (config_path.empty() && draw_dir.empty()) {
+    std::fprintf(stderr, "forcelink-study: --config is required (or --draw-operators); see --help\n");
+    return 2;
+  }
   return run_main("forcelink-study", [&] {
+    if (!draw_dir.empty()) {
+      std::filesystem::create_directories(draw_dir);
+      for (const auto& op : master::draw_population(population_count, population_seed)) {
+        const auto path = std::filesystem::path(draw_dir) / (op.name + ".yaml");
+        std::ofstream(path) << master::operator_file_text(op, population_seed);
+        std::printf("%s\n", path.c_str());
+      }
+      return 0;
+    }
     const auto study = config::load_file<analysis::StudyConfig>(config_path);
     analysis::StudyOptions options{over_tcp, slave_binary, threads};
     const std::uint64_t start = monotonic_ns();

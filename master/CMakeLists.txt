@@ -1,5 +1,6 @@
 add_library(forcelink_master
   analog_arm_device.cpp
+  crossover.cpp
   manipulator3_device.cpp
   reach_operator.cpp
   arm_device.cpp
@@ -10,6 +11,7 @@ add_library(forcelink_master
   falcon/falcon_packet.cpp
   falcon/ftdi_link.cpp
   mapping.cpp
+  operator_population.cpp
   master_controller.cpp
   phase_lock.cpp
   realtime_client.cpp

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <numbers>
 
 #include "common/config/loader.hpp"
 #include "common/config/numbers.hpp"
@@ -36,6 +38,27 @@ ScriptedOperator::ScriptedOperator(const OperatorParams& op, const TaskConfig& t
   if (mapping_kind_ == MappingKind::kCoupling)
     throw ConfigError("the scripted operator drives position-force or velocity-force, not the coupling");
   seen_.resize(delay_ticks_ + 1);
+  // What each axis controls, out of the skin and in it (docs/OPERATOR_MODEL.md), and the operator adapted
+  // to each: learned in practice, as the paper's operators practised before the study.
+  const HumanLimits human{.delay_s = op.reaction_delay_s,
+                          .neuromuscular_s = op.neuromuscular_lag_s,
+                          .phase_margin_rad = op.phase_margin_deg * std::numbers::pi / 180.0,
+                          .lead_delay_s = op.lead_delay_s,
+                          .corner_ratio = 5.0,
+                          .trim_s = op.trim_time_s};
+  const double m = slave.mass_kg, b = slave.free_damping_nspm;
+  const auto adapted = [&](double damping, double stiffness) {
+    return adapt(controlled_element(mapping, m, damping, stiffness), human);
+  };
+  adapted_[0][0] = adapted_[0][1] = adapted(b, 0.0);
+  adapted_[1][0] = adapted(b + slave.skin_damping_nspm, slave.skin_stiffness_npm);
+  adapted_[1][1] = adapted(b + slave.cutting_damping_nspm, 0.0);
+  for (int i = 0; i < 3; ++i) {
+    equalizer_[i] =
+        Equalizer(mapping_kind_ == MappingKind::kVelocityForce ? std::numeric_limits<double>::infinity()
+                                                               : op.adaptation_time_s);
+    equalizer_[i].set(adaptation(false, i).form);
+  }
 }
 
 void ScriptedOperator::observe(const protocol::EnvFeedback& fb, double /*t*/) {
@@ -52,10 +75,18 @@ void ScriptedOperator::render(const Vec3& force, double dt) {
   // What the operator sees now happened delay_ticks_ ago (the oldest slot of the ring).
   plan(seen_[(head_ + 1) % seen_.size()], dt);
 
-  // Motor noise: an Ornstein–Uhlenbeck force per axis (standard deviation motor_noise_n, correlation τ_n).
-  const double tau = op_.noise_correlation_s;
-  for (int i = 0; i < 3; ++i)
-    noise_[i] += -noise_[i] * dt / tau + op_.motor_noise_n * std::sqrt(2.0 * dt / tau) * normal_(rng_);
+  // Motor noise (Levison, Baron & Kleinman 1969): variance a fixed ratio of the control's, here the intent's
+  // about its mean over the last second; an Ornstein–Uhlenbeck displacement of the intent, so a force
+  // through the hand's spring.
+  const double tau = op_.noise_correlation_s, forget = std::min(1.0, dt / 1.0);
+  for (int i = 0; i < 3; ++i) {
+    intent_mean_[i] += forget * (intent_position_[i] - intent_mean_[i]);
+    const double d = intent_position_[i] - intent_mean_[i];
+    intent_variance_[i] += forget * (d * d - intent_variance_[i]);
+    const double sigma = std::sqrt(op_.motor_noise_ratio * intent_variance_[i]);
+    motor_noise_[i] += -motor_noise_[i] * dt / tau + sigma * std::sqrt(2.0 * dt / tau) * normal_(rng_);
+  }
+  const Vec3 noise = op_.hand_stiffness_npm * motor_noise_;
 
   // The hand: m·a = k·(p_i − p) + b·(v_i − v) + F_device + noise + workspace stops, semi-implicit Euler.
   constexpr double kStopStiffness = 3000.0, kStopDamping = 30.0;  // the Falcon's mechanical limits
@@ -64,7 +95,7 @@ void ScriptedOperator::render(const Vec3& force, double dt) {
   const double h = dt / n;
   for (int k = 0; k < n; ++k) {
     Vec3 f = op_.hand_stiffness_npm * (intent_position_ - position_) +
-             op_.hand_damping_nspm * (intent_velocity_ - velocity_) + force + noise_;
+             op_.hand_damping_nspm * (intent_velocity_ - velocity_) + force + noise;
     for (int i = 0; i < 3; ++i) {
       const double over = std::fabs(position_[i]) - w;
       if (over > 0) f[i] -= std::copysign(kStopStiffness * over, position_[i]) + kStopDamping * velocity_[i];
@@ -75,28 +106,32 @@ void ScriptedOperator::render(const Vec3& force, double dt) {
 }
 
 void ScriptedOperator::plan(const Seen& seen, double dt) {
-  const Vec3 predicted = seen.position + op_.prediction_s * seen.velocity;
   const double depth_target = -task_.desired_depth_m;
-  Vec3 target = predicted;
-  Vec3 feedforward = Vec3::Zero();
+  const double rounds_length = task_.rounds * task_.perimeter();
+  Vec3 target = seen.position, path_velocity = Vec3::Zero();
+  const Vec2 start = task_.point_at(0.0);
   switch (phase_) {
-    case Phase::kApproach: {
-      const Vec2 start = task_.point_at(0.0);
+    case Phase::kApproach:  // reach the skin above the path's first corner
       target = {depth_target, start.x(), start.y()};
-      if (seen.in_contact) phase_ = Phase::kCut;  // the paper measures from first contact on
+      if (seen.in_contact) phase_ = Phase::kGoIn;  // the paper measures from first contact on
       break;
-    }
+    case Phase::kGoIn:  // go in to the depth, then cut; a depth that will not come does not hold them forever
+      target = {depth_target, start.x(), start.y()};
+      going_in_s_ += dt;
+      if (std::fabs(seen.position.x() - depth_target) < op_.depth_tolerance_m ||
+          going_in_s_ >= op_.go_in_time_s)
+        phase_ = Phase::kCut;
+      break;
     case Phase::kCut: {
-      const Vec2 on_path = task_.point_at(s_);
-      const double off = (on_path - predicted.tail<2>()).norm();
-      // People slow down when they see themselves off the line.
-      const double pace = op_.preferred_speed_mps / (1.0 + std::pow(off / op_.slowdown_distance_m, 2));
+      const double off = (task_.point_at(s_) - seen.position.tail<2>()).norm();
+      // People slow down when they see themselves off the line (the speed–accuracy trade-off).
+      double pace = op_.preferred_speed_mps / (1.0 + std::pow(off / op_.slowdown_distance_m, 2));
+      pace = std::min(pace, op_.max_speed_mps);
       s_ += pace * dt;
-      const Vec2 ahead = task_.point_at(s_);
+      const Vec2 ahead = task_.point_at(s_), t = task_.tangent_at(s_) * pace;
       target = {depth_target, ahead.x(), ahead.y()};
-      const Vec2 t = task_.tangent_at(s_) * pace;
-      feedforward = {0.0, t.x(), t.y()};
-      if (s_ >= task_.rounds * task_.perimeter()) phase_ = Phase::kDone;
+      path_velocity = {0.0, t.x(), t.y()};
+      if (s_ >= rounds_length) phase_ = Phase::kDone;
       break;
     }
     case Phase::kDone:
@@ -108,50 +143,66 @@ void ScriptedOperator::plan(const Seen& seen, double dt) {
   if (phase_ != Phase::kDone && (seen.position.tail<2>() - nearest).norm() + std::fabs(seen.position.x()) >
                                     task_.lost_control_distance_m)
     phase_ = Phase::kLost;
-  Vec3 v_des = feedforward + op_.correction_gain_per_s * (target - predicted);
-  if (finished()) v_des.setZero();
-  cap_magnitude(v_des, op_.max_speed_mps);
 
-  // The force the operator means to apply to the scalpel: overcome the drag they have learned, correct
-  // the speed they see, and (in the skin) hold the depth against the skin's spring.
-  const bool in = seen.in_contact;
-  const Vec3 drag{slave_.free_damping_nspm + (in ? slave_.skin_damping_nspm : 0.0),
-                  slave_.free_damping_nspm + (in ? slave_.cutting_damping_nspm : 0.0),
-                  slave_.free_damping_nspm + (in ? slave_.cutting_damping_nspm : 0.0)};
-  Vec3 desired = op_.model_accuracy * drag.cwiseProduct(v_des) +
-                 (slave_.mass_kg / op_.velocity_time_constant_s) * (v_des - seen.velocity);
-  if (in && !finished())
-    desired.x() -= op_.model_accuracy * slave_.skin_stiffness_npm * task_.desired_depth_m;
-  hand_intent(desired, target - predicted, seen.velocity, dt);
+  // Compensatory control of the error seen, each axis with the equalization of what it controls now.
+  const Vec3 error = finished() ? Vec3::Zero() : Vec3(target - seen.position);
+  const Vec3 perceived = error + perceive(error, dt);
+  // A person adapts to a changed element after a while, not at each flicker of contact.
+  other_contact_s_ = seen.in_contact == adapted_in_skin_ ? 0.0 : other_contact_s_ + dt;
+  if (other_contact_s_ >= op_.adaptation_time_s) {
+    adapted_in_skin_ = seen.in_contact;
+    for (int i = 0; i < 3; ++i) equalizer_[i].set(adaptation(adapted_in_skin_, i).form);
+  }
+  Vec3 compensation;
+  for (int i = 0; i < 3; ++i) compensation[i] = equalizer_[i].step(perceived[i], dt);
+  const Vec3 pursued = pursuit(path_velocity, seen.in_contact, dt);
+  if (mapping_kind_ == MappingKind::kVelocityForce) return_strokes(error, seen.velocity, dt);
+  const double w = limits_.workspace_half_m;
+  const Vec3 intent = (pursued + compensation + return_offset_).cwiseMax(-0.95 * w).cwiseMin(0.95 * w);
+  intent_velocity_ = (intent - intent_position_) / dt;
+  intent_position_ = intent;
 }
 
-void ScriptedOperator::hand_intent(const Vec3& desired_force, const Vec3& error, const Vec3& seen_velocity,
-                                   double dt) {
-  const double w = limits_.workspace_half_m;
-  if (mapping_kind_ == MappingKind::kPositionForce) {
-    // F_s = k·p_m: the operator holds the handle where the spring gives the force they want.
-    const double k = std::max(mapping_.stiffness_npm, 1e-9);
-    const Vec3 p = (desired_force / k).cwiseMax(-0.95 * w).cwiseMin(0.95 * w);
-    intent_velocity_ = (p - intent_position_) / dt;
-    intent_position_ = p;
-    return;
+Vec3 ScriptedOperator::pursuit(const Vec3& path_velocity, bool in_skin, double dt) {
+  const Vec3 drag{slave_.free_damping_nspm + (in_skin ? slave_.skin_damping_nspm : 0.0),
+                  slave_.free_damping_nspm + (in_skin ? slave_.cutting_damping_nspm : 0.0),
+                  slave_.free_damping_nspm + (in_skin ? slave_.cutting_damping_nspm : 0.0)};
+  const Vec3 force = op_.model_accuracy * drag.cwiseProduct(path_velocity);
+  if (mapping_kind_ == MappingKind::kPositionForce)  // F_s = k·p
+    return force / std::max(mapping_.stiffness_npm, 1e-9);
+  // F_s = c·ṗ: a handle velocity (where the handle is does not matter; return strokes keep it inside).
+  pursuit_position_ += dt * force / std::max(mapping_.damping_nspm, 1e-9);
+  return pursuit_position_;
+}
+
+Vec3 ScriptedOperator::perceive(const Vec3& error, double dt) {
+  // Observation noise (Levison, Baron & Kleinman 1969): variance a fixed ratio of the seen signal's, here
+  // the error's over the last second; correlated over the eye's integration time (an Ornstein–Uhlenbeck
+  // process, so that the noise does not depend on the control rate).
+  const double tau = op_.perception_correlation_s;
+  const double forget = std::min(1.0, dt / 1.0);
+  for (int i = 0; i < 3; ++i) {
+    error_variance_[i] += forget * (error[i] * error[i] - error_variance_[i]);
+    const double sigma = std::sqrt(op_.perception_noise_ratio * error_variance_[i]);
+    perception_noise_[i] +=
+        -perception_noise_[i] * dt / tau + sigma * std::sqrt(2.0 * dt / tau) * normal_(rng_);
   }
-  // F_s = c·v_m: the operator moves the handle at the speed that gives the force they want. Near the edge of
-  // the workspace they make a slow return stroke toward the centre (a small force the other way), then go on
-  // — but only while what they see allows it: a scalpel off target or drifting makes them stop returning and
-  // correct first (the return stroke pushes the scalpel the wrong way).
-  const double c = std::max(mapping_.damping_nspm, 1e-9);
-  Vec3 v = desired_force / c;
+  return perception_noise_;
+}
+
+void ScriptedOperator::return_strokes(const Vec3& error, const Vec3& seen_velocity, double dt) {
+  // With F_s = c·ṗ only the handle's motion matters, so near the edge of the workspace the operator makes a
+  // slow stroke back toward the centre (a small force the other way), then goes on — but only while what
+  // they see allows it: a scalpel off target or drifting makes them stop returning and correct first.
+  const double w = limits_.workspace_half_m;
   for (int i = 0; i < 3; ++i) {
     const double p = intent_position_[i];
-    if (returning_[i] == 0.0 && std::fabs(p) > 0.9 * w && p * v[i] > 0) returning_[i] = 1.0;
+    if (returning_[i] == 0.0 && std::fabs(p) > 0.9 * w && p * intent_velocity_[i] > 0) returning_[i] = 1.0;
     if (returning_[i] != 0.0 && std::fabs(p) < 0.3 * w) returning_[i] = 0.0;
     const bool calm = std::fabs(error[i]) < op_.return_tolerance_m &&
                       std::fabs(seen_velocity[i]) < op_.recentre_speed_mps * 2;
-    if (returning_[i] != 0.0 && calm) v[i] = -std::copysign(op_.recentre_speed_mps, p);
+    if (returning_[i] != 0.0 && calm) return_offset_[i] -= std::copysign(op_.recentre_speed_mps * dt, p);
   }
-  intent_velocity_ = v;
-  intent_position_ = (intent_position_ + v * dt).cwiseMax(-0.95 * w).cwiseMin(0.95 * w);
 }
 
 }  // namespace forcelink::master

@@ -1,14 +1,16 @@
 #pragma once
 // A person holding the handle, closing the loop through what the slave reports (docs/OPERATOR_MODEL.md):
-// delayed vision with some prediction, a target advancing along the task's path at a preferred pace, an
-// intent in scalpel space turned into handle motion through the mapping the operator has practised, and a
-// hand that is an impedance (seed 001 eq. 12) pushed by that intent, by the force the device renders and by
-// motor noise, inside the device's workspace.
+// delayed, noisy vision; the task's phases (reach the skin, go in to the depth, cut along the path at a
+// preferred pace); per axis, the crossover model's equalization adapted to what that axis controls now
+// (master/crossover.hpp: the mapping, B, and the skin when in it), plus the pursuit of the path through the
+// slave's drag learned in practice; and a hand that is an impedance (seed 001 eq. 12) pushed by that intent,
+// by the force the device renders and by motor noise, inside the device's workspace.
 #include <random>
 #include <vector>
 
 #include "common/model/scalpel_params.hpp"
 #include "common/model/task.hpp"
+#include "master/crossover.hpp"
 #include "master/devices.hpp"
 #include "master/mapping.hpp"
 #include "master/operator_params.hpp"
@@ -37,7 +39,7 @@ class ScriptedOperator final : public Device, public Scenario {
   /// The registry's factory: the operator of the settings' file, for the slave the Welcome describes.
   static Rig rig(const ScriptedOperatorSettings& settings, const DeviceContext& context);
 
-  enum class Phase { kApproach, kCut, kDone, kLost };
+  enum class Phase { kApproach, kGoIn, kCut, kDone, kLost };
 
   ScriptedOperator(const OperatorParams& op, const TaskConfig& task, const MappingConfig& mapping,
                    const SlaveModel& slave, const DeviceLimits& limits, double dt);
@@ -54,6 +56,11 @@ class ScriptedOperator final : public Device, public Scenario {
 
   [[nodiscard]] Phase phase() const { return phase_; }
   [[nodiscard]] double path_progress_m() const { return s_; }
+  /// The equalization the operator uses on `axis` (0: the skin's normal) with the scalpel out of the skin
+  /// or in it.
+  [[nodiscard]] const Adaptation& adaptation(bool in_skin, int axis) const {
+    return adapted_[in_skin ? 1 : 0][axis == 0 ? 0 : 1];
+  }
 
  private:
   struct Seen {
@@ -62,7 +69,11 @@ class ScriptedOperator final : public Device, public Scenario {
     bool in_contact = false;
   };
   void plan(const Seen& seen, double dt);
-  void hand_intent(const Vec3& desired_force, const Vec3& error, const Vec3& seen_velocity, double dt);
+  /// The pursuit: handle motion that moves the scalpel at `path_velocity` against the drag the operator has
+  /// learned (velocity-force: a handle velocity; position-force: a handle position).
+  Vec3 pursuit(const Vec3& path_velocity, bool in_skin, double dt);
+  Vec3 perceive(const Vec3& error, double dt);
+  void return_strokes(const Vec3& error, const Vec3& seen_velocity, double dt);
 
   OperatorParams op_;
   TaskConfig task_;
@@ -75,13 +86,23 @@ class ScriptedOperator final : public Device, public Scenario {
   std::size_t delay_ticks_ = 0;
   bool seen_anything_ = false;
   Phase phase_ = Phase::kApproach;
-  double s_ = 0.0;  // [m] progress of the target along the path
+  double s_ = 0.0;            // [m] progress of the target along the path
+  double going_in_s_ = 0.0;   // [s] time spent going in
+  Adaptation adapted_[2][2];  // [out of / in the skin][normal / along the surface]
+  Equalizer equalizer_[3];
+  bool adapted_in_skin_ = false;  // which adaptation the equalizers have now
+  double other_contact_s_ = 0.0;  // [s] how long the contact seen has differed from that
+  Vec3 perception_noise_ = Vec3::Zero();
+  Vec3 error_variance_ = Vec3::Zero();    // running variance of the error seen, per axis [m²]
+  Vec3 pursuit_position_ = Vec3::Zero();  // the pursuit's handle position (velocity-force: integrated)
+  Vec3 return_offset_ = Vec3::Zero();     // velocity-force: where return strokes have moved the handle
   Vec3 intent_position_ = Vec3::Zero();
   Vec3 intent_velocity_ = Vec3::Zero();
   Vec3 returning_ = Vec3::Zero();  // per axis: 1 while a return stroke toward the centre is under way
   Vec3 position_ = Vec3::Zero();
   Vec3 velocity_ = Vec3::Zero();
-  Vec3 noise_ = Vec3::Zero();
+  Vec3 motor_noise_ = Vec3::Zero();  // [m] of the intent
+  Vec3 intent_mean_ = Vec3::Zero(), intent_variance_ = Vec3::Zero();
   std::mt19937_64 rng_;
   std::normal_distribution<double> normal_{0.0, 1.0};
 };

@@ -1,11 +1,13 @@
-# A scripted participant of the study (docs/OPERATOR_MODEL.md). Skill differs by reaction delay,
-# prediction, pace, correction gain, how well the slave's drag was learned, and motor noise.
+# A scripted participant of the study (docs/OPERATOR_MODEL.md), drawn with
+# `forcelink-study --draw-operators DIR --population-seed 2026`: each value uniformly
+# within the range shown. Keys not here keep their defaults (configs/operators/default.yaml).
 name: op06
-seed: 106
-reaction_delay_s: 0.20
-prediction_s: 0.10
-preferred_speed_mps: 0.032
-slowdown_distance_m: 0.010
-correction_gain_per_s: 2.2
-model_accuracy: 0.90
-motor_noise_n: 0.35
+seed: 202606
+reaction_delay_s: 0.174   # 0.15-0.25: visual and central delay in compensatory tracking (McRuer & Jex 1967)
+neuromuscular_lag_s: 0.0802   # 0.08-0.12: neuromuscular lag T_N about 0.1 s (McRuer & Jex 1967)
+phase_margin_deg: 32.1   # 30-50: phase margins at crossover in compensatory tracking, a few tens of degrees (McRuer & Jex 1967)
+lead_delay_s: 0.151   # 0.1-0.18: extra effective delay with lead: tau_0 about 0.50 s for K/s^2 against 0.36 s for K/s (McRuer & Jex 1967)
+perception_noise_ratio: 0.016   # 0.005-0.02: observation noise about -20 dB of the signal's variance (Levison, Baron & Kleinman 1969)
+model_accuracy: 0.98   # 0.8-1.2: assumed: how well practice taught the slave's drag (no published range)
+preferred_speed_mps: 0.0333   # 0.025-0.04: assumed self-paced tracing speed; the task time follows from it, so time is no finding
+motor_noise_ratio: 0.00239   # 0.002-0.005: motor noise about -25 dB of the control's variance (Levison, Baron & Kleinman 1969)

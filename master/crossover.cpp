@@ -1,0 +1,161 @@
+#include "master/crossover.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "common/error.hpp"
+
+namespace forcelink::master {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+constexpr double kScanLow = 0.05, kScanHigh = 100.0;  // [rad/s] where a person's crossover can lie
+constexpr int kScanPoints = 600;
+
+double log_slope(const auto& magnitude, double w) {
+  constexpr double kStep = 1.01;
+  return (std::log(magnitude(w * kStep)) - std::log(magnitude(w / kStep))) / (2.0 * std::log(kStep));
+}
+
+/// The crossover that keeps `margin` [rad]: the first ω, going up, where the open loop's phase falls
+/// through −π + margin. When the phase never rises that high (a lead that cannot buy enough phase back from
+/// the delay), the ω of the largest phase: the best margin the person can get.
+double crossover_for_margin(const OperatorForm& f, const ControlledElement& e, double margin) {
+  const double target = -kPi + margin;
+  const auto phase = [&](double w) { return f.phase(w) + e.phase(w); };
+  const double ratio = std::pow(kScanHigh / kScanLow, 1.0 / kScanPoints);
+  double best_w = kScanLow, best_phase = phase(kScanLow);
+  for (double lo = kScanLow; lo < kScanHigh; lo *= ratio) {
+    const double hi = lo * ratio;
+    if (phase(hi) > best_phase) best_w = hi, best_phase = phase(hi);
+    if (!(phase(lo) > target && phase(hi) <= target)) continue;
+    double a = lo, b = hi;
+    for (int i = 0; i < 60; ++i) {
+      const double m = std::sqrt(a * b);
+      (phase(m) > target ? a : b) = m;
+    }
+    return std::sqrt(a * b);
+  }
+  return best_w;
+}
+
+}  // namespace
+
+std::complex<double> ControlledElement::at(double w) const {
+  const std::complex<double> s(0.0, w);
+  return gain * std::pow(s, differentiations) / (mass * s * s + damping * s + stiffness);
+}
+
+double ControlledElement::phase(double w) const {
+  return differentiations * kPi / 2 - std::atan2(damping * w, stiffness - mass * w * w);
+}
+
+double ControlledElement::slope(double w) const {
+  return log_slope([this](double x) { return std::abs(at(x)); }, w);
+}
+
+ControlledElement controlled_element(const MappingConfig& mapping, double mass, double damping,
+                                     double stiffness) {
+  if (!(mass > 0)) throw ConfigError("controlled element: the scalpel's mass must be positive");
+  if (mapping.kind == MappingKind::kPositionForce)
+    return {mapping.stiffness_npm, 0, mass, damping, stiffness};
+  if (mapping.kind == MappingKind::kVelocityForce) return {mapping.damping_nspm, 1, mass, damping, stiffness};
+  throw ConfigError("controlled element: the crossover operator drives position-force or velocity-force");
+}
+
+const char* to_string(Equalization e) {
+  switch (e) {
+    case Equalization::kLag:
+      return "lag";
+    case Equalization::kGain:
+      return "gain";
+    case Equalization::kLead:
+      return "lead";
+  }
+  return "?";
+}
+
+std::complex<double> OperatorForm::at(double w) const {
+  const std::complex<double> s(0.0, w);
+  const std::complex<double> trim = trim_s > 0.0 ? 1.0 + 1.0 / (trim_s * s) : 1.0;
+  return gain * trim * std::exp(-delay_s * s) * (lead_s * s + 1.0) /
+         ((lag_s * s + 1.0) * (neuromuscular_s * s + 1.0));
+}
+
+double OperatorForm::phase(double w) const {
+  const double trim = trim_s > 0.0 ? std::atan(1.0 / (w * trim_s)) : 0.0;
+  return -w * delay_s + std::atan(w * lead_s) - std::atan(w * lag_s) - std::atan(w * neuromuscular_s) - trim;
+}
+
+Adaptation adapt(const ControlledElement& element, const HumanLimits& human) {
+  // The equalization depends on the element's slope near crossover, and the crossover on the
+  // equalization: iterate from a typical crossover (3 rad/s) until both agree.
+  double w = 3.0;
+  OperatorForm f;
+  for (int iteration = 0; iteration < 40; ++iteration) {
+    const double n = element.slope(w);
+    f = OperatorForm{};
+    f.delay_s = human.delay_s;
+    f.neuromuscular_s = human.neuromuscular_s;
+    f.trim_s = human.trim_s;
+    if (n > -0.5) {  // a gain (or worse, a differentiator): the person lags, as far as they can
+      f.equalization = Equalization::kLag;
+      f.lag_s = human.corner_ratio / w;
+    } else if (n <= -1.5) {  // a double integrator: the person leads, and pays for it in delay
+      f.equalization = Equalization::kLead;
+      f.lead_s = human.corner_ratio / w;
+      f.delay_s += human.lead_delay_s;
+    }
+    const double next = crossover_for_margin(f, element, human.phase_margin_rad);
+    const bool settled = std::fabs(next - w) < 1e-9 * w;
+    w = std::sqrt(w * next);  // geometric damping: the corner moves with ω_c
+    if (settled) break;
+  }
+  f.gain = 1.0;
+  f.gain = 1.0 / std::abs(open_loop(f, element, w));
+  return {f, w};
+}
+
+std::complex<double> open_loop(const OperatorForm& form, const ControlledElement& element, double w) {
+  return form.at(w) * element.at(w);
+}
+
+double error_referred_remnant(const Adaptation& a, double correlation_s) {
+  // var = (1/π)∫₀^∞ |Y_p(jω)|² S(ω) dω, S(ω) = 2τ/(1 + ω²τ²): unit variance. On a log grid, dω = ω·d ln ω.
+  constexpr double kLow = 1e-4, kHigh = 1e5;
+  constexpr int kPoints = 20000;
+  const double step = std::log(kHigh / kLow) / kPoints;
+  double var = 0.0;
+  for (int i = 0; i <= kPoints; ++i) {
+    const double w = kLow * std::exp(i * step);
+    const double s = 2.0 * correlation_s / (1.0 + w * w * correlation_s * correlation_s);
+    const double weight = (i == 0 || i == kPoints) ? 0.5 : 1.0;
+    var += weight * std::norm(a.form.at(w)) * s * w * step;
+  }
+  return std::sqrt(var / kPi) / std::abs(a.form.at(a.crossover_rad_s));
+}
+
+void Equalizer::set(const OperatorForm& form) {
+  // The states as if the new form had always acted; what the hand is told now stays, and the difference is
+  // carried (and fades, if it is to).
+  const double before = output_ + carry_;
+  output_ =
+      form.lag_s > 0.0 && form_.gain != 0.0 ? output_ * form.gain / form_.gain : form.gain * (lead_ + trim_);
+  carry_ = before - output_;
+  form_ = form;
+}
+
+double Equalizer::step(double error, double dt) {
+  // Tustin's rule for y = (a s + 1)/(b s + 1) x: y_k = ((α+1)x_k + (1−α)x_{k−1} − (1−β)y_{k−1})/(β+1).
+  const double alpha = 2.0 * form_.lead_s / dt, beta = 2.0 * form_.neuromuscular_s / dt;
+  lead_ = ((alpha + 1.0) * error + (1.0 - alpha) * error_ - (1.0 - beta) * lead_) / (beta + 1.0);
+  error_ = error;
+  if (form_.trim_s > 0.0) trim_ += dt * lead_ / form_.trim_s;
+  const double target = form_.gain * (lead_ + trim_);
+  output_ = form_.lag_s > 0.0 ? output_ + (target - output_) * -std::expm1(-dt / form_.lag_s) : target;
+  if (std::isfinite(fade_s_)) carry_ *= std::exp(-dt / fade_s_);
+  return output_ + carry_;
+}
+
+}  // namespace forcelink::master
