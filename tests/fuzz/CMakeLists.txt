@@ -23,7 +23,8 @@ set(FORCELINK_KINDS
     ${PROJECT_SOURCE_DIR}/slave/manipulator3.cpp
     ${PROJECT_SOURCE_DIR}/master/devices.cpp ${PROJECT_SOURCE_DIR}/master/manipulator3_device.cpp
     ${PROJECT_SOURCE_DIR}/master/reach_operator.cpp
-    ${PROJECT_SOURCE_DIR}/master/scripted_operator.cpp ${PROJECT_SOURCE_DIR}/master/recorded_trajectory.cpp
+    ${PROJECT_SOURCE_DIR}/master/scripted_operator.cpp ${PROJECT_SOURCE_DIR}/master/crossover.cpp
+    ${PROJECT_SOURCE_DIR}/master/recorded_trajectory.cpp
     ${PROJECT_SOURCE_DIR}/master/arm_device.cpp ${PROJECT_SOURCE_DIR}/master/mapping.cpp
     ${PROJECT_SOURCE_DIR}/common/model/task.cpp ${PROJECT_SOURCE_DIR}/common/model/reach_plan.cpp
     ${PROJECT_SOURCE_DIR}/master/falcon/falcon_device.cpp
