@@ -11,6 +11,19 @@
 
 namespace forcelink::master {
 
+const Vec3& RelativeNoise::step(const Vec3& signal, double dt, std::mt19937_64& rng,
+                                std::normal_distribution<double>& normal) {
+  const double forget = std::min(1.0, dt / 1.0);
+  for (int i = 0; i < 3; ++i) {
+    if (about_mean_) mean_[i] += forget * (signal[i] - mean_[i]);
+    const double d = signal[i] - mean_[i];
+    variance_[i] += forget * (d * d - variance_[i]);
+    const double sigma = std::sqrt(ratio_ * variance_[i]);
+    value_[i] += -value_[i] * dt / tau_ + sigma * std::sqrt(2.0 * dt / tau_) * normal(rng);
+  }
+  return value_;
+}
+
 SlaveModel slave_model_from_welcome(const protocol::Welcome& w) {
   if (w.environment_name != "scalpel_skin")
     throw ConfigError("the scripted operator does the scalpel task, but the slave serves '" +
@@ -34,6 +47,8 @@ ScriptedOperator::ScriptedOperator(const OperatorParams& op, const TaskConfig& t
       slave_(slave),
       limits_(limits),
       delay_ticks_(static_cast<std::size_t>(std::lround(op.reaction_delay_s / dt))),
+      perception_noise_(op.perception_noise_ratio, op.perception_correlation_s, false),
+      motor_noise_(op.motor_noise_ratio, op.noise_correlation_s, true),
       rng_(static_cast<std::uint64_t>(op.seed)) {
   if (mapping_kind_ == MappingKind::kCoupling)
     throw ConfigError("the scripted operator drives position-force or velocity-force, not the coupling");
@@ -75,18 +90,8 @@ void ScriptedOperator::render(const Vec3& force, double dt) {
   // What the operator sees now happened delay_ticks_ ago (the oldest slot of the ring).
   plan(seen_[(head_ + 1) % seen_.size()], dt);
 
-  // Motor noise (Levison, Baron & Kleinman 1969): variance a fixed ratio of the control's, here the intent's
-  // about its mean over the last second; an Ornstein–Uhlenbeck displacement of the intent, so a force
-  // through the hand's spring.
-  const double tau = op_.noise_correlation_s, forget = std::min(1.0, dt / 1.0);
-  for (int i = 0; i < 3; ++i) {
-    intent_mean_[i] += forget * (intent_position_[i] - intent_mean_[i]);
-    const double d = intent_position_[i] - intent_mean_[i];
-    intent_variance_[i] += forget * (d * d - intent_variance_[i]);
-    const double sigma = std::sqrt(op_.motor_noise_ratio * intent_variance_[i]);
-    motor_noise_[i] += -motor_noise_[i] * dt / tau + sigma * std::sqrt(2.0 * dt / tau) * normal_(rng_);
-  }
-  const Vec3 noise = op_.hand_stiffness_npm * motor_noise_;
+  // Motor noise: a displacement of the intent, so a force through the hand's spring.
+  const Vec3 noise = op_.hand_stiffness_npm * motor_noise_.step(intent_position_, dt, rng_, normal_);
 
   // The hand: m·a = k·(p_i − p) + b·(v_i − v) + F_device + noise + workspace stops, semi-implicit Euler.
   constexpr double kStopStiffness = 3000.0, kStopDamping = 30.0;  // the Falcon's mechanical limits
@@ -146,7 +151,7 @@ void ScriptedOperator::plan(const Seen& seen, double dt) {
 
   // Compensatory control of the error seen, each axis with the equalization of what it controls now.
   const Vec3 error = finished() ? Vec3::Zero() : Vec3(target - seen.position);
-  const Vec3 perceived = error + perceive(error, dt);
+  const Vec3 perceived = error + perception_noise_.step(error, dt, rng_, normal_);
   // A person adapts to a changed element after a while, not at each flicker of contact.
   other_contact_s_ = seen.in_contact == adapted_in_skin_ ? 0.0 : other_contact_s_ + dt;
   if (other_contact_s_ >= op_.adaptation_time_s) {
@@ -173,21 +178,6 @@ Vec3 ScriptedOperator::pursuit(const Vec3& path_velocity, bool in_skin, double d
   // F_s = c·ṗ: a handle velocity (where the handle is does not matter; return strokes keep it inside).
   pursuit_position_ += dt * force / std::max(mapping_.damping_nspm, 1e-9);
   return pursuit_position_;
-}
-
-Vec3 ScriptedOperator::perceive(const Vec3& error, double dt) {
-  // Observation noise (Levison, Baron & Kleinman 1969): variance a fixed ratio of the seen signal's, here
-  // the error's over the last second; correlated over the eye's integration time (an Ornstein–Uhlenbeck
-  // process, so that the noise does not depend on the control rate).
-  const double tau = op_.perception_correlation_s;
-  const double forget = std::min(1.0, dt / 1.0);
-  for (int i = 0; i < 3; ++i) {
-    error_variance_[i] += forget * (error[i] * error[i] - error_variance_[i]);
-    const double sigma = std::sqrt(op_.perception_noise_ratio * error_variance_[i]);
-    perception_noise_[i] +=
-        -perception_noise_[i] * dt / tau + sigma * std::sqrt(2.0 * dt / tau) * normal_(rng_);
-  }
-  return perception_noise_;
 }
 
 void ScriptedOperator::return_strokes(const Vec3& error, const Vec3& seen_velocity, double dt) {

@@ -25,6 +25,23 @@ using SlaveModel = ScalpelSkinParams;
 /// not the scalpel/skin environment.
 SlaveModel slave_model_from_welcome(const protocol::Welcome& w);
 
+/// Levison's observation and motor noise (Levison, Baron & Kleinman 1969): per axis, an Ornstein–Uhlenbeck
+/// process (so that it does not depend on the control rate) whose variance is `ratio` times a signal's
+/// over the last second: its mean square (an error, whose reference is zero) or its variance about its
+/// running mean (a control).
+class RelativeNoise {
+ public:
+  RelativeNoise(double ratio, double correlation_s, bool about_mean)
+      : ratio_(ratio), tau_(correlation_s), about_mean_(about_mean) {}
+  const Vec3& step(const Vec3& signal, double dt, std::mt19937_64& rng,
+                   std::normal_distribution<double>& normal);
+
+ private:
+  double ratio_, tau_;
+  bool about_mean_;
+  Vec3 value_ = Vec3::Zero(), mean_ = Vec3::Zero(), variance_ = Vec3::Zero();
+};
+
 /// The device kind's parameters (device.kind: scripted_operator).
 struct ScriptedOperatorSettings {
   std::string operator_file;  ///< empty: the built-in default operator
@@ -72,7 +89,6 @@ class ScriptedOperator final : public Device, public Scenario {
   /// The pursuit: handle motion that moves the scalpel at `path_velocity` against the drag the operator has
   /// learned (velocity-force: a handle velocity; position-force: a handle position).
   Vec3 pursuit(const Vec3& path_velocity, bool in_skin, double dt);
-  Vec3 perceive(const Vec3& error, double dt);
   void return_strokes(const Vec3& error, const Vec3& seen_velocity, double dt);
 
   OperatorParams op_;
@@ -90,10 +106,9 @@ class ScriptedOperator final : public Device, public Scenario {
   double going_in_s_ = 0.0;   // [s] time spent going in
   Adaptation adapted_[2][2];  // [out of / in the skin][normal / along the surface]
   Equalizer equalizer_[3];
-  bool adapted_in_skin_ = false;  // which adaptation the equalizers have now
-  double other_contact_s_ = 0.0;  // [s] how long the contact seen has differed from that
-  Vec3 perception_noise_ = Vec3::Zero();
-  Vec3 error_variance_ = Vec3::Zero();    // running variance of the error seen, per axis [m²]
+  bool adapted_in_skin_ = false;          // which adaptation the equalizers have now
+  double other_contact_s_ = 0.0;          // [s] how long the contact seen has differed from that
+  RelativeNoise perception_noise_;        // [m] on the error seen
   Vec3 pursuit_position_ = Vec3::Zero();  // the pursuit's handle position (velocity-force: integrated)
   Vec3 return_offset_ = Vec3::Zero();     // velocity-force: where return strokes have moved the handle
   Vec3 intent_position_ = Vec3::Zero();
@@ -101,8 +116,7 @@ class ScriptedOperator final : public Device, public Scenario {
   Vec3 returning_ = Vec3::Zero();  // per axis: 1 while a return stroke toward the centre is under way
   Vec3 position_ = Vec3::Zero();
   Vec3 velocity_ = Vec3::Zero();
-  Vec3 motor_noise_ = Vec3::Zero();  // [m] of the intent
-  Vec3 intent_mean_ = Vec3::Zero(), intent_variance_ = Vec3::Zero();
+  RelativeNoise motor_noise_;  // [m] on the intent
   std::mt19937_64 rng_;
   std::normal_distribution<double> normal_{0.0, 1.0};
 };
