@@ -11,19 +11,41 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 constexpr double kScanLow = 0.05, kScanHigh = 100.0;  // [rad/s] where a person's crossover can lie
-constexpr int kScanPoints = 600;
+constexpr int kScanPoints = 200;
 
 double log_slope(const auto& magnitude, double w) {
   constexpr double kStep = 1.01;
   return (std::log(magnitude(w * kStep)) - std::log(magnitude(w / kStep))) / (2.0 * std::log(kStep));
 }
 
-/// The crossover that keeps `margin` [rad]: the first ω, going up, where the open loop's phase falls
-/// through −π + margin. When the phase never rises that high (a lead that cannot buy enough phase back from
-/// the delay), the ω of the largest phase: the best margin the person can get.
-double crossover_for_margin(const OperatorForm& f, const ControlledElement& e, double margin) {
-  const double target = -kPi + margin;
-  const auto phase = [&](double w) { return f.phase(w) + e.phase(w); };
+Equalization equalization_for(double slope) {
+  if (slope > -0.5) return Equalization::kLag;    // a gain (or worse, a differentiator): lag, as far as one can
+  if (slope <= -1.5) return Equalization::kLead;  // a double integrator: lead, and pay for it in delay
+  return Equalization::kGain;
+}
+
+/// The form of equalization `e` as adapted to a crossover at ω (gain still 1): its corner sits
+/// corner_ratio below ω.
+OperatorForm form_at(Equalization e, double w, const HumanLimits& human) {
+  OperatorForm f;
+  f.equalization = e;
+  f.delay_s = human.delay_s;
+  f.neuromuscular_s = human.neuromuscular_s;
+  f.trim_s = human.trim_s;
+  if (e == Equalization::kLag) f.lag_s = human.corner_ratio / w;
+  if (e == Equalization::kLead) {
+    f.lead_s = human.corner_ratio / w;
+    f.delay_s += human.lead_delay_s;
+  }
+  return f;
+}
+
+/// The crossover that keeps the operator's margin with equalization `e`: the first ω, going up, where the
+/// phase of the open loop adapted to ω falls through −π + margin. When it never rises that high (a lead that
+/// cannot buy enough phase back from the delay), the ω of the largest phase: the best margin there is.
+double crossover_for_margin(Equalization e, const ControlledElement& element, const HumanLimits& human) {
+  const double target = -kPi + human.phase_margin_rad;
+  const auto phase = [&](double w) { return form_at(e, w, human).phase(w) + element.phase(w); };
   const double ratio = std::pow(kScanHigh / kScanLow, 1.0 / kScanPoints);
   double best_w = kScanLow, best_phase = phase(kScanLow);
   for (double lo = kScanLow; lo < kScanHigh; lo *= ratio) {
@@ -89,30 +111,17 @@ double OperatorForm::phase(double w) const {
 }
 
 Adaptation adapt(const ControlledElement& element, const HumanLimits& human) {
-  // The equalization depends on the element's slope near crossover, and the crossover on the
-  // equalization: iterate from a typical crossover (3 rad/s) until both agree.
-  double w = 3.0;
-  OperatorForm f;
-  for (int iteration = 0; iteration < 40; ++iteration) {
-    const double n = element.slope(w);
-    f = OperatorForm{};
-    f.delay_s = human.delay_s;
-    f.neuromuscular_s = human.neuromuscular_s;
-    f.trim_s = human.trim_s;
-    if (n > -0.5) {  // a gain (or worse, a differentiator): the person lags, as far as they can
-      f.equalization = Equalization::kLag;
-      f.lag_s = human.corner_ratio / w;
-    } else if (n <= -1.5) {  // a double integrator: the person leads, and pays for it in delay
-      f.equalization = Equalization::kLead;
-      f.lead_s = human.corner_ratio / w;
-      f.delay_s += human.lead_delay_s;
+  // The equalization depends on the element's slope at crossover, and the crossover on the equalization:
+  // the one whose crossover has the slope it is for. (The gain's crossover decides when the element's slope
+  // changes class between the candidates' crossovers.)
+  Equalization chosen = equalization_for(element.slope(crossover_for_margin(Equalization::kGain, element, human)));
+  for (const Equalization e : {Equalization::kGain, Equalization::kLag, Equalization::kLead})
+    if (equalization_for(element.slope(crossover_for_margin(e, element, human))) == e) {
+      chosen = e;
+      break;
     }
-    const double next = crossover_for_margin(f, element, human.phase_margin_rad);
-    const bool settled = std::fabs(next - w) < 1e-9 * w;
-    w = std::sqrt(w * next);  // geometric damping: the corner moves with ω_c
-    if (settled) break;
-  }
-  f.gain = 1.0;
+  const double w = crossover_for_margin(chosen, element, human);
+  OperatorForm f = form_at(chosen, w, human);
   f.gain = 1.0 / std::abs(open_loop(f, element, w));
   return {f, w};
 }
@@ -144,17 +153,23 @@ void Equalizer::set(const OperatorForm& form) {
       form.lag_s > 0.0 && form_.gain != 0.0 ? output_ * form.gain / form_.gain : form.gain * (lead_ + trim_);
   carry_ = before - output_;
   form_ = form;
+  k_.dt = 0.0;
 }
 
 double Equalizer::step(double error, double dt) {
   // Tustin's rule for y = (a s + 1)/(b s + 1) x: y_k = ((α+1)x_k + (1−α)x_{k−1} − (1−β)y_{k−1})/(β+1).
-  const double alpha = 2.0 * form_.lead_s / dt, beta = 2.0 * form_.neuromuscular_s / dt;
-  lead_ = ((alpha + 1.0) * error + (1.0 - alpha) * error_ - (1.0 - beta) * lead_) / (beta + 1.0);
+  if (dt != k_.dt) {  // the coefficients of this form at this step, computed once
+    k_.dt = dt;
+    k_.alpha = 2.0 * form_.lead_s / dt, k_.beta = 2.0 * form_.neuromuscular_s / dt;
+    k_.lag = form_.lag_s > 0.0 ? -std::expm1(-dt / form_.lag_s) : 1.0;
+    k_.fade = std::isfinite(fade_s_) ? std::exp(-dt / fade_s_) : 1.0;
+  }
+  lead_ = ((k_.alpha + 1.0) * error + (1.0 - k_.alpha) * error_ - (1.0 - k_.beta) * lead_) / (k_.beta + 1.0);
   error_ = error;
   if (form_.trim_s > 0.0) trim_ += dt * lead_ / form_.trim_s;
   const double target = form_.gain * (lead_ + trim_);
-  output_ = form_.lag_s > 0.0 ? output_ + (target - output_) * -std::expm1(-dt / form_.lag_s) : target;
-  if (std::isfinite(fade_s_)) carry_ *= std::exp(-dt / fade_s_);
+  output_ = form_.lag_s > 0.0 ? output_ + (target - output_) * k_.lag : target;
+  carry_ *= k_.fade;
   return output_ + carry_;
 }
 

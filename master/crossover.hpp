@@ -91,6 +91,9 @@ class Equalizer {
   OperatorForm form_;
   double fade_s_;
   double error_ = 0.0, lead_ = 0.0, trim_ = 0.0, output_ = 0.0, carry_ = 0.0;  // the hand starts at rest
+  struct {
+    double dt = 0.0, alpha = 0.0, beta = 0.0, lag = 1.0, fade = 1.0;
+  } k_;  // the form's coefficients at step dt
 };
 
 }  // namespace forcelink::master

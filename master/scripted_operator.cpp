@@ -13,13 +13,14 @@ namespace forcelink::master {
 
 const Vec3& RelativeNoise::step(const Vec3& signal, double dt, std::mt19937_64& rng,
                                 std::normal_distribution<double>& normal) {
+  if (dt != dt_) dt_ = dt, root_ = std::sqrt(2.0 * dt / tau_);
   const double forget = std::min(1.0, dt / 1.0);
   for (int i = 0; i < 3; ++i) {
     if (about_mean_) mean_[i] += forget * (signal[i] - mean_[i]);
     const double d = signal[i] - mean_[i];
     variance_[i] += forget * (d * d - variance_[i]);
     const double sigma = std::sqrt(ratio_ * variance_[i]);
-    value_[i] += -value_[i] * dt / tau_ + sigma * std::sqrt(2.0 * dt / tau_) * normal(rng);
+    value_[i] += -value_[i] * dt / tau_ + sigma * root_ * normal(rng);
   }
   return value_;
 }

@@ -39,6 +39,7 @@ class RelativeNoise {
  private:
   double ratio_, tau_;
   bool about_mean_;
+  double dt_ = 0.0, root_ = 0.0;  // √(2·dt/τ) for the step dt
   Vec3 value_ = Vec3::Zero(), mean_ = Vec3::Zero(), variance_ = Vec3::Zero();
 };
 
