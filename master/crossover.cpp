@@ -19,7 +19,7 @@ double log_slope(const auto& magnitude, double w) {
 }
 
 Equalization equalization_for(double slope) {
-  if (slope > -0.5) return Equalization::kLag;    // a gain (or worse, a differentiator): lag, as far as one can
+  if (slope > -0.5) return Equalization::kLag;  // a gain (or worse, a differentiator): lag, as far as one can
   if (slope <= -1.5) return Equalization::kLead;  // a double integrator: lead, and pay for it in delay
   return Equalization::kGain;
 }
@@ -80,9 +80,17 @@ double ControlledElement::slope(double w) const {
 ControlledElement controlled_element(const MappingConfig& mapping, double mass, double damping,
                                      double stiffness) {
   if (!(mass > 0)) throw ConfigError("controlled element: the scalpel's mass must be positive");
-  if (mapping.kind == MappingKind::kPositionForce)
+  // A mapping that sends no force leaves nothing to control: refused here, before a gain of 1/0.
+  if (mapping.kind == MappingKind::kPositionForce) {
+    if (!(mapping.stiffness_npm > 0))
+      throw ConfigError("mapping.stiffness_npm: the scripted operator needs k > 0 for position-force");
     return {mapping.stiffness_npm, 0, mass, damping, stiffness};
-  if (mapping.kind == MappingKind::kVelocityForce) return {mapping.damping_nspm, 1, mass, damping, stiffness};
+  }
+  if (mapping.kind == MappingKind::kVelocityForce) {
+    if (!(mapping.damping_nspm > 0))
+      throw ConfigError("mapping.damping_nspm: the scripted operator needs c > 0 for velocity-force");
+    return {mapping.damping_nspm, 1, mass, damping, stiffness};
+  }
   throw ConfigError("controlled element: the crossover operator drives position-force or velocity-force");
 }
 
@@ -114,7 +122,8 @@ Adaptation adapt(const ControlledElement& element, const HumanLimits& human) {
   // The equalization depends on the element's slope at crossover, and the crossover on the equalization:
   // the one whose crossover has the slope it is for. (The gain's crossover decides when the element's slope
   // changes class between the candidates' crossovers.)
-  Equalization chosen = equalization_for(element.slope(crossover_for_margin(Equalization::kGain, element, human)));
+  Equalization chosen =
+      equalization_for(element.slope(crossover_for_margin(Equalization::kGain, element, human)));
   for (const Equalization e : {Equalization::kGain, Equalization::kLag, Equalization::kLead})
     if (equalization_for(element.slope(crossover_for_margin(e, element, human))) == e) {
       chosen = e;

@@ -11,6 +11,7 @@
 #include <random>
 #include <vector>
 
+#include "common/error.hpp"
 #include "common/model/scalpel_params.hpp"
 #include "master/crossover.hpp"
 
@@ -207,6 +208,18 @@ TEST(Crossover, TheScalpelsElementsAskForWhatTheirSlopesSay) {
   EXPECT_NEAR(normal_vf.slope(1.0), 1.0, 0.05);
   EXPECT_EQ(form(vf, 2.0 + p.skin_damping_nspm, p.skin_stiffness_npm), Equalization::kLag);
   EXPECT_EQ(form(pf, 2.0 + p.skin_damping_nspm, p.skin_stiffness_npm), Equalization::kLag);
+}
+
+TEST(Crossover, AMappingThatSendsNoForceIsRefusedBeforeAnyGainIsComputed) {
+  MappingConfig m;
+  m.kind = MappingKind::kVelocityForce;
+  m.damping_nspm = 0.0;
+  EXPECT_THROW(controlled_element(m, 0.05, 2.0, 0.0), ConfigError);
+  m.kind = MappingKind::kPositionForce;
+  m.stiffness_npm = 0.0;
+  EXPECT_THROW(controlled_element(m, 0.05, 2.0, 0.0), ConfigError);
+  m.stiffness_npm = 20.0;
+  EXPECT_THROW(controlled_element(m, 0.0, 2.0, 0.0), ConfigError);  // a massless scalpel
 }
 
 }  // namespace
