@@ -29,7 +29,8 @@ struct ControlledElement {
 
 /// The element a mapping makes of a scalpel of mass m [kg] against damping d [N·s/m] and stiffness k
 /// [N/m] (the skin's, when the axis is in it): position-force k_p/(m s² + d s + k), velocity-force
-/// c·s/(m s² + d s + k).
+/// c·s/(m s² + d s + k). Throws ConfigError, naming the key, when the mapping sends no force (k or c not
+/// positive, or the coupling) or the mass is not positive.
 ControlledElement controlled_element(const MappingConfig& mapping, double mass, double damping,
                                      double stiffness);
 
