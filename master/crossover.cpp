@@ -47,11 +47,13 @@ double crossover_for_margin(Equalization e, const ControlledElement& element, co
   const double target = -kPi + human.phase_margin_rad;
   const auto phase = [&](double w) { return form_at(e, w, human).phase(w) + element.phase(w); };
   const double ratio = std::pow(kScanHigh / kScanLow, 1.0 / kScanPoints);
-  double best_w = kScanLow, best_phase = phase(kScanLow);
+  double best_w = kScanLow, best_phase = phase(kScanLow), phase_lo = best_phase;
   for (double lo = kScanLow; lo < kScanHigh; lo *= ratio) {
-    const double hi = lo * ratio;
-    if (phase(hi) > best_phase) best_w = hi, best_phase = phase(hi);
-    if (!(phase(lo) > target && phase(hi) <= target)) continue;
+    const double hi = lo * ratio, phase_hi = phase(hi);
+    if (phase_hi > best_phase) best_w = hi, best_phase = phase_hi;
+    const bool falls_through = phase_lo > target && phase_hi <= target;
+    phase_lo = phase_hi;
+    if (!falls_through) continue;
     double a = lo, b = hi;
     for (int i = 0; i < 60; ++i) {
       const double m = std::sqrt(a * b);
@@ -122,14 +124,19 @@ Adaptation adapt(const ControlledElement& element, const HumanLimits& human) {
   // The equalization depends on the element's slope at crossover, and the crossover on the equalization:
   // the one whose crossover has the slope it is for. (The gain's crossover decides when the element's slope
   // changes class between the candidates' crossovers.)
-  Equalization chosen =
-      equalization_for(element.slope(crossover_for_margin(Equalization::kGain, element, human)));
+  double crossover[3];  // by Equalization
+  for (const Equalization e : {Equalization::kLag, Equalization::kGain, Equalization::kLead})
+    crossover[static_cast<int>(e)] = crossover_for_margin(e, element, human);
+  const auto consistent = [&](Equalization e) {
+    return equalization_for(element.slope(crossover[static_cast<int>(e)])) == e;
+  };
+  Equalization chosen = equalization_for(element.slope(crossover[static_cast<int>(Equalization::kGain)]));
   for (const Equalization e : {Equalization::kGain, Equalization::kLag, Equalization::kLead})
-    if (equalization_for(element.slope(crossover_for_margin(e, element, human))) == e) {
+    if (consistent(e)) {
       chosen = e;
       break;
     }
-  const double w = crossover_for_margin(chosen, element, human);
+  const double w = crossover[static_cast<int>(chosen)];
   OperatorForm f = form_at(chosen, w, human);
   f.gain = 1.0 / std::abs(open_loop(f, element, w));
   return {f, w};

@@ -62,13 +62,15 @@ ScriptedOperator::ScriptedOperator(const OperatorParams& op, const TaskConfig& t
                           .lead_delay_s = op.lead_delay_s,
                           .corner_ratio = 5.0,
                           .trim_s = op.trim_time_s};
-  const double m = slave.mass_kg, b = slave.free_damping_nspm;
+  const double b = slave.free_damping_nspm;
+  drag_[0] = Vec3::Constant(b);
+  drag_[1] = {b + slave.skin_damping_nspm, b + slave.cutting_damping_nspm, b + slave.cutting_damping_nspm};
   const auto adapted = [&](double damping, double stiffness) {
-    return adapt(controlled_element(mapping, m, damping, stiffness), human);
+    return adapt(controlled_element(mapping, slave.mass_kg, damping, stiffness), human);
   };
-  adapted_[0][0] = adapted_[0][1] = adapted(b, 0.0);
-  adapted_[1][0] = adapted(b + slave.skin_damping_nspm, slave.skin_stiffness_npm);
-  adapted_[1][1] = adapted(b + slave.cutting_damping_nspm, 0.0);
+  adapted_[0][0] = adapted_[0][1] = adapted(drag_[0].x(), 0.0);
+  adapted_[1][0] = adapted(drag_[1].x(), slave.skin_stiffness_npm);
+  adapted_[1][1] = adapted(drag_[1].y(), 0.0);
   for (int i = 0; i < 3; ++i) {
     equalizer_[i] =
         Equalizer(mapping_kind_ == MappingKind::kVelocityForce ? std::numeric_limits<double>::infinity()
@@ -170,14 +172,11 @@ void ScriptedOperator::plan(const Seen& seen, double dt) {
 }
 
 Vec3 ScriptedOperator::pursuit(const Vec3& path_velocity, bool in_skin, double dt) {
-  const Vec3 drag{slave_.free_damping_nspm + (in_skin ? slave_.skin_damping_nspm : 0.0),
-                  slave_.free_damping_nspm + (in_skin ? slave_.cutting_damping_nspm : 0.0),
-                  slave_.free_damping_nspm + (in_skin ? slave_.cutting_damping_nspm : 0.0)};
-  const Vec3 force = op_.model_accuracy * drag.cwiseProduct(path_velocity);
-  if (mapping_kind_ == MappingKind::kPositionForce)  // F_s = k·p
-    return force / std::max(mapping_.stiffness_npm, 1e-9);
+  // k and c are positive: controlled_element() refused the operator otherwise.
+  const Vec3 force = op_.model_accuracy * drag_[in_skin ? 1 : 0].cwiseProduct(path_velocity);
+  if (mapping_kind_ == MappingKind::kPositionForce) return force / mapping_.stiffness_npm;  // F_s = k·p
   // F_s = c·ṗ: a handle velocity (where the handle is does not matter; return strokes keep it inside).
-  pursuit_position_ += dt * force / std::max(mapping_.damping_nspm, 1e-9);
+  pursuit_position_ += dt * force / mapping_.damping_nspm;
   return pursuit_position_;
 }
 

@@ -105,6 +105,7 @@ class ScriptedOperator final : public Device, public Scenario {
   Phase phase_ = Phase::kApproach;
   double s_ = 0.0;            // [m] progress of the target along the path
   double going_in_s_ = 0.0;   // [s] time spent going in
+  Vec3 drag_[2];              // [out of / in the skin]: the damping each axis meets [N·s/m]
   Adaptation adapted_[2][2];  // [out of / in the skin][normal / along the surface]
   Equalizer equalizer_[3];
   bool adapted_in_skin_ = false;          // which adaptation the equalizers have now
