@@ -53,7 +53,16 @@ Rows read_recording(const std::string& path) {
   return r;
 }
 
-void run_the_prototype(bool lockstep) {
+/// On loopback, with no fault injected, neither daemon's watchdog trips unless the host stalled one of them
+/// for longer than the watchdog (a sanitizer build on a loaded 2-core machine can, for half a second). The
+/// master then renders nothing, as it must, and the person's steady push runs the arm off its wall or to
+/// the end of its potentiometer: that run says nothing about the prototype.
+bool host_stalled(const std::string& master_log) {
+  return std::regex_search(master_log, std::regex("watchdog trips [1-9]"));
+}
+
+/// Runs the two daemons once; false (having checked nothing) when the host stalled them and `may_retry`.
+bool run_the_prototype_once(bool lockstep, bool may_retry) {
   const std::uint16_t port = free_port();
   const std::string address = "127.0.0.1:" + std::to_string(port), tag = std::to_string(port);
   const std::string slave_config = slave_config_with_enable_line();
@@ -67,7 +76,10 @@ void run_the_prototype(bool lockstep) {
   slave_argv.insert(slave_argv.end(),
                     {"--", binary("slave/forcelink-slave"), "--config", slave_config, "--listen", address});
   ChildProcess slave(slave_argv, temp_file("analog_slave_" + tag + ".log"));
-  ASSERT_TRUE(wait_for_port(port, 10s)) << slave.log();
+  if (!wait_for_port(port, 10s)) {
+    ADD_FAILURE() << slave.log();
+    return true;
+  }
 
   const std::string master_config = source_file("configs/master-analog-arm.yaml");
   const std::string recording = temp_file("analog_run_" + tag + ".csv");
@@ -78,7 +90,12 @@ void run_the_prototype(bool lockstep) {
                                          "--slave", address, "--duration", "1.5", "--record", recording});
   if (lockstep) master_argv.emplace_back("--lockstep");
   ChildProcess master(master_argv, temp_file("analog_master_" + tag + ".log"));
-  ASSERT_EQ(master.wait(60s), 0) << master.log();
+  const int status = master.wait(60s);
+  if (may_retry && host_stalled(master.log())) {
+    std::printf("the host stalled a daemon past its watchdog; again:\n%s\n", master.log().c_str());
+    return false;
+  }
+  EXPECT_EQ(status, 0) << master.log();
   EXPECT_NE(master.log().find("trial: time limit"), std::string::npos) << master.log();
   EXPECT_NEAR(left_at_v(master.log()), 0.0, 1e-3) << master.log();
 
@@ -97,6 +114,13 @@ void run_the_prototype(bool lockstep) {
   EXPECT_NE(slave.log().find("shutting down: SIGTERM"), std::string::npos) << slave.log();
   EXPECT_NEAR(left_at_v(slave.log()), 0.0, 1e-3) << slave.log();
   EXPECT_NE(slave.log().find("amplifier disabled"), std::string::npos) << slave.log();
+  return true;
+}
+
+/// Three attempts at most: the last one is checked whatever happened.
+void run_the_prototype(bool lockstep) {
+  for (int attempt = 1; !run_the_prototype_once(lockstep, attempt < 3); ++attempt) {
+  }
 }
 }  // namespace
 

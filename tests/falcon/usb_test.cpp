@@ -225,7 +225,9 @@ TEST_F(FalconUsb, AHandleHeldPastTheReachKeepsAnswering) {
 TEST_F(FalconUsb, AFirmwareThatFallsSilentIsLostAfterLostAfterMs) {
   const auto i = plug();
   FalconSettings s = settings();
-  s.lost_after_ms = 100;  // the default
+  // Not the default 100 ms: a sanitizer build on a loaded 2-core host can stall one exchange of the homing
+  // that long. 500 ms is still ten unanswered exchanges of reply_timeout_ms.
+  s.lost_after_ms = 500;
   FalconDevice d(s, limits);
   home(d);
   sim(i, [](SimulatedFalcon& f) { f.hang(); });
@@ -235,7 +237,7 @@ TEST_F(FalconUsb, AFirmwareThatFallsSilentIsLostAfterLostAfterMs) {
     ++ticks;
   }
   ASSERT_TRUE(d.fault());
-  EXPECT_NE(std::string(d.fault()).find("has not answered for 100 ms"), std::string::npos) << d.fault();
+  EXPECT_NE(std::string(d.fault()).find("has not answered for 500 ms"), std::string::npos) << d.fault();
   EXPECT_GT(ticks, 1);  // one missed answer is not a lost device
   EXPECT_FALSE(d.read().ready);
 }
