@@ -2,7 +2,9 @@
 
 #include <netinet/in.h>
 #include <netinet/tcp.h>
+#include <sys/resource.h>
 #include <sys/socket.h>
+#include <sys/syscall.h>
 #include <unistd.h>
 
 #include <thread>
@@ -109,6 +111,20 @@ json bare_loop(double rate_hz, double seconds, int priority) {
   json j = distribution_us(lateness);
   j["late_ticks"] = late;
   return j;
+}
+
+CoresAwake::CoresAwake() {
+  for (unsigned i = 0; i < std::max(1u, std::thread::hardware_concurrency()); ++i)
+    spinners_.emplace_back([this] {
+      ::setpriority(PRIO_PROCESS, static_cast<id_t>(::syscall(SYS_gettid)), 19);  // this thread only
+      while (!stop_.load(std::memory_order_relaxed)) {
+      }
+    });
+}
+
+CoresAwake::~CoresAwake() {
+  stop_.store(true, std::memory_order_relaxed);
+  for (auto& t : spinners_) t.join();
 }
 
 }  // namespace forcelink::bench

@@ -101,6 +101,24 @@ json measure_latency(double seconds, bool quiet) {
         ratio(out["realtime_free"][k], out["lockstep"][k]);
   }
   out["rounds"] = kRounds;
+  // What bounds the ratios on this host: the same floor and lockstep with every core kept awake. The drop in
+  // the floor is the cost of waking idle cores; forcelink's own cost, lockstep − floor, is what stays.
+  say(quiet, "latency: the floor and lockstep again, every core kept awake");
+  json awake_floor, awake_lockstep;
+  {
+    const CoresAwake awake;
+    awake_lockstep = forcelink_round_trip(each);
+    awake_floor = bare_ping_pong(awake_lockstep["request_bytes"], awake_lockstep["reply_bytes"], each);
+  }
+  const auto us = [](const json& j) { return j["p50_us"].get<double>(); };
+  out["cores_awake"] = {
+      {"floor", awake_floor},
+      {"lockstep", awake_lockstep},
+      {"floor_awake_vs_floor_p50_ratio", ratio(awake_floor["p50_us"], out["floor"]["p50_us"])},
+      {"lockstep_vs_floor_p50_ratio", ratio(awake_lockstep["p50_us"], awake_floor["p50_us"])},
+      {"wake_up_cost_p50_us", us(out["floor"]) - us(awake_floor)},
+      {"lockstep_over_floor_p50_us", us(awake_lockstep) - us(awake_floor)}};
+  out["lockstep_over_floor_p50_us"] = us(out["lockstep"]) - us(out["floor"]);
   return out;
 }
 
@@ -212,6 +230,13 @@ void print_latency(const json& out) {
               lat["realtime_locked_vs_lockstep_p50_ratio"].get<double>(),
               lat["realtime_locked_vs_lockstep_p99_ratio"].get<double>(),
               lat["realtime_free_vs_lockstep_p50_ratio"].get<double>());
+  const auto& awake = lat["cores_awake"];
+  row("bare socket ping-pong, every core kept awake", awake["floor"]);
+  row("forcelink lockstep, every core kept awake", awake["lockstep"]);
+  std::printf(
+      "waking idle cores costs the floor %.1f us at p50; lockstep - floor: %.1f us asleep, %.1f us awake\n",
+      awake["wake_up_cost_p50_us"].get<double>(), lat["lockstep_over_floor_p50_us"].get<double>(),
+      awake["lockstep_over_floor_p50_us"].get<double>());
   std::printf("\n");
   const auto& l = out["loop_timing"];
   std::printf("%-44s %10s %10s %10s %10s\n", "1 kHz loop lateness (us)", "p50", "p99", "p99.9", "max");

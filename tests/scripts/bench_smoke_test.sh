@@ -7,7 +7,8 @@ need = ["round_trip.p50_ratio", "round_trip.p99_ratio", "loop_timing.master_p99_
         "loop_timing.slave_p99_ratio", "replay.tcp_ratio", "replay.in_process_steps_per_s",
         "scale.observers_10_p99_ratio", "footprint.slave_peak_rss_mb", "footprint.master_peak_rss_mb",
         "latency.lockstep_vs_floor_p50_ratio", "latency.realtime_locked_vs_lockstep_p50_ratio",
-        "latency.realtime_free_vs_lockstep_p99_ratio"]
+        "latency.realtime_free_vs_lockstep_p99_ratio", "latency.cores_awake.floor_awake_vs_floor_p50_ratio",
+        "latency.cores_awake.lockstep_vs_floor_p50_ratio"]
 # An optional peer is measured (its ratio is there) or says why it was skipped.
 for peer in ["zeromq", "openigtlink"]:
     if "skipped" in j["peers"][peer]:
