@@ -33,7 +33,8 @@ Server::Server(asio::io_context& io, SlaveConfig config, const tcp::endpoint& en
     : io_(io),
       config_(std::move(config)),
       acceptor_(io),
-      session_settings_{config_.handshake_timeout_s, config_.idle_timeout_s, config_.demand_rules()},
+      session_settings_{config_.handshake_timeout_s, config_.idle_timeout_s, config_.demand_rules(),
+                        config_.sessions == Sessions::kShared},
       engine_(io, config_, environment ? std::move(environment) : make_environment(config_.environment),
               [this](const protocol::EnvFeedback& fb) { on_feedback(fb); }),
       running_{engine_.environment().name(),
@@ -185,6 +186,12 @@ bool Server::take_control(const Session& s, std::string& refusal) {
   const bool independent_lockstep =
       config_.sessions == Sessions::kIndependent && s.mode() == protocol::Mode::kLockstep;
   if (independent_lockstep) return true;  // each has its own model: no slot to share
+  // A controller that said Bye and closed may not have been heard of yet: its connection is read on a thread
+  // of its own, which hands the Bye to this one. A peer that closed its end holds nothing.
+  if (auto it = sessions_.find(controller_.session_id); it != sessions_.end() && it->second->peer_left()) {
+    const auto holder = it->second;  // its close erases it from the map
+    holder->end("peer closed the connection");
+  }
   if (controller_.session_id != 0) {
     refusal = "controller '" + controller_.name + "' (session " + std::to_string(controller_.session_id) +
               ") holds control since " + controller_.since;
@@ -230,12 +237,14 @@ std::optional<protocol::Reject> Server::admit(const Session& s) {
   std::string refusal;
   if (s.is_controller_candidate() && !take_control(s, refusal))
     return protocol::Reject{RejectCode::kControllerBusy, refusal};
+  if (!s.is_controller_candidate()) observed_.store(true, std::memory_order_relaxed);
   return std::nullopt;
 }
 
 void Server::left(const Session& s) {
   release_control(s);
   sessions_.erase(s.id());
+  observed_.store(observer_count() > 0, std::memory_order_relaxed);
 }
 
 void Server::lockstep_feedback(const protocol::EnvFeedback& fb, const Session& from) {

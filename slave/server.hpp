@@ -6,6 +6,7 @@
 // Control first: the controller's feedback is sent before any observer's, observers and connections are
 // capped (max_observers, max_connections: Reject 6 beyond), an observer that stops reading is closed after
 // the stall timeout, and every close has a deadline, so no peer can hold the slot, the thread or a shutdown.
+#include <atomic>
 #include <chrono>
 #include <cstdint>
 #include <map>
@@ -71,6 +72,7 @@ class Server final : public SessionHost {
     engine_.set_demand(demand, sequence, timestamp_ns, queued_ns);
   }
   void lockstep_feedback(const protocol::EnvFeedback& fb, const Session& from) override;
+  [[nodiscard]] bool observed() const noexcept override { return observed_.load(std::memory_order_relaxed); }
   void direct_controller(std::shared_ptr<FrameConnection> connection) override {
     engine_.set_direct_controller(std::move(connection));
   }
@@ -98,6 +100,7 @@ class Server final : public SessionHost {
   tcp::acceptor acceptor_;
   std::uint16_t port_ = 0;
   SessionSettings session_settings_;
+  std::atomic<bool> observed_{false};  // set when an observer is admitted, recounted when a session leaves
   RealtimeEngine engine_;
   EnvironmentDescription running_;
   std::map<std::uint64_t, std::shared_ptr<Session>> sessions_;

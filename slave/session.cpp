@@ -18,7 +18,12 @@ constexpr std::uint64_t kMaxObserverDecimation = 1'000'000;
 
 Session::Session(SessionHost& host, asio::io_context& io, std::shared_ptr<FrameConnection> connection,
                  std::uint64_t id)
-    : host_(host), conn_(std::move(connection)), id_(id), timer_(io) {}
+    : host_(host), io_(io), conn_(std::move(connection)), id_(id), timer_(io) {}
+
+Session::~Session() {
+  // The own reader calls into this session: it ends before the session does.
+  if (conn_->reads_on_own_thread()) conn_->close("session ended");
+}
 
 void Session::start() {
   spdlog::debug("session {}: connection from {}", id_, conn_->peer());
@@ -134,27 +139,69 @@ void Session::on_hello(const Hello& hello) {
   }
   active_ = true;
   conn_->send(w);
+  if (lockstep_core_ && host_.session_settings().lockstep_on_own_thread && !conn_->is_tls()) {
+    lockstep_wakeup_.emplace(io_);
+    lockstep_wakeup_->wait([weak = weak_from_this()] {
+      if (auto s = weak.lock()) s->publish_lockstep();
+    });
+    conn_->read_on_own_thread([this](const FrameHeader& h, const ForceDemand& d) { on_own_demand(h, d); });
+  }
   if (role_ == Role::kController && mode_ == Mode::kRealtime) {
     conn_->enable_direct();  // once the Welcome is written; in the clear only
     host_.direct_controller(conn_);
   }
-  spdlog::info("session {}: '{}' joined as {} ({}), protocol {}", id_, name_,
+  spdlog::info("session {}: '{}' joined as {} ({}), protocol {}{}", id_, name_,
                role_ == Role::kController ? "controller" : "observer",
-               mode_ == Mode::kLockstep ? "lockstep" : "realtime", to_string(*version));
+               mode_ == Mode::kLockstep ? "lockstep" : "realtime", to_string(*version),
+               conn_->reads_on_own_thread() ? ", read on its own thread" : "");
   timer_.cancel();
   arm_idle_timer();
 }
 
-void Session::on_demand(const FrameHeader& h, const ForceDemand& d) {
-  if (role_ != Role::kController) return violation("an observer sent a ForceDemand");
+std::optional<std::string> Session::sequence_problem(const FrameHeader& h) {
   // TCP never reorders, so a sequence that does not advance is a broken or replaying peer.
   if (last_sequence_ && static_cast<std::int32_t>(h.sequence - *last_sequence_) <= 0)
-    return violation("ForceDemand sequence went backwards (" + std::to_string(*last_sequence_) + " then " +
-                     std::to_string(h.sequence) + ")");
+    return "ForceDemand sequence went backwards (" + std::to_string(*last_sequence_) + " then " +
+           std::to_string(h.sequence) + ")";
   last_sequence_ = h.sequence;
+  return std::nullopt;
+}
+
+EnvFeedback Session::step_lockstep(const FrameHeader& h, const ForceDemand& d) {
+  const EnvFeedback fb = lockstep_core_->step(d, false, h.sequence, h.timestamp_ns, lockstep_dt_);
+  fault_log_.see(fb, lockstep_core_->environment());
+  return fb;
+}
+
+void Session::on_own_demand(const FrameHeader& h, const ForceDemand& d) {
+  if (own_failed_) return;
+  if (auto problem = sequence_problem(h)) {
+    own_failed_ = true;
+    asio::post(io_, [weak = weak_from_this(), what = std::move(*problem)] {
+      if (auto s = weak.lock()) s->violation(what);
+    });
+    return;
+  }
+  const EnvFeedback fb = step_lockstep(h, d);
+  // False only once the io thread has taken the socket back to close it.
+  conn_->send_own_ordered(fb);
+  if (host_.observed()) {
+    lockstep_box_.publish(fb);
+    lockstep_wakeup_->notify();
+  }
+}
+
+void Session::publish_lockstep() {
+  bool fresh = false;
+  const EnvFeedback& fb = lockstep_box_.read(&fresh);
+  if (fresh && active_) host_.lockstep_feedback(fb, *this);
+}
+
+void Session::on_demand(const FrameHeader& h, const ForceDemand& d) {
+  if (role_ != Role::kController) return violation("an observer sent a ForceDemand");
+  if (auto problem = sequence_problem(h)) return violation(*problem);
   if (lockstep_core_) {
-    const EnvFeedback fb = lockstep_core_->step(d, false, h.sequence, h.timestamp_ns, lockstep_dt_);
-    fault_log_.see(fb, lockstep_core_->environment());
+    const EnvFeedback fb = step_lockstep(h, d);
     conn_->send_ordered(fb);  // every demand gets its answer, in order, even when the peer pipelines
     host_.lockstep_feedback(fb, *this);
     return;
@@ -208,6 +255,7 @@ void Session::on_closed(const std::string& why) {
   else
     spdlog::info("session {} ('{}'): closed ({})", id_, name_, why);
   timer_.cancel();
+  if (lockstep_wakeup_) lockstep_wakeup_->close();  // the own reader has ended (the close joined it)
   active_ = false;
   host_.left(*this);  // releases control if this session held it
 }

@@ -10,6 +10,8 @@
 
 #include "common/net/frame_connection.hpp"
 #include "common/net/one_way_delay.hpp"
+#include "common/rt/latest_value.hpp"
+#include "common/rt/loop_wakeup.hpp"
 #include "slave/fault_log.hpp"
 #include "slave/session_host.hpp"
 #include "slave/slave_core.hpp"
@@ -21,10 +23,16 @@ class Session : public std::enable_shared_from_this<Session> {
   Session(SessionHost& host, boost::asio::io_context& io, std::shared_ptr<FrameConnection> connection,
           std::uint64_t id);
 
+  ~Session();
   void start();
   /// Feedback from the real-time loop, for a realtime controller or an observer.
   void deliver(const protocol::EnvFeedback& fb);
   void shutdown(const std::string& why);
+  /// The peer closed its end: nothing more can come from it (its last frames may still be on their way to
+  /// this session from its own reader thread).
+  [[nodiscard]] bool peer_left() { return conn_->peer_closed_its_end(); }
+  /// Ends the session now, as its connection's close would.
+  void end(const std::string& why) { conn_->close(why); }
 
   [[nodiscard]] std::uint64_t id() const { return id_; }
   [[nodiscard]] const std::string& name() const { return name_; }
@@ -41,6 +49,13 @@ class Session : public std::enable_shared_from_this<Session> {
   void on_message(const protocol::FrameHeader& h, protocol::Message&& m);
   void on_hello(const protocol::Hello& hello);
   void on_demand(const protocol::FrameHeader& h, const protocol::ForceDemand& d);
+  /// The connection's own reader thread: a lockstep demand of the shared slave's controller.
+  void on_own_demand(const protocol::FrameHeader& h, const protocol::ForceDemand& d);
+  /// Why the sequence does not advance (and records it when it does).
+  std::optional<std::string> sequence_problem(const protocol::FrameHeader& h);
+  protocol::EnvFeedback step_lockstep(const protocol::FrameHeader& h, const protocol::ForceDemand& d);
+  /// Io thread: the own reader's newest feedback, to the observers.
+  void publish_lockstep();
   void on_protocol_error(protocol::ProtocolError e, const std::string& detail,
                          const protocol::FrameHeader& h);
   void on_closed(const std::string& why);
@@ -49,6 +64,7 @@ class Session : public std::enable_shared_from_this<Session> {
   void arm_idle_timer();
 
   SessionHost& host_;
+  boost::asio::io_context& io_;
   std::shared_ptr<FrameConnection> conn_;
   std::uint64_t id_;
   boost::asio::steady_timer timer_;
@@ -63,6 +79,10 @@ class Session : public std::enable_shared_from_this<Session> {
   std::uint64_t observer_every_ = 1;  // an observer that asked for a lower rate gets every n-th tick
   std::uint64_t last_delivered_tick_ = 0;
   OneWayDelay demand_delay_;  // how long each demand waited on the way, for the engine's watchdog
+  // A lockstep controller read on its own thread: its feedback reaches the observers through a mailbox.
+  LatestValue<protocol::EnvFeedback> lockstep_box_;
+  std::optional<LoopWakeup> lockstep_wakeup_;
+  bool own_failed_ = false;  // the own reader's thread: a violation went to the io thread, which closes
 };
 
 }  // namespace forcelink::slave

@@ -20,6 +20,9 @@ struct SessionSettings {
   double handshake_timeout_s = 2.0;  ///< time a new connection has to send Hello
   double idle_timeout_s = 5.0;       ///< silence after which a session is closed
   DemandRules demand;                ///< how lockstep demands are clamped (and coupled), as the Welcome says
+  /// A lockstep controller's connection is read and answered by a thread of its own (docs/LATENCY.md): for
+  /// the one controller of shared sessions, not for the many of independent ones (a thread each).
+  bool lockstep_on_own_thread = false;
 };
 
 /// An environment as a Welcome names it: its name and its parameters (max_demand included).
@@ -48,6 +51,9 @@ class SessionHost {
                                std::uint64_t timestamp_ns, std::uint64_t queued_ns) = 0;
   /// A lockstep controller's feedback: observers see it when the slave's sessions are shared.
   virtual void lockstep_feedback(const protocol::EnvFeedback& fb, const Session& from) = 0;
+  /// Any thread: whether an observer may be connected (a lockstep controller's own thread wakes the io
+  /// thread with its feedback only then).
+  [[nodiscard]] virtual bool observed() const noexcept = 0;
   /// The realtime controller's connection, for the loop to write its feedback onto directly (the fast path,
   /// FrameConnection::send_direct); nullptr when it leaves.
   virtual void direct_controller(std::shared_ptr<FrameConnection> connection) = 0;

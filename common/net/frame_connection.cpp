@@ -1,12 +1,16 @@
 #include "common/net/frame_connection.hpp"
 #include "common/net/endpoint.hpp"
 
+#include <fcntl.h>
 #include <linux/sockios.h>
 #include <netinet/in.h>
 #include <netinet/tcp.h>
+#include <poll.h>
 #include <sys/ioctl.h>
 #include <sys/socket.h>
 
+#include <cerrno>
+#include <cstring>
 #include <utility>
 
 #include "common/rt/clock.hpp"
@@ -38,6 +42,10 @@ FrameConnection::FrameConnection(NetStream stream, std::chrono::milliseconds sta
   last_frame_ns_ = monotonic_ns();
 }
 
+FrameConnection::~FrameConnection() {
+  stop_own_reader();  // a connection dropped without a close: its reader thread ends with it
+}
+
 void FrameConnection::start(Handlers handlers) {
   handlers_ = std::move(handlers);
   read_more();
@@ -45,6 +53,14 @@ void FrameConnection::start(Handlers handlers) {
 
 void FrameConnection::read_more() {
   if (closed_ || closing_) return;
+  if (own_wanted_) {
+    // The handover: no read is pending now, and the decoder's state (a frame begun) goes on in the thread.
+    if (!own_reader_.joinable())
+      own_reader_ = std::thread([this, fd = stream_.socket().native_handle(), weak = weak_from_this()] {
+        own_read_loop(fd, weak);
+      });
+    return;
+  }
   stream_.async_read_some(asio::buffer(read_buf_),
                           [self = shared_from_this()](const boost::system::error_code& ec, std::size_t n) {
                             self->on_read(ec, n);
@@ -60,6 +76,29 @@ void FrameConnection::on_read(const boost::system::error_code& ec, std::size_t n
   consume({read_buf_.data(), n});
 }
 
+FrameConnection::Decoded FrameConnection::decode_next(std::span<const std::uint8_t>& in) {
+  while (!in.empty()) {
+    in = in.subspan(decoder_.feed(in));
+    if (decoder_.status() == protocol::FrameDecoder::Status::kError)
+      return {Decoded::kError,
+              decoder_.header(),
+              {},
+              decoder_.error(),
+              std::string(protocol::describe(decoder_.error()))};
+    if (decoder_.status() != protocol::FrameDecoder::Status::kFrameReady) break;
+    last_frame_ns_.store(monotonic_ns(), std::memory_order_relaxed);
+    protocol::DecodeResult r = protocol::decode(decoder_.header(), decoder_.payload());
+    const protocol::FrameHeader header = decoder_.header();
+    decoder_.next();
+    if (r.ignored) continue;
+    if (r.error != protocol::ProtocolError::kNone)
+      return {
+          Decoded::kError, header, {}, r.error, std::string(protocol::describe(r.error)) + ": " + r.detail};
+    return {Decoded::kMessage, header, std::move(r.message)};
+  }
+  return {};
+}
+
 void FrameConnection::consume(std::span<const std::uint8_t> in) {
   while (!in.empty() && !closed_ && !closing_) {
     if (ordered_size_ == kOrderedCapacity) {
@@ -68,28 +107,127 @@ void FrameConnection::consume(std::span<const std::uint8_t> in) {
       unread_ = in;
       return;
     }
-    in = in.subspan(decoder_.feed(in));
-    if (decoder_.status() == protocol::FrameDecoder::Status::kError) {
-      handlers_.on_error(decoder_.error(), std::string(protocol::describe(decoder_.error())),
-                         decoder_.header());
-      if (!closing_)
-        close(std::string("protocol error: ") + std::string(protocol::describe(decoder_.error())));
+    Decoded d = decode_next(in);
+    if (d.kind == Decoded::kMore) break;
+    if (d.kind == Decoded::kError) {
+      handlers_.on_error(d.error, d.detail, d.header);
+      if (!closing_) close("protocol error: " + d.detail);
       return;
     }
-    if (decoder_.status() != protocol::FrameDecoder::Status::kFrameReady) break;
-    last_frame_ns_ = monotonic_ns();
-    protocol::DecodeResult r = protocol::decode(decoder_.header(), decoder_.payload());
-    const protocol::FrameHeader header = decoder_.header();
-    decoder_.next();
-    if (r.ignored) continue;
-    if (r.error != protocol::ProtocolError::kNone) {
-      handlers_.on_error(r.error, std::string(protocol::describe(r.error)) + ": " + r.detail, header);
-      if (!closing_) close("protocol error: " + std::string(protocol::describe(r.error)) + ": " + r.detail);
-      return;
-    }
-    handlers_.on_message(header, std::move(r.message));
+    handlers_.on_message(d.header, std::move(d.message));
   }
   read_more();
+}
+
+void FrameConnection::read_on_own_thread(DemandHandler on_demand) {
+  if (stream_.is_tls() || closed_ || closing_) return;
+  own_on_demand_ = std::move(on_demand);
+  own_wanted_ = true;
+  enable_direct();  // the answers go out as direct frames once everything queued (the Welcome) is written
+}
+
+template <class F>
+void FrameConnection::post_to_io(const std::weak_ptr<FrameConnection>& weak, F f) {
+  asio::post(stream_.socket().get_executor(), [weak, f = std::move(f)]() mutable {
+    if (auto self = weak.lock(); self && !self->closed_) f(*self);
+  });
+}
+
+void FrameConnection::own_read_loop(int fd, std::weak_ptr<FrameConnection> weak) {
+  // Blocking, as the floor's echo thread: one recv per wait. The io thread does nothing on the socket until
+  // it has joined this thread, so the flag it set (Asio reads non-blocking) is restored before it does.
+  const int flags = ::fcntl(fd, F_GETFL);
+  ::fcntl(fd, F_SETFL, flags & ~O_NONBLOCK);
+  timeval look{0, 200'000};  // wakes to see own_stop_ even if the wake-up (shutdown) is missed
+  ::setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &look, sizeof look);
+  while (!own_stop_.load(std::memory_order_acquire)) {
+    const ssize_t n = ::recv(fd, read_buf_.data(), read_buf_.size(), 0);
+    if (n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR)) continue;
+    if (own_stop_.load(std::memory_order_acquire)) break;  // the io thread woke it to end it
+    if (n <= 0) {
+      std::string why =
+          n == 0 ? "peer closed the connection" : std::string("read failed: ") + std::strerror(errno);
+      post_to_io(weak, [why = std::move(why)](FrameConnection& c) { c.close(why); });
+      break;
+    }
+    if (!own_consume({read_buf_.data(), static_cast<std::size_t>(n)}, weak)) break;
+  }
+  ::fcntl(fd, F_SETFL, flags);
+}
+
+bool FrameConnection::own_consume(std::span<const std::uint8_t> in,
+                                  const std::weak_ptr<FrameConnection>& weak) {
+  while (!in.empty()) {
+    if (own_stop_.load(std::memory_order_acquire)) return false;
+    Decoded d = decode_next(in);
+    if (d.kind == Decoded::kMore) break;
+    if (d.kind == Decoded::kError) {
+      post_to_io(weak, [d = std::move(d)](FrameConnection& c) {
+        if (c.closing_) return;
+        c.stop_own_reader();
+        c.handlers_.on_error(d.error, d.detail, d.header);
+        if (!c.closing_) c.close("protocol error: " + d.detail);
+      });
+      return false;
+    }
+    if (const auto* demand = std::get_if<protocol::ForceDemand>(&d.message)) {
+      own_on_demand_(d.header, *demand);
+      continue;
+    }
+    // Anything else is rare (a Bye, a Heartbeat, a message a master may not send): the io thread's.
+    post_to_io(weak, [d = std::move(d)](FrameConnection& c) mutable {
+      if (!c.closing_) c.handlers_.on_message(d.header, std::move(d.message));
+    });
+  }
+  return true;
+}
+
+bool FrameConnection::send_own_ordered(const protocol::Message& m) noexcept {
+  // The Welcome may still be on its way out: the direct stream opens when it is written.
+  const std::uint64_t since = monotonic_ns();
+  const auto stalled = [&] {
+    return std::chrono::nanoseconds(monotonic_ns() - since) >= stall_timeout_ ||
+           own_stop_.load(std::memory_order_acquire);
+  };
+  while (!direct_on_.load(std::memory_order_acquire)) {
+    if (stalled()) return false;
+    std::this_thread::sleep_for(std::chrono::microseconds(20));
+  }
+  std::lock_guard hold(direct_mutex_);
+  if (!direct_on_.load(std::memory_order_relaxed)) return false;
+  direct_begin_ = 0;
+  direct_end_ = encode_into(m, direct_out_);
+  while (direct_begin_ != direct_end_) {
+    const ssize_t n = ::send(direct_fd_, direct_out_.data() + direct_begin_, direct_end_ - direct_begin_,
+                             MSG_DONTWAIT | MSG_NOSIGNAL);
+    if (n > 0) {
+      direct_begin_ += static_cast<std::size_t>(n);
+      continue;
+    }
+    if (n < 0 && errno != EAGAIN && errno != EWOULDBLOCK && errno != EINTR) return false;  // the read sees it
+    std::uint64_t none = 0;  // blocked: the io thread's watch_direct() closes a peer that takes nothing
+    direct_blocked_since_ns_.compare_exchange_strong(none, monotonic_ns(), std::memory_order_relaxed);
+    pollfd p{direct_fd_, POLLOUT, 0};
+    ::poll(&p, 1, 10);
+    if (own_stop_.load(std::memory_order_acquire)) return false;
+  }
+  direct_blocked_since_ns_.store(0, std::memory_order_relaxed);
+  return true;
+}
+
+bool FrameConnection::peer_closed_its_end() noexcept {
+  if (closed_) return true;
+  tcp_info info{};
+  socklen_t length = sizeof info;
+  if (::getsockopt(stream_.socket().native_handle(), IPPROTO_TCP, TCP_INFO, &info, &length) != 0) return true;
+  return info.tcpi_state == TCP_CLOSE_WAIT || info.tcpi_state == TCP_LAST_ACK || info.tcpi_state == TCP_CLOSE;
+}
+
+void FrameConnection::stop_own_reader() {
+  if (!own_reader_.joinable()) return;
+  own_stop_.store(true, std::memory_order_release);
+  ::shutdown(stream_.socket().native_handle(), SHUT_RD);  // wakes its recv
+  own_reader_.join();
 }
 
 void FrameConnection::resume_reading() {
@@ -273,6 +411,10 @@ bool FrameConnection::send_direct(const protocol::Message& m) noexcept {
 }
 
 bool FrameConnection::leave_direct() {
+  // The io thread takes the socket back, for good: a reader thread ends (and with it the reading, which only
+  // closes follow), one not yet started never starts.
+  stop_own_reader();
+  own_wanted_ = false;
   if (!direct_wanted_) return true;
   if (end_direct()) {
     close_hard("a direct frame was left half written");
@@ -330,6 +472,7 @@ void FrameConnection::close_hard(const std::string& why) {
 
 void FrameConnection::close(const std::string& why) {
   if (closed_) return;
+  stop_own_reader();
   end_direct();  // before the descriptor closes: no direct write may meet it closed, or reused
   closed_ = true;
   control_.clear();

@@ -22,6 +22,11 @@
 // io thread writes nothing until close, which turns it off first (so no direct write can meet a closed or
 // reused descriptor). In the clear only: a TLS stream's state belongs to the io thread.
 //
+// The own reader (the lockstep controller's fast path, docs/LATENCY.md): the one controller of a shared slave
+// may have its connection read by a thread of its own, blocking on the socket as the floor's echo thread
+// does, instead of by the io thread's reactor; that thread also writes the answers. The io thread takes the
+// socket back, for good, before it writes or closes.
+//
 // Every close has a deadline: close_after_flush() closes hard (RST, unsent bytes dropped) after
 // kCloseDeadline, and a write that makes no progress for the stall timeout closes the connection, so a dead
 // peer never holds a slot or a shutdown.
@@ -34,6 +39,7 @@
 #include <memory>
 #include <mutex>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <boost/asio.hpp>
@@ -70,6 +76,10 @@ class FrameConnection : public std::enable_shared_from_this<FrameConnection> {
                            std::chrono::milliseconds stall_timeout = std::chrono::milliseconds(5000))
       : FrameConnection(NetStream(std::move(socket)), stall_timeout) {}
 
+  ~FrameConnection();
+  FrameConnection(const FrameConnection&) = delete;
+  FrameConnection& operator=(const FrameConnection&) = delete;
+
   void start(Handlers handlers);
   void send(const protocol::Message& m);
   void send_latest(const protocol::Message& m);
@@ -90,11 +100,27 @@ class FrameConnection : public std::enable_shared_from_this<FrameConnection> {
   /// stall timeout, as it does for its own writes.
   [[nodiscard]] bool direct() const noexcept { return direct_on_.load(std::memory_order_acquire); }
 
+  using DemandHandler = std::function<void(const protocol::FrameHeader&, const protocol::ForceDemand&)>;
+  /// Io thread, from a message handler: from the next read on, a thread of the connection's own reads,
+  /// blocking, and calls on_demand for each ForceDemand on that thread (which answers with
+  /// send_own_ordered()). Every other message, each protocol error and the end of the stream go to the
+  /// handlers on the io thread, as before. In the clear only: a no-op over TLS (reading stays with the io
+  /// thread).
+  void read_on_own_thread(DemandHandler on_demand);
+  /// The own reader's thread: writes the frame whole and in order, waiting for room while the peer is slow
+  /// (TCP then slows a pipelining peer, as pausing the reads does); false once the io thread has taken the
+  /// socket back. A peer that takes nothing for the stall timeout is closed by the io thread.
+  bool send_own_ordered(const protocol::Message& m) noexcept;
+  [[nodiscard]] bool reads_on_own_thread() const noexcept { return own_wanted_; }
+  /// Whether the peer has closed its end (the kernel has its FIN), whoever reads the socket: a peer that
+  /// closed will send nothing more, whatever of its last frames is still being read.
+  [[nodiscard]] bool peer_closed_its_end() noexcept;
+
   /// The minor version the session negotiated: frames sent from now on leave out newer fields.
   void set_peer_minor(std::uint8_t minor) { peer_minor_ = minor; }
   [[nodiscard]] bool is_open() const { return !closed_; }
   /// [ns] when the last *complete* frame arrived: a peer trickling bytes that never make a frame stays idle.
-  [[nodiscard]] std::uint64_t last_frame_ns() const { return last_frame_ns_; }
+  [[nodiscard]] std::uint64_t last_frame_ns() const { return last_frame_ns_.load(std::memory_order_relaxed); }
   [[nodiscard]] std::uint64_t replaced_frames() const { return replaced_; }
   [[nodiscard]] std::string peer() const { return peer_; }
   tcp::socket& socket() { return stream_.socket(); }
@@ -117,6 +143,24 @@ class FrameConnection : public std::enable_shared_from_this<FrameConnection> {
   static int unsent_bytes_of(int fd) noexcept;
   std::size_t encode_into(const protocol::Message& m, std::span<std::uint8_t> out);
   void write_message(const protocol::Message& m);
+  /// What the decoder made of the input so far: nothing whole yet, a message, or a protocol error (`detail`
+  /// names it). Frames a peer may send and we may ignore are skipped.
+  struct Decoded {
+    enum Kind { kMore, kMessage, kError } kind = kMore;
+    protocol::FrameHeader header{};
+    protocol::Message message{};
+    protocol::ProtocolError error = protocol::ProtocolError::kNone;
+    std::string detail;
+  };
+  /// Feeds `in` to the decoder up to the next message or error; `in` keeps what it did not take.
+  Decoded decode_next(std::span<const std::uint8_t>& in);
+  void own_read_loop(int fd, std::weak_ptr<FrameConnection> weak);
+  /// The own reader's consume(): false when reading must end (a protocol error went to the io thread).
+  bool own_consume(std::span<const std::uint8_t> in, const std::weak_ptr<FrameConnection>& weak);
+  /// Io thread: ends the own reader and joins it (it must not be inside a handler that holds the io thread).
+  void stop_own_reader();
+  template <class F>
+  void post_to_io(const std::weak_ptr<FrameConnection>& weak, F f);
   /// Turns the direct stream off; true when a direct frame was left half written (the stream is torn).
   bool end_direct();
   /// Before the io thread writes: the direct stream off; false (and closed hard) when it was torn.
@@ -150,7 +194,7 @@ class FrameConnection : public std::enable_shared_from_this<FrameConnection> {
 
   std::uint32_t next_sequence_ = 0;
   std::uint8_t peer_minor_ = protocol::kVersionMinor;
-  std::uint64_t last_frame_ns_ = 0;
+  std::atomic<std::uint64_t> last_frame_ns_{0};  // the own reader stores it, the io thread's idle timer reads
   std::uint64_t replaced_ = 0;
   bool closing_ = false;
   bool closed_ = false;
@@ -164,6 +208,12 @@ class FrameConnection : public std::enable_shared_from_this<FrameConnection> {
   std::size_t direct_begin_ = 0, direct_end_ = 0;  // its unwritten part
   int direct_fd_ = -1;
   std::atomic<std::uint64_t> direct_blocked_since_ns_{0};
+
+  // The own reader.
+  DemandHandler own_on_demand_;
+  bool own_wanted_ = false;  // io thread
+  std::thread own_reader_;
+  std::atomic<bool> own_stop_{false};
 };
 
 /// Where a real-time loop finds the connection it writes its frames onto (FrameConnection::send_direct): the

@@ -5,6 +5,7 @@
 
 #include "slave/manipulator3.hpp"
 
+#include <filesystem>
 #include <thread>
 
 #include "common/error.hpp"
@@ -257,6 +258,77 @@ TEST(SlaveServer, PipelinedLockstepDemandsAreEachAnsweredInOrder) {
     EXPECT_EQ(h.sequence, previous_seq + 1) << "the server's frames are numbered as they go on the wire";
     previous_seq = h.sequence;
   }
+}
+
+/// The threads of this process (the slave fixture runs in it).
+std::size_t thread_count() {
+  std::size_t n = 0;
+  for ([[maybe_unused]] const auto& task : std::filesystem::directory_iterator("/proc/self/task")) ++n;
+  return n;
+}
+
+/// The thread count once it is `n`, or what it is after 5 s.
+std::size_t threads_once(std::size_t n) {
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+  while (thread_count() != n && std::chrono::steady_clock::now() < until)
+    std::this_thread::sleep_for(milliseconds(1));
+  return thread_count();
+}
+
+TEST(SlaveServer, TheSharedSlavesLockstepControllerIsReadOnAThreadOfItsOwnAndItsObserversSeeIt) {
+  // docs/LATENCY.md: the one controller of shared sessions is read and answered by a thread of its own,
+  // which ends with it; its feedback still reaches the observers through the io thread.
+  SlaveFixture slave;
+  auto obs = slave.join(Role::kObserver, Mode::kRealtime, "viewer");
+  const std::size_t before = thread_count();
+  {
+    auto ctl = slave.join(Role::kController, Mode::kLockstep, "replay");
+    EXPECT_EQ(threads_once(before + 1), before + 1);  // it starts once the Hello has been read
+    for (std::uint32_t k = 1; k <= 20; ++k) {
+      ctl->send(ForceDemand{{0, 0.01 * k, 0}, {}, {}});
+      EXPECT_EQ(expect_message<EnvFeedback>(*ctl).slave_tick, k);
+    }
+    // The real-time loop publishes nothing while a lockstep controller holds control: what the observer
+    // gets now is the controller's steps.
+    bool saw_a_step = false;
+    for (int i = 0; i < 200 && !saw_a_step; ++i) {
+      const EnvFeedback fb = expect_message<EnvFeedback>(*obs);
+      saw_a_step = fb.echo_sequence != 0 && fb.slave_tick <= 20 && !fb.demand_zeroed;
+    }
+    EXPECT_TRUE(saw_a_step) << "the observer never saw a lockstep step";
+    ctl->send(Bye{"done"});
+  }
+  // Its thread ends with it, and the next controller is served at once.
+  EXPECT_EQ(threads_once(before), before);
+  EXPECT_NO_THROW(slave.join(Role::kController, Mode::kLockstep, "next"));
+}
+
+TEST(SlaveServer, ALockstepControllerThatNeverReadsIsClosedAndFreesTheSlot) {
+  // Its own thread blocks writing answers the peer does not take; the io thread closes it after the stall
+  // timeout (idle_timeout_s), which also ends the thread.
+  SlaveConfig config;
+  config.idle_timeout_s = 1.0;
+  SlaveFixture slave(config);
+  auto stuck = slave.join(Role::kController, Mode::kLockstep, "stuck");
+  stuck->set_receive_buffer(4096);
+  std::vector<std::uint8_t> burst;
+  std::uint32_t k = 0;
+  bool closed = false;
+  for (const auto start = std::chrono::steady_clock::now();
+       !closed && std::chrono::steady_clock::now() - start < std::chrono::seconds(10);) {
+    burst.clear();
+    for (int i = 0; i < 64; ++i) {
+      const auto f = encode(ForceDemand{{0, 0.01, 0}, {}, {}}, {++k, 1000 + k, 0});
+      burst.insert(burst.end(), f.begin(), f.end());
+    }
+    try {
+      stuck->send_raw(burst);
+    } catch (const NetworkError&) {
+      closed = true;
+    }
+  }
+  EXPECT_TRUE(closed) << "a lockstep controller that never reads was still connected after 10 s";
+  EXPECT_NO_THROW(slave.join(Role::kController, Mode::kLockstep, "next"));
 }
 
 TEST(SlaveServer, TheIdleTimeoutCountsFromTheLastFrame) {
