@@ -13,6 +13,7 @@
 #include "master/realtime_client.hpp"
 #include "master/realtime_trial.hpp"
 #include "master/recorder.hpp"
+#include "master/tcp_lockstep_link.hpp"
 #include "slave/realtime_engine.hpp"
 #include "slave/scalpel_skin.hpp"
 #include "slave/server.hpp"
@@ -84,6 +85,31 @@ class CountingEnvironment final : public slave::Environment {
   slave::ScalpelSkin inner_;
   std::atomic<int> ticks_{0};
 };
+
+TEST(NoAllocation, TheSharedSlavesLockstepThreadAllocatesNothingInSteadyState) {
+  // The lockstep controller's own thread (docs/LATENCY.md) reads, steps and answers: the environment marks
+  // it after the warm-up, from inside its step.
+  boost::asio::io_context io;
+  slave::Server server(io, slave::SlaveConfig{},
+                       boost::asio::ip::tcp::endpoint(boost::asio::ip::make_address("127.0.0.1"), 0),
+                       std::make_unique<CountingEnvironment>());
+  server.start();
+  std::thread network([&] { io.run(); });
+  std::uint64_t allocations = 0;
+  {
+    master::TcpLockstepLink link({boost::asio::ip::make_address("127.0.0.1"), server.port()}, 1000.0,
+                                 "counted");
+    g_allocations = 0;
+    for (int k = 0; k < kWarmUpTicks + 2000; ++k) link.exchange({{0.0, 0.5, -0.2}, {}, {}}, 0);
+    allocations = g_allocations.load();  // before the Bye, which the thread hands to the io thread
+  }
+  boost::asio::post(io, [&] {
+    server.stop("test over");
+    io.stop();
+  });
+  network.join();
+  EXPECT_EQ(allocations, 0u);
+}
 
 TEST(NoAllocation, TheSlavesRealtimeLoopAllocatesNothingInSteadyState) {
   boost::asio::io_context io;
