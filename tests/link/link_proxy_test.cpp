@@ -4,8 +4,10 @@
 // serves the next, and an unreachable upstream that closes only that client.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <thread>
+#include <vector>
 
 #include "common/error.hpp"
 #include "link/link_proxy.hpp"
@@ -53,14 +55,15 @@ TEST(LinkProxy, EachRoundTripTakesTheDelayBothWaysAndJitterNeverBreaksAFrame) {
   c.jitter_ms = 10;
   Proxy p(slave.endpoint(), c);
   master::TcpLockstepLink link(p.endpoint(), 1000.0, "through the proxy");
-  double shortest = 1e9, longest = 0;
-  for (int i = 0; i < 20; ++i) {
-    const double rt = seconds_of([&] { link.exchange(protocol::ForceDemand{{0.1, 0, 0}, {}, {}}, 0); });
-    shortest = std::min(shortest, rt);
-    longest = std::max(longest, rt);
-  }
-  EXPECT_GE(shortest, 0.040);                 // 15 + 25 ms at least
-  EXPECT_LT(longest, 0.040 + 0.020 + 0.050);  // at most both jitters more, and a loaded host's margin
+  std::vector<double> rt;
+  for (int i = 0; i < 20; ++i)
+    rt.push_back(seconds_of([&] { link.exchange(protocol::ForceDemand{{0.1, 0, 0}, {}, {}}, 0); }));
+  std::sort(rt.begin(), rt.end());
+  EXPECT_GE(rt.front(), 0.040);  // 15 + 25 ms at least
+  // At most both jitters more, and a margin. A loaded host can stall a round trip or two far longer (one
+  // took 131 ms in a full run), so the bound is on the 18th of 20: jitter that broke its bound would push
+  // many round trips past it, a host stall only a few.
+  EXPECT_LT(rt[17], 0.040 + 0.020 + 0.020) << "the 18th shortest of 20";
   link.close("done");
 }
 
