@@ -109,14 +109,15 @@ void FrameConnection::consume(std::span<const std::uint8_t> in) {
     }
     Decoded d = decode_next(in);
     if (d.kind == Decoded::kMore) break;
-    if (d.kind == Decoded::kError) {
-      handlers_.on_error(d.error, d.detail, d.header);
-      if (!closing_) close("protocol error: " + d.detail);
-      return;
-    }
+    if (d.kind == Decoded::kError) return on_protocol_error(d);
     handlers_.on_message(d.header, std::move(d.message));
   }
   read_more();
+}
+
+void FrameConnection::on_protocol_error(const Decoded& d) {
+  handlers_.on_error(d.error, d.detail, d.header);
+  if (!closing_) close("protocol error: " + d.detail);
 }
 
 void FrameConnection::read_on_own_thread(DemandHandler on_demand) {
@@ -165,8 +166,7 @@ bool FrameConnection::own_consume(std::span<const std::uint8_t> in,
       post_to_io(weak, [d = std::move(d)](FrameConnection& c) {
         if (c.closing_) return;
         c.stop_own_reader();
-        c.handlers_.on_error(d.error, d.detail, d.header);
-        if (!c.closing_) c.close("protocol error: " + d.detail);
+        c.on_protocol_error(d);
       });
       return false;
     }
@@ -197,16 +197,9 @@ bool FrameConnection::send_own_ordered(const protocol::Message& m) noexcept {
   if (!direct_on_.load(std::memory_order_relaxed)) return false;
   direct_begin_ = 0;
   direct_end_ = encode_into(m, direct_out_);
-  while (direct_begin_ != direct_end_) {
-    const ssize_t n = ::send(direct_fd_, direct_out_.data() + direct_begin_, direct_end_ - direct_begin_,
-                             MSG_DONTWAIT | MSG_NOSIGNAL);
-    if (n > 0) {
-      direct_begin_ += static_cast<std::size_t>(n);
-      continue;
-    }
-    if (n < 0 && errno != EAGAIN && errno != EWOULDBLOCK && errno != EINTR) return false;  // the read sees it
-    std::uint64_t none = 0;  // blocked: the io thread's watch_direct() closes a peer that takes nothing
-    direct_blocked_since_ns_.compare_exchange_strong(none, monotonic_ns(), std::memory_order_relaxed);
+  for (Put put; (put = put_direct()) != Put::kDone;) {
+    if (put == Put::kFailed) return false;  // the read sees why
+    mark_direct_blocked();
     pollfd p{direct_fd_, POLLOUT, 0};
     ::poll(&p, 1, 10);
     if (own_stop_.load(std::memory_order_acquire)) return false;
@@ -386,26 +379,32 @@ void FrameConnection::enable_direct() {
   pump();
 }
 
+FrameConnection::Put FrameConnection::put_direct() noexcept {
+  const ssize_t n = ::send(direct_fd_, direct_out_.data() + direct_begin_, direct_end_ - direct_begin_,
+                           MSG_DONTWAIT | MSG_NOSIGNAL);
+  if (n > 0) direct_begin_ += static_cast<std::size_t>(n);
+  if (direct_begin_ == direct_end_) return Put::kDone;
+  return n < 0 && errno != EAGAIN && errno != EWOULDBLOCK && errno != EINTR ? Put::kFailed : Put::kWouldBlock;
+}
+
+void FrameConnection::mark_direct_blocked() noexcept {
+  std::uint64_t none = 0;  // the io thread's watch_direct() closes a peer that takes nothing for too long
+  direct_blocked_since_ns_.compare_exchange_strong(none, monotonic_ns(), std::memory_order_relaxed);
+}
+
 bool FrameConnection::send_direct(const protocol::Message& m) noexcept {
   std::lock_guard hold(direct_mutex_);
   if (!direct_on_.load(std::memory_order_relaxed)) return false;
-  const auto put = [this] {
-    const ssize_t n = ::send(direct_fd_, direct_out_.data() + direct_begin_, direct_end_ - direct_begin_,
-                             MSG_DONTWAIT | MSG_NOSIGNAL);
-    if (n > 0) direct_begin_ += static_cast<std::size_t>(n);
-    // An error other than a full buffer is the io thread's to see: its read fails and it closes.
-    return direct_begin_ == direct_end_;
-  };
+  // A failed write is the io thread's to see, as a full buffer is: its read fails and it closes.
   const auto blocked = [this] {
-    std::uint64_t none = 0;
-    direct_blocked_since_ns_.compare_exchange_strong(none, monotonic_ns(), std::memory_order_relaxed);
+    mark_direct_blocked();
     return true;
   };
-  if (direct_begin_ != direct_end_ && !put()) return blocked();          // the last frame's rest goes first
+  if (direct_begin_ != direct_end_ && put_direct() != Put::kDone) return blocked();  // the rest goes first
   if (unsent_bytes_of(direct_fd_) >= kMaxUnsentBytes) return blocked();  // dropped: a newer one comes
   direct_begin_ = 0;
   direct_end_ = encode_into(m, direct_out_);
-  if (!put()) return blocked();
+  if (put_direct() != Put::kDone) return blocked();
   direct_blocked_since_ns_.store(0, std::memory_order_relaxed);
   return true;
 }

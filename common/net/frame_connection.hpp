@@ -154,6 +154,8 @@ class FrameConnection : public std::enable_shared_from_this<FrameConnection> {
   };
   /// Feeds `in` to the decoder up to the next message or error; `in` keeps what it did not take.
   Decoded decode_next(std::span<const std::uint8_t>& in);
+  /// The handlers hear of it, then the connection closes (unless the handler is closing it already).
+  void on_protocol_error(const Decoded& d);
   void own_read_loop(int fd, std::weak_ptr<FrameConnection> weak);
   /// The own reader's consume(): false when reading must end (a protocol error went to the io thread).
   bool own_consume(std::span<const std::uint8_t> in, const std::weak_ptr<FrameConnection>& weak);
@@ -161,6 +163,11 @@ class FrameConnection : public std::enable_shared_from_this<FrameConnection> {
   void stop_own_reader();
   template <class F>
   void post_to_io(const std::weak_ptr<FrameConnection>& weak, F f);
+  enum class Put { kDone, kWouldBlock, kFailed };
+  /// One non-blocking write of what is left of the direct frame (direct_mutex_ held).
+  Put put_direct() noexcept;
+  /// A direct frame found no room: since when, for the io thread's stall watch.
+  void mark_direct_blocked() noexcept;
   /// Turns the direct stream off; true when a direct frame was left half written (the stream is torn).
   bool end_direct();
   /// Before the io thread writes: the direct stream off; false (and closed hard) when it was torn.

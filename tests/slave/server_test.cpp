@@ -239,16 +239,21 @@ namespace {
 using forcelink::testing::expect_message;
 using forcelink::testing::SlaveFixture;
 
+/// Demands `first` to `last` (their sequence numbers) as the bytes of one write: demand k pushes 0.01·k N.
+std::vector<std::uint8_t> demand_burst(std::uint32_t first, std::uint32_t last) {
+  std::vector<std::uint8_t> burst;
+  for (std::uint32_t k = first; k <= last; ++k) {
+    const auto f = encode(ForceDemand{{0, 0.01 * k, 0}, {}, {}}, {k, 1000 + k, 0});
+    burst.insert(burst.end(), f.begin(), f.end());
+  }
+  return burst;
+}
+
 TEST(SlaveServer, PipelinedLockstepDemandsAreEachAnsweredInOrder) {
   SlaveFixture slave;
   auto s = slave.join(Role::kController, Mode::kLockstep, "pipeliner");
   // Forty demands in one write (more than the server's answer queue holds): every one gets its answer.
-  std::vector<std::uint8_t> burst;
-  for (std::uint32_t k = 1; k <= 40; ++k) {
-    const auto f = encode(ForceDemand{{0, 0.01 * k, 0}, {}, {}}, {k, 1000 + k, 0});
-    burst.insert(burst.end(), f.begin(), f.end());
-  }
-  s->send_raw(burst);
+  s->send_raw(demand_burst(1, 40));
   std::uint32_t previous_seq = 0;  // the Welcome's
   for (std::uint32_t k = 1; k <= 40; ++k) {
     FrameHeader h;
@@ -304,25 +309,19 @@ TEST(SlaveServer, TheSharedSlavesLockstepControllerIsReadOnAThreadOfItsOwnAndIts
 }
 
 TEST(SlaveServer, ALockstepControllerThatNeverReadsIsClosedAndFreesTheSlot) {
-  // Its own thread blocks writing answers the peer does not take; the io thread closes it after the stall
-  // timeout (idle_timeout_s), which also ends the thread.
+  // Its own thread blocks writing answers the peer does not take, and so stops reading: the io thread closes
+  // it by the idle or the stall timeout (both idle_timeout_s), which also ends the thread.
   SlaveConfig config;
   config.idle_timeout_s = 1.0;
   SlaveFixture slave(config);
   auto stuck = slave.join(Role::kController, Mode::kLockstep, "stuck");
   stuck->set_receive_buffer(4096);
-  std::vector<std::uint8_t> burst;
-  std::uint32_t k = 0;
+  std::uint32_t k = 1;
   bool closed = false;
   for (const auto start = std::chrono::steady_clock::now();
-       !closed && std::chrono::steady_clock::now() - start < std::chrono::seconds(10);) {
-    burst.clear();
-    for (int i = 0; i < 64; ++i) {
-      const auto f = encode(ForceDemand{{0, 0.01, 0}, {}, {}}, {++k, 1000 + k, 0});
-      burst.insert(burst.end(), f.begin(), f.end());
-    }
+       !closed && std::chrono::steady_clock::now() - start < std::chrono::seconds(10); k += 64) {
     try {
-      stuck->send_raw(burst);
+      stuck->send_raw(demand_burst(k, k + 63));
     } catch (const NetworkError&) {
       closed = true;
     }
