@@ -47,13 +47,23 @@ std::size_t first_outage(const analysis::Recording& rec) {
   return 0;
 }
 
-/// [s] from the last row whose feedback was fresh (the slave's position changed) to row `lost`.
+/// [s] from the first row that held the last fresh feedback to row `lost`, on the master's clock. A row's
+/// age_us is its tick's time minus the echoed send time of the feedback it held, so while one feedback is
+/// held (the slave's position unchanged, the age not falling) the age grows by the true time between rows.
+/// t_s counts deadlines instead: a tick preempted after it woke is recorded at its deadline's time, which
+/// once made a 25 ms silence read as 31 ms.
 double silence_before(const analysis::Recording& rec, std::size_t lost) {
-  std::size_t last_change = lost - 1;
-  while (last_change > 0 &&
-         rec.rows[last_change].slave_position_m == rec.rows[last_change - 1].slave_position_m)
-    --last_change;
-  return rec.rows[lost].t_s - rec.rows[last_change].t_s;
+  const auto age_s = [&](std::size_t i) { return rec.rows[i].age_us * 1e-6; };
+  const auto same_feedback = [&](std::size_t i) {
+    return rec.rows[i].slave_position_m == rec.rows[i - 1].slave_position_m && age_s(i - 1) >= 0 &&
+           age_s(i) >= age_s(i - 1);
+  };
+  std::size_t fresh = lost - 1;
+  while (fresh > 0 && same_feedback(fresh)) --fresh;
+  // Row `lost` still holds that feedback after a stall; after a closed connection it holds none (age −1),
+  // and the last tick before it is one period earlier.
+  if (age_s(lost) >= 0) return age_s(lost) - age_s(fresh);
+  return age_s(lost - 1) - age_s(fresh) + (rec.rows[lost].t_s - rec.rows[lost - 1].t_s);
 }
 
 // SIGHUP (the terminal closed) ends the trial as SIGTERM does; it used to kill the master (129, last row
