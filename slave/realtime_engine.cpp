@@ -20,14 +20,13 @@ RealtimeEngine::RealtimeEngine(asio::io_context& io, const SlaveConfig& config,
       watchdog_ns_(saturating_u64(config.watchdog_ms * 1e6)),
       on_feedback_(std::move(on_feedback)),
       wakeup_(io),
+      window_ns_(lease_ ? 0 : saturating_u64(config.demand_window_us * 1e3)),
+      period_s_(static_cast<double>(period_ns_) * 1e-9),
       // An emulated clock skew makes the loop tick faster or slower in true time; the model's dt stays the
       // period the slave believes it keeps, as on a machine whose clock is off.
       loop_(
           config.rate_hz * (1.0 + config.clock_skew_ppm * 1e-6),
-          [this, dt = static_cast<double>(period_ns_of(config.rate_hz)) * 1e-9](std::uint64_t, double) {
-            return tick(dt);
-          },
-          config.realtime_priority) {}
+          [this](std::uint64_t, double) { return tick(period_s_); }, config.realtime_priority) {}
 
 RealtimeEngine::~RealtimeEngine() {
   stop();
@@ -49,7 +48,16 @@ void RealtimeEngine::stop() {
 
 void RealtimeEngine::set_demand(const protocol::ForceDemand& demand, std::uint32_t sequence,
                                 std::uint64_t timestamp_ns, std::uint64_t queued_ns) {
-  demand_box_.publish({demand, sequence, timestamp_ns, monotonic_ns(), queued_ns, true});
+  const DemandSample d{demand, sequence, timestamp_ns, monotonic_ns(), queued_ns, true};
+  demand_box_.publish(d);
+  if (window_ns_ == 0) return;
+  const std::uint64_t due = loop_.deadline_ns();
+  if (d.received_ns >= due || due - d.received_ns > window_ns_) return;  // the tick will apply it
+  std::lock_guard hold(step_mutex_);
+  // The period is stepped already (the next tick applies this demand), or the loop moved on meanwhile.
+  if (stepped_due_ >= due || loop_.deadline_ns() != due) return;
+  stepped_due_ = due;
+  step(d, due, period_s_);
 }
 
 void RealtimeEngine::set_direct_controller(std::shared_ptr<FrameConnection> connection) {
@@ -115,7 +123,16 @@ TickResult RealtimeEngine::tick(double period_s) noexcept {
     hold = std::unique_lock(lease_->stepping, std::defer_lock);
     if (lent_out(hold, period_s)) return TickResult::kContinue;
   }
+  std::lock_guard stepping(step_mutex_);
+  const std::uint64_t due = loop_.deadline_ns();
+  if (stepped_due_ >= due) return TickResult::kContinue;  // a demand came and was stepped at once
+  stepped_due_ = due;
   const DemandSample& d = demand_box_.read();
+  step(d, monotonic_ns(), period_s);
+  return TickResult::kContinue;
+}
+
+void RealtimeEngine::step(const DemandSample& d, std::uint64_t tick_ns, double period_s) noexcept {
   const std::uint64_t now = monotonic_ns();
   // Safe state: no controller, or a demand older than the watchdog — silent controller, or a demand that
   // waited in a congested network — gets zero force at once.
@@ -123,17 +140,17 @@ TickResult RealtimeEngine::tick(double period_s) noexcept {
   if (zeroed && !was_zeroed_ && d.controller_present) trips_.fetch_add(1, std::memory_order_relaxed);
   was_zeroed_ = zeroed;
   protocol::EnvFeedback fb = core_.step(d.demand, zeroed, d.sequence, d.timestamp_ns, period_s);
-  // The master's phase lock aims its demands just before this tick: say how long this one waited for it.
+  // The master's phase lock aims its demands just before this tick: say how long before it this one came.
   const bool new_demand = d.controller_present && d.received_ns != applied_received_ns_;
   applied_received_ns_ = d.received_ns;
-  if (new_demand && now >= d.received_ns)
-    fb.demand_wait_ns = static_cast<std::uint32_t>(std::min<std::uint64_t>(now - d.received_ns, 0xFFFFFFFEu));
+  if (new_demand && tick_ns >= d.received_ns)
+    fb.demand_wait_ns =
+        static_cast<std::uint32_t>(std::min<std::uint64_t>(tick_ns - d.received_ns, 0xFFFFFFFEu));
   direct_.send(fb);  // the controller first, straight from this thread: no wake-up of the network thread
   if (publishing_.load(std::memory_order_acquire)) {
     feedback_box_.publish(fb);
     wakeup_.notify();
   }
-  return TickResult::kContinue;
 }
 
 }  // namespace forcelink::slave

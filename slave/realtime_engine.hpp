@@ -2,6 +2,12 @@
 // The slave's real-time side: its own thread stepping the shared environment at a fixed rate, the latest
 // demand in and the latest feedback out through lock-free mailboxes; the network thread is woken for each new
 // feedback through a LoopWakeup.
+//
+// A model's step may come forward to the demand: one that arrives within demand_window_us before the tick
+// is stepped at once, on the network thread, and the tick then finds its period stepped. The master's phase
+// lock aims its demands a margin before the tick (master/phase_lock.hpp); without this the demand would sit
+// out that margin, which is pure delay. Steps stay one per period of the slave's clock, each at most the
+// window early. A hardware slave samples on its clock alone.
 #include <atomic>
 #include <cstdint>
 #include <functional>
@@ -71,6 +77,9 @@ class RealtimeEngine {
   };
 
   TickResult tick(double period_s) noexcept;
+  /// One step with demand d; tick_ns: the time of the tick it stands for (the feedback reports the demand's
+  /// wait until then). Under step_mutex_.
+  void step(const DemandSample& d, std::uint64_t tick_ns, double period_s) noexcept;
   /// True when the loop must leave a lent hardware environment to its borrower this tick.
   bool lent_out(std::unique_lock<std::mutex>& hold, double period_s) noexcept;
 
@@ -93,8 +102,12 @@ class RealtimeEngine {
   LoopWakeup wakeup_;
   std::atomic<bool> publishing_{true};
   std::atomic<std::uint64_t> trips_{0};
-  bool was_zeroed_ = true;                 // loop thread only
-  std::uint64_t applied_received_ns_ = 0;  // loop thread only: the arrival of the demand last applied
+  std::uint64_t window_ns_;  // 0: every step at its tick
+  double period_s_;
+  std::mutex step_mutex_;                  // the tick, and a step brought forward on the network thread
+  std::uint64_t stepped_due_ = 0;          // under step_mutex_: the deadline whose period is stepped
+  bool was_zeroed_ = true;                 // under step_mutex_
+  std::uint64_t applied_received_ns_ = 0;  // under step_mutex_: the arrival of the demand last applied
   FixedRateLoop loop_;
 };
 

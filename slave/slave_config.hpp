@@ -74,6 +74,7 @@ struct SlaveConfig {
   double idle_timeout_s = 5.0;
   int realtime_priority = 0;
   double clock_skew_ppm = 0.0;
+  double demand_window_us = 250.0;
   int max_observers = 32;
   int max_connections = 256;
   SlaveCoupling coupling;
@@ -102,6 +103,11 @@ struct SlaveConfig {
     v.number("clock_skew_ppm", clock_skew_ppm, between(-1000, 1000),
              "emulates a slave whose clock runs this much fast (negative: slow) [ppm]: the loop ticks at "
              "rate_hz*(1+skew), as another machine's would (a test of the master's phase lock)");
+    v.number("demand_window_us", demand_window_us, between(0, 1e6),
+             "a model's step comes forward to a demand that arrives this long before its tick, so the "
+             "phase lock's margin adds no delay (0: steps only at the tick; hardware always does) [us]");
+    v.require(demand_window_us * 1e-6 <= 0.5 / rate_hz ? "" : "must be at most half the period (1/rate_hz)",
+              "demand_window_us");
     v.integer("max_observers", max_observers, 0, 4096,
               "observers served at once; more get Reject 6 (server full). Each costs the network thread a "
               "frame per tick");

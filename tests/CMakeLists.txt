@@ -21,7 +21,7 @@ target_include_directories(common_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 
 forcelink_test(slave_tests slave/scalpel_skin_test.cpp slave/arm1dof_test.cpp slave/server_test.cpp
                slave/bad_input_test.cpp slave/contact_crossing_test.cpp slave/welcome_parameters_test.cpp
-               slave/manipulator3_env_test.cpp)
+               slave/manipulator3_env_test.cpp slave/realtime_engine_test.cpp)
 target_link_libraries(slave_tests PRIVATE forcelink_slave)
 target_include_directories(slave_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 

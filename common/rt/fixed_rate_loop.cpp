@@ -46,6 +46,7 @@ void FixedRateLoop::run() {
   std::uint64_t deadline = monotonic_ns() + period_ns_;
   std::uint64_t k = 0;  // the deadline's index
   for (std::uint64_t n = 1; !stop_requested_.load(std::memory_order_acquire); ++n) {
+    deadline_ns_.store(deadline, std::memory_order_release);
     sleep_until_ns(deadline);
     const std::uint64_t woke = monotonic_ns();
     const std::uint64_t late = woke > deadline ? woke - deadline : 0;
@@ -56,6 +57,7 @@ void FixedRateLoop::run() {
       missed_.fetch_add(behind, std::memory_order_relaxed);
       k += behind;
       deadline += behind * period_ns_;
+      deadline_ns_.store(deadline, std::memory_order_release);
     }
     ticks_.store(n, std::memory_order_relaxed);
     if (tick_(k, period_s) == TickResult::kFinished) break;

@@ -45,6 +45,10 @@ class FixedRateLoop {
   [[nodiscard]] std::uint64_t missed_ticks() const { return missed_.load(std::memory_order_relaxed); }
   /// Ticks that woke more than half a period after their deadline.
   [[nodiscard]] std::uint64_t late_ticks() const { return late_.load(std::memory_order_relaxed); }
+  /// [ns, CLOCK_MONOTONIC] the deadline the loop waits for, or, from within a tick, the one it is running
+  /// (0 before the first). Any thread: a demand that arrives just before the slave's tick steps it at once
+  /// (slave/realtime_engine).
+  [[nodiscard]] std::uint64_t deadline_ns() const { return deadline_ns_.load(std::memory_order_acquire); }
   /// Wake-up lateness per tick [ns]; read it after join().
   [[nodiscard]] const LatencyHistogram& lateness() const { return lateness_; }
 
@@ -61,6 +65,7 @@ class FixedRateLoop {
   std::atomic<std::uint64_t> ticks_{0};
   std::atomic<std::uint64_t> late_{0};
   std::atomic<std::uint64_t> missed_{0};
+  std::atomic<std::uint64_t> deadline_ns_{0};
   LatencyHistogram lateness_;
   std::int64_t shift_ns_ = 0;  // loop thread only
 };

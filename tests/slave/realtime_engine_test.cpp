@@ -1,0 +1,164 @@
+// The slave's real-time loop bringing a step forward to a demand that arrives in the window before its tick
+// (demand_window_us), with real threads and clocks: which thread stepped, with which demand, and how many
+// steps per period. The loop runs at 100 Hz so that a 2 ms aim inside a 4 ms window survives a loaded host;
+// a round whose call was not over before the tick proves nothing and is not counted.
+#include <gtest/gtest.h>
+
+#include <mutex>
+#include <thread>
+
+#include "common/rt/clock.hpp"
+#include "slave/realtime_engine.hpp"
+
+namespace forcelink {
+namespace {
+
+/// Records who stepped it, with what demand.
+class WitnessEnvironment final : public slave::Environment {
+ public:
+  explicit WitnessEnvironment(bool hardware) : hardware_(hardware) {}
+  struct Step {
+    double demand_x = 0;
+    std::thread::id thread;
+  };
+  const slave::EnvState& step(const Vec3& demand, double) noexcept override {
+    std::lock_guard hold(mutex_);
+    last_ = {demand.x(), std::this_thread::get_id()};
+    ++steps_;
+    return state_;
+  }
+  [[nodiscard]] Step last() const {
+    std::lock_guard hold(mutex_);
+    return last_;
+  }
+  [[nodiscard]] std::uint64_t steps() const {
+    std::lock_guard hold(mutex_);
+    return steps_;
+  }
+  [[nodiscard]] const slave::EnvState& state() const noexcept override { return state_; }
+  [[nodiscard]] std::string name() const override { return "witness"; }
+  [[nodiscard]] slave::ParameterList parameters() const override { return {}; }
+  [[nodiscard]] std::unique_ptr<Environment> fresh() const override {
+    return hardware_ ? nullptr : std::make_unique<WitnessEnvironment>(false);
+  }
+  [[nodiscard]] bool is_hardware() const noexcept override { return hardware_; }
+
+ private:
+  bool hardware_;
+  mutable std::mutex mutex_;
+  slave::EnvState state_;
+  Step last_;
+  std::uint64_t steps_ = 0;
+};
+
+constexpr std::uint64_t kMs = 1'000'000;
+
+/// An engine at 100 Hz with a 4 ms window (or the one given), its network thread running.
+struct Engine {
+  explicit Engine(bool hardware, double window_us = 4000.0) {
+    slave::SlaveConfig config;
+    config.rate_hz = 100.0;
+    config.demand_window_us = window_us;
+    auto env = std::make_unique<WitnessEnvironment>(hardware);
+    witness = env.get();
+    engine = std::make_unique<slave::RealtimeEngine>(io, config, std::move(env),
+                                                     [](const protocol::EnvFeedback&) {});
+    engine->start();
+    network = std::thread([this] { io.run(); });
+    while (engine->loop().deadline_ns() == 0) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  ~Engine() { finish(); }
+  /// Stops the network thread, then the loop (the wake-up belongs to the network thread).
+  void finish() {
+    if (!network.joinable()) return;
+    guard.reset();
+    io.stop();
+    network.join();
+    engine->stop();
+  }
+  struct Sent {
+    std::uint64_t due = 0;       ///< the deadline aimed before
+    std::uint64_t ended_ns = 0;  ///< when set_demand returned
+    std::uint64_t steps_before = 0;
+    [[nodiscard]] bool in_time() const { return ended_ns < due; }
+  };
+  /// Sends demand x at `lead` before the next deadline.
+  Sent send_before_tick(double x, std::uint64_t lead) {
+    Sent sent;
+    sent.due = engine->loop().deadline_ns();
+    if (sent.due < monotonic_ns() + lead) sent.due += engine->period_ns();  // too close: the one after
+    sleep_until_ns(sent.due - lead);
+    sent.steps_before = witness->steps();
+    engine->set_demand({{x, 0, 0}, {}, {}}, sequence++, monotonic_ns());
+    sent.ended_ns = monotonic_ns();
+    if (engine->loop().deadline_ns() != sent.due) sent.ended_ns = sent.due;  // the loop moved on: not in time
+    return sent;
+  }
+
+  boost::asio::io_context io;
+  boost::asio::executor_work_guard<boost::asio::io_context::executor_type> guard{io.get_executor()};
+  WitnessEnvironment* witness = nullptr;
+  std::unique_ptr<slave::RealtimeEngine> engine;
+  std::thread network;
+  std::uint32_t sequence = 1;
+};
+
+TEST(RealtimeEngine, ADemandInTheWindowBeforeTheTickIsSteppedAtOnceAndItsPeriodOnlyOnce) {
+  Engine e(false);
+  int conclusive = 0;
+  for (int round = 1; round <= 20; ++round) {
+    const double x = 0.1 * round;
+    const Engine::Sent sent = e.send_before_tick(x, 2 * kMs);
+    const std::uint64_t steps_after_call = e.witness->steps();
+    const WitnessEnvironment::Step s = e.witness->last();
+    sleep_until_ns(sent.due + 3 * kMs);  // the tick has come and found its period stepped
+    if (!sent.in_time()) continue;       // the host held this thread past the tick: nothing to learn from it
+    ++conclusive;
+    EXPECT_EQ(s.thread, std::this_thread::get_id()) << "round " << round << ": not stepped on arrival";
+    EXPECT_EQ(s.demand_x, x) << "round " << round;
+    EXPECT_EQ(steps_after_call, sent.steps_before + 1) << "round " << round;
+    EXPECT_EQ(e.witness->steps(), sent.steps_before + 1) << "round " << round << ": stepped twice";
+  }
+  EXPECT_GE(conclusive, 10) << "too few rounds ended before their tick to judge";
+  // One step per period over the whole run: the loop's ticks, give or take one brought forward for a tick
+  // it never reached, or for one it skipped when the host held it.
+  e.finish();
+  const FixedRateLoop& loop = e.engine->loop();
+  EXPECT_GE(e.witness->steps(), loop.ticks());
+  EXPECT_LE(e.witness->steps(), loop.ticks() + loop.missed_ticks() + 1);
+}
+
+TEST(RealtimeEngine, ADemandBeforeTheWindowWaitsForTheTick) {
+  Engine e(false);
+  int conclusive = 0;
+  for (int round = 1; round <= 10; ++round) {
+    const double x = 0.1 * round;
+    const Engine::Sent sent = e.send_before_tick(x, 7 * kMs);  // 3 ms before the 4 ms window opens
+    const std::uint64_t steps_after_call = e.witness->steps();
+    const bool before_window = sent.ended_ns + 4 * kMs < sent.due;
+    sleep_until_ns(sent.due + 3 * kMs);
+    if (!before_window) continue;
+    ++conclusive;
+    EXPECT_EQ(steps_after_call, sent.steps_before) << "round " << round << ": stepped outside the window";
+    const WitnessEnvironment::Step s = e.witness->last();
+    EXPECT_NE(s.thread, std::this_thread::get_id()) << "round " << round;
+    EXPECT_EQ(s.demand_x, x) << "round " << round << ": the tick did not apply the demand";
+  }
+  EXPECT_GE(conclusive, 5) << "too few rounds ended before the window to judge";
+}
+
+TEST(RealtimeEngine, HardwareAndAZeroWindowAreSteppedOnlyOnTheirClock) {
+  for (const bool hardware : {true, false}) {
+    Engine e(hardware, hardware ? 4000.0 : 0.0);
+    for (int round = 1; round <= 5; ++round) {
+      const double x = 0.1 * round;
+      sleep_until_ns(e.send_before_tick(x, 2 * kMs).due + 3 * kMs);
+      const WitnessEnvironment::Step s = e.witness->last();
+      EXPECT_NE(s.thread, std::this_thread::get_id()) << (hardware ? "hardware" : "window 0");
+      EXPECT_EQ(s.demand_x, x) << (hardware ? "hardware" : "window 0") << ", round " << round;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace forcelink
