@@ -52,7 +52,10 @@ PhaseReport PhaseLock::report(bool enabled) const {
   return {enabled, state_, problem_, locked_error_ns_, margin_ns_, slave_clock_ppm(), misses_, locks_};
 }
 
-PhaseLock::PhaseLock(std::uint64_t period_ns) : period_ns_(static_cast<double>(period_ns)) {}
+PhaseLock::PhaseLock(std::uint64_t period_ns, std::uint64_t window_ns)
+    : period_ns_(static_cast<double>(period_ns)),
+      window_margin_ns_(std::min(static_cast<double>(window_ns) / 2, period_ns_ / 4)),
+      margin_ns_(std::max(2 * kMinMarginNs, window_margin_ns_)) {}
 
 double PhaseLock::wrap(double ns) const noexcept {
   return ns - period_ns_ * std::floor((ns + period_ns_ / 2) / period_ns_);
@@ -130,7 +133,7 @@ std::int64_t PhaseLock::observe(std::uint32_t wait_ns, std::uint64_t sent_ns, st
   // A margin of more than a quarter period is no aim at all: the lock is not claimed then.
   const double wanted_margin = kMinMarginNs + kJitterMargins * mean_abs_error_ns_;
   const bool aimable = wanted_margin < period_ns_ / 4;
-  margin_ns_ = std::min(wanted_margin, period_ns_ / 4);
+  margin_ns_ = std::max(std::min(wanted_margin, period_ns_ / 4), window_margin_ns_);
   rate_ns_ += kIntegral * e;
   ++samples_;
   if (state_ == LockState::kAcquiring) {

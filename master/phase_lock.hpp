@@ -61,7 +61,10 @@ class PhaseLock {
   static constexpr std::uint64_t kRetryAfter = 5000;    ///< samples free-running before trying again
   static constexpr std::uint64_t kNoTimingAfter = 500;  ///< feedbacks without a wait that mean "none sent"
 
-  explicit PhaseLock(std::uint64_t period_ns);
+  /// window_ns: how long before its tick the slave steps a demand on arrival (its Welcome's demand_window_s).
+  /// Within it an early demand costs no delay, so the margin is then at least half the window: the tail of
+  /// late arrivals, not the delay, decides it.
+  explicit PhaseLock(std::uint64_t period_ns, std::uint64_t window_ns = 0);
 
   /// A fresh feedback's wait [ns] for the demand sent at sent_ns (the master's clock; its echo timestamp),
   /// seen at now_ns. Returns the shift to add to the master's next deadline [ns]
@@ -94,6 +97,7 @@ class PhaseLock {
   void give_up(LockProblem why) noexcept;
 
   double period_ns_;
+  double window_margin_ns_;  // half the slave's window: the least margin when early demands cost nothing
   LockState state_ = LockState::kFree;
   LockProblem problem_ = LockProblem::kNone;
   double margin_ns_ = 2 * kMinMarginNs;

@@ -68,7 +68,7 @@ TrialSummary run_realtime(RealtimeLink& link, TrialParts& parts, const TrialOpti
   std::uint64_t last_echo = 0;
   std::uint64_t last_k = 0;
   const bool locking = realtime.loop_phase == LoopPhase::kLock;
-  PhaseLock lock(period_ns_of(realtime.rate_hz));
+  PhaseLock lock(period_ns_of(realtime.rate_hz), parts.slave_demand_window_ns);
   PublishedLock published;
   std::uint64_t reconnects_seen = link.reconnects();
   FixedRateLoop loop(

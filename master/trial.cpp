@@ -1,5 +1,7 @@
 #include "master/trial.hpp"
 
+#include <cmath>
+
 #include <cstdio>
 #include <optional>
 
@@ -91,6 +93,14 @@ void check_passivity_agrees(const MasterConfig& config, const protocol::Welcome&
         "tdpa in the master's config too");
 }
 
+std::uint64_t slave_demand_window_ns(const protocol::Welcome& welcome) {
+  for (const auto& [name, v] : welcome.parameters)
+    if (name == "demand_window_s" && v >= 0 &&
+        v * 1e9 <= 0.5 * static_cast<double>(welcome.control_period_ns))
+      return static_cast<std::uint64_t>(std::llround(v * 1e9));
+  return 0;
+}
+
 TrialParts make_trial_parts(const MasterConfig& config, const protocol::Welcome& welcome, double dt) {
   check_coupling_agrees(config.mapping, welcome);
   check_passivity_agrees(config, welcome);
@@ -99,7 +109,9 @@ TrialParts make_trial_parts(const MasterConfig& config, const protocol::Welcome&
   EnergyPorts ports = EnergyPorts::kForceChannels;
   if (config.mapping.kind == MappingKind::kCoupling)
     ports = slave_closes_coupling(welcome) ? EnergyPorts::kCouplingLink : EnergyPorts::kUnobserved;
-  return TrialParts(config.device.kind.make(context), config.mapping, config.passivity, ports);
+  TrialParts parts(config.device.kind.make(context), config.mapping, config.passivity, ports);
+  parts.slave_demand_window_ns = slave_demand_window_ns(welcome);
+  return parts;
 }
 
 TrialRow make_row(double t, const MasterTick& tick, const protocol::EnvFeedback& fb, const LinkSample& link) {

@@ -60,7 +60,14 @@ struct TrialParts {
       : rig(std::move(rig_)), controller(mapping, rig.device->limits(), passivity, ports) {}
   Rig rig;
   MasterController controller;
+  /// [ns] how long before its tick the slave steps a demand on arrival (its Welcome's demand_window_s; 0:
+  /// it waits for the tick): the phase lock's margin then costs no delay (master/phase_lock.hpp).
+  std::uint64_t slave_demand_window_ns = 0;
 };
+
+/// The Welcome's demand_window_s [ns]; 0 when absent, or when it is not within [0, half the period] (a value
+/// from the wire: it must not widen the lock's aim beyond a quarter period).
+std::uint64_t slave_demand_window_ns(const protocol::Welcome& welcome);
 
 /// Throws ConfigError when the slave closes the coupling itself (its Welcome names K_f and B_f) and the
 /// master's mapping is not that same coupling.

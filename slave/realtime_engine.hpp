@@ -57,6 +57,8 @@ class RealtimeEngine {
 
   [[nodiscard]] std::uint64_t watchdog_trips() const { return trips_.load(std::memory_order_relaxed); }
   [[nodiscard]] std::uint64_t period_ns() const { return period_ns_; }
+  /// [ns] how long before its tick a demand is stepped on arrival (0: never; always 0 for hardware).
+  [[nodiscard]] std::uint64_t demand_window_ns() const { return window_ns_; }
   [[nodiscard]] const FixedRateLoop& loop() const { return loop_; }
   /// The environment the loop steps (its name and parameters are fixed: safe to read from any thread).
   [[nodiscard]] const Environment& environment() const { return core_.environment(); }

@@ -38,7 +38,8 @@ Server::Server(asio::io_context& io, SlaveConfig config, const tcp::endpoint& en
       engine_(io, config_, environment ? std::move(environment) : make_environment(config_.environment),
               [this](const protocol::EnvFeedback& fb) { on_feedback(fb); }),
       running_{engine_.environment().name(),
-               welcome_parameters(engine_.environment(), config_.demand_rules())},
+               welcome_parameters(engine_.environment(), config_.demand_rules(),
+                                  static_cast<double>(engine_.demand_window_ns()) * 1e-9)},
       accept_pause_(io) {
   if (engine_.environment().is_hardware() && config_.sessions == Sessions::kIndependent)
     throw ConfigError("sessions: independent gives each lockstep controller a copy of the model, and " +

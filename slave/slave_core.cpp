@@ -12,7 +12,7 @@ bool carried_by_the_wire(const Vec3& v) {
 }
 }  // namespace
 
-ParameterList welcome_parameters(const Environment& env, const DemandRules& rules) {
+ParameterList welcome_parameters(const Environment& env, const DemandRules& rules, double demand_window_s) {
   ParameterList list = env.parameters();
   if (rules.coupling.at_slave) {
     for (int i = 0; i < 3; ++i)
@@ -21,6 +21,7 @@ ParameterList welcome_parameters(const Environment& env, const DemandRules& rule
       list.emplace_back(std::string("coupling_damping_") + "xyz"[i], rules.coupling.damping[i]);
   }
   if (rules.passivity == PassivityMode::kTdpa) list.emplace_back("passivity_tdpa", 1.0);
+  if (demand_window_s > 0) list.emplace_back("demand_window_s", demand_window_s);
   list.emplace_back("max_demand", rules.max_demand);
   return list;
 }

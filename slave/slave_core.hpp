@@ -45,9 +45,12 @@ struct DemandRules {
 };
 
 /// The Welcome's parameters: the environment's own, then the coupling's "coupling_stiffness_x/y/z" and
-/// "coupling_damping_x/y/z" when the slave closes it, then "max_demand", the limit the slave clamps |F_s| to
-/// (in the demand's unit: N for the scalpel, N·m for the arm; docs/PROTOCOL.md lists them per environment).
-ParameterList welcome_parameters(const Environment& env, const DemandRules& rules);
+/// "coupling_damping_x/y/z" when the slave closes it, "passivity_tdpa" when it runs TDPA, "demand_window_s"
+/// when its real-time loop brings a step forward to the demand (demand_window_s > 0: real-time sessions
+/// only), then "max_demand", the limit the slave clamps |F_s| to (in the demand's unit: N for the scalpel,
+/// N·m for the arm; docs/PROTOCOL.md lists them per environment).
+ParameterList welcome_parameters(const Environment& env, const DemandRules& rules,
+                                 double demand_window_s = 0);
 
 class SlaveCore {
  public:

@@ -13,6 +13,8 @@
 #include <random>
 #include <vector>
 
+#include "master/trial.hpp"
+
 namespace forcelink::master {
 namespace {
 
@@ -153,6 +155,47 @@ TEST(PhaseLock, TheMarginGrowsWithTheJitter) {
   EXPECT_GT(b.lock.margin_ns(), 2.0 * a.lock.margin_ns());
   // The wider margin is what keeps the noisy link's misses rare.
   EXPECT_LT(share_over(b.waits, kPeriod / 2), 0.03);
+}
+
+// A slave that steps a demand on arrival within its window (slave/realtime_engine.hpp) makes an early demand
+// cost nothing: the margin is then half the window, and the misses fall, unless the jitter needs more.
+TEST(PhaseLock, WithTheSlavesWindowTheMarginIsHalfOfItUnlessTheJitterNeedsMore) {
+  constexpr std::uint64_t kWindow = 250'000;
+  Link tailed, noisy;
+  tailed.master_jitter_ns = tailed.slave_jitter_ns = 15'000;
+  noisy.master_jitter_ns = noisy.slave_jitter_ns = 40'000;
+  LockRun plain, windowed, noisy_plain, noisy_windowed;
+  windowed.lock = noisy_windowed.lock = PhaseLock(static_cast<std::uint64_t>(kPeriod), kWindow);
+  simulate(tailed, 20000, plain, 4000);
+  simulate(tailed, 20000, windowed, 4000);
+  simulate(noisy, 8000, noisy_plain, 4000, 2);
+  simulate(noisy, 8000, noisy_windowed, 4000, 2);
+  for (const LockRun* r : {&plain, &windowed, &noisy_plain, &noisy_windowed})
+    ASSERT_EQ(r->lock.state(), LockState::kLocked) << r->lock.report(true).text();
+  EXPECT_LT(plain.lock.margin_ns(), kWindow / 2);
+  EXPECT_EQ(windowed.lock.margin_ns(), kWindow / 2);
+  EXPECT_NEAR(median(windowed.waits), kWindow / 2, 0.2 * kWindow / 2);
+  std::printf("misses: %llu without the window, %llu with it; noisy margins %.0f and %.0f us\n",
+              static_cast<unsigned long long>(plain.lock.misses()),
+              static_cast<unsigned long long>(windowed.lock.misses()), noisy_plain.lock.margin_ns() * 1e-3,
+              noisy_windowed.lock.margin_ns() * 1e-3);
+  EXPECT_LT(windowed.lock.misses() * 4, plain.lock.misses());
+  // Jitter that needs a wider margin than half the window gets it.
+  EXPECT_GT(noisy_windowed.lock.margin_ns(), kWindow / 2);
+  EXPECT_NEAR(noisy_windowed.lock.margin_ns(), noisy_plain.lock.margin_ns(),
+              0.2 * noisy_plain.lock.margin_ns());
+}
+
+TEST(PhaseLock, TheSlavesWindowIsReadFromItsWelcomeAndAnImplausibleOneIsIgnored) {
+  protocol::Welcome w;
+  w.control_period_ns = 1'000'000;
+  EXPECT_EQ(slave_demand_window_ns(w), 0u);  // an older slave, or one that waits for its tick
+  w.parameters = {{"mass_kg", 0.05}, {"demand_window_s", 250e-6}, {"max_demand", 9.0}};
+  EXPECT_EQ(slave_demand_window_ns(w), 250'000u);
+  for (const double bad : {-1e-6, 600e-6, 1e9}) {
+    w.parameters[1].second = bad;
+    EXPECT_EQ(slave_demand_window_ns(w), 0u) << bad << " s";
+  }
 }
 
 TEST(PhaseLock, GivesUpAndFreeRunsWhenArrivalsJitterByMostOfAPeriod) {

@@ -49,6 +49,35 @@ TEST(SlaveServer, WelcomesALockstepControllerWithTheEnvironment) {
   EXPECT_TRUE(has_limit);
 }
 
+/// The value of the Welcome's parameter `name`, if it has it.
+std::optional<double> welcome_value(const Welcome& w, const std::string& name) {
+  for (const auto& [k, v] : w.parameters)
+    if (k == name) return v;
+  return std::nullopt;
+}
+
+// A real-time Welcome says how long before its tick the slave steps a demand on arrival (the master's lock
+// widens its margin to it, master/phase_lock.hpp); a lockstep one, which has no tick, does not.
+TEST(SlaveServer, ARealtimeWelcomeNamesTheDemandWindowAndALockstepOneDoesNot) {
+  SlaveFixture slave;
+  Welcome realtime, lockstep;
+  {
+    auto s = slave.join(Role::kController, Mode::kRealtime, "rt", &realtime);
+    s->send(Bye{"done"});
+  }
+  auto l = slave.join(Role::kController, Mode::kLockstep, "ls", &lockstep, 500.0);
+  EXPECT_DOUBLE_EQ(welcome_value(realtime, "demand_window_s").value_or(-1),
+                   SlaveConfig{}.demand_window_us * 1e-6);
+  EXPECT_EQ(realtime.parameters.back().first, "max_demand");
+  EXPECT_EQ(welcome_value(lockstep, "demand_window_s"), std::nullopt);
+  SlaveConfig at_the_tick;
+  at_the_tick.demand_window_us = 0;
+  SlaveFixture plain(at_the_tick);
+  Welcome none;
+  auto r = plain.join(Role::kController, Mode::kRealtime, "rt0", &none);
+  EXPECT_EQ(welcome_value(none, "demand_window_s"), std::nullopt);
+}
+
 TEST(SlaveServer, LockstepReplaysAreIdenticalBitForBit) {
   SlaveFixture slave;
   auto a = replay(slave, "first");
