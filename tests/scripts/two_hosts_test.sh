@@ -61,6 +61,12 @@ grep -q "time limit after 3" "$work/across.txt" || fail "the trial across did no
 grep -q "stale renders 0" "$work/across.txt" || fail "force rendered on stale feedback across"
 # (no "watchdog trips 0": a loaded host can stall a tick past 25 ms; what must hold is no force on it)
 echo "across: $(grep trial: "$work/across.txt")"
+# The same path in lockstep, where nothing waits for a tick: the real-time round trip's baseline
+# (docs/PERFORMANCE.md §12 compares the two; no timing is asserted here).
+master --slave 10.213.7.2:7700 --lockstep --duration 3 >"$work/across_lockstep.txt" 2>&1 ||
+  fail "the lockstep trial across failed"
+grep -q "time limit after 3" "$work/across_lockstep.txt" || fail "the lockstep trial across did not run to its end"
+echo "lockstep across: $(grep trial: "$work/across_lockstep.txt")"
 
 # 2. The cable pulled for 2 s from t = 2 s of a 7 s trial.
 trial_with_cable_pulled 7 pulled 2 30
