@@ -1,7 +1,6 @@
 #include "master/trial.hpp"
 
 #include <cmath>
-
 #include <cstdio>
 #include <optional>
 

@@ -7,7 +7,8 @@
 // is stepped at once, on the network thread, and the tick then finds its period stepped. The master's phase
 // lock aims its demands a margin before the tick (master/phase_lock.hpp); without this the demand would sit
 // out that margin, which is pure delay. Steps stay one per period of the slave's clock, each at most the
-// window early. A hardware slave samples on its clock alone.
+// window early. A hardware slave samples on its clock alone. The step mutex is held for one step (about a
+// microsecond for the models); the loop's tick waits on it only when it comes during an early step.
 #include <atomic>
 #include <cstdint>
 #include <functional>
