@@ -95,6 +95,13 @@ struct Engine {
     return sent;
   }
 
+  /// Waits (at most a second) until the environment has been stepped more than n times: a tick can be
+  /// milliseconds late on a loaded host.
+  void wait_for_steps_beyond(std::uint64_t n) const {
+    for (int i = 0; i < 10'000 && witness->steps() <= n; ++i)
+      std::this_thread::sleep_for(std::chrono::microseconds(100));
+  }
+
   boost::asio::io_context io;
   boost::asio::executor_work_guard<boost::asio::io_context::executor_type> guard{io.get_executor()};
   WitnessEnvironment* witness = nullptr;
@@ -112,12 +119,15 @@ TEST(RealtimeEngine, ADemandInTheWindowBeforeTheTickIsSteppedAtOnceAndItsPeriodO
     const std::uint64_t steps_after_call = e.witness->steps();
     const WitnessEnvironment::Step s = e.witness->last();
     sleep_until_ns(sent.due + 3 * kMs);  // the tick has come and found its period stepped
-    if (!sent.in_time()) continue;       // the host held this thread past the tick: nothing to learn from it
+    const std::uint64_t steps_after_tick = e.witness->steps();
+    const bool before_next_tick = monotonic_ns() < sent.due + e.engine->period_ns();
+    // The host held this thread past the tick, or past the next one: nothing to learn from this round.
+    if (!sent.in_time() || !before_next_tick) continue;
     ++conclusive;
     EXPECT_EQ(s.thread, std::this_thread::get_id()) << "round " << round << ": not stepped on arrival";
     EXPECT_EQ(s.demand_x, x) << "round " << round;
     EXPECT_EQ(steps_after_call, sent.steps_before + 1) << "round " << round;
-    EXPECT_EQ(e.witness->steps(), sent.steps_before + 1) << "round " << round << ": stepped twice";
+    EXPECT_EQ(steps_after_tick, sent.steps_before + 1) << "round " << round << ": stepped twice";
   }
   EXPECT_GE(conclusive, 10) << "too few rounds ended before their tick to judge";
   // One step per period over the whole run: the loop's ticks, give or take one brought forward for a tick
@@ -137,6 +147,7 @@ TEST(RealtimeEngine, ADemandBeforeTheWindowWaitsForTheTick) {
     const std::uint64_t steps_after_call = e.witness->steps();
     const bool before_window = sent.ended_ns + 4 * kMs < sent.due;
     sleep_until_ns(sent.due + 3 * kMs);
+    e.wait_for_steps_beyond(steps_after_call);
     if (!before_window) continue;
     ++conclusive;
     EXPECT_EQ(steps_after_call, sent.steps_before) << "round " << round << ": stepped outside the window";
@@ -150,13 +161,19 @@ TEST(RealtimeEngine, ADemandBeforeTheWindowWaitsForTheTick) {
 TEST(RealtimeEngine, HardwareAndAZeroWindowAreSteppedOnlyOnTheirClock) {
   for (const bool hardware : {true, false}) {
     Engine e(hardware, hardware ? 4000.0 : 0.0);
-    for (int round = 1; round <= 5; ++round) {
+    int conclusive = 0;
+    for (int round = 1; round <= 10; ++round) {
       const double x = 0.1 * round;
-      sleep_until_ns(e.send_before_tick(x, 2 * kMs).due + 3 * kMs);
+      const Engine::Sent sent = e.send_before_tick(x, 2 * kMs);
+      sleep_until_ns(sent.due + 3 * kMs);
+      e.wait_for_steps_beyond(sent.steps_before);
+      if (!sent.in_time()) continue;  // a tick may have come between the count and the call
+      ++conclusive;
       const WitnessEnvironment::Step s = e.witness->last();
       EXPECT_NE(s.thread, std::this_thread::get_id()) << (hardware ? "hardware" : "window 0");
       EXPECT_EQ(s.demand_x, x) << (hardware ? "hardware" : "window 0") << ", round " << round;
     }
+    EXPECT_GE(conclusive, 5) << (hardware ? "hardware" : "window 0") << ": too few rounds in time to judge";
   }
 }
 
