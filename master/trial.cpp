@@ -73,9 +73,7 @@ void check_coupling_agrees(const MappingConfig& mapping, const protocol::Welcome
 
 void check_passivity_agrees(const MasterConfig& config, const protocol::Welcome& welcome) {
   const bool master_tdpa = config.passivity == PassivityMode::kTdpa;
-  bool slave_tdpa = false;
-  for (const auto& [name, v] : welcome.parameters)
-    if (name == "passivity_tdpa") slave_tdpa = v == 1.0;
+  const bool slave_tdpa = protocol::welcome_parameter(welcome, "passivity_tdpa") == 1.0;
   if (master_tdpa && config.mapping.kind == MappingKind::kCoupling && !slave_closes_coupling(welcome))
     throw ConfigError(
         "passivity: tdpa with the coupling needs it closed at the slave (coupling.at_slave: true in the "
@@ -93,11 +91,10 @@ void check_passivity_agrees(const MasterConfig& config, const protocol::Welcome&
 }
 
 std::uint64_t slave_demand_window_ns(const protocol::Welcome& welcome) {
-  for (const auto& [name, v] : welcome.parameters)
-    if (name == "demand_window_s" && v >= 0 &&
-        v * 1e9 <= 0.5 * static_cast<double>(welcome.control_period_ns))
-      return static_cast<std::uint64_t>(std::llround(v * 1e9));
-  return 0;
+  const double ns = protocol::welcome_parameter(welcome, "demand_window_s").value_or(0) * 1e9;
+  return ns >= 0 && ns <= 0.5 * static_cast<double>(welcome.control_period_ns)
+             ? static_cast<std::uint64_t>(std::llround(ns))
+             : 0;
 }
 
 TrialParts make_trial_parts(const MasterConfig& config, const protocol::Welcome& welcome, double dt) {

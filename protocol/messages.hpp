@@ -3,7 +3,9 @@
 // (docs/PROTOCOL.md gives the byte tables). Vectors are 3 doubles (x, y, z) = (u1, u2, u3) of the seed.
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <variant>
 #include <vector>
@@ -64,6 +66,14 @@ struct Welcome {
   std::vector<std::pair<std::string, double>> parameters;  ///< name (≤ kMaxNameBytes) → SI value
   friend bool operator==(const Welcome&, const Welcome&) = default;
 };
+
+/// The value of the Welcome's parameter `name` (the last, should it repeat), if it has one.
+inline std::optional<double> welcome_parameter(const Welcome& w, std::string_view name) {
+  std::optional<double> found;
+  for (const auto& [k, v] : w.parameters)
+    if (k == name) found = v;
+  return found;
+}
 
 /// Server → client, the answer to a refused Hello; the connection closes after it.
 struct Reject {

@@ -26,7 +26,7 @@ RealtimeEngine::RealtimeEngine(asio::io_context& io, const SlaveConfig& config,
       // period the slave believes it keeps, as on a machine whose clock is off.
       loop_(
           config.rate_hz * (1.0 + config.clock_skew_ppm * 1e-6),
-          [this](std::uint64_t, double) { return tick(period_s_); }, config.realtime_priority) {}
+          [this](std::uint64_t, double) { return tick(); }, config.realtime_priority) {}
 
 RealtimeEngine::~RealtimeEngine() {
   stop();
@@ -57,7 +57,7 @@ void RealtimeEngine::set_demand(const protocol::ForceDemand& demand, std::uint32
   // The period is stepped already (the next tick applies this demand), or the loop moved on meanwhile.
   if (stepped_due_ >= due || loop_.deadline_ns() != due) return;
   stepped_due_ = due;
-  step(d, due, period_s_);
+  step(d, due);
 }
 
 void RealtimeEngine::set_direct_controller(std::shared_ptr<FrameConnection> connection) {
@@ -107,39 +107,39 @@ std::unique_ptr<Environment> RealtimeEngine::lockstep_environment() {
   return std::make_unique<Borrowed>(env, lease_);
 }
 
-bool RealtimeEngine::lent_out(std::unique_lock<std::mutex>& hold, double period_s) noexcept {
+bool RealtimeEngine::lent_out(std::unique_lock<std::mutex>& hold) noexcept {
   if (!hold.try_lock()) return true;  // the borrower is stepping it
   if (!lease_->lent.load(std::memory_order_acquire)) return false;
   const std::uint64_t last = lease_->last_step_ns.load(std::memory_order_relaxed);
-  if (monotonic_ns() - last > watchdog_ns_) core_.step({}, true, 0, 0, period_s);  // a silent borrower: 0 V
+  if (monotonic_ns() - last > watchdog_ns_) core_.step({}, true, 0, 0, period_s_);  // a silent borrower: 0 V
   return true;
 }
 
-TickResult RealtimeEngine::tick(double period_s) noexcept {
+TickResult RealtimeEngine::tick() noexcept {
   // A hardware environment is stepped under its lease's lock, held for the whole tick, so that lending it
   // waits for a tick in flight.
   std::unique_lock<std::mutex> hold;
   if (lease_) {
     hold = std::unique_lock(lease_->stepping, std::defer_lock);
-    if (lent_out(hold, period_s)) return TickResult::kContinue;
+    if (lent_out(hold)) return TickResult::kContinue;
   }
   std::lock_guard stepping(step_mutex_);
   const std::uint64_t due = loop_.deadline_ns();
   if (stepped_due_ >= due) return TickResult::kContinue;  // a demand came and was stepped at once
   stepped_due_ = due;
   const DemandSample& d = demand_box_.read();
-  step(d, monotonic_ns(), period_s);
+  step(d, monotonic_ns());
   return TickResult::kContinue;
 }
 
-void RealtimeEngine::step(const DemandSample& d, std::uint64_t tick_ns, double period_s) noexcept {
+void RealtimeEngine::step(const DemandSample& d, std::uint64_t tick_ns) noexcept {
   const std::uint64_t now = monotonic_ns();
   // Safe state: no controller, or a demand older than the watchdog — silent controller, or a demand that
   // waited in a congested network — gets zero force at once.
   const bool zeroed = !d.controller_present || now - d.received_ns + d.queued_ns > watchdog_ns_;
   if (zeroed && !was_zeroed_ && d.controller_present) trips_.fetch_add(1, std::memory_order_relaxed);
   was_zeroed_ = zeroed;
-  protocol::EnvFeedback fb = core_.step(d.demand, zeroed, d.sequence, d.timestamp_ns, period_s);
+  protocol::EnvFeedback fb = core_.step(d.demand, zeroed, d.sequence, d.timestamp_ns, period_s_);
   // The master's phase lock aims its demands just before this tick: say how long before it this one came.
   const bool new_demand = d.controller_present && d.received_ns != applied_received_ns_;
   applied_received_ns_ = d.received_ns;

@@ -79,12 +79,12 @@ class RealtimeEngine {
     bool controller_present = false;
   };
 
-  TickResult tick(double period_s) noexcept;
+  TickResult tick() noexcept;
   /// One step with demand d; tick_ns: the time of the tick it stands for (the feedback reports the demand's
   /// wait until then). Under step_mutex_.
-  void step(const DemandSample& d, std::uint64_t tick_ns, double period_s) noexcept;
+  void step(const DemandSample& d, std::uint64_t tick_ns) noexcept;
   /// True when the loop must leave a lent hardware environment to its borrower this tick.
-  bool lent_out(std::unique_lock<std::mutex>& hold, double period_s) noexcept;
+  bool lent_out(std::unique_lock<std::mutex>& hold) noexcept;
 
   /// The lease of a hardware environment, shared with the borrower (which may outlive the engine).
   struct Lease {
@@ -105,8 +105,8 @@ class RealtimeEngine {
   LoopWakeup wakeup_;
   std::atomic<bool> publishing_{true};
   std::atomic<std::uint64_t> trips_{0};
-  std::uint64_t window_ns_;  // 0: every step at its tick
-  double period_s_;
+  std::uint64_t window_ns_;                // 0: every step at its tick
+  double period_s_;                        // the model's dt [s]
   std::mutex step_mutex_;                  // the tick, and a step brought forward on the network thread
   std::uint64_t stepped_due_ = 0;          // under step_mutex_: the deadline whose period is stepped
   bool was_zeroed_ = true;                 // under step_mutex_

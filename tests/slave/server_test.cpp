@@ -6,6 +6,7 @@
 #include "slave/manipulator3.hpp"
 
 #include <filesystem>
+#include <functional>
 #include <thread>
 
 #include "common/error.hpp"
@@ -20,6 +21,20 @@ using namespace protocol;
 using forcelink::testing::expect_message;
 using forcelink::testing::SlaveFixture;
 using std::chrono::milliseconds;
+
+/// Calls send_one until the slave closes the connection (a send throws NetworkError) or 10 s pass; whether
+/// it closed.
+bool closed_while_sending(const std::function<void()>& send_one) {
+  for (const auto start = std::chrono::steady_clock::now();
+       std::chrono::steady_clock::now() - start < std::chrono::seconds(10);) {
+    try {
+      send_one();
+    } catch (const NetworkError&) {
+      return true;
+    }
+  }
+  return false;
+}
 
 std::vector<EnvFeedback> replay(SlaveFixture& slave, const std::string& name) {
   auto s = slave.join(Role::kController, Mode::kLockstep, name, nullptr, 500.0);
@@ -49,13 +64,6 @@ TEST(SlaveServer, WelcomesALockstepControllerWithTheEnvironment) {
   EXPECT_TRUE(has_limit);
 }
 
-/// The value of the Welcome's parameter `name`, if it has it.
-std::optional<double> welcome_value(const Welcome& w, const std::string& name) {
-  for (const auto& [k, v] : w.parameters)
-    if (k == name) return v;
-  return std::nullopt;
-}
-
 // A real-time Welcome says how long before its tick the slave steps a demand on arrival (the master's lock
 // widens its margin to it, master/phase_lock.hpp); a lockstep one, which has no tick, does not.
 TEST(SlaveServer, ARealtimeWelcomeNamesTheDemandWindowAndALockstepOneDoesNot) {
@@ -66,16 +74,16 @@ TEST(SlaveServer, ARealtimeWelcomeNamesTheDemandWindowAndALockstepOneDoesNot) {
     s->send(Bye{"done"});
   }
   auto l = slave.join(Role::kController, Mode::kLockstep, "ls", &lockstep, 500.0);
-  EXPECT_DOUBLE_EQ(welcome_value(realtime, "demand_window_s").value_or(-1),
+  EXPECT_DOUBLE_EQ(welcome_parameter(realtime, "demand_window_s").value_or(-1),
                    SlaveConfig{}.demand_window_us * 1e-6);
   EXPECT_EQ(realtime.parameters.back().first, "max_demand");
-  EXPECT_EQ(welcome_value(lockstep, "demand_window_s"), std::nullopt);
+  EXPECT_EQ(welcome_parameter(lockstep, "demand_window_s"), std::nullopt);
   SlaveConfig at_the_tick;
   at_the_tick.demand_window_us = 0;
   SlaveFixture plain(at_the_tick);
   Welcome none;
   auto r = plain.join(Role::kController, Mode::kRealtime, "rt0", &none);
-  EXPECT_EQ(welcome_value(none, "demand_window_s"), std::nullopt);
+  EXPECT_EQ(welcome_parameter(none, "demand_window_s"), std::nullopt);
 }
 
 TEST(SlaveServer, LockstepReplaysAreIdenticalBitForBit) {
@@ -133,17 +141,10 @@ TEST(SlaveServer, ARealtimeControllerThatStopsReadingIsClosedAndFreesTheSlot) {
   auto stuck = slave.connect();
   stuck->set_receive_buffer(16384);  // small enough to fill, large enough for the ACKs of its own demands
   stuck->send(make_hello(Role::kController, Mode::kRealtime, 0, "stuck"));
-  bool closed = false;
-  for (const auto start = std::chrono::steady_clock::now();
-       !closed && std::chrono::steady_clock::now() - start < std::chrono::seconds(10);) {
-    try {
-      stuck->send(ForceDemand{{0.1, 0, 0}, {}, {}});
-    } catch (const NetworkError&) {
-      closed = true;
-    }
+  EXPECT_TRUE(closed_while_sending([&] {
+    stuck->send(ForceDemand{{0.1, 0, 0}, {}, {}});
     std::this_thread::sleep_for(milliseconds(1));
-  }
-  EXPECT_TRUE(closed) << "a controller that never reads was still connected after 10 s";
+  })) << "a controller that never reads was still connected after 10 s";
   EXPECT_NO_THROW(slave.join(Role::kController, Mode::kRealtime, "next"));
 }
 
@@ -346,16 +347,10 @@ TEST(SlaveServer, ALockstepControllerThatNeverReadsIsClosedAndFreesTheSlot) {
   auto stuck = slave.join(Role::kController, Mode::kLockstep, "stuck");
   stuck->set_receive_buffer(4096);
   std::uint32_t k = 1;
-  bool closed = false;
-  for (const auto start = std::chrono::steady_clock::now();
-       !closed && std::chrono::steady_clock::now() - start < std::chrono::seconds(10); k += 64) {
-    try {
-      stuck->send_raw(demand_burst(k, k + 63));
-    } catch (const NetworkError&) {
-      closed = true;
-    }
-  }
-  EXPECT_TRUE(closed) << "a lockstep controller that never reads was still connected after 10 s";
+  EXPECT_TRUE(closed_while_sending([&] {
+    stuck->send_raw(demand_burst(k, k + 63));
+    k += 64;
+  })) << "a lockstep controller that never reads was still connected after 10 s";
   EXPECT_NO_THROW(slave.join(Role::kController, Mode::kLockstep, "next"));
 }
 
