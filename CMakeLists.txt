@@ -10,6 +10,7 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 
 option(FORCELINK_FUZZ "Build only the libFuzzer targets (needs clang)" OFF)
+option(FORCELINK_BENCH "Build the benchmarks (the sanitizer trees leave them out: no test of theirs runs there)" ON)
 set(FORCELINK_SANITIZE "" CACHE STRING "Sanitizers: empty, 'address' (ASan + UBSan) or 'thread' (TSan)")
 
 # Warnings are errors on the project's own code only (never on third-party headers, included as SYSTEM).
@@ -58,7 +59,9 @@ add_subdirectory(master)
 add_subdirectory(analysis)
 add_subdirectory(view)
 add_subdirectory(link)
-add_subdirectory(bench)
+if(FORCELINK_BENCH)
+  add_subdirectory(bench)
+endif()
 
 enable_testing()
 add_subdirectory(tests)

@@ -44,21 +44,17 @@ target_include_directories(tls_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 forcelink_test(process_tests integration/process_test.cpp)
 target_link_libraries(process_tests PRIVATE forcelink_analysis)
 target_include_directories(process_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_compile_definitions(process_tests PRIVATE FORCELINK_BINARY_DIR="${PROJECT_BINARY_DIR}")
 add_dependencies(process_tests forcelink-master forcelink-slave forcelink-analyze)
 
 forcelink_test(link_health_tests integration/link_health_test.cpp)
 target_link_libraries(link_health_tests PRIVATE forcelink_analysis)
 target_include_directories(link_health_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_compile_definitions(link_health_tests PRIVATE FORCELINK_BINARY_DIR="${PROJECT_BINARY_DIR}")
 add_dependencies(link_health_tests forcelink-master forcelink-slave)
 
 forcelink_test(analysis_tests analysis/metrics_test.cpp analysis/coupling_metrics_test.cpp analysis/reach_metrics_test.cpp analysis/recording_test.cpp analysis/study_test.cpp
                analysis/twoport_test.cpp)
 target_link_libraries(analysis_tests PRIVATE forcelink_analysis)
 target_include_directories(analysis_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_compile_definitions(analysis_tests PRIVATE FORCELINK_BINARY_DIR="${PROJECT_BINARY_DIR}"
-                           FORCELINK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(analysis_tests forcelink-slave)
 
 # The plotting scripts on a real recording, a two-port sweep and a study: each must write its PNG files.
@@ -78,8 +74,10 @@ target_compile_options(no_allocation_tests PRIVATE -Wno-mismatched-new-delete)
 
 # A smoke run of the benchmark harness: it must produce valid JSON with every figure and its ratio. Not a
 # measurement — no timing is asserted here (benchmarks are not tests).
-add_test(NAME Bench.QuickRunProducesEveryFigure
-         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/bench_smoke_test.sh ${PROJECT_BINARY_DIR})
+if(FORCELINK_BENCH)
+  add_test(NAME Bench.QuickRunProducesEveryFigure
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/bench_smoke_test.sh ${PROJECT_BINARY_DIR})
+endif()
 
 # The simulated Falcon below libusb (umockdev), its program for whole-path runs, and the driver's tests
 # against it. The tests re-run themselves under umockdev's preload library.
@@ -98,7 +96,6 @@ target_link_libraries(forcelink-falcon-sim PRIVATE forcelink_falcon_sim CLI11::C
 forcelink_test(falcon_process_tests falcon/end_to_end_test.cpp)
 target_link_libraries(falcon_process_tests PRIVATE forcelink_common nlohmann_json::nlohmann_json)
 target_include_directories(falcon_process_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_compile_definitions(falcon_process_tests PRIVATE FORCELINK_BINARY_DIR="${PROJECT_BINARY_DIR}")
 add_dependencies(falcon_process_tests forcelink-falcon-sim forcelink-master forcelink-slave forcelink-analyze)
 
 # Simulated DAQ boards below comedilib (umockdev) and the DAQ layer's tests against them.
@@ -114,7 +111,6 @@ target_link_libraries(forcelink-comedi-sim PRIVATE forcelink_comedi_sim forcelin
 forcelink_test(daq_process_tests daq/analog_process_test.cpp)
 target_link_libraries(daq_process_tests PRIVATE forcelink_analysis)
 target_include_directories(daq_process_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_compile_definitions(daq_process_tests PRIVATE FORCELINK_BINARY_DIR="${PROJECT_BINARY_DIR}")
 add_dependencies(daq_process_tests forcelink-comedi-sim forcelink-master forcelink-slave forcelink-daq)
 gtest_discover_tests(daq_tests DISCOVERY_TIMEOUT 30 PROPERTIES ENVIRONMENT "FORCELINK_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 
@@ -145,5 +141,4 @@ target_link_libraries(view_process_tests PRIVATE forcelink_common forcelink_warn
 gtest_discover_tests(view_process_tests DISCOVERY_TIMEOUT 30 PROPERTIES RUN_SERIAL TRUE ENVIRONMENT
                      "FORCELINK_SOURCE_DIR=${PROJECT_SOURCE_DIR};FORCELINK_BINARY_DIR=${PROJECT_BINARY_DIR}")
 target_include_directories(view_process_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_compile_definitions(view_process_tests PRIVATE FORCELINK_BINARY_DIR="${PROJECT_BINARY_DIR}")
 add_dependencies(view_process_tests forcelink-view forcelink-master forcelink-slave)

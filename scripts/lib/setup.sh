@@ -11,7 +11,8 @@ FORCELINK_PACKAGES=(g++ cmake ninja-build libeigen3-dev libboost-dev libyaml-cpp
   pkg-config libzmq3-dev libopenigtlink-dev iproute2  # iproute2: ip and tc for the network-namespace tests
   libusb-1.0-0-dev umockdev libumockdev-dev libglib2.0-dev  # the Falcon's driver; its simulation below libusb
   libcomedi-dev  # the ±10 V boards (comedilib)
-  libssl-dev openssl)  # TLS of the link (docs/SECURITY.md); openssl: scripts/certs
+  libssl-dev openssl  # TLS of the link (docs/SECURITY.md); openssl: scripts/certs
+  ccache)  # a compiler cache: a second build of the same sources (CI's next run, a sanitizer tree) is cheap
 
 forcelink_log() { printf '\033[1m[forcelink]\033[0m %s\n' "$*" >&2; }
 
@@ -47,13 +48,25 @@ forcelink_setup_web() {
   fi
 }
 
+# The compiler cache, when installed (FORCELINK_CCACHE=0 builds without it): keyed on paths relative to the
+# checkout, so that a clone in another folder (CI's) hits the entries of this one, and not on the build
+# folder's name that -g writes into the objects. Sets FORCELINK_CACHE_ARGS for cmake.
+FORCELINK_CACHE_ARGS=()
+forcelink_compiler_cache() {
+  if [ "${FORCELINK_CCACHE:-1}" != 0 ] && command -v ccache >/dev/null; then
+    export CCACHE_BASEDIR="$FORCELINK_ROOT" CCACHE_NOHASHDIR=1 CCACHE_MAXSIZE="${CCACHE_MAXSIZE:-8G}"
+    FORCELINK_CACHE_ARGS=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+  fi
+}
+
 # Configures (once) and builds the project into $FORCELINK_BUILD.
 forcelink_build() {
   forcelink_ensure_packages "${FORCELINK_PACKAGES[@]}"
   forcelink_setup_web
+  forcelink_compiler_cache
   if [ ! -f "$FORCELINK_BUILD/build.ninja" ]; then
     forcelink_log "configuring $FORCELINK_BUILD"
-    cmake -S "$FORCELINK_ROOT" -B "$FORCELINK_BUILD" -G Ninja "$@" >/dev/null
+    cmake -S "$FORCELINK_ROOT" -B "$FORCELINK_BUILD" -G Ninja "${FORCELINK_CACHE_ARGS[@]}" "$@" >/dev/null
   fi
   forcelink_log "building"
   local log status=0

@@ -7,6 +7,8 @@
 
 #include "analysis/report.hpp"
 #include "common/config/loader.hpp"
+#include "support/process_helpers.hpp"
+#include "support/source_dir.hpp"
 
 namespace forcelink::analysis {
 namespace {
@@ -22,7 +24,7 @@ StudyConfig short_study() {
   } folder;
   const std::filesystem::path& dir = folder.path;
   std::filesystem::create_directories(dir);
-  const std::string src = FORCELINK_SOURCE_DIR;
+  const std::string src = forcelink::testing::source_file(".");
   std::ofstream(dir / "task.yaml")
       << "path_m: [[-0.02, -0.01], [0.02, -0.01], [0.02, 0.01], [-0.02, 0.01]]\nrounds: 1\n";
   std::ofstream(dir / "master.yaml") << "task_file: task.yaml\n";
@@ -42,7 +44,7 @@ TEST(Study, InProcessAndOverTcpProduceTheSameJson) {
   const StudyConfig study = short_study();
   const auto in_process = to_json(run_study(study, {false, "", 2}));
   const auto over_tcp =
-      to_json(run_study(study, {true, std::string(FORCELINK_BINARY_DIR) + "/slave/forcelink-slave", 2}));
+      to_json(run_study(study, {true, forcelink::testing::binary("slave/forcelink-slave"), 2}));
   EXPECT_EQ(in_process.dump(), over_tcp.dump());
   ASSERT_EQ(in_process["conditions"].size(), 3u);
   EXPECT_EQ(in_process["conditions"][0]["trials"].size(), 2u);
@@ -96,7 +98,7 @@ TEST(Study, ADelayedConditionReportsItsLinkAndTdpaKeepsItsEnergyAtOrBelowZero) {
 
 TEST(Study, TheShippedDelayStudyHasItsTwentyEightConditions) {
   const auto study =
-      config::load_file<StudyConfig>(std::string(FORCELINK_SOURCE_DIR) + "/configs/study/delay.yaml");
+      config::load_file<StudyConfig>(forcelink::testing::source_file("configs/study/delay.yaml"));
   ASSERT_EQ(study.conditions.size(), 28u);  // 7 round trips × {plain, TDPA} × {VF, PF}
   EXPECT_EQ(study.operators.size(), 10u);
   const auto d = study.conditions[6].delay(study.rate_hz);  // VF 500 ms at 500 Hz: 250 ticks, half each way
@@ -106,7 +108,7 @@ TEST(Study, TheShippedDelayStudyHasItsTwentyEightConditions) {
 
 TEST(Study, TheArmsStudyRunsTheMastersOwnDeviceOncePerConditionAndReportsItsTracking) {
   const auto study =
-      config::load_file<StudyConfig>(std::string(FORCELINK_SOURCE_DIR) + "/configs/study/delay-arms.yaml");
+      config::load_file<StudyConfig>(forcelink::testing::source_file("configs/study/delay-arms.yaml"));
   ASSERT_EQ(study.conditions.size(), 14u);  // 7 round trips × {plain, TDPA}
   EXPECT_TRUE(study.operators.empty());
   const auto results = run_study(study, {false, "", 2});
@@ -127,7 +129,7 @@ TEST(Study, TheArmsStudyRunsTheMastersOwnDeviceOncePerConditionAndReportsItsTrac
 
 TEST(Study, ScriptedOperatorsNeedTheScalpel) {
   auto study = short_study();
-  study.slave_config = std::string(FORCELINK_SOURCE_DIR) + "/configs/slave-arm1dof.yaml";
+  study.slave_config = forcelink::testing::source_file("configs/slave-arm1dof.yaml");
   EXPECT_THROW(run_study(study, {false, "", 1}), Error);
 }
 

@@ -2,6 +2,7 @@
 // Paths and files for the tests that run forcelink's programs as real processes.
 #include <unistd.h>
 
+#include <cstdlib>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -10,8 +11,11 @@
 
 namespace forcelink::testing {
 
+/// A program of the build tree (ctest sets FORCELINK_BINARY_DIR; a path from the environment, not a macro,
+/// keeps the tests' objects the same in every checkout, which the compiler cache needs).
 inline std::string binary(const std::string& relative) {
-  return std::string(FORCELINK_BINARY_DIR) + "/" + relative;
+  const char* root = std::getenv("FORCELINK_BINARY_DIR");
+  return std::string(root ? root : ".") + "/" + relative;
 }
 
 /// Writes text to a new temporary file and returns its path.

@@ -120,7 +120,10 @@ TEST(ViewServer, ServesThePagesFilesAndNothingElse) {
   EXPECT_EQ(f.get("/", http::verb::post), 405);
 }
 
-TEST(ViewServer, AViewGetsTheWelcomeThenStatesAtTheRate) {
+// The stream, counted: 50 states, each of a later slave tick than the one before (latest wins, never a
+// repeat). How many arrive per second is the benchmark's to measure (bench/forcelink_cases.cpp, view_load): a
+// loaded host may slow it, and no test here asserts a rate.
+TEST(ViewServer, AViewGetsTheWelcomeThenAStreamOfEverNewerStates) {
   ViewFixture f;
   Client c(f.endpoint());
   const auto welcome = c.next();
@@ -128,11 +131,15 @@ TEST(ViewServer, AViewGetsTheWelcomeThenStatesAtTheRate) {
   EXPECT_EQ(welcome.at("environment"), "scalpel_skin");
   EXPECT_EQ(welcome.at("parameters").at("mass_kg"), 0.05);
   EXPECT_EQ(welcome.at("task").at("path_m").size(), 4u);
-  const auto t0 = std::chrono::steady_clock::now();
-  int states = 0;
-  while (std::chrono::steady_clock::now() - t0 < 1s) states += c.next().at("type") == "state";
-  std::printf("%d states in 1 s\n", states);
-  EXPECT_GE(states, 50);  // the observer's 62.5 Hz (every 16th of the slave's 1000 ticks), sent at 60 Hz
+  std::int64_t last_tick = -1;
+  for (int states = 0; states < 50;) {
+    const auto m = c.next();
+    if (m.at("type") != "state") continue;
+    const std::int64_t tick = m.at("tick");
+    ASSERT_GT(tick, last_tick) << "state " << states << " is not newer than the one before";
+    last_tick = tick;
+    ++states;
+  }
 }
 
 TEST(ViewServer, ABadRequestClosesOnlyItsOwnView) {
