@@ -11,7 +11,8 @@ FORCELINK_PACKAGES=(g++ cmake ninja-build libeigen3-dev libboost-dev libyaml-cpp
   pkg-config libzmq3-dev libopenigtlink-dev iproute2  # iproute2: ip and tc for the network-namespace tests
   libusb-1.0-0-dev umockdev libumockdev-dev libglib2.0-dev  # the Falcon's driver; its simulation below libusb
   libcomedi-dev  # the ±10 V boards (comedilib)
-  libssl-dev openssl)  # TLS of the link (docs/SECURITY.md); openssl: scripts/certs
+  libssl-dev openssl  # TLS of the link (docs/SECURITY.md); openssl: scripts/certs
+  universal-ctags)  # scripts/check-function-length finds each function's first and last line with it
 
 forcelink_log() { printf '\033[1m[forcelink]\033[0m %s\n' "$*" >&2; }
 
