@@ -149,7 +149,8 @@ std::string study_tables(const std::vector<ConditionResult>& study) {
 
 namespace {
 
-std::string scalpel_tables(const std::vector<ConditionResult>& study) {
+/// Tables 1 to N: each condition's operators, one row each, and their average.
+std::string condition_tables(const std::vector<ConditionResult>& study) {
   std::string out;
   int number = 1;
   for (const auto& c : study) {
@@ -160,10 +161,15 @@ std::string scalpel_tables(const std::vector<ConditionResult>& study) {
       out += table_row(t.operator_name + (t.finished ? "" : "*"), t.metrics) + "\n";
     out += table_row("Avg.", c.average) + "\n";
   }
-  out += "(* did not finish the task within its time limit)\n";
+  return out + "(* did not finish the task within its time limit)\n";
+}
+
+/// Table N+1: each measure's average under each condition, side by side.
+std::string overall_table(const std::vector<ConditionResult>& study) {
   bool any_paper = false;
   for (const auto& c : study) any_paper |= c.condition.paper.given();
-  out += printf_string("\nTable %d analogue: overall averages\n%-14s", number, "");
+  // Numbered after the conditions' own tables.
+  std::string out = printf_string("\nTable %zu analogue: overall averages\n%-14s", study.size() + 1, "");
   for (const auto& c : study) out += printf_string(any_paper ? " %29s" : " %20s", c.condition.name.c_str());
   out += "\n";
   // Beside each measure, when the study names them, the paper's value and the ratio to it: a finding either
@@ -195,41 +201,52 @@ std::string scalpel_tables(const std::vector<ConditionResult>& study) {
   out += printf_string("%-14s", "finished");
   for (const auto& c : study)
     out += printf_string(any_paper ? " %26d/%zu" : " %17d/%zu", c.finished, c.trials.size());
-  out += "\n";
+  return out + "\n";
+}
+
+/// docs/DELAY.md: per condition, how many finished, the energy the link created (mean and largest over the
+/// operators) and the largest contact-force swing, beside the paper's measures. Empty when no condition
+/// delays the link or runs a passivity controller.
+std::string delay_table(const std::vector<ConditionResult>& study) {
   bool delayed = false;
   for (const auto& c : study)
     delayed |= c.condition.round_trip_ms > 0 || c.condition.passivity != PassivityMode::kNone;
-  if (delayed) {
-    // docs/DELAY.md: per condition, how many finished, the energy the link created (mean and largest over
-    // the operators) and the largest contact-force swing, beside the paper's measures.
-    out += printf_string("\nThe link under delay\n%-28s %8s %5s %9s %11s %11s %10s %9s %9s %9s\n",
-                         "condition", "RTT (ms)", "TDPA", "finished", "E mean (J)", "E max (J)", "swing (N)",
-                         "d (mm)", "x (mm)", "time (s)");
-    for (const auto& c : study) {
-      double e_mean = 0, e_max = -1e300, swing = 0;
-      for (const auto& t : c.trials) {
-        e_mean += t.energy_created_j / static_cast<double>(c.trials.size());
-        e_max = std::max(e_max, t.energy_created_j);
-        swing = std::max(swing, t.force_swing_n);
-      }
-      out += printf_string(
-          "%-28s %8.0f %5s %6d/%-2zu %11.4f %11.4f %10.2f %9.2f %9.2f %9.2f\n", c.condition.name.c_str(),
-          c.condition.round_trip_ms, c.condition.passivity == PassivityMode::kTdpa ? "yes" : "no", c.finished,
-          c.trials.size(), e_mean, e_max, swing, c.average.mean_d_mm, c.average.mean_x_mm, c.average.time_s);
+  if (!delayed) return "";
+  std::string out = printf_string("\nThe link under delay\n%-28s %8s %5s %9s %11s %11s %10s %9s %9s %9s\n",
+                                  "condition", "RTT (ms)", "TDPA", "finished", "E mean (J)", "E max (J)",
+                                  "swing (N)", "d (mm)", "x (mm)", "time (s)");
+  for (const auto& c : study) {
+    double e_mean = 0, e_max = -1e300, swing = 0;
+    for (const auto& t : c.trials) {
+      e_mean += t.energy_created_j / static_cast<double>(c.trials.size());
+      e_max = std::max(e_max, t.energy_created_j);
+      swing = std::max(swing, t.force_swing_n);
     }
-  }
-  if (study.size() >= 2) {
-    const auto& base = study.front();
-    for (std::size_t i = 1; i < study.size(); ++i) {
-      out += "\n" + study[i].condition.name + " against " + base.condition.name + ":";
-      for (const auto& m : kMeasures) {
-        const double a = study[i].average.*m.field, b = base.average.*m.field;
-        out += printf_string(" %s %s;", m.label, a < b ? "lower" : a > b ? "higher" : "equal");
-      }
-      out += "\n";
-    }
+    out += printf_string(
+        "%-28s %8.0f %5s %6d/%-2zu %11.4f %11.4f %10.2f %9.2f %9.2f %9.2f\n", c.condition.name.c_str(),
+        c.condition.round_trip_ms, c.condition.passivity == PassivityMode::kTdpa ? "yes" : "no", c.finished,
+        c.trials.size(), e_mean, e_max, swing, c.average.mean_d_mm, c.average.mean_x_mm, c.average.time_s);
   }
   return out;
+}
+
+/// Each condition after the first against the first: which way each measure went.
+std::string against_the_first(const std::vector<ConditionResult>& study) {
+  std::string out;
+  for (std::size_t i = 1; i < study.size(); ++i) {
+    const auto& base = study.front();
+    out += "\n" + study[i].condition.name + " against " + base.condition.name + ":";
+    for (const auto& m : kMeasures) {
+      const double a = study[i].average.*m.field, b = base.average.*m.field;
+      out += printf_string(" %s %s;", m.label, a < b ? "lower" : a > b ? "higher" : "equal");
+    }
+    out += "\n";
+  }
+  return out;
+}
+
+std::string scalpel_tables(const std::vector<ConditionResult>& study) {
+  return condition_tables(study) + overall_table(study) + delay_table(study) + against_the_first(study);
 }
 
 }  // namespace

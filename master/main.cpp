@@ -3,6 +3,7 @@
 #include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <memory>
 #include <optional>
 
 #include <spdlog/spdlog.h>
@@ -113,25 +114,22 @@ int list_devices() {
   return 0;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  CLI::App app{
-      "forcelink-master: the operator's side of a bilateral teleoperation link. It reads a haptic\n"
-      "device (by default a scripted operator on the scalpel task), turns the handle's motion into a\n"
-      "force demand (velocity-force by default), sends it to forcelink-slave and renders the returned\n"
-      "forces. A trial ends when the device's script is over, after --duration, or on SIGINT/SIGTERM."};
+/// What the command line says, as CLI11 fills it in.
+struct CommandLine {
   std::string config_path, slave, record, view_at, log_level = "info";
-  double duration = 0.0;
+  double duration_s = 0.0;  ///< --duration [s]; 0: the task's own limit
   bool lockstep = false, print_config = false, list = false, view_remote = false;
-  app.add_option("-c,--config", config_path,
+};
+
+void add_options(CLI::App& app, CommandLine& cli) {
+  app.add_option("-c,--config", cli.config_path,
                  "YAML configuration (default: scripted operator, scalpel task, velocity-force)");
-  app.add_option("-s,--slave", slave,
+  app.add_option("-s,--slave", cli.slave,
                  "HOST:PORT of forcelink-slave (default 127.0.0.1:7700, or the config's 'slave')");
-  app.add_flag("--lockstep", lockstep,
+  app.add_flag("--lockstep", cli.lockstep,
                "one demand, one answer, as fast as the link allows (replays, studies)");
-  app.add_option("-r,--record", record, "write one CSV row per tick to this file");
-  app.add_option("-d,--duration", duration,
+  app.add_option("-r,--record", cli.record, "write one CSV row per tick to this file");
+  app.add_option("-d,--duration", cli.duration_s,
                  "stop after this many seconds of wall time (0: the task's own limit; at most 1e6)")
       ->check(CLI::Validator(
           [](const std::string& s) {
@@ -140,78 +138,116 @@ int main(int argc, char** argv) {
                                                           : "must be a number of seconds, 0 to 1e6";
           },
           "SECONDS"));
-  app.add_option("--view", view_at,
+  app.add_option("--view", cli.view_at,
                  "HOST:PORT: serve the operator's live view of the trial there (a browser, or Foxglove)");
-  app.add_flag("--view-allow-remote", view_remote, "let other machines open --view (not only loopback)");
-  app.add_flag("--print-config", print_config, "print the effective configuration as YAML and exit");
-  app.add_flag("--list-devices", list,
+  app.add_flag("--view-allow-remote", cli.view_remote, "let other machines open --view (not only loopback)");
+  app.add_flag("--print-config", cli.print_config, "print the effective configuration as YAML and exit");
+  app.add_flag("--list-devices", cli.list,
                "list the devices plugged in (Falcons over USB, DAQ boards at /dev/comedi*) and exit");
-  app.add_option("--log-level", log_level, "debug, info, warn or error")
+  app.add_option("--log-level", cli.log_level, "debug, info, warn or error")
       ->check(CLI::IsMember({"debug", "info", "warn", "error"}));
   app.set_version_flag("--version", std::string("forcelink-master ") + kVersionString);
   app.footer("Devices (the config's device.kind):\n" + DeviceKinds::registry().help());
-  CLI11_PARSE(app, argc, argv);
+}
 
-  return run_main("forcelink-master", [&] {
-    if (list) return list_devices();
-    auto config = config::load_or_default<MasterConfig>(config_path);
-    if (!slave.empty()) config.slave = slave;
-    if (print_config) {
-      std::fputs(config::to_yaml(config).c_str(), stdout);
-      return 0;
-    }
-    setup_logging("master", log_level);
-    const std::string source = address_source("--slave", slave, config_path, "slave");
-    const auto host_port = parse_host_port(config.slave, source);
-    const auto endpoint = resolve(host_port, source);
-    const auto tls = make_tls_client(config.tls, host_port.host);
-    if (!tls && !endpoint.address().is_loopback())
-      spdlog::warn("the slave at {} is reached IN THE CLEAR: set tls: in this config (docs/SECURITY.md)",
-                   config.slave);
-    const TaskConfig task = load_task(config);
-    // SIGHUP (the terminal went away) ends the trial like SIGTERM; a closed pipe (--record /dev/stdout |
-    // head) is a write error the recorder reports, not a reason to die.
-    for (int sig : {SIGINT, SIGTERM, SIGHUP}) std::signal(sig, on_signal);
-    std::signal(SIGPIPE, SIG_IGN);
+/// Where the slave is and how it is reached (TLS, or none).
+struct SlaveAddress {
+  boost::asio::ip::tcp::endpoint endpoint;
+  std::shared_ptr<const TlsClient> tls;  // null: in the clear
+};
 
-    if (config.delay.any() && !lockstep)
-      throw ConfigError(
-          "delay: emulates the link in lockstep only (--lockstep); in real time, delay the network itself");
-    TrialOptions options;
-    options.delay = config.delay;
-    options.dt = static_cast<double>(period_ns_of(config.rate_hz)) * 1e-9;
-    options.max_duration_s = duration > 0 ? duration : task.max_duration_s;
-    options.stop = &g_stop;
-    std::unique_ptr<Recorder> recorder;
-    if (!record.empty()) recorder = std::make_unique<Recorder>(record, !lockstep);
-    options.sink = recorder.get();
-    Screen screen;
-    LiveRows live(recorder.get());
-    if (!view_at.empty()) {
-      screen.options =
-          view::serve_options(view_at, "--view", view_remote, "--view-allow-remote", FORCELINK_VIEW_WEB_DIR);
-      screen.options->task = task;
-      screen.rows = &live;
-      options.sink = &live;
-    }
+SlaveAddress slave_address(const MasterConfig& config, const CommandLine& cli) {
+  const std::string source = address_source("--slave", cli.slave, cli.config_path, "slave");
+  const auto host_port = parse_host_port(config.slave, source);
+  SlaveAddress slave{resolve(host_port, source), make_tls_client(config.tls, host_port.host)};
+  if (!slave.tls && !slave.endpoint.address().is_loopback())
+    spdlog::warn("the slave at {} is reached IN THE CLEAR: set tls: in this config (docs/SECURITY.md)",
+                 config.slave);
+  return slave;
+}
 
-    std::optional<TrialSummary> summary;
-    if (lockstep)
-      summary = lockstep_trial(endpoint, config, tls.get(), options, screen);
-    else
-      summary = realtime_trial(endpoint, config, tls, options, screen);
-    if (!summary) {
-      std::printf("trial: signal before the trial started\n");
-      return 0;
-    }
-    if (recorder) recorder->close(summary->ended_by);
-    std::printf("%s\n", summary->line().c_str());
-    if (recorder && recorder->failed()) return 1;
-    const std::string& end = summary->ended_by;
-    if (end.rfind("device lost", 0) == 0 || end.rfind("device fault", 0) == 0) {  // the device's fault()
-      std::fprintf(stderr, "forcelink-master: error: %s\n", end.c_str());
-      return 1;
-    }
+void install_signal_handlers() {
+  // SIGHUP (the terminal went away) ends the trial like SIGTERM; a closed pipe (--record /dev/stdout |
+  // head) is a write error the recorder reports, not a reason to die.
+  for (int sig : {SIGINT, SIGTERM, SIGHUP}) std::signal(sig, on_signal);
+  std::signal(SIGPIPE, SIG_IGN);
+}
+
+/// The trial's options but its sink, which the recorder and the screen decide.
+TrialOptions trial_options(const MasterConfig& config, const CommandLine& cli, const TaskConfig& task) {
+  if (config.delay.any() && !cli.lockstep)
+    throw ConfigError(
+        "delay: emulates the link in lockstep only (--lockstep); in real time, delay the network itself");
+  TrialOptions options;
+  options.delay = config.delay;
+  options.dt = static_cast<double>(period_ns_of(config.rate_hz)) * 1e-9;
+  options.max_duration_s = cli.duration_s > 0 ? cli.duration_s : task.max_duration_s;
+  options.stop = &g_stop;
+  return options;
+}
+
+/// Prints the trial's line and says how the master exits: 1 when the recording or the device failed.
+int finish(const std::optional<TrialSummary>& summary, Recorder* recorder) {
+  if (!summary) {
+    std::printf("trial: signal before the trial started\n");
     return 0;
-  });
+  }
+  if (recorder) recorder->close(summary->ended_by);
+  std::printf("%s\n", summary->line().c_str());
+  if (recorder && recorder->failed()) return 1;
+  const std::string& end = summary->ended_by;
+  if (end.rfind("device lost", 0) == 0 || end.rfind("device fault", 0) == 0) {  // the device's fault()
+    std::fprintf(stderr, "forcelink-master: error: %s\n", end.c_str());
+    return 1;
+  }
+  return 0;
+}
+
+int run(const CommandLine& cli) {
+  if (cli.list) return list_devices();
+  auto config = config::load_or_default<MasterConfig>(cli.config_path);
+  if (!cli.slave.empty()) config.slave = cli.slave;
+  if (cli.print_config) {
+    std::fputs(config::to_yaml(config).c_str(), stdout);
+    return 0;
+  }
+  setup_logging("master", cli.log_level);
+  const SlaveAddress slave = slave_address(config, cli);
+  const TaskConfig task = load_task(config);
+  install_signal_handlers();
+
+  TrialOptions options = trial_options(config, cli, task);
+  std::unique_ptr<Recorder> recorder;
+  if (!cli.record.empty()) recorder = std::make_unique<Recorder>(cli.record, !cli.lockstep);
+  options.sink = recorder.get();
+  Screen screen;
+  LiveRows live(recorder.get());  // with --view, the rows go to the screen and on to the recorder
+  if (!cli.view_at.empty()) {
+    screen.options = view::serve_options(cli.view_at, "--view", cli.view_remote, "--view-allow-remote",
+                                         FORCELINK_VIEW_WEB_DIR);
+    screen.options->task = task;
+    screen.rows = &live;
+    options.sink = &live;
+  }
+
+  std::optional<TrialSummary> summary;
+  if (cli.lockstep)
+    summary = lockstep_trial(slave.endpoint, config, slave.tls.get(), options, screen);
+  else
+    summary = realtime_trial(slave.endpoint, config, slave.tls, options, screen);
+  return finish(summary, recorder.get());
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "forcelink-master: the operator's side of a bilateral teleoperation link. It reads a haptic\n"
+      "device (by default a scripted operator on the scalpel task), turns the handle's motion into a\n"
+      "force demand (velocity-force by default), sends it to forcelink-slave and renders the returned\n"
+      "forces. A trial ends when the device's script is over, after --duration, or on SIGINT/SIGTERM."};
+  CommandLine cli;
+  add_options(app, cli);
+  CLI11_PARSE(app, argc, argv);
+  return run_main("forcelink-master", [&] { return run(cli); });
 }

@@ -153,90 +153,108 @@ class PayloadReader {
   std::string detail_;
 };
 
+// One reader per message, each the mirror of its PayloadWriter operator: the fields in wire order, each
+// checked as it is read (the first failure is the one reported).
+
+Hello read_hello(PayloadReader& r) {
+  Hello m;
+  m.version.major = r.u8();
+  m.version.minor = r.u8();
+  m.role = r.enumerator("role", {Role::kController, Role::kObserver}, r.u8());
+  m.mode = r.enumerator("mode", {Mode::kRealtime, Mode::kLockstep}, r.u8());
+  m.requested_rate_hz = r.quantity("requested_rate_hz", 100000.0);
+  if (m.requested_rate_hz < 0) r.fail(ProtocolError::kValueOutOfRange, "requested_rate_hz");
+  m.client_name = r.text("client_name", kMaxNameBytes);
+  return m;
+}
+
+Welcome read_welcome(PayloadReader& r) {
+  Welcome m;
+  m.version.major = r.u8();
+  m.version.minor = r.u8();
+  m.session_id = r.u64();
+  m.control_period_ns = r.u64();
+  m.environment_name = r.text("environment_name", kMaxNameBytes);
+  const std::size_t n = r.u16();
+  if (n > kMaxParameters) {
+    r.fail(ProtocolError::kValueOutOfRange, "parameter count");
+    return m;
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    std::string name = r.text("parameter name", kMaxNameBytes);
+    const double value = r.quantity("parameter value", 1e12);
+    m.parameters.emplace_back(std::move(name), value);
+  }
+  return m;
+}
+
+Reject read_reject(PayloadReader& r) {
+  Reject m;
+  const std::uint16_t code = r.u16();
+  m.code =
+      r.enumerator("code",
+                   {RejectCode::kIncompatibleVersion, RejectCode::kControllerBusy, RejectCode::kBadHandshake,
+                    RejectCode::kUnsupported, RejectCode::kShuttingDown, RejectCode::kServerFull},
+                   code);
+  m.reason = r.text("reason", kMaxReasonBytes);
+  return m;
+}
+
+ForceDemand read_force_demand(PayloadReader& r) {
+  ForceDemand m;
+  m.force_n = r.vec("force_n");
+  m.master_position_m = r.vec("master_position_m");
+  m.master_velocity_mps = r.vec("master_velocity_mps");
+  // 72 bytes up to 1.3; a 1.4 peer adds W_in (the only optional field, so its presence is the length).
+  if (r.remaining() > 0) m.energy_in_j = r.energy("energy_in_j");
+  return m;
+}
+
+EnvFeedback read_env_feedback(PayloadReader& r) {
+  EnvFeedback m;
+  m.env_force_n = r.vec("env_force_n");
+  m.slave_position_m = r.vec("slave_position_m");
+  m.slave_velocity_mps = r.vec("slave_velocity_mps");
+  const std::uint8_t flags = r.u8();
+  if (flags & ~0x3Fu) r.fail(ProtocolError::kInvalidEnum, "feedback flags");
+  if ((flags & 8u) && !(flags & 1u)) r.fail(ProtocolError::kInvalidEnum, "contact detail without contact");
+  m.in_contact = (flags & 1u) != 0;
+  m.demand_zeroed = (flags & 2u) != 0;
+  m.model_fault = (flags & 4u) != 0;
+  m.depth_m = r.quantity("depth_m");
+  if (m.depth_m < 0) r.fail(ProtocolError::kValueOutOfRange, "depth_m");
+  m.slave_tick = r.u64();
+  m.echo_sequence = r.u32();
+  m.echo_timestamp_ns = r.u64();
+  // The optional groups, each announced by its flag bit (a sender of an older minor never sets it).
+  if (flags & 8u) {
+    m.contact_obstacle = r.u16();
+    if (m.contact_obstacle == kNoObstacle) r.fail(ProtocolError::kValueOutOfRange, "contact_obstacle");
+    m.contact_point_m = r.vec("contact_point_m");
+  }
+  if (flags & 16u) {
+    m.energy_in_j = r.energy("energy_in_j");
+    m.energy_out_j = r.energy("energy_out_j");
+  }
+  if (flags & 32u) {
+    m.demand_wait_ns = r.u32();
+    if (m.demand_wait_ns == kNoDemandWait) r.fail(ProtocolError::kValueOutOfRange, "demand_wait_ns");
+  }
+  return m;
+}
+
 Message read_message(MessageType type, PayloadReader& r) {
   switch (type) {
-    case MessageType::kHello: {
-      Hello m;
-      m.version.major = r.u8();
-      m.version.minor = r.u8();
-      m.role = r.enumerator("role", {Role::kController, Role::kObserver}, r.u8());
-      m.mode = r.enumerator("mode", {Mode::kRealtime, Mode::kLockstep}, r.u8());
-      m.requested_rate_hz = r.quantity("requested_rate_hz", 100000.0);
-      if (m.requested_rate_hz < 0) r.fail(ProtocolError::kValueOutOfRange, "requested_rate_hz");
-      m.client_name = r.text("client_name", kMaxNameBytes);
-      return m;
-    }
-    case MessageType::kWelcome: {
-      Welcome m;
-      m.version.major = r.u8();
-      m.version.minor = r.u8();
-      m.session_id = r.u64();
-      m.control_period_ns = r.u64();
-      m.environment_name = r.text("environment_name", kMaxNameBytes);
-      const std::size_t n = r.u16();
-      if (n > kMaxParameters) {
-        r.fail(ProtocolError::kValueOutOfRange, "parameter count");
-        return m;
-      }
-      for (std::size_t i = 0; i < n; ++i) {
-        std::string name = r.text("parameter name", kMaxNameBytes);
-        const double value = r.quantity("parameter value", 1e12);
-        m.parameters.emplace_back(std::move(name), value);
-      }
-      return m;
-    }
-    case MessageType::kReject: {
-      Reject m;
-      const std::uint16_t code = r.u16();
-      m.code = r.enumerator(
-          "code",
-          {RejectCode::kIncompatibleVersion, RejectCode::kControllerBusy, RejectCode::kBadHandshake,
-           RejectCode::kUnsupported, RejectCode::kShuttingDown, RejectCode::kServerFull},
-          code);
-      m.reason = r.text("reason", kMaxReasonBytes);
-      return m;
-    }
-    case MessageType::kForceDemand: {
-      ForceDemand m;
-      m.force_n = r.vec("force_n");
-      m.master_position_m = r.vec("master_position_m");
-      m.master_velocity_mps = r.vec("master_velocity_mps");
-      // 72 bytes up to 1.3; a 1.4 peer adds W_in (the only optional field, so its presence is the length).
-      if (r.remaining() > 0) m.energy_in_j = r.energy("energy_in_j");
-      return m;
-    }
-    case MessageType::kEnvFeedback: {
-      EnvFeedback m;
-      m.env_force_n = r.vec("env_force_n");
-      m.slave_position_m = r.vec("slave_position_m");
-      m.slave_velocity_mps = r.vec("slave_velocity_mps");
-      const std::uint8_t flags = r.u8();
-      if (flags & ~0x3Fu) r.fail(ProtocolError::kInvalidEnum, "feedback flags");
-      if ((flags & 8u) && !(flags & 1u))
-        r.fail(ProtocolError::kInvalidEnum, "contact detail without contact");
-      m.in_contact = (flags & 1u) != 0;
-      m.demand_zeroed = (flags & 2u) != 0;
-      m.model_fault = (flags & 4u) != 0;
-      m.depth_m = r.quantity("depth_m");
-      if (m.depth_m < 0) r.fail(ProtocolError::kValueOutOfRange, "depth_m");
-      m.slave_tick = r.u64();
-      m.echo_sequence = r.u32();
-      m.echo_timestamp_ns = r.u64();
-      if (flags & 8u) {
-        m.contact_obstacle = r.u16();
-        if (m.contact_obstacle == kNoObstacle) r.fail(ProtocolError::kValueOutOfRange, "contact_obstacle");
-        m.contact_point_m = r.vec("contact_point_m");
-      }
-      if (flags & 16u) {
-        m.energy_in_j = r.energy("energy_in_j");
-        m.energy_out_j = r.energy("energy_out_j");
-      }
-      if (flags & 32u) {
-        m.demand_wait_ns = r.u32();
-        if (m.demand_wait_ns == kNoDemandWait) r.fail(ProtocolError::kValueOutOfRange, "demand_wait_ns");
-      }
-      return m;
-    }
+    case MessageType::kHello:
+      return read_hello(r);
+    case MessageType::kWelcome:
+      return read_welcome(r);
+    case MessageType::kReject:
+      return read_reject(r);
+    case MessageType::kForceDemand:
+      return read_force_demand(r);
+    case MessageType::kEnvFeedback:
+      return read_env_feedback(r);
     case MessageType::kHeartbeat:
       return Heartbeat{};
     case MessageType::kBye:

@@ -1,6 +1,7 @@
 // forcelink-view: a live 3-D view of a slave in the browser (docs/VIEW.md). It watches the slave as an
 // observer — the loop neither waits for it nor hears from it — and serves the page and its data on one
 // port, loopback by default.
+#include <string>
 #include <utility>
 
 #include <spdlog/spdlog.h>
@@ -19,6 +20,95 @@
 
 using namespace forcelink;
 
+namespace {
+
+/// What the command line says, as CLI11 fills it in.
+struct CommandLine {
+  std::string slave = "127.0.0.1:7700", listen = "127.0.0.1:8080", task_path, web = FORCELINK_VIEW_WEB_DIR,
+              three, log_level = "info", slave_config, igtl;
+  double rate_hz = 60.0;  ///< --rate: updates a second to each view [Hz]
+  bool allow_remote = false;
+  TlsSettings tls;  ///< to the slave
+};
+
+void add_options(CLI::App& app, CommandLine& cli) {
+  app.add_option("-s,--slave", cli.slave, "HOST:PORT of the slave to watch")->capture_default_str();
+  app.add_option("-l,--listen", cli.listen, "HOST:PORT the page is served on")->capture_default_str();
+  app.add_flag("--allow-remote", cli.allow_remote, "serve the page to other machines (not only loopback)");
+  app.add_option("-t,--task", cli.task_path,
+                 "the task to draw (YAML, configs/tasks/): the path, or the targets");
+  app.add_option("--slave-config", cli.slave_config,
+                 "the slave's config, to draw the 3-DOF arm's obstacles (the operator does not see them)");
+  app.add_option("--rate", cli.rate_hz, "updates a second to each view [Hz]")
+      ->check(CLI::Range(1.0, 250.0))
+      ->capture_default_str();
+  app.add_option("--igtl", cli.igtl,
+                 "HOST:PORT: also serve OpenIGTLink there (3D Slicer's OpenIGTLinkIF connects; 18944 is its "
+                 "usual port): the tip as TRANSFORM, the forces as STRING");
+  app.add_option("--tls-ca", cli.tls.ca_file, "TLS to the slave: the lab's CA (PEM; docs/SECURITY.md)");
+  app.add_option("--tls-cert", cli.tls.cert_file, "TLS: this observer's certificate (PEM)");
+  app.add_option("--tls-key", cli.tls.key_file, "TLS: its private key (PEM, mode 0600)");
+  app.add_option("--tls-server-name", cli.tls.server_name,
+                 "TLS: the name the slave's certificate must carry (default: the --slave host)");
+  app.add_option("--web", cli.web, "the page's folder")->capture_default_str();
+  app.add_option("--three", cli.three, "three.js's build folder (default: WEB/node_modules/three/build)");
+  app.add_option("--log-level", cli.log_level, "debug, info, warn or error")
+      ->check(CLI::IsMember({"debug", "info", "warn", "error"}));
+  app.set_version_flag("--version", std::string("forcelink-view ") + kVersionString);
+}
+
+/// What the page is served with: where, at what rate, the task, the OpenIGTLink port, the obstacles.
+view::ViewOptions view_options(const CommandLine& cli) {
+  view::ViewOptions options =
+      view::serve_options(cli.listen, "--listen", cli.allow_remote, "--allow-remote", cli.web, cli.three);
+  options.rate_hz = cli.rate_hz;
+  options.task = config::load_or_default<TaskConfig>(cli.task_path);
+  if (!cli.igtl.empty()) {
+    options.igtl_listen = resolve(parse_host_port(cli.igtl, "--igtl"), "--igtl");
+    if (!options.igtl_listen->address().is_loopback() && !cli.allow_remote)
+      throw ConfigError("--igtl " + cli.igtl +
+                        " is not a loopback address; pass --allow-remote to serve other machines");
+  }
+  if (!cli.slave_config.empty()) {
+    const auto s = config::load_file<slave::SlaveConfig>(cli.slave_config);
+    if (s.environment.model.name() == "manipulator3")
+      options.obstacles = s.environment.model.params<slave::Manipulator3EnvParams>().obstacles;
+  }
+  return options;
+}
+
+int run(const CommandLine& cli) {
+  setup_logging("view", cli.log_level);
+  const view::ViewOptions options = view_options(cli);
+  const auto slave_host_port = parse_host_port(cli.slave, "--slave");
+  const auto slave_endpoint = resolve(slave_host_port, "--slave");
+  auto slave_tls = make_tls_client(cli.tls, slave_host_port.host);
+  // Twice the view's rate from the slave, so each send has a fresh state even when the slave's loop runs
+  // late (on a loaded machine the slave's 1 kHz becomes a few per cent less, and a 1:1 decimation would
+  // leave some sends with nothing new).
+  SlaveWatcher watcher(slave_endpoint, 2 * cli.rate_hz, "forcelink-view", std::chrono::seconds(5),
+                       std::move(slave_tls));
+  view::WatcherSource source(watcher);
+  boost::asio::io_context io;
+  view::ViewServer server(io, options, source);
+  boost::asio::signal_set signals(io, SIGINT, SIGTERM);
+  signals.async_wait([&](const boost::system::error_code& ec, int) {
+    if (!ec) server.stop();
+    io.stop();
+  });
+  server.start();
+  const std::string at = options.listen.address().to_string() + ":" + std::to_string(server.port());
+  spdlog::info("watching {} ({}) at {} Hz: open http://{}/ (Foxglove: ws://{}/)", cli.slave,
+               watcher.welcome().environment_name, cli.rate_hz, at, at);
+  if (server.igtl_port())
+    spdlog::info("OpenIGTLink: connect to {}:{} (TRANSFORM forcelink_tip, STRING forcelink_forces)",
+                 options.igtl_listen->address().to_string(), server.igtl_port());
+  io.run();
+  return 0;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   CLI::App app{
       "forcelink-view: a live 3-D view of a forcelink slave in the browser — the scalpel and skin with the "
@@ -27,78 +117,8 @@ int main(int argc, char** argv) {
       "strip\n"
       "of forces. It is an observer: it never slows or steers the loop. Open the address it prints.\n"
       "  forcelink-view --slave 127.0.0.1:7700 --task configs/tasks/scalpel-rectangle.yaml"};
-  std::string slave = "127.0.0.1:7700", listen = "127.0.0.1:8080", task_path, web = FORCELINK_VIEW_WEB_DIR,
-              three, log_level = "info";
-  double rate_hz = 60.0;
-  bool allow_remote = false;
-  app.add_option("-s,--slave", slave, "HOST:PORT of the slave to watch")->capture_default_str();
-  app.add_option("-l,--listen", listen, "HOST:PORT the page is served on")->capture_default_str();
-  app.add_flag("--allow-remote", allow_remote, "serve the page to other machines (not only loopback)");
-  app.add_option("-t,--task", task_path, "the task to draw (YAML, configs/tasks/): the path, or the targets");
-  std::string slave_config;
-  app.add_option("--slave-config", slave_config,
-                 "the slave's config, to draw the 3-DOF arm's obstacles (the operator does not see them)");
-  app.add_option("--rate", rate_hz, "updates a second to each view [Hz]")
-      ->check(CLI::Range(1.0, 250.0))
-      ->capture_default_str();
-  std::string igtl;
-  app.add_option("--igtl", igtl,
-                 "HOST:PORT: also serve OpenIGTLink there (3D Slicer's OpenIGTLinkIF connects; 18944 is its "
-                 "usual port): the tip as TRANSFORM, the forces as STRING");
-  TlsSettings tls;
-  app.add_option("--tls-ca", tls.ca_file, "TLS to the slave: the lab's CA (PEM; docs/SECURITY.md)");
-  app.add_option("--tls-cert", tls.cert_file, "TLS: this observer's certificate (PEM)");
-  app.add_option("--tls-key", tls.key_file, "TLS: its private key (PEM, mode 0600)");
-  app.add_option("--tls-server-name", tls.server_name,
-                 "TLS: the name the slave's certificate must carry (default: the --slave host)");
-  app.add_option("--web", web, "the page's folder")->capture_default_str();
-  app.add_option("--three", three, "three.js's build folder (default: WEB/node_modules/three/build)");
-  app.add_option("--log-level", log_level, "debug, info, warn or error")
-      ->check(CLI::IsMember({"debug", "info", "warn", "error"}));
-  app.set_version_flag("--version", std::string("forcelink-view ") + kVersionString);
+  CommandLine cli;
+  add_options(app, cli);
   CLI11_PARSE(app, argc, argv);
-
-  return run_main("forcelink-view", [&] {
-    setup_logging("view", log_level);
-    view::ViewOptions options =
-        view::serve_options(listen, "--listen", allow_remote, "--allow-remote", web, three);
-    options.rate_hz = rate_hz;
-    options.task = config::load_or_default<TaskConfig>(task_path);
-    if (!igtl.empty()) {
-      options.igtl_listen = resolve(parse_host_port(igtl, "--igtl"), "--igtl");
-      if (!options.igtl_listen->address().is_loopback() && !allow_remote)
-        throw ConfigError("--igtl " + igtl +
-                          " is not a loopback address; pass --allow-remote to serve other machines");
-    }
-    if (!slave_config.empty()) {
-      const auto s = config::load_file<slave::SlaveConfig>(slave_config);
-      if (s.environment.model.name() == "manipulator3")
-        options.obstacles = s.environment.model.params<slave::Manipulator3EnvParams>().obstacles;
-    }
-    const auto slave_host_port = parse_host_port(slave, "--slave");
-    const auto slave_endpoint = resolve(slave_host_port, "--slave");
-    auto slave_tls = make_tls_client(tls, slave_host_port.host);
-    // Twice the view's rate from the slave, so each send has a fresh state even when the slave's loop runs
-    // late (on a loaded machine the slave's 1 kHz becomes a few per cent less, and a 1:1 decimation would
-    // leave some sends with nothing new).
-    SlaveWatcher watcher(slave_endpoint, 2 * rate_hz, "forcelink-view", std::chrono::seconds(5),
-                         std::move(slave_tls));
-    view::WatcherSource source(watcher);
-    boost::asio::io_context io;
-    view::ViewServer server(io, options, source);
-    boost::asio::signal_set signals(io, SIGINT, SIGTERM);
-    signals.async_wait([&](const boost::system::error_code& ec, int) {
-      if (!ec) server.stop();
-      io.stop();
-    });
-    server.start();
-    const std::string at = options.listen.address().to_string() + ":" + std::to_string(server.port());
-    spdlog::info("watching {} ({}) at {} Hz: open http://{}/ (Foxglove: ws://{}/)", slave,
-                 watcher.welcome().environment_name, rate_hz, at, at);
-    if (server.igtl_port())
-      spdlog::info("OpenIGTLink: connect to {}:{} (TRANSFORM forcelink_tip, STRING forcelink_forces)",
-                   options.igtl_listen->address().to_string(), server.igtl_port());
-    io.run();
-    return 0;
-  });
+  return run_main("forcelink-view", [&] { return run(cli); });
 }
