@@ -75,52 +75,14 @@ class SimulatedBoard {
   /// The ioctl's result, or −errno.
   long handle(unsigned long request, UMockdevIoctlData* arg) {
     switch (request) {
-      case COMEDI_DEVINFO: {
-        auto* info =
-            reinterpret_cast<comedi_devinfo*>(testing::resolve(arg, 0, sizeof(comedi_devinfo))->data);
-        *info = {};
-        info->version_code = 0x000761;
-        info->n_subdevs = 3;
-        std::strcpy(info->driver_name, "forcelink_sim");
-        std::strcpy(info->board_name, "sim16");
-        info->read_subdevice = info->write_subdevice = -1;
-        return 0;
-      }
-      case COMEDI_SUBDINFO: {
-        auto* s =
-            reinterpret_cast<comedi_subdinfo*>(testing::resolve(arg, 0, 3 * sizeof(comedi_subdinfo))->data);
-        for (int i : {kInputs, kOutputs}) {
-          s[i] = {};
-          s[i].type = i == kInputs ? COMEDI_SUBD_AI : COMEDI_SUBD_AO;
-          s[i].n_chan = static_cast<unsigned>(i == kInputs ? config_.analog_inputs : config_.analog_outputs);
-          s[i].subd_flags =
-              i == kInputs ? SDF_READABLE | SDF_GROUND | SDF_COMMON | SDF_DIFF : SDF_WRITABLE | SDF_GROUND;
-          s[i].maxdata = kMaxData;
-          s[i].range_type = (static_cast<unsigned>(i) << 16) | 1;  // offset in the high half, one range
-          s[i].len_chanlist = s[i].n_chan;
-          s[i].insn_bits_support = COMEDI_UNSUPPORTED;
-        }
-        s[kDigital] = {};
-        s[kDigital].type = COMEDI_SUBD_DIO;
-        s[kDigital].n_chan = static_cast<unsigned>(config_.digital_lines);
-        s[kDigital].subd_flags = SDF_READABLE | SDF_WRITABLE;
-        s[kDigital].maxdata = 1;
-        s[kDigital].range_type = (2u << 16) | 1;
-        s[kDigital].len_chanlist = s[kDigital].n_chan;
-        s[kDigital].insn_bits_support = COMEDI_SUPPORTED;
-        return 0;
-      }
+      case COMEDI_DEVINFO:
+        return device_info(arg);
+      case COMEDI_SUBDINFO:
+        return subdevice_info(arg);
       case COMEDI_CHANINFO:
         return 0;  // no per-channel lists: every channel has the subdevice's range
-      case COMEDI_RANGEINFO: {
-        UMockdevIoctlData* d = testing::resolve(arg, 0, sizeof(comedi_rangeinfo));
-        const auto* ri = reinterpret_cast<comedi_rangeinfo*>(d->data);
-        const unsigned n = RANGE_LENGTH(ri->range_type);
-        auto* k = reinterpret_cast<comedi_krange*>(
-            testing::resolve(d, offsetof(comedi_rangeinfo, range_ptr), n * sizeof(comedi_krange))->data);
-        for (unsigned i = 0; i < n; ++i) k[i] = {-10'000'000, 10'000'000, UNIT_volt};  // µV
-        return 0;
-      }
+      case COMEDI_RANGEINFO:
+        return range_info(arg);
       case COMEDI_LOCK:
         return config_.locked_elsewhere ? -EBUSY : 0;
       case COMEDI_UNLOCK:
@@ -130,29 +92,76 @@ class SimulatedBoard {
         auto& insn = *reinterpret_cast<comedi_insn*>(d->data);
         return execute(insn, d, 0, true);
       }
-      case COMEDI_INSNLIST: {
-        UMockdevIoctlData* d = testing::resolve(arg, 0, sizeof(comedi_insnlist));
-        const auto& list = *reinterpret_cast<comedi_insnlist*>(d->data);
-        UMockdevIoctlData* all =
-            testing::resolve(d, offsetof(comedi_insnlist, insns), list.n_insns * sizeof(comedi_insn));
-        auto* insns = reinterpret_cast<comedi_insn*>(all->data);
-        ++lists_;
-        // Writes first, then the plant, then reads: the instruction list is one instant of the board.
-        for (unsigned i = 0; i < list.n_insns; ++i)
-          if (insns[i].insn == INSN_WRITE && execute(insns[i], all, i * sizeof(comedi_insn), false) < 0)
-            return -EINVAL;
-        // A list that reads is a tick of the plant; one that only writes (the 0 V of zero_outputs) is not.
-        if (std::any_of(insns, insns + list.n_insns,
-                        [](const comedi_insn& n) { return n.insn == INSN_READ; }))
-          run_plant();
-        for (unsigned i = 0; i < list.n_insns; ++i)
-          if (insns[i].insn != INSN_WRITE && execute(insns[i], all, i * sizeof(comedi_insn), false) < 0)
-            return -EINVAL;
-        return list.n_insns;
-      }
+      case COMEDI_INSNLIST:
+        return instruction_list(arg);
       default:
         return -ENOTTY;
     }
+  }
+
+  long device_info(UMockdevIoctlData* arg) {
+    auto* info = reinterpret_cast<comedi_devinfo*>(testing::resolve(arg, 0, sizeof(comedi_devinfo))->data);
+    *info = {};
+    info->version_code = 0x000761;
+    info->n_subdevs = 3;
+    std::strcpy(info->driver_name, "forcelink_sim");
+    std::strcpy(info->board_name, "sim16");
+    info->read_subdevice = info->write_subdevice = -1;
+    return 0;
+  }
+
+  long subdevice_info(UMockdevIoctlData* arg) {
+    auto* s = reinterpret_cast<comedi_subdinfo*>(testing::resolve(arg, 0, 3 * sizeof(comedi_subdinfo))->data);
+    for (int i : {kInputs, kOutputs}) {
+      s[i] = {};
+      s[i].type = i == kInputs ? COMEDI_SUBD_AI : COMEDI_SUBD_AO;
+      s[i].n_chan = static_cast<unsigned>(i == kInputs ? config_.analog_inputs : config_.analog_outputs);
+      s[i].subd_flags =
+          i == kInputs ? SDF_READABLE | SDF_GROUND | SDF_COMMON | SDF_DIFF : SDF_WRITABLE | SDF_GROUND;
+      s[i].maxdata = kMaxData;
+      s[i].range_type = (static_cast<unsigned>(i) << 16) | 1;  // offset in the high half, one range
+      s[i].len_chanlist = s[i].n_chan;
+      s[i].insn_bits_support = COMEDI_UNSUPPORTED;
+    }
+    s[kDigital] = {};
+    s[kDigital].type = COMEDI_SUBD_DIO;
+    s[kDigital].n_chan = static_cast<unsigned>(config_.digital_lines);
+    s[kDigital].subd_flags = SDF_READABLE | SDF_WRITABLE;
+    s[kDigital].maxdata = 1;
+    s[kDigital].range_type = (2u << 16) | 1;
+    s[kDigital].len_chanlist = s[kDigital].n_chan;
+    s[kDigital].insn_bits_support = COMEDI_SUPPORTED;
+    return 0;
+  }
+
+  long range_info(UMockdevIoctlData* arg) {
+    UMockdevIoctlData* d = testing::resolve(arg, 0, sizeof(comedi_rangeinfo));
+    const auto* ri = reinterpret_cast<comedi_rangeinfo*>(d->data);
+    const unsigned n = RANGE_LENGTH(ri->range_type);
+    auto* k = reinterpret_cast<comedi_krange*>(
+        testing::resolve(d, offsetof(comedi_rangeinfo, range_ptr), n * sizeof(comedi_krange))->data);
+    for (unsigned i = 0; i < n; ++i) k[i] = {-10'000'000, 10'000'000, UNIT_volt};  // µV
+    return 0;
+  }
+
+  long instruction_list(UMockdevIoctlData* arg) {
+    UMockdevIoctlData* d = testing::resolve(arg, 0, sizeof(comedi_insnlist));
+    const auto& list = *reinterpret_cast<comedi_insnlist*>(d->data);
+    UMockdevIoctlData* all =
+        testing::resolve(d, offsetof(comedi_insnlist, insns), list.n_insns * sizeof(comedi_insn));
+    auto* insns = reinterpret_cast<comedi_insn*>(all->data);
+    ++lists_;
+    // Writes first, then the plant, then reads: the instruction list is one instant of the board.
+    for (unsigned i = 0; i < list.n_insns; ++i)
+      if (insns[i].insn == INSN_WRITE && execute(insns[i], all, i * sizeof(comedi_insn), false) < 0)
+        return -EINVAL;
+    // A list that reads is a tick of the plant; one that only writes (the 0 V of zero_outputs) is not.
+    if (std::any_of(insns, insns + list.n_insns, [](const comedi_insn& n) { return n.insn == INSN_READ; }))
+      run_plant();
+    for (unsigned i = 0; i < list.n_insns; ++i)
+      if (insns[i].insn != INSN_WRITE && execute(insns[i], all, i * sizeof(comedi_insn), false) < 0)
+        return -EINVAL;
+    return list.n_insns;
   }
 
   /// One instruction (its data resolved from `parent` at `offset`); its sample count, or −errno.
