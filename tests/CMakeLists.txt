@@ -147,3 +147,7 @@ gtest_discover_tests(view_process_tests DISCOVERY_TIMEOUT 30 PROPERTIES RUN_SERI
 target_include_directories(view_process_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(view_process_tests PRIVATE FORCELINK_BINARY_DIR="${PROJECT_BINARY_DIR}")
 add_dependencies(view_process_tests forcelink-view forcelink-master forcelink-slave)
+
+# House style's "small functions": no function in the project's C++ over 80 lines (scripts/check-function-length).
+add_test(NAME Style.NoFunctionOver80Lines
+         COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-function-length --repo ${PROJECT_SOURCE_DIR} --max 80)
