@@ -3,6 +3,9 @@
 //   node browser_check.mjs URL SCREENSHOT.png [--no-webgl]
 // Prints one JSON line of what it measured and exits 0, or prints why and exits 1. playwright-core is the
 // page's dev dependency, installed in view/web/node_modules (FORCELINK_WEB names that folder).
+// It waits for a number of updates, not a rate (a loaded host is slow, not wrong; a stopped feed still fails
+// at the deadline): the rate is measured by the bench (bench/forcelink_cases.cpp view_load,
+// docs/PERFORMANCE.md §10) and only reported here.
 import { createRequire } from 'node:module';
 
 const require = createRequire(`${process.env.FORCELINK_WEB}/package.json`);
@@ -20,6 +23,13 @@ try {
   const consoleErrors = [];
   page.on('console', (m) => { if (m.type() === 'error') consoleErrors.push(m.text()); });
   page.on('pageerror', (e) => consoleErrors.push(String(e)));
+  // Each state the page receives, in order, stamped with its own time: the master's t_s on the operator's
+  // view, the slave's tick on an observer's.
+  const stamps = [];
+  page.on('websocket', (ws) => ws.on('framereceived', ({ payload }) => {
+    const m = JSON.parse(payload.toString());
+    if (m.type === 'state') stamps.push(m.master ? m.master.t_s : m.tick);
+  }));
   await page.goto(url, { waitUntil: 'load' });
   if (noWebgl) {
     const message = await page.locator('#message').textContent({ timeout: 5000 });
@@ -31,7 +41,13 @@ try {
     await page.waitForFunction(() => window.forcelinkView && window.forcelinkView.ready, null, { timeout: 15000 });
     const u0 = await page.evaluate(() => window.forcelinkView.updates);
     const first = await page.evaluate(() => window.forcelinkView.drawn());
+    const t0 = Date.now();
+    // At least 2 s (the slave must move in it) and at least kEnough updates, for up to 20 s.
+    const kEnough = 30;
     await page.waitForTimeout(2000);
+    await page.waitForFunction((n) => window.forcelinkView.updates >= n, u0 + kEnough, { timeout: 18000 })
+      .catch(() => {});
+    const seconds = (Date.now() - t0) / 1000;
     const result = await page.evaluate(() => {
       const v = window.forcelinkView;
       // What the page drew for the last state it received, against that state's position.
@@ -47,18 +63,24 @@ try {
       return { updates: v.updates, drawn, fed, colours: colours.size, environment: v.welcome.environment,
                errors: v.errors, hud: document.getElementById('measures').innerText };
     });
-    const u1 = result.updates;
-    result.rate_hz = (u1 - u0) / 2;
+    result.seconds = seconds;
+    result.states_seen = stamps.length;
+    result.rate_hz = Number(((result.updates - u0) / seconds).toFixed(1));
     result.first_drawn = first;
     result.console_errors = consoleErrors;
     await page.screenshot({ path: screenshot });
     console.log(JSON.stringify(result));
     if (consoleErrors.length) failures.push(`console errors: ${consoleErrors.join(' | ')}`);
-    if (result.rate_hz < 50) failures.push(`updates at ${result.rate_hz} Hz, under 50`);
+    if (result.updates - u0 < kEnough)
+      failures.push(`${result.updates - u0} updates in ${seconds.toFixed(1)} s, not ${kEnough}`);
+    const stale = stamps.filter((t, i) => i > 0 && !(t > stamps[i - 1])).length;
+    if (stamps.length < kEnough) failures.push(`only ${stamps.length} states seen on the page's WebSocket`);
+    if (stale) failures.push(`${stale} of ${stamps.length} states not newer than the one before`);
     const off = Math.max(...result.drawn.map((d, i) => Math.abs(d - result.fed[i])));
     if (!(off < 1e-6)) failures.push(`drawn ${result.drawn} is not the fed ${result.fed}`);
     const moved = Math.max(...result.drawn.map((d, i) => Math.abs(d - first[i])));
-    if (!(moved > 1e-4)) failures.push(`the drawn slave did not move in 2 s (${first} -> ${result.drawn})`);
+    if (!(moved > 1e-4))
+      failures.push(`the drawn slave did not move in ${seconds.toFixed(1)} s (${first} -> ${result.drawn})`);
     if (result.colours < 20) failures.push(`the canvas looks blank (${result.colours} colours)`);
   }
 } finally {

@@ -3,8 +3,9 @@
 //   node foxglove_check.mjs ws://HOST:PORT/ [--master]
 // It subscribes to every advertised channel, validates every message against the schema the server
 // advertised and, for foxglove.* schemas, against Foxglove's published JSON Schema (@foxglove/schemas), checks
-// the rate, that /tf puts the tip where the slave's state says, and that bad requests get a status and leave
-// the stream going. Prints one JSON line and exits 0, or prints why and exits 1.
+// that the slave's messages keep coming (a count, not a rate: a loaded host must not fail it), that /tf puts
+// the tip where the slave's state says, and that bad requests get a status and leave the stream going. Prints
+// one JSON line (with the rate it saw, not asserted) and exits 0, or prints why and exits 1.
 import { createRequire } from 'node:module';
 
 const require = createRequire(`${process.env.FORCELINK_WEB}/package.json`);
@@ -17,6 +18,12 @@ const [url, mode] = process.argv.slice(2);
 const withMaster = mode === '--master';
 const failures = [];
 const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
+// Polls until done() or ms have passed. The checks wait for counts, never for a rate: a loaded host is slow,
+// not wrong, and a stream that has stopped still fails at the deadline.
+async function until(done, ms) {
+  const deadline = Date.now() + ms;
+  while (!done() && Date.now() < deadline) await sleep(20);
+}
 const ajv = new Ajv({ strict: false, allErrors: true });
 
 function connect(protocols = [FoxgloveClient.SUPPORTED_SUBPROTOCOL]) {
@@ -66,13 +73,24 @@ if (withMaster) expected.push('/forcelink/master');
 if (JSON.stringify(topics) !== JSON.stringify(expected.sort())) failures.push(`topics ${topics}, not ${expected}`);
 for (const c of state.channels) subscriptions.set(client.subscribe(c.id), c);
 
-await sleep(2000);
 const channel = (topic) => state.channels.find((c) => c.topic === topic);
 const received = (topic) => (channel(topic) ? state.byChannel.get(channel(topic).id) : []);
-const counts = Object.fromEntries(state.channels.map((c) => [c.topic, state.byChannel.get(c.id).length]));
 const slave = received('/forcelink/slave');
+// At least 2 s of the stream (the tip must move in it) and at least kEnough states, however long a loaded
+// host takes to send them (up to 20 s). The rate is measured by the bench (bench/forcelink_cases.cpp
+// view_load, docs/PERFORMANCE.md §10) and only reported here.
+const kEnough = 30;
+const watchedFrom = Date.now();
+await sleep(2000);
+await until(() => slave.length >= kEnough || state.closed, 18000);
+const watched_s = (Date.now() - watchedFrom) / 1000;
+const counts = Object.fromEntries(state.channels.map((c) => [c.topic, state.byChannel.get(c.id).length]));
+if (slave.length < kEnough)
+  failures.push(`${slave.length} /forcelink/slave messages in ${watched_s.toFixed(1)} s, not ${kEnough}`);
+// Each message a new state: the send's timestamp strictly increases.
+const stale = slave.filter((r, i) => i > 0 && !(r.stamp > slave[i - 1].stamp)).length;
+if (stale) failures.push(`${stale} /forcelink/slave messages not newer than the one before`);
 const rate = slave.length >= 2 ? (slave.length - 1) / ((slave.at(-1).t - slave[0].t) / 1000) : 0;
-if (rate < 50) failures.push(`/forcelink/slave at ${rate.toFixed(1)} Hz, under 50`);
 
 // Where /tf puts the tip, against the slave's state of the same instant (both carry the send's timestamp).
 const environment = state.serverInfo?.name.match(/\((\w+)\)/)?.[1];
@@ -96,7 +114,7 @@ if (environment !== 'manipulator3' && compared < 10) failures.push(`only ${compa
 if (worst > 1e-9) failures.push(`/tf is ${worst} m off the state's tip`);
 const moved = received('/tf').length > 1 &&
   Math.hypot(...['x', 'y', 'z'].map((k) => received('/tf').at(-1).m.translation[k] - received('/tf')[0].m.translation[k])) > 1e-4;
-if (!moved) failures.push('the tip did not move in 2 s');
+if (!moved) failures.push(`the tip did not move in ${watched_s.toFixed(1)} s`);
 const scene = received('/forcelink/scene').at(-1)?.m;
 const entityIds = scene ? scene.entities.map((e) => e.id) : [];
 if (!entityIds.length) failures.push('an empty scene');
@@ -113,7 +131,7 @@ const before = state.statuses.length, slaveBefore = slave.length;
 ws.send(JSON.stringify({ op: 'subscribe', subscriptions: [{ id: 900, channelId: 99 }] }));
 ws.send(JSON.stringify({ op: 'subscribe', subscriptions: [{ id: [...subscriptions.keys()][0], channelId: 1 }] }));
 ws.send(JSON.stringify({ op: 'setParameters', parameters: [{ name: 'stiffness', value: 1e9 }] }));
-await sleep(500);
+await until(() => state.statuses.length >= before + 3 && slave.length > slaveBefore + 10, 10000);
 const said = state.statuses.slice(before).map((s) => s.message);
 for (const [what, re] of [['an unknown channel', /no channel 99/], ['a reused id', /already in use/],
   ['an unsupported op', /not supported/]])
@@ -125,6 +143,7 @@ client.unsubscribe(slaveSub);
 await sleep(300);
 const n0 = slave.length, f0 = received('/forcelink/forces').length;
 await sleep(500);
+await until(() => received('/forcelink/forces').length > f0 + 10, 10000);
 if (slave.length !== n0) failures.push('messages after unsubscribing');
 if (!(received('/forcelink/forces').length > f0 + 10)) failures.push('the other channels stopped too');
 
@@ -147,7 +166,7 @@ if (other.code !== 'error' && other.code !== 1006) failures.push(`an unknown sub
 if (state.closed) failures.push('the good client was closed by the others\' bad input');
 
 client.close();
-const result = { server: state.serverInfo?.name, topics, counts, slave_rate_hz: Number(rate.toFixed(1)),
+const result = { server: state.serverInfo?.name, topics, counts, watched_s, slave_rate_hz: Number(rate.toFixed(1)),
   tf_compared: compared, tf_worst_m: worst, entities: entityIds, invalid: state.invalid.slice(0, 5),
   statuses: said };
 console.log(JSON.stringify(result));
