@@ -12,7 +12,8 @@ FORCELINK_PACKAGES=(g++ cmake ninja-build libeigen3-dev libboost-dev libyaml-cpp
   libusb-1.0-0-dev umockdev libumockdev-dev libglib2.0-dev  # the Falcon's driver; its simulation below libusb
   libcomedi-dev  # the ±10 V boards (comedilib)
   libssl-dev openssl  # TLS of the link (docs/SECURITY.md); openssl: scripts/certs
-  ccache)  # a compiler cache: a second build of the same sources (CI's next run, a sanitizer tree) is cheap
+  ccache  # a compiler cache: a second build of the same sources (CI's next run, a sanitizer tree) is cheap
+  universal-ctags)  # scripts/check-function-length finds each function's first and last line with it
 
 forcelink_log() { printf '\033[1m[forcelink]\033[0m %s\n' "$*" >&2; }
 
