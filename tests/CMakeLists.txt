@@ -5,7 +5,7 @@ function(forcelink_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE forcelink_warnings GTest::gtest_main)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 30 PROPERTIES ENVIRONMENT
-                       "FORCELINK_SOURCE_DIR=${PROJECT_SOURCE_DIR};FORCELINK_BINARY_DIR=${PROJECT_BINARY_DIR}")
+                       "FORCELINK_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 endfunction()
 
 forcelink_test(protocol_tests protocol/codec_test.cpp protocol/crc32c_test.cpp protocol/decoder_test.cpp
@@ -62,9 +62,14 @@ add_test(NAME Scripts.PlotsARecordingATwoPortAndAStudy
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/plots_smoke_test.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
 
 # Master and slave as two hosts: two network namespaces and a veth pair (root; skipped, saying so, without).
-add_test(NAME Scripts.TwoHostsAcrossNetworkNamespaces
-         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/two_hosts_test.sh ${PROJECT_BINARY_DIR})
-set_tests_properties(Scripts.TwoHostsAcrossNetworkNamespaces PROPERTIES RUN_SERIAL TRUE SKIP_RETURN_CODE 77)
+# One test a case, each in namespaces of its own (named by its pid), so they may run beside the others.
+foreach(case Across Outage LongOutage Throttled Tls)
+  string(REGEX REPLACE "([a-z])([A-Z])" "\\1-\\2" arg "${case}")
+  string(TOLOWER "${arg}" arg)
+  add_test(NAME Scripts.TwoHosts.${case}
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/two_hosts_test.sh ${PROJECT_BINARY_DIR} ${arg})
+  set_tests_properties(Scripts.TwoHosts.${case} PROPERTIES SKIP_RETURN_CODE 77)
+endforeach()
 
 # Its own program: it replaces the global allocator to count allocations on the loop threads.
 forcelink_test(no_allocation_tests common/no_allocation_test.cpp)
@@ -139,7 +144,7 @@ endif()
 add_executable(view_process_tests view/view_process_test.cpp)
 target_link_libraries(view_process_tests PRIVATE forcelink_common forcelink_warnings GTest::gtest_main)
 gtest_discover_tests(view_process_tests DISCOVERY_TIMEOUT 30 PROPERTIES RUN_SERIAL TRUE ENVIRONMENT
-                     "FORCELINK_SOURCE_DIR=${PROJECT_SOURCE_DIR};FORCELINK_BINARY_DIR=${PROJECT_BINARY_DIR}")
+                     "FORCELINK_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 target_include_directories(view_process_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 add_dependencies(view_process_tests forcelink-view forcelink-master forcelink-slave)
 

@@ -15,7 +15,8 @@ FORCELINK_PACKAGES=(g++ cmake ninja-build libeigen3-dev libboost-dev libyaml-cpp
   ccache  # a compiler cache: a second build of the same sources (CI's next run, a sanitizer tree) is cheap
   universal-ctags)  # scripts/check-function-length finds each function's first and last line with it
 
-forcelink_log() { printf '\033[1m[forcelink]\033[0m %s\n' "$*" >&2; }
+# Each line stamped with the time of day: scripts/lib/phases.py turns a saved log into the time of each step.
+forcelink_log() { printf '\033[1m[forcelink %s]\033[0m %s\n' "$(date +%T)" "$*" >&2; }
 
 forcelink_as_root() {
   if [ "$(id -u)" -eq 0 ]; then "$@"; else sudo "$@"; fi

@@ -6,7 +6,8 @@ import sys
 
 BUDGET_S = 20.0
 # ctest's result line: "  12/397 Test  #12: Codec.RoundTrips ....................   Passed    0.02 sec"
-RESULT = re.compile(r"^\s*\d+/\d+ Test\s+#\d+: (\S+) \.*\s*(\*{0,3}\w[^0-9]*?)\s+([0-9.]+) sec")
+# (a parameterised test's name is followed by "# GetParam() = ...")
+RESULT = re.compile(r"^\s*\d+/\d+ Test\s+#\d+: (\S+).*?\s(Passed|\*\*\*\w+|Failed)\s+([0-9.]+) sec")
 
 
 def slowest(log_path, count=10):

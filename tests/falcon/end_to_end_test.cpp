@@ -33,7 +33,7 @@ struct FalconRun {
                       temp_file("falcon_make_firmware.log"));
     EXPECT_EQ(make.wait(10s), 0) << make.log();
     task = temp_text("falcon_e2e_task.yaml",
-                     "path_m: [[-0.06, -0.04], [0.06, -0.04], [0.06, 0.04], [-0.06, 0.04]]\n"
+                     "path_m: [[-0.03, -0.02], [0.03, -0.02], [0.03, 0.02], [-0.03, 0.02]]\n"
                      "rounds: 1\ndesired_depth_m: 0.003\nmax_duration_s: 120\n");
     config = temp_text("falcon_e2e_master.yaml",
                        "slave: \"" + address + "\"\nrate_hz: 500\ntask_file: " + task +

@@ -25,11 +25,19 @@ struct Daemons {
   std::string address = "127.0.0.1:" + std::to_string(port);
   std::unique_ptr<Process> slave;
 
-  void start_slave() {
+  void start_slave(const std::string& log_level = "warn") {
     slave = std::make_unique<Process>(
-        std::vector<std::string>{binary("slave/forcelink-slave"), "--listen", address, "--log-level", "warn"},
+        std::vector<std::string>{binary("slave/forcelink-slave"), "--listen", address, "--log-level", log_level},
         temp_file("slave_" + std::to_string(port) + ".log"));
     ASSERT_TRUE(wait_for_port(port, 5s)) << slave->log();
+  }
+  /// Until a master has control (a slave started at "info" logs it): a fault injected before the link is up
+  /// tests nothing, and a loaded host can take seconds to start a master.
+  void wait_for_control() const {
+    const auto deadline = std::chrono::steady_clock::now() + 20s;
+    while (slave->log().find("takes control") == std::string::npos && std::chrono::steady_clock::now() < deadline)
+      std::this_thread::sleep_for(20ms);
+    ASSERT_NE(slave->log().find("takes control"), std::string::npos) << slave->log();
   }
   [[nodiscard]] pid_t slave_pid() const { return slave->pid(); }
   std::unique_ptr<Process> start_master(const std::string& record, double duration_s) {
@@ -40,9 +48,11 @@ struct Daemons {
   }
 };
 
-/// The first row, after the first second, without a healthy link (0: none).
+/// The first row without a healthy link after the link was first up (0: none).
 std::size_t first_outage(const analysis::Recording& rec) {
-  for (std::size_t i = 1000; i < rec.rows.size(); ++i)
+  std::size_t i = 0;
+  while (i < rec.rows.size() && !rec.rows[i].link_ok) ++i;
+  for (; i < rec.rows.size(); ++i)
     if (!rec.rows[i].link_ok) return i;
   return 0;
 }
@@ -64,6 +74,23 @@ double silence_before(const analysis::Recording& rec, std::size_t lost) {
   // and the last tick before it is one period earlier.
   if (age_s(lost) >= 0) return age_s(lost) - age_s(fresh);
   return age_s(lost - 1) - age_s(fresh) + (rec.rows[lost].t_s - rec.rows[lost - 1].t_s);
+}
+
+/// The master's watchdog judged row by row: the row before `lost` rendered on feedback no older than the
+/// watchdog, and row `lost` (zero force) holds none or older feedback. So force stopped on the first tick
+/// that found the feedback stale, however late a loaded host ran that tick: a wall-clock bound on the
+/// silence would count the host's delay too (a preempted tick once read 34 ms against 26).
+void expect_stops_on_the_first_stale_row(const analysis::Recording& rec, std::size_t lost) {
+  constexpr double kWatchdogS = 0.025;
+  const double before = rec.rows[lost - 1].age_us * 1e-6, at = rec.rows[lost].age_us * 1e-6;
+  EXPECT_TRUE(rec.rows[lost - 1].link_ok);
+  EXPECT_GE(before, 0.0) << "row " << lost - 1 << " rendered without feedback";
+  EXPECT_LE(before, kWatchdogS + 1e-9) << "row " << lost - 1 << " rendered on stale feedback";
+  if (at >= 0) {
+    EXPECT_GT(at, kWatchdogS - 1e-9) << "row " << lost << " dropped feedback the watchdog allows";
+  }
+  std::printf("silence before the zero: %.1f ms (the watchdog's 25 plus the host's delay)\n",
+              1e3 * silence_before(rec, lost));
 }
 
 // SIGHUP (the terminal closed) ends the trial as SIGTERM does; it used to kill the master (129, last row
@@ -147,10 +174,11 @@ TEST(Processes, AnalyzeStreamsARecordingInMemoryIndependentOfItsLength) {
 
 TEST(Processes, MasterRendersZeroWhenTheSlaveDiesAndResumesOnlyAtRestAfterARestart) {
   Daemons d;
-  d.start_slave();
+  d.start_slave("info");
   const std::string csv = temp_file("slave_killed.csv");
   auto master = d.start_master(csv, 6);
-  std::this_thread::sleep_for(2000ms);
+  ASSERT_NO_FATAL_FAILURE(d.wait_for_control());
+  std::this_thread::sleep_for(1000ms);
   d.slave->signal(SIGKILL);
   d.slave->wait(5s);
   std::this_thread::sleep_for(1000ms);
@@ -167,8 +195,7 @@ TEST(Processes, MasterRendersZeroWhenTheSlaveDiesAndResumesOnlyAtRestAfterAResta
     ++back;
   }
   ASSERT_LT(back, rec.rows.size()) << "the master never reconnected";
-  // The last feedback before the outage changed within watchdog (25 ms) + one tick of the zero.
-  EXPECT_LE(silence_before(rec, lost), 0.025 + 0.001 + 1e-9);
+  expect_stops_on_the_first_stale_row(rec, lost);
   // After the reconnect the master aligns first and engages only with the handle at rest (|c·v| < 0.2 N).
   std::size_t enabled = back;
   while (enabled < rec.rows.size() && rec.rows[enabled].engagement != 2) {
@@ -182,10 +209,11 @@ TEST(Processes, MasterRendersZeroWhenTheSlaveDiesAndResumesOnlyAtRestAfterAResta
 
 TEST(Processes, MasterRendersZeroWithinTheWatchdogWhenTheSlaveStalls) {
   Daemons d;
-  d.start_slave();
+  d.start_slave("info");
   const std::string csv = temp_file("slave_stalled.csv");
   auto master = d.start_master(csv, 4);
-  std::this_thread::sleep_for(1500ms);
+  ASSERT_NO_FATAL_FAILURE(d.wait_for_control());
+  std::this_thread::sleep_for(1000ms);
   d.slave->signal(SIGSTOP);  // the socket stays open, nothing is read or written
   std::this_thread::sleep_for(500ms);
   d.slave->signal(SIGCONT);
@@ -194,9 +222,8 @@ TEST(Processes, MasterRendersZeroWithinTheWatchdogWhenTheSlaveStalls) {
   const std::size_t lost = first_outage(rec);
   ASSERT_GT(lost, 0u) << "the watchdog never tripped";
   for (double f : rec.rows[lost].operator_force_n) EXPECT_EQ(f, 0.0);
-  const double silent = silence_before(rec, lost);
-  EXPECT_LE(silent, 0.025 + 0.001 + 1e-9);
-  EXPECT_GE(silent, 0.020);  // and not before the watchdog's time (give or take the feedback's phase)
+  expect_stops_on_the_first_stale_row(rec, lost);
+  EXPECT_GE(silence_before(rec, lost), 0.020);  // not before the watchdog's time (give or take the phase)
 }
 
 TEST(Processes, SlaveExitsCleanlyOnSigterm) {

@@ -2,7 +2,7 @@
 // Paths and files for the tests that run forcelink's programs as real processes.
 #include <unistd.h>
 
-#include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -11,11 +11,13 @@
 
 namespace forcelink::testing {
 
-/// A program of the build tree (ctest sets FORCELINK_BINARY_DIR; a path from the environment, not a macro,
-/// keeps the tests' objects the same in every checkout, which the compiler cache needs).
+/// A program of the build tree: every test program lives in its tests/ folder, so the tree is the folder
+/// above this program's own (a path found at run time, not compiled in, keeps the tests' objects the same in
+/// every checkout, which the compiler cache needs).
 inline std::string binary(const std::string& relative) {
-  const char* root = std::getenv("FORCELINK_BINARY_DIR");
-  return std::string(root ? root : ".") + "/" + relative;
+  static const std::string tree =
+      std::filesystem::read_symlink("/proc/self/exe").parent_path().parent_path().string();
+  return tree + "/" + relative;
 }
 
 /// Writes text to a new temporary file and returns its path.
