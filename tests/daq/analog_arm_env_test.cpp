@@ -149,8 +149,13 @@ TEST(AnalogArmEnvironment, TheRealtimeSlaveGoesToZeroVoltsWhenItsControllerFalls
     forcelink::testing::SlaveFixture slave(slave_on(rig.params, 25));
     EXPECT_TRUE(rig.bed.line_high(0, 0));
     auto c = slave.join(protocol::Role::kController, protocol::Mode::kRealtime, "test");
-    for (int k = 0; k < 50; ++k) {
+    // Demands every millisecond until the board puts out 2 V: a loaded host may stall this thread past the
+    // watchdog now and then (0 V meanwhile, rightly), so the test waits for the condition, not a count.
+    const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+    int sent = 0;
+    while ((sent < 50 || std::abs(rig.bed.output_v(0, 0) - 2.0) > 1e-3) && std::chrono::steady_clock::now() < until) {
       send_demand(*c, 0.2);
+      ++sent;
       std::this_thread::sleep_for(std::chrono::milliseconds(1));
     }
     EXPECT_NEAR(rig.bed.output_v(0, 0), 2.0, 1e-3);
