@@ -205,7 +205,9 @@ TEST(LinkHealth, ObserversThatNeverReadCannotCrowdOutTheController) {
                       temp_file("crowd_master.log"));
   ASSERT_EQ(master.wait(20s), 0) << master.log();  // it got its Welcome
   const auto rec = analysis::read_recording(csv);
-  ASSERT_GT(rec.rows.size(), 2500u);
+  // Ran to its end on the recording's clock (a loaded host skips deadlines, so fewer rows than 3000).
+  ASSERT_GT(rec.rows.size(), 1000u);
+  EXPECT_GT(rec.rows.back().t_s, 2.9);
   std::size_t fresh = 0;
   std::vector<double> rtt;
   for (std::size_t i = 100; i < rec.rows.size(); ++i) {  // after the handshake's first round trips
