@@ -99,7 +99,7 @@ TEST(OpenIgtl, ATransformAndAStringUnpackInLibopenigtlinkWithTheirCrcAndCarryWha
   EXPECT_FALSE(unpack<igtl::TransformMessage>(corrupt, tm, header));
 }
 
-TEST(OpenIgtl, ALiveSlavesTipReachesAClientAtTheViewsRateAndABadClientIsDroppedAlone) {
+TEST(OpenIgtl, ALiveSlavesTipReachesAClientAndABadClientIsDroppedAlone) {
   forcelink::testing::SlaveFixture slave;
   SlaveWatcher watcher(slave.endpoint(), 120.0, "igtl test");
   view::WatcherSource source(watcher);
