@@ -6,7 +6,6 @@
 
 #include <nlohmann/json.hpp>
 
-#include <cstdlib>
 #include <thread>
 
 #include "common/app/child_process.hpp"
@@ -20,16 +19,6 @@ using forcelink::testing::temp_file;
 using forcelink::testing::temp_text;
 
 namespace {
-/// Whether this process may run others at SCHED_FIFO (root or CAP_SYS_NICE, as CI has). A real-time run puts
-/// the simulated Falcon, and the master it runs, there: a real Falcon keeps its USB timing on its own
-/// processor whatever the host is doing, and its stand-in must not lose it to a loaded host's other work
-/// (beside a busy loop per core, a normal-priority exchange took 2.2 ms at the median against the 2 ms tick).
-/// Without the permission the run is as it was, at normal priority.
-bool fifo_permitted() {
-  static const bool permitted = std::system("/usr/bin/chrt -f 10 /bin/true >/dev/null 2>&1") == 0;
-  return permitted;
-}
-
 struct FalconRun {
   std::uint16_t port = free_port();
   std::string address = "127.0.0.1:" + std::to_string(port);
@@ -77,11 +66,12 @@ struct FalconRun {
     const bool lockstep =
         std::find(master_args.begin(), master_args.end(), "--lockstep") != master_args.end();
     std::vector<std::string> argv{binary("tests/forcelink-falcon-sim"), "--config", config};
-    if (!lockstep && fifo_permitted()) argv.insert(argv.begin(), {"/usr/bin/chrt", "-f", "10"});
     if (lockstep) argv.emplace_back("--packet-clock");
     argv.insert(argv.end(), {"--", binary("master/forcelink-master")});
     argv.insert(argv.end(), master_args.begin(), master_args.end());
-    ChildProcess sim(argv, temp_file("falcon_sim_" + std::to_string(port) + ".log"));
+    // In real time the simulated Falcon keeps its USB timing only if a loaded host lets it.
+    ChildProcess sim(lockstep ? argv : forcelink::testing::at_device_priority(argv),
+                     temp_file("falcon_sim_" + std::to_string(port) + ".log"));
     const int status = sim.wait(limit);
     if (status < 0) sim.signal(SIGKILL);
     return {status, sim.log()};

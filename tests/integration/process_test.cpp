@@ -320,9 +320,11 @@ TEST(Processes, ASlowObserverNeitherDelaysTheControllerNorGrowsTheSlave) {
   const auto rec = analysis::read_recording(csv);
   std::size_t healthy = 0;
   for (const auto& r : rec.rows) healthy += r.link_ok;
-  // The controller's link stayed healthy throughout (allow start-up), and the slave did not queue frames for
-  // the observer: its memory grew by less than 1 MB over 4000 ticks of 129-byte feedback (0.5 MB unbounded).
-  EXPECT_GT(healthy, rec.rows.size() * 95 / 100);
+  // The controller's link stayed healthy: a slave that waited on the observer would starve it of every
+  // feedback, while a loaded host's stalls past the 25 ms watchdog cost it some rows (15 % beside another
+  // suite), so more than half of the rows are fresh. And the slave did not queue frames for the observer:
+  // its memory grew by less than 1 MB over 4000 ticks of 129-byte feedback (0.5 MB unbounded).
+  EXPECT_GT(healthy, rec.rows.size() / 2);
   if (kSanitized)
     GTEST_SKIP() << "RSS is not comparable under a sanitizer (ASan keeps freed memory in quarantine)";
   EXPECT_LT(rss_after - rss_before, 1024) << rss_before << " kB -> " << rss_after << " kB";

@@ -2,10 +2,12 @@
 // Paths and files for the tests that run forcelink's programs as real processes.
 #include <unistd.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "support/temp_files.hpp"
 
@@ -18,6 +20,16 @@ inline std::string binary(const std::string& relative) {
   static const std::string tree =
       std::filesystem::read_symlink("/proc/self/exe").parent_path().parent_path().string();
   return tree + "/" + relative;
+}
+
+/// `argv` run at SCHED_FIFO (priority 10) where this process may (root or CAP_SYS_NICE, as CI has), else as it
+/// is. For a simulated device and the daemon it runs: real hardware keeps its timing on its own processor
+/// whatever the host does, and its stand-in must not lose it to a loaded host's other work (beside a busy
+/// loop per core, a normal-priority Falcon exchange took 2.2 ms at the median against the 2 ms tick).
+inline std::vector<std::string> at_device_priority(std::vector<std::string> argv) {
+  static const bool permitted = std::system("/usr/bin/chrt -f 10 /bin/true >/dev/null 2>&1") == 0;
+  if (permitted) argv.insert(argv.begin(), {"/usr/bin/chrt", "-f", "10"});
+  return argv;
 }
 
 /// Writes text to a new temporary file and returns its path.
