@@ -75,9 +75,12 @@ bool run_the_prototype_once(bool lockstep, bool may_retry) {
       binary("tests/forcelink-comedi-sim"), "--arm", "slave", "--config", slave_config, "--board-clock"};
   slave_argv.insert(slave_argv.end(),
                     {"--", binary("slave/forcelink-slave"), "--config", slave_config, "--listen", address});
-  // Each simulated board (and its daemon) at the priority a real one's timing needs on a loaded host.
-  ChildProcess slave(forcelink::testing::at_device_priority(slave_argv),
-                     temp_file("analog_slave_" + tag + ".log"));
+  // In real time each simulated board (and its daemon) at the priority a real one's timing needs on a loaded
+  // host; never in lockstep, which runs as fast as it can and would take the core from everything else.
+  const auto device = [&](std::vector<std::string> argv) {
+    return lockstep ? argv : forcelink::testing::at_device_priority(std::move(argv));
+  };
+  ChildProcess slave(device(slave_argv), temp_file("analog_slave_" + tag + ".log"));
   if (!wait_for_port(port, 10s)) {
     ADD_FAILURE() << slave.log();
     return true;
@@ -91,8 +94,7 @@ bool run_the_prototype_once(bool lockstep, bool may_retry) {
   master_argv.insert(master_argv.end(), {"--", binary("master/forcelink-master"), "--config", master_config,
                                          "--slave", address, "--duration", "1.5", "--record", recording});
   if (lockstep) master_argv.emplace_back("--lockstep");
-  ChildProcess master(forcelink::testing::at_device_priority(master_argv),
-                      temp_file("analog_master_" + tag + ".log"));
+  ChildProcess master(device(master_argv), temp_file("analog_master_" + tag + ".log"));
   const int status = master.wait(60s);
   if (may_retry && host_stalled(master.log())) {
     std::printf("the host stalled a daemon past its watchdog; again:\n%s\n", master.log().c_str());

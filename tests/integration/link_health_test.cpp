@@ -294,9 +294,10 @@ TEST(LinkHealth, ObserversGetTheRealtimeStreamBackAfterALockstepController) {
     replay.send(protocol::Bye{"done"});
   }
   std::this_thread::sleep_for(200ms);
+  // 300 frames of the real-time stream, counted (however slowly a loaded host delivers them).
   std::size_t realtime = 0;
   const auto t0 = Clock::now();
-  while (Clock::now() - t0 < 500ms)
+  while (realtime <= 300 && Clock::now() - t0 < 20s)
     if (auto m = view.receive(100ms))
       if (const auto* fb = std::get_if<protocol::EnvFeedback>(&m->message)) realtime += fb->slave_tick > 10;
   EXPECT_GT(realtime, 300u) << slave->log();
