@@ -20,10 +20,11 @@ class WitnessEnvironment final : public slave::Environment {
   struct Step {
     double demand_x = 0;
     std::thread::id thread;
+    std::uint64_t at_ns = 0;  ///< when it was stepped (monotonic)
   };
   const slave::EnvState& step(const Vec3& demand, double) noexcept override {
     std::lock_guard hold(mutex_);
-    last_ = {demand.x(), std::this_thread::get_id()};
+    last_ = {demand.x(), std::this_thread::get_id(), monotonic_ns()};
     ++steps_;
     return state_;
   }
@@ -52,6 +53,8 @@ class WitnessEnvironment final : public slave::Environment {
 };
 
 constexpr std::uint64_t kMs = 1'000'000;
+/// Less than the slave's default watchdog (25 ms): a demand this old when stepped may have been zeroed.
+constexpr std::uint64_t kStaleNs = 20 * kMs;
 
 /// An engine at 100 Hz with a 4 ms window (or the one given), its network thread running.
 struct Engine {
@@ -168,8 +171,10 @@ TEST(RealtimeEngine, HardwareAndAZeroWindowAreSteppedOnlyOnTheirClock) {
       sleep_until_ns(sent.due + 3 * kMs);
       e.wait_for_steps_beyond(sent.steps_before);
       if (!sent.in_time()) continue;  // a tick may have come between the count and the call
-      ++conclusive;
       const WitnessEnvironment::Step s = e.witness->last();
+      // A tick a loaded host ran past the slave's watchdog rightly finds the demand stale (zero): no verdict.
+      if (s.at_ns > sent.ended_ns + kStaleNs) continue;
+      ++conclusive;
       EXPECT_NE(s.thread, std::this_thread::get_id()) << (hardware ? "hardware" : "window 0");
       EXPECT_EQ(s.demand_x, x) << (hardware ? "hardware" : "window 0") << ", round " << round;
     }
