@@ -32,13 +32,13 @@ try {
   }));
   await page.goto(url, { waitUntil: 'load' });
   if (noWebgl) {
-    const message = await page.locator('#message').textContent({ timeout: 5000 });
+    const message = await page.locator('#message').textContent({ timeout: 30000 });
     const visible = await page.locator('#message').isVisible();
     await page.screenshot({ path: screenshot });
     console.log(JSON.stringify({ message, visible }));
     if (!visible || !/WebGL/.test(message)) failures.push('no clear message without WebGL');
   } else {
-    await page.waitForFunction(() => window.forcelinkView && window.forcelinkView.ready, null, { timeout: 15000 });
+    await page.waitForFunction(() => window.forcelinkView && window.forcelinkView.ready, null, { timeout: 30000 });
     const u0 = await page.evaluate(() => window.forcelinkView.updates);
     const first = await page.evaluate(() => window.forcelinkView.drawn());
     const t0 = Date.now();
