@@ -143,10 +143,7 @@ struct PulledCable {
         net.exec_in(net.a(), master_argv(address, temp_file("pulled.csv"), 30)),
         temp_file("pulled_master.log"));
     // Until the master holds control (seconds on a loaded machine), then a little feedback on the way.
-    const auto deadline = Clock::now() + 10s;
-    while (slave->log().find("takes control") == std::string::npos && Clock::now() < deadline)
-      std::this_thread::sleep_for(50ms);
-    ASSERT_NE(slave->log().find("takes control"), std::string::npos) << slave->log() << master->log();
+    ASSERT_TRUE(testing::wait_for_log(*slave, "takes control", 10s)) << slave->log() << master->log();
     std::this_thread::sleep_for(300ms);
     ASSERT_TRUE(net.set_link(net.a(), false));
   }

@@ -34,10 +34,7 @@ struct Daemons {
   /// Until a master has control (a slave started at "info" logs it): a fault injected before the link is up
   /// tests nothing, and a loaded host can take seconds to start a master.
   void wait_for_control() const {
-    const auto deadline = std::chrono::steady_clock::now() + 20s;
-    while (slave->log().find("takes control") == std::string::npos && std::chrono::steady_clock::now() < deadline)
-      std::this_thread::sleep_for(20ms);
-    ASSERT_NE(slave->log().find("takes control"), std::string::npos) << slave->log();
+    ASSERT_TRUE(testing::wait_for_log(*slave, "takes control", 20s)) << slave->log();
   }
   [[nodiscard]] pid_t slave_pid() const { return slave->pid(); }
   std::unique_ptr<Process> start_master(const std::string& record, double duration_s) {

@@ -2,11 +2,13 @@
 // Paths and files for the tests that run forcelink's programs as real processes.
 #include <unistd.h>
 
+#include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "support/temp_files.hpp"
@@ -30,6 +32,15 @@ inline std::vector<std::string> at_device_priority(std::vector<std::string> argv
   static const bool permitted = std::system("/usr/bin/chrt -f 10 /bin/true >/dev/null 2>&1") == 0;
   if (permitted) argv.insert(argv.begin(), {"/usr/bin/chrt", "-f", "10"});
   return argv;
+}
+
+/// Waits (polling, at most `limit`) until a process's log says `text`; whether it did.
+template <class Process>
+bool wait_for_log(const Process& process, const std::string& text, std::chrono::milliseconds limit) {
+  const auto deadline = std::chrono::steady_clock::now() + limit;
+  while (process.log().find(text) == std::string::npos && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  return process.log().find(text) != std::string::npos;
 }
 
 /// Writes text to a new temporary file and returns its path.
