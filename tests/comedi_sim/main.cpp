@@ -97,7 +97,7 @@ int main(int argc, char** argv) {
     // What the board was left with: a daemon that exits cleanly leaves 0 V and the amplifier disabled.
     spdlog::info(
         "comedi-sim: {} instruction lists; the arm at {:.4f} rad; output 0 left at {:.4f} V{}",
-        bed.instruction_lists(0), plant.arm().angle(), bed.output_v(0, 0),
+        bed.instruction_lists(0), bed.with(0, [&] { return plant.arm().angle(); }), bed.output_v(0, 0),
         board.amplifier_enable >= 0
             ? (bed.line_high(0, board.amplifier_enable) ? ", amplifier enabled" : ", amplifier disabled")
             : "");

@@ -29,8 +29,8 @@ unsigned to_raw(double v) {
 }
 }  // namespace
 
-/// One board's ioctl handler (on umockdev's worker thread).
-class SimulatedBoard {
+/// One board: what its node's ioctl handler works on (on umockdev's worker thread, under `mutex`).
+class SimulatedBoard : public testing::HandlerState {
  public:
   SimulatedBoard(SimulatedBoardConfig config, Plant plant)
       : outputs_(static_cast<std::size_t>(config.analog_outputs), 0.0),
@@ -38,23 +38,19 @@ class SimulatedBoard {
         config_(config),
         plant_(std::move(plant)),
         inputs_(static_cast<std::size_t>(config.analog_inputs), 0.0),
-        rng_(config.seed) {
-    handler_ = umockdev_ioctl_base_new();
-    g_signal_connect(handler_, "handle-ioctl", G_CALLBACK(&SimulatedBoard::on_ioctl), this);
-  }
-  ~SimulatedBoard() { g_object_unref(handler_); }
+        rng_(config.seed) {}
 
-  void plug(UMockdevTestbed* tb, int minor) {
-    const std::string name = "comedi" + std::to_string(minor), node = "/dev/" + name;
-    g_free(umockdev_testbed_add_device(tb, "comedi", name.c_str(), nullptr, "dev",
-                                       ("98:" + std::to_string(minor)).c_str(), nullptr, "DEVNAME",
-                                       node.c_str(), nullptr));
-    testing::attach_node(tb, node, handler_, "board");
-    node_ = node;
+  static gboolean on_ioctl(UMockdevIoctlBase*, UMockdevIoctlClient* client, gpointer data) {
+    auto& me = testing::IoctlHandler<SimulatedBoard>::state_of(data);
+    std::lock_guard lock(me.mutex);
+    // A board whose test bed has let go reaches no plant: the plant may be gone.
+    const long r = me.detached ? -ENODEV
+                               : me.handle(umockdev_ioctl_client_get_request(client),
+                                           umockdev_ioctl_client_get_arg(client));
+    umockdev_ioctl_client_complete(client, r < 0 ? -1 : r, r < 0 ? static_cast<int>(-r) : 0);
+    return TRUE;
   }
 
-  mutable std::mutex mutex;
-  std::string node_;
   std::vector<double> outputs_;
   std::uint64_t lists_ = 0;
   struct Line {
@@ -64,14 +60,6 @@ class SimulatedBoard {
   std::vector<Line> lines_;
 
  private:
-  static gboolean on_ioctl(UMockdevIoctlBase*, UMockdevIoctlClient* client, gpointer self) {
-    auto* me = static_cast<SimulatedBoard*>(self);
-    std::lock_guard lock(me->mutex);
-    const long r =
-        me->handle(umockdev_ioctl_client_get_request(client), umockdev_ioctl_client_get_arg(client));
-    umockdev_ioctl_client_complete(client, r < 0 ? -1 : r, r < 0 ? static_cast<int>(-r) : 0);
-    return TRUE;
-  }
   /// The ioctl's result, or −errno.
   long handle(unsigned long request, UMockdevIoctlData* arg) {
     switch (request) {
@@ -218,29 +206,54 @@ class SimulatedBoard {
   std::vector<double> inputs_;
   std::mt19937 rng_;
   std::normal_distribution<double> noise_{0.0, 1.0};
-  UMockdevIoctlBase* handler_ = nullptr;
+};
+
+/// A board plugged in at its node /dev/comediN: umockdev routes the node's ioctls to its handler.
+class BoardNode {
+ public:
+  BoardNode(SimulatedBoardConfig config, Plant plant)
+      : handler(std::make_shared<SimulatedBoard>(config, std::move(plant))) {
+    handler.connect("handle-ioctl", G_CALLBACK(&SimulatedBoard::on_ioctl));
+  }
+
+  void plug(UMockdevTestbed* tb, int minor) {
+    const std::string name = "comedi" + std::to_string(minor);
+    node = "/dev/" + name;
+    g_free(umockdev_testbed_add_device(tb, "comedi", name.c_str(), nullptr, "dev",
+                                       ("98:" + std::to_string(minor)).c_str(), nullptr, "DEVNAME",
+                                       node.c_str(), nullptr));
+    testing::attach_node(tb, node, handler.get(), "board");
+  }
+  [[nodiscard]] SimulatedBoard& board() const { return handler.state(); }
+
+  testing::IoctlHandler<SimulatedBoard> handler;
+  std::string node;
 };
 
 ComediTestbed::ComediTestbed() : testbed_(umockdev_testbed_new()) {}
 ComediTestbed::~ComediTestbed() {
-  boards_.clear();
+  boards_.clear();  // first: from here on no ioctl reaches a plant
   g_object_unref(testbed_);
 }
 
 std::string ComediTestbed::add(SimulatedBoardConfig config, Plant plant) {
-  boards_.push_back(std::make_unique<SimulatedBoard>(config, std::move(plant)));
+  boards_.push_back(std::make_unique<BoardNode>(config, std::move(plant)));
   boards_.back()->plug(testbed_, static_cast<int>(boards_.size()) - 1);
-  return boards_.back()->node_;
+  return boards_.back()->node;
+}
+
+std::mutex& ComediTestbed::mutex_of(std::size_t index) const {
+  return boards_.at(index)->board().mutex;
 }
 
 double ComediTestbed::output_v(std::size_t index, int channel) const {
-  std::lock_guard lock(boards_.at(index)->mutex);
-  return boards_.at(index)->outputs_.at(static_cast<std::size_t>(channel));
+  return with(index, [&] { return boards_[index]->board().outputs_.at(static_cast<std::size_t>(channel)); });
 }
 
 bool ComediTestbed::line_high(std::size_t index, int channel) const {
-  std::lock_guard lock(boards_.at(index)->mutex);
-  return boards_.at(index)->lines_.at(static_cast<std::size_t>(channel)).driven_high();
+  return with(index, [&] {
+    return boards_[index]->board().lines_.at(static_cast<std::size_t>(channel)).driven_high();
+  });
 }
 
 std::string ComediTestbed::root() const {
@@ -248,8 +261,7 @@ std::string ComediTestbed::root() const {
 }
 
 std::uint64_t ComediTestbed::instruction_lists(std::size_t index) const {
-  std::lock_guard lock(boards_.at(index)->mutex);
-  return boards_.at(index)->lists_;
+  return with(index, [&] { return boards_[index]->board().lists_; });
 }
 
 }  // namespace forcelink::comedi_sim

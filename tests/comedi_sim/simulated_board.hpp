@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <mutex>
 #include <span>
 #include <string>
 #include <vector>
@@ -32,7 +33,7 @@ struct SimulatedBoardConfig {
 /// Between the writes and the reads of each instruction list: outputs [V] in, inputs [V] out.
 using Plant = std::function<void(std::span<const double> outputs_v, std::span<double> inputs_v)>;
 
-class SimulatedBoard;
+class BoardNode;
 
 class ComediTestbed {
  public:
@@ -48,12 +49,21 @@ class ComediTestbed {
   /// Digital line `channel` of board `index` is a driven output and high.
   [[nodiscard]] bool line_high(std::size_t index, int channel) const;
   [[nodiscard]] std::uint64_t instruction_lists(std::size_t index) const;
+  /// Runs f() with board `index`'s ioctl handler held off: for what the test shares with its plant (which
+  /// runs on umockdev's worker thread, whichever thread's ioctl it answers).
+  template <class F>
+  auto with(std::size_t index, F&& f) const {
+    std::lock_guard lock(mutex_of(index));
+    return f();
+  }
   /// The test bed's directory (UMOCKDEV_DIR for a program run under it).
   [[nodiscard]] std::string root() const;
 
  private:
+  [[nodiscard]] std::mutex& mutex_of(std::size_t index) const;
+
   UMockdevTestbed* testbed_ = nullptr;
-  std::vector<std::unique_ptr<SimulatedBoard>> boards_;
+  std::vector<std::unique_ptr<BoardNode>> boards_;
 };
 
 }  // namespace forcelink::comedi_sim

@@ -19,16 +19,24 @@ using namespace forcelink;
 namespace {
 constexpr double kDt = 0.001;
 
-/// Seed 001's slave arm (Table 1, its wall at 0.3 rad) on a simulated board, stepped once a list.
+/// Seed 001's slave arm (Table 1, its wall at 0.3 rad) on a simulated board, stepped once a list. The plant
+/// runs on umockdev's worker thread: the test reaches it through the board (and it outlives the board).
 struct SlaveArmOnABoard {
   slave::AnalogArmParams params;
-  comedi_sim::ComediTestbed bed;
   std::unique_ptr<comedi_sim::ArmPlant> plant;
+  comedi_sim::ComediTestbed bed;
   explicit SlaveArmOnABoard(comedi_sim::SimulatedBoardConfig board = {}, bool wall_clock = false) {
     params.joint.nm_per_volt = 0.1;  // 1 N·m at 10 V
     params.joint.amplifier_enable.channel = board.amplifier_enable;
     plant = std::make_unique<comedi_sim::ArmPlant>(RotaryArmParams{}, params.joint, kDt, wall_clock);
     params.joint.board = bed.add(board, [this](auto out, auto in) { (*plant)(out, in); });
+  }
+  /// The arm as the last list left it.
+  [[nodiscard]] RotaryArm arm() const {
+    return bed.with(0, [&] { return plant->arm(); });
+  }
+  void set_wire_broken(bool broken) {
+    bed.with(0, [&] { plant->wire_broken = broken; });
   }
 };
 }  // namespace
@@ -42,7 +50,7 @@ TEST(AnalogArmEnvironment, TheObserverGivesTheWallTorqueThroughItsThreeLags) {
   for (int k = 0; k < 2000; ++k) {
     const double demand = 0.5 + 0.4 * std::sin(2 * std::numbers::pi * 2.0 * k * kDt);  // [N·m] into the wall
     const slave::EnvState& s = env.step(Vec3(demand, 0, 0), kDt);
-    const RotaryArm& arm = rig.plant->arm();
+    const RotaryArm arm = rig.arm();
     double in = arm.wall_torque(arm.angle(), arm.rate());
     for (double& y : lag) in = y += (in - y) * (1 - std::exp(-w * kDt));
     if (k > 200) worst = std::max(worst, std::abs(s.env_force.x() - lag[2]));  // past the first contact
@@ -64,7 +72,7 @@ TEST(AnalogArmEnvironment, InputNoiseOfAMillivoltCostsTheEstimateLittle) {
   double worst = 0;
   for (int k = 0; k < 1500; ++k) {
     env.step(Vec3(0.5, 0, 0), kDt);
-    const RotaryArm& arm = rig.plant->arm();
+    const RotaryArm arm = rig.arm();
     if (k > 1000)
       worst = std::max(worst, std::abs(env.state().env_force.x() - arm.wall_torque(arm.angle(), arm.rate())));
   }
@@ -91,10 +99,12 @@ TEST(AnalogArmEnvironment, AWiredTorqueSensorIsReportedAsIs) {
   SlaveArmOnABoard rig;
   rig.params.joint.torque_sensor.wired = true;
   rig.params.joint.torque_sensor.nm_per_volt = 0.5;  // ±5 N·m: the first impact overshoots
-  rig.plant = std::make_unique<comedi_sim::ArmPlant>(RotaryArmParams{}, rig.params.joint, kDt, false);
+  rig.bed.with(0, [&] {
+    rig.plant = std::make_unique<comedi_sim::ArmPlant>(RotaryArmParams{}, rig.params.joint, kDt, false);
+  });
   slave::AnalogArm env(rig.params);
   for (int k = 0; k < 500; ++k) env.step(Vec3(0.5, 0, 0), kDt);
-  const RotaryArm& arm = rig.plant->arm();
+  const RotaryArm arm = rig.arm();
   ASSERT_FALSE(env.fault()) << env.fault();
   EXPECT_NEAR(env.state().env_force.x(), arm.wall_torque(arm.angle(), arm.rate()), 2e-4);  // a 16-bit step
   EXPECT_NEAR(env.state().env_force.x(), 0.5, 0.01);  // at rest on the wall: all the push goes into it
@@ -115,11 +125,11 @@ TEST(AnalogArmEnvironment, ABrokenWireIsALastingFaultAtZeroVolts) {
   EXPECT_FALSE(core.step(d, false, 1, 0, kDt).model_fault);
   EXPECT_NEAR(rig.bed.output_v(0, 0), 3.0, 1e-3);
   EXPECT_TRUE(rig.bed.line_high(0, 2));
-  rig.plant->wire_broken = true;
+  rig.set_wire_broken(true);
   EXPECT_TRUE(core.step(d, false, 2, 0, kDt).model_fault);
   EXPECT_NEAR(rig.bed.output_v(0, 0), 0.0, 1e-3);
   EXPECT_FALSE(rig.bed.line_high(0, 2));
-  rig.plant->wire_broken = false;  // a fault lasts: a wire that touches again is not trusted
+  rig.set_wire_broken(false);  // a fault lasts: a wire that touches again is not trusted
   EXPECT_TRUE(core.step(d, false, 3, 0, kDt).model_fault);
   EXPECT_NEAR(rig.bed.output_v(0, 0), 0.0, 1e-3);
   EXPECT_NE(std::string(core.environment().fault()).find("environment.analog_arm.angle_input reads the end"),

@@ -18,7 +18,8 @@ namespace {
 constexpr double kDt = 0.001;
 constexpr double kOperatorNm = 0.02;  // the operator's steady push on the arm
 
-/// Seed 001's master arm (Table 1) behind an amplifier and a motor, read by a potentiometer.
+/// Seed 001's master arm (Table 1) behind an amplifier and a motor, read by a potentiometer. The plant runs
+/// on umockdev's worker thread: the test reaches what it shares with it through the board.
 struct ArmOnABoard {
   master::AnalogArmSettings settings;
   RotaryArm arm{master::master_arm_defaults()};
@@ -33,6 +34,12 @@ struct ArmOnABoard {
       in[0] = wire_broken ? 11.0 : (arm.angle() - settings.angle_offset_rad) / settings.rad_per_volt;
     });
     settings.board = node;
+  }
+  void break_wire() {
+    bed.with(0, [&] { wire_broken = true; });
+  }
+  [[nodiscard]] double amplifier_saw() const {
+    return bed.with(0, [&] { return amplifier_saw_v; });
   }
 };
 }  // namespace
@@ -64,7 +71,7 @@ TEST(AnalogArm, ABrokenWireIsAFaultAndZeroVolts) {
   master::AnalogArmDevice analog(rig.settings, {});
   analog.render(Vec3(0.05, 0, 0), kDt);
   EXPECT_GT(rig.bed.output_v(0, 0), 1.0);
-  rig.wire_broken = true;
+  rig.break_wire();
   analog.render(Vec3(0.05, 0, 0), kDt);
   ASSERT_TRUE(analog.fault());
   EXPECT_NE(std::string(analog.fault()).find("end of its range"), std::string::npos) << analog.fault();
@@ -101,11 +108,11 @@ TEST(AnalogArm, TheAmplifierIsEnabledOnlyWhileTheDeviceRunsWithoutAFault) {
     master::AnalogArmDevice analog(rig.settings, {});
     EXPECT_TRUE(rig.bed.line_high(0, 3));
     analog.render(Vec3(0.05, 0, 0), kDt);
-    EXPECT_NEAR(rig.amplifier_saw_v, 5.0, 1e-3);  // enabled: the amplifier passes the command
+    EXPECT_NEAR(rig.amplifier_saw(), 5.0, 1e-3);  // enabled: the amplifier passes the command
   }
   EXPECT_FALSE(rig.bed.line_high(0, 3));  // low on exit
   master::AnalogArmDevice analog(rig.settings, {});
-  rig.wire_broken = true;
+  rig.break_wire();
   analog.render(Vec3(0.05, 0, 0), kDt);
   ASSERT_TRUE(analog.fault());
   EXPECT_FALSE(rig.bed.line_high(0, 3));  // low on a fault

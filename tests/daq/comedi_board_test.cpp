@@ -144,9 +144,11 @@ TEST(Calibration, TwoKnownAnglesGiveThePotentiometersGainAndOffset) {
     }
     return sum / 500;
   };
-  angle = 0.2;
+  // The plant reads the angle on umockdev's worker thread.
+  const auto hold_at = [&](double a) { bed.with(0, [&] { angle = a; }); };
+  hold_at(0.2);
   const double va = mean_v();
-  angle = 1.4;
+  hold_at(1.4);
   const double vb = mean_v();
   const auto c = daq::two_point_calibration(0.2, va, 1.4, vb, 10 * board.input_step_v(0));
   EXPECT_NEAR(c.rad_per_volt, 0.25, 1e-4);

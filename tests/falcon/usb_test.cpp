@@ -213,10 +213,12 @@ TEST_F(FalconUsb, CorruptPacketsAreCountedAndSkipped) {
 }
 
 TEST_F(FalconUsb, AHandleHeldPastTheReachKeepsAnswering) {
-  plug();
+  const std::size_t i = plug();
   FalconDevice d(settings(), limits);
   home(d);
-  hands[0]->target = Vec3(-0.06, -0.01, 0.08);  // the hand pulls the handle beyond what the linkage allows
+  sim(i, [&](SimulatedFalcon&) {                  // the hand renders on the USB handler's thread
+    hands[0]->target = Vec3(-0.06, -0.01, 0.08);  // the hand pulls the handle beyond what the linkage allows
+  });
   for (int k = 0; k < 2000; ++k) d.render(Vec3(0, 0, 1), kDt);
   EXPECT_FALSE(d.fault()) << d.fault();
   EXPECT_TRUE(d.read().ready);

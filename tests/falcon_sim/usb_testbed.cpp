@@ -45,42 +45,21 @@ struct Urb {
 };
 }  // namespace
 
-/// One simulated Falcon's USB side: its node's ioctl handler (run on umockdev's worker thread).
-class UsbFalcon {
+/// One simulated Falcon's USB side: what its node's ioctl handler works on (on umockdev's worker thread,
+/// under `mutex`).
+class UsbFalcon : public testing::HandlerState {
  public:
-  UsbFalcon(SimulatedFalconConfig config, std::shared_ptr<master::Device> hand, std::string serial,
-            int devnum)
-      : falcon(std::move(config), std::move(hand)), serial_(std::move(serial)), devnum_(devnum) {
-    char node[64];
-    std::snprintf(node, sizeof node, "/dev/bus/usb/001/%03d", devnum);
-    node_ = node;
-    handler_ = umockdev_ioctl_base_new();
-    g_signal_connect(handler_, "handle-ioctl", G_CALLBACK(&UsbFalcon::on_ioctl), this);
-    g_signal_connect(handler_, "client-vanished", G_CALLBACK(&UsbFalcon::on_vanished), this);
-  }
+  UsbFalcon(SimulatedFalconConfig config, std::shared_ptr<master::Device> hand, std::string serial_number)
+      : falcon(std::move(config), std::move(hand)), serial(std::move(serial_number)) {}
   ~UsbFalcon() {
     for (auto* list : {&in_flight_, &done_})
       for (auto& u : *list) release(u);
-    g_object_unref(handler_);
   }
+  UsbFalcon(const UsbFalcon&) = delete;
+  UsbFalcon& operator=(const UsbFalcon&) = delete;
 
-  void plug(UMockdevTestbed* tb) {
-    const std::string name = "1-" + std::to_string(devnum_ - 1);  // bus 1, port n: as the kernel names it
-    char* sys = umockdev_testbed_add_device(
-        tb, "usb", name.c_str(), nullptr, "idVendor", "0403", "idProduct", "cb48", "busnum", "1\n", "devnum",
-        (std::to_string(devnum_) + "\n").c_str(), "speed", "12\n", "serial", serial_.c_str(),
-        "bConfigurationValue", "1", "dev", ("189:" + std::to_string(devnum_ - 1)).c_str(), nullptr, "DEVNAME",
-        node_.c_str(), "DEVTYPE", "usb_device", nullptr);
-    sysfs_ = sys;
-    g_free(sys);
-    auto d = descriptors();
-    umockdev_testbed_set_attribute_binary(tb, sysfs_.c_str(), "descriptors", d.data(),
-                                          static_cast<gssize>(d.size()));
-    node_file_ = testing::attach_node(tb, node_, handler_, "Falcon");
-  }
-
-  void unplug(UMockdevTestbed* tb) {
-    std::lock_guard lock(mutex);
+  /// Its cable pulled (under `mutex`): the transfers in flight end as shut down, later requests fail.
+  void unplug() {
     unplugged_ = true;
     for (auto& u : in_flight_) {
       u.fields().status = -ESHUTDOWN;
@@ -88,27 +67,29 @@ class UsbFalcon {
       done_.push_back(u);
     }
     in_flight_.clear();
-    umockdev_testbed_remove_device(tb, sysfs_.c_str());
-    ::unlink(node_file_.c_str());
   }
 
-  std::mutex mutex;
+  static gboolean on_ioctl(UMockdevIoctlBase*, UMockdevIoctlClient* client, gpointer data) {
+    auto& me = testing::IoctlHandler<UsbFalcon>::state_of(data);
+    std::lock_guard lock(me.mutex);
+    if (me.detached)  // its test bed has let go: the hand may be gone
+      complete(client, -1, ENODEV);
+    else
+      me.handle(client);
+    return TRUE;
+  }
+  static void on_vanished(UMockdevIoctlBase*, UMockdevIoctlClient* client, gpointer data) {
+    auto& me = testing::IoctlHandler<UsbFalcon>::state_of(data);
+    std::lock_guard lock(me.mutex);
+    for (auto* list : {&me.in_flight_, &me.done_})
+      std::erase_if(*list, [&](Urb& u) { return u.client == client && (release(u), true); });
+  }
+
   SimulatedFalcon falcon;
+  const std::string serial;
   bool claimed_elsewhere = false;
 
  private:
-  static gboolean on_ioctl(UMockdevIoctlBase*, UMockdevIoctlClient* client, gpointer self) {
-    auto* me = static_cast<UsbFalcon*>(self);
-    std::lock_guard lock(me->mutex);
-    me->handle(client);
-    return TRUE;
-  }
-  static void on_vanished(UMockdevIoctlBase*, UMockdevIoctlClient* client, gpointer self) {
-    auto* me = static_cast<UsbFalcon*>(self);
-    std::lock_guard lock(me->mutex);
-    for (auto* list : {&me->in_flight_, &me->done_})
-      std::erase_if(*list, [&](Urb& u) { return u.client == client && (release(u), true); });
-  }
   static void release(Urb& u) {
     g_object_unref(u.buffer);
     g_object_unref(u.urb);
@@ -207,7 +188,7 @@ class UsbFalcon {
       else if (kind == 3 && index == 2)
         d = string_descriptor("FALCON HAPTIC");
       else if (kind == 3 && index == 3)
-        d = string_descriptor(serial_);
+        d = string_descriptor(serial);
       else
         return -EPIPE;
       actual = std::min({want, length - 8, static_cast<int>(d.size())});
@@ -260,25 +241,67 @@ class UsbFalcon {
     complete(client, -1, EINVAL);
   }
 
-  UMockdevIoctlBase* handler_ = nullptr;
-  std::string serial_;
-  int devnum_;
-  std::string node_, node_file_, sysfs_;
   std::deque<Urb> in_flight_, done_;
   bool unplugged_ = false;
+};
+
+/// A Falcon plugged in: its sysfs entry and its node /dev/bus/usb/001/NNN, whose ioctls umockdev routes to
+/// its handler.
+class FalconNode {
+ public:
+  FalconNode(SimulatedFalconConfig config, std::shared_ptr<master::Device> hand, std::string serial,
+             int devnum)
+      : handler(std::make_shared<UsbFalcon>(std::move(config), std::move(hand), std::move(serial))),
+        devnum_(devnum) {
+    char node[64];
+    std::snprintf(node, sizeof node, "/dev/bus/usb/001/%03d", devnum);
+    node_ = node;
+    handler.connect("handle-ioctl", G_CALLBACK(&UsbFalcon::on_ioctl));
+    handler.connect("client-vanished", G_CALLBACK(&UsbFalcon::on_vanished));
+  }
+
+  void plug(UMockdevTestbed* tb) {
+    const std::string name = "1-" + std::to_string(devnum_ - 1);  // bus 1, port n: as the kernel names it
+    char* sys = umockdev_testbed_add_device(
+        tb, "usb", name.c_str(), nullptr, "idVendor", "0403", "idProduct", "cb48", "busnum", "1\n", "devnum",
+        (std::to_string(devnum_) + "\n").c_str(), "speed", "12\n", "serial", falcon().serial.c_str(),
+        "bConfigurationValue", "1", "dev", ("189:" + std::to_string(devnum_ - 1)).c_str(), nullptr, "DEVNAME",
+        node_.c_str(), "DEVTYPE", "usb_device", nullptr);
+    sysfs_ = sys;
+    g_free(sys);
+    auto d = descriptors();
+    umockdev_testbed_set_attribute_binary(tb, sysfs_.c_str(), "descriptors", d.data(),
+                                          static_cast<gssize>(d.size()));
+    node_file_ = testing::attach_node(tb, node_, handler.get(), "Falcon");
+  }
+
+  void unplug(UMockdevTestbed* tb) {
+    std::lock_guard lock(falcon().mutex);
+    falcon().unplug();
+    umockdev_testbed_remove_device(tb, sysfs_.c_str());
+    ::unlink(node_file_.c_str());
+  }
+
+  [[nodiscard]] UsbFalcon& falcon() const { return handler.state(); }
+
+  testing::IoctlHandler<UsbFalcon> handler;
+
+ private:
+  int devnum_;
+  std::string node_, node_file_, sysfs_;
 };
 
 FalconTestbed::FalconTestbed() : testbed_(umockdev_testbed_new()) {}
 
 FalconTestbed::~FalconTestbed() {
-  falcons_.clear();
+  falcons_.clear();  // first: from here on no request reaches a hand
   g_object_unref(testbed_);
 }
 
 std::size_t FalconTestbed::add(SimulatedFalconConfig config, std::shared_ptr<master::Device> hand,
                                const std::string& serial) {
   const int devnum = static_cast<int>(falcons_.size()) + 2;
-  falcons_.push_back(std::make_unique<UsbFalcon>(std::move(config), std::move(hand), serial, devnum));
+  falcons_.push_back(std::make_unique<FalconNode>(std::move(config), std::move(hand), serial, devnum));
   falcons_.back()->plug(testbed_);
   return falcons_.size() - 1;
 }
@@ -288,13 +311,13 @@ void FalconTestbed::unplug(std::size_t index) {
 }
 void FalconTestbed::set_claimed_elsewhere(std::size_t index, bool claimed) {
   std::lock_guard lock(mutex_of(index));
-  falcons_.at(index)->claimed_elsewhere = claimed;
+  falcons_.at(index)->falcon().claimed_elsewhere = claimed;
 }
 std::mutex& FalconTestbed::mutex_of(std::size_t index) {
-  return falcons_.at(index)->mutex;
+  return falcons_.at(index)->falcon().mutex;
 }
 SimulatedFalcon& FalconTestbed::falcon_of(std::size_t index) {
-  return falcons_.at(index)->falcon;
+  return falcons_.at(index)->falcon().falcon;
 }
 
 std::string FalconTestbed::root() const {

@@ -15,7 +15,7 @@ using UMockdevTestbed = struct _UMockdevTestbed;
 
 namespace forcelink::falcon_sim {
 
-class UsbFalcon;
+class FalconNode;
 
 class FalconTestbed {
  public:
@@ -40,8 +40,7 @@ class FalconTestbed {
 
  private:
   UMockdevTestbed* testbed_ = nullptr;
-  std::vector<std::unique_ptr<UsbFalcon>> falcons_;
-  friend class UsbFalcon;
+  std::vector<std::unique_ptr<FalconNode>> falcons_;
 
  public:
   std::mutex& mutex_of(std::size_t index);

@@ -1,7 +1,7 @@
 #pragma once
 // What the simulated devices below their libraries (the Falcon below libusb, DAQ boards below comedilib)
 // share about umockdev: running a program under its preload library, a device node whose ioctls a handler
-// answers, and reading the client's memory behind an ioctl's pointers.
+// answers on umockdev's worker thread, and reading the client's memory behind an ioctl's pointers.
 #include <signal.h>
 #include <sys/wait.h>
 #include <umockdev.h>
@@ -14,6 +14,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <memory>
+#include <mutex>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -41,6 +43,54 @@ inline void rerun_under_umockdev(char** argv) {
   std::perror("re-running under umockdev's preload library");
   std::exit(1);
 }
+
+/// What an ioctl handler's callbacks work on, on umockdev's worker thread, and share with the test's thread.
+struct HandlerState {
+  std::mutex mutex;       ///< held by every callback, and by the test around what it shares with them
+  bool detached = false;  ///< the owner has let go: callbacks answer without reaching the test's objects
+};
+
+/// A UMockdevIoctlBase whose signals call back with the `State` (a HandlerState) they share with its owner.
+/// umockdev's test bed neither joins its worker thread nor waits for the worker to drop its references to a
+/// handler (its listener's, its clients'): a callback (an ioctl, or a client's close seen late) can run while
+/// the owner is destroyed, or after. So each connection holds a reference on the state, and the destructor
+/// first waits out a callback in progress (the state's mutex) and marks the state detached, then disconnects:
+/// after it returns no callback reaches what the test destroys next (a plant, a hand).
+template <class State>
+class IoctlHandler {
+ public:
+  explicit IoctlHandler(std::shared_ptr<State> state)
+      : state_(std::move(state)), handler_(umockdev_ioctl_base_new()) {}
+  ~IoctlHandler() {
+    {
+      std::lock_guard lock(state_->mutex);
+      state_->detached = true;
+    }
+    for (const gulong id : connections_) g_signal_handler_disconnect(handler_, id);
+    g_object_unref(handler_);
+  }
+  IoctlHandler(const IoctlHandler&) = delete;
+  IoctlHandler& operator=(const IoctlHandler&) = delete;
+
+  /// Routes `signal` to `callback`, whose last argument (gpointer) is for state_of().
+  void connect(const char* signal, GCallback callback) {
+    connections_.push_back(g_signal_connect_data(handler_, signal, callback,
+                                                 new std::shared_ptr<State>(state_), &IoctlHandler::release,
+                                                 GConnectFlags{}));
+  }
+  /// The state behind a callback's last argument.
+  static State& state_of(gpointer data) { return **static_cast<std::shared_ptr<State>*>(data); }
+
+  [[nodiscard]] UMockdevIoctlBase* get() const { return handler_; }
+  [[nodiscard]] State& state() const { return *state_; }
+
+ private:
+  static void release(gpointer data, GClosure*) { delete static_cast<std::shared_ptr<State>*>(data); }
+
+  std::shared_ptr<State> state_;
+  UMockdevIoctlBase* handler_;
+  std::vector<gulong> connections_;
+};
 
 /// The test bed's directory (UMOCKDEV_DIR for a program run under it).
 inline std::string root_of(UMockdevTestbed* tb) {
