@@ -73,8 +73,10 @@ int main(int argc, char** argv) {
             config.listen);
     }
     boost::asio::io_context io;
-    slave::Server server(io, config, endpoint);
+    // Before the server opens its port: whoever sees the port accept and sends SIGTERM must get the clean
+    // shutdown (zero demand, 0 V on a board), not the default action. A signal until async_wait is queued.
     boost::asio::signal_set signals(io, SIGINT, SIGTERM);
+    slave::Server server(io, config, endpoint);
     signals.async_wait([&](const boost::system::error_code& ec, int sig) {
       if (!ec) server.stop(sig == SIGINT ? "SIGINT" : "SIGTERM");
     });
