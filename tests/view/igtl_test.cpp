@@ -146,8 +146,13 @@ TEST(OpenIgtl, ALiveSlavesTipReachesAClientAndABadClientIsDroppedAlone) {
   EXPECT_EQ(bad_crc, 0);
   EXPECT_NEAR(strings, transforms, 1);  // sent in pairs: the last pair's string may not have been read
   EXPECT_LT(worst_mm, 1e-3);  // float32 millimetres
-  char byte = 0;
-  EXPECT_LE(bad->Receive(&byte, 1), 0) << "the client announcing 2^62 bytes was not dropped";
+  // The bridge may have streamed to it before reading its header (seen under TSan); then the stream must
+  // end. A client left connected would go on receiving and reach the cap instead.
+  bad->SetReceiveTimeout(10000);
+  char bytes[4096];
+  int n = 0;
+  for (long total = 0; total < (1L << 20) && (n = bad->Receive(bytes, sizeof bytes, 0)) > 0;) total += n;
+  EXPECT_LE(n, 0) << "the client announcing 2^62 bytes was not dropped";
   client->CloseSocket();
   boost::asio::post(io, [&] {
     server.stop();
