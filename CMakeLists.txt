@@ -38,6 +38,7 @@ elseif(FORCELINK_SANITIZE)
 endif()
 
 configure_file(common/version_info.hpp.in ${PROJECT_BINARY_DIR}/generated/common/version_info.hpp @ONLY)
+configure_file(common/app/source_dir.cpp.in ${PROJECT_BINARY_DIR}/generated/common/app/source_dir.cpp @ONLY)
 
 add_subdirectory(protocol)
 if(FORCELINK_FUZZ)

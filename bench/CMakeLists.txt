@@ -9,7 +9,6 @@ find_package(OpenIGTLink QUIET PATHS /usr/lib/openigtlink)
 add_executable(forcelink-bench main.cpp floor.cpp forcelink_cases.cpp peers.cpp)
 target_link_libraries(forcelink-bench PRIVATE forcelink_master forcelink_slave forcelink_view CLI11::CLI11 nlohmann_json::nlohmann_json
                       forcelink_warnings)
-target_compile_definitions(forcelink-bench PRIVATE FORCELINK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(forcelink-bench forcelink-master forcelink-slave)
 if(ZMQ_FOUND)
   target_sources(forcelink-bench PRIVATE peer_zeromq.cpp)

@@ -14,6 +14,7 @@
 
 #include "bench_util.hpp"
 #include "common/app/cli.hpp"
+#include "common/app/source_dir.hpp"
 #include "floor.hpp"
 #include "forcelink_cases.hpp"
 #include "peers.hpp"
@@ -51,7 +52,7 @@ json measure_round_trips(double seconds, bool quiet, json& out) {
                        {"p50_ratio", ratio(rt_forcelink["p50_us"], rt_floor["p50_us"])},
                        {"p99_ratio", ratio(rt_forcelink["p99_us"], rt_floor["p99_us"])}};
   say(quiet, "round trip over TLS 1.3 against the clear");
-  out["tls"] = tls_round_trip(seconds, FORCELINK_SOURCE_DIR);  // FORCELINK_SOURCE_DIR: scripts/certs
+  out["tls"] = tls_round_trip(seconds, app::kSourceDir);  // for scripts/certs
   say(quiet, "peers: ZeroMQ and OpenIGTLink");
   json peers = json::object();
   add_peer(peers, "zeromq",
@@ -302,7 +303,7 @@ int main(int argc, char** argv) {
   bool json_out = false, quick = false, soak = false;
   const auto self = std::filesystem::read_symlink("/proc/self/exe");
   std::string build_dir = self.parent_path().parent_path().string();
-  std::string source_dir = FORCELINK_SOURCE_DIR;
+  std::string source_dir = app::kSourceDir;
   app.add_flag("--json", json_out, "print one JSON object (keys ending in _ratio compare with the baseline)");
   app.add_option("--seconds", seconds, "measuring time of each case [s]")
       ->check(CLI::PositiveNumber)

@@ -1,5 +1,6 @@
 add_library(forcelink_common
   app/cli.cpp
+  ${PROJECT_BINARY_DIR}/generated/common/app/source_dir.cpp
   config/loader.cpp
   config/printer.cpp
   config/schema.cpp

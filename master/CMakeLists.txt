@@ -26,4 +26,3 @@ target_link_libraries(forcelink_master PUBLIC forcelink_common PRIVATE PkgConfig
 add_executable(forcelink-master main.cpp)
 target_link_libraries(forcelink-master PRIVATE forcelink_master CLI11::CLI11 forcelink_warnings)
 target_link_libraries(forcelink-master PRIVATE forcelink_view)
-target_compile_definitions(forcelink-master PRIVATE FORCELINK_VIEW_WEB_DIR="${PROJECT_SOURCE_DIR}/view/web")

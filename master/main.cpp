@@ -10,6 +10,7 @@
 #include <CLI/CLI.hpp>
 
 #include "common/app/cli.hpp"
+#include "common/app/source_dir.hpp"
 #include "common/config/loader.hpp"
 #include "common/config/printer.hpp"
 #include "common/daq/comedi_board.hpp"
@@ -224,7 +225,7 @@ int run(const CommandLine& cli) {
   LiveRows live(recorder.get());  // with --view, the rows go to the screen and on to the recorder
   if (!cli.view_at.empty()) {
     screen.options = view::serve_options(cli.view_at, "--view", cli.view_remote, "--view-allow-remote",
-                                         FORCELINK_VIEW_WEB_DIR);
+                                         std::string(app::kSourceDir) + "/view/web");
     screen.options->task = task;
     screen.rows = &live;
     options.sink = &live;

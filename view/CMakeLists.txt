@@ -3,4 +3,3 @@ target_link_libraries(forcelink_view PUBLIC forcelink_common PRIVATE nlohmann_js
 
 add_executable(forcelink-view main.cpp)
 target_link_libraries(forcelink-view PRIVATE forcelink_view forcelink_slave CLI11::CLI11 forcelink_warnings)
-target_compile_definitions(forcelink-view PRIVATE FORCELINK_VIEW_WEB_DIR="${CMAKE_CURRENT_SOURCE_DIR}/web")

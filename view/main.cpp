@@ -9,6 +9,7 @@
 #include <boost/asio.hpp>
 
 #include "common/app/cli.hpp"
+#include "common/app/source_dir.hpp"
 #include "common/config/loader.hpp"
 #include "common/error.hpp"
 #include "common/net/endpoint.hpp"
@@ -24,7 +25,7 @@ namespace {
 
 /// What the command line says, as CLI11 fills it in.
 struct CommandLine {
-  std::string slave = "127.0.0.1:7700", listen = "127.0.0.1:8080", task_path, web = FORCELINK_VIEW_WEB_DIR,
+  std::string slave = "127.0.0.1:7700", listen = "127.0.0.1:8080", task_path, web = std::string(app::kSourceDir) + "/view/web",
               three, log_level = "info", slave_config, igtl;
   double rate_hz = 60.0;  ///< --rate: updates a second to each view [Hz]
   bool allow_remote = false;
