@@ -59,12 +59,12 @@ int main(int argc, char** argv) {
     const auto upstream_at = resolve(parse_host_port(upstream, "--upstream"), "--upstream");
     boost::asio::io_context io;
     std::unique_ptr<link::LinkProxy> proxy;
+    boost::asio::signal_set signals(io, SIGINT, SIGTERM);  // before the port opens, as in forcelink-slave
     try {
       proxy = std::make_unique<link::LinkProxy>(io, listen_at, upstream_at, config);
     } catch (const boost::system::system_error& e) {
       throw NetworkError("cannot listen on " + listen + ": " + e.code().message());
     }
-    boost::asio::signal_set signals(io, SIGINT, SIGTERM);
     signals.async_wait([&](const boost::system::error_code& ec, int) {
       if (!ec) proxy->stop();
       io.stop();

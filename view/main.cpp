@@ -91,8 +91,10 @@ int run(const CommandLine& cli) {
                        std::move(slave_tls));
   view::WatcherSource source(watcher);
   boost::asio::io_context io;
-  view::ViewServer server(io, options, source);
+  // Before the server opens its ports, as in forcelink-slave: a SIGTERM from whoever saw a port accept must
+  // get the clean shutdown, not the default action (until async_wait, Asio queues it).
   boost::asio::signal_set signals(io, SIGINT, SIGTERM);
+  view::ViewServer server(io, options, source);
   signals.async_wait([&](const boost::system::error_code& ec, int) {
     if (!ec) server.stop();
     io.stop();
