@@ -38,7 +38,7 @@ endif()
 
 # The Falcon driver's exchange against the simulated Falcon (tests/falcon_sim) and its baseline.
 add_executable(forcelink-bench-falcon falcon_exchange.cpp)
-target_link_libraries(forcelink-bench-falcon PRIVATE forcelink_falcon_sim nlohmann_json::nlohmann_json forcelink_warnings)
+target_link_libraries(forcelink-bench-falcon PRIVATE forcelink_falcon_sim forcelink_master nlohmann_json::nlohmann_json forcelink_warnings)
 target_include_directories(forcelink-bench-falcon PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 
 # One tick's DAQ exchange against the simulated board (tests/comedi_sim) and its baselines.

@@ -40,6 +40,9 @@ int main(int argc, char** argv) {
   falcon_sim::SimulatedFalconConfig sim;
   sim.firmware_running = true;
   sim.wall_clock = true;
+  // Until the driver holds the homing bit (issue 33): a real Falcon would forget its homing every other tick.
+  sim.homing_drops_when_bit_cleared = false;
+  sim.homed_reported_only_in_homing_mode = false;
   bed.add(sim, std::make_shared<testing::SpringHand>(), "BENCH001");
 
   nlohmann::json out;

@@ -85,17 +85,22 @@ if(FORCELINK_BENCH)
 endif()
 
 # The simulated Falcon below libusb (umockdev), its program for whole-path runs, and the driver's tests
-# against it. The tests re-run themselves under umockdev's preload library.
+# against it. The tests re-run themselves under umockdev's preload library. The simulation is written from
+# the device's public description: it links nothing of the driver (forcelink_master), only the hand's
+# interface (master/device.hpp, a header) and common types.
 pkg_check_modules(UMOCKDEV REQUIRED IMPORTED_TARGET umockdev-1.0 gobject-2.0)
-add_library(forcelink_falcon_sim falcon_sim/simulated_falcon.cpp falcon_sim/usb_testbed.cpp)
-target_link_libraries(forcelink_falcon_sim PUBLIC forcelink_master PkgConfig::UMOCKDEV PRIVATE forcelink_warnings)
+add_library(forcelink_falcon_sim falcon_sim/simulated_falcon.cpp falcon_sim/usb_testbed.cpp
+            falcon_sim/ftdi_chip.cpp falcon_sim/novint_packet.cpp falcon_sim/delta_linkage.cpp
+            falcon_sim/motors_encoders.cpp)
+target_link_libraries(forcelink_falcon_sim PUBLIC forcelink_common PkgConfig::UMOCKDEV PRIVATE forcelink_warnings)
 
 add_executable(falcon_usb_tests falcon/usb_test.cpp)
-target_link_libraries(falcon_usb_tests PRIVATE forcelink_falcon_sim forcelink_warnings GTest::gtest)
+target_link_libraries(falcon_usb_tests PRIVATE forcelink_falcon_sim forcelink_master forcelink_warnings GTest::gtest)
 target_include_directories(falcon_usb_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 gtest_discover_tests(falcon_usb_tests DISCOVERY_TIMEOUT 30)
-add_executable(forcelink-falcon-sim falcon_sim/main.cpp)
-target_link_libraries(forcelink-falcon-sim PRIVATE forcelink_falcon_sim CLI11::CLI11 forcelink_warnings)
+# It runs the driver's config against the twin, so it lives with the driver's tests.
+add_executable(forcelink-falcon-sim falcon/sim_main.cpp)
+target_link_libraries(forcelink-falcon-sim PRIVATE forcelink_falcon_sim forcelink_master CLI11::CLI11 forcelink_warnings)
 
 # The whole path with the simulated Falcon, as processes (forcelink-falcon-sim runs forcelink-master).
 forcelink_test(falcon_process_tests falcon/end_to_end_test.cpp)

@@ -1,180 +1,213 @@
 #include "tests/falcon_sim/simulated_falcon.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <numbers>
 
-#include "master/falcon/falcon_firmware.hpp"
-
 namespace forcelink::falcon_sim {
 
-namespace boot = master::falcon::boot;
-
 namespace {
-/// 0 → 1 smoothly over [0, 1].
-double ease(double s) {
-  s = std::clamp(s, 0.0, 1.0);
-  return 0.5 - 0.5 * std::cos(std::numbers::pi * s);
+// The serial rates libnifalcon's host side sets (FalconCommLibUSB.cpp): the boot loader's sync at 9600 baud,
+// the firmware at divisor 2 (1.5 Mbaud). A UART tolerates a few per cent; beyond, every byte is garbled.
+constexpr double kSyncBaud = 9600, kFirmwareBaud = 1.5e6, kBaudTolerance = 0.03;
+constexpr std::uint8_t kSyncAsk[3] = {0x0a, 0x43, 0x0d};
+constexpr std::uint8_t kSyncReply[4] = {0x0a, 0x44, 0x2c, 0x0d};
+constexpr std::uint8_t kAutobaud = 'A';
+constexpr double kLongestCatchUpS = 0.1;  // [s] a stalled host does not make the hand jump further
+
+/// A smooth step from a to b over [t0, t1].
+double blend(double t, double t0, double t1, double a, double b) {
+  const double s = std::clamp((t - t0) / (t1 - t0), 0.0, 1.0);
+  return a + (b - a) * (1 - std::cos(std::numbers::pi * s)) / 2;
 }
 }  // namespace
 
-Vec3 homing_gesture(double t) {
-  constexpr double kOut = 0.035, kIn = -0.03;  // [m] along the axis: out past the index marks, then in
-  double z = 0.0;
-  if (t < 0.6)
-    z = kOut * ease(t / 0.6);
-  else if (t < 1.4)
-    z = kOut + (kIn - kOut) * ease((t - 0.6) / 0.8);
+Vec3 homing_gesture(double t_s) {
+  // Out 45 mm (every arm past its index mark, at about +25 mm on the axis), in 30 mm past the centre, back.
+  constexpr double kOut = 0.045, kIn = -0.030;
+  double z = 0;
+  if (t_s < 0.7)
+    z = blend(t_s, 0.0, 0.7, 0.0, kOut);
+  else if (t_s < 1.4)
+    z = blend(t_s, 0.7, 1.4, kOut, kIn);
   else
-    z = kIn * (1.0 - ease((t - 1.4) / (kHomingGestureS - 1.4)));
+    z = blend(t_s, 1.4, kHomingGestureS, kIn, 0.0);
   return {0.0, 0.0, z};
 }
 
 SimulatedFalcon::SimulatedFalcon(SimulatedFalconConfig config, std::shared_ptr<master::Device> hand)
     : config_(std::move(config)),
       hand_(std::move(hand)),
-      kinematics_(config_.geometry),
-      state_(config_.firmware_running ? State::kRunning : State::kNoFirmware),
-      handle_(kinematics_.centre()) {
-  last_theta_ = *kinematics_.inverse(handle_);
-  std::mt19937 rng(config_.seed);
-  for (int& o : offset_) o = std::uniform_int_distribution<int>(-3000, 3000)(rng);
+      linkage_(config_.linkage),
+      encoders_(config_.motors),
+      rng_(config_.seed),
+      flaky_(std::uniform_real_distribution<double>(0.0, 1.0)(rng_) < config_.flaky_upload_fraction),
+      state_(config_.firmware_running ? State::kRunning : State::kSync) {
+  last_reached_ = handle();
+  if (const auto theta = linkage_.arm_angles(last_reached_)) theta_ = *theta;
+  encoders_.start_counting(theta_);
 }
 
-void SimulatedFalcon::control(std::uint8_t request, std::uint16_t value) {
-  switch (request) {
-    case 0:  // reset / purge
-      if (value == 0 || value == 1) to_host_.clear();
-      if (value == 0 || value == 2) commands_in_.clear();
-      break;
-    case 1: {  // modem control: the high byte says which lines the low byte sets
-      if (!(value & 0x0100)) break;
-      const bool dtr = value & 1;
-      // DTR pulsed high at the boot rate resets the microcontroller into its boot loader.
-      if (dtr && !dtr_ && baud_divisor_ == boot::kBootBaudDivisor && config_.boot_loader_answers) {
-        state_ = State::kBootSync;
-        received_.clear();
-        to_host_.clear();
-      }
-      dtr_ = dtr;
-      break;
-    }
-    case 3:  // baud rate
-      baud_divisor_ = value;
-      if (state_ == State::kUpload && value == boot::kFirmwareBaudDivisor) {
-        ++uploads_;
-        state_ = received_ == config_.firmware ? State::kRunning : State::kDead;
-      }
-      break;
-    case 9:
-      latency_ms_ = value;
-      break;
-    default:
-      break;  // line settings and flow control: nothing to simulate
+bool SimulatedFalcon::at_baud(double baud) const {
+  return std::abs(chip_.baud() - baud) <= kBaudTolerance * baud;
+}
+
+bool SimulatedFalcon::control(std::uint8_t request, std::uint16_t value) {
+  const bool known = chip_.control(request, value);
+  // DTR drives the microcontroller's reset: a rising edge restarts it in its boot loader (the firmware, in
+  // RAM, is gone) — libnifalcon's "DTR low, then high" before the sync. A hung loader ignores it.
+  if (chip_.take_dtr_rise() && state_ != State::kHung) {
+    state_ = State::kSync;
+    received_.clear();
   }
+  return known;
+}
+
+void SimulatedFalcon::host_released() {
+  if (state_ != State::kHung) return;
+  state_ = State::kSync;
+  received_.clear();
+}
+
+std::optional<std::vector<std::uint8_t>> SimulatedFalcon::in_packet(std::size_t room) {
+  return chip_.in_packet(room, Clock::now());
 }
 
 void SimulatedFalcon::from_host(std::span<const std::uint8_t> bytes) {
-  if (state_ == State::kRunning) {
-    if (baud_divisor_ == boot::kFirmwareBaudDivisor)
-      commands_in_.feed(bytes, [this](const Command& c) { cycle(c); });
-    return;  // at another rate the firmware sees only garbled bytes
-  }
-  for (std::uint8_t b : bytes) on_byte(b);
-}
-
-void SimulatedFalcon::on_byte(std::uint8_t b) {
-  switch (state_) {
-    case State::kBootSync:
-      if (baud_divisor_ != boot::kBootBaudDivisor) return;
-      received_.push_back(b);
-      if (received_.size() >= sizeof boot::kSync &&
-          std::equal(std::begin(boot::kSync), std::end(boot::kSync), received_.end() - sizeof boot::kSync)) {
-        queue(boot::kSyncReply);
-        state_ = State::kBootReady;
-        received_.clear();
+  const Clock::time_point at = chip_.host_bytes_arrive(bytes.size(), Clock::now());
+  for (const std::uint8_t b : bytes) {
+    if (state_ == State::kRunning) {
+      if (!at_baud(kFirmwareBaud)) continue;  // garbled on the line
+      if (const auto c = reader_.push(b)) {
+        const Packet p = cycle(*c);
+        chip_.device_sends({p.begin(), p.end()}, at);
       }
-      return;
-    case State::kBootReady:
-      if (baud_divisor_ == boot::kUploadBaudDivisor && b == boot::kStartUpload) {
-        queue(std::span(&b, 1));
-        state_ = State::kUpload;
-      }
-      return;
-    case State::kUpload:
-      if (baud_divisor_ != boot::kUploadBaudDivisor) return;
-      received_.push_back(b);
-      queue(std::span(&b, 1));  // the loader echoes each byte
-      return;
-    default:
-      return;  // no firmware, or a bad image: silent
+    } else if (state_ == State::kUpload) {
+      upload_byte(b, at);
+    } else {
+      loader_byte(b, at);
+    }
   }
 }
 
-double SimulatedFalcon::elapsed() {
+void SimulatedFalcon::loader_byte(std::uint8_t b, Clock::time_point at) {
+  if (!config_.boot_loader_answers) return;  // no power supply: the microcontroller is not running
+  if (state_ == State::kSync && at_baud(kSyncBaud)) {
+    received_.push_back(b);
+    if (received_.size() > 3) received_.erase(received_.begin());
+    if (std::equal(received_.begin(), received_.end(), std::begin(kSyncAsk), std::end(kSyncAsk))) {
+      std::vector<std::uint8_t> reply(std::begin(kSyncReply), std::end(kSyncReply));
+      if (config_.sync_reply == SyncReply::kLeadingZero) reply.insert(reply.begin(), 0x00);
+      chip_.device_sends(reply, at);
+      received_.clear();
+      state_ = State::kAutobaud;
+    }
+  } else if (state_ == State::kAutobaud && b == kAutobaud) {
+    // The loader locks its rate to the 'A' (the TMS320's serial boot: autobaud on 'A', echoed).
+    upload_baud_ = chip_.baud();
+    ++upload_attempts_;
+    chip_.device_sends({kAutobaud}, at);
+    state_ = State::kUpload;
+  }
+}
+
+void SimulatedFalcon::upload_byte(std::uint8_t b, Clock::time_point at) {
+  if (!at_baud(upload_baud_)) return;  // the host changed its rate: the loader reads garbage
+  const bool fails_here = flaky_ && received_.size() == config_.firmware.size() / 2;
+  if (fails_here) {
+    flaky_ = false;  // once: a reopened unit loads
+    state_ = State::kHung;
+    if (config_.upload_failure == UploadFailure::kWrongEcho)
+      chip_.device_sends({static_cast<std::uint8_t>(b ^ 0x5A)}, at);
+    return;
+  }
+  received_.push_back(b);
+  chip_.device_sends({b}, at);
+  if (received_.size() < config_.firmware.size()) return;
+  if (received_ == config_.firmware)
+    start_firmware();
+  else
+    state_ = State::kCrashed;  // it jumps into an image that is not the Falcon's firmware
+}
+
+void SimulatedFalcon::start_firmware() {
+  state_ = State::kRunning;
+  received_.clear();
+  ++uploads_;
+  encoders_.start_counting(theta_);
+  homed_once_ = false;
+  last_cycle_.reset();
+}
+
+double SimulatedFalcon::elapsed_s() {
   if (!config_.wall_clock) return config_.cycle_s;
-  const auto now = std::chrono::steady_clock::now();
+  const auto now = Clock::now();
   const double dt = last_cycle_ ? std::chrono::duration<double>(now - *last_cycle_).count() : config_.cycle_s;
   last_cycle_ = now;
-  return std::clamp(dt, 0.0, 0.05);  // a host stalled for longer does not fling the hand
+  return std::min(dt, kLongestCatchUpS);
 }
 
-void SimulatedFalcon::cycle(const Command& c) {
-  const double dt = elapsed();
-  t_ += dt;
+Vec3 SimulatedFalcon::handle() const {
+  const double since = t_ - gesture_start_;
+  const Vec3 gesture = gesture_start_ >= 0 && since < kHomingGestureS ? homing_gesture(since) : Vec3::Zero();
+  return config_.hand_origin_m + hand_->read().position + gesture;
+}
+
+Vec3 SimulatedFalcon::force_on_hand(const JointTorques& tau) {
+  const Vec3 p = handle();
+  if (const auto f = linkage_.handle_force(p, tau)) {
+    last_reached_ = p;
+    return *f;
+  }
+  return config_.reach_stop_npm * (last_reached_ - p);  // at the reach's edge the linkage holds the handle
+}
+
+void SimulatedFalcon::advance(double dt_s, const JointTorques& tau) {
+  while (dt_s > 1e-12) {
+    const double h = std::min(dt_s, config_.cycle_s);
+    hand_->render(force_on_hand(tau), h);
+    t_ += h;
+    dt_s -= h;
+  }
+}
+
+Packet SimulatedFalcon::cycle(const HostCommand& c) {
   ++commands_;
   last_command_ = c;
-  master::falcon::Joints tau;
-  for (int i = 0; i < 3; ++i) {
-    const double asked = config_.motors.torque(c.motor[i]);
-    max_torque_seen_ = std::max(max_torque_seen_, std::abs(asked));
-    tau[i] = std::clamp(asked, -config_.motor_limit_nm, config_.motor_limit_nm);
-  }
-  if (c.homing && homed_ != 0x7 && homing_started_ < 0) homing_started_ = t_;
-  // The hand makes the gesture, then holds the handle still at the centre until the LED turns green.
-  const bool gesturing = homing_started_ >= 0 &&
-                         (t_ - homing_started_ < kHomingGestureS || !(c.leds & master::falcon::kLedGreen));
-  if (gesturing) {
-    handle_ = kinematics_.centre() + homing_gesture(t_ - homing_started_);  // the hand homes it
-  } else {
-    const Vec3 motor_force = kinematics_.force_from(handle_, tau).value_or(Vec3::Zero());
-    // The hand's dynamics in steps no longer than one cycle, the motors' force held between packets.
-    const int steps = std::max(1, static_cast<int>(std::ceil(dt / config_.cycle_s - 1e-9)));
-    for (int k = 0; k < steps; ++k) hand_->render(motor_force, dt / steps);
-    handle_ = kinematics_.centre() + hand_->read().position;
-  }
-  const auto theta = kinematics_.inverse(handle_).value_or(last_theta_);
-  const double home = config_.motors.angle(0);
-  Status s;
-  for (int i = 0; i < 3; ++i) {
-    if (c.homing && (theta[i] - home) * (last_theta_[i] - home) <= 0 && !(homed_ >> i & 1)) {
-      homed_ |= static_cast<std::uint8_t>(1 << i);
-      offset_[i] = 0;  // the index mark: the count is true from here on
-    }
-    const long count = std::lround((theta[i] - home) / config_.motors.radians_per_count()) + offset_[i];
-    s.encoder[i] = static_cast<std::int16_t>(static_cast<std::uint16_t>(count & 0xFFFF));
-  }
-  last_theta_ = theta;
-  s.homed = homed_;
-  if (homed_ == 0x7) s.buttons = config_.buttons | (gesturing ? 0 : hand_->read().buttons);
-  auto packet = master::falcon::encode(s);
+  for (const std::int16_t m : c.motor)
+    max_torque_seen_ = std::max(max_torque_seen_, std::abs(encoders_.asked_torque(m)));
+  const bool gesture_running = gesture_start_ >= 0 && t_ - gesture_start_ < kHomingGestureS;
+  if (c.homing && !homed() && !gesture_running) gesture_start_ = t_;  // the hand sees the red LED: it homes
+  advance(elapsed_s(), encoders_.torques(c));
+  if (const auto theta = linkage_.arm_angles(handle())) theta_ = *theta;
+  encoders_.move_to(theta_, c.homing, !c.homing && config_.homing_drops_when_bit_cleared);
+  homed_once_ = homed_once_ || homed();
+  Packet p = encode_report(report(c));
   if (corrupt_next_ > 0) {
     --corrupt_next_;
-    packet[5] = 0x20;  // not a nibble character
+    p[kPacketBytes - 1] = 0x00;  // the end byte lost on the line
   }
-  queue(packet);
+  return p;
 }
 
-void SimulatedFalcon::queue(std::span<const std::uint8_t> bytes) {
-  to_host_.insert(to_host_.end(), bytes.begin(), bytes.end());
-}
-
-std::vector<std::uint8_t> SimulatedFalcon::to_host(std::size_t max) {
-  const std::size_t n = std::min(max, to_host_.size());
-  std::vector<std::uint8_t> out(to_host_.begin(), to_host_.begin() + static_cast<std::ptrdiff_t>(n));
-  to_host_.erase(to_host_.begin(), to_host_.begin() + static_cast<std::ptrdiff_t>(n));
-  return out;
+FalconReport SimulatedFalcon::report(const HostCommand& c) {
+  FalconReport r;
+  r.encoder = encoders_.counts();
+  r.buttons = static_cast<std::uint8_t>(hand_->read().buttons | (homed_once_ ? config_.buttons : 0));
+  const bool reported = c.homing || !config_.homed_reported_only_in_homing_mode;
+  r.homed = reported ? encoders_.homed_legs() : 0;
+  switch (config_.byte14) {
+    case Byte14::kConstantA:
+      r.byte14 = 0;
+      break;
+    case Byte14::kCounting:
+      r.byte14 = byte14_++ & 0xF;
+      break;
+    case Byte14::kRandom:
+      r.byte14 = static_cast<std::uint8_t>(rng_() & 0xF);
+      break;
+  }
+  return r;
 }
 
 }  // namespace forcelink::falcon_sim

@@ -6,24 +6,20 @@
 #include <unistd.h>
 
 #include <cerrno>
-#include <chrono>
 #include <cstdio>
 #include <cstring>
 #include <deque>
 
-#include "master/falcon/falcon_firmware.hpp"
-#include "master/falcon/ftdi_link.hpp"
 #include "tests/support/umockdev.hpp"
 
 namespace forcelink::falcon_sim {
 
 namespace {
-using Clock = std::chrono::steady_clock;
-constexpr std::size_t kMaxPacket = 64;
-constexpr std::uint8_t kModemStatus[2] = {0x31, 0x60};  // what an idle FT232 reports before its data
+constexpr std::uint16_t kVendorId = 0x0403;   // FTDI
+constexpr std::uint16_t kProductId = 0xcb48;  // the Falcon's own product id on FTDI's vendor id (libnifalcon)
 
 std::vector<std::uint8_t> descriptors() {
-  const auto vid = master::falcon::kFalconVendorId, pid = master::falcon::kFalconProductId;
+  constexpr auto vid = kVendorId, pid = kProductId;
   return {18, 1, 0x00, 0x02, 0, 0, 0, 8, vid & 0xFF, vid >> 8, pid & 0xFF, pid >> 8, 0x00, 0x06, 1, 2, 3, 1,
           // one configuration: one vendor-specific interface, bulk IN 0x81 and bulk OUT 0x02, 64 bytes each
           9, 2, 32, 0, 1, 1, 0, 0xC0, 0, 9, 4, 0, 0, 2, 0xff, 0xff, 0xff, 2, 7, 5, 0x81, 2, 64, 0, 0, 7, 5,
@@ -40,7 +36,6 @@ struct Urb {
   UMockdevIoctlClient* client;
   UMockdevIoctlData* urb;  // a reference each
   UMockdevIoctlData* buffer;
-  Clock::time_point submitted;
   [[nodiscard]] usbdevfs_urb& fields() const { return *reinterpret_cast<usbdevfs_urb*>(urb->data); }
 };
 }  // namespace
@@ -115,7 +110,9 @@ class UsbFalcon : public testing::HandlerState {
       case USBDEVFS_CLAIMINTERFACE:
       case USBDEVFS_DISCONNECT_CLAIM:  // no kernel driver to disconnect first
         return complete(client, claimed_elsewhere ? -1 : 0, claimed_elsewhere ? EBUSY : 0);
-      case USBDEVFS_RELEASEINTERFACE:
+      case USBDEVFS_RELEASEINTERFACE:  // the host closes the device
+        falcon.host_released();
+        return complete(client, 0, 0);
       case USBDEVFS_SETINTERFACE:
       case USBDEVFS_CLEAR_HALT:
       case USBDEVFS_RESET:
@@ -143,7 +140,7 @@ class UsbFalcon : public testing::HandlerState {
         testing::resolve(data, offsetof(usbdevfs_urb, buffer), static_cast<std::size_t>(f.buffer_length));
     if (!buffer) return complete(client, -1, EFAULT);
     Urb u{client, static_cast<UMockdevIoctlData*>(g_object_ref(data)),
-          static_cast<UMockdevIoctlData*>(g_object_ref(buffer)), Clock::now()};
+          static_cast<UMockdevIoctlData*>(g_object_ref(buffer))};
     f.status = 0;
     f.actual_length = 0;
     if (f.type == USBDEVFS_URB_TYPE_CONTROL) {
@@ -169,10 +166,8 @@ class UsbFalcon : public testing::HandlerState {
     const std::uint8_t type = b[0], request = b[1];
     const std::uint16_t value = static_cast<std::uint16_t>(b[2] | b[3] << 8);
     const int want = b[6] | b[7] << 8;
-    if (type == 0x40) {  // FTDI vendor request
-      falcon.control(request, value);
-      return 0;
-    }
+    if (type == 0x40)  // FTDI vendor request
+      return falcon.control(request, value) ? 0 : -EPIPE;
     if (type == 0x80 && request == 6) {  // GET_DESCRIPTOR
       std::vector<std::uint8_t> d;
       const int kind = value >> 8, index = value & 0xFF;
@@ -198,20 +193,14 @@ class UsbFalcon : public testing::HandlerState {
     return -EPIPE;  // a stall, as the chip answers requests it does not know
   }
 
-  /// Completes IN transfers whose data is there or whose latency timer has run out.
+  /// Completes the IN transfers the chip answers now (its data and latency timer decide, ftdi_chip.hpp).
   void service_in() {
-    const auto now = Clock::now();
     while (!in_flight_.empty()) {
       Urb& u = in_flight_.front();
-      const bool timer = now - u.submitted >= std::chrono::milliseconds(falcon.latency_ms());
-      if (!falcon.has_bytes_for_host() && !timer) return;
-      const std::size_t room =
-          std::min<std::size_t>(static_cast<std::size_t>(u.fields().buffer_length), kMaxPacket);
-      if (room < sizeof kModemStatus) return;
-      const auto bytes = falcon.to_host(room - sizeof kModemStatus);
-      std::memcpy(u.buffer->data, kModemStatus, sizeof kModemStatus);
-      if (!bytes.empty()) std::memcpy(u.buffer->data + sizeof kModemStatus, bytes.data(), bytes.size());
-      u.fields().actual_length = static_cast<int>(sizeof kModemStatus + bytes.size());
+      const auto packet = falcon.in_packet(static_cast<std::size_t>(u.fields().buffer_length));
+      if (!packet) return;
+      std::memcpy(u.buffer->data, packet->data(), packet->size());
+      u.fields().actual_length = static_cast<int>(packet->size());
       done_.push_back(u);
       in_flight_.pop_front();
     }
@@ -331,8 +320,9 @@ std::vector<std::uint8_t> synthetic_firmware(std::size_t bytes) {
     x = x * 1664525u + 1013904223u;
     b = static_cast<std::uint8_t>(x >> 24);
   }
-  image[0] = master::falcon::boot::kImageMagic[0];
-  image[1] = master::falcon::boot::kImageMagic[1];
+  // Novint's images (libnifalcon's firmware/*.bin) begin aa 08: the key of a TMS320 boot table, 8-bit.
+  image[0] = 0xaa;
+  image[1] = 0x08;
   return image;
 }
 

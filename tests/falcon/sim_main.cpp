@@ -71,6 +71,40 @@ std::vector<std::uint8_t> read_file(const std::string& path) {
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
+/// The twin's own settings from the command line (the rest comes from the master's config).
+struct TwinOptions {
+  std::string firmware_path;
+  bool firmware_running = false, packet_clock = false, forgiving_homing = false, sync_zero = false;
+  double flaky_uploads = 0.0;
+
+  void add_to(CLI::App& app) {
+    app.add_option("--firmware", firmware_path, "the image the simulated boot loader takes as its firmware");
+    app.add_flag("--firmware-running", firmware_running, "the Falcon starts with its firmware loaded");
+    app.add_flag("--packet-clock", packet_clock,
+                 "each packet is one cycle of the mechanism (for a --lockstep master; default: wall time)");
+    app.add_flag("--forgiving-homing", forgiving_homing,
+                 "the Falcon stays homed when a packet clears the homing bit and reports its homed legs in "
+                 "every packet (a real one does neither, as libnifalcon documents it)");
+    app.add_flag("--sync-leading-zero", sync_zero, "the boot loader answers its sync with a leading 00");
+    app.add_option("--flaky-uploads", flaky_uploads,
+                   "share of units (0-1) whose first firmware upload fails until the host reopens them");
+  }
+
+  [[nodiscard]] falcon_sim::SimulatedFalconConfig config(double dt, int enable_button) const {
+    falcon_sim::SimulatedFalconConfig sim;
+    sim.cycle_s = dt;
+    sim.wall_clock = !packet_clock;
+    sim.firmware_running = firmware_running;
+    sim.homing_drops_when_bit_cleared = !forgiving_homing;
+    sim.homed_reported_only_in_homing_mode = !forgiving_homing;
+    sim.sync_reply = sync_zero ? falcon_sim::SyncReply::kLeadingZero : falcon_sim::SyncReply::kPlain;
+    sim.flaky_upload_fraction = flaky_uploads;
+    sim.firmware = firmware_path.empty() ? falcon_sim::synthetic_firmware() : read_file(firmware_path);
+    if (enable_button >= 0) sim.buttons = static_cast<std::uint8_t>(1 << enable_button);
+    return sim;
+  }
+};
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -79,8 +113,8 @@ int main(int argc, char** argv) {
       "that drives it as a real one: scripted operator -> hand -> Falcon -> USB -> forcelink-master.\n"
       "  forcelink-falcon-sim --config configs/master-falcon-sim.yaml -- forcelink-master --config "
       "configs/master-falcon-sim.yaml"};
-  std::string config_path, operator_file, firmware_path, make_firmware, serial = "FSIM0001", slave;
-  bool firmware_running = false, packet_clock = false;
+  std::string config_path, operator_file, make_firmware, serial = "FSIM0001", slave;
+  TwinOptions twin;
   std::vector<std::string> command;
   app.add_option("-c,--config", config_path,
                  "the master's config: its slave, rate, mapping, task and device");
@@ -89,13 +123,10 @@ int main(int argc, char** argv) {
       "--operator", operator_file,
       "the scalpel operator's parameters (default: the built-in operator; against the 3-DOF arm the "
       "reach operator's defaults)");
-  app.add_option("--firmware", firmware_path, "the image the simulated boot loader takes as its firmware");
   app.add_option("--make-firmware", make_firmware,
                  "write the simulation's synthetic firmware image and exit");
-  app.add_flag("--firmware-running", firmware_running, "the Falcon starts with its firmware loaded");
   app.add_option("--serial", serial, "the simulated Falcon's serial number");
-  app.add_flag("--packet-clock", packet_clock,
-               "each packet is one cycle of the mechanism (for a --lockstep master; default: wall time)");
+  twin.add_to(app);
   app.add_option("command", command, "the command to run against it (after --)");
   CLI11_PARSE(app, argc, argv);
 
@@ -128,16 +159,8 @@ int main(int argc, char** argv) {
             : master::ScriptedOperator::rig(master::ScriptedOperatorSettings{operator_file}, context);
     auto hand = std::make_shared<OperatorHand>(std::move(op), watcher, falcon->finish_button);
 
-    falcon_sim::SimulatedFalconConfig sim;
-    sim.geometry = falcon->geometry;
-    sim.motors = falcon->motors;
-    sim.cycle_s = dt;
-    sim.wall_clock = !packet_clock;
-    sim.firmware_running = firmware_running;
-    sim.firmware = firmware_path.empty() ? falcon_sim::synthetic_firmware() : read_file(firmware_path);
-    if (falcon->enable_button >= 0) sim.buttons = static_cast<std::uint8_t>(1 << falcon->enable_button);
     falcon_sim::FalconTestbed bed;
-    bed.add(sim, hand, serial);
+    bed.add(twin.config(dt, falcon->enable_button), hand, serial);
     spdlog::info("falcon-sim: a simulated Falcon (serial {}) is plugged in; running {}", serial, command[0]);
 
     const int status = forcelink::testing::run_under_testbed(command, bed.root(), "forcelink-falcon-sim");
