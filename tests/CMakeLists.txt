@@ -94,6 +94,9 @@ add_library(forcelink_falcon_sim falcon_sim/simulated_falcon.cpp falcon_sim/usb_
             falcon_sim/motors_encoders.cpp)
 target_link_libraries(forcelink_falcon_sim PUBLIC forcelink_common PkgConfig::UMOCKDEV PRIVATE forcelink_warnings)
 
+forcelink_test(falcon_twin_tests falcon_sim/twin_test.cpp)
+target_link_libraries(falcon_twin_tests PRIVATE forcelink_falcon_sim)
+target_include_directories(falcon_twin_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 add_executable(falcon_usb_tests falcon/usb_test.cpp)
 target_link_libraries(falcon_usb_tests PRIVATE forcelink_falcon_sim forcelink_master forcelink_warnings GTest::gtest)
 target_include_directories(falcon_usb_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

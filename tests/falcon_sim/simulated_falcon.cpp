@@ -13,7 +13,8 @@ constexpr double kSyncBaud = 9600, kFirmwareBaud = 1.5e6, kBaudTolerance = 0.03;
 constexpr std::uint8_t kSyncAsk[3] = {0x0a, 0x43, 0x0d};
 constexpr std::uint8_t kSyncReply[4] = {0x0a, 0x44, 0x2c, 0x0d};
 constexpr std::uint8_t kAutobaud = 'A';
-constexpr double kLongestCatchUpS = 0.1;  // [s] a stalled host does not make the hand jump further
+constexpr double kLongestCatchUpS = 0.1;
+constexpr std::uint8_t kGreenLed = 0x2;  // libnifalcon's GREEN_LED  // [s] a stalled host does not make the hand jump further
 
 /// A smooth step from a to b over [t0, t1].
 double blend(double t, double t0, double t1, double a, double b) {
@@ -147,9 +148,12 @@ double SimulatedFalcon::elapsed_s() {
   return std::min(dt, kLongestCatchUpS);
 }
 
+bool SimulatedFalcon::homing_gesture_running() const {
+  return gesture_start_ >= 0 && t_ - gesture_start_ < kHomingGestureS;
+}
+
 Vec3 SimulatedFalcon::handle() const {
-  const double since = t_ - gesture_start_;
-  const Vec3 gesture = gesture_start_ >= 0 && since < kHomingGestureS ? homing_gesture(since) : Vec3::Zero();
+  const Vec3 gesture = homing_gesture_running() ? homing_gesture(t_ - gesture_start_) : Vec3::Zero();
   return config_.hand_origin_m + hand_->read().position + gesture;
 }
 
@@ -162,10 +166,10 @@ Vec3 SimulatedFalcon::force_on_hand(const JointTorques& tau) {
   return config_.reach_stop_npm * (last_reached_ - p);  // at the reach's edge the linkage holds the handle
 }
 
-void SimulatedFalcon::advance(double dt_s, const JointTorques& tau) {
+void SimulatedFalcon::advance(double dt_s, const JointTorques& tau, bool hand_waits) {
   while (dt_s > 1e-12) {
     const double h = std::min(dt_s, config_.cycle_s);
-    hand_->render(force_on_hand(tau), h);
+    if (!hand_waits) hand_->render(force_on_hand(tau), h);
     t_ += h;
     dt_s -= h;
   }
@@ -176,9 +180,14 @@ Packet SimulatedFalcon::cycle(const HostCommand& c) {
   last_command_ = c;
   for (const std::int16_t m : c.motor)
     max_torque_seen_ = std::max(max_torque_seen_, std::abs(encoders_.asked_torque(m)));
-  const bool gesture_running = gesture_start_ >= 0 && t_ - gesture_start_ < kHomingGestureS;
-  if (c.homing && !homed() && !gesture_running) gesture_start_ = t_;  // the hand sees the red LED: it homes
-  advance(elapsed_s(), encoders_.torques(c));
+  if (c.homing && !homed() && !homing_gesture_running()) {  // the hand homes the Falcon
+    gesture_start_ = t_;
+    hand_waits_ = true;
+  }
+  // From then on the hand makes the gesture and holds the handle at the centre, its own motion (an
+  // operator's task) waiting, until the green LED says the device is ready (docs/DEVICES.md, "Setting one up").
+  if (c.leds & kGreenLed) hand_waits_ = false;
+  advance(elapsed_s(), encoders_.torques(c), hand_waits_);
   if (const auto theta = linkage_.arm_angles(handle())) theta_ = *theta;
   encoders_.move_to(theta_, c.homing, !c.homing && config_.homing_drops_when_bit_cleared);
   homed_once_ = homed_once_ || homed();

@@ -98,8 +98,9 @@ class SimulatedFalcon {
   void upload_byte(std::uint8_t b, Clock::time_point at);
   void start_firmware();
   [[nodiscard]] Packet cycle(const HostCommand& c);
-  void advance(double dt_s, const JointTorques& tau);
+  void advance(double dt_s, const JointTorques& tau, bool hand_waits);
   [[nodiscard]] double elapsed_s();
+  [[nodiscard]] bool homing_gesture_running() const;
   [[nodiscard]] Vec3 handle() const;
   [[nodiscard]] Vec3 force_on_hand(const JointTorques& tau);
   [[nodiscard]] FalconReport report(const HostCommand& c);
@@ -122,6 +123,7 @@ class SimulatedFalcon {
   std::optional<Clock::time_point> last_cycle_;
   double gesture_start_ = -1.0;          // [s] mechanism time the hand began homing, or < 0
   bool homed_once_ = false;
+  bool hand_waits_ = false;              // the hand holds the handle still: homing, then until ready
   JointAngles theta_{};                  // the arms' last angles
   Vec3 last_reached_;                    // [m] the last handle position within reach
   double max_torque_seen_ = 0.0;
