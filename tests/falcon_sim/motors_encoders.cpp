@@ -17,7 +17,8 @@ long MotorsEncoders::absolute_count(double theta) const {
   // An arm turn is drum/shaft motor turns, each 4 counts a slot: counts per radian of arm angle.
   const double per_rad =
       4 * spec_.slots_per_revolution * (spec_.drum_diameter_m / spec_.shaft_diameter_m) / (2 * std::numbers::pi);
-  return static_cast<long>(std::floor((theta - spec_.index_angle_rad) * per_rad));
+  // The index mark sits in the middle of count 0: a count covers the half steps either side of it.
+  return std::lround((theta - spec_.index_angle_rad) * per_rad);
 }
 
 void MotorsEncoders::start_counting(const JointAngles& theta) {
