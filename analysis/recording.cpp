@@ -34,6 +34,8 @@ RecordingFacts stream_recording(std::istream& in, const std::string& name,
         columns = kTrialCsvColumnsBefore14;  // no link energy
       else if (line == kTrialCsvHeaderBefore15)
         columns = kTrialCsvColumnsBefore15;  // no phase lock
+      else if (line == kTrialCsvHeaderBefore16)
+        columns = kTrialCsvColumnsBefore16;  // no device measurement age
       else if (line != kTrialCsvHeader)
         throw DataError(name +
                         ":1: not a forcelink recording (the header row does not name the expected columns)");

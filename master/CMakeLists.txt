@@ -9,6 +9,7 @@ add_library(forcelink_master
   falcon/falcon_firmware.cpp
   falcon/falcon_kinematics.cpp
   falcon/falcon_packet.cpp
+  falcon/falcon_pipeline.cpp
   falcon/ftdi_link.cpp
   mapping.cpp
   operator_population.cpp

@@ -29,6 +29,9 @@ struct HandleState {
   /// While false the controller stays disabled: zero demand, zero force.
   bool ready = true;
   std::uint8_t buttons = 0;  ///< grip buttons held, a bit each (Falcon: up to four)
+  /// [s] how old the measurement is when the tick reads it (a device whose I/O runs on its own thread, the
+  /// Falcon in real time); −1: not measured (simulated devices, a device read in the tick itself).
+  double age_s = -1;
 };
 
 class Device {
@@ -36,6 +39,9 @@ class Device {
   virtual ~Device() = default;
   [[nodiscard]] virtual std::string name() const = 0;
   [[nodiscard]] virtual DeviceLimits limits() const = 0;
+  /// Takes the device's newest measurement for this tick's read() (a device whose I/O runs on its own
+  /// thread); the runner calls it at the start of each tick. Most devices have nothing to do.
+  virtual void sample() {}
   [[nodiscard]] virtual HandleState read() const = 0;
   /// Renders `force` [N] on the handle for the next dt [s] (a simulated device advances its dynamics).
   virtual void render(const Vec3& force, double dt) = 0;

@@ -16,6 +16,7 @@ struct DeviceContext {
   double dt;                         ///< [s] control period
   const TaskConfig& task;
   const MappingConfig& mapping;
+  bool realtime = false;  ///< the trial runs on the real-time loop: a device may run its I/O on a thread
 };
 
 struct DeviceKinds {

@@ -81,7 +81,7 @@ std::optional<TrialSummary> realtime_trial(const boost::asio::ip::tcp::endpoint&
   }
   if (!connected) throw NetworkError(client.error());
   screen.open(client.welcome());
-  TrialParts parts = make_trial_parts(config, client.welcome(), options.dt);
+  TrialParts parts = make_trial_parts(config, client.welcome(), options.dt, /*realtime=*/true);
   log_trial("real-time", parts, config, client.welcome());
   TrialSummary summary =
       run_realtime(client, parts, options,

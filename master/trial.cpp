@@ -24,7 +24,11 @@ std::string TrialSummary::line() const {
       static_cast<unsigned long long>(missed_ticks), energy_text().c_str(),
       passivity_ticks ? (" (TDPA damped " + std::to_string(passivity_ticks) + " ticks)").c_str() : "",
       dropped_rows ? (", recording dropped " + std::to_string(dropped_rows) + " rows").c_str() : "");
-  return phase ? std::string(buf) + ", " + phase->text() : std::string(buf);
+  std::string out(buf);
+  if (device_age.count() > 0)
+    out += ", device status age p50 " + std::to_string(static_cast<int>(device_age.quantile(0.5) / 1000)) +
+           " us p99 " + std::to_string(static_cast<int>(device_age.quantile(0.99) / 1000)) + " us";
+  return phase ? out + ", " + phase->text() : out;
 }
 
 std::string TrialSummary::energy_text() const {
@@ -97,11 +101,12 @@ std::uint64_t slave_demand_window_ns(const protocol::Welcome& welcome) {
              : 0;
 }
 
-TrialParts make_trial_parts(const MasterConfig& config, const protocol::Welcome& welcome, double dt) {
+TrialParts make_trial_parts(const MasterConfig& config, const protocol::Welcome& welcome, double dt,
+                            bool realtime) {
   check_coupling_agrees(config.mapping, welcome);
   check_passivity_agrees(config, welcome);
   const TaskConfig task = load_task(config);
-  const DeviceContext context{config.device.limits(), welcome, dt, task, config.mapping};
+  const DeviceContext context{config.device.limits(), welcome, dt, task, config.mapping, realtime};
   EnergyPorts ports = EnergyPorts::kForceChannels;
   if (config.mapping.kind == MappingKind::kCoupling)
     ports = slave_closes_coupling(welcome) ? EnergyPorts::kCouplingLink : EnergyPorts::kUnobserved;
@@ -110,8 +115,10 @@ TrialParts make_trial_parts(const MasterConfig& config, const protocol::Welcome&
   return parts;
 }
 
-TrialRow make_row(double t, const MasterTick& tick, const protocol::EnvFeedback& fb, const LinkSample& link) {
+TrialRow make_row(double t, const MasterTick& tick, const protocol::EnvFeedback& fb, const LinkSample& link,
+                  double device_age_us) {
   TrialRow r;
+  r.device_age_us = device_age_us;
   r.t_s = t;
   r.master_position_m = tick.demand.master_position_m;
   r.master_velocity_mps = tick.demand.master_velocity_mps;
@@ -149,7 +156,11 @@ const MasterTick& TrialRunner::step(double t, double dt, const protocol::EnvFeed
                                     const LinkSample& link) noexcept {
   Device& device = *parts_.rig.device;
   if (parts_.rig.scenario) parts_.rig.scenario->observe(feedback, t);
-  last_ = parts_.controller.step(device.read(), feedback, link.ok, dt);
+  device.sample();
+  const HandleState handle = device.read();
+  device_age_us_ = handle.age_s < 0 ? -1.0 : handle.age_s * 1e6;
+  if (handle.age_s >= 0) device_age_.add(static_cast<std::uint64_t>(handle.age_s * 1e9));
+  last_ = parts_.controller.step(handle, feedback, link.ok, dt);
   device.render(last_.render_force, dt);
   return last_;
 }
@@ -157,7 +168,7 @@ const MasterTick& TrialRunner::step(double t, double dt, const protocol::EnvFeed
 bool TrialRunner::conclude(std::uint64_t k, double t, const protocol::EnvFeedback& feedback,
                            const LinkSample& link) noexcept {
   Scenario* scenario = parts_.rig.scenario.get();
-  if (options_.sink) options_.sink->push(make_row(t, last_, feedback, link));
+  if (options_.sink) options_.sink->push(make_row(t, last_, feedback, link, device_age_us_));
   if (const char* fault = parts_.rig.device->fault()) {
     ended_by_ = fault;
     return false;
@@ -184,6 +195,7 @@ void TrialRunner::summarize(TrialSummary& summary, std::uint64_t ticks) const {
   summary.watchdog_trips = parts_.controller.watchdog_trips();
   summary.energy = parts_.controller.energy();
   summary.passivity_ticks = parts_.controller.passivity_ticks();
+  summary.device_age = device_age_;
   if (options_.sink) summary.dropped_rows = options_.sink->dropped();
 }
 

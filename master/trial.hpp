@@ -36,6 +36,7 @@ struct TrialSummary {
   std::uint64_t stale_renders = 0;    ///< real time only: ticks that rendered force on stale data (must be 0)
   LatencyHistogram rtt;               ///< [ns] demand sent → its feedback received
   LatencyHistogram age;               ///< [ns] real time only: each tick's age of the feedback it acted on
+  LatencyHistogram device_age;        ///< [ns] each tick's age of the device's measurement (if it has one)
   LatencyHistogram lateness;          ///< [ns] real time only: each tick's wake-up after its deadline
   double duration_s = 0.0;            ///< [s] simulated (lockstep) or wall-clock (real time) length
   bool priority_applied = false;      ///< real time only: the loop got the SCHED_FIFO priority it asked for
@@ -81,9 +82,10 @@ void check_passivity_agrees(const MasterConfig& config, const protocol::Welcome&
 TaskConfig load_task(const MasterConfig& config);
 
 /// The device the config names, set up for the slave described by `welcome` and a control period dt [s],
-/// and its controller: what forcelink-master, forcelink-study and forcelink-bench all run. Throws
-/// ConfigError / DataError.
-TrialParts make_trial_parts(const MasterConfig& config, const protocol::Welcome& welcome, double dt);
+/// and its controller: what forcelink-master, forcelink-study and forcelink-bench all run. `realtime`: for
+/// run_realtime (a device may run its I/O on a thread of its own). Throws ConfigError / DataError.
+TrialParts make_trial_parts(const MasterConfig& config, const protocol::Welcome& welcome, double dt,
+                            bool realtime = false);
 
 /// How the link looked on one tick: its health and the recording's link columns.
 struct LinkSample {
@@ -117,10 +119,13 @@ class TrialRunner {
   const TrialOptions& options_;
   std::uint64_t max_ticks_;
   MasterTick last_;
+  double device_age_us_ = -1;  // the handle's age this tick (−1: the device does not measure it)
+  LatencyHistogram device_age_;
   const char* ended_by_ = "stopped";  // a literal: no allocation in the loop
 };
 
-TrialRow make_row(double t, const MasterTick& tick, const protocol::EnvFeedback& fb, const LinkSample& link);
+TrialRow make_row(double t, const MasterTick& tick, const protocol::EnvFeedback& fb, const LinkSample& link,
+                  double device_age_us = -1);
 
 TrialSummary run_lockstep(LockstepLink& link, TrialParts& parts, const TrialOptions& options);
 

@@ -26,7 +26,8 @@ target_link_libraries(slave_tests PRIVATE forcelink_slave)
 target_include_directories(slave_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 
 forcelink_test(master_tests master/crossover_test.cpp master/mapping_test.cpp master/operator_population_test.cpp
-               master/phase_lock_test.cpp falcon/kinematics_test.cpp falcon/packet_test.cpp)
+               master/phase_lock_test.cpp falcon/kinematics_test.cpp falcon/packet_test.cpp
+               falcon/firmware_test.cpp)
 target_link_libraries(master_tests PRIVATE forcelink_master)
 target_include_directories(master_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 
@@ -90,7 +91,7 @@ pkg_check_modules(UMOCKDEV REQUIRED IMPORTED_TARGET umockdev-1.0 gobject-2.0)
 add_library(forcelink_falcon_sim falcon_sim/simulated_falcon.cpp falcon_sim/usb_testbed.cpp)
 target_link_libraries(forcelink_falcon_sim PUBLIC forcelink_master PkgConfig::UMOCKDEV PRIVATE forcelink_warnings)
 
-add_executable(falcon_usb_tests falcon/usb_test.cpp)
+add_executable(falcon_usb_tests falcon/usb_test.cpp falcon/pipeline_test.cpp)
 target_link_libraries(falcon_usb_tests PRIVATE forcelink_falcon_sim forcelink_warnings GTest::gtest)
 target_include_directories(falcon_usb_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 gtest_discover_tests(falcon_usb_tests DISCOVERY_TIMEOUT 30)

@@ -33,13 +33,16 @@ struct TrialRow {
   /// and the latest demand's arrival against its aim [µs] (+: that much earlier than aimed; 0: none).
   std::uint8_t phase_lock = 0;
   double phase_error_us = 0;
+  /// The age of the device's measurement this tick acted on (docs/DEVICES.md, "Rate": the Falcon's status in
+  /// real time) [µs]; −1: the device does not measure it (a simulated device, a lockstep trial).
+  double device_age_us = -1;
   friend bool operator==(const TrialRow&, const TrialRow&) = default;
 };
 
 /// The row without what the clock measured (round trip, age, the phase lock's state and error): the part
 /// a model's replay must reproduce exactly.
 inline TrialRow without_timing(TrialRow r) {
-  r.rtt_us = r.age_us = r.phase_error_us = 0;
+  r.rtt_us = r.age_us = r.phase_error_us = r.device_age_us = 0;
   r.phase_lock = 0;
   return r;
 }
@@ -53,8 +56,13 @@ inline constexpr std::string_view kTrialCsvHeader =
     "t_s,pm_x_m,pm_y_m,pm_z_m,vm_x_mps,vm_y_mps,vm_z_mps,fs_x_n,fs_y_n,fs_z_n,fe_x_n,fe_y_n,fe_z_n,"
     "fm_x_n,fm_y_n,fm_z_n,ps_x_m,ps_y_m,ps_z_m,vs_x_mps,vs_y_mps,vs_z_mps,contact,depth_m,rtt_us,engagement,"
     "saturated,link_ok,age_us,missed,contact_obstacle,pc_x_m,pc_y_m,pc_z_m,energy_in_j,energy_out_j,"
-    "passivity_alpha,phase_lock,phase_error_us";
-inline constexpr int kTrialCsvColumns = 39;
+    "passivity_alpha,phase_lock,phase_error_us,device_age_us";
+inline constexpr int kTrialCsvColumns = 40;
+/// Recordings made before the device's measurement age have the first 39 columns; they are still read, with
+/// no age (−1).
+inline constexpr std::string_view kTrialCsvHeaderBefore16 =
+    kTrialCsvHeader.substr(0, kTrialCsvHeader.find(",device_age_us"));
+inline constexpr int kTrialCsvColumnsBefore16 = 39;
 /// Recordings made before the phase lock (protocol 1.4) have the first 37 columns; they are still read, free
 /// running.
 inline constexpr std::string_view kTrialCsvHeaderBefore15 =

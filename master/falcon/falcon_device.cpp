@@ -10,8 +10,8 @@
 namespace forcelink::master::falcon {
 
 namespace {
-constexpr std::uint64_t ns_of_ms(int ms) {
-  return static_cast<std::uint64_t>(ms) * 1'000'000;
+constexpr std::uint64_t ns_of_ms(double ms) {
+  return static_cast<std::uint64_t>(ms * 1e6);
 }
 }  // namespace
 
@@ -20,6 +20,7 @@ Rig FalconDevice::rig(const FalconSettings& settings, const DeviceContext& conte
   if (context.welcome.environment_name == "manipulator3")
     require_arm_frame(context.welcome, /*cartesian=*/true, "device.kind falcon");
   auto falcon = std::make_shared<FalconDevice>(settings, context.limits);
+  if (context.realtime && settings.pipelined) falcon->start_pipeline();
   if (settings.finish_button < 0)
     return {falcon, nullptr};  // a person holds it: --duration or a signal ends it
   return {falcon, falcon};
@@ -35,14 +36,19 @@ FalconDevice::FalconDevice(const FalconSettings& settings, const DeviceLimits& l
     const auto image = read_firmware_file(settings.firmware_file);  // checked before the device is touched
     spdlog::info("{}: loading firmware {} ({} bytes)", link_->description(), settings.firmware_file,
                  image.size());
-    upload_firmware(*link_, image);
+    FirmwareLoading how;
+    how.attempts = settings.firmware_attempts;
+    load_firmware(*link_, image, how);
   }
   stream_.clear();
   // The first exchange (zero torque, homing mode); an answer may come late, so as long as lost_after_ms.
   const std::uint64_t give_up = monotonic_ns() + ns_of_ms(settings.lost_after_ms);
-  while (!exchange(Command{{}, leds(), true}))
+  std::optional<Status> first;
+  while (!(first = exchange(command_for(Vec3::Zero(), false))))
     if (monotonic_ns() > give_up)
       throw DeviceError(link_->description() + ": the firmware stopped answering");
+  status_ = *first;
+  last_answer_ns_ = monotonic_ns();
   update_handle(0.0);
   if (!status_.all_homed())
     spdlog::info(
@@ -52,19 +58,50 @@ FalconDevice::FalconDevice(const FalconSettings& settings, const DeviceLimits& l
 }
 
 FalconDevice::~FalconDevice() {
+  stop_pipeline();
   if (link_ && !link_->lost()) {
     try {
-      exchange(Command{});  // zero torque, LEDs off
+      exchange(Command{{}, 0, true});  // zero torque, LEDs off; still homing, so that it stays homed
     } catch (const std::exception& e) {
       spdlog::warn("falcon: the last zero command failed: {}", e.what());
     }
   }
-  if (exchanges_ > 0)
-    spdlog::info(
-        "falcon: {} exchanges, p50 {:.0f} us, p99 {:.0f} us, max {:.0f} us; {} corrupt packets, {} torque "
-        "saturations",
-        exchanges_, latency_.quantile(0.5) * 1e-3, latency_.quantile(0.99) * 1e-3, latency_.max() * 1e-3,
-        stream_.corrupt(), saturations_);
+  if (counts_.exchanges.load() > 0) spdlog::info("falcon: {}", report());
+}
+
+std::string FalconDevice::report() const {
+  const FalconCounters c = counters();
+  std::string s = fmt::format(
+      "{} exchanges at {:.0f} Hz, p50 {:.0f} us, p99 {:.0f} us, max {:.0f} us; {} corrupt packets ({} bytes "
+      "skipped), {} irregular ({} nibbles, {} byte 13, {} byte 14 not 'A', last {:#04x}); {} homing losses; "
+      "{} torque saturations",
+      c.exchanges, c.exchange_rate_hz, latency_.quantile(0.5) * 1e-3, latency_.quantile(0.99) * 1e-3,
+      latency_.max() * 1e-3, c.corrupt_packets, c.skipped_bytes, c.irregular_packets, c.irregular_nibbles,
+      c.irregular_info, c.byte14_not_a, c.last_byte14, c.homing_losses, saturations_);
+  if (status_age_.count() > 0)
+    s += fmt::format("; status age p50 {:.0f} us, p99 {:.0f} us, max {:.0f} us, {} ticks older than {} ms",
+                     status_age_.quantile(0.5) * 1e-3, status_age_.quantile(0.99) * 1e-3,
+                     status_age_.max() * 1e-3, c.stale_ticks, settings_.max_status_age_ms);
+  return s;
+}
+
+FalconCounters FalconDevice::counters() const {
+  constexpr auto r = std::memory_order_relaxed;
+  FalconCounters c;
+  c.exchanges = counts_.exchanges.load(r);
+  const std::uint64_t first = counts_.first_ns.load(r), last = counts_.last_ns.load(r);
+  if (c.exchanges > 1 && last > first)
+    c.exchange_rate_hz = static_cast<double>(c.exchanges - 1) / (static_cast<double>(last - first) * 1e-9);
+  c.corrupt_packets = counts_.corrupt.load(r);
+  c.skipped_bytes = counts_.skipped.load(r);
+  c.irregular_packets = counts_.irregular.load(r);
+  c.irregular_nibbles = counts_.nibbles.load(r);
+  c.irregular_info = counts_.info.load(r);
+  c.byte14_not_a = counts_.byte14.load(r);
+  c.last_byte14 = counts_.last_byte14.load(r);
+  c.homing_losses = homing_losses_;
+  c.stale_ticks = stale_ticks_;
+  return c;
 }
 
 std::uint8_t FalconDevice::leds() const {
@@ -72,29 +109,56 @@ std::uint8_t FalconDevice::leds() const {
   return handle_.ready ? kLedGreen : kLedBlue;
 }
 
-bool FalconDevice::exchange(const Command& c) {
+std::optional<Status> FalconDevice::exchange(const Command& c) {
   const std::uint64_t start = monotonic_ns();
   link_->write(encode(c), settings_.reply_timeout_ms + 10);
-  bool answered = false;
+  std::optional<Status> answer;
   std::uint8_t buf[64];
   const std::uint64_t deadline = start + ns_of_ms(settings_.reply_timeout_ms);
-  while (!answered && monotonic_ns() < deadline) {
+  while (!answer && monotonic_ns() < deadline) {
     const std::size_t n = link_->read(buf, settings_.reply_timeout_ms);
     stream_.feed(std::span<const std::uint8_t>(buf, n), [&](const Status& s) {
-      status_ = s;  // several queued: the newest wins
-      answered = true;
+      count(s);
+      answer = s;  // several queued: the newest wins
     });
   }
-  if (answered) {
-    last_answer_ns_ = monotonic_ns();
-    latency_.add(last_answer_ns_ - start);
-    ++exchanges_;
+  counts_.corrupt.store(stream_.corrupt(), std::memory_order_relaxed);
+  counts_.skipped.store(stream_.skipped_bytes(), std::memory_order_relaxed);
+  if (answer) {
+    const std::uint64_t now = monotonic_ns();
+    latency_.add(now - start);
+    if (counts_.exchanges.fetch_add(1, std::memory_order_relaxed) == 0)
+      counts_.first_ns.store(now, std::memory_order_relaxed);
+    counts_.last_ns.store(now, std::memory_order_relaxed);
   }
-  return answered;
+  return answer;
+}
+
+// Nothing read is dropped silently: what the format does not define is counted (and the packet used).
+void FalconDevice::count(const Status& s) {
+  if (s.irregular == 0) return;
+  constexpr auto r = std::memory_order_relaxed;
+  counts_.irregular.fetch_add(1, r);
+  if (s.irregular & kIrregularNibble) counts_.nibbles.fetch_add(1, r);
+  if (s.irregular & kIrregularInfo) counts_.info.fetch_add(1, r);
+  if (s.irregular & kIrregularByte14) {
+    counts_.byte14.fetch_add(1, r);
+    counts_.last_byte14.store(s.byte14, r);
+  }
 }
 
 void FalconDevice::update_handle(double dt) {
   const bool homed = status_.all_homed();
+  if (was_homed_ && !homed) {
+    // The firmware dropped it (a leg slipped, or the homing bit was once missing): home again, and hold
+    // still again before engaging.
+    ++homing_losses_;
+    settled_ = false;
+    still_for_s_ = -1;
+    spdlog::warn("falcon: the firmware reports it not homed any more (legs {:#x}): home it again",
+                 status_.homed);
+  }
+  was_homed_ = homed;
   handle_.buttons = status_.buttons;
   if (homed && settings_.finish_button >= 0 && (status_.buttons >> settings_.finish_button & 1))
     finish_pressed_ = true;
@@ -127,34 +191,52 @@ void FalconDevice::settle(double dt) {
                    : "");
 }
 
-void FalconDevice::render(const Vec3& force, double dt) {
-  if (!fault_.empty()) return;
+// Homing mode in every packet: the firmware reports the homed legs only in it, and a real Falcon keeps
+// them homed only while it is on (libnifalcon never clears it once homed).
+Command FalconDevice::command_for(const Vec3& force, bool fresh) {
   Command c;
   c.leds = leds();
-  c.homing = !status_.all_homed();
-  // Torque only on a fresh answer: after an unanswered exchange the handle's position is stale.
-  if (handle_.ready && unanswered_ == 0 && force.squaredNorm() > 0) {
+  c.homing = true;
+  if (handle_.ready && fresh && force.squaredNorm() > 0) {
     if (auto tau = kinematics_.torques_for(absolute_, force)) {
+      *tau *= settings_.motors.force_scale;  // the unit's calibration, before the limit
       saturations_ += settings_.motors.saturate(*tau) ? 1 : 0;
       for (int i = 0; i < 3; ++i) c.motor[i] = settings_.motors.command((*tau)[i]);
     }  // outside the reach or singular: no torque
   }
+  return c;
+}
+
+void FalconDevice::fail(std::string why) {
+  fault_ = std::move(why);
+  handle_.ready = false;
+  spdlog::error("falcon: {}", fault_);
+}
+
+void FalconDevice::render(const Vec3& force, double dt) {
+  if (!fault_.empty()) return;
+  if (pipelined()) {
+    const bool fresh = age_ns_ <= ns_of_ms(settings_.max_status_age_ms);
+    if (!fresh && handle_.ready) ++stale_ticks_;
+    commands_.publish(command_for(force, fresh));
+    return;
+  }
+  // Torque only on a fresh answer: after an unanswered exchange the handle's position is stale.
+  const Command c = command_for(force, unanswered_ == 0);
   try {
-    if (exchange(c)) {
+    if (const auto s = exchange(c)) {
+      status_ = *s;
+      last_answer_ns_ = monotonic_ns();
       unanswered_ = 0;
       update_handle(dt);
     } else {
       ++unanswered_;
       if (monotonic_ns() - last_answer_ns_ > ns_of_ms(settings_.lost_after_ms))
-        fault_ = "device lost: the Falcon has not answered for " + std::to_string(settings_.lost_after_ms) +
-                 " ms (" + std::to_string(unanswered_) + " exchanges)";
+        fail("device lost: the Falcon has not answered for " + std::to_string(settings_.lost_after_ms) +
+             " ms (" + std::to_string(unanswered_) + " exchanges)");
     }
   } catch (const DeviceError& e) {
-    fault_ = std::string("device lost: ") + e.what();
-  }
-  if (!fault_.empty()) {
-    handle_.ready = false;
-    spdlog::error("falcon: {}", fault_);
+    fail(std::string("device lost: ") + e.what());
   }
 }
 

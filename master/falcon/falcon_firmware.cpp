@@ -1,12 +1,14 @@
 #include "master/falcon/falcon_firmware.hpp"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cstring>
 #include <fstream>
 #include <iterator>
 
-#include "common/error.hpp"
+#include <spdlog/spdlog.h>
+
 #include "master/falcon/falcon_packet.hpp"
 
 namespace forcelink::master::falcon {
@@ -14,17 +16,23 @@ namespace forcelink::master::falcon {
 namespace {
 using Clock = std::chrono::steady_clock;
 
-/// Exactly `n` bytes within `timeout_ms`, or fewer if the device stays silent.
-std::vector<std::uint8_t> read_bytes(FtdiLink& link, std::size_t n, int timeout_ms) {
+/// Reads until `done(bytes so far)` or `timeout_ms` passes; what came.
+template <class Done>
+std::vector<std::uint8_t> read_until(SerialPort& port, int timeout_ms, Done&& done) {
   std::vector<std::uint8_t> got;
   const auto deadline = Clock::now() + std::chrono::milliseconds(timeout_ms);
   std::uint8_t buf[64];
-  while (got.size() < n && Clock::now() < deadline) {
+  while (!done(got) && Clock::now() < deadline) {
     const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now()).count();
-    const std::size_t k = link.read(buf, static_cast<int>(std::max<long long>(1, left)));
+    const std::size_t k = port.read(buf, static_cast<int>(std::max<long long>(1, left)));
     got.insert(got.end(), buf, buf + k);
   }
   return got;
+}
+
+/// Exactly `n` bytes within `timeout_ms`, or fewer if the device stays silent.
+std::vector<std::uint8_t> read_bytes(SerialPort& port, std::size_t n, int timeout_ms) {
+  return read_until(port, timeout_ms, [n](const std::vector<std::uint8_t>& got) { return got.size() >= n; });
 }
 
 std::string hex(std::span<const std::uint8_t> b) {
@@ -38,61 +46,142 @@ std::string hex(std::span<const std::uint8_t> b) {
   return s;
 }
 
-/// Boot loader sync: DTR pulsed at 9600 baud, then "\nC\r" until it answers "\nD,\r".
-void boot_loader_sync(FtdiLink& link) {
-  link.purge();
-  link.set_latency_ms(boot::kBootLatencyMs);
-  link.set_baud_divisor(boot::kBootBaudDivisor);
-  link.set_line_8n1();
-  link.set_rts(false);
-  link.set_dtr(false);
-  link.set_dtr(true);
-  constexpr int kTries = 20, kWaitMs = 50;
-  for (int i = 0; i < kTries; ++i) {
-    link.write(boot::kSync, 100);
-    const auto got = read_bytes(link, sizeof boot::kSyncReply, kWaitMs);
-    if (std::equal(got.begin(), got.end(), std::begin(boot::kSyncReply), std::end(boot::kSyncReply))) return;
+bool ends_with_reply(std::span<const std::uint8_t> got) {
+  constexpr std::size_t n = sizeof boot::kSyncReply;
+  return got.size() >= n && std::equal(got.end() - n, got.end(), std::begin(boot::kSyncReply));
+}
+
+/// Boot loader sync: DTR pulsed at 9600 baud, then "\nC\r" until it answers "\nD,\r" in either form.
+void boot_loader_sync(SerialPort& port, const FirmwareLoading& how) {
+  port.purge();
+  port.set_latency_ms(boot::kBootLatencyMs);
+  port.set_baud_divisor(boot::kBootBaudDivisor);
+  port.set_line_8n1();
+  port.set_rts(false);
+  port.set_dtr(false);
+  port.set_dtr(true);
+  std::vector<std::uint8_t> heard;  // the last answer that was no sync reply
+  for (int i = 0; i < how.sync_tries; ++i) {
+    port.write(boot::kSync, 100);
+    const auto got = read_until(port, how.sync_wait_ms, [](const auto& g) { return ends_with_reply(g); });
+    if (sync_reply_form(got) != SyncReply::kNone) return;
+    if (!got.empty()) heard = got;
   }
-  throw DeviceError(link.description() + ": the boot loader did not answer in " +
-                    std::to_string(kTries * kWaitMs / 1000.0).substr(0, 3) +
-                    " s: is the Falcon's power supply plugged in? (USB power alone does not run it)");
+  const std::string tries = std::to_string(how.sync_tries) + " syncs";
+  if (heard.empty())
+    throw FirmwareError(FirmwareFailure::kNoPower,
+                        port.description() + ": the boot loader did not answer " + tries +
+                            ": is the Falcon's power supply plugged in? (USB power alone does not run it)");
+  const auto shown = std::span(heard).first(std::min<std::size_t>(heard.size(), 16));
+  throw FirmwareError(FirmwareFailure::kNoBootLoader, port.description() + ": no boot loader answered " +
+                                                          tries + " (the last answer was '" + hex(shown) +
+                                                          "', not 0a 44 2c 0d with or without a leading 00)");
+}
+
+/// The start: 'A' at the upload rate, echoed (alone, or after one byte: libnifalcon's libftdi notes 13 41).
+void start_upload(SerialPort& port) {
+  port.set_dtr(false);
+  port.set_baud_divisor(boot::kUploadBaudDivisor);
+  port.write(std::span(&boot::kStartUpload, 1), 100);
+  const auto ack =
+      read_until(port, 1000, [](const auto& g) { return !g.empty() && g.back() == boot::kStartUpload; });
+  if (ack.empty() || ack.size() > 2 || ack.back() != boot::kStartUpload)
+    throw FirmwareError(FirmwareFailure::kNoBootLoader,
+                        port.description() + ": the boot loader did not accept the upload (answered '" +
+                            hex(ack) + "' to 41)");
+}
+
+void send_image(SerialPort& port, std::span<const std::uint8_t> image) {
+  for (std::size_t at = 0; at < image.size(); at += boot::kBlockBytes) {
+    const auto block = image.subspan(at, std::min(boot::kBlockBytes, image.size() - at));
+    port.write(block, 1000);
+    const auto echo = read_bytes(port, block.size(), 1000);
+    if (!std::equal(echo.begin(), echo.end(), block.begin(), block.end()))
+      throw FirmwareError(FirmwareFailure::kEchoMismatch,
+                          port.description() + ": firmware upload: the echo of block " +
+                              std::to_string(at / boot::kBlockBytes) + " (bytes " + std::to_string(at) + "–" +
+                              std::to_string(at + block.size() - 1) + " of " + std::to_string(image.size()) +
+                              ") differs: " + std::to_string(echo.size()) + " of " +
+                              std::to_string(block.size()) + " bytes came back" +
+                              (echo.size() == block.size() ? ", not the same" : "") +
+                              " (a flaky line or USB hub, not the file)",
+                          at / boot::kBlockBytes);
+  }
 }
 }  // namespace
 
+const char* to_string(FirmwareFailure f) {
+  switch (f) {
+    case FirmwareFailure::kNoPower:
+      return "no power (boot loader silent)";
+    case FirmwareFailure::kNoBootLoader:
+      return "no boot loader";
+    case FirmwareFailure::kEchoMismatch:
+      return "echo mismatch";
+    case FirmwareFailure::kFileWrong:
+      return "file wrong";
+  }
+  return "?";
+}
+
+SyncReply sync_reply_form(std::span<const std::uint8_t> got) {
+  constexpr std::size_t n = sizeof boot::kSyncReply;
+  const auto reply_at = [&](std::size_t at) {
+    return got.size() - at >= n &&
+           std::equal(got.begin() + at, got.begin() + at + n, std::begin(boot::kSyncReply));
+  };
+  // A late answer to the previous sync may come before this one's: a run of replies, each in either form.
+  SyncReply form = SyncReply::kNone;
+  for (std::size_t at = 0; at < got.size();) {
+    if (reply_at(at)) {
+      form = SyncReply::kPlain;
+      at += n;
+    } else if (got[at] == 0x00 && reply_at(at + 1)) {
+      form = SyncReply::kLeadingZero;
+      at += n + 1;
+    } else {
+      return SyncReply::kNone;
+    }
+  }
+  return form;
+}
+
 std::vector<std::uint8_t> read_firmware_file(const std::string& path) {
   const std::string where = "firmware_file " + path;
+  const auto wrong = [](const std::string& what) { return FirmwareError(FirmwareFailure::kFileWrong, what); };
   if (path.empty())
-    throw DeviceError(
+    throw wrong(
         "firmware_file: not set, and the Falcon has no firmware running: name the firmware "
         "image that came with the Falcon's drivers (docs/DEVICES.md)");
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw DeviceError(where + ": cannot be read (missing, or no permission)");
+  if (!in) throw wrong(where + ": cannot be read (missing, or no permission)");
   std::vector<std::uint8_t> image{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-  if (image.empty()) throw DeviceError(where + ": is empty");
+  if (image.empty()) throw wrong(where + ": is empty");
   if (image.size() < sizeof boot::kImageMagic ||
       !std::equal(std::begin(boot::kImageMagic), std::end(boot::kImageMagic), image.begin()))
-    throw DeviceError(where + ": not a Falcon firmware image (it begins " +
-                      hex(std::span(image).first(std::min<std::size_t>(image.size(), 4))) + ", not aa 08)");
+    throw wrong(where + ": not a Falcon firmware image (it begins " +
+                hex(std::span(image).first(std::min<std::size_t>(image.size(), 4))) + ", not aa 08)");
   if (image.size() < boot::kMinImageBytes)
-    throw DeviceError(where + ": truncated (" + std::to_string(image.size()) +
-                      " bytes; a Falcon image has at least " + std::to_string(boot::kMinImageBytes) + ")");
+    throw wrong(where + ": truncated (" + std::to_string(image.size()) +
+                " bytes; a Falcon image has at least " + std::to_string(boot::kMinImageBytes) + ")");
   if (image.size() > boot::kMaxImageBytes)
-    throw DeviceError(where + ": too large for a Falcon image (" + std::to_string(image.size()) + " bytes)");
+    throw wrong(where + ": too large for a Falcon image (" + std::to_string(image.size()) + " bytes)");
   return image;
 }
 
-void enter_firmware_mode(FtdiLink& link) {
-  link.set_latency_ms(boot::kFirmwareLatencyMs);
-  link.set_baud_divisor(boot::kFirmwareBaudDivisor);
-  link.purge();
+void enter_firmware_mode(SerialPort& port) {
+  port.set_latency_ms(boot::kFirmwareLatencyMs);
+  port.set_baud_divisor(boot::kFirmwareBaudDivisor);
+  port.purge();
 }
 
-bool firmware_answers(FtdiLink& link) {
-  const Packet quiet = encode(Command{});
+bool firmware_answers(SerialPort& port) {
+  // Homing mode on, as in every packet: a Falcon already homed stays homed (docs/DEVICES.md, "Homing").
+  const Packet quiet = encode(Command{{}, 0, true});
   PacketStream<Status> stream(&decode_status);
   for (int i = 0; i < 10; ++i) {
-    link.write(quiet, 100);
-    const auto got = read_bytes(link, kPacketSize, 20);
+    port.write(quiet, 100);
+    const auto got = read_bytes(port, kPacketSize, 20);
     bool answered = false;
     stream.feed(got, [&](const Status&) { answered = true; });
     if (answered) return true;
@@ -100,29 +189,44 @@ bool firmware_answers(FtdiLink& link) {
   return false;
 }
 
-void upload_firmware(FtdiLink& link, std::span<const std::uint8_t> image) {
-  boot_loader_sync(link);
-  link.set_dtr(false);
-  link.set_baud_divisor(boot::kUploadBaudDivisor);
-  link.write(std::span(&boot::kStartUpload, 1), 100);
-  const auto ack = read_bytes(link, 1, 1000);
-  if (ack.size() != 1 || ack[0] != boot::kStartUpload)
-    throw DeviceError(link.description() + ": the boot loader did not accept the upload (answered '" +
-                      hex(ack) + "')");
-  for (std::size_t at = 0; at < image.size(); at += boot::kBlockBytes) {
-    const auto block = image.subspan(at, std::min(boot::kBlockBytes, image.size() - at));
-    link.write(block, 1000);
-    const auto echo = read_bytes(link, block.size(), 1000);
-    if (!std::equal(echo.begin(), echo.end(), block.begin(), block.end()))
-      throw DeviceError(link.description() + ": firmware upload failed at byte " + std::to_string(at) +
-                        " of " + std::to_string(image.size()) + " (the boot loader echoed " +
-                        std::to_string(echo.size()) + " bytes that differ)");
+void upload_firmware(SerialPort& port, std::span<const std::uint8_t> image, const FirmwareLoading& how) {
+  boot_loader_sync(port, how);
+  start_upload(port);
+  send_image(port, image);
+  enter_firmware_mode(port);
+  if (!firmware_answers(port))
+    throw FirmwareError(FirmwareFailure::kFileWrong,
+                        port.description() + ": the firmware did not answer after the upload (" +
+                            std::to_string(image.size()) +
+                            " bytes, every block echoed): the file is not the Falcon's firmware, or is "
+                            "incomplete");
+}
+
+int load_firmware(SerialPort& port, std::span<const std::uint8_t> image, const FirmwareLoading& how) {
+  std::array<int, 4> failed{};  // by FirmwareFailure
+  for (int attempt = 1;; ++attempt) {
+    try {
+      upload_firmware(port, image, how);
+      if (attempt > 1) spdlog::info("{}: firmware loaded on attempt {}", port.description(), attempt);
+      return attempt;
+    } catch (const FirmwareError& e) {
+      ++failed[static_cast<std::size_t>(e.failure)];
+      if (attempt >= how.attempts) {
+        std::string history;
+        for (std::size_t f = 0; f < failed.size(); ++f)
+          if (failed[f] > 0)
+            history += (history.empty() ? "" : ", ") + std::to_string(failed[f]) + " " +
+                       to_string(static_cast<FirmwareFailure>(f));
+        throw FirmwareError(e.failure,
+                            std::string(e.what()) + " [firmware load failed " + std::to_string(attempt) +
+                                " time(s): " + history + "]",
+                            e.block);
+      }
+      spdlog::warn("{} [attempt {} of {}; closing and reopening the device]", e.what(), attempt,
+                   how.attempts);
+    }
+    port.reopen();
   }
-  enter_firmware_mode(link);
-  if (!firmware_answers(link))
-    throw DeviceError(link.description() +
-                      ": the firmware did not answer after the upload: the file is not "
-                      "the Falcon's firmware, or is incomplete");
 }
 
 }  // namespace forcelink::master::falcon

@@ -19,6 +19,9 @@ struct FalconMotors {
   double command_per_nm = 10000;        ///< firmware command per N·m of joint torque
   double command_sign = -1;             ///< a positive joint torque is a negative command
   double max_joint_torque_nm = 0.6;     ///< the motors' limit at the joint; larger demands are scaled down
+  /// The force calibration (docs/DEVICES.md, "Force calibration"): joint torques are multiplied by it
+  /// before the limit and the command, so that the force felt is the force asked for. 1: uncalibrated.
+  double force_scale = 1.0;
 
   template <class V>
   void visit(V& v) {
@@ -32,6 +35,8 @@ struct FalconMotors {
              "sign of the command for a positive torque (+1/-1)");
     v.require(command_sign == 1 || command_sign == -1 ? "" : "must be +1 or -1", "command_sign");
     v.number("max_joint_torque_nm", max_joint_torque_nm, positive(10), "motor limit at the joint [N*m]");
+    v.number("force_scale", force_scale, between(0.2, 5),
+             "force calibration: asked / measured force at the centre (docs/DEVICES.md; 1: uncalibrated)");
   }
 
   [[nodiscard]] double radians_per_count() const {

@@ -137,6 +137,16 @@ std::vector<FalconOnBus> list_falcons() {
 }
 
 FtdiLink::FtdiLink(int index, const std::string& serial) {
+  open(index, serial);
+}
+
+void FtdiLink::reopen() {
+  close();
+  lost_ = false;
+  open(serial_.empty() ? index_ : 0, serial_);
+}
+
+void FtdiLink::open(int index, const std::string& serial) {
   Context context;
   DeviceList devices(context.ctx);
   const auto falcons = devices.falcons();
@@ -164,6 +174,8 @@ FtdiLink::FtdiLink(int index, const std::string& serial) {
       continue;
     }
     handle_ = h;
+    index_ = static_cast<int>(i);
+    serial_ = found_serial;
     description_ = "Falcon " + std::to_string(i) + " at " + path_of(falcons[i]) + " (" + node_of(falcons[i]) +
                    (found_serial.empty() ? "" : ", serial " + found_serial) + ")";
     context_ = context.release();
@@ -177,11 +189,16 @@ FtdiLink::FtdiLink(int index, const std::string& serial) {
 }
 
 FtdiLink::~FtdiLink() {
+  close();
+}
+
+void FtdiLink::close() noexcept {
   if (handle_) {
     if (!lost_) libusb_release_interface(handle_, 0);
     libusb_close(handle_);
+    handle_ = nullptr;
   }
-  if (context_) libusb_exit(context_);
+  if (context_) libusb_exit(std::exchange(context_, nullptr));
 }
 
 void FtdiLink::fail(int error, const std::string& what) {

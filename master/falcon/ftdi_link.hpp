@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "master/falcon/serial_port.hpp"
+
 struct libusb_context;
 struct libusb_device_handle;
 
@@ -28,36 +30,43 @@ struct FalconOnBus {
 /// The Falcons libusb sees, each opened once to read its serial number and to learn whether it can be.
 std::vector<FalconOnBus> list_falcons();
 
-class FtdiLink {
+class FtdiLink final : public SerialPort {
  public:
   /// Opens the Falcon with this serial number (if not empty) or else the index-th one; throws DeviceError
   /// saying why not (none found, permission denied → the udev rule, claimed by another process).
   FtdiLink(int index, const std::string& serial);
-  ~FtdiLink();
+  ~FtdiLink() override;
   FtdiLink(const FtdiLink&) = delete;
   FtdiLink& operator=(const FtdiLink&) = delete;
 
-  void purge();                 ///< drops what the chip holds, both ways
-  void set_latency_ms(int ms);  ///< how long the chip waits before sending a short IN packet
-  void set_baud_divisor(std::uint16_t divisor);
-  void set_line_8n1();  ///< 8 data bits, no parity, 1 stop bit, no flow control
-  void set_dtr(bool high);
-  void set_rts(bool high);
-  void write(std::span<const std::uint8_t> bytes, int timeout_ms);
+  void purge() override;
+  void set_latency_ms(int ms) override;
+  void set_baud_divisor(std::uint16_t divisor) override;
+  void set_line_8n1() override;
+  void set_dtr(bool high) override;
+  void set_rts(bool high) override;
+  void write(std::span<const std::uint8_t> bytes, int timeout_ms) override;
   /// One bulk IN transfer: the data bytes it brought (possibly none: the chip's latency timer ran out).
-  std::size_t read(std::span<std::uint8_t> out, int timeout_ms);
+  std::size_t read(std::span<std::uint8_t> out, int timeout_ms) override;
+  /// Releases and closes it, then opens the same Falcon again (by its serial number if it has one, else by
+  /// its index); throws DeviceError as the constructor does.
+  void reopen() override;
 
   /// The device is gone (unplugged, powered off): every later call throws.
   [[nodiscard]] bool lost() const { return lost_; }
-  [[nodiscard]] const std::string& description() const { return description_; }
+  [[nodiscard]] const std::string& description() const override { return description_; }
 
  private:
+  void open(int index, const std::string& serial);
+  void close() noexcept;
   void control(std::uint8_t request, std::uint16_t value, const char* what);
   [[noreturn]] void fail(int libusb_error, const std::string& what);
 
   libusb_context* context_ = nullptr;
   libusb_device_handle* handle_ = nullptr;
   std::string description_;
+  int index_ = 0;       // what open() chose it by, for reopen()
+  std::string serial_;  // its serial number (empty: none read)
   bool lost_ = false;
 };
 

@@ -44,24 +44,54 @@ TEST(FalconPacket, AStatusCarriesEncodersButtonsAndHomingBits) {
   EXPECT_EQ(encode(*st), bytes(s));
 }
 
-TEST(FalconPacket, CorruptPacketsAreRefused) {
+TEST(FalconPacket, OnlyUnframedStatusPacketsAreRefused) {
   EXPECT_FALSE(decode_status(bytes("[PPAAAAAIABAAAA>")));  // framing
   EXPECT_FALSE(decode_status(bytes("<PPAAAAAIABAAAA]")));
-  EXPECT_FALSE(decode_status(bytes("<PPAQAAAIABAAAA>")));  // 'Q' is no nibble
-  EXPECT_FALSE(decode_status(bytes("<PPAAAAAIABAAAB>")));  // the unused byte must be 'A'
-  std::string s = "<PPAAAAAIABAA?A>";
-  s[13] = static_cast<char>(0xC1);  // info beyond its 7 bits
-  EXPECT_FALSE(decode_status(bytes(s)));
+  EXPECT_FALSE(decode_status(bytes("<PPAA<AAIABAAAA>")));   // a '<' inside: the line slipped a byte
+  EXPECT_FALSE(decode_status(bytes("<PPAAAAAIAB>AAA>")));   // so does a '>' inside
   EXPECT_FALSE(decode_command(bytes("<AAAAAAAAAAAAQA>")));  // LEDs/homing must be one nibble
+  EXPECT_FALSE(decode_command(bytes("<AAAAAAAAAAAAAB>")));  // and the host's byte 14 is 'A'
+}
+
+TEST(FalconPacket, AStatusIsReadAsLibnifalconReadsItAndWhatIsIrregularIsMarked) {
+  // A regular packet has no mark.
+  const auto regular = decode_status(bytes("<PPAAAAAIABAAAA>"));
+  ASSERT_TRUE(regular);
+  EXPECT_EQ(regular->irregular, 0);
+  // 'Q' (0x51) is no nibble character: (0x51 − 0x41) & 0xF = 0, so encoder 1 = 0x00FF as with 'A' there.
+  const auto q = decode_status(bytes("<PPAQAAAIABAAAA>"));
+  ASSERT_TRUE(q);
+  EXPECT_EQ(q->encoder[0], 0x00FF);
+  EXPECT_EQ(q->irregular, kIrregularNibble);
+  // Byte 14 'B': undocumented, read anyway, kept and marked.
+  const auto b14 = decode_status(bytes("<PPAAAAAIABAAAB>"));
+  ASSERT_TRUE(b14);
+  EXPECT_EQ(b14->byte14, 'B');
+  EXPECT_EQ(b14->irregular, kIrregularByte14);
+  // Byte 13 0xC1: info 0x80 → buttons 0x0, homed (0x80 >> 4) & 7 = 0; beyond the format's 7 bits.
+  std::string s = "<PPAAAAAIABAA?A>";
+  s[13] = static_cast<char>(0xC1);
+  const auto info = decode_status(bytes(s));
+  ASSERT_TRUE(info);
+  EXPECT_EQ(info->buttons, 0);
+  EXPECT_EQ(info->homed, 0);
+  EXPECT_EQ(info->irregular, kIrregularInfo);
+  // Byte 13 0x30 (below 'A'): (0x30 − 0x41) mod 256 = 0xEF → buttons 0xF, homed 0x6.
+  s[13] = 0x30;
+  const auto low = decode_status(bytes(s));
+  ASSERT_TRUE(low);
+  EXPECT_EQ(low->buttons, 0xF);
+  EXPECT_EQ(low->homed, 0x6);
+  EXPECT_EQ(low->irregular, kIrregularInfo);
 }
 
 TEST(FalconPacket, TheStreamResynchronisesAndCountsWhatItSkips) {
   PacketStream<Status> stream(&decode_status);
   const Packet good = encode(Status{{1, 2, 3}, 0, 7});
-  Packet bad = good;
-  bad[4] = 'z';
+  // A packet that lost its byte 4 on the line: its 16th byte is the next packet's '<', not '>'.
   std::vector<std::uint8_t> wire{'x', 'y'};
-  wire.insert(wire.end(), bad.begin(), bad.end());
+  wire.insert(wire.end(), good.begin(), good.begin() + 4);
+  wire.insert(wire.end(), good.begin() + 5, good.end());
   wire.insert(wire.end(), good.begin(), good.end());
   int seen = 0;
   // Fed in awkward pieces, as USB packets cut it.

@@ -7,69 +7,12 @@
 #include <fstream>
 
 #include "common/error.hpp"
-#include "falcon/spring_hand.hpp"
-#include "master/falcon/falcon_device.hpp"
+#include "falcon/usb_fixture.hpp"
 #include "master/falcon/falcon_firmware.hpp"
 #include "support/error_of.hpp"
-#include "support/temp_files.hpp"
-#include "tests/falcon_sim/usb_testbed.hpp"
 #include "tests/support/umockdev.hpp"
 
-using namespace forcelink;
 using forcelink::testing::error_of;
-using namespace forcelink::master::falcon;
-using forcelink::falcon_sim::FalconTestbed;
-using forcelink::falcon_sim::SimulatedFalcon;
-using forcelink::falcon_sim::SimulatedFalconConfig;
-
-namespace {
-constexpr double kDt = 0.001;
-
-std::string write_file(const std::string& name, const std::vector<std::uint8_t>& bytes) {
-  const std::string path = forcelink::testing::temp_file("falcon_" + name);
-  std::ofstream(path, std::ios::binary)
-      .write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
-  return path;
-}
-
-class FalconUsb : public ::testing::Test {
- protected:
-  /// A Falcon held by a spring hand, with or without its firmware running.
-  std::size_t plug(bool firmware_running = true, const std::string& serial = "FSIM0001") {
-    SimulatedFalconConfig c;
-    c.firmware = falcon_sim::synthetic_firmware();
-    c.firmware_running = firmware_running;
-    c.buttons = 0x1;
-    auto hand = std::make_shared<forcelink::testing::SpringHand>();
-    hands.push_back(hand);
-    return bed.add(c, hand, serial);
-  }
-  FalconSettings settings() {
-    FalconSettings s;
-    s.firmware_file = write_file("good.bin", falcon_sim::synthetic_firmware());
-    // A shared CI host can stall the simulated bus far longer than a USB bus stalls: generous timeouts, so
-    // that a late answer (after which the device renders no torque for a tick) stays rare in every test.
-    s.reply_timeout_ms = 50;
-    s.lost_after_ms = 2000;
-    return s;
-  }
-  /// Exchanges until homed and the homing gesture is over: the simulated hand makes the gesture the
-  /// firmware's homing mode asks for, then holds the handle and button 0.
-  static void home(FalconDevice& d) {
-    for (int k = 0; k < 5000 && !(d.read().ready && d.read().buttons); ++k) d.render(Vec3::Zero(), kDt);
-    ASSERT_TRUE(d.read().ready) << "not homed after 5 s of exchanges";
-  }
-  template <class F>
-  auto sim(std::size_t i, F&& f) {
-    return bed.with(i, std::forward<F>(f));
-  }
-
-  FalconTestbed bed;
-  std::vector<std::shared_ptr<forcelink::testing::SpringHand>> hands;
-  master::DeviceLimits limits{9.0, 0.04};
-};
-
-}  // namespace
 
 TEST_F(FalconUsb, ListsEachFalconWithItsNodeAndSerial) {
   plug(true, "FSIM-A");
@@ -138,16 +81,23 @@ TEST_F(FalconUsb, AnImageTheFalconDoesNotRunIsReportedAfterTheUpload) {
   auto other = falcon_sim::synthetic_firmware(6000);  // well-formed, but not this Falcon's firmware
   FalconSettings s = settings();
   s.firmware_file = write_file("other.bin", other);
-  EXPECT_NE(error_of([&] { FalconDevice(s, limits); }).find("the firmware did not answer after the upload"),
-            std::string::npos);
+  s.firmware_attempts = 2;  // each attempt closes and reopens the device, then uploads again
+  const std::string e = error_of([&] { FalconDevice(s, limits); });
+  EXPECT_NE(e.find("the firmware did not answer after the upload"), std::string::npos) << e;
+  EXPECT_NE(e.find("[firmware load failed 2 time(s): 2 file wrong]"), std::string::npos) << e;
+  EXPECT_EQ(sim(0, [](SimulatedFalcon& f) { return f.uploads(); }), 2u);
 }
 
 TEST_F(FalconUsb, ABootLoaderThatNeverAnswersTimesOutWithAClearError) {
   SimulatedFalconConfig c;
   c.boot_loader_answers = false;  // no power supply
   bed.add(c, std::make_shared<forcelink::testing::SpringHand>(), "FSIM0001");
-  EXPECT_NE(error_of([&] { FalconDevice(settings(), limits); }).find("the boot loader did not answer"),
-            std::string::npos);
+  FalconSettings s = settings();
+  s.firmware_attempts = 1;  // 100 syncs of 25 ms each attempt
+  const std::string e = error_of([&] { FalconDevice(s, limits); });
+  EXPECT_NE(e.find("the boot loader did not answer 100 syncs: is the Falcon's power supply plugged in?"),
+            std::string::npos)
+      << e;
 }
 
 TEST_F(FalconUsb, StaysNotReadyAndRendersNothingUntilHomed) {
@@ -163,7 +113,28 @@ TEST_F(FalconUsb, StaysNotReadyAndRendersNothingUntilHomed) {
   EXPECT_LT(d.read().position.norm(), 1e-3);  // the hand holds it at the centre
   d.render(Vec3::Zero(), kDt);
   EXPECT_EQ(sim(i, [](SimulatedFalcon& f) { return f.last_command().leds; }), kLedGreen);
-  EXPECT_FALSE(sim(i, [](SimulatedFalcon& f) { return f.last_command().homing; }));
+  // Homing mode stays on once homed: a real Falcon reports its legs homed only in it (libnifalcon).
+  EXPECT_TRUE(sim(i, [](SimulatedFalcon& f) { return f.last_command().homing; }));
+}
+
+TEST_F(FalconUsb, TheHomingBitIsSetInEveryPacketBeforeAndAfterHoming) {
+  // A real Falcon reports its homed legs only in homing mode, and keeps them homed only while the bit is
+  // set: a driver that cleared it once homed would see "not homed" on the next status.
+  const auto i = plug();
+  FalconDevice d(settings(), limits);
+  int without_homing = 0, ticks = 0;
+  for (; ticks < 4000 && !d.read().ready; ++ticks) {
+    d.render(Vec3::Zero(), kDt);
+    without_homing += sim(i, [](SimulatedFalcon& f) { return f.last_command().homing ? 0 : 1; });
+  }
+  ASSERT_TRUE(d.read().ready);
+  for (int k = 0; k < 500; ++k, ++ticks) {
+    d.render(Vec3(0, 0, 1), kDt);
+    without_homing += sim(i, [](SimulatedFalcon& f) { return f.last_command().homing ? 0 : 1; });
+  }
+  EXPECT_EQ(without_homing, 0) << "of " << ticks << " packets";
+  EXPECT_EQ(d.counters().homing_losses, 0u);
+  EXPECT_TRUE(d.read().ready);
 }
 
 TEST_F(FalconUsb, AnEnableButtonMustBeHeldToBeReady) {
@@ -189,6 +160,19 @@ TEST_F(FalconUsb, ARenderedForceMovesTheHeldHandleByForceOverStiffness) {
   EXPECT_LT((d.read().position - expected).norm(), 2e-4) << d.read().position.transpose();
 }
 
+TEST_F(FalconUsb, TheForceCalibrationScalesTheRenderedForce) {
+  // motors.force_scale 1.5: the simulated motors render 1.5·F, which the hand's spring balances at 1.5·F/k.
+  plug();
+  FalconSettings s = settings();
+  s.motors.force_scale = 1.5;
+  FalconDevice d(s, limits);
+  home(d);
+  const Vec3 force(0.5, 1.0, -1.0);
+  for (int k = 0; k < 3000; ++k) d.render(force, kDt);
+  const Vec3 expected = 1.5 * force / hands[0]->stiffness_npm;
+  EXPECT_LT((d.read().position - expected).norm(), 2e-4) << d.read().position.transpose();
+}
+
 TEST_F(FalconUsb, TorquesAboveTheMotorsLimitNeverReachTheWire) {
   const auto i = plug();
   FalconDevice d(settings(), limits);
@@ -199,16 +183,21 @@ TEST_F(FalconUsb, TorquesAboveTheMotorsLimitNeverReachTheWire) {
   EXPECT_LE(seen, FalconMotors{}.max_joint_torque_nm + 1e-4);
 }
 
-TEST_F(FalconUsb, CorruptPacketsAreCountedAndSkipped) {
+TEST_F(FalconUsb, OutOfRangeBytesAreMaskedCountedAndReported) {
+  // The simulated Falcon puts 0x20 in byte 5 of the next 3 statuses (encoder 2's lowest nibble): read as
+  // libnifalcon reads it, (0x20 − 0x41) & 0xF = 0xF there, so encoder 2 is off by at most 15 counts in
+  // those packets. None is dropped: each is counted as irregular, and the report says so.
   const auto i = plug();
   FalconDevice d(settings(), limits);
   home(d);
   sim(i, [](SimulatedFalcon& f) { f.corrupt_next(3); });
-  for (int k = 0; k < 20; ++k) {
-    d.render(Vec3::Zero(), kDt);
-    EXPECT_LT(d.read().position.norm(), 1e-3);  // never a position from a corrupt packet
-  }
-  EXPECT_EQ(d.corrupt_packets(), 3u);
+  for (int k = 0; k < 20; ++k) d.render(Vec3::Zero(), kDt);
+  const FalconCounters c = d.counters();
+  EXPECT_EQ(c.irregular_packets, 3u);
+  EXPECT_EQ(c.irregular_nibbles, 3u);
+  EXPECT_EQ(c.corrupt_packets, 0u);
+  EXPECT_NE(d.report().find("3 irregular (3 nibbles"), std::string::npos) << d.report();
+  EXPECT_LT(d.read().position.norm(), 1e-3);  // regular statuses again: the handle where the hand holds it
   EXPECT_FALSE(d.fault());
 }
 

@@ -2,7 +2,7 @@
 // configs/slave-scalpel.yaml) and seed 001's arm pair (configs/master-arm1dof.yaml against
 // configs/slave-arm1dof.yaml) — must keep producing the very same recording, byte for byte, through any
 // refactoring. The recording is hashed without its measured columns (rtt_us, age_us, phase_lock,
-// phase_error_us): those are the clock's,
+// phase_error_us, device_age_us): those are the clock's,
 // not the model's. A change of the physics on purpose updates tests/golden/recordings.txt, with the reason in
 // the commit (run this test with FORCELINK_PRINT_GOLDEN=1 to print the new lines).
 #include <gtest/gtest.h>

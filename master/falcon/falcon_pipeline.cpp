@@ -1,0 +1,68 @@
+// The Falcon's exchange thread (master/falcon/falcon_device.hpp): in real time the USB exchanges run here,
+// one packet in flight, and the loop only trades latest values with it.
+#include <spdlog/spdlog.h>
+
+#include "common/error.hpp"
+#include "common/rt/clock.hpp"
+#include "master/falcon/falcon_device.hpp"
+
+namespace forcelink::master::falcon {
+
+void FalconDevice::start_pipeline() {
+  if (pipelined()) return;
+  const std::uint64_t now = monotonic_ns();
+  samples_.publish({status_, now});  // the constructor's status, so that the first tick has one
+  samples_.read();
+  sampled_ns_ = now;
+  commands_.publish(command_for(Vec3::Zero(), false));
+  io_stop_.store(false);
+  io_ = std::thread([this] { exchange_loop(); });
+}
+
+void FalconDevice::stop_pipeline() noexcept {
+  if (!io_.joinable()) return;
+  io_stop_.store(true, std::memory_order_release);
+  io_.join();
+}
+
+// Write the newest command, wait for its status, hand it over, at once again: the rate is the device's
+// round trip (on a real FTDI chip the 1 ms latency timer holds each short reply), never the loop's.
+void FalconDevice::exchange_loop() {
+  std::uint64_t last_answer = monotonic_ns();
+  try {
+    while (!io_stop_.load(std::memory_order_acquire)) {
+      const Command c = commands_.read();
+      if (const auto s = exchange(c)) {
+        last_answer = monotonic_ns();
+        samples_.publish({*s, last_answer});
+      } else if (monotonic_ns() - last_answer >
+                 static_cast<std::uint64_t>(settings_.lost_after_ms) * 1'000'000) {
+        io_fault_ =
+            "device lost: the Falcon has not answered for " + std::to_string(settings_.lost_after_ms) + " ms";
+        io_failed_.store(true, std::memory_order_release);
+        return;
+      }
+    }
+  } catch (const DeviceError& e) {
+    io_fault_ = std::string("device lost: ") + e.what();
+    io_failed_.store(true, std::memory_order_release);
+  }
+}
+
+void FalconDevice::sample() {
+  if (!pipelined() || !fault_.empty()) return;
+  if (io_failed_.load(std::memory_order_acquire)) return fail(io_fault_);
+  bool fresh = false;
+  const StatusSample& s = samples_.read(&fresh);
+  if (fresh) {
+    status_ = s.status;
+    update_handle(static_cast<double>(s.arrived_ns - sampled_ns_) * 1e-9);  // wall time between statuses
+    sampled_ns_ = s.arrived_ns;
+  }
+  const std::uint64_t now = monotonic_ns();
+  age_ns_ = now > sampled_ns_ ? now - sampled_ns_ : 0;
+  status_age_.add(age_ns_);
+  handle_.age_s = static_cast<double>(age_ns_) * 1e-9;
+}
+
+}  // namespace forcelink::master::falcon

@@ -1,0 +1,103 @@
+// The Falcon in real time: exchanges on the device's own thread, the loop trading latest values with it
+// (master/falcon/falcon_pipeline.cpp), against the simulated Falcon below libusb. The loop is played here
+// tick by tick (sample, read, render), paced by a 1 ms sleep as a loop would be; what is asserted is counted,
+// not timed.
+#include <thread>
+
+#include "falcon/usb_fixture.hpp"
+
+using namespace std::chrono_literals;
+
+namespace {
+class FalconPipeline : public FalconUsb {
+ protected:
+  /// One loop tick: the newest status, then the force.
+  static void tick(FalconDevice& d, const Vec3& force) {
+    d.sample();
+    d.render(force, kDt);
+    std::this_thread::sleep_for(1ms);
+  }
+  static void home(FalconDevice& d) {
+    for (int k = 0; k < 10000 && !(d.read().ready && d.read().buttons); ++k) tick(d, Vec3::Zero());
+    ASSERT_TRUE(d.read().ready) << "not homed after 10000 ticks";
+  }
+  /// A device with its exchange thread running, homed; max_status_age_ms as given (the default is 3 ms).
+  std::unique_ptr<FalconDevice> homed_pipeline(
+      double max_status_age_ms = FalconSettings{}.max_status_age_ms) {
+    FalconSettings s = settings();
+    s.max_status_age_ms = max_status_age_ms;
+    auto d = std::make_unique<FalconDevice>(s, limits);
+    d->start_pipeline();
+    home(*d);
+    return d;
+  }
+};
+}  // namespace
+
+TEST_F(FalconPipeline, HomesAndRendersWithTheExchangesOnTheDevicesThread) {
+  const auto i = plug();
+  // The simulated bus on a loaded 2-core host stalls past the default 3 ms (a stale tick renders zero, which
+  // would pull the balance short of F/k); the bound is tested on its own below.
+  auto device = homed_pipeline(100);
+  FalconDevice& d = *device;
+  ASSERT_TRUE(d.pipelined());
+  const Vec3 force(1.0, -1.5, 2.0);
+  int ticks = 0;
+  for (; ticks < 3000; ++ticks) tick(d, force);
+  // Statics, as in FalconUsb.ARenderedForceMovesTheHeldHandleByForceOverStiffness: x = F/k.
+  const Vec3 expected = force / hands[0]->stiffness_npm;
+  EXPECT_LT((d.read().position - expected).norm(), 3e-4) << d.read().position.transpose();
+  const FalconCounters c = d.counters();
+  EXPECT_GT(c.exchanges, 100u);
+  EXPECT_GT(c.exchange_rate_hz, 0.0);
+  EXPECT_GE(d.status_age().count(), static_cast<std::uint64_t>(ticks));  // every tick knows its status' age
+  EXPECT_GE(d.read().age_s, 0.0);
+  EXPECT_EQ(c.homing_losses, 0u);
+  EXPECT_TRUE(sim(i, [](SimulatedFalcon& f) { return f.last_command().homing; }));
+  EXPECT_NE(d.report().find("status age p50"), std::string::npos) << d.report();
+}
+
+TEST_F(FalconPipeline, AStatusOlderThanTheBoundRendersNoTorque) {
+  const auto i = plug();
+  auto d = homed_pipeline(0.1);  // far below any USB round trip: no status is ever fresh enough
+  for (int k = 0; k < 200; ++k) tick(*d, Vec3(0, 0, 3));
+  EXPECT_EQ(sim(i, [](SimulatedFalcon& f) { return f.last_command().motor; }),
+            (std::array<std::int16_t, 3>{0, 0, 0}));
+  EXPECT_GE(d->counters().stale_ticks, 150u);  // nearly every tick: a tick may sample a status just in
+}
+
+TEST_F(FalconPipeline, AFreshStatusRendersTorque) {
+  const auto i = plug();
+  auto d = homed_pipeline(100);  // a loaded host's simulated bus, not the default 3 ms
+  std::int16_t rendered = 0;
+  for (int k = 0; k < 500 && rendered == 0; ++k) {
+    tick(*d, Vec3(0, 0, 3));
+    rendered = sim(i, [](SimulatedFalcon& f) { return f.last_command().motor[0]; });
+  }
+  EXPECT_NE(rendered, 0);
+}
+
+TEST_F(FalconPipeline, AnUnplugSeenByTheDevicesThreadFaultsTheNextSample) {
+  const auto i = plug();
+  auto d = homed_pipeline();
+  bed.unplug(i);
+  int ticks = 0;
+  while (!d->fault() && ticks < 2000) {
+    tick(*d, Vec3(0, 0, 3));
+    ++ticks;
+  }
+  ASSERT_TRUE(d->fault());
+  EXPECT_NE(std::string(d->fault()).find("device lost"), std::string::npos) << d->fault();
+  EXPECT_FALSE(d->read().ready);
+}
+
+TEST_F(FalconPipeline, ZeroTorqueOnExitAfterTheThreadStops) {
+  const auto i = plug();
+  {
+    auto d = homed_pipeline(100);
+    for (int k = 0; k < 100; ++k) tick(*d, Vec3(0, 0, 3));
+  }
+  const Command last = sim(i, [](SimulatedFalcon& f) { return f.last_command(); });
+  EXPECT_EQ(last.motor, (std::array<std::int16_t, 3>{0, 0, 0}));
+  EXPECT_EQ(last.leds, 0);
+}

@@ -1,0 +1,66 @@
+#pragma once
+// The Falcon driver's tests against simulated Falcons below libusb (tests/falcon_sim): the test bed, spring
+// hands, and the settings the tests share (usb_test.cpp, pipeline_test.cpp).
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "falcon/spring_hand.hpp"
+#include "master/falcon/falcon_device.hpp"
+#include "support/temp_files.hpp"
+#include "tests/falcon_sim/usb_testbed.hpp"
+
+using namespace forcelink;
+using namespace forcelink::master::falcon;
+using forcelink::falcon_sim::FalconTestbed;
+using forcelink::falcon_sim::SimulatedFalcon;
+using forcelink::falcon_sim::SimulatedFalconConfig;
+
+inline constexpr double kDt = 0.001;
+
+inline std::string write_file(const std::string& name, const std::vector<std::uint8_t>& bytes) {
+  const std::string path = forcelink::testing::temp_file("falcon_" + name);
+  std::ofstream(path, std::ios::binary)
+      .write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+  return path;
+}
+
+class FalconUsb : public ::testing::Test {
+ protected:
+  /// A Falcon held by a spring hand, with or without its firmware running.
+  std::size_t plug(bool firmware_running = true, const std::string& serial = "FSIM0001") {
+    SimulatedFalconConfig c;
+    c.firmware = falcon_sim::synthetic_firmware();
+    c.firmware_running = firmware_running;
+    c.buttons = 0x1;
+    auto hand = std::make_shared<forcelink::testing::SpringHand>();
+    hands.push_back(hand);
+    return bed.add(c, hand, serial);
+  }
+  FalconSettings settings() {
+    FalconSettings s;
+    s.firmware_file = write_file("good.bin", falcon_sim::synthetic_firmware());
+    // A shared CI host can stall the simulated bus far longer than a USB bus stalls: generous timeouts, so
+    // that a late answer (after which the device renders no torque for a tick) stays rare in every test.
+    s.reply_timeout_ms = 50;
+    s.lost_after_ms = 2000;
+    return s;
+  }
+  /// Exchanges until homed and the homing gesture is over: the simulated hand makes the gesture the
+  /// firmware's homing mode asks for, then holds the handle and button 0.
+  static void home(FalconDevice& d) {
+    for (int k = 0; k < 5000 && !(d.read().ready && d.read().buttons); ++k) d.render(Vec3::Zero(), kDt);
+    ASSERT_TRUE(d.read().ready) << "not homed after 5 s of exchanges";
+  }
+  template <class F>
+  auto sim(std::size_t i, F&& f) {
+    return bed.with(i, std::forward<F>(f));
+  }
+
+  FalconTestbed bed;
+  std::vector<std::shared_ptr<forcelink::testing::SpringHand>> hands;
+  master::DeviceLimits limits{9.0, 0.04};
+};
