@@ -28,3 +28,7 @@ add_executable(forcelink-master main.cpp)
 target_link_libraries(forcelink-master PRIVATE forcelink_master CLI11::CLI11 forcelink_warnings)
 target_link_libraries(forcelink-master PRIVATE forcelink_view)
 target_compile_definitions(forcelink-master PRIVATE FORCELINK_VIEW_WEB_DIR="${PROJECT_SOURCE_DIR}/view/web")
+
+# forcelink-falcon: a Falcon on the bench: list, firmware, home, show, LEDs, a gentle spring or wall.
+add_executable(forcelink-falcon falcon/falcon_tool.cpp)
+target_link_libraries(forcelink-falcon PRIVATE forcelink_master CLI11::CLI11 forcelink_warnings)

@@ -91,10 +91,11 @@ pkg_check_modules(UMOCKDEV REQUIRED IMPORTED_TARGET umockdev-1.0 gobject-2.0)
 add_library(forcelink_falcon_sim falcon_sim/simulated_falcon.cpp falcon_sim/usb_testbed.cpp)
 target_link_libraries(forcelink_falcon_sim PUBLIC forcelink_master PkgConfig::UMOCKDEV PRIVATE forcelink_warnings)
 
-add_executable(falcon_usb_tests falcon/usb_test.cpp falcon/pipeline_test.cpp)
+add_executable(falcon_usb_tests falcon/usb_test.cpp falcon/pipeline_test.cpp falcon/tool_test.cpp)
 target_link_libraries(falcon_usb_tests PRIVATE forcelink_falcon_sim forcelink_warnings GTest::gtest)
 target_include_directories(falcon_usb_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 gtest_discover_tests(falcon_usb_tests DISCOVERY_TIMEOUT 30)
+add_dependencies(falcon_usb_tests forcelink-falcon)
 add_executable(forcelink-falcon-sim falcon_sim/main.cpp)
 target_link_libraries(forcelink-falcon-sim PRIVATE forcelink_falcon_sim CLI11::CLI11 forcelink_warnings)
 

@@ -95,6 +95,8 @@ class FalconDevice final : public Device, public Scenario {
 
   /// From here on exchanges run on the device's own thread; sample() takes the newest status.
   void start_pipeline();
+  /// Stops the exchange thread (the destructor does too): exchange_latency() and report() may be read then.
+  void stop_pipeline() noexcept;
   [[nodiscard]] bool pipelined() const { return io_.joinable(); }
 
   [[nodiscard]] std::string name() const override { return "falcon"; }
@@ -137,7 +139,6 @@ class FalconDevice final : public Device, public Scenario {
   std::optional<Status> exchange(const Command& c);
   void count(const Status& s);
   void exchange_loop();
-  void stop_pipeline() noexcept;
   [[nodiscard]] Command command_for(const Vec3& force, bool fresh);
   void update_handle(double dt);
   void settle(double dt);

@@ -54,6 +54,7 @@ TEST_F(FalconPipeline, HomesAndRendersWithTheExchangesOnTheDevicesThread) {
   EXPECT_GE(d.read().age_s, 0.0);
   EXPECT_EQ(c.homing_losses, 0u);
   EXPECT_TRUE(sim(i, [](SimulatedFalcon& f) { return f.last_command().homing; }));
+  d.stop_pipeline();  // the round trips' histogram is the thread's until then
   EXPECT_NE(d.report().find("status age p50"), std::string::npos) << d.report();
 }
 
