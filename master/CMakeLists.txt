@@ -9,6 +9,7 @@ add_library(forcelink_master
   falcon/falcon_firmware.cpp
   falcon/falcon_kinematics.cpp
   falcon/falcon_packet.cpp
+  falcon/falcon_pipeline.cpp
   falcon/ftdi_link.cpp
   mapping.cpp
   operator_population.cpp
@@ -26,3 +27,6 @@ target_link_libraries(forcelink_master PUBLIC forcelink_common PRIVATE PkgConfig
 add_executable(forcelink-master main.cpp)
 target_link_libraries(forcelink-master PRIVATE forcelink_master CLI11::CLI11 forcelink_warnings)
 target_link_libraries(forcelink-master PRIVATE forcelink_view)
+# forcelink-falcon: a Falcon on the bench: list, firmware, home, show, LEDs, a gentle spring or wall.
+add_executable(forcelink-falcon falcon/falcon_tool.cpp)
+target_link_libraries(forcelink-falcon PRIVATE forcelink_master CLI11::CLI11 forcelink_warnings)

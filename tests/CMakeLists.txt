@@ -26,7 +26,8 @@ target_link_libraries(slave_tests PRIVATE forcelink_slave)
 target_include_directories(slave_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 
 forcelink_test(master_tests master/crossover_test.cpp master/mapping_test.cpp master/operator_population_test.cpp
-               master/phase_lock_test.cpp falcon/kinematics_test.cpp falcon/packet_test.cpp)
+               master/phase_lock_test.cpp falcon/kinematics_test.cpp falcon/packet_test.cpp
+               falcon/firmware_test.cpp)
 target_link_libraries(master_tests PRIVATE forcelink_master)
 target_include_directories(master_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 
@@ -97,10 +98,11 @@ target_link_libraries(forcelink_falcon_sim PUBLIC forcelink_common PkgConfig::UM
 forcelink_test(falcon_twin_tests falcon_sim/twin_test.cpp)
 target_link_libraries(falcon_twin_tests PRIVATE forcelink_falcon_sim)
 target_include_directories(falcon_twin_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-add_executable(falcon_usb_tests falcon/usb_test.cpp)
+add_executable(falcon_usb_tests falcon/usb_test.cpp falcon/pipeline_test.cpp falcon/tool_test.cpp)
 target_link_libraries(falcon_usb_tests PRIVATE forcelink_falcon_sim forcelink_master forcelink_warnings GTest::gtest)
 target_include_directories(falcon_usb_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 gtest_discover_tests(falcon_usb_tests DISCOVERY_TIMEOUT 30)
+add_dependencies(falcon_usb_tests forcelink-falcon)
 # It runs the driver's config against the twin, so it lives with the driver's tests.
 add_executable(forcelink-falcon-sim falcon/sim_main.cpp)
 target_link_libraries(forcelink-falcon-sim PRIVATE forcelink_falcon_sim forcelink_master CLI11::CLI11 forcelink_warnings)
