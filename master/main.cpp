@@ -205,6 +205,9 @@ int finish(const std::optional<TrialSummary>& summary, Recorder* recorder) {
 }
 
 int run(const CommandLine& cli) {
+  // First: a signal while the config loads (slow on a loaded host) must end the master cleanly, not by the
+  // default action; the flag it sets is seen before any trial starts.
+  install_signal_handlers();
   if (cli.list) return list_devices();
   auto config = config::load_or_default<MasterConfig>(cli.config_path);
   if (!cli.slave.empty()) config.slave = cli.slave;
@@ -215,7 +218,6 @@ int run(const CommandLine& cli) {
   setup_logging("master", cli.log_level);
   const SlaveAddress slave = slave_address(config, cli);
   const TaskConfig task = load_task(config);
-  install_signal_handlers();
 
   TrialOptions options = trial_options(config, cli, task);
   std::unique_ptr<Recorder> recorder;

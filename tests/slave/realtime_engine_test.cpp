@@ -113,10 +113,14 @@ struct Engine {
   std::uint32_t sequence = 1;
 };
 
+// Rounds go on until enough are conclusive (a loaded host makes some rounds late, which give no verdict), up
+// to this many: a test that judged a fixed number of rounds failed beside a busy loop per core.
+constexpr int kMaxRounds = 200;
+
 TEST(RealtimeEngine, ADemandInTheWindowBeforeTheTickIsSteppedAtOnceAndItsPeriodOnlyOnce) {
   Engine e(false);
   int conclusive = 0;
-  for (int round = 1; round <= 20; ++round) {
+  for (int round = 1; round <= kMaxRounds && conclusive < 10; ++round) {
     const double x = 0.1 * round;
     const Engine::Sent sent = e.send_before_tick(x, 2 * kMs);
     const std::uint64_t steps_after_call = e.witness->steps();
@@ -144,7 +148,7 @@ TEST(RealtimeEngine, ADemandInTheWindowBeforeTheTickIsSteppedAtOnceAndItsPeriodO
 TEST(RealtimeEngine, ADemandBeforeTheWindowWaitsForTheTick) {
   Engine e(false);
   int conclusive = 0;
-  for (int round = 1; round <= 10; ++round) {
+  for (int round = 1; round <= kMaxRounds && conclusive < 5; ++round) {
     const double x = 0.1 * round;
     const Engine::Sent sent = e.send_before_tick(x, 7 * kMs);  // 3 ms before the 4 ms window opens
     const std::uint64_t steps_after_call = e.witness->steps();
@@ -165,7 +169,7 @@ TEST(RealtimeEngine, HardwareAndAZeroWindowAreSteppedOnlyOnTheirClock) {
   for (const bool hardware : {true, false}) {
     Engine e(hardware, hardware ? 4000.0 : 0.0);
     int conclusive = 0;
-    for (int round = 1; round <= 10; ++round) {
+    for (int round = 1; round <= kMaxRounds && conclusive < 5; ++round) {
       const double x = 0.1 * round;
       const Engine::Sent sent = e.send_before_tick(x, 2 * kMs);
       sleep_until_ns(sent.due + 3 * kMs);

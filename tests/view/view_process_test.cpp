@@ -116,9 +116,10 @@ TEST(ViewInBrowser, TheScalpelIsDrawnWhereTheFeedPutsItAndFollowsIt) {
 TEST(ViewInBrowser, The3DofArmIsDrawnFromItsWelcomeAndFollowsItsTip) {
   ASSERT_NE(std::getenv("FORCELINK_SOURCE_DIR"), nullptr);
   ASSERT_EQ(missing_browser(), "") << "missing: " << missing_browser();
-  // The shipped reach, three times over (a trial long enough to be watched while it runs).
+  // The shipped reach, thirty times over: still running when the browser is up, which took 29 s beside a
+  // busy loop per core (three times over, the task had finished and the arm stood still when it looked).
   std::string targets;
-  for (int round = 0; round < 3; ++round)
+  for (int round = 0; round < 30; ++round)
     targets +=
         "  - {at_m: [0.30, -0.12, 0.10]}\n  - {at_m: [0.30, 0.20, 0.10]}\n  - {at_m: [0.08, 0.30, 0.16]}\n";
   const std::string task = forcelink::testing::temp_text("view_reach_task.yaml", "targets:\n" + targets);
