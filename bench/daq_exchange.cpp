@@ -1,5 +1,6 @@
 // forcelink-bench-daq: one tick's DAQ exchange through comedilib against the simulated board (umockdev) —
-// the analog joint's torque out and angle in, and a tick of one output and three inputs — beside its
+// the analog joint's angle in and torque out (two instruction lists), and a tick of three inputs and one
+// output — beside its
 // baselines in the same run: a single comedi_data_read through the same node, and the same tick done one
 // comedilib call per channel. Figures: docs/PERFORMANCE.md, §9.
 #include <comedilib.h>
@@ -41,7 +42,7 @@ int main(int argc, char** argv) {
   forcelink::testing::rerun_under_umockdev(argv);
   const int n = argc > 1 ? std::atoi(argv[1]) : 5000;
   comedi_sim::ComediTestbed bed;
-  const std::string node = bed.add({}, [](auto out, std::span<double> in) {
+  const std::string node = bed.add({}, [](auto out, double, std::span<double> in) {
     in[0] = out[0] * 0.5;  // a wire through a divider: something that depends on the output
     in[1] = in[2] = 1.0;
   });
@@ -51,7 +52,10 @@ int main(int argc, char** argv) {
     daq::AnalogJointSettings s;
     s.board = node;
     daq::AnalogJoint joint(s, "bench");
-    out["joint_exchange"] = time_it(n, [&] { joint.exchange(0.01); });
+    out["joint_tick"] = time_it(n, [&] {  // a tick: the angle in, then the torque out
+      joint.sense();
+      joint.command(0.01);
+    });
   }
   {
     daq::ComediBoard board(node);
@@ -59,7 +63,10 @@ int main(int argc, char** argv) {
     for (int c = 0; c < 3; ++c) board.add_input({-1, c, 0, daq::Reference::kGround}, "in");
     const double volts[1] = {1.0};
     double in[3] = {};
-    out["one_list_1_out_3_in"] = time_it(n, [&] { board.exchange(volts, in); });
+    out["two_lists_3_in_1_out"] = time_it(n, [&] {  // two lists: the inputs, then the output
+      board.read(in);
+      board.write(volts);
+    });
   }
   {
     comedi_t* dev = comedi_open(node.c_str());
@@ -72,7 +79,7 @@ int main(int argc, char** argv) {
     comedi_close(dev);
   }
   const auto p50 = [&](const char* k) { return out[k]["p50_us"].get<double>(); };
-  out["joint_exchange_to_one_read_p50_ratio"] = p50("joint_exchange") / p50("one_data_read");
-  out["one_list_to_per_channel_p50_ratio"] = p50("one_list_1_out_3_in") / p50("per_channel_1_out_3_in");
+  out["joint_tick_to_one_read_p50_ratio"] = p50("joint_tick") / p50("one_data_read");
+  out["two_lists_to_per_channel_p50_ratio"] = p50("two_lists_3_in_1_out") / p50("per_channel_1_out_3_in");
   std::printf("%s\n", out.dump(2).c_str());
 }

@@ -18,9 +18,14 @@ HandleState AnalogArmDevice::read() const {
   return h;  // no tachometer: the controller estimates the rate
 }
 
+void AnalogArmDevice::sense() {
+  if (!joint_.fault().empty()) return;
+  if (!joint_.sense()) spdlog::error("analog_arm: {}", joint_.fault());
+}
+
 void AnalogArmDevice::render(const Vec3& force, double /*dt*/) {
   if (!joint_.fault().empty()) return;
-  if (!joint_.exchange(force.x())) spdlog::error("analog_arm: {}", joint_.fault());
+  if (!joint_.command(force.x())) spdlog::error("analog_arm: {}", joint_.fault());
 }
 
 }  // namespace forcelink::master

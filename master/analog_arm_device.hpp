@@ -1,6 +1,7 @@
 #pragma once
 // Seed 001's 1-DOF master arm on a ±10 V board (device.kind: analog_arm; docs/DEVICES.md): one analog joint
-// (common/daq/analog_joint.hpp) — the angle in, the rendered torque out, one board exchange a tick. A fault
+// (common/daq/analog_joint.hpp) — each tick the angle in (sense), then the torque computed from it out
+// (render). A fault
 // (an input at the end of its range, a board that stops answering) puts 0 V out and ends the trial.
 #include <string>
 
@@ -18,6 +19,7 @@ class AnalogArmDevice final : public Device {
 
   [[nodiscard]] std::string name() const override { return "analog_arm"; }
   [[nodiscard]] DeviceLimits limits() const override { return limits_; }
+  void sense() override;
   [[nodiscard]] HandleState read() const override;
   void render(const Vec3& force, double dt) override;
   [[nodiscard]] const char* fault() const override {

@@ -36,6 +36,10 @@ class Device {
   virtual ~Device() = default;
   [[nodiscard]] virtual std::string name() const = 0;
   [[nodiscard]] virtual DeviceLimits limits() const = 0;
+  /// The start of a tick, before read(): a device whose sensors are read apart from its command (the ±10 V
+  /// arm) reads them here, so that the tick's force comes from the state just read. Others do nothing: their
+  /// read() is the last exchange's answer.
+  virtual void sense() {}
   [[nodiscard]] virtual HandleState read() const = 0;
   /// Renders `force` [N] on the handle for the next dt [s] (a simulated device advances its dynamics).
   virtual void render(const Vec3& force, double dt) = 0;

@@ -149,6 +149,7 @@ const MasterTick& TrialRunner::step(double t, double dt, const protocol::EnvFeed
                                     const LinkSample& link) noexcept {
   Device& device = *parts_.rig.device;
   if (parts_.rig.scenario) parts_.rig.scenario->observe(feedback, t);
+  device.sense();
   last_ = parts_.controller.step(device.read(), feedback, link.ok, dt);
   device.render(last_.render_force, dt);
   return last_;

@@ -1,7 +1,7 @@
 #pragma once
 // The real slave arm of seed 001's prototype on a ±10 V board (environment.model: analog_arm;
-// docs/DEVICES.md): each step writes the demanded joint torque τ_s to the amplifier and reads the angle
-// (common/daq/analog_joint.hpp). It returns the measured angle, the rate and the torque the arm exerts on
+// docs/DEVICES.md): each tick reads the angle first (sense) and then writes the demanded joint torque τ_s,
+// computed from that angle, to the amplifier (step; common/daq/analog_joint.hpp). It returns the measured angle, the rate and the torque the arm exerts on
 // its environment — the torque sensor's reading where one is wired, otherwise the disturbance observer's
 // estimate from the arm's model (common/model/disturbance_observer.hpp). The same axes as arm1dof: x is the
 // angle [rad], the rate [rad/s] and the torque [N·m].
@@ -36,6 +36,7 @@ class AnalogArm final : public Environment {
  public:
   explicit AnalogArm(const AnalogArmParams& p);
 
+  void sense(double dt) noexcept override;
   const EnvState& step(const Vec3& demand, double dt) noexcept override;
   [[nodiscard]] const EnvState& state() const noexcept override { return state_; }
   [[nodiscard]] std::string name() const override { return "analog_arm"; }

@@ -30,7 +30,12 @@ using ParameterList = config::NamedValues;
 class Environment {
  public:
   virtual ~Environment() = default;
-  /// Advances the model by dt [s] under the demand F_s (held constant over dt).
+  /// The start of a tick of dt [s], before the demand is computed from state(): hardware reads its sensors
+  /// here, so that the tick's demand comes from the state just read and goes out within the same tick
+  /// (docs/MODELS.md, "The loop's delay"). A model does nothing: its state is already the tick's.
+  virtual void sense(double /*dt*/) noexcept {}
+  /// Advances the model by dt [s] under the demand F_s (held constant over dt); hardware writes F_s, which it
+  /// holds until the next tick's step.
   virtual const EnvState& step(const Vec3& demand, double dt) noexcept = 0;
   [[nodiscard]] virtual const EnvState& state() const noexcept = 0;
   [[nodiscard]] virtual std::string name() const = 0;

@@ -77,6 +77,11 @@ class RealtimeEngine::Borrowed final : public Environment {
   }
   ~Borrowed() override { lease_->lent.store(false, std::memory_order_release); }
 
+  void sense(double dt) noexcept override {
+    std::lock_guard hold(lease_->stepping);
+    env_.sense(dt);
+    state_ = env_.state();
+  }
   const EnvState& step(const Vec3& demand, double dt) noexcept override {
     std::lock_guard hold(lease_->stepping);
     state_ = env_.step(demand, dt);

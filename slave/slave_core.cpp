@@ -43,6 +43,7 @@ Vec3 SlaveCore::coupling_torque(const protocol::ForceDemand& demand) const noexc
 protocol::EnvFeedback SlaveCore::step(const protocol::ForceDemand& demand, bool zeroed,
                                       std::uint32_t sequence, std::uint64_t timestamp_ns,
                                       double dt) noexcept {
+  env_->sense(dt);  // hardware reads here: the demand below comes from the state just read
   Vec3 f = Vec3::Zero();
   if (!zeroed && !faulted_) f = rules_.coupling.at_slave ? coupling_torque(demand) : to_vec(demand.force_n);
   if (cap_magnitude(f, rules_.max_demand)) ++clamped_;

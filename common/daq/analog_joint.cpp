@@ -13,17 +13,16 @@ AnalogJoint::AnalogJoint(const AnalogJointSettings& settings, const std::string&
     board_.add_line(settings.amplifier_enable, who + ".amplifier_enable");
     has_line_ = true;
   }
-  if (!exchange(0.0)) throw DeviceError(fault_);  // the first reading, before the amplifier is enabled
+  if (!sense()) throw DeviceError(fault_);  // the first reading, at 0 V, before the amplifier is enabled
   if (has_line_ && !board_.set_line(0, true))
     throw DeviceError(board_.path() + ", " + who + ".amplifier_enable: the line cannot be set high");
 }
 
-bool AnalogJoint::exchange(double torque_nm) noexcept {
+bool AnalogJoint::sense() noexcept {
   if (!fault_.empty()) return false;
-  const double out[] = {torque_nm / settings_.nm_per_volt};
   double in[2] = {};
   try {
-    board_.exchange(out, in);
+    board_.read(in);
   } catch (const std::exception& e) {
     fail(std::string("device lost: ") + e.what());
     return false;
@@ -40,6 +39,18 @@ bool AnalogJoint::exchange(double torque_nm) noexcept {
   sensed_nm_ = settings_.torque_sensor.wired
                    ? settings_.torque_sensor.nm_per_volt * in[1] + settings_.torque_sensor.offset_nm
                    : 0.0;
+  return true;
+}
+
+bool AnalogJoint::command(double torque_nm) noexcept {
+  if (!fault_.empty()) return false;
+  const double out[] = {torque_nm / settings_.nm_per_volt};
+  try {
+    board_.write(out);
+  } catch (const std::exception& e) {
+    fail(std::string("device lost: ") + e.what());
+    return false;
+  }
   return true;
 }
 

@@ -3,8 +3,8 @@
 // potentiometer on an analog input gives the angle, θ = rad_per_volt·V + angle_offset_rad; the torque goes
 // out on an analog output through the amplifier and the motor, V = τ / nm_per_volt, clamped to
 // output_limit_v before conversion; an optional torque sensor on a second input; an optional digital line
-// that enables the amplifier, high only while the joint runs without a fault. One board exchange a tick.
-// An input at the end of its range (a broken wire, the pot past its end) is a fault: 0 V, the enable line
+// that enables the amplifier, high only while the joint runs without a fault. A tick reads first (sense),
+// and then writes the torque computed from what it read (command): two instruction lists. An input at the end of its range (a broken wire, the pot past its end) is a fault: 0 V, the enable line
 // low, and nothing more goes out. The master's analog_arm device and the slave's analog_arm environment are
 // both this joint.
 #include <string>
@@ -67,18 +67,23 @@ class AnalogJoint {
   AnalogJoint(const AnalogJointSettings& settings, const std::string& who);
   ~AnalogJoint() = default;  // the board puts 0 V out and the line low when it closes
 
-  /// One tick: `torque_nm` out, the angle (and the sensor's torque) in. False on a fault: then 0 V is out,
-  /// the enable line is low, fault() says why, and later calls do nothing.
-  bool exchange(double torque_nm) noexcept;
+  /// The start of a tick: the angle (and the sensor's torque) in. False on a fault: then 0 V is out, the
+  /// enable line is low, fault() says why, and later calls do nothing.
+  bool sense() noexcept;
+  /// The end of a tick: `torque_nm` out, held until the next command. False on a fault, as sense().
+  bool command(double torque_nm) noexcept;
   /// 0 V on the output now, the joint still running (a disengaged master, a tripped watchdog).
-  void relax() noexcept { exchange(0.0); }
+  void relax() noexcept { command(0.0); }
 
   [[nodiscard]] double angle_rad() const { return angle_rad_; }
   /// [N·m] the torque sensor's reading (0 when none is wired).
   [[nodiscard]] double sensed_torque_nm() const { return sensed_nm_; }
   [[nodiscard]] bool has_torque_sensor() const { return settings_.torque_sensor.wired; }
   [[nodiscard]] const std::string& fault() const { return fault_; }
+  /// [V] what the converter holds since the last command (the value written, after every clamp).
   [[nodiscard]] double output_v() const { return board_.output_v(0); }
+  /// [N·m] the torque the held output asks of the amplifier: output_v() · nm_per_volt.
+  [[nodiscard]] double held_torque_nm() const { return output_v() * settings_.nm_per_volt; }
   [[nodiscard]] const AnalogJointSettings& settings() const { return settings_; }
 
  private:

@@ -33,15 +33,16 @@ int aref_of(Reference r) {
   }
 }
 
-double evaluate(const std::vector<double>& c, double origin, double x) {
+}  // namespace
+
+double ComediBoard::Polynomial::operator()(double x) const {
   double y = 0, power = 1;
-  for (double k : c) {
+  for (double k : coefficients) {
     y += k * power;
     power *= x - origin;
   }
   return y;
 }
-}  // namespace
 
 ComediBoard::ComediBoard(const std::string& path) : path_(path) {
   comedi_t* dev = comedi_open(path.c_str());
@@ -99,8 +100,7 @@ unsigned ComediBoard::checked_subdevice(int asked, int channel, bool digital, in
   return static_cast<unsigned>(subdevice);
 }
 
-ComediBoard::Channel ComediBoard::open_channel(const AnalogChannel& c, int type, bool to_physical,
-                                               const std::string& what) {
+ComediBoard::Channel ComediBoard::open_channel(const AnalogChannel& c, int type, const std::string& what) {
   comedi_t* dev = as_dev(dev_);
   const std::string where = path_ + ", " + what;
   if (inputs_.size() + outputs_.size() >= kMaxChannels)
@@ -114,25 +114,31 @@ ComediBoard::Channel ComediBoard::open_channel(const AnalogChannel& c, int type,
   ch.subdevice = subdevice;
   ch.chanspec = CR_PACK(c.channel, c.range, aref_of(c.reference));
   ch.maxdata = comedi_get_maxdata(dev, subdevice, c.channel);
-  comedi_polynomial_t poly{};
-  const auto direction = to_physical ? COMEDI_TO_PHYSICAL : COMEDI_FROM_PHYSICAL;
-  const bool soft = calibration_ && comedi_get_softcal_converter(
-                                        subdevice, c.channel, c.range, direction,
-                                        static_cast<comedi_calibration_t*>(calibration_), &poly) == 0;
-  if (!soft && comedi_get_hardcal_converter(dev, subdevice, c.channel, c.range, direction, &poly) != 0)
-    throw DeviceError(where + ": comedilib has no converter for channel " + std::to_string(c.channel));
-  ch.coefficients.assign(poly.coefficients, poly.coefficients + poly.order + 1);
-  ch.origin = poly.expansion_origin;
+  ch.to_volts = converter(ch, c.range, true, where);
+  if (type == COMEDI_SUBD_AO) ch.to_raw = converter(ch, c.range, false, where);
   return ch;
 }
 
+ComediBoard::Polynomial ComediBoard::converter(const Channel& ch, int range, bool to_physical,
+                                               const std::string& where) const {
+  const unsigned channel = CR_CHAN(ch.chanspec);
+  comedi_polynomial_t poly{};
+  const auto direction = to_physical ? COMEDI_TO_PHYSICAL : COMEDI_FROM_PHYSICAL;
+  const bool soft = calibration_ && comedi_get_softcal_converter(
+                                        ch.subdevice, channel, range, direction,
+                                        static_cast<comedi_calibration_t*>(calibration_), &poly) == 0;
+  if (!soft && comedi_get_hardcal_converter(as_dev(dev_), ch.subdevice, channel, range, direction, &poly) != 0)
+    throw DeviceError(where + ": comedilib has no converter for channel " + std::to_string(channel));
+  return {std::vector<double>(poly.coefficients, poly.coefficients + poly.order + 1), poly.expansion_origin};
+}
+
 std::size_t ComediBoard::add_input(const AnalogChannel& c, const std::string& what) {
-  inputs_.push_back(open_channel(c, COMEDI_SUBD_AI, true, what));
+  inputs_.push_back(open_channel(c, COMEDI_SUBD_AI, what));
   return inputs_.size() - 1;
 }
 
 std::size_t ComediBoard::add_output(const AnalogChannel& c, double limit_v, const std::string& what) {
-  Channel ch = open_channel(c, COMEDI_SUBD_AO, false, what);
+  Channel ch = open_channel(c, COMEDI_SUBD_AO, what);
   ch.limit_v = std::abs(limit_v);
   outputs_.push_back(ch);
   zero_outputs();
@@ -161,7 +167,7 @@ bool ComediBoard::set_line(std::size_t i, bool high) noexcept {
 double ComediBoard::input_step_v(std::size_t i) const {
   const Channel& ch = inputs_.at(i);
   const double mid = static_cast<double>(ch.maxdata) / 2;
-  return std::abs(evaluate(ch.coefficients, ch.origin, mid + 1) - evaluate(ch.coefficients, ch.origin, mid));
+  return std::abs(ch.to_volts(mid + 1) - ch.to_volts(mid));
 }
 
 std::vector<std::string> ComediBoard::describe(const std::string& path) {
@@ -230,45 +236,50 @@ std::vector<std::string> ComediBoard::describe_all() {
   return lines;
 }
 
-void ComediBoard::exchange(std::span<const double> outputs_v, std::span<double> inputs_v) {
-  if (!transfer(outputs_v, inputs_v, true))
-    throw DeviceError(path_ +
-                      ": the board refused a tick's reads and writes: " + comedi_strerror(comedi_errno()));
+void ComediBoard::read(std::span<double> inputs_v) {
+  if (!read_list(inputs_v))
+    throw DeviceError(path_ + ": the board refused a tick's reads: " + comedi_strerror(comedi_errno()));
+}
+
+void ComediBoard::write(std::span<const double> outputs_v) {
+  if (!write_list(outputs_v))
+    throw DeviceError(path_ + ": the board refused a tick's writes: " + comedi_strerror(comedi_errno()));
 }
 
 void ComediBoard::zero_outputs() noexcept {
-  if (!outputs_.empty())
-    transfer({}, {}, false);  // best effort: there is nothing safer left to do on failure
+  if (!outputs_.empty()) write_list({});  // best effort: there is nothing safer left to do on failure
 }
 
-// One instruction list: every output (the value given, 0 V where none is, each clamped to its limit before
-// conversion), then, when asked, every input. False when the kernel refuses it.
-bool ComediBoard::transfer(std::span<const double> outputs_v, std::span<double> inputs_v,
-                           bool read) noexcept {
+// One instruction list of every output: the value given (0 V where none is), clamped to its limit, converted,
+// clamped to the converter's steps. False when the kernel refuses it.
+bool ComediBoard::write_list(std::span<const double> outputs_v) noexcept {
   std::array<comedi_insn, kMaxChannels> insns{};
   std::array<lsampl_t, kMaxChannels> data{};
-  std::size_t n = 0;
-  for (std::size_t i = 0; i < outputs_.size(); ++i, ++n) {
-    Channel& ch = outputs_[i];
+  for (std::size_t i = 0; i < outputs_.size(); ++i) {
+    const Channel& ch = outputs_[i];
     const double asked = i < outputs_v.size() && std::isfinite(outputs_v[i]) ? outputs_v[i] : 0.0;
-    ch.volts = std::clamp(asked, -ch.limit_v, ch.limit_v);
-    const double raw = std::round(evaluate(ch.coefficients, ch.origin, ch.volts));
-    data[n] = static_cast<lsampl_t>(std::clamp(raw, 0.0, static_cast<double>(ch.maxdata)));
-    insns[n] = {INSN_WRITE, 1, &data[n], ch.subdevice, ch.chanspec, {0, 0, 0}};
+    const double raw = std::round(ch.to_raw(std::clamp(asked, -ch.limit_v, ch.limit_v)));
+    data[i] = static_cast<lsampl_t>(std::clamp(raw, 0.0, static_cast<double>(ch.maxdata)));
+    insns[i] = {INSN_WRITE, 1, &data[i], ch.subdevice, ch.chanspec, {0, 0, 0}};
   }
-  if (read)
-    for (const Channel& ch : inputs_) {
-      insns[n] = {INSN_READ, 1, &data[n], ch.subdevice, ch.chanspec, {0, 0, 0}};
-      ++n;
-    }
-  comedi_insnlist list{static_cast<unsigned>(n), insns.data()};
-  if (comedi_do_insnlist(as_dev(dev_), &list) != static_cast<int>(n)) return false;
-  if (!read) return true;
+  comedi_insnlist list{static_cast<unsigned>(outputs_.size()), insns.data()};
+  if (comedi_do_insnlist(as_dev(dev_), &list) != static_cast<int>(outputs_.size())) return false;
+  for (std::size_t i = 0; i < outputs_.size(); ++i) outputs_[i].volts = outputs_[i].to_volts(data[i]);
+  return true;
+}
+
+// One instruction list of every input, converted. False when the kernel refuses it.
+bool ComediBoard::read_list(std::span<double> inputs_v) noexcept {
+  std::array<comedi_insn, kMaxChannels> insns{};
+  std::array<lsampl_t, kMaxChannels> data{};
+  for (std::size_t i = 0; i < inputs_.size(); ++i)
+    insns[i] = {INSN_READ, 1, &data[i], inputs_[i].subdevice, inputs_[i].chanspec, {0, 0, 0}};
+  comedi_insnlist list{static_cast<unsigned>(inputs_.size()), insns.data()};
+  if (comedi_do_insnlist(as_dev(dev_), &list) != static_cast<int>(inputs_.size())) return false;
   for (std::size_t i = 0; i < inputs_.size(); ++i) {
     Channel& ch = inputs_[i];
-    const lsampl_t raw = data[outputs_.size() + i];
-    ch.at_end = raw == 0 || raw >= ch.maxdata;
-    ch.volts = evaluate(ch.coefficients, ch.origin, raw);
+    ch.at_end = data[i] == 0 || data[i] >= ch.maxdata;
+    ch.volts = ch.to_volts(data[i]);
     if (i < inputs_v.size()) inputs_v[i] = ch.volts;
   }
   return true;

@@ -1,10 +1,13 @@
 #pragma once
 // A ±10 V data-acquisition board through comedilib, Linux's DAQ layer: the analog inputs and outputs one
 // device or environment uses, read and written in volts through the board's calibration (comedilib's soft
-// calibration when the board has a calibration file, its ranges' linear conversion otherwise). One tick's
-// writes and reads go to the kernel in one comedi_do_insnlist call. Outputs are clamped to their limit
-// before conversion, and are 0 V when added and when the board is closed; an input that reads the end of
-// its range is reported (a broken wire or a potentiometer past its end reads there).
+// calibration when the board has a calibration file, its ranges' linear conversion otherwise). A tick's reads
+// go to the kernel in one comedi_do_insnlist call and its writes in another, so that a loop can read, compute
+// and write within the tick from the state it just read (the kernel executes a list's instructions in
+// order, microseconds apart: a list of writes and then reads would write what the previous reading asked
+// for). Outputs are clamped to their limit before conversion, and are 0 V when added and when the board is
+// closed; an input that reads the end of its range is reported (a broken wire or a potentiometer past its
+// end reads there).
 #include <cstdint>
 #include <span>
 #include <string>
@@ -69,12 +72,15 @@ class ComediBoard {
   /// Sets line i high or low; false when the kernel refuses. Lines go low when the board is closed.
   bool set_line(std::size_t i, bool high) noexcept;
 
-  /// One tick: each output clamped to its limit and converted, then written; each input read and converted.
-  /// Throws DeviceError when the kernel refuses the call.
-  void exchange(std::span<const double> outputs_v, std::span<double> inputs_v);
-  /// Input i read the end of its range in the last exchange.
+  /// Reads every input and converts it (one instruction list). Throws DeviceError when the kernel refuses.
+  void read(std::span<double> inputs_v);
+  /// Writes every output (one instruction list): the value given, 0 V where none is or it is not finite,
+  /// clamped to its limit, converted. Throws DeviceError when the kernel refuses.
+  void write(std::span<const double> outputs_v);
+  /// Input i read the end of its range in the last read.
   [[nodiscard]] bool input_at_end(std::size_t i) const { return inputs_.at(i).at_end; }
-  /// The volts output i was last set to (after the clamp).
+  /// [V] what output i holds since the last write: the raw value written (after the limit and the
+  /// converter's own range) converted back, so not what was asked for but what the converter puts out.
   [[nodiscard]] double output_v(std::size_t i) const { return outputs_.at(i).volts; }
   /// Every output to 0 V at once (the safe state); never throws.
   void zero_outputs() noexcept;
@@ -90,18 +96,25 @@ class ComediBoard {
   static std::vector<std::string> describe_all();
 
  private:
+  /// A calibration polynomial: y = Σ c_i·(x − origin)^i, raw → volts or volts → raw.
+  struct Polynomial {
+    std::vector<double> coefficients;
+    double origin = 0;
+    [[nodiscard]] double operator()(double x) const;
+  };
   struct Channel {
     unsigned subdevice = 0, chanspec = 0;
     std::uint32_t maxdata = 0;
     double limit_v = 0, volts = 0;
     bool at_end = false;
-    std::vector<double> coefficients;  // the calibration polynomial in (raw − origin) or (volts − origin)
-    double origin = 0;
+    Polynomial to_volts, to_raw;  // to_raw: outputs only
   };
-  Channel open_channel(const AnalogChannel& c, int type, bool to_physical, const std::string& what);
+  Channel open_channel(const AnalogChannel& c, int type, const std::string& what);
+  Polynomial converter(const Channel& ch, int range, bool to_physical, const std::string& where) const;
   /// The subdevice of `type` (or, for digital lines, DIO or DO) a channel names, checked and locked.
   unsigned checked_subdevice(int asked, int channel, bool digital, int type, const std::string& where);
-  bool transfer(std::span<const double> outputs_v, std::span<double> inputs_v, bool read) noexcept;
+  bool write_list(std::span<const double> outputs_v) noexcept;
+  bool read_list(std::span<double> inputs_v) noexcept;
 
   std::string path_;
   void* dev_ = nullptr;          // comedi_t*

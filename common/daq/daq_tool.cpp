@@ -51,7 +51,7 @@ Reading read(daq::ComediBoard& board, int n) {
   Reading r;
   for (int i = 0; i < n; ++i) {
     double v[1] = {};
-    board.exchange({}, v);
+    board.read(v);
     r.mean += v[0] / n;
     r.low = std::min(r.low, v[0]);
     r.high = std::max(r.high, v[0]);

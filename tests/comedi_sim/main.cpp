@@ -82,14 +82,15 @@ int main(int argc, char** argv) {
     const RotaryArmParams params = arm == "master" ? master::master_arm_defaults() : RotaryArmParams{};
     comedi_sim::ArmPlant::Push person;
     if (arm == "master") person = [push](double t) { return push.at(t); };
-    comedi_sim::ArmPlant plant(params, w.joint, 1.0 / w.rate_hz, !board_clock, person);
+    comedi_sim::ArmPlant plant(params, w.joint, person);
     comedi_sim::SimulatedBoardConfig board;
+    board.cycle_s = board_clock ? 1.0 / w.rate_hz : 0.0;
     board.noise_v = noise_v;
     board.amplifier_enable = w.joint.amplifier_enable.wired() ? w.joint.amplifier_enable.channel : -1;
     comedi_sim::ComediTestbed bed;
-    bed.add(board, [&](auto out, auto in) {
+    bed.add(board, [&](auto held, double dt, auto in) {
       if (break_after_s >= 0 && plant.time() >= break_after_s) plant.wire_broken = true;
-      plant(out, in);
+      plant(held, dt, in);
     });
     spdlog::info("comedi-sim: a simulated board at /dev/comedi0 with the {} arm behind it; running {}", arm,
                  command[0]);

@@ -5,6 +5,7 @@
 #include <umockdev.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -38,7 +39,9 @@ class SimulatedBoard : public testing::HandlerState {
         config_(config),
         plant_(std::move(plant)),
         inputs_(static_cast<std::size_t>(config.analog_inputs), 0.0),
-        rng_(config.seed) {}
+        rng_(config.seed),
+        written_(outputs_),
+        off_(outputs_) {}
 
   static gboolean on_ioctl(UMockdevIoctlBase*, UMockdevIoctlClient* client, gpointer data) {
     auto& me = testing::IoctlHandler<SimulatedBoard>::state_of(data);
@@ -78,7 +81,8 @@ class SimulatedBoard : public testing::HandlerState {
       case COMEDI_INSN: {
         UMockdevIoctlData* d = testing::resolve(arg, 0, sizeof(comedi_insn));
         auto& insn = *reinterpret_cast<comedi_insn*>(d->data);
-        return execute(insn, d, 0, true);
+        if (acts(insn)) advance(samples(insn));
+        return execute(insn, d, 0);
       }
       case COMEDI_INSNLIST:
         return instruction_list(arg);
@@ -139,21 +143,44 @@ class SimulatedBoard : public testing::HandlerState {
         testing::resolve(d, offsetof(comedi_insnlist, insns), list.n_insns * sizeof(comedi_insn));
     auto* insns = reinterpret_cast<comedi_insn*>(all->data);
     ++lists_;
-    // Writes first, then the plant, then reads: the instruction list is one instant of the board.
+    const auto end = insns + list.n_insns;
+    if (std::any_of(insns, end, acts)) advance(std::any_of(insns, end, samples));
+    // In order, as the kernel executes them: a read sees what the held outputs did up to this list, a write
+    // acts from here on.
     for (unsigned i = 0; i < list.n_insns; ++i)
-      if (insns[i].insn == INSN_WRITE && execute(insns[i], all, i * sizeof(comedi_insn), false) < 0)
-        return -EINVAL;
-    // A list that reads is a tick of the plant; one that only writes (the 0 V of zero_outputs) is not.
-    if (std::any_of(insns, insns + list.n_insns, [](const comedi_insn& n) { return n.insn == INSN_READ; }))
-      run_plant();
-    for (unsigned i = 0; i < list.n_insns; ++i)
-      if (insns[i].insn != INSN_WRITE && execute(insns[i], all, i * sizeof(comedi_insn), false) < 0)
-        return -EINVAL;
+      if (execute(insns[i], all, i * sizeof(comedi_insn)) < 0) return -EINVAL;
     return list.n_insns;
   }
 
+  /// An instruction that reads or changes the board (all but comedilib's INSN_GTOD probe).
+  static bool acts(const comedi_insn& insn) { return insn.insn != INSN_GTOD; }
+  /// An instruction that samples an analog input: on the board's own clock, a list with one is a tick.
+  static bool samples(const comedi_insn& insn) { return insn.insn == INSN_READ && insn.subdev == kInputs; }
+
+  /// Brings the plant to this list's time on the outputs held since the last one (0 V past a disabled
+  /// amplifier), then lets a late converter take what was written to it.
+  void advance(bool sampling) {
+    double dt = 0;
+    if (config_.cycle_s > 0) {
+      dt = sampling && sampled_ ? config_.cycle_s : 0.0;  // the first list that reads, reads at rest
+      sampled_ = sampled_ || sampling;
+    } else {
+      const auto now = std::chrono::steady_clock::now();
+      if (sampled_) dt = std::min(std::chrono::duration<double>(now - last_).count(), 0.05);  // a stalled
+      sampled_ = true;  // process does not fling the arm
+      last_ = now;
+    }
+    if (amplifier_enabled()) {
+      plant_(outputs_, dt, inputs_);
+    } else {
+      std::fill(off_.begin(), off_.end(), 0.0);
+      plant_(off_, dt, inputs_);
+    }
+    if (config_.writes_late && sampling) outputs_ = written_;
+  }
+
   /// One instruction (its data resolved from `parent` at `offset`); its sample count, or −errno.
-  long execute(comedi_insn& insn, UMockdevIoctlData* parent, std::size_t offset, bool single) {
+  long execute(comedi_insn& insn, UMockdevIoctlData* parent, std::size_t offset) {
     UMockdevIoctlData* d =
         testing::resolve(parent, offset + offsetof(comedi_insn, data), insn.n * sizeof(lsampl_t));
     auto* v = reinterpret_cast<lsampl_t*>(d->data);
@@ -164,11 +191,12 @@ class SimulatedBoard : public testing::HandlerState {
     }
     if (insn.subdev == kDigital) return digital(insn, v, chan);
     if (insn.insn == INSN_WRITE && insn.subdev == kOutputs && chan < outputs_.size()) {
-      for (unsigned k = 0; k < insn.n; ++k) outputs_[chan] = to_volts(v[k]);
+      if (std::any_of(v, v + insn.n, [](lsampl_t x) { return x > kMaxData; })) return -EINVAL;  // as the
+      for (unsigned k = 0; k < insn.n; ++k)  // kernel checks each sample against maxdata
+        (config_.writes_late ? written_ : outputs_)[chan] = to_volts(v[k]);
       return insn.n;
     }
     if (insn.insn == INSN_READ && insn.subdev == kInputs && chan < inputs_.size()) {
-      if (single) run_plant();
       for (unsigned k = 0; k < insn.n; ++k) v[k] = to_raw(inputs_[chan] + config_.noise_v * noise_(rng_));
       return insn.n;
     }
@@ -196,15 +224,7 @@ class SimulatedBoard : public testing::HandlerState {
     return -EINVAL;
   }
 
-  /// The plant, behind the amplifier: with its enable line low it sees 0 V.
-  void run_plant() {
-    if (!amplifier_enabled()) {
-      std::vector<double> off(outputs_.size(), 0.0);
-      plant_(off, inputs_);
-    } else {
-      plant_(outputs_, inputs_);
-    }
-  }
+  /// The amplifier passes the outputs only while its enable line is driven high.
   [[nodiscard]] bool amplifier_enabled() const {
     return config_.amplifier_enable < 0 ||
            lines_.at(static_cast<std::size_t>(config_.amplifier_enable)).driven_high();
@@ -215,6 +235,9 @@ class SimulatedBoard : public testing::HandlerState {
   std::vector<double> inputs_;
   std::mt19937 rng_;
   std::normal_distribution<double> noise_{0.0, 1.0};
+  std::vector<double> written_, off_;  // what a late converter takes at the next tick; 0 V on every output
+  bool sampled_ = false;               // the board's clock has started
+  std::chrono::steady_clock::time_point last_{};
 };
 
 /// A board plugged in at its node /dev/comediN: umockdev routes the node's ioctls to its handler.

@@ -4,10 +4,14 @@
 // a board with 16-bit converters on ±10 V: an analog input subdevice (0), an analog output one (1) and
 // digital I/O lines (2), one of which may be wired to the amplifier's enable: while it is low, or not yet
 // configured as an output, the plant sees 0 V on every output.
-// Between an instruction list's writes and its reads (a list that reads is one tick; a list of writes alone,
-// such as the 0 V of zero_outputs, is not) the board calls its plant: the volts on its outputs
-// in, the volts its inputs see out (a wire, or an arm behind an amplifier and a potentiometer). The inputs
-// are quantised, with optional noise. The program under test runs under umockdev's preload library.
+// Physical time, as a real board keeps it: before each instruction list (or single instruction) that reads
+// or writes, the board brings its plant up to the list's time on the outputs *held* since the last one (a
+// wire, or an arm behind an amplifier and a potentiometer: volts held in, the volts its inputs see out); then
+// it executes the list's instructions in order, as the kernel does, microseconds apart, so a read sees the
+// state the previously held output produced and a write acts only from this list on. The board's time is
+// the wall clock, or its own (`cycle_s`: each list that reads is one cycle after the last, for lockstep and
+// repeatable tests). The inputs are quantised, with optional noise. The program under test runs under
+// umockdev's preload library.
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -28,10 +32,16 @@ struct SimulatedBoardConfig {
   int digital_lines = 8;
   int amplifier_enable = -1;      ///< the digital line that enables the amplifier (−1: always enabled)
   bool locked_elsewhere = false;  ///< every subdevice locked by another process
+  double cycle_s = 0.0;  ///< [s] > 0: the board's own clock, one cycle per list that reads; 0: the wall clock
+  /// The converter takes a written value only at the next list that reads (one tick late): a loop that
+  /// writes a torque a tick after the angle it came from, as forcelink's loop did before it read first.
+  bool writes_late = false;
 };
 
-/// Between the writes and the reads of each instruction list: outputs [V] in, inputs [V] out.
-using Plant = std::function<void(std::span<const double> outputs_v, std::span<double> inputs_v)>;
+/// Brings the plant dt [s] on, with the volts its outputs held over that interval; the volts its inputs see
+/// at its end out.
+using Plant =
+    std::function<void(std::span<const double> held_v, double dt_s, std::span<double> inputs_v)>;
 
 class BoardNode;
 

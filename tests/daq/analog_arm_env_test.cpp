@@ -28,8 +28,9 @@ struct SlaveArmOnABoard {
   explicit SlaveArmOnABoard(comedi_sim::SimulatedBoardConfig board = {}, bool wall_clock = false) {
     params.joint.nm_per_volt = 0.1;  // 1 N·m at 10 V
     params.joint.amplifier_enable.channel = board.amplifier_enable;
-    plant = std::make_unique<comedi_sim::ArmPlant>(RotaryArmParams{}, params.joint, kDt, wall_clock);
-    params.joint.board = bed.add(board, [this](auto out, auto in) { (*plant)(out, in); });
+    plant = std::make_unique<comedi_sim::ArmPlant>(RotaryArmParams{}, params.joint);
+    board.cycle_s = wall_clock ? 0.0 : kDt;
+    params.joint.board = bed.add(board, [this](auto held, double dt, auto in) { (*plant)(held, dt, in); });
   }
   /// The arm as the last list left it.
   [[nodiscard]] RotaryArm arm() const {
@@ -49,6 +50,7 @@ TEST(AnalogArmEnvironment, TheObserverGivesTheWallTorqueThroughItsThreeLags) {
   double worst = 0, peak = 0;
   for (int k = 0; k < 2000; ++k) {
     const double demand = 0.5 + 0.4 * std::sin(2 * std::numbers::pi * 2.0 * k * kDt);  // [N·m] into the wall
+    env.sense(kDt);
     const slave::EnvState& s = env.step(Vec3(demand, 0, 0), kDt);
     const RotaryArm arm = rig.arm();
     double in = arm.wall_torque(arm.angle(), arm.rate());
@@ -71,6 +73,7 @@ TEST(AnalogArmEnvironment, InputNoiseOfAMillivoltCostsTheEstimateLittle) {
   slave::AnalogArm env(rig.params);
   double worst = 0;
   for (int k = 0; k < 1500; ++k) {
+    env.sense(kDt);
     env.step(Vec3(0.5, 0, 0), kDt);
     const RotaryArm arm = rig.arm();
     if (k > 1000)
@@ -100,10 +103,13 @@ TEST(AnalogArmEnvironment, AWiredTorqueSensorIsReportedAsIs) {
   rig.params.joint.torque_sensor.wired = true;
   rig.params.joint.torque_sensor.nm_per_volt = 0.5;  // ±5 N·m: the first impact overshoots
   rig.bed.with(0, [&] {
-    rig.plant = std::make_unique<comedi_sim::ArmPlant>(RotaryArmParams{}, rig.params.joint, kDt, false);
+    rig.plant = std::make_unique<comedi_sim::ArmPlant>(RotaryArmParams{}, rig.params.joint);
   });
   slave::AnalogArm env(rig.params);
-  for (int k = 0; k < 500; ++k) env.step(Vec3(0.5, 0, 0), kDt);
+  for (int k = 0; k < 500; ++k) {
+    env.sense(kDt);
+    env.step(Vec3(0.5, 0, 0), kDt);
+  }
   const RotaryArm arm = rig.arm();
   ASSERT_FALSE(env.fault()) << env.fault();
   EXPECT_NEAR(env.state().env_force.x(), arm.wall_torque(arm.angle(), arm.rate()), 2e-4);  // a 16-bit step
@@ -190,8 +196,9 @@ TEST(AnalogArmEnvironment, ALockstepControllerBorrowsTheArmFromTheLoop) {
     ASSERT_EQ(fb.echo_sequence, sequence);
     ASSERT_FALSE(fb.model_fault);
   }
-  // One board exchange per demand, none from the loop meanwhile: the arm moved in lockstep time.
-  EXPECT_EQ(rig.bed.instruction_lists(0) - before, 100u);
+  // Two lists per demand (its reads, then its writes), none from the loop meanwhile: the arm moved in
+  // lockstep time.
+  EXPECT_EQ(rig.bed.instruction_lists(0) - before, 200u);
   EXPECT_NEAR(rig.bed.output_v(0, 0), 2.0, 1e-3);
   c.reset();  // the controller leaves: the loop takes the arm back at zero demand
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(2);

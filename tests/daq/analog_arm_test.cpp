@@ -28,9 +28,10 @@ struct ArmOnABoard {
   comedi_sim::ComediTestbed bed;
   std::string node;
   explicit ArmOnABoard(comedi_sim::SimulatedBoardConfig board = {}) {
-    node = bed.add(board, [this](std::span<const double> out, std::span<double> in) {
-      amplifier_saw_v = out[0];
-      arm.step(kOperatorNm + out[0] * settings.nm_per_volt, kDt);
+    board.cycle_s = kDt;
+    node = bed.add(board, [this](std::span<const double> held, double dt, std::span<double> in) {
+      amplifier_saw_v = held[0];
+      if (dt > 0) arm.step(kOperatorNm + held[0] * settings.nm_per_volt, dt);
       in[0] = wire_broken ? 11.0 : (arm.angle() - settings.angle_offset_rad) / settings.rad_per_volt;
     });
     settings.board = node;
@@ -50,15 +51,17 @@ TEST(AnalogArm, FollowsTheSimulatedArmWithinTheConvertersQuantisation) {
   master::TorqueProfile push;
   push.amplitude_nm = kOperatorNm;
   master::ArmDevice simulated(master::master_arm_defaults(), push, {});
-  simulated.render(Vec3::Zero(),
-                   kDt);  // the analog device's first exchange (0 V, to read the angle) is a tick
+  // The analog device's first reading is at rest; its next one comes a tick later, the arm having moved
+  // under the 0 V it was opened with: that tick for the simulated arm too.
+  simulated.render(Vec3::Zero(), kDt);
   const double lsb_rad = rig.settings.rad_per_volt * 20.0 / 65535;
   double worst = 0;
   for (int k = 0; k < 3000; ++k) {
-    // A spring toward zero, rendered on both from each one's own angle.
+    // A spring toward zero, rendered on both from each one's own angle, read at the start of the tick.
+    analog.sense();
+    worst = std::max(worst, std::abs(analog.read().position.x() - simulated.read().position.x()));
     analog.render(Vec3(-0.05 * analog.read().position.x(), 0, 0), kDt);
     simulated.render(Vec3(-0.05 * simulated.read().position.x(), 0, 0), kDt);
-    worst = std::max(worst, std::abs(analog.read().position.x() - simulated.read().position.x()));
   }
   std::printf("analog arm vs simulated arm: worst angle difference %.1f urad (one input step: %.1f urad)\n",
               worst * 1e6, lsb_rad * 1e6);
@@ -72,7 +75,7 @@ TEST(AnalogArm, ABrokenWireIsAFaultAndZeroVolts) {
   analog.render(Vec3(0.05, 0, 0), kDt);
   EXPECT_GT(rig.bed.output_v(0, 0), 1.0);
   rig.break_wire();
-  analog.render(Vec3(0.05, 0, 0), kDt);
+  analog.sense();
   ASSERT_TRUE(analog.fault());
   EXPECT_NE(std::string(analog.fault()).find("end of its range"), std::string::npos) << analog.fault();
   EXPECT_FALSE(analog.read().ready);
@@ -108,12 +111,13 @@ TEST(AnalogArm, TheAmplifierIsEnabledOnlyWhileTheDeviceRunsWithoutAFault) {
     master::AnalogArmDevice analog(rig.settings, {});
     EXPECT_TRUE(rig.bed.line_high(0, 3));
     analog.render(Vec3(0.05, 0, 0), kDt);
+    analog.sense();  // the next tick: the arm has had the held output for one
     EXPECT_NEAR(rig.amplifier_saw(), 5.0, 1e-3);  // enabled: the amplifier passes the command
   }
   EXPECT_FALSE(rig.bed.line_high(0, 3));  // low on exit
   master::AnalogArmDevice analog(rig.settings, {});
   rig.break_wire();
-  analog.render(Vec3(0.05, 0, 0), kDt);
+  analog.sense();
   ASSERT_TRUE(analog.fault());
   EXPECT_FALSE(rig.bed.line_high(0, 3));  // low on a fault
 }

@@ -48,13 +48,13 @@ TEST(AnalogSplit, TheCoupledArmsThroughTwoBoardsReproduceTheSingleSystem) {
   comedi_sim::ComediTestbed bed;
   master::AnalogArmSettings master_wiring;
   master_wiring.nm_per_volt = 0.1;
-  comedi_sim::ArmPlant master_plant(master_arm, master_wiring, kDt, false,
-                                    [&](double t) { return push.at(t); });
-  master_wiring.board = bed.add({}, [&](auto out, auto in) { master_plant(out, in); });
+  comedi_sim::ArmPlant master_plant(master_arm, master_wiring, [&](double t) { return push.at(t); });
+  const comedi_sim::SimulatedBoardConfig ticking{.cycle_s = kDt};
+  master_wiring.board = bed.add(ticking, [&](auto held, double dt, auto in) { master_plant(held, dt, in); });
   slave::AnalogArmParams slave_params;
   slave_params.joint.nm_per_volt = 0.1;
-  comedi_sim::ArmPlant slave_plant(slave_arm, slave_params.joint, kDt, false);
-  slave_params.joint.board = bed.add({}, [&](auto out, auto in) { slave_plant(out, in); });
+  comedi_sim::ArmPlant slave_plant(slave_arm, slave_params.joint);
+  slave_params.joint.board = bed.add(ticking, [&](auto held, double dt, auto in) { slave_plant(held, dt, in); });
 
   slave::SlaveConfig slave_config;
   slave_config.max_demand = 1.0;

@@ -32,8 +32,8 @@ AnalogChannel channel(int subdevice, int number, int range = 0) {
 struct WiredBoard {
   comedi_sim::ComediTestbed bed;
   double input1_v = 1.0;
-  std::string node = bed.add({}, [this](std::span<const double> out, std::span<double> in) {
-    in[0] = out[0];
+  std::string node = bed.add({}, [this](std::span<const double> held, double, std::span<double> in) {
+    in[0] = held[0];
     in[1] = input1_v;
   });
 };
@@ -47,7 +47,8 @@ TEST(ComediBoard, WritesAndReadsVoltsThroughTheBoardsRanges) {
   for (double v : {2.5, -7.25, 0.0, 9.5}) {
     const double out[] = {v};
     double in[1] = {};
-    board.exchange(out, in);
+    board.write(out);
+    board.read(in);  // the next list: the wire carries what the converter holds
     EXPECT_NEAR(in[0], v, kLsb) << v;
     EXPECT_NEAR(w.bed.output_v(0, 0), v, kLsb / 2) << v;
   }
@@ -58,11 +59,11 @@ TEST(ComediBoard, ClampsEachOutputBeforeConversion) {
   ComediBoard board(w.node);
   board.add_output(channel(-1, 0), 5.0, "motor");
   const double too_much[] = {8.0};
-  board.exchange(too_much, {});
-  EXPECT_DOUBLE_EQ(board.output_v(0), 5.0);
+  board.write(too_much);
+  EXPECT_NEAR(board.output_v(0), 5.0, kLsb / 2);  // what the converter puts out: 5 V to its nearest step
   EXPECT_NEAR(w.bed.output_v(0, 0), 5.0, kLsb / 2);
   const double not_a_number[] = {std::nan("")};
-  board.exchange(not_a_number, {});
+  board.write(not_a_number);
   EXPECT_NEAR(w.bed.output_v(0, 0), 0.0, kLsb / 2);
 }
 
@@ -73,7 +74,7 @@ TEST(ComediBoard, OutputsAreZeroWhenAddedAndWhenTheBoardCloses) {
     board.add_output(channel(-1, 0), 10.0, "motor");
     EXPECT_NEAR(w.bed.output_v(0, 0), 0.0, kLsb / 2);
     const double out[] = {3.0};
-    board.exchange(out, {});
+    board.write(out);
     EXPECT_NEAR(w.bed.output_v(0, 0), 3.0, kLsb / 2);
   }
   EXPECT_NEAR(w.bed.output_v(0, 0), 0.0, kLsb / 2);
@@ -86,12 +87,12 @@ TEST(ComediBoard, AnInputAtTheEndOfItsRangeIsReported) {
   board.add_input(channel(-1, 1), "force");
   w.input1_v = 12.0;  // a broken wire pulled to the rail
   double in[2] = {};
-  board.exchange({}, in);
+  board.read(in);
   EXPECT_FALSE(board.input_at_end(0));
   EXPECT_TRUE(board.input_at_end(1));
 }
 
-TEST(ComediBoard, OneTickIsOneInstructionList) {
+TEST(ComediBoard, ATicksReadsAreOneInstructionListAndItsWritesAnother) {
   WiredBoard w;
   ComediBoard board(w.node);
   board.add_output(channel(-1, 0), 10.0, "motor");
@@ -100,8 +101,11 @@ TEST(ComediBoard, OneTickIsOneInstructionList) {
   const auto before = w.bed.instruction_lists(0);
   const double out[] = {1.0};
   double in[2] = {};
-  for (int k = 0; k < 5; ++k) board.exchange(out, in);
-  EXPECT_EQ(w.bed.instruction_lists(0) - before, 5u);
+  for (int k = 0; k < 5; ++k) {
+    board.read(in);
+    board.write(out);
+  }
+  EXPECT_EQ(w.bed.instruction_lists(0) - before, 10u);  // 5 ticks × (one list of reads + one of writes)
 }
 
 TEST(ComediBoard, SaysWhatIsMissingOrBusy) {
@@ -123,7 +127,7 @@ TEST(ComediBoard, SaysWhatIsMissingOrBusy) {
   comedi_sim::ComediTestbed other;
   comedi_sim::SimulatedBoardConfig locked;
   locked.locked_elsewhere = true;
-  const std::string node = other.add(locked, [](std::span<const double>, std::span<double>) {});
+  const std::string node = other.add(locked, [](std::span<const double>, double, std::span<double>) {});
   ComediBoard busy(node);
   EXPECT_NE(error_of([&] { busy.add_input(channel(-1, 0), "angle"); }).find("locked by another process"),
             std::string::npos);
@@ -133,13 +137,13 @@ TEST(Calibration, TwoKnownAnglesGiveThePotentiometersGainAndOffset) {
   comedi_sim::ComediTestbed bed;
   double angle = 0;  // where the person holds the arm [rad]; the pot: V = (θ − 0.1 rad) / 0.25 rad/V
   const std::string node =
-      bed.add({.noise_v = 2e-3}, [&](auto, std::span<double> in) { in[0] = (angle - 0.1) / 0.25; });
+      bed.add({.noise_v = 2e-3}, [&](auto, double, std::span<double> in) { in[0] = (angle - 0.1) / 0.25; });
   ComediBoard board(node);
   board.add_input(channel(-1, 0), "pot");
   const auto mean_v = [&] {
     double sum = 0, v[1] = {};
     for (int i = 0; i < 500; ++i) {
-      board.exchange({}, v);
+      board.read(v);
       sum += v[0];
     }
     return sum / 500;
