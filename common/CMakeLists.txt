@@ -5,6 +5,7 @@ add_library(forcelink_common
   config/schema.cpp
   daq/analog_joint.cpp
   daq/comedi_board.cpp
+  daq/range_choice.cpp
   model/task.cpp
   model/reach_plan.cpp
   net/endpoint.cpp

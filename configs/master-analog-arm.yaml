@@ -7,7 +7,7 @@
 rate_hz: 1000
 mapping:
   kind: coupling
-  coupling_stiffness: 1.0     # K_f [N*m/rad] (Table 1)
+  coupling_stiffness: 0.35    # K_f [N*m/rad]: the slave's (configs/slave-analog-arm.yaml says why not 1.0)
   coupling_damping: 1.0e-3    # B_f [N*m*s/rad]
   engage_below: 0.05          # [N*m]
 device:

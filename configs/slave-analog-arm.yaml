@@ -7,9 +7,10 @@ listen: "127.0.0.1:7700"
 rate_hz: 1000
 watchdog_ms: 25          # a silent master: 0 V within this
 max_demand: 1.0          # [N*m]
-coupling:                # closed here, on this tick's slave state: the light slave arm's loop sees no network
+coupling:                # closed here, on the angle this tick read: the light slave arm's loop sees no network
   at_slave: true         # delay (docs/MODELS.md); the master's mapping must be the same coupling
-  stiffness: 1.0         # K_f [N*m/rad] (Table 1)
+  stiffness: 0.35        # K_f [N*m/rad]: not Table 1's 1.0, which leaves this loop 9 deg of phase margin at
+                         # 1 kHz; 0.35 leaves 32 deg and 10.5 dB (docs/MODELS.md, "The loop's delay")
   damping: 1.0e-3        # B_f [N*m*s/rad]
 sessions: shared         # one physical arm: one controller at a time
 environment:

@@ -167,9 +167,11 @@ SlaveAddress slave_address(const MasterConfig& config, const CommandLine& cli) {
 }
 
 void install_signal_handlers() {
-  // SIGHUP (the terminal went away) ends the trial like SIGTERM; a closed pipe (--record /dev/stdout |
-  // head) is a write error the recorder reports, not a reason to die.
-  for (int sig : {SIGINT, SIGTERM, SIGHUP}) std::signal(sig, on_signal);
+  // SIGHUP (the terminal went away), SIGQUIT (Ctrl-\\) and SIGTSTP (Ctrl-Z) end the trial like SIGTERM: the
+  // device renders zero on its way out, where the default actions would leave its last force on it (a core
+  // dump, or a stopped process holding a DAC's last volts). A closed pipe (--record /dev/stdout | head) is a
+  // write error the recorder reports, not a reason to die.
+  for (int sig : {SIGINT, SIGTERM, SIGHUP, SIGQUIT, SIGTSTP}) std::signal(sig, on_signal);
   std::signal(SIGPIPE, SIG_IGN);
 }
 

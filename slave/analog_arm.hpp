@@ -1,10 +1,11 @@
 #pragma once
 // The real slave arm of seed 001's prototype on a ±10 V board (environment.model: analog_arm;
 // docs/DEVICES.md): each tick reads the angle first (sense) and then writes the demanded joint torque τ_s,
-// computed from that angle, to the amplifier (step; common/daq/analog_joint.hpp). It returns the measured angle, the rate and the torque the arm exerts on
-// its environment — the torque sensor's reading where one is wired, otherwise the disturbance observer's
-// estimate from the arm's model (common/model/disturbance_observer.hpp). The same axes as arm1dof: x is the
-// angle [rad], the rate [rad/s] and the torque [N·m].
+// computed from that angle, to the amplifier (step; common/daq/analog_joint.hpp). It returns the measured
+// angle, the rate and the torque the arm exerts on its environment — the torque sensor's reading where one is
+// wired, otherwise the disturbance observer's estimate from the arm's model
+// (common/model/disturbance_observer.hpp). The same axes as arm1dof: x is the angle [rad], the rate [rad/s]
+// and the torque [N·m].
 //
 // It is one physical arm: the real-time loop owns it, and a lockstep controller borrows it (is_hardware()).
 // A fault — an input at the end of its range, a board that stops answering — puts 0 V out, drops the
@@ -43,6 +44,7 @@ class AnalogArm final : public Environment {
   [[nodiscard]] ParameterList parameters() const override;
   [[nodiscard]] std::unique_ptr<Environment> fresh() const override { return nullptr; }
   [[nodiscard]] bool is_hardware() const noexcept override { return true; }
+  void standby(bool on) noexcept override { joint_.standby(on); }
   [[nodiscard]] const char* fault() const noexcept override {
     return joint_.fault().empty() ? nullptr : joint_.fault().c_str();
   }

@@ -44,6 +44,9 @@ class Environment {
   /// A new instance of the same model, at its initial state (one per independent lockstep session); null
   /// for hardware, which cannot be copied.
   [[nodiscard]] virtual std::unique_ptr<Environment> fresh() const = 0;
+  /// Hardware: while `on`, 0 V out and the amplifier disabled (the process is about to be stopped, SIGTSTP);
+  /// off again: the amplifier enabled, at 0 V until the next step. A model has nothing to make safe.
+  virtual void standby(bool /*on*/) noexcept {}
   /// One physical thing (a real arm): the real-time loop owns it and a lockstep controller borrows it
   /// (RealtimeEngine::lockstep_environment) instead of getting a fresh copy.
   [[nodiscard]] virtual bool is_hardware() const noexcept { return false; }

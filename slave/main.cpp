@@ -15,6 +15,36 @@
 
 using namespace forcelink;
 
+namespace {
+const char* signal_name(int sig) {
+  switch (sig) {
+    case SIGINT:
+      return "SIGINT";
+    case SIGHUP:
+      return "SIGHUP";
+    case SIGQUIT:
+      return "SIGQUIT";
+    default:
+      return "SIGTERM";
+  }
+}
+
+/// Every signal of the set ends the slave cleanly but SIGTSTP, which makes the hardware safe (0 V, the
+/// amplifier disabled), stops the process, and on SIGCONT enables it again and waits for the next signal.
+void serve_signals(boost::asio::signal_set& signals, slave::Server& server) {
+  signals.async_wait([&signals, &server](const boost::system::error_code& ec, int sig) {
+    if (ec) return;
+    if (sig != SIGTSTP) return server.stop(signal_name(sig));
+    server.suspend();
+    spdlog::warn("SIGTSTP: the outputs at 0 V and the amplifier disabled; stopping until SIGCONT");
+    ::raise(SIGSTOP);
+    spdlog::info("SIGCONT: the amplifier enabled again, at 0 V until a fresh demand");
+    server.resume();
+    serve_signals(signals, server);
+  });
+}
+}  // namespace
+
 int main(int argc, char** argv) {
   CLI::App app{
       "forcelink-slave: the remote side of a bilateral teleoperation link. It integrates the slave's\n"
@@ -73,13 +103,14 @@ int main(int argc, char** argv) {
             config.listen);
     }
     boost::asio::io_context io;
-    // Before the server opens its port: whoever sees the port accept and sends SIGTERM must get the clean
-    // shutdown (zero demand, 0 V on a board), not the default action. A signal until async_wait is queued.
-    boost::asio::signal_set signals(io, SIGINT, SIGTERM);
+    // Before the server opens its port: whoever sees the port accept and sends a signal must get the clean
+    // shutdown (zero demand, 0 V on a board, the amplifier disabled), not the default action that would leave
+    // the last torque on the converter: SIGHUP (an ssh session dropped) and SIGQUIT (Ctrl-\) as SIGINT and
+    // SIGTERM. SIGTSTP (Ctrl-Z) makes the board safe, stops, and resumes at 0 V on SIGCONT.
+    boost::asio::signal_set signals(io, SIGINT, SIGTERM, SIGHUP);
+    for (int sig : {SIGQUIT, SIGTSTP}) signals.add(sig);
     slave::Server server(io, config, endpoint);
-    signals.async_wait([&](const boost::system::error_code& ec, int sig) {
-      if (!ec) server.stop(sig == SIGINT ? "SIGINT" : "SIGTERM");
-    });
+    serve_signals(signals, server);
     server.start();
     spdlog::info("serving {} on {}:{} at {} Hz (watchdog {} ms, sessions {})",
                  config.environment.model.name(), endpoint.address().to_string(), server.port(),

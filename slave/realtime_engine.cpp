@@ -112,6 +112,18 @@ std::unique_ptr<Environment> RealtimeEngine::lockstep_environment() {
   return std::make_unique<Borrowed>(env, lease_);
 }
 
+void RealtimeEngine::suspend() {
+  if (!lease_ || suspended_.owns_lock()) return;
+  suspended_ = std::unique_lock(lease_->stepping);  // waits out a step in flight; the loop's try_lock fails
+  core_.environment().standby(true);
+}
+
+void RealtimeEngine::resume() {
+  if (!suspended_.owns_lock()) return;
+  core_.environment().standby(false);
+  suspended_.unlock();
+}
+
 bool RealtimeEngine::lent_out(std::unique_lock<std::mutex>& hold) noexcept {
   if (!hold.try_lock()) return true;  // the borrower is stepping it
   if (!lease_->lent.load(std::memory_order_acquire)) return false;

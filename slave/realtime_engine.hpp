@@ -68,6 +68,11 @@ class RealtimeEngine {
   /// unstepped for longer than the watchdog: then the loop steps it at zero demand (0 V), as it would for a
   /// silent realtime controller. Dropping the lease gives it back. One lease at a time.
   [[nodiscard]] std::unique_ptr<Environment> lockstep_environment();
+  /// Network thread, before the process stops (SIGTSTP): a hardware environment to 0 V with its amplifier
+  /// disabled, and neither the loop nor a borrower steps it until resume(), which enables it again (at 0 V
+  /// until the next step; a demand that waited out the stop is stale and zeroed). Nothing for a model.
+  void suspend();
+  void resume();
 
  private:
   struct DemandSample {
@@ -96,6 +101,7 @@ class RealtimeEngine {
 
   SlaveCore core_;
   std::shared_ptr<Lease> lease_;  ///< a hardware environment's lease; null for a model (lockstep gets a copy)
+  std::unique_lock<std::mutex> suspended_;  ///< the lease's lock, held from suspend() to resume()
   std::uint64_t period_ns_;
   std::uint64_t watchdog_ns_;
   FeedbackHandler on_feedback_;

@@ -51,6 +51,10 @@ class Server final : public SessionHost {
   /// Bye to every peer, acceptor closed, loop stopped; io_context::run() then returns by itself, within
   /// FrameConnection::kCloseDeadline whatever the peers do.
   void stop(const std::string& why);
+  /// Before the process stops (SIGTSTP) and after it continues: the hardware safe meanwhile
+  /// (RealtimeEngine::suspend). The sessions stay; their watchdogs judge the gap.
+  void suspend() { engine_.suspend(); }
+  void resume() { engine_.resume(); }
 
   [[nodiscard]] std::uint16_t port() const { return port_; }
   [[nodiscard]] const SlaveConfig& config() const { return config_; }

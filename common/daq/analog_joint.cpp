@@ -54,6 +54,12 @@ bool AnalogJoint::command(double torque_nm) noexcept {
   return true;
 }
 
+void AnalogJoint::standby(bool on) noexcept {
+  if (!fault_.empty()) return;
+  if (on) board_.zero_outputs();
+  if (has_line_) board_.set_line(0, !on);
+}
+
 void AnalogJoint::fail(std::string why) noexcept {
   fault_ = std::move(why);
   board_.zero_outputs();

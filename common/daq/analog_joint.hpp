@@ -4,9 +4,9 @@
 // out on an analog output through the amplifier and the motor, V = τ / nm_per_volt, clamped to
 // output_limit_v before conversion; an optional torque sensor on a second input; an optional digital line
 // that enables the amplifier, high only while the joint runs without a fault. A tick reads first (sense),
-// and then writes the torque computed from what it read (command): two instruction lists. An input at the end of its range (a broken wire, the pot past its end) is a fault: 0 V, the enable line
-// low, and nothing more goes out. The master's analog_arm device and the slave's analog_arm environment are
-// both this joint.
+// and then writes the torque computed from what it read (command): two instruction lists. An input at the end
+// of its range (a broken wire, the pot past its end) is a fault: 0 V, the enable line low, and nothing more
+// goes out. The master's analog_arm device and the slave's analog_arm environment are both this joint.
 #include <string>
 
 #include "common/daq/comedi_board.hpp"
@@ -74,6 +74,9 @@ class AnalogJoint {
   bool command(double torque_nm) noexcept;
   /// 0 V on the output now, the joint still running (a disengaged master, a tripped watchdog).
   void relax() noexcept { command(0.0); }
+  /// While `on`: 0 V and the enable line low (the process is about to stop); off: the line high again, the
+  /// output at 0 V until the next command. Nothing on a faulted joint (it stays safe).
+  void standby(bool on) noexcept;
 
   [[nodiscard]] double angle_rad() const { return angle_rad_; }
   /// [N·m] the torque sensor's reading (0 when none is wired).

@@ -1,6 +1,7 @@
 #include "common/daq/comedi_board.hpp"
 
 #include <comedilib.h>
+#include <sys/ioctl.h>
 
 #include <algorithm>
 #include <array>
@@ -11,6 +12,7 @@
 #include <cstring>
 #include <filesystem>
 
+#include "common/daq/range_choice.hpp"
 #include "common/error.hpp"
 
 namespace forcelink::daq {
@@ -20,6 +22,36 @@ constexpr std::size_t kMaxChannels = 16;  // one tick's instructions fit a fixed
 
 comedi_t* as_dev(void* p) {
   return static_cast<comedi_t*>(p);
+}
+
+/// A channel's range table as the kernel reports it, RF_EXTERNAL included (comedilib's comedi_range keeps
+/// only the unit).
+std::vector<ConverterRange> ranges_of(comedi_t* dev, unsigned subdevice, unsigned channel) {
+  const int fd = comedi_fileno(dev);
+  std::vector<comedi_subdinfo> subdevices(static_cast<std::size_t>(comedi_get_n_subdevices(dev)));
+  if (subdevice >= subdevices.size() || ioctl(fd, COMEDI_SUBDINFO, subdevices.data()) < 0) return {};
+  unsigned type = subdevices[subdevice].range_type;
+  if (subdevices[subdevice].subd_flags & SDF_RANGETYPE) {  // a range table per channel
+    std::vector<unsigned> types(subdevices[subdevice].n_chan);
+    comedi_chaninfo chaninfo{};
+    chaninfo.subdev = subdevice;
+    chaninfo.rangelist = types.data();
+    if (channel >= types.size() || ioctl(fd, COMEDI_CHANINFO, &chaninfo) < 0) return {};
+    type = types[channel];
+  }
+  std::vector<comedi_krange> k(RANGE_LENGTH(type));
+  comedi_rangeinfo info{type, k.data()};
+  if (ioctl(fd, COMEDI_RANGEINFO, &info) < 0) return {};
+  std::vector<ConverterRange> ranges;
+  for (const comedi_krange& r : k) {
+    const unsigned unit = RF_UNIT(r.flags);
+    ranges.push_back({r.min * 1e-6, r.max * 1e-6,
+                      unit == UNIT_volt ? RangeUnit::kVolt
+                      : unit == UNIT_mA ? RangeUnit::kMilliampere
+                                        : RangeUnit::kNone,
+                      (r.flags & RF_EXTERNAL) != 0});
+  }
+  return ranges;
 }
 
 int aref_of(Reference r) {
@@ -56,9 +88,25 @@ ComediBoard::ComediBoard(const std::string& path) : path_(path) {
   }
   dev_ = dev;
   if (char* cal = comedi_get_default_calibration_path(dev)) {
-    std::error_code ignored;
-    if (std::filesystem::exists(cal, ignored)) calibration_ = comedi_parse_calibration_file(cal);
+    calibration_path_ = cal;
     std::free(cal);
+  }
+  std::error_code ignored;
+  if (!calibration_path_.empty() && std::filesystem::exists(calibration_path_, ignored)) {
+    auto* cal = comedi_parse_calibration_file(calibration_path_.c_str());
+    calibration_ = cal;
+    const std::string board = std::string(comedi_get_driver_name(dev)) + " " + comedi_get_board_name(dev);
+    if (!cal || board != std::string(cal->driver_name) + " " + cal->board_name) {
+      const std::string found = cal ? std::string("is for ") + cal->driver_name + " " + cal->board_name
+                                    : std::string("cannot be parsed");
+      if (cal) comedi_cleanup_calibration(cal);  // the constructor does not finish: no destructor runs
+      comedi_close(dev);
+      throw DeviceError(path + ": its calibration file " + calibration_path_ + " " + found + ", not " +
+                        board +
+                        ": calibrate this board again (comedi_calibrate, or comedi_soft_calibrate for a "
+                        "soft-calibrated one, with -f " +
+                        path + ")");
+    }
   }
 }
 
@@ -100,45 +148,65 @@ unsigned ComediBoard::checked_subdevice(int asked, int channel, bool digital, in
   return static_cast<unsigned>(subdevice);
 }
 
-ComediBoard::Channel ComediBoard::open_channel(const AnalogChannel& c, int type, const std::string& what) {
+ComediBoard::Channel ComediBoard::open_channel(const AnalogChannel& c, int type, double limit_v,
+                                               const std::string& what) {
   comedi_t* dev = as_dev(dev_);
   const std::string where = path_ + ", " + what;
   if (inputs_.size() + outputs_.size() >= kMaxChannels)
     throw DeviceError(where + ": more than " + std::to_string(kMaxChannels) + " channels on one board");
   const unsigned subdevice = checked_subdevice(c.subdevice, c.channel, false, type, where);
-  const int ranges = comedi_get_n_ranges(dev, subdevice, c.channel);
-  if (c.range >= ranges)
-    throw DeviceError(where + ": range " + std::to_string(c.range) + " does not exist (channel " +
-                      std::to_string(c.channel) + " has " + std::to_string(ranges) + ")");
+  const auto channel = static_cast<unsigned>(c.channel);
+  const std::string at = path_ + " (" + comedi_get_driver_name(dev) + " " + comedi_get_board_name(dev) +
+                         "), " + what + ": subdevice " + std::to_string(subdevice) + ", channel " +
+                         std::to_string(channel);
+  const bool output = type == COMEDI_SUBD_AO;
+  const int range = choose_range(ranges_of(dev, subdevice, channel), c.range, {output, limit_v}, at);
   Channel ch;
   ch.subdevice = subdevice;
-  ch.chanspec = CR_PACK(c.channel, c.range, aref_of(c.reference));
-  ch.maxdata = comedi_get_maxdata(dev, subdevice, c.channel);
-  ch.to_volts = converter(ch, c.range, true, where);
-  if (type == COMEDI_SUBD_AO) ch.to_raw = converter(ch, c.range, false, where);
+  ch.chanspec = CR_PACK(channel, range, aref_of(c.reference));
+  ch.maxdata = comedi_get_maxdata(dev, subdevice, channel);
+  ch.to_volts = converter(ch, range, true, at);
+  if (output) ch.to_raw = converter(ch, range, false, at);
   return ch;
 }
 
+// The conversion: a soft-calibrated subdevice's from its calibration file (which it must have: without one
+// its raw values are not volts to better than the converter's untrimmed error), any other's from the
+// kernel's range after its calibration file's caldac settings, where it has one, are applied.
 ComediBoard::Polynomial ComediBoard::converter(const Channel& ch, int range, bool to_physical,
                                                const std::string& where) const {
+  comedi_t* dev = as_dev(dev_);
   const unsigned channel = CR_CHAN(ch.chanspec);
+  const auto* cal = static_cast<const comedi_calibration_t*>(calibration_);
+  const std::string again = "(as root) comedi_soft_calibrate -f " + path_ + ", then start again";
   comedi_polynomial_t poly{};
   const auto direction = to_physical ? COMEDI_TO_PHYSICAL : COMEDI_FROM_PHYSICAL;
-  const bool soft = calibration_ && comedi_get_softcal_converter(
-                                        ch.subdevice, channel, range, direction,
-                                        static_cast<comedi_calibration_t*>(calibration_), &poly) == 0;
-  if (!soft && comedi_get_hardcal_converter(as_dev(dev_), ch.subdevice, channel, range, direction, &poly) != 0)
-    throw DeviceError(where + ": comedilib has no converter for channel " + std::to_string(channel));
+  if (comedi_get_subdevice_flags(dev, ch.subdevice) & SDF_SOFT_CALIBRATED) {
+    if (!cal)
+      throw DeviceError(where + ": the subdevice is soft-calibrated and has no calibration file (" +
+                        calibration_path_ + "): make it once with " + again);
+    if (comedi_get_softcal_converter(ch.subdevice, channel, range, direction, cal, &poly) != 0)
+      throw DeviceError(where + ": the calibration file " + calibration_path_ + " has nothing for range " +
+                        std::to_string(range) + ": make it again with " + again);
+  } else {
+    if (cal && to_physical &&
+        comedi_apply_parsed_calibration(dev, ch.subdevice, channel, range, CR_AREF(ch.chanspec), cal) < 0)
+      throw DeviceError(where + ": the calibration file " + calibration_path_ + " has no setting for range " +
+                        std::to_string(range) + ": calibrate again with (as root) comedi_calibrate -f " +
+                        path_);
+    if (comedi_get_hardcal_converter(dev, ch.subdevice, channel, range, direction, &poly) != 0)
+      throw DeviceError(where + ": comedilib has no converter for channel " + std::to_string(channel));
+  }
   return {std::vector<double>(poly.coefficients, poly.coefficients + poly.order + 1), poly.expansion_origin};
 }
 
 std::size_t ComediBoard::add_input(const AnalogChannel& c, const std::string& what) {
-  inputs_.push_back(open_channel(c, COMEDI_SUBD_AI, what));
+  inputs_.push_back(open_channel(c, COMEDI_SUBD_AI, 0.0, what));
   return inputs_.size() - 1;
 }
 
 std::size_t ComediBoard::add_output(const AnalogChannel& c, double limit_v, const std::string& what) {
-  Channel ch = open_channel(c, COMEDI_SUBD_AO, what);
+  Channel ch = open_channel(c, COMEDI_SUBD_AO, std::abs(limit_v), what);
   ch.limit_v = std::abs(limit_v);
   outputs_.push_back(ch);
   zero_outputs();
@@ -153,15 +221,18 @@ std::size_t ComediBoard::add_line(const DigitalLine& line, const std::string& wh
       comedi_dio_config(as_dev(dev_), subdevice, channel, COMEDI_OUTPUT) < 0)
     throw DeviceError(where + ": line " + std::to_string(channel) +
                       " cannot be made an output: " + comedi_strerror(comedi_errno()));
-  lines_.emplace_back(subdevice, channel);
+  if (outputs_.size() + lines_.size() >= kMaxChannels)
+    throw DeviceError(where + ": more than " + std::to_string(kMaxChannels) + " outputs on one board");
+  lines_.push_back({subdevice, channel, line.heartbeat});
   if (!set_line(lines_.size() - 1, false))
     throw DeviceError(where + ": line " + std::to_string(channel) + " cannot be written");
   return lines_.size() - 1;
 }
 
 bool ComediBoard::set_line(std::size_t i, bool high) noexcept {
-  const auto [subdevice, channel] = lines_.at(i);
-  return comedi_dio_write(as_dev(dev_), subdevice, channel, high ? 1 : 0) >= 0;
+  Line& line = lines_.at(i);
+  line.enabled = line.level = high;
+  return comedi_dio_write(as_dev(dev_), line.subdevice, line.channel, high ? 1 : 0) >= 0;
 }
 
 double ComediBoard::input_step_v(std::size_t i) const {
@@ -202,15 +273,9 @@ std::vector<std::string> ComediBoard::describe(const std::string& path) {
       line += ", " + std::to_string(comedi_get_n_channels(dev, s)) + " channels";
       if (type == COMEDI_SUBD_AI || type == COMEDI_SUBD_AO) {
         line += ", " + std::to_string(comedi_get_maxdata(dev, s, 0) + 1) + " steps, ranges";
-        for (int r = 0; r < comedi_get_n_ranges(dev, s, 0); ++r)
-          if (const comedi_range* range = comedi_get_range(dev, s, 0, r)) {
-            char buf[64];
-            std::snprintf(buf, sizeof buf, " %d: [%g, %g]%s", r, range->min, range->max,
-                          range->unit == UNIT_volt ? " V"
-                          : range->unit == UNIT_mA ? " mA"
-                                                   : "");
-            line += buf;
-          }
+        const auto ranges = ranges_of(dev, static_cast<unsigned>(s), 0);
+        for (std::size_t r = 0; r < ranges.size(); ++r)
+          line.append(" ").append(std::to_string(r)).append(": ").append(range_text(ranges[r]));
       }
     }
     lines.push_back(line);
@@ -251,7 +316,8 @@ void ComediBoard::zero_outputs() noexcept {
 }
 
 // One instruction list of every output: the value given (0 V where none is), clamped to its limit, converted,
-// clamped to the converter's steps. False when the kernel refuses it.
+// clamped to the converter's steps; and each enabled heartbeat line's next level. False when the kernel
+// refuses it.
 bool ComediBoard::write_list(std::span<const double> outputs_v) noexcept {
   std::array<comedi_insn, kMaxChannels> insns{};
   std::array<lsampl_t, kMaxChannels> data{};
@@ -262,8 +328,16 @@ bool ComediBoard::write_list(std::span<const double> outputs_v) noexcept {
     data[i] = static_cast<lsampl_t>(std::clamp(raw, 0.0, static_cast<double>(ch.maxdata)));
     insns[i] = {INSN_WRITE, 1, &data[i], ch.subdevice, ch.chanspec, {0, 0, 0}};
   }
-  comedi_insnlist list{static_cast<unsigned>(outputs_.size()), insns.data()};
-  if (comedi_do_insnlist(as_dev(dev_), &list) != static_cast<int>(outputs_.size())) return false;
+  std::size_t n = outputs_.size();
+  for (Line& line : lines_)
+    if (line.heartbeat && line.enabled) {
+      line.level = !line.level;
+      data[n] = line.level ? 1 : 0;
+      insns[n] = {INSN_WRITE, 1, &data[n], line.subdevice, CR_PACK(line.channel, 0, 0), {0, 0, 0}};
+      ++n;
+    }
+  comedi_insnlist list{static_cast<unsigned>(n), insns.data()};
+  if (comedi_do_insnlist(as_dev(dev_), &list) != static_cast<int>(n)) return false;
   for (std::size_t i = 0; i < outputs_.size(); ++i) outputs_[i].volts = outputs_[i].to_volts(data[i]);
   return true;
 }

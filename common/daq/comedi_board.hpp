@@ -26,7 +26,7 @@ inline constexpr config::Name<Reference> kReferenceNames[] = {{"ground", Referen
 struct AnalogChannel {
   int subdevice = -1;  ///< −1: the board's first analog input (or output) subdevice
   int channel = 0;
-  int range = 0;  ///< index among the channel's ranges
+  int range = 0;  ///< index among the channel's ranges; −1: the best (docs/DEVICES.md, "Ranges")
   Reference reference = Reference::kGround;
 
   template <class V>
@@ -34,7 +34,9 @@ struct AnalogChannel {
     using namespace config;
     v.integer("subdevice", subdevice, -1, 255, "comedi subdevice (-1: the first of its kind)");
     v.integer("channel", channel, 0, 1023, "channel on the subdevice");
-    v.integer("range", range, 0, 255, "range index on the channel");
+    v.integer("range", range, -1, 255,
+              "range index on the channel (-1: an output's smallest bipolar volt range covering "
+              "output_limit_v, an input's widest volt range)");
     choose(v, "reference", reference, kReferenceNames, "analog reference");
   }
 };
@@ -43,11 +45,17 @@ struct AnalogChannel {
 struct DigitalLine {
   int subdevice = -1;  ///< −1: the board's first digital I/O (or output) subdevice
   int channel = -1;    ///< −1: not wired
+  /// Toggled at every write (each tick) while enabled instead of held high: a heartbeat that an external
+  /// watchdog (a retriggerable monostable) turns into the amplifier's enable, so that a process that hangs
+  /// or is killed disables it (docs/DEVICES.md, "The heartbeat").
+  bool heartbeat = false;
 
   template <class V>
   void visit(V& v) {
     v.integer("subdevice", subdevice, -1, 255, "comedi subdevice (-1: the first digital one)");
     v.integer("channel", channel, -1, 1023, "line on the subdevice (-1: not wired)");
+    v.flag("heartbeat", heartbeat,
+           "toggle the line every tick while enabled (for a hardware watchdog) instead of holding it high");
   }
   [[nodiscard]] bool wired() const { return channel >= 0; }
 };
@@ -61,15 +69,18 @@ class ComediBoard {
   ComediBoard(const ComediBoard&) = delete;
   ComediBoard& operator=(const ComediBoard&) = delete;
 
-  /// Adds a channel, checked against the board: a subdevice, channel or range it lacks, or a subdevice
-  /// another process has locked, is a DeviceError naming `what` and the channel. Returns its index.
+  /// Adds a channel, checked against the board: a subdevice, channel or range it lacks, a range that is not
+  /// in volts or is external (an output's also unipolar, or short of its limit: range_choice.hpp), or a
+  /// subdevice another process has locked, is a DeviceError naming `what`, the board, subdevice and channel,
+  /// and the ranges it offers. Returns its index.
   std::size_t add_input(const AnalogChannel& c, const std::string& what);
   /// An output starts at 0 V; `limit_v` bounds every value written to it.
   std::size_t add_output(const AnalogChannel& c, double limit_v, const std::string& what);
 
   /// Adds a digital output line, configured as an output and low (the same checks as an analog channel).
   std::size_t add_line(const DigitalLine& line, const std::string& what);
-  /// Sets line i high or low; false when the kernel refuses. Lines go low when the board is closed.
+  /// Sets line i high or low (a heartbeat line: enabled, then toggled by each write; or low); false when the
+  /// kernel refuses. Lines go low when the board is closed.
   bool set_line(std::size_t i, bool high) noexcept;
 
   /// Reads every input and converts it (one instruction list). Throws DeviceError when the kernel refuses.
@@ -109,7 +120,7 @@ class ComediBoard {
     bool at_end = false;
     Polynomial to_volts, to_raw;  // to_raw: outputs only
   };
-  Channel open_channel(const AnalogChannel& c, int type, const std::string& what);
+  Channel open_channel(const AnalogChannel& c, int type, double limit_v, const std::string& what);
   Polynomial converter(const Channel& ch, int range, bool to_physical, const std::string& where) const;
   /// The subdevice of `type` (or, for digital lines, DIO or DO) a channel names, checked and locked.
   unsigned checked_subdevice(int asked, int channel, bool digital, int type, const std::string& where);
@@ -117,10 +128,17 @@ class ComediBoard {
   bool read_list(std::span<double> inputs_v) noexcept;
 
   std::string path_;
-  void* dev_ = nullptr;          // comedi_t*
-  void* calibration_ = nullptr;  // comedi_calibration_t*, when the board has a calibration file
+  void* dev_ = nullptr;           // comedi_t*
+  void* calibration_ = nullptr;   // comedi_calibration_t*, when the board has a calibration file
+  std::string calibration_path_;  // where comedilib looks for it
   std::vector<Channel> inputs_, outputs_;
-  std::vector<std::pair<unsigned, unsigned>> lines_;  // (subdevice, channel)
+  struct Line {
+    unsigned subdevice = 0, channel = 0;
+    bool heartbeat = false;
+    bool enabled = false;  // set_line(high): a heartbeat line toggles at each write while enabled
+    bool level = false;    // what the line was last set to
+  };
+  std::vector<Line> lines_;
   std::vector<unsigned> locked_;
 };
 

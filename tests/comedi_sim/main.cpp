@@ -87,6 +87,8 @@ int main(int argc, char** argv) {
     board.cycle_s = board_clock ? 1.0 / w.rate_hz : 0.0;
     board.noise_v = noise_v;
     board.amplifier_enable = w.joint.amplifier_enable.wired() ? w.joint.amplifier_enable.channel : -1;
+    // A heartbeat line drives the amplifier's enable through a watchdog that holds it three ticks.
+    if (w.joint.amplifier_enable.heartbeat) board.heartbeat_hold_s = 3.0 / w.rate_hz;
     comedi_sim::ComediTestbed bed;
     bed.add(board, [&](auto held, double dt, auto in) {
       if (break_after_s >= 0 && plant.time() >= break_after_s) plant.wire_broken = true;
@@ -94,14 +96,24 @@ int main(int argc, char** argv) {
     });
     spdlog::info("comedi-sim: a simulated board at /dev/comedi0 with the {} arm behind it; running {}", arm,
                  command[0]);
-    const int status = forcelink::testing::run_under_testbed(command, bed.root(), "forcelink-comedi-sim");
-    // What the board was left with: a daemon that exits cleanly leaves 0 V and the amplifier disabled.
-    spdlog::info(
-        "comedi-sim: {} instruction lists; the arm at {:.4f} rad; output 0 left at {:.4f} V{}",
-        bed.instruction_lists(0), bed.with(0, [&] { return plant.arm().angle(); }), bed.output_v(0, 0),
-        board.amplifier_enable >= 0
-            ? (bed.line_high(0, board.amplifier_enable) ? ", amplifier enabled" : ", amplifier disabled")
-            : "");
+    // What the board holds: mid-run on SIGUSR1, and what it was left with (a daemon that exits cleanly
+    // leaves 0 V and the amplifier disabled).
+    // At the end the heartbeat watchdog's hold has run out: nothing toggles the line any more.
+    const auto holds = [&](const char* when, double after_s) {
+      const int line = board.amplifier_enable;
+      spdlog::info("comedi-sim: {} instruction lists; the arm at {:.4f} rad; output 0 {} {:.4f} V{}{}",
+                   bed.instruction_lists(0), bed.with(0, [&] { return plant.arm().angle(); }), when,
+                   bed.output_v(0, 0),
+                   line >= 0
+                       ? (bed.amplifier_enabled(0, after_s) ? ", amplifier enabled" : ", amplifier disabled")
+                       : "",
+                   line >= 0 ? fmt::format(", enable line {}, {} edges",
+                                           bed.line_high(0, line) ? "high" : "low", bed.line_edges(0, line))
+                             : "");
+    };
+    const int status = forcelink::testing::run_under_testbed(command, bed.root(), "forcelink-comedi-sim",
+                                                             [&] { holds("now at", 0); });
+    holds("left at", 2 * board.heartbeat_hold_s);
     return status;
   });
 }

@@ -5,9 +5,10 @@
 #include <umockdev.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cerrno>
+#include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <mutex>
 #include <random>
@@ -17,16 +18,21 @@
 namespace forcelink::comedi_sim {
 
 namespace {
-constexpr unsigned kMaxData = 65535;
-constexpr double kRangeV = 10.0;
 constexpr int kInputs = 0, kOutputs = 1, kDigital = 2;  // the subdevices
+constexpr double kExternalReferenceV = 10.0;            // wired to the board's reference input
 
-double to_volts(unsigned raw) {
-  return static_cast<double>(raw) / kMaxData * 2 * kRangeV - kRangeV;
+double span_min(const BoardRange& r) {
+  return r.external ? r.min_v * kExternalReferenceV : r.min_v;
 }
-unsigned to_raw(double v) {
-  return static_cast<unsigned>(
-      std::clamp(std::round((v + kRangeV) / (2 * kRangeV) * kMaxData), 0.0, double(kMaxData)));
+double span_max(const BoardRange& r) {
+  return r.external ? r.max_v * kExternalReferenceV : r.max_v;
+}
+double to_volts(unsigned raw, const BoardRange& r, unsigned maxdata) {
+  return span_min(r) + static_cast<double>(raw) / maxdata * (span_max(r) - span_min(r));
+}
+unsigned to_raw(double v, const BoardRange& r, unsigned maxdata) {
+  const double x = std::round((v - span_min(r)) / (span_max(r) - span_min(r)) * maxdata);
+  return static_cast<unsigned>(std::clamp(x, 0.0, double(maxdata)));
 }
 }  // namespace
 
@@ -58,9 +64,21 @@ class SimulatedBoard : public testing::HandlerState {
   std::uint64_t lists_ = 0;
   struct Line {
     bool output = false, high = false;
+    std::uint64_t edges = 0;
+    double last_edge_s = 0;  // [s] on the board's time
     [[nodiscard]] bool driven_high() const { return output && high; }
   };
   std::vector<Line> lines_;
+
+  /// The amplifier passes the outputs only while its enable line is driven high, or, behind a heartbeat
+  /// watchdog, for heartbeat_hold_s after each edge of it.
+  [[nodiscard]] bool amplifier_enabled(double after_s = 0) const {
+    if (config_.amplifier_enable < 0) return true;
+    const Line& line = lines_.at(static_cast<std::size_t>(config_.amplifier_enable));
+    if (config_.heartbeat_hold_s <= 0) return line.driven_high();
+    return line.output && line.edges > 0 && now_s_ + after_s - line.last_edge_s <= config_.heartbeat_hold_s;
+  }
+  [[nodiscard]] double heartbeat_hold_s() const { return config_.heartbeat_hold_s; }
 
  private:
   /// The ioctl's result, or −errno.
@@ -96,8 +114,8 @@ class SimulatedBoard : public testing::HandlerState {
     *info = {};
     info->version_code = 0x000761;
     info->n_subdevs = 3;
-    std::strcpy(info->driver_name, "forcelink_sim");
-    std::strcpy(info->board_name, "sim16");
+    std::snprintf(info->driver_name, sizeof info->driver_name, "%s", config_.profile.driver.c_str());
+    std::snprintf(info->board_name, sizeof info->board_name, "%s", config_.profile.board.c_str());
     info->read_subdevice = info->write_subdevice = -1;
     return 0;
   }
@@ -108,10 +126,13 @@ class SimulatedBoard : public testing::HandlerState {
       s[i] = {};
       s[i].type = i == kInputs ? COMEDI_SUBD_AI : COMEDI_SUBD_AO;
       s[i].n_chan = static_cast<unsigned>(i == kInputs ? config_.analog_inputs : config_.analog_outputs);
+      const Converter& c = converter(i);
       s[i].subd_flags =
-          i == kInputs ? SDF_READABLE | SDF_GROUND | SDF_COMMON | SDF_DIFF : SDF_WRITABLE | SDF_GROUND;
-      s[i].maxdata = kMaxData;
-      s[i].range_type = (static_cast<unsigned>(i) << 16) | 1;  // offset in the high half, one range
+          (i == kInputs ? SDF_READABLE | SDF_GROUND | SDF_COMMON | SDF_DIFF : SDF_WRITABLE | SDF_GROUND) |
+          (c.soft_calibrated ? SDF_SOFT_CALIBRATED : 0);
+      s[i].maxdata = c.maxdata;
+      // The subdevice in the high byte, as the kernel's range types carry it, and the table's length.
+      s[i].range_type = (static_cast<unsigned>(i) << 24) | static_cast<unsigned>(c.ranges.size());
       s[i].len_chanlist = s[i].n_chan;
       s[i].insn_bits_support = COMEDI_UNSUPPORTED;
     }
@@ -120,7 +141,7 @@ class SimulatedBoard : public testing::HandlerState {
     s[kDigital].n_chan = static_cast<unsigned>(config_.digital_lines);
     s[kDigital].subd_flags = SDF_READABLE | SDF_WRITABLE;
     s[kDigital].maxdata = 1;
-    s[kDigital].range_type = (2u << 16) | 1;
+    s[kDigital].range_type = (2u << 24) | 1;
     s[kDigital].len_chanlist = s[kDigital].n_chan;
     s[kDigital].insn_bits_support = COMEDI_SUPPORTED;
     return 0;
@@ -132,8 +153,21 @@ class SimulatedBoard : public testing::HandlerState {
     const unsigned n = RANGE_LENGTH(ri->range_type);
     auto* k = reinterpret_cast<comedi_krange*>(
         testing::resolve(d, offsetof(comedi_rangeinfo, range_ptr), n * sizeof(comedi_krange))->data);
-    for (unsigned i = 0; i < n; ++i) k[i] = {-10'000'000, 10'000'000, UNIT_volt};  // µV
+    const int subdevice = static_cast<int>(ri->range_type >> 24);
+    if (subdevice == kDigital) {
+      k[0] = {0, 1'000'000, UNIT_none};
+      return 0;
+    }
+    const auto& ranges = converter(subdevice).ranges;
+    for (unsigned i = 0; i < n && i < ranges.size(); ++i)  // µV, and the flags the kernel sets
+      k[i] = {static_cast<int>(std::lround(ranges[i].min_v * 1e6)),
+              static_cast<int>(std::lround(ranges[i].max_v * 1e6)),
+              static_cast<unsigned>(ranges[i].external ? RF_EXTERNAL : UNIT_volt)};
     return 0;
+  }
+
+  [[nodiscard]] const Converter& converter(int subdevice) const {
+    return subdevice == kInputs ? config_.profile.inputs : config_.profile.outputs;
   }
 
   long instruction_list(UMockdevIoctlData* arg) {
@@ -170,6 +204,7 @@ class SimulatedBoard : public testing::HandlerState {
       sampled_ = true;  // process does not fling the arm
       last_ = now;
     }
+    now_s_ += dt;
     if (amplifier_enabled()) {
       plant_(outputs_, dt, inputs_);
     } else {
@@ -190,17 +225,27 @@ class SimulatedBoard : public testing::HandlerState {
       return 2;
     }
     if (insn.subdev == kDigital) return digital(insn, v, chan);
+    const bool analog = insn.subdev == kInputs || insn.subdev == kOutputs;
+    const Converter& c = converter(static_cast<int>(insn.subdev));
+    if (!analog || CR_RANGE(insn.chanspec) >= c.ranges.size()) return -EINVAL;  // as the kernel checks it
+    const BoardRange& range = c.ranges[CR_RANGE(insn.chanspec)];
     if (insn.insn == INSN_WRITE && insn.subdev == kOutputs && chan < outputs_.size()) {
-      if (std::any_of(v, v + insn.n, [](lsampl_t x) { return x > kMaxData; })) return -EINVAL;  // as the
+      if (std::any_of(v, v + insn.n, [&](lsampl_t x) { return x > c.maxdata; })) return -EINVAL;  // as the
       for (unsigned k = 0; k < insn.n; ++k)  // kernel checks each sample against maxdata
-        (config_.writes_late ? written_ : outputs_)[chan] = to_volts(v[k]);
+        (config_.writes_late ? written_ : outputs_)[chan] = to_volts(v[k], range, c.maxdata);
       return insn.n;
     }
     if (insn.insn == INSN_READ && insn.subdev == kInputs && chan < inputs_.size()) {
-      for (unsigned k = 0; k < insn.n; ++k) v[k] = to_raw(inputs_[chan] + config_.noise_v * noise_(rng_));
+      for (unsigned k = 0; k < insn.n; ++k)
+        v[k] = to_raw(inputs_[chan] + config_.noise_v * noise_(rng_), range, c.maxdata);
       return insn.n;
     }
     return -EINVAL;
+  }
+
+  void set_level(Line& line, bool high) const {
+    if (line.high != high) ++line.edges, line.last_edge_s = now_s_;
+    line.high = high;
   }
 
   /// The digital subdevice: lines configured as inputs or outputs, written one at a time or as bits.
@@ -211,23 +256,17 @@ class SimulatedBoard : public testing::HandlerState {
       return insn.n;
     }
     if (insn.insn == INSN_WRITE && chan < lines_.size() && insn.n >= 1) {
-      lines_[chan].high = v[insn.n - 1] != 0;
+      set_level(lines_[chan], v[insn.n - 1] != 0);
       return insn.n;
     }
     if (insn.insn == INSN_BITS && insn.n == 2) {
       for (std::size_t i = 0; i < lines_.size() && i < 32; ++i)
-        if (v[0] & (1u << i)) lines_[i].high = (v[1] >> i) & 1u;
+        if (v[0] & (1u << i)) set_level(lines_[i], (v[1] >> i) & 1u);
       v[1] = 0;
       for (std::size_t i = 0; i < lines_.size() && i < 32; ++i) v[1] |= lines_[i].high ? 1u << i : 0u;
       return insn.n;
     }
     return -EINVAL;
-  }
-
-  /// The amplifier passes the outputs only while its enable line is driven high.
-  [[nodiscard]] bool amplifier_enabled() const {
-    return config_.amplifier_enable < 0 ||
-           lines_.at(static_cast<std::size_t>(config_.amplifier_enable)).driven_high();
   }
 
   SimulatedBoardConfig config_;
@@ -237,6 +276,7 @@ class SimulatedBoard : public testing::HandlerState {
   std::normal_distribution<double> noise_{0.0, 1.0};
   std::vector<double> written_, off_;  // what a late converter takes at the next tick; 0 V on every output
   bool sampled_ = false;               // the board's clock has started
+  double now_s_ = 0;                   // [s] the board's time
   std::chrono::steady_clock::time_point last_{};
 };
 
@@ -286,6 +326,15 @@ bool ComediTestbed::line_high(std::size_t index, int channel) const {
   return with(index, [&] {
     return boards_[index]->board().lines_.at(static_cast<std::size_t>(channel)).driven_high();
   });
+}
+
+std::uint64_t ComediTestbed::line_edges(std::size_t index, int channel) const {
+  return with(index,
+              [&] { return boards_[index]->board().lines_.at(static_cast<std::size_t>(channel)).edges; });
+}
+
+bool ComediTestbed::amplifier_enabled(std::size_t index, double after_s) const {
+  return with(index, [&] { return boards_[index]->board().amplifier_enabled(after_s); });
 }
 
 std::string ComediTestbed::root() const {

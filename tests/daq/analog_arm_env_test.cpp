@@ -102,9 +102,8 @@ TEST(AnalogArmEnvironment, AWiredTorqueSensorIsReportedAsIs) {
   SlaveArmOnABoard rig;
   rig.params.joint.torque_sensor.wired = true;
   rig.params.joint.torque_sensor.nm_per_volt = 0.5;  // ±5 N·m: the first impact overshoots
-  rig.bed.with(0, [&] {
-    rig.plant = std::make_unique<comedi_sim::ArmPlant>(RotaryArmParams{}, rig.params.joint);
-  });
+  rig.bed.with(
+      0, [&] { rig.plant = std::make_unique<comedi_sim::ArmPlant>(RotaryArmParams{}, rig.params.joint); });
   slave::AnalogArm env(rig.params);
   for (int k = 0; k < 500; ++k) {
     env.sense(kDt);
@@ -142,6 +141,26 @@ TEST(AnalogArmEnvironment, ABrokenWireIsALastingFaultAtZeroVolts) {
             std::string::npos);
 }
 
+TEST(AnalogArmEnvironment, AHeartbeatEnableLineTogglesEveryTickAndItsWatchdogHoldsTheAmplifierOnMeanwhile) {
+  // The line through a retriggerable monostable that holds the enable 3 ticks after each edge.
+  SlaveArmOnABoard rig({.amplifier_enable = 2, .heartbeat_hold_s = 3 * kDt});
+  rig.params.joint.amplifier_enable.heartbeat = true;
+  slave::SlaveCore core(std::make_unique<slave::AnalogArm>(rig.params), 1.0);
+  protocol::ForceDemand d;
+  d.force_n = {0.1, 0, 0};
+  const std::uint64_t before = rig.bed.line_edges(0, 2);
+  int enabled = 0;
+  for (std::uint32_t k = 0; k < 100; ++k) {
+    ASSERT_FALSE(core.step(d, false, k, 0, kDt).model_fault);
+    enabled += rig.bed.amplifier_enabled(0) ? 1 : 0;
+  }
+  EXPECT_EQ(rig.bed.line_edges(0, 2) - before, 100u);  // one edge a tick: a square wave at half the rate
+  EXPECT_EQ(enabled, 100);
+  EXPECT_GT(rig.arm().angle(), 0.01);  // the torque reached the arm through the amplifier
+  // A loop that stops writing stops the edges, and the watchdog's hold runs out.
+  EXPECT_FALSE(rig.bed.amplifier_enabled(0, 3 * kDt + 1e-6));
+}
+
 namespace {
 slave::SlaveConfig slave_on(const slave::AnalogArmParams& params, double watchdog_ms) {
   slave::SlaveConfig c;
@@ -169,7 +188,8 @@ TEST(AnalogArmEnvironment, TheRealtimeSlaveGoesToZeroVoltsWhenItsControllerFalls
     // watchdog now and then (0 V meanwhile, rightly), so the test waits for the condition, not a count.
     const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(10);
     int sent = 0;
-    while ((sent < 50 || std::abs(rig.bed.output_v(0, 0) - 2.0) > 1e-3) && std::chrono::steady_clock::now() < until) {
+    while ((sent < 50 || std::abs(rig.bed.output_v(0, 0) - 2.0) > 1e-3) &&
+           std::chrono::steady_clock::now() < until) {
       send_demand(*c, 0.2);
       ++sent;
       std::this_thread::sleep_for(std::chrono::milliseconds(1));

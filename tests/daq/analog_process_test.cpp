@@ -10,6 +10,7 @@
 #include "common/app/child_process.hpp"
 #include "support/process_helpers.hpp"
 #include "support/source_dir.hpp"
+#include "tests/daq/shipped_slave_config.hpp"
 
 using namespace forcelink;
 using namespace std::chrono_literals;
@@ -21,11 +22,7 @@ using forcelink::testing::temp_text;
 namespace {
 /// The shipped slave config with the amplifier's enable wired to line 0.
 std::string slave_config_with_enable_line() {
-  std::ifstream in(source_file("configs/slave-analog-arm.yaml"));
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  text = std::regex_replace(text, std::regex("amplifier_enable: \\{subdevice: -1, channel: -1\\}"),
-                            "amplifier_enable: {subdevice: -1, channel: 0}");
-  return temp_text("analog_slave.yaml", text);
+  return forcelink::testing::slave_config_with_enable("{subdevice: -1, channel: 0}", "analog_slave.yaml");
 }
 
 /// [V] what a forcelink-comedi-sim log says output 0 was left at.

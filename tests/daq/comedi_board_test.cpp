@@ -120,10 +120,11 @@ TEST(ComediBoard, SaysWhatIsMissingOrBusy) {
   EXPECT_NE(
       error_of([&] { board.add_input(channel(1, 0), "angle"); }).find("subdevice 1 is not an analog input"),
       std::string::npos);
-  EXPECT_NE(error_of([&] {
-              board.add_output(channel(-1, 0, 3), 10, "motor");
-            }).find("motor: range 3 does not exist (channel 0 has 1)"),
-            std::string::npos);
+  EXPECT_NE(
+      error_of([&] {
+        board.add_output(channel(-1, 0, 3), 10, "motor");
+      }).find("motor: subdevice 1, channel 0: range 3 does not exist (the channel's ranges: 0: [-10, 10] V)"),
+      std::string::npos);
   comedi_sim::ComediTestbed other;
   comedi_sim::SimulatedBoardConfig locked;
   locked.locked_elsewhere = true;

@@ -14,6 +14,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <stdexcept>
@@ -124,18 +125,24 @@ inline UMockdevIoctlData* resolve(UMockdevIoctlData* d, std::size_t offset, std:
   return out;
 }
 
-/// A signal the simulation received (SIGINT, SIGTERM, SIGHUP), to pass on to the program it runs.
+/// A signal the simulation received (SIGINT, SIGTERM, SIGHUP, SIGQUIT, SIGTSTP, SIGCONT), to pass on to the
+/// program it runs; and whether SIGUSR1 asked it to report.
 inline std::atomic<int> pending_signal{0};
+inline std::atomic<bool> report_asked{false};
 extern "C" inline void note_signal(int s) {
-  pending_signal.store(s);
+  if (s == SIGUSR1)
+    report_asked.store(true);
+  else
+    pending_signal.store(s);
 }
 
-/// Runs argv under umockdev's preload library in the test bed at `root`, passing on SIGINT, SIGTERM and
-/// SIGHUP (Ctrl-C reaches the program); returns its exit status (128 + the signal that ended it). `what`
-/// names the simulation in errors.
+/// Runs argv under umockdev's preload library in the test bed at `root`, passing on SIGINT, SIGTERM,
+/// SIGHUP, SIGQUIT, SIGTSTP and SIGCONT (Ctrl-C reaches the program); SIGUSR1 calls `report` instead (what a
+/// simulated device holds, mid-run). Returns its exit status (128 + the signal that ended it). `what` names
+/// the simulation in errors.
 inline int run_under_testbed(const std::vector<std::string>& argv, const std::string& root,
-                             const std::string& what) {
-  for (int sig : {SIGINT, SIGTERM, SIGHUP}) std::signal(sig, note_signal);
+                             const std::string& what, const std::function<void()>& report = nullptr) {
+  for (int sig : {SIGINT, SIGTERM, SIGHUP, SIGQUIT, SIGTSTP, SIGCONT, SIGUSR1}) std::signal(sig, note_signal);
   const pid_t pid = ::fork();
   if (pid < 0) throw std::runtime_error(what + ": fork failed");
   if (pid == 0) {
@@ -153,6 +160,7 @@ inline int run_under_testbed(const std::vector<std::string>& argv, const std::st
     if (::waitpid(pid, &status, WNOHANG) == pid)
       return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
     if (const int s = pending_signal.exchange(0)) ::kill(pid, s);
+    if (report_asked.exchange(false) && report) report();
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
 }

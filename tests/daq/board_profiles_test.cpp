@@ -1,0 +1,101 @@
+// The DAQ layer against real boards' range tables and calibration (tests/comedi_sim/board_profiles.hpp, from
+// the kernel's comedi drivers), each with the outcome a lab wiring its arm would want: it works, or it is
+// refused at configure time with what the board offers and what to do.
+#include <gtest/gtest.h>
+
+#include "common/daq/analog_joint.hpp"
+#include "common/daq/comedi_board.hpp"
+#include "common/error.hpp"
+#include "support/error_of.hpp"
+#include "tests/comedi_sim/simulated_board.hpp"
+
+using namespace forcelink;
+using forcelink::testing::error_of;
+
+namespace {
+/// A joint wired as the shipped configs wire it (range 0 in and out, output_limit_v 10 V), on `profile`.
+struct JointOnABoard {
+  comedi_sim::ComediTestbed bed;
+  daq::AnalogJointSettings settings;
+  explicit JointOnABoard(comedi_sim::BoardProfile profile) {
+    settings.board = bed.add({.cycle_s = 1e-3, .profile = std::move(profile)},
+                             [](auto, double, std::span<double> in) { in[0] = 0.5; });
+  }
+  [[nodiscard]] std::string refusal() const {
+    return error_of([&] { daq::AnalogJoint(settings, "environment.analog_arm"); });
+  }
+};
+
+void expect_contains(const std::string& text, const std::string& part) {
+  EXPECT_NE(text.find(part), std::string::npos) << "missing \"" << part << "\" in: " << text;
+}
+}  // namespace
+
+TEST(BoardProfiles, AnNiMSeriesBoardWithoutItsSoftCalibrationIsRefusedWithTheCommandThatMakesIt) {
+  JointOnABoard j(comedi_sim::ni_pci6251());
+  const std::string e = j.refusal();
+  expect_contains(e,
+                  "/dev/comedi0 (ni_pcimio pci-6251), environment.analog_arm.torque_output: subdevice 1, "
+                  "channel 0: the subdevice is soft-calibrated and has no calibration file");
+  expect_contains(e, "comedi_soft_calibrate -f /dev/comedi0");
+}
+
+TEST(BoardProfiles, AnExternalReferenceRangeIsRefused) {
+  JointOnABoard j(comedi_sim::ni_pci6251());
+  j.settings.torque_output.range = 2;  // range_ni_M_625x_ao's RANGE_ext(-1, 1)
+  const std::string e = j.refusal();
+  expect_contains(e, "range 2 [-1, 1] x the external reference is a fraction of an external reference");
+  expect_contains(e, "use range 0 ([-10, 10] V)");  // the one that covers output_limit_v 10 V
+}
+
+TEST(BoardProfiles, ACbPcidasRangeZeroOfFiveVoltsIsRefusedForATenVoltLimitAndTheRangeThatServesIsNamed) {
+  JointOnABoard j(comedi_sim::cb_pcidas1602_16());
+  const std::string e = j.refusal();
+  expect_contains(e,
+                  "/dev/comedi0 (cb_pcidas pci-das1602/16), environment.analog_arm.torque_output: "
+                  "subdevice 1, channel 0: range 0 [-5, 5] V does not cover output_limit_v 10 V");
+  expect_contains(e, "the channel's ranges: 0: [-5, 5] V, 1: [-10, 10] V, 2: [0, 5] V, 3: [0, 10] V");
+  expect_contains(e, "use range 1 ([-10, 10] V), or range -1 to take the best one");
+}
+
+TEST(BoardProfiles, ACbPcidasWorksOnTheRangeItNamesOrWithALimitWithinFiveVolts) {
+  JointOnABoard j(comedi_sim::cb_pcidas1602_16());
+  j.settings.torque_output.range = -1;  // the smallest covering ±10 V: range 1
+  {
+    daq::AnalogJoint joint(j.settings, "environment.analog_arm");
+    ASSERT_TRUE(joint.command(0.07));  // 7 V at the default 0.01 N·m/V
+    EXPECT_NEAR(j.bed.output_v(0, 0), 7.0, 20.0 / 65535);
+  }
+  j.settings.torque_output.range = 0;
+  j.settings.output_limit_v = 5.0;
+  daq::AnalogJoint joint(j.settings, "environment.analog_arm");
+  ASSERT_TRUE(joint.command(-0.07));  // −7 V asked: clamped to the limit, −5 V, within range 0
+  EXPECT_NEAR(j.bed.output_v(0, 0), -5.0, 10.0 / 65535);
+  EXPECT_NEAR(joint.output_v(), -5.0, 10.0 / 65535);
+}
+
+TEST(BoardProfiles, AnAdvantechPci1710WithOnlyUnipolarOutputsIsRefusedWithWhatToWireInstead) {
+  JointOnABoard j(comedi_sim::adv_pci1710());
+  for (int range : {0, -1}) {
+    j.settings.torque_output.range = range;
+    const std::string e = j.refusal();
+    expect_contains(e,
+                    "/dev/comedi0 (adv_pci1710 pci1710), environment.analog_arm.torque_output: subdevice 1");
+    expect_contains(e, "0: [0, 5] V, 1: [0, 10] V, 2: [0, 1] x the external reference");
+    expect_contains(e, "wire the amplifier's command input to a bipolar volt output");
+    if (range == 0) expect_contains(e, "is unipolar: a torque has both signs");
+  }
+}
+
+TEST(BoardProfiles, TheVoltsReportedOutAreTheConvertersStepNotTheValueAsked) {
+  // pci-das1602/16 on ±10 V (range 1): 16 bits, 20 V / 65535 a step. 1.2345678 V lies between two steps;
+  // the board reports the one it put out, as the simulated converter holds it.
+  JointOnABoard j(comedi_sim::cb_pcidas1602_16());
+  daq::ComediBoard board(j.settings.board);
+  board.add_output({-1, 0, 1, daq::Reference::kGround}, 10.0, "motor");
+  const double asked[] = {1.2345678};
+  board.write(asked);
+  EXPECT_NEAR(board.output_v(0), j.bed.output_v(0, 0), 1e-9);
+  EXPECT_NE(board.output_v(0), asked[0]);
+  EXPECT_NEAR(board.output_v(0), asked[0], 10.0 / 65535);
+}
