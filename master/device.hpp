@@ -39,9 +39,10 @@ class Device {
   virtual ~Device() = default;
   [[nodiscard]] virtual std::string name() const = 0;
   [[nodiscard]] virtual DeviceLimits limits() const = 0;
-  /// Takes the device's newest measurement for this tick's read() (a device whose I/O runs on its own
-  /// thread); the runner calls it at the start of each tick. Most devices have nothing to do.
-  virtual void sample() {}
+  /// The start of a tick, before read(): the device takes this tick's measurement — the ±10 V arm reads its
+  /// sensors apart from its command, the Falcon takes the newest status its exchange thread has — so that the
+  /// tick's force comes from the state just taken. Others do nothing: their read() is the last exchange's.
+  virtual void sense() {}
   [[nodiscard]] virtual HandleState read() const = 0;
   /// Renders `force` [N] on the handle for the next dt [s] (a simulated device advances its dynamics).
   virtual void render(const Vec3& force, double dt) = 0;

@@ -156,7 +156,7 @@ const MasterTick& TrialRunner::step(double t, double dt, const protocol::EnvFeed
                                     const LinkSample& link) noexcept {
   Device& device = *parts_.rig.device;
   if (parts_.rig.scenario) parts_.rig.scenario->observe(feedback, t);
-  device.sample();
+  device.sense();
   const HandleState handle = device.read();
   device_age_us_ = handle.age_s < 0 ? -1.0 : handle.age_s * 1e6;
   if (handle.age_s >= 0) device_age_.add(static_cast<std::uint64_t>(handle.age_s * 1e9));

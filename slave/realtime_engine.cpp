@@ -77,6 +77,11 @@ class RealtimeEngine::Borrowed final : public Environment {
   }
   ~Borrowed() override { lease_->lent.store(false, std::memory_order_release); }
 
+  void sense(double dt) noexcept override {
+    std::lock_guard hold(lease_->stepping);
+    env_.sense(dt);
+    state_ = env_.state();
+  }
   const EnvState& step(const Vec3& demand, double dt) noexcept override {
     std::lock_guard hold(lease_->stepping);
     state_ = env_.step(demand, dt);
@@ -105,6 +110,18 @@ std::unique_ptr<Environment> RealtimeEngine::lockstep_environment() {
   lease_->last_step_ns.store(monotonic_ns());
   { std::lock_guard wait_out(lease_->stepping); }  // a tick in flight finishes before the borrower steps
   return std::make_unique<Borrowed>(env, lease_);
+}
+
+void RealtimeEngine::suspend() {
+  if (!lease_ || suspended_.owns_lock()) return;
+  suspended_ = std::unique_lock(lease_->stepping);  // waits out a step in flight; the loop's try_lock fails
+  core_.environment().standby(true);
+}
+
+void RealtimeEngine::resume() {
+  if (!suspended_.owns_lock()) return;
+  core_.environment().standby(false);
+  suspended_.unlock();
 }
 
 bool RealtimeEngine::lent_out(std::unique_lock<std::mutex>& hold) noexcept {

@@ -3,7 +3,7 @@
 // firmware sends the motor commands for the force and brings the encoder counts, buttons and homing state
 // back. In real time (pipelined) a thread of the device's own exchanges without pause, one packet in flight,
 // as libnifalcon's IO loop does: the loop hands it each tick's command and takes the newest status in
-// sample() (latest-value mailboxes both ways), so the control loop never waits on the USB chip; a status
+// sense() (latest-value mailboxes both ways), so the control loop never waits on the USB chip; a status
 // older than max_status_age_ms gets no torque. Otherwise (lockstep, tests) each render() makes one exchange.
 // The homing bit is set in every packet: the firmware reports the homed legs only in homing mode, and keeps
 // a leg homed only while it is set (libnifalcon: FalconFirmware.h, FalconCLIBase.cpp). The device is not
@@ -93,7 +93,7 @@ class FalconDevice final : public Device, public Scenario {
   FalconDevice(const FalconSettings& settings, const DeviceLimits& limits);
   ~FalconDevice() override;  ///< stops the exchange thread; zero torque, LEDs off
 
-  /// From here on exchanges run on the device's own thread; sample() takes the newest status.
+  /// From here on exchanges run on the device's own thread; sense() takes the newest status.
   void start_pipeline();
   /// Stops the exchange thread (the destructor does too): exchange_latency() and report() may be read then.
   void stop_pipeline() noexcept;
@@ -102,7 +102,7 @@ class FalconDevice final : public Device, public Scenario {
   [[nodiscard]] std::string name() const override { return "falcon"; }
   [[nodiscard]] DeviceLimits limits() const override { return limits_; }
   /// Pipelined: the newest status the exchange thread has, its age in HandleState::age_s.
-  void sample() override;
+  void sense() override;
   [[nodiscard]] HandleState read() const override { return handle_; }
   /// Pipelined: hands the command for `force` to the exchange thread (zero torque if the status is older
   /// than max_status_age_ms). Otherwise: one exchange.
@@ -171,7 +171,7 @@ class FalconDevice final : public Device, public Scenario {
   std::string io_fault_;
   LatestValue<Command> commands_;
   LatestValue<StatusSample> samples_;
-  std::uint64_t sampled_ns_ = 0;  // the arrival of the status sample() took last
+  std::uint64_t sampled_ns_ = 0;  // the arrival of the status sense() took last
   std::uint64_t age_ns_ = 0;      // its age when sampled
   LatencyHistogram status_age_;
 };

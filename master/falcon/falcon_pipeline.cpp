@@ -49,7 +49,7 @@ void FalconDevice::exchange_loop() {
   }
 }
 
-void FalconDevice::sample() {
+void FalconDevice::sense() {
   if (!pipelined() || !fault_.empty()) return;
   if (io_failed_.load(std::memory_order_acquire)) return fail(io_fault_);
   bool fresh = false;

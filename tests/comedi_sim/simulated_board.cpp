@@ -6,7 +6,9 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <mutex>
 #include <random>
@@ -16,16 +18,21 @@
 namespace forcelink::comedi_sim {
 
 namespace {
-constexpr unsigned kMaxData = 65535;
-constexpr double kRangeV = 10.0;
 constexpr int kInputs = 0, kOutputs = 1, kDigital = 2;  // the subdevices
+constexpr double kExternalReferenceV = 10.0;            // wired to the board's reference input
 
-double to_volts(unsigned raw) {
-  return static_cast<double>(raw) / kMaxData * 2 * kRangeV - kRangeV;
+double span_min(const BoardRange& r) {
+  return r.external ? r.min_v * kExternalReferenceV : r.min_v;
 }
-unsigned to_raw(double v) {
-  return static_cast<unsigned>(
-      std::clamp(std::round((v + kRangeV) / (2 * kRangeV) * kMaxData), 0.0, double(kMaxData)));
+double span_max(const BoardRange& r) {
+  return r.external ? r.max_v * kExternalReferenceV : r.max_v;
+}
+double to_volts(unsigned raw, const BoardRange& r, unsigned maxdata) {
+  return span_min(r) + static_cast<double>(raw) / maxdata * (span_max(r) - span_min(r));
+}
+unsigned to_raw(double v, const BoardRange& r, unsigned maxdata) {
+  const double x = std::round((v - span_min(r)) / (span_max(r) - span_min(r)) * maxdata);
+  return static_cast<unsigned>(std::clamp(x, 0.0, double(maxdata)));
 }
 }  // namespace
 
@@ -38,7 +45,9 @@ class SimulatedBoard : public testing::HandlerState {
         config_(config),
         plant_(std::move(plant)),
         inputs_(static_cast<std::size_t>(config.analog_inputs), 0.0),
-        rng_(config.seed) {}
+        rng_(config.seed),
+        written_(outputs_),
+        off_(outputs_) {}
 
   static gboolean on_ioctl(UMockdevIoctlBase*, UMockdevIoctlClient* client, gpointer data) {
     auto& me = testing::IoctlHandler<SimulatedBoard>::state_of(data);
@@ -55,9 +64,21 @@ class SimulatedBoard : public testing::HandlerState {
   std::uint64_t lists_ = 0;
   struct Line {
     bool output = false, high = false;
+    std::uint64_t edges = 0;
+    double last_edge_s = 0;  // [s] on the board's time
     [[nodiscard]] bool driven_high() const { return output && high; }
   };
   std::vector<Line> lines_;
+
+  /// The amplifier passes the outputs only while its enable line is driven high, or, behind a heartbeat
+  /// watchdog, for heartbeat_hold_s after each edge of it.
+  [[nodiscard]] bool amplifier_enabled(double after_s = 0) const {
+    if (config_.amplifier_enable < 0) return true;
+    const Line& line = lines_.at(static_cast<std::size_t>(config_.amplifier_enable));
+    if (config_.heartbeat_hold_s <= 0) return line.driven_high();
+    return line.output && line.edges > 0 && now_s_ + after_s - line.last_edge_s <= config_.heartbeat_hold_s;
+  }
+  [[nodiscard]] double heartbeat_hold_s() const { return config_.heartbeat_hold_s; }
 
  private:
   /// The ioctl's result, or −errno.
@@ -78,7 +99,8 @@ class SimulatedBoard : public testing::HandlerState {
       case COMEDI_INSN: {
         UMockdevIoctlData* d = testing::resolve(arg, 0, sizeof(comedi_insn));
         auto& insn = *reinterpret_cast<comedi_insn*>(d->data);
-        return execute(insn, d, 0, true);
+        if (acts(insn)) advance(samples(insn));
+        return execute(insn, d, 0);
       }
       case COMEDI_INSNLIST:
         return instruction_list(arg);
@@ -92,8 +114,8 @@ class SimulatedBoard : public testing::HandlerState {
     *info = {};
     info->version_code = 0x000761;
     info->n_subdevs = 3;
-    std::strcpy(info->driver_name, "forcelink_sim");
-    std::strcpy(info->board_name, "sim16");
+    std::snprintf(info->driver_name, sizeof info->driver_name, "%s", config_.profile.driver.c_str());
+    std::snprintf(info->board_name, sizeof info->board_name, "%s", config_.profile.board.c_str());
     info->read_subdevice = info->write_subdevice = -1;
     return 0;
   }
@@ -104,10 +126,13 @@ class SimulatedBoard : public testing::HandlerState {
       s[i] = {};
       s[i].type = i == kInputs ? COMEDI_SUBD_AI : COMEDI_SUBD_AO;
       s[i].n_chan = static_cast<unsigned>(i == kInputs ? config_.analog_inputs : config_.analog_outputs);
+      const Converter& c = converter(i);
       s[i].subd_flags =
-          i == kInputs ? SDF_READABLE | SDF_GROUND | SDF_COMMON | SDF_DIFF : SDF_WRITABLE | SDF_GROUND;
-      s[i].maxdata = kMaxData;
-      s[i].range_type = (static_cast<unsigned>(i) << 16) | 1;  // offset in the high half, one range
+          (i == kInputs ? SDF_READABLE | SDF_GROUND | SDF_COMMON | SDF_DIFF : SDF_WRITABLE | SDF_GROUND) |
+          (c.soft_calibrated ? SDF_SOFT_CALIBRATED : 0);
+      s[i].maxdata = c.maxdata;
+      // The subdevice in the high byte, as the kernel's range types carry it, and the table's length.
+      s[i].range_type = (static_cast<unsigned>(i) << 24) | static_cast<unsigned>(c.ranges.size());
       s[i].len_chanlist = s[i].n_chan;
       s[i].insn_bits_support = COMEDI_UNSUPPORTED;
     }
@@ -116,7 +141,7 @@ class SimulatedBoard : public testing::HandlerState {
     s[kDigital].n_chan = static_cast<unsigned>(config_.digital_lines);
     s[kDigital].subd_flags = SDF_READABLE | SDF_WRITABLE;
     s[kDigital].maxdata = 1;
-    s[kDigital].range_type = (2u << 16) | 1;
+    s[kDigital].range_type = (2u << 24) | 1;
     s[kDigital].len_chanlist = s[kDigital].n_chan;
     s[kDigital].insn_bits_support = COMEDI_SUPPORTED;
     return 0;
@@ -128,8 +153,21 @@ class SimulatedBoard : public testing::HandlerState {
     const unsigned n = RANGE_LENGTH(ri->range_type);
     auto* k = reinterpret_cast<comedi_krange*>(
         testing::resolve(d, offsetof(comedi_rangeinfo, range_ptr), n * sizeof(comedi_krange))->data);
-    for (unsigned i = 0; i < n; ++i) k[i] = {-10'000'000, 10'000'000, UNIT_volt};  // µV
+    const int subdevice = static_cast<int>(ri->range_type >> 24);
+    if (subdevice == kDigital) {
+      k[0] = {0, 1'000'000, UNIT_none};
+      return 0;
+    }
+    const auto& ranges = converter(subdevice).ranges;
+    for (unsigned i = 0; i < n && i < ranges.size(); ++i)  // µV, and the flags the kernel sets
+      k[i] = {static_cast<int>(std::lround(ranges[i].min_v * 1e6)),
+              static_cast<int>(std::lround(ranges[i].max_v * 1e6)),
+              static_cast<unsigned>(ranges[i].external ? RF_EXTERNAL : UNIT_volt)};
     return 0;
+  }
+
+  [[nodiscard]] const Converter& converter(int subdevice) const {
+    return subdevice == kInputs ? config_.profile.inputs : config_.profile.outputs;
   }
 
   long instruction_list(UMockdevIoctlData* arg) {
@@ -139,21 +177,45 @@ class SimulatedBoard : public testing::HandlerState {
         testing::resolve(d, offsetof(comedi_insnlist, insns), list.n_insns * sizeof(comedi_insn));
     auto* insns = reinterpret_cast<comedi_insn*>(all->data);
     ++lists_;
-    // Writes first, then the plant, then reads: the instruction list is one instant of the board.
+    const auto end = insns + list.n_insns;
+    if (std::any_of(insns, end, acts)) advance(std::any_of(insns, end, samples));
+    // In order, as the kernel executes them: a read sees what the held outputs did up to this list, a write
+    // acts from here on.
     for (unsigned i = 0; i < list.n_insns; ++i)
-      if (insns[i].insn == INSN_WRITE && execute(insns[i], all, i * sizeof(comedi_insn), false) < 0)
-        return -EINVAL;
-    // A list that reads is a tick of the plant; one that only writes (the 0 V of zero_outputs) is not.
-    if (std::any_of(insns, insns + list.n_insns, [](const comedi_insn& n) { return n.insn == INSN_READ; }))
-      run_plant();
-    for (unsigned i = 0; i < list.n_insns; ++i)
-      if (insns[i].insn != INSN_WRITE && execute(insns[i], all, i * sizeof(comedi_insn), false) < 0)
-        return -EINVAL;
+      if (execute(insns[i], all, i * sizeof(comedi_insn)) < 0) return -EINVAL;
     return list.n_insns;
   }
 
+  /// An instruction that reads or changes the board (all but comedilib's INSN_GTOD probe).
+  static bool acts(const comedi_insn& insn) { return insn.insn != INSN_GTOD; }
+  /// An instruction that samples an analog input: on the board's own clock, a list with one is a tick.
+  static bool samples(const comedi_insn& insn) { return insn.insn == INSN_READ && insn.subdev == kInputs; }
+
+  /// Brings the plant to this list's time on the outputs held since the last one (0 V past a disabled
+  /// amplifier), then lets a late converter take what was written to it.
+  void advance(bool sampling) {
+    double dt = 0;
+    if (config_.cycle_s > 0) {
+      dt = sampling && sampled_ ? config_.cycle_s : 0.0;  // the first list that reads, reads at rest
+      sampled_ = sampled_ || sampling;
+    } else {
+      const auto now = std::chrono::steady_clock::now();
+      if (sampled_) dt = std::min(std::chrono::duration<double>(now - last_).count(), 0.05);  // a stalled
+      sampled_ = true;  // process does not fling the arm
+      last_ = now;
+    }
+    now_s_ += dt;
+    if (amplifier_enabled()) {
+      plant_(outputs_, dt, inputs_);
+    } else {
+      std::fill(off_.begin(), off_.end(), 0.0);
+      plant_(off_, dt, inputs_);
+    }
+    if (config_.writes_late && sampling) outputs_ = written_;
+  }
+
   /// One instruction (its data resolved from `parent` at `offset`); its sample count, or −errno.
-  long execute(comedi_insn& insn, UMockdevIoctlData* parent, std::size_t offset, bool single) {
+  long execute(comedi_insn& insn, UMockdevIoctlData* parent, std::size_t offset) {
     UMockdevIoctlData* d =
         testing::resolve(parent, offset + offsetof(comedi_insn, data), insn.n * sizeof(lsampl_t));
     auto* v = reinterpret_cast<lsampl_t*>(d->data);
@@ -163,16 +225,27 @@ class SimulatedBoard : public testing::HandlerState {
       return 2;
     }
     if (insn.subdev == kDigital) return digital(insn, v, chan);
+    const bool analog = insn.subdev == kInputs || insn.subdev == kOutputs;
+    const Converter& c = converter(static_cast<int>(insn.subdev));
+    if (!analog || CR_RANGE(insn.chanspec) >= c.ranges.size()) return -EINVAL;  // as the kernel checks it
+    const BoardRange& range = c.ranges[CR_RANGE(insn.chanspec)];
     if (insn.insn == INSN_WRITE && insn.subdev == kOutputs && chan < outputs_.size()) {
-      for (unsigned k = 0; k < insn.n; ++k) outputs_[chan] = to_volts(v[k]);
+      if (std::any_of(v, v + insn.n, [&](lsampl_t x) { return x > c.maxdata; })) return -EINVAL;  // as the
+      for (unsigned k = 0; k < insn.n; ++k)  // kernel checks each sample against maxdata
+        (config_.writes_late ? written_ : outputs_)[chan] = to_volts(v[k], range, c.maxdata);
       return insn.n;
     }
     if (insn.insn == INSN_READ && insn.subdev == kInputs && chan < inputs_.size()) {
-      if (single) run_plant();
-      for (unsigned k = 0; k < insn.n; ++k) v[k] = to_raw(inputs_[chan] + config_.noise_v * noise_(rng_));
+      for (unsigned k = 0; k < insn.n; ++k)
+        v[k] = to_raw(inputs_[chan] + config_.noise_v * noise_(rng_), range, c.maxdata);
       return insn.n;
     }
     return -EINVAL;
+  }
+
+  void set_level(Line& line, bool high) const {
+    if (line.high != high) ++line.edges, line.last_edge_s = now_s_;
+    line.high = high;
   }
 
   /// The digital subdevice: lines configured as inputs or outputs, written one at a time or as bits.
@@ -183,12 +256,12 @@ class SimulatedBoard : public testing::HandlerState {
       return insn.n;
     }
     if (insn.insn == INSN_WRITE && chan < lines_.size() && insn.n >= 1) {
-      lines_[chan].high = v[insn.n - 1] != 0;
+      set_level(lines_[chan], v[insn.n - 1] != 0);
       return insn.n;
     }
     if (insn.insn == INSN_BITS && insn.n == 2) {
       for (std::size_t i = 0; i < lines_.size() && i < 32; ++i)
-        if (v[0] & (1u << i)) lines_[i].high = (v[1] >> i) & 1u;
+        if (v[0] & (1u << i)) set_level(lines_[i], (v[1] >> i) & 1u);
       v[1] = 0;
       for (std::size_t i = 0; i < lines_.size() && i < 32; ++i) v[1] |= lines_[i].high ? 1u << i : 0u;
       return insn.n;
@@ -196,25 +269,15 @@ class SimulatedBoard : public testing::HandlerState {
     return -EINVAL;
   }
 
-  /// The plant, behind the amplifier: with its enable line low it sees 0 V.
-  void run_plant() {
-    if (!amplifier_enabled()) {
-      std::vector<double> off(outputs_.size(), 0.0);
-      plant_(off, inputs_);
-    } else {
-      plant_(outputs_, inputs_);
-    }
-  }
-  [[nodiscard]] bool amplifier_enabled() const {
-    return config_.amplifier_enable < 0 ||
-           lines_.at(static_cast<std::size_t>(config_.amplifier_enable)).driven_high();
-  }
-
   SimulatedBoardConfig config_;
   Plant plant_;
   std::vector<double> inputs_;
   std::mt19937 rng_;
   std::normal_distribution<double> noise_{0.0, 1.0};
+  std::vector<double> written_, off_;  // what a late converter takes at the next tick; 0 V on every output
+  bool sampled_ = false;               // the board's clock has started
+  double now_s_ = 0;                   // [s] the board's time
+  std::chrono::steady_clock::time_point last_{};
 };
 
 /// A board plugged in at its node /dev/comediN: umockdev routes the node's ioctls to its handler.
@@ -263,6 +326,15 @@ bool ComediTestbed::line_high(std::size_t index, int channel) const {
   return with(index, [&] {
     return boards_[index]->board().lines_.at(static_cast<std::size_t>(channel)).driven_high();
   });
+}
+
+std::uint64_t ComediTestbed::line_edges(std::size_t index, int channel) const {
+  return with(index,
+              [&] { return boards_[index]->board().lines_.at(static_cast<std::size_t>(channel)).edges; });
+}
+
+bool ComediTestbed::amplifier_enabled(std::size_t index, double after_s) const {
+  return with(index, [&] { return boards_[index]->board().amplifier_enabled(after_s); });
 }
 
 std::string ComediTestbed::root() const {

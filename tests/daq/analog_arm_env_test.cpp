@@ -28,8 +28,9 @@ struct SlaveArmOnABoard {
   explicit SlaveArmOnABoard(comedi_sim::SimulatedBoardConfig board = {}, bool wall_clock = false) {
     params.joint.nm_per_volt = 0.1;  // 1 N·m at 10 V
     params.joint.amplifier_enable.channel = board.amplifier_enable;
-    plant = std::make_unique<comedi_sim::ArmPlant>(RotaryArmParams{}, params.joint, kDt, wall_clock);
-    params.joint.board = bed.add(board, [this](auto out, auto in) { (*plant)(out, in); });
+    plant = std::make_unique<comedi_sim::ArmPlant>(RotaryArmParams{}, params.joint);
+    board.cycle_s = wall_clock ? 0.0 : kDt;
+    params.joint.board = bed.add(board, [this](auto held, double dt, auto in) { (*plant)(held, dt, in); });
   }
   /// The arm as the last list left it.
   [[nodiscard]] RotaryArm arm() const {
@@ -49,6 +50,7 @@ TEST(AnalogArmEnvironment, TheObserverGivesTheWallTorqueThroughItsThreeLags) {
   double worst = 0, peak = 0;
   for (int k = 0; k < 2000; ++k) {
     const double demand = 0.5 + 0.4 * std::sin(2 * std::numbers::pi * 2.0 * k * kDt);  // [N·m] into the wall
+    env.sense(kDt);
     const slave::EnvState& s = env.step(Vec3(demand, 0, 0), kDt);
     const RotaryArm arm = rig.arm();
     double in = arm.wall_torque(arm.angle(), arm.rate());
@@ -71,6 +73,7 @@ TEST(AnalogArmEnvironment, InputNoiseOfAMillivoltCostsTheEstimateLittle) {
   slave::AnalogArm env(rig.params);
   double worst = 0;
   for (int k = 0; k < 1500; ++k) {
+    env.sense(kDt);
     env.step(Vec3(0.5, 0, 0), kDt);
     const RotaryArm arm = rig.arm();
     if (k > 1000)
@@ -99,11 +102,13 @@ TEST(AnalogArmEnvironment, AWiredTorqueSensorIsReportedAsIs) {
   SlaveArmOnABoard rig;
   rig.params.joint.torque_sensor.wired = true;
   rig.params.joint.torque_sensor.nm_per_volt = 0.5;  // ±5 N·m: the first impact overshoots
-  rig.bed.with(0, [&] {
-    rig.plant = std::make_unique<comedi_sim::ArmPlant>(RotaryArmParams{}, rig.params.joint, kDt, false);
-  });
+  rig.bed.with(
+      0, [&] { rig.plant = std::make_unique<comedi_sim::ArmPlant>(RotaryArmParams{}, rig.params.joint); });
   slave::AnalogArm env(rig.params);
-  for (int k = 0; k < 500; ++k) env.step(Vec3(0.5, 0, 0), kDt);
+  for (int k = 0; k < 500; ++k) {
+    env.sense(kDt);
+    env.step(Vec3(0.5, 0, 0), kDt);
+  }
   const RotaryArm arm = rig.arm();
   ASSERT_FALSE(env.fault()) << env.fault();
   EXPECT_NEAR(env.state().env_force.x(), arm.wall_torque(arm.angle(), arm.rate()), 2e-4);  // a 16-bit step
@@ -136,6 +141,26 @@ TEST(AnalogArmEnvironment, ABrokenWireIsALastingFaultAtZeroVolts) {
             std::string::npos);
 }
 
+TEST(AnalogArmEnvironment, AHeartbeatEnableLineTogglesEveryTickAndItsWatchdogHoldsTheAmplifierOnMeanwhile) {
+  // The line through a retriggerable monostable that holds the enable 3 ticks after each edge.
+  SlaveArmOnABoard rig({.amplifier_enable = 2, .heartbeat_hold_s = 3 * kDt});
+  rig.params.joint.amplifier_enable.heartbeat = true;
+  slave::SlaveCore core(std::make_unique<slave::AnalogArm>(rig.params), 1.0);
+  protocol::ForceDemand d;
+  d.force_n = {0.1, 0, 0};
+  const std::uint64_t before = rig.bed.line_edges(0, 2);
+  int enabled = 0;
+  for (std::uint32_t k = 0; k < 100; ++k) {
+    ASSERT_FALSE(core.step(d, false, k, 0, kDt).model_fault);
+    enabled += rig.bed.amplifier_enabled(0) ? 1 : 0;
+  }
+  EXPECT_EQ(rig.bed.line_edges(0, 2) - before, 100u);  // one edge a tick: a square wave at half the rate
+  EXPECT_EQ(enabled, 100);
+  EXPECT_GT(rig.arm().angle(), 0.01);  // the torque reached the arm through the amplifier
+  // A loop that stops writing stops the edges, and the watchdog's hold runs out.
+  EXPECT_FALSE(rig.bed.amplifier_enabled(0, 3 * kDt + 1e-6));
+}
+
 namespace {
 slave::SlaveConfig slave_on(const slave::AnalogArmParams& params, double watchdog_ms) {
   slave::SlaveConfig c;
@@ -163,7 +188,8 @@ TEST(AnalogArmEnvironment, TheRealtimeSlaveGoesToZeroVoltsWhenItsControllerFalls
     // watchdog now and then (0 V meanwhile, rightly), so the test waits for the condition, not a count.
     const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(10);
     int sent = 0;
-    while ((sent < 50 || std::abs(rig.bed.output_v(0, 0) - 2.0) > 1e-3) && std::chrono::steady_clock::now() < until) {
+    while ((sent < 50 || std::abs(rig.bed.output_v(0, 0) - 2.0) > 1e-3) &&
+           std::chrono::steady_clock::now() < until) {
       send_demand(*c, 0.2);
       ++sent;
       std::this_thread::sleep_for(std::chrono::milliseconds(1));
@@ -190,8 +216,9 @@ TEST(AnalogArmEnvironment, ALockstepControllerBorrowsTheArmFromTheLoop) {
     ASSERT_EQ(fb.echo_sequence, sequence);
     ASSERT_FALSE(fb.model_fault);
   }
-  // One board exchange per demand, none from the loop meanwhile: the arm moved in lockstep time.
-  EXPECT_EQ(rig.bed.instruction_lists(0) - before, 100u);
+  // Two lists per demand (its reads, then its writes), none from the loop meanwhile: the arm moved in
+  // lockstep time.
+  EXPECT_EQ(rig.bed.instruction_lists(0) - before, 200u);
   EXPECT_NEAR(rig.bed.output_v(0, 0), 2.0, 1e-3);
   c.reset();  // the controller leaves: the loop takes the arm back at zero demand
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(2);

@@ -13,7 +13,7 @@ class FalconPipeline : public FalconUsb {
  protected:
   /// One loop tick: the newest status, then the force.
   static void tick(FalconDevice& d, const Vec3& force) {
-    d.sample();
+    d.sense();
     d.render(force, kDt);
     std::this_thread::sleep_for(1ms);
   }
