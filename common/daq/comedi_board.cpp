@@ -152,7 +152,8 @@ ComediBoard::Channel ComediBoard::open_channel(const AnalogChannel& c, int type,
                                                const std::string& what) {
   comedi_t* dev = as_dev(dev_);
   const std::string where = path_ + ", " + what;
-  if (inputs_.size() + outputs_.size() >= kMaxChannels)
+  // A tick's read list holds the inputs, its write list the outputs and the lines: each within the array.
+  if (inputs_.size() + outputs_.size() + lines_.size() >= kMaxChannels)
     throw DeviceError(where + ": more than " + std::to_string(kMaxChannels) + " channels on one board");
   const unsigned subdevice = checked_subdevice(c.subdevice, c.channel, false, type, where);
   const auto channel = static_cast<unsigned>(c.channel);

@@ -9,11 +9,6 @@
 
 namespace forcelink::master::falcon {
 
-namespace {
-constexpr std::uint64_t ns_of_ms(double ms) {
-  return static_cast<std::uint64_t>(ms * 1e6);
-}
-}  // namespace
 
 Rig FalconDevice::rig(const FalconSettings& settings, const DeviceContext& context) {
   // A Cartesian handle: on the 3-DOF arm it can only drive the tip, never joints.
@@ -119,6 +114,10 @@ std::optional<Status> FalconDevice::exchange(const Command& c) {
     const std::size_t n = link_->read(buf, settings_.reply_timeout_ms);
     stream_.feed(std::span<const std::uint8_t>(buf, n), [&](const Status& s) {
       count(s);
+      // Outside the format in the encoders or byte 13: counted and reported, but not used (a masked nibble
+      // is a position jump the controller would render a spring toward, a masked byte 13 a false homed or
+      // button bit). The tick goes unanswered, so no torque. Byte 14, which nothing defines, is tolerated.
+      if (s.irregular & (kIrregularNibble | kIrregularInfo)) return;
       answer = s;  // several queued: the newest wins
     });
   }
@@ -218,7 +217,7 @@ void FalconDevice::render(const Vec3& force, double dt) {
   if (pipelined()) {
     const bool fresh = age_ns_ <= ns_of_ms(settings_.max_status_age_ms);
     if (!fresh && handle_.ready) ++stale_ticks_;
-    commands_.publish(command_for(force, fresh));
+    commands_.publish({command_for(force, fresh), monotonic_ns()});
     return;
   }
   // Torque only on a fresh answer: after an unanswered exchange the handle's position is stale.

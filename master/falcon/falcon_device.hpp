@@ -26,6 +26,9 @@
 
 namespace forcelink::master::falcon {
 
+/// [ns] from a settings' [ms] (the driver's timeouts and bounds).
+constexpr std::uint64_t ns_of_ms(double ms) { return static_cast<std::uint64_t>(ms * 1e6); }
+
 struct FalconSettings {
   int device_index = 0;          ///< which Falcon, in bus order (--list-devices)
   std::string serial;            ///< or: the one with this serial number
@@ -169,7 +172,11 @@ class FalconDevice final : public Device, public Scenario {
   std::atomic<bool> io_stop_{false};
   std::atomic<bool> io_failed_{false};  // io_fault_ is written before it is set
   std::string io_fault_;
-  LatestValue<Command> commands_;
+  struct CommandSample {
+    Command command;
+    std::uint64_t issued_ns = 0;  // monotonic: when the loop rendered it
+  };
+  LatestValue<CommandSample> commands_;
   LatestValue<StatusSample> samples_;
   std::uint64_t sampled_ns_ = 0;  // the arrival of the status sense() took last
   std::uint64_t age_ns_ = 0;      // its age when sampled

@@ -14,7 +14,7 @@ void FalconDevice::start_pipeline() {
   samples_.publish({status_, now});  // the constructor's status, so that the first tick has one
   samples_.read();
   sampled_ns_ = now;
-  commands_.publish(command_for(Vec3::Zero(), false));
+  commands_.publish({command_for(Vec3::Zero(), false), now});
   io_stop_.store(false);
   io_ = std::thread([this] { exchange_loop(); });
 }
@@ -29,9 +29,14 @@ void FalconDevice::stop_pipeline() noexcept {
 // round trip (on a real FTDI chip the 1 ms latency timer holds each short reply), never the loop's.
 void FalconDevice::exchange_loop() {
   std::uint64_t last_answer = monotonic_ns();
+  Command c;
   try {
     while (!io_stop_.load(std::memory_order_acquire)) {
-      const Command c = commands_.read();
+      const CommandSample& issued = commands_.read();
+      c = issued.command;
+      // A command the loop has not renewed within the status-age bound was computed from a handle no longer
+      // tracked (the loop stalled, or ended and has not closed the device yet): no torque, LEDs and homing kept.
+      if (monotonic_ns() - issued.issued_ns > ns_of_ms(settings_.max_status_age_ms)) c.motor = {};
       if (const auto s = exchange(c)) {
         last_answer = monotonic_ns();
         samples_.publish({*s, last_answer});
@@ -39,13 +44,20 @@ void FalconDevice::exchange_loop() {
                  static_cast<std::uint64_t>(settings_.lost_after_ms) * 1'000'000) {
         io_fault_ =
             "device lost: the Falcon has not answered for " + std::to_string(settings_.lost_after_ms) + " ms";
-        io_failed_.store(true, std::memory_order_release);
-        return;
+        break;  // the zero below may still get through: silent is not always gone
       }
     }
   } catch (const DeviceError& e) {
     io_fault_ = std::string("device lost: ") + e.what();
-    io_failed_.store(true, std::memory_order_release);
+  } catch (const std::exception& e) {  // anything else would terminate and skip the destructor's zero
+    io_fault_ = std::string("falcon exchange thread: ") + e.what();
+  }
+  if (io_stop_.load(std::memory_order_acquire)) return;  // stop_pipeline sends the final zero itself
+  io_failed_.store(true, std::memory_order_release);
+  c.motor = {};
+  try {
+    exchange(c);
+  } catch (...) {  // best effort: the device is already lost
   }
 }
 

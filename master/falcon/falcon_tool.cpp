@@ -125,7 +125,9 @@ int main(int argc, char** argv) {
   app.add_subcommand("spring", "a spring to the workspace centre: F = -k p");
   app.add_subcommand("wall", "a wall at z = 0: pushing the handle in (z < 0) meets F_z = -k z");
   CLI11_PARSE(app, argc, argv);
-  std::signal(SIGINT, [](int) { g_stop = 1; });
+  // Every signal a terminal or a supervisor sends ends the test with zero torque, never the default action
+  // with a spring's force left on the handle.
+  for (int sig : {SIGINT, SIGTERM, SIGHUP, SIGQUIT, SIGTSTP}) std::signal(sig, [](int) { g_stop = 1; });
   return run_main("forcelink-falcon", [&] {
     setup_logging("falcon", "info");
     const std::string cmd = app.get_subcommands().front()->get_name();

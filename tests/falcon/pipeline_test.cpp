@@ -97,6 +97,8 @@ TEST_F(FalconPipeline, ZeroTorqueOnExitAfterTheThreadStops) {
   {
     auto d = homed_pipeline(100);
     for (int k = 0; k < 100; ++k) tick(*d, Vec3(0, 0, 3));
+    const auto on_wire = sim(i, [](SimulatedFalcon& f) { return f.last_command().motor; });
+    EXPECT_NE(on_wire, (std::array<std::int16_t, 3>{0, 0, 0})) << "no torque reached the wire to be zeroed";
   }
   const falcon_sim::HostCommand last = sim(i, [](SimulatedFalcon& f) { return f.last_command(); });
   EXPECT_EQ(last.motor, (std::array<std::int16_t, 3>{0, 0, 0}));

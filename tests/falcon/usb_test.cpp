@@ -85,7 +85,7 @@ TEST_F(FalconUsb, AnImageTheFalconDoesNotRunIsReportedAfterTheUpload) {
   const std::string e = error_of([&] { FalconDevice(s, limits); });
   EXPECT_NE(e.find("the firmware did not answer after the upload"), std::string::npos) << e;
   EXPECT_NE(e.find("[firmware load failed 2 time(s): 2 file wrong]"), std::string::npos) << e;
-  EXPECT_EQ(sim(0, [](SimulatedFalcon& f) { return f.uploads(); }), 2u);
+  EXPECT_EQ(sim(0, [](SimulatedFalcon& f) { return f.upload_attempts(); }), 2u);
 }
 
 TEST_F(FalconUsb, ABootLoaderThatNeverAnswersTimesOutWithAClearError) {
@@ -183,14 +183,14 @@ TEST_F(FalconUsb, TorquesAboveTheMotorsLimitNeverReachTheWire) {
   EXPECT_LE(seen, FalconMotors{}.max_joint_torque_nm + 1e-4);
 }
 
-TEST_F(FalconUsb, OutOfRangeBytesAreMaskedCountedAndReported) {
-  // The simulated Falcon puts 0x20 in byte 5 of the next 3 statuses (encoder 2's lowest nibble): read as
-  // libnifalcon reads it, (0x20 − 0x41) & 0xF = 0xF there, so encoder 2 is off by at most 15 counts in
-  // those packets. None is dropped: each is counted as irregular, and the report says so.
+TEST_F(FalconUsb, OutOfRangeBytesAreCountedReportedAndNotUsed) {
+  // The simulated Falcon puts 0x20 in byte 5 of the next 3 statuses (encoder 2's lowest nibble): masked as
+  // libnifalcon masks it, encoder 2 would be off by up to 15 counts. Each is counted as irregular and the
+  // report says so, but none moves the handle: those ticks go unanswered (no torque).
   const auto i = plug();
   FalconDevice d(settings(), limits);
   home(d);
-  sim(i, [](SimulatedFalcon& f) { f.corrupt_next(3); });
+  sim(i, [](SimulatedFalcon& f) { f.garble_next(3); });
   for (int k = 0; k < 20; ++k) d.render(Vec3::Zero(), kDt);
   const FalconCounters c = d.counters();
   EXPECT_EQ(c.irregular_packets, 3u);

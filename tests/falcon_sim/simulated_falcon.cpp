@@ -196,6 +196,10 @@ Packet SimulatedFalcon::cycle(const HostCommand& c) {
     --corrupt_next_;
     p[kPacketBytes - 1] = 0x00;  // the end byte lost on the line
   }
+  if (garble_next_ > 0) {
+    --garble_next_;
+    p[5] = 0x20;  // encoder 2's lowest nibble, outside 'A'…'P'
+  }
   return p;
 }
 

@@ -91,6 +91,8 @@ class SimulatedFalcon {
   void hang() { state_ = State::kCrashed; }
   /// Breaks the framing of the next n status packets (the end byte lost).
   void corrupt_next(int n) { corrupt_next_ = n; }
+  /// Puts 0x20 (outside 'A'…'P') in byte 5 of the next n status packets, framing kept: a garbled payload.
+  void garble_next(int n) { garble_next_ = n; }
 
  private:
   enum class State { kSync, kAutobaud, kUpload, kHung, kRunning, kCrashed };
@@ -128,6 +130,7 @@ class SimulatedFalcon {
   Vec3 last_reached_;                    // [m] the last handle position within reach
   double max_torque_seen_ = 0.0;
   int corrupt_next_ = 0;
+  int garble_next_ = 0;
   std::uint8_t byte14_ = 0;
 };
 
