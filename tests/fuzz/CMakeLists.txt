@@ -27,11 +27,12 @@ set(FORCELINK_KINDS
     ${PROJECT_SOURCE_DIR}/master/recorded_trajectory.cpp
     ${PROJECT_SOURCE_DIR}/master/arm_device.cpp ${PROJECT_SOURCE_DIR}/master/mapping.cpp
     ${PROJECT_SOURCE_DIR}/common/model/task.cpp ${PROJECT_SOURCE_DIR}/common/model/reach_plan.cpp
-    ${PROJECT_SOURCE_DIR}/master/falcon/falcon_device.cpp
+    ${PROJECT_SOURCE_DIR}/master/falcon/falcon_device.cpp ${PROJECT_SOURCE_DIR}/master/falcon/falcon_pipeline.cpp
     ${PROJECT_SOURCE_DIR}/master/falcon/falcon_firmware.cpp ${PROJECT_SOURCE_DIR}/master/falcon/falcon_kinematics.cpp
     ${PROJECT_SOURCE_DIR}/master/falcon/falcon_packet.cpp ${PROJECT_SOURCE_DIR}/master/falcon/ftdi_link.cpp
     ${PROJECT_SOURCE_DIR}/common/rt/latency_histogram.cpp ${PROJECT_SOURCE_DIR}/master/analog_arm_device.cpp
-    ${PROJECT_SOURCE_DIR}/common/daq/comedi_board.cpp ${PROJECT_SOURCE_DIR}/common/daq/analog_joint.cpp)
+    ${PROJECT_SOURCE_DIR}/common/daq/comedi_board.cpp ${PROJECT_SOURCE_DIR}/common/daq/range_choice.cpp
+    ${PROJECT_SOURCE_DIR}/common/daq/analog_joint.cpp)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(LIBUSB REQUIRED IMPORTED_TARGET libusb-1.0)
 pkg_check_modules(COMEDI REQUIRED IMPORTED_TARGET comedilib)

@@ -123,14 +123,24 @@ TEST(Processes, RecordingSurvivesSigkillLosingAtMostTheLastFlush) {
   d.start_slave();
   const std::string csv = temp_file("sigkill.csv");
   auto master = d.start_master(csv, 30);
-  std::this_thread::sleep_for(2000ms);
+  // Until the file holds a second of the trial (a loaded host took more than the 2 s once slept here to get
+  // a sanitized master that far), then the kill.
+  double seen_s = 0;
+  for (int i = 0; i < 300 && seen_s <= 1.0; ++i) {
+    std::this_thread::sleep_for(100ms);
+    try {
+      const analysis::Recording so_far = analysis::read_recording(csv);
+      if (!so_far.rows.empty()) seen_s = so_far.rows.back().t_s;
+    } catch (const std::exception&) {  // not yet written, or a header still in the buffer
+    }
+  }
+  ASSERT_GT(seen_s, 1.0) << master->log();
   master->signal(SIGKILL);
   master->wait(5s);
   analysis::Recording rec;
   ASSERT_NO_THROW(rec = analysis::read_recording(csv));  // every complete row parses
   ASSERT_FALSE(rec.rows.empty());
-  // Rows are flushed every 100 ms; allow start-up (connect, handshake) and scheduling on top.
-  EXPECT_GT(rec.rows.back().t_s, 1.0);
+  EXPECT_GE(rec.rows.back().t_s, seen_s);  // nothing flushed before the kill is lost
   EXPECT_EQ(rec.facts.ended_by, "");  // no end line: analysis says the ending is unknown
 }
 
@@ -377,15 +387,16 @@ namespace forcelink {
 namespace {
 
 TEST(Processes, ANonLoopbackListenAddressNeedsAllowRemoteAndTlsOrInsecure) {
+  // 20 s to refuse: a safety deadline (a sanitized slave beside busy loops once took more than 5 s).
   Process refused({binary("slave/forcelink-slave"), "--listen", "0.0.0.0:" + std::to_string(free_port())},
                   temp_file("remote_refused.log"));
-  EXPECT_EQ(refused.wait(5s), 2);
+  EXPECT_EQ(refused.wait(20s), 2);
   EXPECT_NE(refused.log().find("--allow-remote"), std::string::npos) << refused.log();
 
   Process clear({binary("slave/forcelink-slave"), "--listen", "0.0.0.0:" + std::to_string(free_port()),
                  "--allow-remote"},
                 temp_file("remote_clear.log"));
-  EXPECT_EQ(clear.wait(5s), 2);
+  EXPECT_EQ(clear.wait(20s), 2);
   EXPECT_NE(clear.log().find("over TLS only"), std::string::npos) << clear.log();
   EXPECT_NE(clear.log().find("--insecure"), std::string::npos) << clear.log();
 
