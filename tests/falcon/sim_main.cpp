@@ -74,7 +74,7 @@ std::vector<std::uint8_t> read_file(const std::string& path) {
 /// The twin's own settings from the command line (the rest comes from the master's config).
 struct TwinOptions {
   std::string firmware_path;
-  bool firmware_running = false, packet_clock = false, forgiving_homing = false, sync_zero = false;
+  bool firmware_running = false, packet_clock = false, sync_zero = false;
   double flaky_uploads = 0.0;
 
   void add_to(CLI::App& app) {
@@ -82,9 +82,6 @@ struct TwinOptions {
     app.add_flag("--firmware-running", firmware_running, "the Falcon starts with its firmware loaded");
     app.add_flag("--packet-clock", packet_clock,
                  "each packet is one cycle of the mechanism (for a --lockstep master; default: wall time)");
-    app.add_flag("--forgiving-homing", forgiving_homing,
-                 "the Falcon stays homed when a packet clears the homing bit and reports its homed legs in "
-                 "every packet (a real one does neither, as libnifalcon documents it)");
     app.add_flag("--sync-leading-zero", sync_zero, "the boot loader answers its sync with a leading 00");
     app.add_option("--flaky-uploads", flaky_uploads,
                    "share of units (0-1) whose first firmware upload fails until the host reopens them");
@@ -95,8 +92,6 @@ struct TwinOptions {
     sim.cycle_s = dt;
     sim.wall_clock = !packet_clock;
     sim.firmware_running = firmware_running;
-    sim.homing_drops_when_bit_cleared = !forgiving_homing;
-    sim.homed_reported_only_in_homing_mode = !forgiving_homing;
     sim.sync_reply = sync_zero ? falcon_sim::SyncReply::kLeadingZero : falcon_sim::SyncReply::kPlain;
     sim.flaky_upload_fraction = flaky_uploads;
     sim.firmware = firmware_path.empty() ? falcon_sim::synthetic_firmware() : read_file(firmware_path);
