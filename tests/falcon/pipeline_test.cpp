@@ -11,6 +11,9 @@ using namespace std::chrono_literals;
 namespace {
 class FalconPipeline : public FalconUsb {
  protected:
+  // The driver times the handle's stillness in wall time here: a twin on the packet clock would make its
+  // homing gesture ten times slower on a host that exchanges at 100 Hz, and its turnaround would look still.
+  FalconPipeline() { twin_wall_clock = true; }
   /// One loop tick: the newest status, then the force.
   static void tick(FalconDevice& d, const Vec3& force) {
     d.sense();
@@ -42,11 +45,16 @@ TEST_F(FalconPipeline, HomesAndRendersWithTheExchangesOnTheDevicesThread) {
   FalconDevice& d = *device;
   ASSERT_TRUE(d.pipelined());
   const Vec3 force(1.0, -1.5, 2.0);
-  int ticks = 0;
-  for (; ticks < 3000; ++ticks) tick(d, force);
-  // Statics, as in FalconUsb.ARenderedForceMovesTheHeldHandleByForceOverStiffness: x = F/k.
+  // Statics, as in FalconUsb.ARenderedForceMovesTheHeldHandleByForceOverStiffness: x = F/k, reached and held
+  // for 200 ticks in a row. The hand lives in wall time, so a host stall (stale ticks render zero) lets it sag
+  // and come back: the balance is waited for, within 20000 ticks.
   const Vec3 expected = force / hands[0]->stiffness_npm;
-  EXPECT_LT((d.read().position - expected).norm(), 3e-4) << d.read().position.transpose();
+  int ticks = 0, held = 0;
+  for (; ticks < 20000 && held < 200; ++ticks) {
+    tick(d, force);
+    held = (d.read().position - expected).norm() < 3e-4 ? held + 1 : 0;
+  }
+  EXPECT_EQ(held, 200) << d.read().position.transpose() << " after " << ticks << " ticks, not " << expected.transpose();
   const FalconCounters c = d.counters();
   EXPECT_GT(c.exchanges, 100u);
   EXPECT_GT(c.exchange_rate_hz, 0.0);

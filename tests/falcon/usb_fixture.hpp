@@ -36,6 +36,7 @@ class FalconUsb : public ::testing::Test {
     c.firmware = falcon_sim::synthetic_firmware();
     c.firmware_running = firmware_running;
     c.buttons = 0x1;
+    c.wall_clock = twin_wall_clock;
     auto hand = std::make_shared<forcelink::testing::SpringHand>();
     hands.push_back(hand);
     return bed.add(c, hand, serial);
@@ -60,6 +61,9 @@ class FalconUsb : public ::testing::Test {
     return bed.with(i, std::forward<F>(f));
   }
 
+  /// The mechanism in wall time, as a real one lives (real-time tests, whose driver times the handle's
+  /// stillness in wall time), or one firmware cycle an exchange (lockstep tests: a loaded host cannot stretch it).
+  bool twin_wall_clock = false;
   FalconTestbed bed;
   std::vector<std::shared_ptr<forcelink::testing::SpringHand>> hands;
   master::DeviceLimits limits{9.0, 0.04};

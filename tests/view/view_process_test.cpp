@@ -99,12 +99,27 @@ struct LiveTrial {
     return {status, browser.log()};
   }
 };
+/// The shipped scalpel master on the shipped rectangle, thirty rounds instead of three: still cutting when the
+/// browser is up (chromium took 29 s to start beside a busy loop per core; the three rounds last about 49 s,
+/// and a master whose task is done has ended its trial and closed its view).
+std::string long_scalpel_master() {
+  const std::string task = forcelink::testing::temp_text(
+      "view_scalpel_task.yaml",
+      "path_m: [[-0.06, -0.04], [0.06, -0.04], [0.06, 0.04], [-0.06, 0.04]]\nrounds: 30\n"
+      "desired_depth_m: 0.003\nmax_duration_s: 600\n");
+  return forcelink::testing::temp_text(
+      "view_scalpel_master.yaml",
+      "rate_hz: 1000\ntask_file: " + task +
+          "\nmapping: {kind: velocity_force, damping_nspm: 10.0}\n"
+          "device: {kind: scripted_operator, max_force_n: 9.0, workspace_half_m: 0.05, operator_file: " +
+          source_file("configs/operators/default.yaml") + "}\n");
+}
 }  // namespace
 
 TEST(ViewInBrowser, TheScalpelIsDrawnWhereTheFeedPutsItAndFollowsIt) {
   ASSERT_NE(std::getenv("FORCELINK_SOURCE_DIR"), nullptr);
   ASSERT_EQ(missing_browser(), "") << "missing: " << missing_browser();
-  LiveTrial trial("configs/slave-scalpel.yaml", "configs/master-scalpel.yaml",
+  LiveTrial trial("configs/slave-scalpel.yaml", long_scalpel_master(),
                   "configs/tasks/scalpel-rectangle.yaml");
   std::this_thread::sleep_for(2s);  // the operator at work, the scalpel moving
   const auto [status, log] = trial.check("scalpel.png");
@@ -140,7 +155,7 @@ TEST(ViewInBrowser, The3DofArmIsDrawnFromItsWelcomeAndFollowsItsTip) {
 TEST(ViewInBrowser, WithoutWebGlThePageSaysSoInsteadOfStayingBlank) {
   ASSERT_NE(std::getenv("FORCELINK_SOURCE_DIR"), nullptr);
   ASSERT_EQ(missing_browser(), "") << "missing: " << missing_browser();
-  LiveTrial trial("configs/slave-scalpel.yaml", "configs/master-scalpel.yaml",
+  LiveTrial trial("configs/slave-scalpel.yaml", long_scalpel_master(),
                   "configs/tasks/scalpel-rectangle.yaml");
   const auto [status, log] = trial.check("no-webgl.png", /*webgl=*/false);
   std::printf("%s\n", log.c_str());
@@ -150,7 +165,7 @@ TEST(ViewInBrowser, WithoutWebGlThePageSaysSoInsteadOfStayingBlank) {
 TEST(ViewInBrowser, TheOperatorsViewOnTheMasterShowsItsEngagementAndRoundTrip) {
   ASSERT_NE(std::getenv("FORCELINK_SOURCE_DIR"), nullptr);
   ASSERT_EQ(missing_browser(), "") << "missing: " << missing_browser();
-  LiveTrial trial("configs/slave-scalpel.yaml", "configs/master-scalpel.yaml",
+  LiveTrial trial("configs/slave-scalpel.yaml", long_scalpel_master(),
                   "configs/tasks/scalpel-rectangle.yaml", {}, /*master_view=*/true);
   std::this_thread::sleep_for(1s);
   const auto [status, log] = trial.check("operator.png", true, trial.master_view_port);
@@ -166,7 +181,7 @@ TEST(ViewInBrowser, TheOperatorsViewOnTheMasterShowsItsEngagementAndRoundTrip) {
 TEST(FoxgloveProtocol, TheProtocolsOwnClientGetsEveryChannelOnItsSchemaFromTheObserver) {
   ASSERT_NE(std::getenv("FORCELINK_SOURCE_DIR"), nullptr);
   ASSERT_EQ(missing_browser(), "") << "missing: " << missing_browser();
-  LiveTrial trial("configs/slave-scalpel.yaml", "configs/master-scalpel.yaml",
+  LiveTrial trial("configs/slave-scalpel.yaml", long_scalpel_master(),
                   "configs/tasks/scalpel-rectangle.yaml");
   const auto [status, log] = trial.foxglove();
   std::printf("%s\n", log.c_str());
