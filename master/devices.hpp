@@ -17,6 +17,7 @@ struct DeviceContext {
   const TaskConfig& task;
   const MappingConfig& mapping;
   bool realtime = false;  ///< the trial runs on the real-time loop: a device may run its I/O on a thread
+  int realtime_priority = 0;  ///< real time: the loop's SCHED_FIFO priority (0: none), for such a thread too
 };
 
 struct DeviceKinds {

@@ -106,7 +106,8 @@ TrialParts make_trial_parts(const MasterConfig& config, const protocol::Welcome&
   check_coupling_agrees(config.mapping, welcome);
   check_passivity_agrees(config, welcome);
   const TaskConfig task = load_task(config);
-  const DeviceContext context{config.device.limits(), welcome, dt, task, config.mapping, realtime};
+  const DeviceContext context{config.device.limits(), welcome, dt, task, config.mapping, realtime,
+                              realtime ? config.realtime_priority : 0};
   EnergyPorts ports = EnergyPorts::kForceChannels;
   if (config.mapping.kind == MappingKind::kCoupling)
     ports = slave_closes_coupling(welcome) ? EnergyPorts::kCouplingLink : EnergyPorts::kUnobserved;

@@ -98,7 +98,8 @@ target_link_libraries(forcelink_falcon_sim PUBLIC forcelink_common PkgConfig::UM
 forcelink_test(falcon_twin_tests falcon_sim/twin_test.cpp)
 target_link_libraries(falcon_twin_tests PRIVATE forcelink_falcon_sim)
 target_include_directories(falcon_twin_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-add_executable(falcon_usb_tests falcon/usb_test.cpp falcon/pipeline_test.cpp falcon/tool_test.cpp)
+add_executable(falcon_usb_tests falcon/usb_test.cpp falcon/pipeline_test.cpp falcon/tool_test.cpp
+               falcon/behaviour_test.cpp)
 target_link_libraries(falcon_usb_tests PRIVATE forcelink_falcon_sim forcelink_master forcelink_warnings GTest::gtest)
 target_include_directories(falcon_usb_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 gtest_discover_tests(falcon_usb_tests DISCOVERY_TIMEOUT 30)

@@ -15,7 +15,7 @@ Rig FalconDevice::rig(const FalconSettings& settings, const DeviceContext& conte
   if (context.welcome.environment_name == "manipulator3")
     require_arm_frame(context.welcome, /*cartesian=*/true, "device.kind falcon");
   auto falcon = std::make_shared<FalconDevice>(settings, context.limits);
-  if (context.realtime && settings.pipelined) falcon->start_pipeline();
+  if (context.realtime && settings.pipelined) falcon->start_pipeline(context.realtime_priority);
   if (settings.finish_button < 0)
     return {falcon, nullptr};  // a person holds it: --duration or a signal ends it
   return {falcon, falcon};
@@ -77,6 +77,10 @@ std::string FalconDevice::report() const {
     s += fmt::format("; status age p50 {:.0f} us, p99 {:.0f} us, max {:.0f} us, {} ticks older than {} ms",
                      status_age_.quantile(0.5) * 1e-3, status_age_.quantile(0.99) * 1e-3,
                      status_age_.max() * 1e-3, c.stale_ticks, settings_.max_status_age_ms);
+  if (io_priority_ > 0)
+    s += io_priority_applied_.load() ? fmt::format("; exchange thread at SCHED_FIFO {}", io_priority_)
+                                     : fmt::format("; exchange thread at normal priority (SCHED_FIFO {} refused)",
+                                                   io_priority_);
   return s;
 }
 
@@ -217,11 +221,12 @@ void FalconDevice::render(const Vec3& force, double dt) {
   if (pipelined()) {
     const bool fresh = age_ns_ <= ns_of_ms(settings_.max_status_age_ms);
     if (!fresh && handle_.ready) ++stale_ticks_;
-    commands_.publish({command_for(force, fresh), monotonic_ns()});
+    last_command_ = command_for(force, fresh);
+    commands_.publish({last_command_, monotonic_ns()});
     return;
   }
   // Torque only on a fresh answer: after an unanswered exchange the handle's position is stale.
-  const Command c = command_for(force, unanswered_ == 0);
+  const Command c = last_command_ = command_for(force, unanswered_ == 0);
   try {
     if (const auto s = exchange(c)) {
       status_ = *s;

@@ -96,8 +96,9 @@ class FalconDevice final : public Device, public Scenario {
   FalconDevice(const FalconSettings& settings, const DeviceLimits& limits);
   ~FalconDevice() override;  ///< stops the exchange thread; zero torque, LEDs off
 
-  /// From here on exchanges run on the device's own thread; sense() takes the newest status.
-  void start_pipeline();
+  /// From here on exchanges run on the device's own thread; sense() takes the newest status. priority > 0:
+  /// the thread asks for SCHED_FIFO at it (the loop's realtime_priority), logging a warning if refused.
+  void start_pipeline(int priority = 0);
   /// Stops the exchange thread (the destructor does too): exchange_latency() and report() may be read then.
   void stop_pipeline() noexcept;
   [[nodiscard]] bool pipelined() const { return io_.joinable(); }
@@ -114,6 +115,10 @@ class FalconDevice final : public Device, public Scenario {
   [[nodiscard]] bool finished() const override { return finish_pressed_; }
 
   [[nodiscard]] const Status& status() const { return status_; }
+  /// The command the last render() made (pipelined: the one it handed to the exchange thread).
+  [[nodiscard]] const Command& last_command() const { return last_command_; }
+  /// Pipelined with a priority: whether the exchange thread got SCHED_FIFO (false until it has tried).
+  [[nodiscard]] bool exchange_priority_applied() const { return io_priority_applied_.load(); }
   [[nodiscard]] std::uint64_t corrupt_packets() const {
     return counts_.corrupt.load(std::memory_order_relaxed);
   }
@@ -142,6 +147,7 @@ class FalconDevice final : public Device, public Scenario {
   std::optional<Status> exchange(const Command& c);
   void count(const Status& s);
   void exchange_loop();
+  void take_priority();
   [[nodiscard]] Command command_for(const Vec3& force, bool fresh);
   void update_handle(double dt);
   void settle(double dt);
@@ -181,6 +187,9 @@ class FalconDevice final : public Device, public Scenario {
   std::uint64_t sampled_ns_ = 0;  // the arrival of the status sense() took last
   std::uint64_t age_ns_ = 0;      // its age when sampled
   LatencyHistogram status_age_;
+  Command last_command_;
+  int io_priority_ = 0;
+  std::atomic<bool> io_priority_applied_{false};
 };
 
 }  // namespace forcelink::master::falcon

@@ -202,6 +202,17 @@ void upload_firmware(SerialPort& port, std::span<const std::uint8_t> image, cons
                             "incomplete");
 }
 
+namespace {
+std::string failure_history(const std::array<int, 4>& failed) {
+  std::string history;
+  for (std::size_t f = 0; f < failed.size(); ++f)
+    if (failed[f] > 0)
+      history += (history.empty() ? "" : ", ") + std::to_string(failed[f]) + " " +
+                 to_string(static_cast<FirmwareFailure>(f));
+  return history;
+}
+}  // namespace
+
 int load_firmware(SerialPort& port, std::span<const std::uint8_t> image, const FirmwareLoading& how) {
   std::array<int, 4> failed{};  // by FirmwareFailure
   for (int attempt = 1;; ++attempt) {
@@ -211,17 +222,21 @@ int load_firmware(SerialPort& port, std::span<const std::uint8_t> image, const F
       return attempt;
     } catch (const FirmwareError& e) {
       ++failed[static_cast<std::size_t>(e.failure)];
-      if (attempt >= how.attempts) {
-        std::string history;
-        for (std::size_t f = 0; f < failed.size(); ++f)
-          if (failed[f] > 0)
-            history += (history.empty() ? "" : ", ") + std::to_string(failed[f]) + " " +
-                       to_string(static_cast<FirmwareFailure>(f));
+      // Not one byte from the boot loader, and never a byte before: the microcontroller is not running (no
+      // power supply), which no reopen changes, so one attempt (100 syncs, 2.5 s) and not ten. A loader
+      // that has answered, even wrongly, or one that falls silent after a failed upload, gets every attempt.
+      const bool never_heard = attempt == 1 && e.failure == FirmwareFailure::kNoPower;
+      if (never_heard && attempt < how.attempts)
+        throw FirmwareError(e.failure,
+                            std::string(e.what()) + " [gave up after the first of " +
+                                std::to_string(how.attempts) +
+                                " attempts: the boot loader sent not one byte; plug in the power supply and "
+                                "run again]");
+      if (attempt >= how.attempts)
         throw FirmwareError(e.failure,
                             std::string(e.what()) + " [firmware load failed " + std::to_string(attempt) +
-                                " time(s): " + history + "]",
+                                " time(s): " + failure_history(failed) + "]",
                             e.block);
-      }
       spdlog::warn("{} [attempt {} of {}; closing and reopening the device]", e.what(), attempt,
                    how.attempts);
     }

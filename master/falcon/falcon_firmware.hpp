@@ -59,7 +59,9 @@ SyncReply sync_reply_form(std::span<const std::uint8_t> got);
 void upload_firmware(SerialPort& port, std::span<const std::uint8_t> image, const FirmwareLoading& how = {});
 /// Up to how.attempts uploads, the device closed and reopened after each failed one (loading is flaky on
 /// real units: libnifalcon's issues #24, #67); each failure logged. Returns the attempt that worked (from
-/// 1); throws the last FirmwareError, its message saying how many attempts failed and how.
+/// 1); throws the last FirmwareError, its message saying how many attempts failed and how. A first attempt
+/// that hears not one byte from the boot loader (no power supply) ends the load at once: a reopen does not
+/// power a Falcon.
 int load_firmware(SerialPort& port, std::span<const std::uint8_t> image, const FirmwareLoading& how = {});
 
 // The facts of the boot loader's protocol (libnifalcon documents them), shared with the simulated Falcon.

@@ -1,5 +1,8 @@
 // The Falcon's exchange thread (master/falcon/falcon_device.hpp): in real time the USB exchanges run here,
 // one packet in flight, and the loop only trades latest values with it.
+#include <pthread.h>
+#include <sys/prctl.h>
+
 #include <spdlog/spdlog.h>
 
 #include "common/error.hpp"
@@ -8,8 +11,9 @@
 
 namespace forcelink::master::falcon {
 
-void FalconDevice::start_pipeline() {
+void FalconDevice::start_pipeline(int priority) {
   if (pipelined()) return;
+  io_priority_ = priority;
   const std::uint64_t now = monotonic_ns();
   samples_.publish({status_, now});  // the constructor's status, so that the first tick has one
   samples_.read();
@@ -25,9 +29,25 @@ void FalconDevice::stop_pipeline() noexcept {
   io_.join();
 }
 
+// The loop's SCHED_FIFO priority for the exchanges too: a status that waits for a normal thread to be
+// scheduled is as stale as one the chip held (docs/DEVICES.md, "Rate").
+void FalconDevice::take_priority() {
+  ::prctl(PR_SET_TIMERSLACK, 1UL, 0UL, 0UL, 0UL);  // as the loop: its waits end when due, not 50 us later
+  if (io_priority_ <= 0) return;
+  sched_param p{};
+  p.sched_priority = io_priority_;
+  const bool applied = pthread_setschedparam(pthread_self(), SCHED_FIFO, &p) == 0;
+  io_priority_applied_.store(applied);
+  if (!applied)
+    spdlog::warn("falcon: SCHED_FIFO {} for the exchange thread was refused (needs root or CAP_SYS_NICE); "
+                 "it runs at normal priority",
+                 io_priority_);
+}
+
 // Write the newest command, wait for its status, hand it over, at once again: the rate is the device's
 // round trip (on a real FTDI chip the 1 ms latency timer holds each short reply), never the loop's.
 void FalconDevice::exchange_loop() {
+  take_priority();
   std::uint64_t last_answer = monotonic_ns();
   Command c;
   try {

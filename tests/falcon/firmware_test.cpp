@@ -28,6 +28,7 @@ class ScriptedFalcon final : public SerialPort {
   enum class Sync { kSilent, kPlain, kLeadingZero, kGarbage } sync = Sync::kPlain;
   int answers_from_sync = 1;  ///< the first sync (counted per attempt) it answers
   int bad_echo_attempts = 0;  ///< on attempts up to this one, block `bad_block` echoes wrong
+  int silent_from_attempt = 0;  ///< from this attempt on (0: never) it answers no sync, as a hung loader
   std::size_t bad_block = 3;
   bool runs_image = true;  ///< the uploaded image starts as firmware
   int attempt = 1, reopens = 0, syncs = 0;
@@ -77,6 +78,7 @@ class ScriptedFalcon final : public SerialPort {
   void queue(std::span<const std::uint8_t> b) { to_host_.insert(to_host_.end(), b.begin(), b.end()); }
   void on_sync() {
     if (++syncs < answers_from_sync) return;
+    if (silent_from_attempt > 0 && attempt >= silent_from_attempt) return;
     const std::uint8_t garbage[] = {0x13, 0x13, 0x7f};
     switch (sync) {
       case Sync::kSilent:
@@ -157,6 +159,44 @@ TEST(FalconFirmware, ASilentBootLoaderIsNoPower) {
   EXPECT_NE(std::string(e->what()).find("did not answer 5 syncs: is the Falcon's power supply plugged in?"),
             std::string::npos)
       << e->what();
+}
+
+TEST(FalconFirmware, ABootLoaderSilentOnTheFirstAttemptEndsTheLoadWithoutRetrying) {
+  // No power supply: 100 syncs (2.5 s on the device) and the load ends, not 10 attempts of them (25 s).
+  ScriptedFalcon f;
+  f.sync = ScriptedFalcon::Sync::kSilent;
+  const auto e = error_of(f, quick(10));
+  ASSERT_TRUE(e);
+  EXPECT_EQ(e->failure, FirmwareFailure::kNoPower);
+  EXPECT_EQ(f.reopens, 0);
+  EXPECT_EQ(f.syncs, 100);
+  EXPECT_NE(std::string(e->what()).find("is the Falcon's power supply plugged in?"), std::string::npos);
+  EXPECT_NE(std::string(e->what()).find("[gave up after the first of 10 attempts: the boot loader sent not one"),
+            std::string::npos)
+      << e->what();
+}
+
+TEST(FalconFirmware, ALoaderThatAnswersWronglyOrFallsSilentLaterKeepsEveryAttempt) {
+  ScriptedFalcon garbage;  // bytes, but never the sync reply: libnifalcon's patience, all attempts
+  garbage.sync = ScriptedFalcon::Sync::kGarbage;
+  const auto wrong = error_of(garbage, quick(4, 5));
+  ASSERT_TRUE(wrong);
+  EXPECT_EQ(garbage.reopens, 3);
+  EXPECT_NE(std::string(wrong->what()).find("[firmware load failed 4 time(s): 4 no boot loader]"),
+            std::string::npos)
+      << wrong->what();
+  // A first upload that fails, then a loader silent on the next attempts (hung): it has answered before,
+  // so silence is not taken for no power, and every attempt is made.
+  ScriptedFalcon hung;
+  hung.bad_echo_attempts = 1;
+  hung.silent_from_attempt = 2;
+  const auto later = error_of(hung, quick(4, 5));
+  ASSERT_TRUE(later);
+  EXPECT_EQ(hung.reopens, 3);
+  EXPECT_NE(std::string(later->what()).find("[firmware load failed 4 time(s): 3 no power (boot loader silent), "
+                                            "1 echo mismatch]"),
+            std::string::npos)
+      << later->what();
 }
 
 TEST(FalconFirmware, AnAnswerThatIsNoSyncReplyIsNoBootLoaderAndShowsWhatCame) {

@@ -1,41 +1,7 @@
 // The Falcon in real time: exchanges on the device's own thread, the loop trading latest values with it
-// (master/falcon/falcon_pipeline.cpp), against the simulated Falcon below libusb. The loop is played here
-// tick by tick (sample, read, render), paced by a 1 ms sleep as a loop would be; what is asserted is counted,
-// not timed.
-#include <thread>
-
+// (master/falcon/falcon_pipeline.cpp), against the simulated Falcon below libusb (the fixture, FalconPipeline,
+// in usb_fixture.hpp); what is asserted is counted, not timed.
 #include "falcon/usb_fixture.hpp"
-
-using namespace std::chrono_literals;
-
-namespace {
-class FalconPipeline : public FalconUsb {
- protected:
-  // The driver times the handle's stillness in wall time here: a twin on the packet clock would make its
-  // homing gesture ten times slower on a host that exchanges at 100 Hz, and its turnaround would look still.
-  FalconPipeline() { twin_wall_clock = true; }
-  /// One loop tick: the newest status, then the force.
-  static void tick(FalconDevice& d, const Vec3& force) {
-    d.sense();
-    d.render(force, kDt);
-    std::this_thread::sleep_for(1ms);
-  }
-  static void home(FalconDevice& d) {
-    for (int k = 0; k < 10000 && !(d.read().ready && d.read().buttons); ++k) tick(d, Vec3::Zero());
-    ASSERT_TRUE(d.read().ready) << "not homed after 10000 ticks";
-  }
-  /// A device with its exchange thread running, homed; max_status_age_ms as given (the default is 3 ms).
-  std::unique_ptr<FalconDevice> homed_pipeline(
-      double max_status_age_ms = FalconSettings{}.max_status_age_ms) {
-    FalconSettings s = settings();
-    s.max_status_age_ms = max_status_age_ms;
-    auto d = std::make_unique<FalconDevice>(s, limits);
-    d->start_pipeline();
-    home(*d);
-    return d;
-  }
-};
-}  // namespace
 
 TEST_F(FalconPipeline, HomesAndRendersWithTheExchangesOnTheDevicesThread) {
   const auto i = plug();

@@ -88,16 +88,18 @@ TEST_F(FalconUsb, AnImageTheFalconDoesNotRunIsReportedAfterTheUpload) {
   EXPECT_EQ(sim(0, [](SimulatedFalcon& f) { return f.upload_attempts(); }), 2u);
 }
 
-TEST_F(FalconUsb, ABootLoaderThatNeverAnswersTimesOutWithAClearError) {
-  SimulatedFalconConfig c;
+TEST_F(FalconUsb, ABootLoaderThatNeverAnswersEndsAfterOneAttemptWithAClearError) {
+  SimulatedFalconConfig c = twin(/*firmware_running=*/false);
   c.boot_loader_answers = false;  // no power supply
-  bed.add(c, std::make_shared<forcelink::testing::SpringHand>(), "FSIM0001");
+  const auto i = plug(c);
   FalconSettings s = settings();
-  s.firmware_attempts = 1;  // 100 syncs of 25 ms each attempt
+  ASSERT_EQ(s.firmware_attempts, 10);  // libnifalcon's: but not one byte came, so one attempt (100 syncs)
   const std::string e = error_of([&] { FalconDevice(s, limits); });
   EXPECT_NE(e.find("the boot loader did not answer 100 syncs: is the Falcon's power supply plugged in?"),
             std::string::npos)
       << e;
+  EXPECT_NE(e.find("[gave up after the first of 10 attempts"), std::string::npos) << e;
+  EXPECT_EQ(sim(i, [](SimulatedFalcon& f) { return f.resets(); }), 1u);  // one DTR pulse: one attempt
 }
 
 TEST_F(FalconUsb, StaysNotReadyAndRendersNothingUntilHomed) {

@@ -58,6 +58,7 @@ bool SimulatedFalcon::control(std::uint8_t request, std::uint16_t value) {
   // DTR drives the microcontroller's reset: a rising edge restarts it in its boot loader (the firmware, in
   // RAM, is gone) — libnifalcon's "DTR low, then high" before the sync. A hung loader ignores it.
   if (chip_.take_dtr_rise() && state_ != State::kHung) {
+    ++resets_;
     state_ = State::kSync;
     received_.clear();
   }
@@ -65,6 +66,7 @@ bool SimulatedFalcon::control(std::uint8_t request, std::uint16_t value) {
 }
 
 void SimulatedFalcon::host_released() {
+  ++releases_;
   if (state_ != State::kHung) return;
   state_ = State::kSync;
   received_.clear();
@@ -175,8 +177,11 @@ void SimulatedFalcon::advance(double dt_s, const JointTorques& tau, bool hand_wa
   }
 }
 
-Packet SimulatedFalcon::cycle(const HostCommand& c) {
+Packet SimulatedFalcon::cycle(const HostCommand& sent) {
+  HostCommand c = sent;
+  if (clear_homing_once_homed_ && homed()) c.homing = false;
   ++commands_;
+  without_homing_ += c.homing ? 0 : 1;
   last_command_ = c;
   for (const std::int16_t m : c.motor)
     max_torque_seen_ = std::max(max_torque_seen_, std::abs(encoders_.asked_torque(m)));
@@ -189,7 +194,9 @@ Packet SimulatedFalcon::cycle(const HostCommand& c) {
   if (c.leds & kGreenLed) hand_waits_ = false;
   advance(elapsed_s(), encoders_.torques(c), hand_waits_);
   if (const auto theta = linkage_.arm_angles(handle())) theta_ = *theta;
+  const bool was_homed = homed();
   encoders_.move_to(theta_, c.homing, !c.homing && config_.homing_drops_when_bit_cleared);
+  homing_drops_ += was_homed && !homed() ? 1 : 0;
   homed_once_ = homed_once_ || homed();
   Packet p = encode_report(report(c));
   if (corrupt_next_ > 0) {

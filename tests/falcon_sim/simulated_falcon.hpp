@@ -84,9 +84,20 @@ class SimulatedFalcon {
   [[nodiscard]] std::uint64_t commands() const { return commands_; }
   [[nodiscard]] std::uint64_t uploads() const { return uploads_; }  ///< images accepted and started
   [[nodiscard]] std::uint64_t upload_attempts() const { return upload_attempts_; }  ///< uploads begun
+  [[nodiscard]] std::uint64_t resets() const { return resets_; }      ///< boot loader restarts (DTR rises)
+  [[nodiscard]] std::uint64_t releases() const { return releases_; }  ///< the host closed the device
+  /// Command packets whose homing bit was clear (as the firmware read them).
+  [[nodiscard]] std::uint64_t packets_without_homing() const { return without_homing_; }
+  /// Times the legs went from all homed to not (the host cleared the homing bit on a unit that drops it).
+  [[nodiscard]] std::uint64_t homing_drops() const { return homing_drops_; }
+  [[nodiscard]] double mechanism_time_s() const { return t_; }  ///< [s] the mechanism's own time
   [[nodiscard]] double max_joint_torque_seen() const { return max_torque_seen_; }  ///< [N·m] asked for
   [[nodiscard]] Vec3 handle_position() const { return handle(); }  ///< [m] in the mechanism's frame
   [[nodiscard]] bool homed() const { return encoders_.homed_legs() == 0x7; }
+  /// A fault on the host's side, for the tests that must fail against it: from now on every command that
+  /// reaches a homed Falcon has its homing bit cleared on the way, as the driver before issue 33 sent them
+  /// (`homing = !all_homed()`). What the firmware then does is its own (homing_drops_when_bit_cleared).
+  void clear_homing_bit_once_homed(bool on) { clear_homing_once_homed_ = on; }
   /// The firmware hangs: it answers nothing more (the USB chip still does) until a reset.
   void hang() { state_ = State::kCrashed; }
   /// Breaks the framing of the next n status packets (the end byte lost).
@@ -120,7 +131,9 @@ class SimulatedFalcon {
   double upload_baud_ = 0;              // [baud] the rate the loader locked to on 'A'
   CommandReader reader_;
   HostCommand last_command_;
-  std::uint64_t commands_ = 0, uploads_ = 0, upload_attempts_ = 0;
+  std::uint64_t commands_ = 0, uploads_ = 0, upload_attempts_ = 0, resets_ = 0, releases_ = 0;
+  std::uint64_t without_homing_ = 0, homing_drops_ = 0;
+  bool clear_homing_once_homed_ = false;
   double t_ = 0.0;                       // [s] mechanism time
   std::optional<Clock::time_point> last_cycle_;
   double gesture_start_ = -1.0;          // [s] mechanism time the hand began homing, or < 0
