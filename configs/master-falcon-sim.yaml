@@ -1,10 +1,12 @@
 # The Falcon's config for the simulated Falcon (forcelink-falcon-sim; ./scripts/demo --falcon-sim): the
-# same as master-falcon.yaml but for the firmware image, the simulation's own synthetic one, and the rate:
-# the simulated USB bus (umockdev's sockets) takes about 1.4 ms an exchange, so it runs at seed 000's 500 Hz
-# (on a busy machine some deadlines are still missed: the trial's summary line counts them).
+# same as master-falcon.yaml but for the firmware image, the simulation's own synthetic one, and the loop's
+# SCHED_FIFO priority, which the Falcon's exchange thread takes too (refused without root or CAP_SYS_NICE:
+# the master says so and runs at normal priority). 1 kHz with the 1 ms latency timer the driver sets; the
+# simulated USB bus's cost hides under that timer (docs/DEVICES.md, "Rate": the measured figures).
 slave: "127.0.0.1:7700"
 name: falcon-sim
-rate_hz: 500
+rate_hz: 1000
+realtime_priority: 20     # the loop and the Falcon's exchange thread (SCHED_FIFO)
 watchdog_ms: 25
 task_file: tasks/scalpel-rectangle.yaml
 mapping:

@@ -74,7 +74,7 @@ std::vector<std::uint8_t> read_file(const std::string& path) {
 /// The twin's own settings from the command line (the rest comes from the master's config).
 struct TwinOptions {
   std::string firmware_path;
-  bool firmware_running = false, packet_clock = false, sync_zero = false;
+  bool firmware_running = false, packet_clock = false, sync_zero = false, never_finish = false;
   double flaky_uploads = 0.0;
 
   void add_to(CLI::App& app) {
@@ -83,6 +83,8 @@ struct TwinOptions {
     app.add_flag("--packet-clock", packet_clock,
                  "each packet is one cycle of the mechanism (for a --lockstep master; default: wall time)");
     app.add_flag("--sync-leading-zero", sync_zero, "the boot loader answers its sync with a leading 00");
+    app.add_flag("--never-finish", never_finish,
+                 "the hand never presses the finish button (a trial as long as the master's --duration)");
     app.add_option("--flaky-uploads", flaky_uploads,
                    "share of units (0-1) whose first firmware upload fails until the host reopens them");
   }
@@ -152,7 +154,7 @@ int main(int argc, char** argv) {
         welcome.environment_name == "manipulator3"
             ? master::ReachOperator::rig(master::ReachOperatorSettings{}, context)
             : master::ScriptedOperator::rig(master::ScriptedOperatorSettings{operator_file}, context);
-    auto hand = std::make_shared<OperatorHand>(std::move(op), watcher, falcon->finish_button);
+    auto hand = std::make_shared<OperatorHand>(std::move(op), watcher, twin.never_finish ? -1 : falcon->finish_button);
 
     falcon_sim::FalconTestbed bed;
     bed.add(twin.config(dt, falcon->enable_button), hand, serial);
@@ -162,8 +164,10 @@ int main(int argc, char** argv) {
     // What the Falcon was left with: a master that exits cleanly leaves it at zero torque, LEDs off.
     bed.with(0, [](falcon_sim::SimulatedFalcon& f) {
       const auto& c = f.last_command();
-      spdlog::info("falcon-sim: {} commands; the last: motors {} {} {}, LEDs {:#x}", f.commands(), c.motor[0],
-                   c.motor[1], c.motor[2], c.leds);
+      spdlog::info("falcon-sim: {} commands; the last: motors {} {} {}, LEDs {:#x}; IN packets: {} with data, {} "
+                   "empty (the latency timer ran out before the reply was ready)",
+                   f.commands(), c.motor[0], c.motor[1], c.motor[2], c.leds, f.chip().data_packets(),
+                   f.chip().empty_packets());
     });
     return status;
   });

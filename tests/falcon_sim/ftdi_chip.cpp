@@ -82,6 +82,7 @@ std::optional<std::vector<std::uint8_t>> FtdiChip::in_packet(std::size_t room, C
     to_host_.pop_front();
   }
   last_in_sent_ = now;
+  (packet.size() > sizeof kModemStatus ? data_packets_ : empty_packets_) += 1;
   return packet;
 }
 

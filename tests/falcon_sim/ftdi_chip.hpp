@@ -41,6 +41,9 @@ class FtdiChip {
   /// The bulk IN packet the chip answers now (status bytes first, at most `room` bytes), or nothing yet
   /// (the host's request waits: a NAK on a real bus).
   [[nodiscard]] std::optional<std::vector<std::uint8_t>> in_packet(std::size_t room, Clock::time_point now);
+  /// IN packets sent with data, and with none (the latency timer ran out before any byte was ready).
+  [[nodiscard]] std::uint64_t data_packets() const { return data_packets_; }
+  [[nodiscard]] std::uint64_t empty_packets() const { return empty_packets_; }
 
  private:
   struct Pending {
@@ -54,6 +57,7 @@ class FtdiChip {
   int latency_ms_ = kPowerUpLatencyMs;
   std::deque<Pending> to_host_;
   Clock::time_point last_in_sent_{};  // the latency timer runs from here
+  std::uint64_t data_packets_ = 0, empty_packets_ = 0;
   Clock::time_point tx_free_{}, rx_free_{};  // when each direction of the serial line is next idle
 };
 

@@ -77,6 +77,7 @@ class SimulatedFalcon {
   /// The host released the interface (closed the device): a hung boot loader starts over.
   void host_released();
   [[nodiscard]] int latency_ms() const { return chip_.latency_ms(); }
+  [[nodiscard]] const FtdiChip& chip() const { return chip_; }
 
   // What the tests look at.
   [[nodiscard]] bool firmware_running() const { return state_ == State::kRunning; }
