@@ -4,7 +4,7 @@
 #   forcelink-slave --config configs/slave-manipulator3-cartesian.yaml
 slave: "127.0.0.1:7700"
 name: falcon-sim
-rate_hz: 500                      # the simulated USB bus: seed 000's 500 Hz (configs/master-falcon-sim.yaml)
+rate_hz: 500                      # kept at seed 000's 500 Hz (the scalpel demo, configs/master-falcon-sim.yaml, runs 1 kHz)
 watchdog_ms: 25
 task_file: tasks/reach-obstacles.yaml   # what forcelink-analyze reach measures against
 mapping:
