@@ -377,7 +377,9 @@ TEST(Processes, AFullDiskStopsTheRecordingAndNothingElse) {
   EXPECT_EQ(master->wait(15s), 1);               // the master says the recording failed ...
   const auto log = master->log();
   EXPECT_NE(log.find("recording to /dev/full stopped"), std::string::npos) << log;
-  EXPECT_NE(log.find("trial: time limit after 2.00 s"), std::string::npos) << log;  // ... after a whole trial
+  // ... after a whole trial: ended by its time limit (the seconds printed are the loop's clock, 2.01 s once on a
+  // host that missed 669 deadlines, so they are not compared)
+  EXPECT_NE(log.find("trial: time limit after 2."), std::string::npos) << log;
 }
 
 }  // namespace
