@@ -53,9 +53,13 @@ int main(int argc, char** argv) {
     s.board = node;
     daq::AnalogJoint joint(s, "bench");
     out["joint_tick"] = time_it(n, [&] {  // a tick: the angle in, then the torque out
-      joint.sense();
+      joint.sense(1e-3);                  // the plausibility check as a 1 kHz loop has it
       joint.command(0.01);
     });
+    if (!joint.fault().empty()) {  // a faulted joint makes no ioctl: its figures would be no tick's
+      std::fprintf(stderr, "forcelink-bench-daq: the joint faulted: %s\n", joint.fault().c_str());
+      return 1;
+    }
   }
   {
     daq::ComediBoard board(node);

@@ -6,6 +6,7 @@ add_library(forcelink_common
   config/schema.cpp
   daq/analog_joint.cpp
   daq/comedi_board.cpp
+  daq/last_resort_zero.cpp
   daq/range_choice.cpp
   model/task.cpp
   model/reach_plan.cpp

@@ -21,3 +21,6 @@ device:
   nm_per_volt: 0.1            # [N*m/V] amplifier gain x motor torque constant
   output_limit_v: 10.0        # [V] the amplifier's input limit
   amplifier_enable: {subdevice: -1, channel: -1}   # the amplifier's enable input (-1: not wired)
+  plausibility:               # a broken wire: an angle faster than this between two reads is a fault
+    max_rate_rad_s: 0         # [rad/s] 0: derived (docs/MODELS.md, eq. 6: 120 rad/s here); set ~2x your fastest trial
+    inertia_kgm2: 837.218e-6  # J for the derived bound: m_m (Table 1)

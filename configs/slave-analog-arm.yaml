@@ -29,6 +29,10 @@ environment:
       input: {subdevice: -1, channel: 1, range: 0, reference: ground}
       nm_per_volt: 0.1
       offset_nm: 0.0
+    plausibility:               # a broken wire: an angle faster than this between two reads is a fault
+      max_rate_rad_s: 0         # [rad/s] 0: derived (docs/MODELS.md, eq. 6: 2155 rad/s, loose on this light
+                                # arm); set ~2x the fastest rate your trials reach
+      inertia_kgm2: 2.584e-6    # J for the derived bound (m_e, as the observer's)
     observer:                   # the arm's model for the disturbance observer (Table 1: m_e, B_e)
       inertia_kgm2: 2.584e-6
       friction_nms: 60.9408e-6

@@ -6,7 +6,8 @@ watchdog_ms: 25
 max_demand: 1.0          # [N*m]
 coupling:                # closed here, on this tick's slave state: the light slave arm's loop sees no network
   at_slave: true         # delay (docs/MODELS.md); the master's mapping must be the same coupling
-  stiffness: 1.0         # K_f [N*m/rad] (Table 1)
+  stiffness: 1.0         # K_f [N*m/rad] (Table 1): 17.8 deg of phase margin in this simulated loop, under
+                         # the 30 deg asked of hardware (configs/slave-analog-arm.yaml: 0.35; docs/MODELS.md)
   damping: 1.0e-3        # B_f [N*m*s/rad]
 environment:
   model: arm1dof

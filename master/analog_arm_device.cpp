@@ -20,10 +20,11 @@ HandleState AnalogArmDevice::read() const {
 
 void AnalogArmDevice::sense() {
   if (!joint_.fault().empty()) return;
-  if (!joint_.sense()) spdlog::error("analog_arm: {}", joint_.fault());
+  if (!joint_.sense(dt_)) spdlog::error("analog_arm: {}", joint_.fault());
 }
 
-void AnalogArmDevice::render(const Vec3& force, double /*dt*/) {
+void AnalogArmDevice::render(const Vec3& force, double dt) {
+  dt_ = dt;  // the tick's period, for the next read's plausibility
   if (!joint_.fault().empty()) return;
   if (!joint_.command(force.x())) spdlog::error("analog_arm: {}", joint_.fault());
 }

@@ -25,10 +25,13 @@ class AnalogArmDevice final : public Device {
   [[nodiscard]] const char* fault() const override {
     return joint_.fault().empty() ? nullptr : joint_.fault().c_str();
   }
+  /// 0 V on the converter as soon as the loop has ended (it would hold the last torque until the close).
+  void stop_rendering() override { joint_.relax(); }
 
  private:
   DeviceLimits limits_;
   daq::AnalogJoint joint_;
+  double dt_ = 0.0;  // [s] the last render's tick (0: none yet, the first read is not checked)
 };
 
 }  // namespace forcelink::master

@@ -49,6 +49,9 @@ class Device {
   /// Why the device can no longer be used (unplugged, a USB error), or null. A faulted device renders
   /// nothing more, and the trial ends with this as its reason.
   [[nodiscard]] virtual const char* fault() const { return nullptr; }
+  /// The trial's loop has ended: nothing more will be rendered. A device whose output holds the last value
+  /// rendered (the ±10 V arm's converter) puts out zero now rather than when it is closed; others do nothing.
+  virtual void stop_rendering() {}
 };
 
 class Scenario {

@@ -220,6 +220,7 @@ TrialSummary run_lockstep(LockstepLink& direct, TrialParts& parts, const TrialOp
     summary.rtt.add(rtt);
     sample.rtt_us = static_cast<double>(rtt) * 1e-3;
   }
+  parts.rig.device->stop_rendering();  // between here and the device's close no tick renders
   runner.summarize(summary, k + 1);
   summary.duration_s = static_cast<double>(summary.ticks) * options.dt;
   if (delayed) {  // the slave's side as it is now, not as the delayed feedback last told it

@@ -11,7 +11,7 @@ AnalogArm::AnalogArm(const AnalogArmParams& p)
 }
 
 void AnalogArm::sense(double dt) noexcept {
-  if (!joint_.sense()) return;  // faulted: 0 V is out, the feedback says fault
+  if (!joint_.sense(dt)) return;  // faulted: 0 V is out, the feedback says fault
   const double angle = joint_.angle_rad();
   // The torque that moved the arm to this angle: the one held since the last tick, as the converter put it
   // out (after the limit and the converter's range), so a saturated amplifier is not mistaken for a push.

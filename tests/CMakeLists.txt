@@ -117,14 +117,14 @@ add_dependencies(falcon_process_tests forcelink-falcon-sim forcelink-master forc
 add_library(forcelink_comedi_sim comedi_sim/simulated_board.cpp)
 target_link_libraries(forcelink_comedi_sim PUBLIC forcelink_common PkgConfig::UMOCKDEV PRIVATE PkgConfig::COMEDI forcelink_warnings)
 add_executable(daq_tests daq/comedi_board_test.cpp daq/analog_arm_test.cpp daq/analog_arm_env_test.cpp daq/analog_split_test.cpp
-  daq/analog_loop_timing_test.cpp daq/board_profiles_test.cpp)
+  daq/analog_loop_timing_test.cpp daq/board_profiles_test.cpp daq/broken_wire_test.cpp)
 target_link_libraries(daq_tests PRIVATE forcelink_comedi_sim forcelink_master forcelink_slave forcelink_warnings GTest::gtest)
 target_include_directories(daq_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 add_executable(forcelink-comedi-sim comedi_sim/main.cpp)
 target_link_libraries(forcelink-comedi-sim PRIVATE forcelink_comedi_sim forcelink_master forcelink_slave CLI11::CLI11
                       forcelink_warnings)
 # Seed 001's prototype as processes (forcelink-comedi-sim runs each daemon against its board).
-forcelink_test(daq_process_tests daq/analog_process_test.cpp daq/analog_signals_test.cpp)
+forcelink_test(daq_process_tests daq/analog_process_test.cpp daq/analog_signals_test.cpp daq/analog_crash_test.cpp)
 target_link_libraries(daq_process_tests PRIVATE forcelink_analysis)
 target_include_directories(daq_process_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 add_dependencies(daq_process_tests forcelink-comedi-sim forcelink-master forcelink-slave forcelink-daq)

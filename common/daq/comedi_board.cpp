@@ -12,6 +12,9 @@
 #include <cstring>
 #include <filesystem>
 
+#include <spdlog/spdlog.h>
+
+#include "common/daq/last_resort_zero.hpp"
 #include "common/daq/range_choice.hpp"
 #include "common/error.hpp"
 
@@ -25,23 +28,32 @@ comedi_t* as_dev(void* p) {
 }
 
 /// A channel's range table as the kernel reports it, RF_EXTERNAL included (comedilib's comedi_range keeps
-/// only the unit).
-std::vector<ConverterRange> ranges_of(comedi_t* dev, unsigned subdevice, unsigned channel) {
+/// only the unit). An ioctl the kernel refuses is a DeviceError naming `where` and the request (not an empty
+/// table, which would read as "range N does not exist").
+std::vector<ConverterRange> ranges_of(comedi_t* dev, unsigned subdevice, unsigned channel,
+                                      const std::string& where) {
   const int fd = comedi_fileno(dev);
-  std::vector<comedi_subdinfo> subdevices(static_cast<std::size_t>(comedi_get_n_subdevices(dev)));
-  if (subdevice >= subdevices.size() || ioctl(fd, COMEDI_SUBDINFO, subdevices.data()) < 0) return {};
+  const auto refused = [&](const char* request) {
+    return DeviceError(where + ": the kernel refused " + request + " (" + std::strerror(errno) +
+                       "): the board's range table cannot be read");
+  };
+  const int n = comedi_get_n_subdevices(dev);
+  if (n < 0 || subdevice >= static_cast<unsigned>(n)) throw refused("COMEDI_DEVINFO");
+  std::vector<comedi_subdinfo> subdevices(static_cast<std::size_t>(n));
+  if (ioctl(fd, COMEDI_SUBDINFO, subdevices.data()) < 0) throw refused("COMEDI_SUBDINFO");
   unsigned type = subdevices[subdevice].range_type;
   if (subdevices[subdevice].subd_flags & SDF_RANGETYPE) {  // a range table per channel
     std::vector<unsigned> types(subdevices[subdevice].n_chan);
     comedi_chaninfo chaninfo{};
     chaninfo.subdev = subdevice;
     chaninfo.rangelist = types.data();
-    if (channel >= types.size() || ioctl(fd, COMEDI_CHANINFO, &chaninfo) < 0) return {};
+    if (channel >= types.size()) throw DeviceError(where + ": no such channel");
+    if (ioctl(fd, COMEDI_CHANINFO, &chaninfo) < 0) throw refused("COMEDI_CHANINFO");
     type = types[channel];
   }
   std::vector<comedi_krange> k(RANGE_LENGTH(type));
   comedi_rangeinfo info{type, k.data()};
-  if (ioctl(fd, COMEDI_RANGEINFO, &info) < 0) return {};
+  if (ioctl(fd, COMEDI_RANGEINFO, &info) < 0) throw refused("COMEDI_RANGEINFO");
   std::vector<ConverterRange> ranges;
   for (const comedi_krange& r : k) {
     const unsigned unit = RF_UNIT(r.flags);
@@ -76,7 +88,7 @@ double ComediBoard::Polynomial::operator()(double x) const {
   return y;
 }
 
-ComediBoard::ComediBoard(const std::string& path) : path_(path) {
+ComediBoard::ComediBoard(const std::string& path, const std::string& calibration_file) : path_(path) {
   comedi_t* dev = comedi_open(path.c_str());
   if (!dev) {
     const int e = errno;
@@ -84,14 +96,29 @@ ComediBoard::ComediBoard(const std::string& path) : path_(path) {
     if (e == ENOENT) why = "no such device (is the board's comedi driver loaded and configured?)";
     if (e == EACCES) why = "permission denied (add the user to the iocard group, or a udev rule)";
     if (e == ENOTTY || e == EINVAL) why = "not a comedi device";
+    if (e == ENODEV)
+      why =
+          "no driver is attached to it: a PCI or USB board attaches when its driver's module loads "
+          "(modprobe the driver; dmesg says why it did not), other boards with (as root) comedi_config " +
+          path + " <driver> [options] (man comedi_config)";
     throw DeviceError(path + ": " + why);
   }
   dev_ = dev;
-  if (char* cal = comedi_get_default_calibration_path(dev)) {
-    calibration_path_ = cal;
-    std::free(cal);
+  calibration_path_ = calibration_file;
+  if (calibration_path_.empty()) {
+    if (char* cal = comedi_get_default_calibration_path(dev)) {
+      calibration_path_ = cal;
+      std::free(cal);
+    }
   }
   std::error_code ignored;
+  if (!calibration_file.empty() && !std::filesystem::exists(calibration_file, ignored)) {
+    comedi_close(dev);
+    throw DeviceError(path + ": calibration_file " + calibration_file +
+                      " does not exist (make it with comedi_calibrate or comedi_soft_calibrate, whose "
+                      "--save-file names where it goes, or leave calibration_file empty for comedilib's own "
+                      "place)");
+  }
   if (!calibration_path_.empty() && std::filesystem::exists(calibration_path_, ignored)) {
     auto* cal = comedi_parse_calibration_file(calibration_path_.c_str());
     calibration_ = cal;
@@ -113,6 +140,7 @@ ComediBoard::ComediBoard(const std::string& path) : path_(path) {
 ComediBoard::~ComediBoard() {
   zero_outputs();
   for (std::size_t i = 0; i < lines_.size(); ++i) set_line(i, false);
+  disarm_last_resort_zero(zero_slot_);  // before the descriptor closes (and its number is reused)
   for (unsigned s : locked_) comedi_unlock(as_dev(dev_), s);
   if (calibration_) comedi_cleanup_calibration(static_cast<comedi_calibration_t*>(calibration_));
   comedi_close(as_dev(dev_));
@@ -161,7 +189,7 @@ ComediBoard::Channel ComediBoard::open_channel(const AnalogChannel& c, int type,
                          "), " + what + ": subdevice " + std::to_string(subdevice) + ", channel " +
                          std::to_string(channel);
   const bool output = type == COMEDI_SUBD_AO;
-  const int range = choose_range(ranges_of(dev, subdevice, channel), c.range, {output, limit_v}, at);
+  const int range = choose_range(ranges_of(dev, subdevice, channel, at), c.range, {output, limit_v}, at);
   Channel ch;
   ch.subdevice = subdevice;
   ch.chanspec = CR_PACK(channel, range, aref_of(c.reference));
@@ -211,6 +239,7 @@ std::size_t ComediBoard::add_output(const AnalogChannel& c, double limit_v, cons
   ch.limit_v = std::abs(limit_v);
   outputs_.push_back(ch);
   zero_outputs();
+  arm_last_resort_zero(path_ + ", " + what);
   return outputs_.size() - 1;
 }
 
@@ -218,19 +247,53 @@ std::size_t ComediBoard::add_line(const DigitalLine& line, const std::string& wh
   const std::string where = path_ + ", " + what;
   const unsigned subdevice = checked_subdevice(line.subdevice, line.channel, true, COMEDI_SUBD_DIO, where);
   const auto channel = static_cast<unsigned>(line.channel);
-  if (comedi_get_subdevice_type(as_dev(dev_), subdevice) == COMEDI_SUBD_DIO &&
-      comedi_dio_config(as_dev(dev_), subdevice, channel, COMEDI_OUTPUT) < 0)
-    throw DeviceError(where + ": line " + std::to_string(channel) +
-                      " cannot be made an output: " + comedi_strerror(comedi_errno()));
+  if (comedi_get_subdevice_type(as_dev(dev_), subdevice) == COMEDI_SUBD_DIO) {
+    const std::vector<bool> before = outputs_among_lines(subdevice);
+    if (comedi_dio_config(as_dev(dev_), subdevice, channel, COMEDI_OUTPUT) < 0)
+      throw DeviceError(where + ": line " + std::to_string(channel) +
+                        " cannot be made an output: " + comedi_strerror(comedi_errno()));
+    note_lines_made_outputs(before, outputs_among_lines(subdevice), subdevice, channel, where);
+  }
   if (outputs_.size() + lines_.size() >= kMaxChannels)
     throw DeviceError(where + ": more than " + std::to_string(kMaxChannels) + " outputs on one board");
   lines_.push_back({subdevice, channel, line.heartbeat});
   if (!set_line(lines_.size() - 1, false))
     throw DeviceError(where + ": line " + std::to_string(channel) + " cannot be written");
+  arm_last_resort_zero(where);
   return lines_.size() - 1;
 }
 
+std::vector<bool> ComediBoard::outputs_among_lines(unsigned subdevice) const {
+  comedi_t* dev = as_dev(dev_);
+  std::vector<bool> outputs(static_cast<std::size_t>(std::max(0, comedi_get_n_channels(dev, subdevice))));
+  for (std::size_t i = 0; i < outputs.size(); ++i) {
+    unsigned direction = COMEDI_INPUT;
+    outputs[i] = comedi_dio_get_config(dev, subdevice, static_cast<unsigned>(i), &direction) == 0 &&
+                 direction == COMEDI_OUTPUT;
+  }
+  return outputs;
+}
+
+// Some DIO chips set directions a port at a time (an 8255: ports A and B whole, C in halves): configuring the
+// enable line made others outputs too, driven low. Nothing else of forcelink's uses them (the subdevice is
+// locked), but whatever is wired to them as inputs now meets a driven line: said once, at configure.
+void ComediBoard::note_lines_made_outputs(const std::vector<bool>& before, const std::vector<bool>& after,
+                                          unsigned subdevice, unsigned channel, const std::string& where) {
+  std::string lines;
+  for (std::size_t i = 0; i < before.size() && i < after.size(); ++i)
+    if (i != channel && after[i] && !before[i])
+      lines.append(lines.empty() ? "" : ", ").append(std::to_string(i));
+  if (lines.empty()) return;
+  notes_.push_back(where + ": making line " + std::to_string(channel) + " an output made lines " + lines +
+                   " of subdevice " + std::to_string(subdevice) +
+                   " outputs too (its DIO sets a port's direction as a whole, as an 8255 does), driven low: "
+                   "nothing wired to them may drive them (move inputs to another port)");
+  spdlog::warn("{}", notes_.back());
+}
+
 bool ComediBoard::set_line(std::size_t i, bool high) noexcept {
+  const WriteInFlight writing;
+  if (dying()) return false;  // the last-resort zero has the line low
   Line& line = lines_.at(i);
   line.enabled = line.level = high;
   return comedi_dio_write(as_dev(dev_), line.subdevice, line.channel, high ? 1 : 0) >= 0;
@@ -240,6 +303,11 @@ double ComediBoard::input_step_v(std::size_t i) const {
   const Channel& ch = inputs_.at(i);
   const double mid = static_cast<double>(ch.maxdata) / 2;
   return std::abs(ch.to_volts(mid + 1) - ch.to_volts(mid));
+}
+
+double ComediBoard::input_span_v(std::size_t i) const {
+  const Channel& ch = inputs_.at(i);
+  return std::abs(ch.to_volts(ch.maxdata) - ch.to_volts(0));
 }
 
 std::vector<std::string> ComediBoard::describe(const std::string& path) {
@@ -274,7 +342,8 @@ std::vector<std::string> ComediBoard::describe(const std::string& path) {
       line += ", " + std::to_string(comedi_get_n_channels(dev, s)) + " channels";
       if (type == COMEDI_SUBD_AI || type == COMEDI_SUBD_AO) {
         line += ", " + std::to_string(comedi_get_maxdata(dev, s, 0) + 1) + " steps, ranges";
-        const auto ranges = ranges_of(dev, static_cast<unsigned>(s), 0);
+        const auto ranges =
+            ranges_of(dev, static_cast<unsigned>(s), 0, path + ", subdevice " + std::to_string(s));
         for (std::size_t r = 0; r < ranges.size(); ++r)
           line.append(" ").append(std::to_string(r)).append(": ").append(range_text(ranges[r]));
       }
@@ -316,17 +385,34 @@ void ComediBoard::zero_outputs() noexcept {
   if (!outputs_.empty()) write_list({});  // best effort: there is nothing safer left to do on failure
 }
 
+void ComediBoard::arm_last_resort_zero(const std::string& where) {
+  std::array<ZeroWrite, kMaxZeroWrites> writes{};
+  std::size_t n = 0;
+  for (const Channel& ch : outputs_) writes[n++] = {ch.subdevice, ch.chanspec, raw_of(ch, 0.0)};
+  for (const Line& line : lines_) writes[n++] = {line.subdevice, CR_PACK(line.channel, 0, 0), 0};
+  zero_slot_ = daq::arm_last_resort_zero(comedi_fileno(as_dev(dev_)), {writes.data(), n}, zero_slot_);
+  if (zero_slot_ < 0)
+    throw DeviceError(where + ": more than " + std::to_string(kMaxArmedBoards) +
+                      " boards open in one process: this one would have no zero on a crash");
+}
+
+std::uint32_t ComediBoard::raw_of(const Channel& ch, double volts) noexcept {
+  const double asked = std::isfinite(volts) ? volts : 0.0;
+  const double raw = std::round(ch.to_raw(std::clamp(asked, -ch.limit_v, ch.limit_v)));
+  return static_cast<std::uint32_t>(std::clamp(raw, 0.0, static_cast<double>(ch.maxdata)));
+}
+
 // One instruction list of every output: the value given (0 V where none is), clamped to its limit, converted,
 // clamped to the converter's steps; and each enabled heartbeat line's next level. False when the kernel
 // refuses it.
 bool ComediBoard::write_list(std::span<const double> outputs_v) noexcept {
+  const WriteInFlight writing;
+  if (dying()) return false;  // the last-resort zero has the outputs at 0 V: nothing may follow it
   std::array<comedi_insn, kMaxChannels> insns{};
   std::array<lsampl_t, kMaxChannels> data{};
   for (std::size_t i = 0; i < outputs_.size(); ++i) {
     const Channel& ch = outputs_[i];
-    const double asked = i < outputs_v.size() && std::isfinite(outputs_v[i]) ? outputs_v[i] : 0.0;
-    const double raw = std::round(ch.to_raw(std::clamp(asked, -ch.limit_v, ch.limit_v)));
-    data[i] = static_cast<lsampl_t>(std::clamp(raw, 0.0, static_cast<double>(ch.maxdata)));
+    data[i] = raw_of(ch, i < outputs_v.size() ? outputs_v[i] : 0.0);
     insns[i] = {INSN_WRITE, 1, &data[i], ch.subdevice, ch.chanspec, {0, 0, 0}};
   }
   std::size_t n = outputs_.size();

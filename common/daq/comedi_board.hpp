@@ -7,7 +7,8 @@
 // order, microseconds apart: a list of writes and then reads would write what the previous reading asked
 // for). Outputs are clamped to their limit before conversion, and are 0 V when added and when the board is
 // closed; an input that reads the end of its range is reported (a broken wire or a potentiometer past its
-// end reads there).
+// end reads there). Once it has an output or a line, a fatal signal puts them at 0 V and low before the
+// process dies (last_resort_zero.hpp).
 #include <cstdint>
 #include <span>
 #include <string>
@@ -62,9 +63,11 @@ struct DigitalLine {
 
 class ComediBoard {
  public:
-  /// Opens `path` (/dev/comediN); throws DeviceError naming it when it is missing, not a comedi device or
-  /// not permitted.
-  explicit ComediBoard(const std::string& path);
+  /// Opens `path` (/dev/comediN); throws DeviceError naming it when it is missing, not a comedi device, not
+  /// permitted, or has no driver attached (the hint names comedi_config). Its calibration is read from
+  /// `calibration_file`, or where comedilib keeps the board's (/var/lib/comedi/calibrations/) when empty;
+  /// a file for another driver or board is refused.
+  explicit ComediBoard(const std::string& path, const std::string& calibration_file = "");
   ~ComediBoard();  ///< every output to 0 V and every line low, then closed
   ComediBoard(const ComediBoard&) = delete;
   ComediBoard& operator=(const ComediBoard&) = delete;
@@ -97,8 +100,13 @@ class ComediBoard {
   void zero_outputs() noexcept;
 
   [[nodiscard]] const std::string& path() const { return path_; }
+  /// What configuring did beyond what was asked (lines an 8255 made outputs with the enable line), each
+  /// also logged as a warning.
+  [[nodiscard]] const std::vector<std::string>& notes() const { return notes_; }
   /// [V] one step of input i's converter, near 0 V.
   [[nodiscard]] double input_step_v(std::size_t i) const;
+  /// [V] the span of input i's range: its largest reading less its smallest.
+  [[nodiscard]] double input_span_v(std::size_t i) const;
 
   /// What the board at `path` offers: driver, board, and each subdevice's kind, channels and ranges, one
   /// line each (forcelink-daq list). Throws DeviceError as the constructor does.
@@ -125,6 +133,14 @@ class ComediBoard {
   /// The subdevice of `type` (or, for digital lines, DIO or DO) a channel names, checked and locked.
   unsigned checked_subdevice(int asked, int channel, bool digital, int type, const std::string& where);
   bool write_list(std::span<const double> outputs_v) noexcept;
+  /// Which lines of a DIO subdevice are outputs (INSN_CONFIG_DIO_QUERY; a line that cannot say: not one).
+  [[nodiscard]] std::vector<bool> outputs_among_lines(unsigned subdevice) const;
+  void note_lines_made_outputs(const std::vector<bool>& before, const std::vector<bool>& after,
+                               unsigned subdevice, unsigned channel, const std::string& where);
+  /// The raw value output `ch` is written for `volts` (0 V where not finite), within its limit and steps.
+  static std::uint32_t raw_of(const Channel& ch, double volts) noexcept;
+  /// (Re)arms the last-resort zero (last_resort_zero.hpp) with every output at 0 V and every line low.
+  void arm_last_resort_zero(const std::string& where);
   bool read_list(std::span<double> inputs_v) noexcept;
 
   std::string path_;
@@ -140,6 +156,8 @@ class ComediBoard {
   };
   std::vector<Line> lines_;
   std::vector<unsigned> locked_;
+  std::vector<std::string> notes_;
+  int zero_slot_ = -1;  // the last-resort zero's slot, once an output or a line is added
 };
 
 }  // namespace forcelink::daq

@@ -55,6 +55,7 @@ int main(int argc, char** argv) {
   std::string config_path, arm = "master";
   master::TorqueProfile push;
   double noise_v = 0.0, break_after_s = -1;
+  std::string broken_wire = "end";
   bool board_clock = false;
   std::vector<std::string> command;
   app.add_option("-c,--config", config_path, "the config of the command: how the arm is wired")->required();
@@ -65,7 +66,12 @@ int main(int argc, char** argv) {
   app.add_option("--noise-v", noise_v, "standard deviation of the inputs' noise [V]");
   app.add_option(
       "--break-wire-after", break_after_s,
-      "cut the potentiometer's wire after this much of the arm's time [s] (the input reads past +10 V)");
+      "cut the potentiometer's wire after this much of the arm's time [s] (how it reads: --broken-wire)");
+  app.add_option(
+         "--broken-wire", broken_wire,
+         "how the cut input reads: end (past +10 V: a pull-up), previous (the channel converted before "
+         "it, as on a multiplexed board) or floating (that charge wandering)")
+      ->check(CLI::IsMember({"end", "previous", "floating"}));
   app.add_flag(
       "--board-clock", board_clock,
       "each of the board's ticks is one period of the config's rate (for --lockstep; default: wall time)");
@@ -89,9 +95,16 @@ int main(int argc, char** argv) {
     board.amplifier_enable = w.joint.amplifier_enable.wired() ? w.joint.amplifier_enable.channel : -1;
     // A heartbeat line drives the amplifier's enable through a watchdog that holds it three ticks.
     if (w.joint.amplifier_enable.heartbeat) board.heartbeat_hold_s = 3.0 / w.rate_hz;
+    const bool pulled_up = broken_wire == "end";
+    if (break_after_s >= 0 && !pulled_up) {  // the multiplexer's behaviour is the board's
+      board.open_input = w.joint.angle_input.channel;
+      board.open_mode = broken_wire == "previous" ? comedi_sim::OpenInput::kPreviousChannel
+                                                  : comedi_sim::OpenInput::kFloating;
+      board.open_after_s = break_after_s;
+    }
     comedi_sim::ComediTestbed bed;
     bed.add(board, [&](auto held, double dt, auto in) {
-      if (break_after_s >= 0 && plant.time() >= break_after_s) plant.wire_broken = true;
+      if (pulled_up && break_after_s >= 0 && plant.time() >= break_after_s) plant.wire_broken = true;
       plant(held, dt, in);
     });
     spdlog::info("comedi-sim: a simulated board at /dev/comedi0 with the {} arm behind it; running {}", arm,
@@ -111,8 +124,9 @@ int main(int argc, char** argv) {
                                            bed.line_high(0, line) ? "high" : "low", bed.line_edges(0, line))
                              : "");
     };
-    const int status = forcelink::testing::run_under_testbed(command, bed.root(), "forcelink-comedi-sim",
-                                                             [&] { holds("now at", 0); });
+    const int status = forcelink::testing::run_under_testbed(
+        command, bed.root(), "forcelink-comedi-sim", [&] { holds("now at", 0); },
+        [](pid_t pid) { spdlog::info("comedi-sim: the command runs as pid {}", pid); });
     holds("left at", 2 * board.heartbeat_hold_s);
     return status;
   });

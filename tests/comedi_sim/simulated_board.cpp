@@ -41,7 +41,8 @@ class SimulatedBoard : public testing::HandlerState {
  public:
   SimulatedBoard(SimulatedBoardConfig config, Plant plant)
       : outputs_(static_cast<std::size_t>(config.analog_outputs), 0.0),
-        lines_(static_cast<std::size_t>(config.digital_lines)),
+        lines_(static_cast<std::size_t>(std::max(config.digital_lines, config.profile.digital_lines))),
+        caldacs_(static_cast<std::size_t>(config.profile.caldacs), kCaldacMiddle),
         config_(config),
         plant_(std::move(plant)),
         inputs_(static_cast<std::size_t>(config.analog_inputs), 0.0),
@@ -69,6 +70,7 @@ class SimulatedBoard : public testing::HandlerState {
     [[nodiscard]] bool driven_high() const { return output && high; }
   };
   std::vector<Line> lines_;
+  std::vector<unsigned> caldacs_;  // the calibration subdevice's channels, as last written
 
   /// The amplifier passes the outputs only while its enable line is driven high, or, behind a heartbeat
   /// watchdog, for heartbeat_hold_s after each edge of it.
@@ -79,10 +81,19 @@ class SimulatedBoard : public testing::HandlerState {
     return line.output && line.edges > 0 && now_s_ + after_s - line.last_edge_s <= config_.heartbeat_hold_s;
   }
   [[nodiscard]] double heartbeat_hold_s() const { return config_.heartbeat_hold_s; }
+  void set_open_input(int channel, OpenInput mode) {
+    config_.open_input = channel;
+    config_.open_mode = mode;
+    config_.open_after_s = now_s_;
+  }
 
  private:
   /// The ioctl's result, or −errno.
   long handle(unsigned long request, UMockdevIoctlData* arg) {
+    if (config_.failing_request != 0 && request == config_.failing_request &&
+        failing_seen_++ >= config_.failing_after)
+      return -EIO;
+    if (!config_.profile.attached) return -ENODEV;  // as comedi_fops.c answers a node with no driver
     switch (request) {
       case COMEDI_DEVINFO:
         return device_info(arg);
@@ -113,15 +124,35 @@ class SimulatedBoard : public testing::HandlerState {
     auto* info = reinterpret_cast<comedi_devinfo*>(testing::resolve(arg, 0, sizeof(comedi_devinfo))->data);
     *info = {};
     info->version_code = 0x000761;
-    info->n_subdevs = 3;
+    info->n_subdevs = static_cast<int>(subdevices());
     std::snprintf(info->driver_name, sizeof info->driver_name, "%s", config_.profile.driver.c_str());
     std::snprintf(info->board_name, sizeof info->board_name, "%s", config_.profile.board.c_str());
     info->read_subdevice = info->write_subdevice = -1;
     return 0;
   }
 
+  /// AI, AO, DIO, and up to the calibration subdevice (unused ones between), as its profile has them.
+  [[nodiscard]] unsigned subdevices() const {
+    const int calibration = config_.profile.calibration_subdevice;
+    return calibration > kDigital ? static_cast<unsigned>(calibration) + 1 : 3u;
+  }
+
   long subdevice_info(UMockdevIoctlData* arg) {
-    auto* s = reinterpret_cast<comedi_subdinfo*>(testing::resolve(arg, 0, 3 * sizeof(comedi_subdinfo))->data);
+    auto* s = reinterpret_cast<comedi_subdinfo*>(
+        testing::resolve(arg, 0, subdevices() * sizeof(comedi_subdinfo))->data);
+    for (unsigned i = 3; i < subdevices(); ++i) {
+      s[i] = {};
+      s[i].type = COMEDI_SUBD_UNUSED;
+    }
+    if (const int c = config_.profile.calibration_subdevice; c > kDigital) {
+      s[c].type = COMEDI_SUBD_CALIB;
+      s[c].n_chan = static_cast<unsigned>(config_.profile.caldacs);
+      s[c].subd_flags = SDF_WRITABLE | SDF_INTERNAL;
+      s[c].maxdata = 255;
+      s[c].range_type = (static_cast<unsigned>(c) << 24) | 1;
+      s[c].len_chanlist = 1;
+      s[c].insn_bits_support = COMEDI_UNSUPPORTED;
+    }
     for (int i : {kInputs, kOutputs}) {
       s[i] = {};
       s[i].type = i == kInputs ? COMEDI_SUBD_AI : COMEDI_SUBD_AO;
@@ -138,7 +169,7 @@ class SimulatedBoard : public testing::HandlerState {
     }
     s[kDigital] = {};
     s[kDigital].type = COMEDI_SUBD_DIO;
-    s[kDigital].n_chan = static_cast<unsigned>(config_.digital_lines);
+    s[kDigital].n_chan = static_cast<unsigned>(lines_.size());
     s[kDigital].subd_flags = SDF_READABLE | SDF_WRITABLE;
     s[kDigital].maxdata = 1;
     s[kDigital].range_type = (2u << 24) | 1;
@@ -154,7 +185,7 @@ class SimulatedBoard : public testing::HandlerState {
     auto* k = reinterpret_cast<comedi_krange*>(
         testing::resolve(d, offsetof(comedi_rangeinfo, range_ptr), n * sizeof(comedi_krange))->data);
     const int subdevice = static_cast<int>(ri->range_type >> 24);
-    if (subdevice == kDigital) {
+    if (subdevice != kInputs && subdevice != kOutputs) {  // digital lines, caldacs
       k[0] = {0, 1'000'000, UNIT_none};
       return 0;
     }
@@ -225,6 +256,7 @@ class SimulatedBoard : public testing::HandlerState {
       return 2;
     }
     if (insn.subdev == kDigital) return digital(insn, v, chan);
+    if (static_cast<int>(insn.subdev) == config_.profile.calibration_subdevice) return caldac(insn, v, chan);
     const bool analog = insn.subdev == kInputs || insn.subdev == kOutputs;
     const Converter& c = converter(static_cast<int>(insn.subdev));
     if (!analog || CR_RANGE(insn.chanspec) >= c.ranges.size()) return -EINVAL;  // as the kernel checks it
@@ -232,15 +264,61 @@ class SimulatedBoard : public testing::HandlerState {
     if (insn.insn == INSN_WRITE && insn.subdev == kOutputs && chan < outputs_.size()) {
       if (std::any_of(v, v + insn.n, [&](lsampl_t x) { return x > c.maxdata; })) return -EINVAL;  // as the
       for (unsigned k = 0; k < insn.n; ++k)  // kernel checks each sample against maxdata
-        (config_.writes_late ? written_ : outputs_)[chan] = to_volts(v[k], range, c.maxdata);
+        (config_.writes_late ? written_ : outputs_)[chan] = to_volts(v[k], range, c.maxdata) + offset_v(c);
       return insn.n;
     }
     if (insn.insn == INSN_READ && insn.subdev == kInputs && chan < inputs_.size()) {
-      for (unsigned k = 0; k < insn.n; ++k)
-        v[k] = to_raw(inputs_[chan] + config_.noise_v * noise_(rng_), range, c.maxdata);
+      for (unsigned k = 0; k < insn.n; ++k) {
+        v[k] = to_raw(volts_in(chan, range) + offset_v(c), range, c.maxdata);
+        held_charge_v_ = to_volts(v[k], range, c.maxdata);
+      }
       return insn.n;
     }
     return -EINVAL;
+  }
+
+  /// [V] what input `chan` presents to the converter: its wire's volts (with noise), or, cut, the charge the
+  /// sample-and-hold kept from the last conversion (wandering, if it floats), within the range.
+  double volts_in(unsigned chan, const BoardRange& range) {
+    const bool cut = config_.open_input == static_cast<int>(chan) &&
+                     config_.open_mode != OpenInput::kConnected && now_s_ >= config_.open_after_s;
+    if (!cut) return inputs_[chan] + config_.noise_v * noise_(rng_);
+    if (config_.open_mode == OpenInput::kPreviousChannel) return held_charge_v_;
+    return std::clamp(held_charge_v_ + config_.float_step_v * noise_(rng_), span_min(range), span_max(range));
+  }
+
+  /// [V] converter c's offset as its caldac trims it now.
+  [[nodiscard]] double offset_v(const Converter& c) const {
+    if (c.trim_caldac < 0 || static_cast<std::size_t>(c.trim_caldac) >= caldacs_.size()) return c.offset_v;
+    const double steps =
+        static_cast<double>(caldacs_[static_cast<std::size_t>(c.trim_caldac)]) - kCaldacMiddle;
+    return c.offset_v - steps * c.trim_v_per_step;
+  }
+
+  /// The calibration subdevice: each caldac channel written (within its 8 bits, as the kernel checks) or
+  /// read.
+  long caldac(const comedi_insn& insn, lsampl_t* v, unsigned chan) {
+    if (chan >= caldacs_.size() || insn.n < 1) return -EINVAL;
+    if (insn.insn == INSN_WRITE) {
+      if (std::any_of(v, v + insn.n, [](lsampl_t x) { return x > 255; })) return -EINVAL;
+      caldacs_[chan] = v[insn.n - 1];
+      return insn.n;
+    }
+    if (insn.insn == INSN_READ) {
+      std::fill(v, v + insn.n, caldacs_[chan]);
+      return insn.n;
+    }
+    return -EINVAL;
+  }
+
+  /// The lines a direction change of `chan` sets: the line, or on an 8255 its whole port (A: 0–7, B: 8–15,
+  /// C: 16–19 and 20–23, as comedi_8255.c masks them).
+  [[nodiscard]] std::pair<unsigned, unsigned> port_of(unsigned chan) const {
+    if (!config_.profile.dio_8255) return {chan, chan + 1};
+    if (chan < 8) return {0, 8};
+    if (chan < 16) return {8, 16};
+    if (chan < 20) return {16, 20};
+    return {20, 24};
   }
 
   void set_level(Line& line, bool high) const {
@@ -251,8 +329,16 @@ class SimulatedBoard : public testing::HandlerState {
   /// The digital subdevice: lines configured as inputs or outputs, written one at a time or as bits.
   long digital(const comedi_insn& insn, lsampl_t* v, unsigned chan) {
     if (insn.insn == INSN_CONFIG && chan < lines_.size() && insn.n >= 1) {
+      if (v[0] == INSN_CONFIG_DIO_QUERY && insn.n >= 2) {
+        v[1] = lines_[chan].output ? COMEDI_OUTPUT : COMEDI_INPUT;
+        return insn.n;
+      }
       if (v[0] != COMEDI_OUTPUT && v[0] != COMEDI_INPUT) return -EINVAL;
-      lines_[chan].output = v[0] == COMEDI_OUTPUT;
+      const auto [first, end] = port_of(chan);
+      for (unsigned i = first; i < end && i < lines_.size(); ++i) {
+        lines_[i].output = v[0] == COMEDI_OUTPUT;
+        if (config_.profile.dio_8255) set_level(lines_[i], false);  // a mode word clears the port's latch
+      }
       return insn.n;
     }
     if (insn.insn == INSN_WRITE && chan < lines_.size() && insn.n >= 1) {
@@ -276,6 +362,8 @@ class SimulatedBoard : public testing::HandlerState {
   std::normal_distribution<double> noise_{0.0, 1.0};
   std::vector<double> written_, off_;  // what a late converter takes at the next tick; 0 V on every output
   bool sampled_ = false;               // the board's clock has started
+  double held_charge_v_ = 0;           // [V] the last conversion, as the sample-and-hold keeps it
+  unsigned failing_seen_ = 0;          // the failing request's calls so far
   double now_s_ = 0;                   // [s] the board's time
   std::chrono::steady_clock::time_point last_{};
 };
@@ -339,6 +427,19 @@ bool ComediTestbed::amplifier_enabled(std::size_t index, double after_s) const {
 
 std::string ComediTestbed::root() const {
   return testing::root_of(testbed_);
+}
+
+void ComediTestbed::set_open_input(std::size_t index, int channel, OpenInput mode) {
+  with(index, [&] { boards_[index]->board().set_open_input(channel, mode); });
+}
+
+unsigned ComediTestbed::caldac(std::size_t index, int channel) const {
+  return with(index, [&] { return boards_[index]->board().caldacs_.at(static_cast<std::size_t>(channel)); });
+}
+
+bool ComediTestbed::line_is_output(std::size_t index, int channel) const {
+  return with(index,
+              [&] { return boards_[index]->board().lines_.at(static_cast<std::size_t>(channel)).output; });
 }
 
 std::uint64_t ComediTestbed::instruction_lists(std::size_t index) const {

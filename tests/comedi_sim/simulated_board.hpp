@@ -3,7 +3,9 @@
 // device, subdevice, channel and range information, locks, single instructions and instruction lists — as
 // a board with an analog input subdevice (0), an analog output one (1) and digital I/O lines (2), one of
 // which may be wired to the amplifier's enable: while it is low, or not yet configured as an output, the
-// plant sees 0 V on every output. Its converters and ranges are its profile's (board_profiles.hpp: 16 bits on
+// plant sees 0 V on every output. A profile may add caldacs (a calibration subdevice that trims the
+// converters' offsets), make the lines an 8255's (a port's direction set whole), or leave the node without
+// a driver (ENODEV). Its converters and ranges are its profile's (board_profiles.hpp: 16 bits on
 // ±10 V by default, or a real board's); it refuses what the kernel refuses (a channel, range or sample beyond
 // the subdevice's), and an external range is a fraction of a 10 V reference. Physical time, as a real board
 // keeps it: before each instruction list (or single instruction) that reads or writes, the board brings its
@@ -27,6 +29,14 @@ using UMockdevTestbed = struct _UMockdevTestbed;
 
 namespace forcelink::comedi_sim {
 
+/// How an analog input whose wire is cut reads on a multiplexed board (one converter behind a multiplexer:
+/// its sample-and-hold keeps the charge of the last conversion, and an open input adds nothing to it).
+enum class OpenInput {
+  kConnected,        ///< not cut
+  kPreviousChannel,  ///< reads what the converter last converted (the channel before it in the scan)
+  kFloating,         ///< that charge wanders: the last conversion plus a random step (float_step_v) a read
+};
+
 struct SimulatedBoardConfig {
   int analog_inputs = 4;
   int analog_outputs = 2;
@@ -42,7 +52,15 @@ struct SimulatedBoardConfig {
   /// The converter takes a written value only at the next list that reads (one tick late): a loop that
   /// writes a torque a tick after the angle it came from, as forcelink's loop did before it read first.
   bool writes_late = false;
-  BoardProfile profile = sim16();  ///< the driver, board, converters and ranges it reports
+  BoardProfile profile = sim16();                     ///< the driver, board, converters and ranges it reports
+  int open_input = -1;                                ///< the analog input whose wire is cut (−1: none) …
+  OpenInput open_mode = OpenInput::kPreviousChannel;  ///< … how it then reads …
+  double open_after_s = 0.0;                          ///< … from this much of the board's time on [s]
+  double float_step_v = 1.0;  ///< [V] a floating input's random step a read (standard deviation)
+  /// An ioctl request the board refuses with EIO (0: none) once it has answered it `failing_after` times: a
+  /// kernel or driver that fails mid-configure.
+  unsigned long failing_request = 0;
+  unsigned failing_after = 0;
 };
 
 /// Brings the plant dt [s] on, with the volts its outputs held over that interval; the volts its inputs see
@@ -70,6 +88,12 @@ class ComediTestbed {
   /// enable line changes no more (a heartbeat watchdog's hold runs out).
   [[nodiscard]] bool amplifier_enabled(std::size_t index, double after_s = 0) const;
   [[nodiscard]] std::uint64_t instruction_lists(std::size_t index) const;
+  /// What caldac `channel` of board `index` was last set to (kCaldacMiddle until a calibration sets it).
+  [[nodiscard]] unsigned caldac(std::size_t index, int channel) const;
+  /// Digital line `channel` of board `index` is configured as an output (driven, high or low).
+  [[nodiscard]] bool line_is_output(std::size_t index, int channel) const;
+  /// Cuts (or reconnects) analog input `channel` of board `index` from now on.
+  void set_open_input(std::size_t index, int channel, OpenInput mode);
   /// Runs f() with board `index`'s ioctl handler held off: for what the test shares with its plant (which
   /// runs on umockdev's worker thread, whichever thread's ioctl it answers).
   template <class F>

@@ -32,6 +32,7 @@ set(FORCELINK_KINDS
     ${PROJECT_SOURCE_DIR}/master/falcon/falcon_packet.cpp ${PROJECT_SOURCE_DIR}/master/falcon/ftdi_link.cpp
     ${PROJECT_SOURCE_DIR}/common/rt/latency_histogram.cpp ${PROJECT_SOURCE_DIR}/master/analog_arm_device.cpp
     ${PROJECT_SOURCE_DIR}/common/daq/comedi_board.cpp ${PROJECT_SOURCE_DIR}/common/daq/range_choice.cpp
+    ${PROJECT_SOURCE_DIR}/common/daq/last_resort_zero.cpp
     ${PROJECT_SOURCE_DIR}/common/daq/analog_joint.cpp)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(LIBUSB REQUIRED IMPORTED_TARGET libusb-1.0)

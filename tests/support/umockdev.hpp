@@ -139,9 +139,10 @@ extern "C" inline void note_signal(int s) {
 /// Runs argv under umockdev's preload library in the test bed at `root`, passing on SIGINT, SIGTERM,
 /// SIGHUP, SIGQUIT, SIGTSTP and SIGCONT (Ctrl-C reaches the program); SIGUSR1 calls `report` instead (what a
 /// simulated device holds, mid-run). Returns its exit status (128 + the signal that ended it). `what` names
-/// the simulation in errors.
+/// the simulation in errors; `started` learns the program's pid (for a test that kills it outright).
 inline int run_under_testbed(const std::vector<std::string>& argv, const std::string& root,
-                             const std::string& what, const std::function<void()>& report = nullptr) {
+                             const std::string& what, const std::function<void()>& report = nullptr,
+                             const std::function<void(pid_t)>& started = nullptr) {
   for (int sig : {SIGINT, SIGTERM, SIGHUP, SIGQUIT, SIGTSTP, SIGCONT, SIGUSR1}) std::signal(sig, note_signal);
   const pid_t pid = ::fork();
   if (pid < 0) throw std::runtime_error(what + ": fork failed");
@@ -155,6 +156,7 @@ inline int run_under_testbed(const std::vector<std::string>& argv, const std::st
     std::fprintf(stderr, "%s: cannot run %s: %s\n", what.c_str(), args[0], std::strerror(errno));
     ::_exit(127);
   }
+  if (started) started(pid);
   for (;;) {
     int status = 0;
     if (::waitpid(pid, &status, WNOHANG) == pid)
