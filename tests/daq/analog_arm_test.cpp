@@ -111,7 +111,7 @@ TEST(AnalogArm, TheAmplifierIsEnabledOnlyWhileTheDeviceRunsWithoutAFault) {
     master::AnalogArmDevice analog(rig.settings, {});
     EXPECT_TRUE(rig.bed.line_high(0, 3));
     analog.render(Vec3(0.05, 0, 0), kDt);
-    analog.sense();                               // the next tick: the arm has had the held output for one
+    analog.sense();  // the next tick: the arm has had the held output for one
     EXPECT_NEAR(rig.amplifier_saw(), 5.0, 1e-3);  // enabled: the amplifier passes the command
   }
   EXPECT_FALSE(rig.bed.line_high(0, 3));  // low on exit

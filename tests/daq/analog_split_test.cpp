@@ -54,8 +54,7 @@ TEST(AnalogSplit, TheCoupledArmsThroughTwoBoardsReproduceTheSingleSystem) {
   slave::AnalogArmParams slave_params;
   slave_params.joint.nm_per_volt = 0.1;
   comedi_sim::ArmPlant slave_plant(slave_arm, slave_params.joint);
-  slave_params.joint.board =
-      bed.add(ticking, [&](auto held, double dt, auto in) { slave_plant(held, dt, in); });
+  slave_params.joint.board = bed.add(ticking, [&](auto held, double dt, auto in) { slave_plant(held, dt, in); });
 
   slave::SlaveConfig slave_config;
   slave_config.max_demand = 1.0;
