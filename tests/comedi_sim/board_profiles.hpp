@@ -106,7 +106,8 @@ inline BoardProfile ni_pci6052e() {
 /// whose driver did not configure it): the kernel answers every ioctl but COMEDI_DEVCONFIG with ENODEV, and
 /// refuses the open itself without CAP_SYS_ADMIN (comedi_fops.c).
 inline BoardProfile unattached() {
-  BoardProfile p;
+  // No driver, so no names or converters to report (spelled out: GCC 12 flags the defaults' copy here).
+  BoardProfile p{"", "", {65535, {{-10, 10}}, false}, {65535, {{-10, 10}}, false}};
   p.attached = false;
   return p;
 }

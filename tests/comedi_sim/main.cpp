@@ -43,6 +43,23 @@ Wiring wiring_of(const std::string& arm, const std::string& path) {
                       "; the simulated board needs analog_arm");
   return {c.environment.model.params<slave::AnalogArmParams>().joint, c.rate_hz};
 }
+/// The simulated board for the wiring: its clock, noise, the enable line (through a watchdog that holds it
+/// three ticks, for a heartbeat line), and a cut angle input that reads as a multiplexed board's does.
+comedi_sim::SimulatedBoardConfig board_for(const Wiring& w, bool board_clock, double noise_v,
+                                           const std::string& broken_wire, double break_after_s) {
+  comedi_sim::SimulatedBoardConfig board;
+  board.cycle_s = board_clock ? 1.0 / w.rate_hz : 0.0;
+  board.noise_v = noise_v;
+  board.amplifier_enable = w.joint.amplifier_enable.wired() ? w.joint.amplifier_enable.channel : -1;
+  if (w.joint.amplifier_enable.heartbeat) board.heartbeat_hold_s = 3.0 / w.rate_hz;
+  if (break_after_s >= 0 && broken_wire != "end") {  // the multiplexer's behaviour is the board's
+    board.open_input = w.joint.angle_input.channel;
+    board.open_mode = broken_wire == "previous" ? comedi_sim::OpenInput::kPreviousChannel
+                                                : comedi_sim::OpenInput::kFloating;
+    board.open_after_s = break_after_s;
+  }
+  return board;
+}
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -89,19 +106,9 @@ int main(int argc, char** argv) {
     comedi_sim::ArmPlant::Push person;
     if (arm == "master") person = [push](double t) { return push.at(t); };
     comedi_sim::ArmPlant plant(params, w.joint, person);
-    comedi_sim::SimulatedBoardConfig board;
-    board.cycle_s = board_clock ? 1.0 / w.rate_hz : 0.0;
-    board.noise_v = noise_v;
-    board.amplifier_enable = w.joint.amplifier_enable.wired() ? w.joint.amplifier_enable.channel : -1;
-    // A heartbeat line drives the amplifier's enable through a watchdog that holds it three ticks.
-    if (w.joint.amplifier_enable.heartbeat) board.heartbeat_hold_s = 3.0 / w.rate_hz;
+    const comedi_sim::SimulatedBoardConfig board =
+        board_for(w, board_clock, noise_v, broken_wire, break_after_s);
     const bool pulled_up = broken_wire == "end";
-    if (break_after_s >= 0 && !pulled_up) {  // the multiplexer's behaviour is the board's
-      board.open_input = w.joint.angle_input.channel;
-      board.open_mode = broken_wire == "previous" ? comedi_sim::OpenInput::kPreviousChannel
-                                                  : comedi_sim::OpenInput::kFloating;
-      board.open_after_s = break_after_s;
-    }
     comedi_sim::ComediTestbed bed;
     bed.add(board, [&](auto held, double dt, auto in) {
       if (pulled_up && break_after_s >= 0 && plant.time() >= break_after_s) plant.wire_broken = true;

@@ -2,6 +2,7 @@
 // the kernel's comedi drivers), each with the outcome a lab wiring its arm would want: it works, or it is
 // refused at configure time with what the board offers and what to do.
 #include <comedi.h>
+#include <sys/ioctl.h>
 #include <gtest/gtest.h>
 
 #include <cmath>

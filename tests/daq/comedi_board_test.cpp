@@ -7,6 +7,7 @@
 
 #include "common/daq/calibration.hpp"
 #include "common/daq/comedi_board.hpp"
+#include "common/daq/last_resort_zero.hpp"
 #include "common/error.hpp"
 #include "support/error_of.hpp"
 #include "tests/comedi_sim/simulated_board.hpp"
@@ -171,4 +172,32 @@ int main(int argc, char** argv) {
   forcelink::testing::rerun_under_umockdev(argv);
   ::testing::InitGoogleTest(&argc, argv);
   return RUN_ALL_TESTS();
+}
+
+TEST(ComediBoard, ThePrecomputedZeroPutsEveryOutputAtZeroAndEveryLineLowWithOneIoctl) {
+  // What a fatal signal's handler sends (daq::send_last_resort_zeros), here called directly: the list armed
+  // when the channels were added, sent on the open descriptor as it is, whatever was written since.
+  WiredBoard w;
+  const std::uint64_t lists_before = [&] {
+    ComediBoard board(w.node);
+    board.add_output(channel(-1, 0), 10.0, "motor");
+    board.add_output(channel(-1, 1), 10.0, "brake");
+    daq::DigitalLine enable;
+    enable.channel = 2;
+    board.add_line(enable, "enable");
+    const double out[] = {6.5, -3.0};
+    board.write(out);
+    board.set_line(0, true);
+    EXPECT_NEAR(w.bed.output_v(0, 0), 6.5, kLsb);
+    EXPECT_TRUE(w.bed.line_high(0, 2));
+    const std::uint64_t before = w.bed.instruction_lists(0);
+    EXPECT_EQ(daq::send_last_resort_zeros(), 1);
+    EXPECT_EQ(w.bed.instruction_lists(0), before + 1);  // one list, one ioctl
+    EXPECT_NEAR(w.bed.output_v(0, 0), 0.0, kLsb);
+    EXPECT_NEAR(w.bed.output_v(0, 1), 0.0, kLsb);
+    EXPECT_FALSE(w.bed.line_high(0, 2));
+    return before;
+  }();
+  EXPECT_GT(lists_before, 0u);
+  EXPECT_EQ(daq::send_last_resort_zeros(), 0);  // the closed board is disarmed: its descriptor may be reused
 }
