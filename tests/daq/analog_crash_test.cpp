@@ -31,15 +31,16 @@ std::string kill_slave(PressedSlave& r, int sig) {
   EXPECT_GT(pid, 0) << r.sim->log();
   if (pid > 0) ::kill(pid, sig);
   EXPECT_NE(r.sim->wait(20s), 0) << r.sim->log();  // died of the signal, not a clean end
-  return r.sim->log();
+  const std::string log = r.sim->log();
+  EXPECT_NE(log.find("output 0 left at"), std::string::npos) << log;  // the simulation outlived it
+  return log;
 }
 
 void expect_the_last_resort_zero_on(int sig, const char* name) {
   PressedSlave r = pressed_slave(name, false);  // the enable line held high: it would stay latched
   const std::string log = kill_slave(r, sig);
   EXPECT_EQ(log.find("shutting down"), std::string::npos) << log;  // no clean end did this
-  EXPECT_NEAR(logged_v(log, "left at"), 0.0, 1e-3) << log;
-  EXPECT_NE(log.find("amplifier disabled, enable line low"), std::string::npos) << log;
+  forcelink::testing::expect_left_safe(log);
 }
 }  // namespace
 

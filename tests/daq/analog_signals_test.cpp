@@ -21,8 +21,7 @@ void expect_a_clean_end_on(int sig, const std::string& name) {
   EXPECT_EQ(r.sim->wait(20s), 0) << r.sim->log();
   const std::string log = r.sim->log();
   EXPECT_NE(log.find("shutting down: " + name), std::string::npos) << log;
-  EXPECT_NEAR(logged_v(log, "left at"), 0.0, 1e-3) << log;
-  EXPECT_NE(log.find("amplifier disabled, enable line low"), std::string::npos) << log;
+  forcelink::testing::expect_left_safe(log);
 }
 }  // namespace
 
@@ -52,6 +51,5 @@ TEST(AnalogSignals, SigtstpStopsTheSlaveAtZeroVoltsWithItsLineLowAndSigcontResum
   EXPECT_GT(logged_v(resumed, "now at"), 0.3) << r.sim->log();
   r.sim->signal(SIGTERM);
   EXPECT_EQ(r.sim->wait(20s), 0) << r.sim->log();
-  EXPECT_NEAR(logged_v(r.sim->log(), "left at"), 0.0, 1e-3) << r.sim->log();
-  EXPECT_NE(r.sim->log().find("amplifier disabled, enable line low"), std::string::npos) << r.sim->log();
+  forcelink::testing::expect_left_safe(r.sim->log());
 }

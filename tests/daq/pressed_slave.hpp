@@ -2,6 +2,8 @@
 // forcelink-slave under forcelink-comedi-sim, its arm pressed into the wall by a controller of the test's
 // own (about 0.6 V out, the amplifier enabled): what the signal and crash tests start from, and how they ask
 // the simulation what the board holds.
+#include <gtest/gtest.h>
+
 #include <atomic>
 #include <memory>
 #include <regex>
@@ -107,6 +109,13 @@ inline PressedSlave pressed_slave(const std::string& name, bool heartbeat) {
   if (pressing.find("amplifier enabled") == std::string::npos)
     throw std::runtime_error("the amplifier was not enabled: " + pressing);
   return r;
+}
+
+/// What the simulation's log says the board was left with is the safe state: 0 V, the amplifier disabled
+/// and its enable line low.
+inline void expect_left_safe(const std::string& log) {
+  EXPECT_NEAR(logged_v(log, "left at"), 0.0, 1e-3) << log;
+  EXPECT_NE(log.find("amplifier disabled, enable line low"), std::string::npos) << log;
 }
 
 }  // namespace forcelink::testing

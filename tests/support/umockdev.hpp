@@ -144,6 +144,9 @@ inline int run_under_testbed(const std::vector<std::string>& argv, const std::st
                              const std::string& what, const std::function<void()>& report = nullptr,
                              const std::function<void(pid_t)>& started = nullptr) {
   for (int sig : {SIGINT, SIGTERM, SIGHUP, SIGQUIT, SIGTSTP, SIGCONT, SIGUSR1}) std::signal(sig, note_signal);
+  // A program killed mid-ioctl leaves umockdev's worker writing its answer to a closed socket: that must be
+  // an error it handles, not the SIGPIPE that would end the simulation before it reports.
+  std::signal(SIGPIPE, SIG_IGN);
   const pid_t pid = ::fork();
   if (pid < 0) throw std::runtime_error(what + ": fork failed");
   if (pid == 0) {
