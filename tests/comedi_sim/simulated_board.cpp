@@ -27,6 +27,15 @@ double span_min(const BoardRange& r) {
 double span_max(const BoardRange& r) {
   return r.external ? r.max_v * kExternalReferenceV : r.max_v;
 }
+/// The client's memory behind an ioctl's pointer, or — when it cannot be read (the client was killed while
+/// its ioctl waited) — an Unreadable the handler answers with EFAULT rather than dereference nothing.
+struct Unreadable {};
+UMockdevIoctlData* readable(UMockdevIoctlData* d, std::size_t offset, std::size_t len) {
+  UMockdevIoctlData* out = testing::resolve(d, offset, len);
+  if (!out) throw Unreadable{};
+  return out;
+}
+
 double to_volts(unsigned raw, const BoardRange& r, unsigned maxdata) {
   return span_min(r) + static_cast<double>(raw) / maxdata * (span_max(r) - span_min(r));
 }
@@ -54,9 +63,13 @@ class SimulatedBoard : public testing::HandlerState {
     auto& me = testing::IoctlHandler<SimulatedBoard>::state_of(data);
     std::lock_guard lock(me.mutex);
     // A board whose test bed has let go reaches no plant: the plant may be gone.
-    const long r = me.detached ? -ENODEV
-                               : me.handle(umockdev_ioctl_client_get_request(client),
-                                           umockdev_ioctl_client_get_arg(client));
+    long r = -ENODEV;
+    try {
+      if (!me.detached)
+        r = me.handle(umockdev_ioctl_client_get_request(client), umockdev_ioctl_client_get_arg(client));
+    } catch (const Unreadable&) {
+      r = -EFAULT;
+    }
     umockdev_ioctl_client_complete(client, r < 0 ? -1 : r, r < 0 ? static_cast<int>(-r) : 0);
     return TRUE;
   }
@@ -108,7 +121,7 @@ class SimulatedBoard : public testing::HandlerState {
       case COMEDI_UNLOCK:
         return 0;
       case COMEDI_INSN: {
-        UMockdevIoctlData* d = testing::resolve(arg, 0, sizeof(comedi_insn));
+        UMockdevIoctlData* d = readable(arg, 0, sizeof(comedi_insn));
         auto& insn = *reinterpret_cast<comedi_insn*>(d->data);
         if (acts(insn)) advance(samples(insn));
         return execute(insn, d, 0);
@@ -121,7 +134,7 @@ class SimulatedBoard : public testing::HandlerState {
   }
 
   long device_info(UMockdevIoctlData* arg) {
-    auto* info = reinterpret_cast<comedi_devinfo*>(testing::resolve(arg, 0, sizeof(comedi_devinfo))->data);
+    auto* info = reinterpret_cast<comedi_devinfo*>(readable(arg, 0, sizeof(comedi_devinfo))->data);
     *info = {};
     info->version_code = 0x000761;
     info->n_subdevs = static_cast<int>(subdevices());
@@ -138,8 +151,8 @@ class SimulatedBoard : public testing::HandlerState {
   }
 
   long subdevice_info(UMockdevIoctlData* arg) {
-    auto* s = reinterpret_cast<comedi_subdinfo*>(
-        testing::resolve(arg, 0, subdevices() * sizeof(comedi_subdinfo))->data);
+    auto* s =
+        reinterpret_cast<comedi_subdinfo*>(readable(arg, 0, subdevices() * sizeof(comedi_subdinfo))->data);
     for (unsigned i = 3; i < subdevices(); ++i) {
       s[i] = {};
       s[i].type = COMEDI_SUBD_UNUSED;
@@ -179,11 +192,11 @@ class SimulatedBoard : public testing::HandlerState {
   }
 
   long range_info(UMockdevIoctlData* arg) {
-    UMockdevIoctlData* d = testing::resolve(arg, 0, sizeof(comedi_rangeinfo));
+    UMockdevIoctlData* d = readable(arg, 0, sizeof(comedi_rangeinfo));
     const auto* ri = reinterpret_cast<comedi_rangeinfo*>(d->data);
     const unsigned n = RANGE_LENGTH(ri->range_type);
     auto* k = reinterpret_cast<comedi_krange*>(
-        testing::resolve(d, offsetof(comedi_rangeinfo, range_ptr), n * sizeof(comedi_krange))->data);
+        readable(d, offsetof(comedi_rangeinfo, range_ptr), n * sizeof(comedi_krange))->data);
     const int subdevice = static_cast<int>(ri->range_type >> 24);
     if (subdevice != kInputs && subdevice != kOutputs) {  // digital lines, caldacs
       k[0] = {0, 1'000'000, UNIT_none};
@@ -202,10 +215,10 @@ class SimulatedBoard : public testing::HandlerState {
   }
 
   long instruction_list(UMockdevIoctlData* arg) {
-    UMockdevIoctlData* d = testing::resolve(arg, 0, sizeof(comedi_insnlist));
+    UMockdevIoctlData* d = readable(arg, 0, sizeof(comedi_insnlist));
     const auto& list = *reinterpret_cast<comedi_insnlist*>(d->data);
     UMockdevIoctlData* all =
-        testing::resolve(d, offsetof(comedi_insnlist, insns), list.n_insns * sizeof(comedi_insn));
+        readable(d, offsetof(comedi_insnlist, insns), list.n_insns * sizeof(comedi_insn));
     auto* insns = reinterpret_cast<comedi_insn*>(all->data);
     ++lists_;
     const auto end = insns + list.n_insns;
@@ -247,8 +260,7 @@ class SimulatedBoard : public testing::HandlerState {
 
   /// One instruction (its data resolved from `parent` at `offset`); its sample count, or −errno.
   long execute(comedi_insn& insn, UMockdevIoctlData* parent, std::size_t offset) {
-    UMockdevIoctlData* d =
-        testing::resolve(parent, offset + offsetof(comedi_insn, data), insn.n * sizeof(lsampl_t));
+    UMockdevIoctlData* d = readable(parent, offset + offsetof(comedi_insn, data), insn.n * sizeof(lsampl_t));
     auto* v = reinterpret_cast<lsampl_t*>(d->data);
     const unsigned chan = CR_CHAN(insn.chanspec);
     if (insn.insn == INSN_GTOD) {  // comedilib's probe for the instruction ioctls

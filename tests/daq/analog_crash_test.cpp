@@ -30,9 +30,12 @@ std::string kill_slave(PressedSlave& r, int sig) {
   const pid_t pid = slave_pid(*r.sim);
   EXPECT_GT(pid, 0) << r.sim->log();
   if (pid > 0) ::kill(pid, sig);
-  EXPECT_NE(r.sim->wait(20s), 0) << r.sim->log();  // died of the signal, not a clean end
+  const int status = r.sim->wait(20s);
+  EXPECT_NE(status, 0) << r.sim->log();  // died of the signal, not a clean end
   const std::string log = r.sim->log();
-  EXPECT_NE(log.find("output 0 left at"), std::string::npos) << log;  // the simulation outlived it
+  EXPECT_NE(log.find("output 0 left at"), std::string::npos)  // the simulation outlived it
+      << "the simulation's status " << status << "\n"
+      << log;
   return log;
 }
 
