@@ -43,6 +43,23 @@ Wiring wiring_of(const std::string& arm, const std::string& path) {
                       "; the simulated board needs analog_arm");
   return {c.environment.model.params<slave::AnalogArmParams>().joint, c.rate_hz};
 }
+/// The simulated board for the wiring: its clock, noise, the enable line (through a watchdog that holds it
+/// three ticks, for a heartbeat line), and a cut angle input that reads as a multiplexed board's does.
+comedi_sim::SimulatedBoardConfig board_for(const Wiring& w, bool board_clock, double noise_v,
+                                           const std::string& broken_wire, double break_after_s) {
+  comedi_sim::SimulatedBoardConfig board;
+  board.cycle_s = board_clock ? 1.0 / w.rate_hz : 0.0;
+  board.noise_v = noise_v;
+  board.amplifier_enable = w.joint.amplifier_enable.wired() ? w.joint.amplifier_enable.channel : -1;
+  if (w.joint.amplifier_enable.heartbeat) board.heartbeat_hold_s = 3.0 / w.rate_hz;
+  if (break_after_s >= 0 && broken_wire != "end") {  // the multiplexer's behaviour is the board's
+    board.open_input = w.joint.angle_input.channel;
+    board.open_mode = broken_wire == "previous" ? comedi_sim::OpenInput::kPreviousChannel
+                                                : comedi_sim::OpenInput::kFloating;
+    board.open_after_s = break_after_s;
+  }
+  return board;
+}
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -55,6 +72,7 @@ int main(int argc, char** argv) {
   std::string config_path, arm = "master";
   master::TorqueProfile push;
   double noise_v = 0.0, break_after_s = -1;
+  std::string broken_wire = "end";
   bool board_clock = false;
   std::vector<std::string> command;
   app.add_option("-c,--config", config_path, "the config of the command: how the arm is wired")->required();
@@ -65,7 +83,12 @@ int main(int argc, char** argv) {
   app.add_option("--noise-v", noise_v, "standard deviation of the inputs' noise [V]");
   app.add_option(
       "--break-wire-after", break_after_s,
-      "cut the potentiometer's wire after this much of the arm's time [s] (the input reads past +10 V)");
+      "cut the potentiometer's wire after this much of the arm's time [s] (how it reads: --broken-wire)");
+  app.add_option(
+         "--broken-wire", broken_wire,
+         "how the cut input reads: end (past +10 V: a pull-up), previous (the channel converted before "
+         "it, as on a multiplexed board) or floating (that charge wandering)")
+      ->check(CLI::IsMember({"end", "previous", "floating"}));
   app.add_flag(
       "--board-clock", board_clock,
       "each of the board's ticks is one period of the config's rate (for --lockstep; default: wall time)");
@@ -83,15 +106,12 @@ int main(int argc, char** argv) {
     comedi_sim::ArmPlant::Push person;
     if (arm == "master") person = [push](double t) { return push.at(t); };
     comedi_sim::ArmPlant plant(params, w.joint, person);
-    comedi_sim::SimulatedBoardConfig board;
-    board.cycle_s = board_clock ? 1.0 / w.rate_hz : 0.0;
-    board.noise_v = noise_v;
-    board.amplifier_enable = w.joint.amplifier_enable.wired() ? w.joint.amplifier_enable.channel : -1;
-    // A heartbeat line drives the amplifier's enable through a watchdog that holds it three ticks.
-    if (w.joint.amplifier_enable.heartbeat) board.heartbeat_hold_s = 3.0 / w.rate_hz;
+    const comedi_sim::SimulatedBoardConfig board =
+        board_for(w, board_clock, noise_v, broken_wire, break_after_s);
+    const bool pulled_up = broken_wire == "end";
     comedi_sim::ComediTestbed bed;
     bed.add(board, [&](auto held, double dt, auto in) {
-      if (break_after_s >= 0 && plant.time() >= break_after_s) plant.wire_broken = true;
+      if (pulled_up && break_after_s >= 0 && plant.time() >= break_after_s) plant.wire_broken = true;
       plant(held, dt, in);
     });
     spdlog::info("comedi-sim: a simulated board at /dev/comedi0 with the {} arm behind it; running {}", arm,
@@ -111,8 +131,9 @@ int main(int argc, char** argv) {
                                            bed.line_high(0, line) ? "high" : "low", bed.line_edges(0, line))
                              : "");
     };
-    const int status = forcelink::testing::run_under_testbed(command, bed.root(), "forcelink-comedi-sim",
-                                                             [&] { holds("now at", 0); });
+    const int status = forcelink::testing::run_under_testbed(
+        command, bed.root(), "forcelink-comedi-sim", [&] { holds("now at", 0); },
+        [](pid_t pid) { spdlog::info("comedi-sim: the command runs as pid {}", pid); });
     holds("left at", 2 * board.heartbeat_hold_s);
     return status;
   });
