@@ -1,4 +1,4 @@
-add_library(forcelink_analysis metrics.cpp recording.cpp report.cpp study.cpp twoport.cpp)
+add_library(forcelink_analysis metrics.cpp recording.cpp report.cpp slave_tip.cpp study.cpp twoport.cpp)
 target_link_libraries(forcelink_analysis
   PUBLIC forcelink_common nlohmann_json::nlohmann_json
   PRIVATE forcelink_master forcelink_slave forcelink_warnings)

@@ -11,11 +11,11 @@
 #include "analysis/reach_metrics.hpp"
 #include "analysis/recording.hpp"
 #include "analysis/report.hpp"
+#include "analysis/slave_tip.hpp"
 #include "analysis/twoport.hpp"
 #include "common/app/cli.hpp"
 #include "common/config/loader.hpp"
 #include "common/error.hpp"
-#include "slave/manipulator3.hpp"
 #include "slave/slave_config.hpp"
 
 using namespace forcelink;
@@ -185,18 +185,6 @@ int analyze_coupling(const std::string& run, bool json) {
   return 0;
 }
 
-/// The arm's kinematics for a joint-frame recording, from the slave's config; none for a Cartesian one.
-std::optional<Manipulator3Kinematics> arm_kinematics(const std::string& slave_config) {
-  if (slave_config.empty()) return std::nullopt;
-  const auto config = config::load_file<slave::SlaveConfig>(slave_config);
-  if (config.environment.model.name() != "manipulator3")
-    throw ConfigError(slave_config + ": environment.model is " + config.environment.model.name() +
-                      "; the reach task is the manipulator3's");
-  const auto& arm = config.environment.model.params<slave::Manipulator3EnvParams>();
-  if (arm.frame == slave::ArmFrame::kCartesian) return std::nullopt;  // the recording has the tip already
-  return Manipulator3Kinematics(arm.geometry);
-}
-
 /// forcelink-analyze reach: time to each target, path, tracking and contact of a reach-task recording.
 int analyze_reach(const std::string& run, const std::string& task_path, const std::string& slave_config,
                   bool json) {
@@ -204,7 +192,7 @@ int analyze_reach(const std::string& run, const std::string& task_path, const st
   if (task.targets.empty()) throw ConfigError(task_path + ": a reach task lists targets; this one has none");
   std::ifstream in(run, std::ios::binary);
   if (!in) throw DataError(run + ": cannot open recording");
-  analysis::ReachAccumulator acc(task, arm_kinematics(slave_config));
+  analysis::ReachAccumulator acc(task, analysis::slave_tip(slave_config));
   const analysis::RecordingFacts facts =
       analysis::stream_recording(in, run, [&](const TrialRow& row) { acc.add(row); });
   const analysis::ReachMetrics m = acc.finish();

@@ -9,6 +9,8 @@
 #include <nlohmann/json.hpp>
 
 #include "analysis/coupling_metrics.hpp"
+#include <functional>
+
 #include "common/model/manipulator3_kinematics.hpp"
 #include "common/model/reach_plan.hpp"
 #include "common/model/task.hpp"
@@ -31,17 +33,22 @@ struct ReachMetrics {
 
 class ReachAccumulator {
  public:
-  /// kinematics: the arm's, for a recording in the joint frame; none for one in the Cartesian frame.
-  ReachAccumulator(const TaskConfig& task, std::optional<Manipulator3Kinematics> kinematics)
-      : kin_(std::move(kinematics)), tolerance_(task.target_tolerance_m) {
+  /// The tip for a recorded position (the slave kind's, common/model/environment_kind.hpp); none: the
+  /// recording has the tips already.
+  using TipOf = std::function<Vec3(const Vec3& position)>;
+  ReachAccumulator(const TaskConfig& task, TipOf tip) : tip_of_(std::move(tip)), tolerance_(task.target_tolerance_m) {
     for (const ReachTarget& t : task.targets)
       targets_.push_back({t.at_m, -1.0}), dwell_.emplace_back(task.target_dwell_s);
   }
+  /// kinematics: the arm's, for a recording in the joint frame; none for one in the Cartesian frame.
+  ReachAccumulator(const TaskConfig& task, std::optional<Manipulator3Kinematics> kinematics)
+      : ReachAccumulator(task, kinematics ? TipOf([k = *kinematics](const Vec3& q) { return k.tip(q); })
+                                          : TipOf()) {}
 
   void add(TrialRow r) {
-    if (kin_) {
-      r.master_position_m = to_wire(kin_->tip(to_vec(r.master_position_m)));
-      r.slave_position_m = to_wire(kin_->tip(to_vec(r.slave_position_m)));
+    if (tip_of_) {
+      r.master_position_m = to_wire(tip_of_(to_vec(r.master_position_m)));
+      r.slave_position_m = to_wire(tip_of_(to_vec(r.slave_position_m)));
     }
     const Vec3 tip = to_vec(r.slave_position_m);
     if (rows_++) path_ += (tip - last_).norm();
@@ -69,7 +76,7 @@ class ReachAccumulator {
   }
 
  private:
-  std::optional<Manipulator3Kinematics> kin_;
+  TipOf tip_of_;
   double tolerance_;
   std::vector<TargetReached> targets_;
   std::vector<DwellTimer> dwell_;  // one a target

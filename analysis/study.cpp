@@ -11,6 +11,7 @@
 #include "common/config/loader.hpp"
 #include "common/config/printer.hpp"
 #include "common/error.hpp"
+#include "common/model/environment_kind.hpp"
 #include "common/trial/vector_sink.hpp"
 #include "master/master_controller.hpp"
 #include "master/operator_params.hpp"
@@ -18,7 +19,6 @@
 #include "master/tcp_lockstep_link.hpp"
 #include "master/trial.hpp"
 #include "slave/in_process_link.hpp"
-#include "slave/scalpel_skin.hpp"
 #include "slave/slave_config.hpp"
 
 namespace forcelink::analysis {
@@ -43,12 +43,13 @@ master::MasterConfig master_for(const StudyConfig& study, const StudyCondition& 
 
 slave::SlaveConfig slave_for(const StudyConfig& study, const StudyCondition& c) {
   auto s = config::load_or_default<slave::SlaveConfig>(study.slave_config);
-  const bool scalpel = s.environment.model.name() == "scalpel_skin";
+  auto& model = s.environment.model;
+  const bool scalpel = environment_kind_of(model.name()).offers(model.described()).skin_cut;
   if (!study.operators.empty() && !scalpel)
     throw ConfigError(study.slave_config +
                       ": scripted operators cut the skin: the study needs the "
                       "scalpel_skin environment (or no operators, for the master config's own device)");
-  if (scalpel) s.environment.model.params<slave::ScalpelSkinParams>().free_damping_nspm = c.free_damping_nspm;
+  if (scalpel) model.set_numbers({{"free_damping_nspm", c.free_damping_nspm}});
   s.passivity = c.passivity;
   s.sessions = slave::Sessions::kIndependent;  // over TCP every operator gets a model of their own
   return s;
@@ -85,11 +86,10 @@ StudyTrial run_one(LockstepLink& link, const master::MasterConfig& config) {
   options.delay = config.delay;
   const master::TrialSummary summary = master::run_lockstep(link, parts, options);
   StudyTrial t;
-  t.operator_name = config.device.kind.name();
-  if (t.operator_name == "scripted_operator")
-    t.operator_name = config::load_or_default<master::OperatorParams>(
-                          config.device.kind.params<master::ScriptedOperatorSettings>().operator_file)
-                          .name;
+  // A simulated person is named by their operator file; any other device by its kind.
+  const auto* person = config.device.kind.params_if<master::ScriptedOperatorSettings>();
+  t.operator_name = person ? config::load_or_default<master::OperatorParams>(person->operator_file).name
+                           : config.device.kind.name();
   t.metrics = compute_metrics(sink.rows, task);
   CouplingAccumulator coupling;
   for (const auto& row : sink.rows) coupling.add(row);

@@ -7,6 +7,7 @@ add_library(forcelink_common
   daq/analog_joint.cpp
   daq/comedi_board.cpp
   daq/range_choice.cpp
+  model/environment_kinds.cpp
   model/task.cpp
   model/reach_plan.cpp
   net/endpoint.cpp

@@ -4,20 +4,19 @@
 #include <cmath>
 
 #include "common/error.hpp"
+#include "common/model/environment_kind.hpp"
 
 namespace forcelink::master {
 
 void require_arm_frame(const protocol::Welcome& w, bool cartesian, const std::string& who) {
-  const auto frame = std::find_if(w.parameters.begin(), w.parameters.end(),
-                                  [](const auto& p) { return p.first == "cartesian_frame"; });
+  const EnvironmentOffers offers = environment_kind_of(w).offers(w.parameters);
+  if (cartesian ? offers.cartesian_tip : offers.arm_joints) return;
   const char* wanted = cartesian ? "cartesian" : "joint";
-  if (w.environment_name != "manipulator3" || frame == w.parameters.end() ||
-      (frame->second != 0.0) != cartesian)
-    throw ConfigError(who + " needs the slave's manipulator3 in its " + wanted + " frame (environment." +
-                      "manipulator3.frame: " + wanted + "); the slave runs " + w.environment_name +
-                      (frame == w.parameters.end() ? ""
-                       : frame->second != 0.0      ? " (cartesian)"
-                                                   : " (joint)"));
+  throw ConfigError(who + " needs the slave's manipulator3 in its " + wanted + " frame (environment." +
+                    "manipulator3.frame: " + wanted + "); the slave runs " + w.environment_name +
+                    (offers.cartesian_tip ? " (cartesian)"
+                     : offers.arm_joints  ? " (joint)"
+                                          : ""));
 }
 
 void require_targets(const TaskConfig& task, const std::string& who) {

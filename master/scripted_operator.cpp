@@ -8,6 +8,7 @@
 #include "common/config/loader.hpp"
 #include "common/config/numbers.hpp"
 #include "common/error.hpp"
+#include "common/model/environment_kind.hpp"
 
 namespace forcelink::master {
 
@@ -26,7 +27,7 @@ const Vec3& RelativeNoise::step(const Vec3& signal, double dt, std::mt19937_64& 
 }
 
 SlaveModel slave_model_from_welcome(const protocol::Welcome& w) {
-  if (w.environment_name != "scalpel_skin")
+  if (!environment_kind_of(w).offers(w.parameters).skin_cut)
     throw ConfigError("the scripted operator does the scalpel task, but the slave serves '" +
                       w.environment_name + "'");
   return config::read_numbers<SlaveModel>(w.parameters);

@@ -6,6 +6,7 @@
 
 #include "common/config/loader.hpp"
 #include "common/rt/clock.hpp"
+#include "common/trial/link_welcome.hpp"
 
 namespace forcelink::master {
 
@@ -42,43 +43,29 @@ TaskConfig load_task(const MasterConfig& config) {
   return config::load_or_default<TaskConfig>(config.task_file);
 }
 
-namespace {
-/// The slave's K_f and B_f per axis, if it closes the coupling itself.
-std::optional<Vec3> slave_gains(const protocol::Welcome& welcome, const std::string& key) {
-  Vec3 g;
-  int found = 0;
-  for (const auto& [name, v] : welcome.parameters)
-    for (int i = 0; i < 3; ++i)
-      if (name == key + "_" + "xyz"[i]) g[i] = v, ++found;
-  return found == 3 ? std::optional<Vec3>(g) : std::nullopt;
-}
-
-bool slave_closes_coupling(const protocol::Welcome& welcome) {
-  return slave_gains(welcome, "coupling_stiffness") && slave_gains(welcome, "coupling_damping");
-}
-}  // namespace
-
 void check_coupling_agrees(const MappingConfig& mapping, const protocol::Welcome& welcome) {
-  const auto k = slave_gains(welcome, "coupling_stiffness"), b = slave_gains(welcome, "coupling_damping");
-  if (!k || !b) return;  // the master closes the coupling, if any
-  if (mapping.kind != MappingKind::kCoupling || mapping.coupling_stiffness != *k ||
-      mapping.coupling_damping != *b) {
+  const LinkWelcome link = LinkWelcome::decode(welcome.parameters);
+  if (!link.closes_coupling()) return;  // the master closes the coupling, if any
+  const Vec3 &k = link.coupling_stiffness, &b = link.coupling_damping;
+  if (mapping.kind != MappingKind::kCoupling || mapping.coupling_stiffness != k ||
+      mapping.coupling_damping != b) {
     const auto list = [](const Vec3& v) {
       char buf[96];
       std::snprintf(buf, sizeof buf, "[%g, %g, %g]", v.x(), v.y(), v.z());
       return std::string(buf);
     };
     throw ConfigError("the slave (" + welcome.environment_name + ") closes the coupling itself with K_f " +
-                      list(*k) + " and B_f " + list(*b) +
-                      ": set mapping.kind: coupling, coupling_stiffness: " + list(*k) +
-                      " and coupling_damping: " + list(*b) + " so both sides render the same coupling");
+                      list(k) + " and B_f " + list(b) +
+                      ": set mapping.kind: coupling, coupling_stiffness: " + list(k) +
+                      " and coupling_damping: " + list(b) + " so both sides render the same coupling");
   }
 }
 
 void check_passivity_agrees(const MasterConfig& config, const protocol::Welcome& welcome) {
   const bool master_tdpa = config.passivity == PassivityMode::kTdpa;
-  const bool slave_tdpa = protocol::welcome_parameter(welcome, "passivity_tdpa") == 1.0;
-  if (master_tdpa && config.mapping.kind == MappingKind::kCoupling && !slave_closes_coupling(welcome))
+  const LinkWelcome link = LinkWelcome::decode(welcome.parameters);
+  const bool slave_tdpa = link.runs_tdpa();
+  if (master_tdpa && config.mapping.kind == MappingKind::kCoupling && !link.closes_coupling())
     throw ConfigError(
         "passivity: tdpa with the coupling needs it closed at the slave (coupling.at_slave: true in the "
         "slave's config), whose arm reports its port's energy; the slave (" +
@@ -95,7 +82,7 @@ void check_passivity_agrees(const MasterConfig& config, const protocol::Welcome&
 }
 
 std::uint64_t slave_demand_window_ns(const protocol::Welcome& welcome) {
-  const double ns = protocol::welcome_parameter(welcome, "demand_window_s").value_or(0) * 1e9;
+  const double ns = LinkWelcome::decode(welcome.parameters).demand_window_or_zero() * 1e9;
   return ns >= 0 && ns <= 0.5 * static_cast<double>(welcome.control_period_ns)
              ? static_cast<std::uint64_t>(std::llround(ns))
              : 0;
@@ -109,7 +96,8 @@ TrialParts make_trial_parts(const MasterConfig& config, const protocol::Welcome&
   const DeviceContext context{config.device.limits(), welcome, dt, task, config.mapping, realtime};
   EnergyPorts ports = EnergyPorts::kForceChannels;
   if (config.mapping.kind == MappingKind::kCoupling)
-    ports = slave_closes_coupling(welcome) ? EnergyPorts::kCouplingLink : EnergyPorts::kUnobserved;
+    ports = LinkWelcome::decode(welcome.parameters).closes_coupling() ? EnergyPorts::kCouplingLink
+                                                                      : EnergyPorts::kUnobserved;
   TrialParts parts(config.device.kind.make(context), config.mapping, config.passivity, ports);
   parts.slave_demand_window_ns = slave_demand_window_ns(welcome);
   return parts;

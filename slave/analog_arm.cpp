@@ -32,13 +32,17 @@ const EnvState& AnalogArm::step(const Vec3& demand, double /*dt*/) noexcept {
   return state_;
 }
 
-ParameterList AnalogArm::parameters() const {
-  ParameterList list = config::collect_numbers(p_.observer);  // J and B under arm1dof's keys
-  list.emplace_back("rad_per_volt", p_.joint.rad_per_volt);
-  list.emplace_back("nm_per_volt", p_.joint.nm_per_volt);
-  list.emplace_back("output_limit_v", p_.joint.output_limit_v);
-  list.emplace_back("torque_sensor", p_.joint.torque_sensor.wired ? 1.0 : 0.0);
+ParameterList AnalogArm::welcome_parameters(const AnalogArmParams& p) {
+  ParameterList list = config::collect_numbers(p.observer);  // J and B under arm1dof's keys
+  list.emplace_back("rad_per_volt", p.joint.rad_per_volt);
+  list.emplace_back("nm_per_volt", p.joint.nm_per_volt);
+  list.emplace_back("output_limit_v", p.joint.output_limit_v);
+  list.emplace_back("torque_sensor", p.joint.torque_sensor.wired ? 1.0 : 0.0);
   return list;
+}
+
+ParameterList AnalogArm::parameters() const {
+  return welcome_parameters(p_);
 }
 
 }  // namespace forcelink::slave

@@ -42,6 +42,8 @@ class AnalogArm final : public Environment {
   [[nodiscard]] const EnvState& state() const noexcept override { return state_; }
   [[nodiscard]] std::string name() const override { return "analog_arm"; }
   [[nodiscard]] ParameterList parameters() const override;
+  /// The Welcome's parameters for p, without opening the board (the kind's description).
+  [[nodiscard]] static ParameterList welcome_parameters(const AnalogArmParams& p);
   [[nodiscard]] std::unique_ptr<Environment> fresh() const override { return nullptr; }
   [[nodiscard]] bool is_hardware() const noexcept override { return true; }
   void standby(bool on) noexcept override { joint_.standby(on); }

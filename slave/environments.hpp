@@ -18,7 +18,11 @@ struct EnvironmentKinds {
   static config::Registry<Product, Context>& registry();
 };
 
-/// The row of an environment class Env built from its parameter struct P: `Env(const P&)`.
+/// The row of an environment class Env built from its parameter struct P: `Env(const P&)`. What it says of
+/// itself is its Welcome's parameters: `Env::welcome_parameters(p)` when Env has it (hardware, which must not
+/// be opened to be described), else those of a model built from p and never stepped. The rest of the kind —
+/// units, scene, tip, what it offers a task — is its row in the programs' table
+/// (common/model/environment_kind.hpp), under the same name.
 template <class Env, class P>
 config::Kind<EnvironmentKinds::Product, EnvironmentContext> environment_kind(std::string name,
                                                                              std::string description) {
@@ -26,6 +30,12 @@ config::Kind<EnvironmentKinds::Product, EnvironmentContext> environment_kind(std
       std::move(name), std::move(description),
       [](const P& p, const EnvironmentContext&) -> EnvironmentKinds::Product {
         return std::make_unique<Env>(p);
+      },
+      [](const P& p) -> config::NamedValues {
+        if constexpr (requires { Env::welcome_parameters(p); })
+          return Env::welcome_parameters(p);
+        else
+          return Env(p).parameters();
       });
 }
 

@@ -1,5 +1,7 @@
 #include "slave/manipulator3.hpp"
 
+#include "common/model/manipulator3_welcome.hpp"
+
 namespace forcelink::slave {
 
 Manipulator3Environment::Manipulator3Environment(const Manipulator3EnvParams& p) : params_(p), arm_(p) {
@@ -35,16 +37,16 @@ void Manipulator3Environment::publish() noexcept {
 }
 
 ParameterList Manipulator3Environment::parameters() const {
-  ParameterList list =
-      config::collect_numbers(params_.geometry);  // what a master or a view draws the arm with
-  list.emplace_back("base_inertia_kgm2", params_.base_inertia_kgm2);
-  list.emplace_back("shoulder_mass_kg", params_.shoulder_mass_kg);
-  list.emplace_back("shoulder_inertia_kgm2", params_.shoulder_inertia_kgm2);
-  list.emplace_back("tool_mass_kg", params_.tool_mass_kg);
-  list.emplace_back("cartesian_frame", params_.frame == ArmFrame::kCartesian ? 1.0 : 0.0);
-  list.emplace_back("obstacles", static_cast<double>(params_.obstacles.size()));  // how many, not where
-  list.emplace_back("substep_s", arm_.substep());
-  return list;
+  Manipulator3Welcome w;  // the keys the readers decode, declared once
+  w.geometry = params_.geometry;
+  w.base_inertia_kgm2 = params_.base_inertia_kgm2;
+  w.shoulder_mass_kg = params_.shoulder_mass_kg;
+  w.shoulder_inertia_kgm2 = params_.shoulder_inertia_kgm2;
+  w.tool_mass_kg = params_.tool_mass_kg;
+  w.cartesian_frame = params_.frame == ArmFrame::kCartesian ? 1.0 : 0.0;
+  w.obstacles = static_cast<double>(params_.obstacles.size());
+  w.substep_s = arm_.substep();
+  return config::collect_numbers(w);
 }
 
 std::unique_ptr<Environment> Manipulator3Environment::fresh() const {

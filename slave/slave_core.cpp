@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "common/trial/link_welcome.hpp"
 #include "common/types.hpp"
 
 namespace forcelink::slave {
@@ -14,15 +15,14 @@ bool carried_by_the_wire(const Vec3& v) {
 
 ParameterList welcome_parameters(const Environment& env, const DemandRules& rules, double demand_window_s) {
   ParameterList list = env.parameters();
-  if (rules.coupling.at_slave) {
-    for (int i = 0; i < 3; ++i)
-      list.emplace_back(std::string("coupling_stiffness_") + "xyz"[i], rules.coupling.stiffness[i]);
-    for (int i = 0; i < 3; ++i)
-      list.emplace_back(std::string("coupling_damping_") + "xyz"[i], rules.coupling.damping[i]);
-  }
-  if (rules.passivity == PassivityMode::kTdpa) list.emplace_back("passivity_tdpa", 1.0);
-  if (demand_window_s > 0) list.emplace_back("demand_window_s", demand_window_s);
-  list.emplace_back("max_demand", rules.max_demand);
+  LinkWelcome link;
+  if (rules.coupling.at_slave)
+    link.coupling_stiffness = rules.coupling.stiffness, link.coupling_damping = rules.coupling.damping;
+  if (rules.passivity == PassivityMode::kTdpa) link.passivity_tdpa = 1.0;
+  if (demand_window_s > 0) link.demand_window_s = demand_window_s;
+  link.max_demand = rules.max_demand;
+  const ParameterList more = link.encode();
+  list.insert(list.end(), more.begin(), more.end());
   return list;
 }
 

@@ -38,6 +38,11 @@ forcelink_test(integration_tests integration/closed_loop_test.cpp integration/sp
 target_link_libraries(integration_tests PRIVATE forcelink_master forcelink_slave forcelink_analysis)
 target_include_directories(integration_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 
+# A kind registered from test code alone, through the slave, the master, the view, Foxglove and the analysis.
+forcelink_test(kind_tests integration/new_kind_test.cpp)
+target_link_libraries(kind_tests PRIVATE forcelink_master forcelink_slave forcelink_analysis forcelink_view)
+target_include_directories(kind_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+
 forcelink_test(tls_tests net/tls_test.cpp)
 target_link_libraries(tls_tests PRIVATE forcelink_master forcelink_slave)
 target_include_directories(tls_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
@@ -131,7 +136,7 @@ add_dependencies(daq_process_tests forcelink-comedi-sim forcelink-master forceli
 gtest_discover_tests(daq_tests DISCOVERY_TIMEOUT 30 PROPERTIES ENVIRONMENT "FORCELINK_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 
 # forcelink-view: its server against bad input (in process), and the page in headless chromium (processes).
-forcelink_test(view_tests view/view_server_test.cpp)
+forcelink_test(view_tests view/view_server_test.cpp view/scene_test.cpp)
 target_link_libraries(view_tests PRIVATE forcelink_view forcelink_slave)
 target_include_directories(view_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 # forcelink-link's proxy: delay, jitter, bandwidth, holds and resets with real sockets and a real slave.

@@ -139,7 +139,6 @@ json pose(const Vec3& at, const Eigen::Quaterniond& q = Eigen::Quaterniond::Iden
 json rgba(double r, double g, double b, double a = 1.0) {
   return {{"r", r}, {"g", g}, {"b", b}, {"a", a}};
 }
-const json kContactRed = rgba(1.0, 0.23, 0.19);
 
 struct Entity {
   json j;
@@ -191,107 +190,32 @@ struct Entity {
   }
 };
 
-double parameter(const SceneSetup& s, const char* name, double fallback) {
-  const auto it = s.parameters.find(name);
-  return it == s.parameters.end() ? fallback : it->second;
-}
-
-/// The environment in frame "world" (z up) and where the slave's tip is in it.
-struct Drawn {
-  std::vector<Entity> entities;
-  Vec3 tip = Vec3::Zero();
-};
-
-// Seed 000's scalpel: slave (u1 out of the skin, u2, u3) → world (u2, u3, u1), a rotation (det +1).
-Drawn scalpel(const ViewState& s, const SceneSetup& setup, std::uint64_t ns) {
-  Drawn d;
-  const auto& p = s.slave.slave_position_m;
-  d.tip = {p[1], p[2], p[0]};
-  const auto& f = s.slave.env_force_n;
-  std::vector<Vec3> surface, at_depth;
-  for (const Vec2& c : setup.task.path_m) {
-    surface.emplace_back(c.x(), c.y(), 0.0005);
-    at_depth.emplace_back(c.x(), c.y(), -setup.task.desired_depth_m);
+/// A shape of the scene (common/model/scene.hpp) into the entity's list of its kind.
+void add_shape(Entity& e, const SceneShape& shape) {
+  const json color = rgba(shape.color.r, shape.color.g, shape.color.b, shape.color.a);
+  switch (shape.kind) {
+    case ShapeKind::kBox:
+      e.shape("cubes", shape.at, shape.size, color, shape.rotation);
+      break;
+    case ShapeKind::kSphere:
+      e.shape("spheres", shape.at, shape.size, color, shape.rotation);
+      break;
+    case ShapeKind::kLine:
+    case ShapeKind::kLoop:
+      e.line(shape.points, color, shape.kind == ShapeKind::kLoop, shape.thickness);
+      break;
+    case ShapeKind::kArrow:
+      e.arrow(shape.at, shape.vector, 1.0, color);
+      break;
   }
-  d.entities.emplace_back("skin", ns);
-  d.entities.back().shape("cubes", {0, 0, -0.015}, {0.22, 0.16, 0.03}, rgba(0.85, 0.64, 0.54, 0.55));
-  d.entities.emplace_back("path", ns);
-  d.entities.back()
-      .line(surface, rgba(0.25, 0.65, 1.0), true)
-      .line(at_depth, rgba(0.56, 0.83, 1.0, 0.7), true, 1.5);
-  d.entities.emplace_back("scalpel", ns);
-  d.entities.back()
-      .line({d.tip, d.tip + Vec3(0, 0, 0.03)}, s.slave.in_contact ? kContactRed : rgba(0.75, 0.78, 0.82),
-            false, 4)
-      .shape("spheres", d.tip, Vec3::Constant(0.004), rgba(0.9, 0.9, 0.9))
-      .arrow(d.tip, {f[1], f[2], f[0]}, 0.01, rgba(1.0, 0.77, 0.0));
-  return d;
 }
 
-// Seed 001's 1-DOF arm: the angle in the vertical x–z plane, a link drawn 1 m long, and its wall.
-Drawn arm(const ViewState& s, const SceneSetup& setup, std::uint64_t ns) {
-  Drawn d;
-  const double q = s.slave.slave_position_m[0], wall = parameter(setup, "wall_angle_rad", 0.5);
-  d.tip = {std::cos(q), 0, std::sin(q)};
-  d.entities.emplace_back("wall", ns);
-  d.entities.back().line({Vec3::Zero(), 1.3 * Vec3(std::cos(wall), 0, std::sin(wall))},
-                         rgba(0.63, 0.27, 0.24), false, 6);
-  d.entities.emplace_back("link", ns);
-  d.entities.back()
-      .line({Vec3::Zero(), d.tip}, s.slave.in_contact ? kContactRed : rgba(0.35, 0.63, 0.9), false, 8)
-      .shape("spheres", Vec3::Zero(), Vec3::Constant(0.08), rgba(0.53, 0.53, 0.53));
-  return d;
-}
-
-// Seed 001's 3-DOF arm in its base frame (docs/MODELS.md): joints (θ1, θ2, d3), or the tip itself in the
-// Cartesian frame (the shoulder then from eq. 9's positive branch).
-Drawn manipulator(const ViewState& s, const SceneSetup& setup, std::uint64_t ns) {
-  Drawn d;
-  const double d1 = parameter(setup, "base_height_m", 0.3), l2 = parameter(setup, "shoulder_offset_m", 0.05);
-  const bool cartesian = parameter(setup, "cartesian_frame", 0) == 1;
-  const auto& p = s.slave.slave_position_m;
-  double t1 = p[0];
-  if (cartesian) {
-    t1 = std::atan2(p[1], p[0]) -
-         std::atan2(l2, std::sqrt(std::max(p[0] * p[0] + p[1] * p[1] - l2 * l2, 0.0)));
-    d.tip = to_vec(p);
-  } else {
-    const double t2 = p[1], d3 = p[2];
-    d.tip = {std::cos(t1) * std::sin(t2) * d3 - std::sin(t1) * l2,
-             std::sin(t1) * std::sin(t2) * d3 + std::cos(t1) * l2, std::cos(t2) * d3 + d1};
+void add_bodies(json& entities, const Scene& scene, std::uint64_t ns) {
+  for (const SceneBody& body : scene.bodies) {
+    Entity e(body.id, ns);
+    for (const SceneShape& shape : body.shapes) add_shape(e, shape);
+    entities.push_back(std::move(e.j));
   }
-  const Vec3 shoulder(-std::sin(t1) * l2, std::cos(t1) * l2, d1);
-  const json obstacle_look = rgba(0.63, 0.27, 0.24, 0.45);
-  d.entities.emplace_back("obstacles", ns);
-  for (const Obstacle& o : setup.obstacles) {
-    if (o.shape == ObstacleShape::kSphere)
-      d.entities.back().shape("spheres", o.centre, Vec3::Constant(2 * o.radius_m), obstacle_look);
-    else if (o.shape == ObstacleShape::kBox)
-      d.entities.back().shape("cubes", o.centre, 2 * o.half_size, obstacle_look);
-    else  // a plane: a thin slab on it, 0.6 m across
-      d.entities.back().shape("cubes", o.centre, {0.6, 0.6, 0.002}, rgba(0.63, 0.27, 0.24, 0.25),
-                              Eigen::Quaterniond::FromTwoVectors(Vec3::UnitZ(), o.normal.normalized()));
-  }
-  d.entities.emplace_back("targets", ns);
-  for (const ReachTarget& t : setup.task.targets)
-    d.entities.back().shape("spheres", t.at_m,
-                            Vec3::Constant(2 * std::max(setup.task.target_tolerance_m, 0.005)),
-                            rgba(0.25, 0.65, 1.0, 0.35));
-  d.entities.emplace_back("arm", ns);
-  Entity& a = d.entities.back();
-  a.line({Vec3::Zero(), Vec3(0, 0, d1), shoulder, d.tip},
-         s.slave.in_contact ? kContactRed : rgba(0.35, 0.63, 0.9), false, 8)
-      .shape("spheres", d.tip, Vec3::Constant(0.024), rgba(0.91, 0.91, 0.91));
-  if (s.slave.contact_obstacle != protocol::kNoObstacle)
-    a.shape("spheres", to_vec(s.slave.contact_point_m), Vec3::Constant(0.03), kContactRed);
-  if (cartesian) a.arrow(d.tip, to_vec(s.slave.env_force_n), 0.01, rgba(1.0, 0.77, 0.0));
-  return d;
-}
-
-Drawn draw(const ViewState& s, const SceneSetup& setup, std::uint64_t ns) {
-  if (setup.environment == "scalpel_skin") return scalpel(s, setup, ns);
-  if (setup.environment == "manipulator3") return manipulator(s, setup, ns);
-  return arm(s, setup, ns);  // arm1dof and analog_arm: one angle
 }
 
 struct ChannelInfo {
@@ -309,11 +233,18 @@ constexpr ChannelInfo kChannels[] = {
 
 }  // namespace
 
-std::string server_info(const std::string& name, const std::string& session_id) {
+std::string server_info(const std::string& name, const std::string& session_id, const AxisUnits& units) {
+  const auto joined = [](const std::array<std::string, 3>& axes) {
+    return axes[0] + "," + axes[1] + "," + axes[2];
+  };
   return json{{"op", "serverInfo"},
               {"name", name},
               {"capabilities", json::array()},
-              {"metadata", {{"forcelink", "docs/VIEW.md"}}},
+              {"metadata",
+               {{"forcelink", "docs/VIEW.md"},
+                {"position_units", joined(units.position)},
+                {"force_units", joined(units.force)},
+                {"depth_unit", units.depth}}},
               {"sessionId", session_id}}
       .dump();
 }
@@ -341,7 +272,7 @@ std::string status(int level, const std::string& message) {
   return json{{"op", "status"}, {"level", level}, {"message", message}}.dump();
 }
 
-std::map<Channel, std::string> payloads(const ViewState& s, const SceneSetup& setup, std::uint64_t ns) {
+std::map<Channel, std::string> payloads(const ViewState& s, const ViewScene& setup, std::uint64_t ns) {
   std::map<Channel, std::string> out;
   const protocol::EnvFeedback& fb = s.slave;
   out[Channel::kSlave] = json{
@@ -376,21 +307,22 @@ std::map<Channel, std::string> payloads(const ViewState& s, const SceneSetup& se
         {"missed", m.missed}}.dump();
   }
   out[Channel::kForces] = forces.dump();
-  Drawn d = draw(s, setup, ns);
+  const Scene moving = setup.moving(s);
   json entities = json::array();
-  for (Entity& e : d.entities) entities.push_back(std::move(e.j));
+  add_bodies(entities, setup.fixed, ns);
+  add_bodies(entities, moving, ns);
   out[Channel::kScene] = json{{"deletions", json::array()}, {"entities", entities}}.dump();
   out[Channel::kTransform] = json{{"timestamp", time_of(ns)},
                                   {"parent_frame_id", "world"},
                                   {"child_frame_id", "slave_tip"},
-                                  {"translation", v3(d.tip)},
+                                  {"translation", v3(moving.tip)},
                                   {"rotation", quat(Eigen::Quaterniond::Identity())}}
                                  .dump();
   return out;
 }
 
-Vec3 world_tip(const ViewState& state, const SceneSetup& scene) {
-  return draw(state, scene, 0).tip;
+Vec3 world_tip(const ViewState& state, const ViewScene& scene) {
+  return scene.moving(state).tip;
 }
 
 std::string message_data(std::uint32_t subscription, std::uint64_t time_ns, const std::string& payload) {

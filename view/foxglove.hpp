@@ -13,9 +13,8 @@
 #include <string>
 #include <vector>
 
-#include "common/model/manipulator3.hpp"
-#include "common/model/task.hpp"
 #include "view/state_source.hpp"
+#include "view/view_scene.hpp"
 
 namespace forcelink::view::foxglove {
 
@@ -24,25 +23,18 @@ inline constexpr std::size_t kMaxSubscriptions = 32;  ///< per client
 
 enum class Channel : std::uint32_t { kSlave = 1, kForces = 2, kMaster = 3, kScene = 4, kTransform = 5 };
 
-/// What the scene is drawn from: fixed for a server's life.
-struct SceneSetup {
-  std::string environment;
-  std::map<std::string, double> parameters;  ///< the Welcome's
-  TaskConfig task;
-  std::vector<Obstacle> obstacles;
-};
-
-std::string server_info(const std::string& name, const std::string& session_id);
+/// serverInfo; its metadata names the units of the slave's axes (x, y, z; "" for an axis not used).
+std::string server_info(const std::string& name, const std::string& session_id, const AxisUnits& units);
 /// The channels there are (the master's only with `with_master`), with their schemas.
 std::string advertise(bool with_master);
 std::string status(int level, const std::string& message);
 
 /// One state's message payloads, by channel (kMaster absent without the master's part).
-std::map<Channel, std::string> payloads(const ViewState& state, const SceneSetup& scene,
+std::map<Channel, std::string> payloads(const ViewState& state, const ViewScene& scene,
                                         std::uint64_t time_ns);
 
 /// Where the slave's tip is in the scene's frame "world" [m] (what /tf says; the OpenIGTLink bridge too).
-Vec3 world_tip(const ViewState& state, const SceneSetup& scene);
+Vec3 world_tip(const ViewState& state, const ViewScene& scene);
 
 /// A Message Data frame (binary): opcode 1, subscription id, timestamp [ns] (little-endian), payload.
 std::string message_data(std::uint32_t subscription, std::uint64_t time_ns, const std::string& payload);

@@ -104,13 +104,14 @@ void IgtlBridge::accept() {
   });
 }
 
-void IgtlBridge::send(const ViewState& s, const foxglove::SceneSetup& scene, std::uint64_t unix_ns) {
+void IgtlBridge::send(const ViewState& s, const ViewScene& scene, std::uint64_t unix_ns) {
   if (clients_.empty()) return;
   const Vec3 tip = foxglove::world_tip(s, scene) * 1000.0;
   const std::array<std::array<double, 3>, 3> identity{{{1, 0, 0}, {0, 1, 0}, {0, 0, 1}}};
   nlohmann::json forces = {{"env_force_n", s.slave.env_force_n},
                            {"contact", s.slave.in_contact},
-                           {"depth_mm", s.slave.depth_m * 1000.0}};
+                           {"depth_mm", s.slave.depth_m * 1000.0},
+                           {"env_force_units", scene.units().force}};
   if (s.has_master)
     forces["demand_n"] = s.master.demand_n, forces["operator_force_n"] = s.master.operator_force_n;
   const std::string message =

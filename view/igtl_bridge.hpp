@@ -28,7 +28,7 @@ class IgtlBridge {
   [[nodiscard]] std::uint16_t port() const { return acceptor_.local_endpoint().port(); }
   [[nodiscard]] std::size_t clients() const { return clients_.size(); }
   /// This state to every client; one not done writing the last skips it (latest wins, nothing queues).
-  void send(const ViewState& state, const foxglove::SceneSetup& scene, std::uint64_t unix_ns);
+  void send(const ViewState& state, const ViewScene& scene, std::uint64_t unix_ns);
   void leave(const std::shared_ptr<IgtlClient>& c);
 
  private:

@@ -15,7 +15,6 @@
 #include "common/net/endpoint.hpp"
 #include "common/net/slave_watcher.hpp"
 #include "common/version_info.hpp"
-#include "slave/manipulator3.hpp"
 #include "slave/slave_config.hpp"
 #include "view/view_server.hpp"
 
@@ -70,11 +69,8 @@ view::ViewOptions view_options(const CommandLine& cli) {
       throw ConfigError("--igtl " + cli.igtl +
                         " is not a loopback address; pass --allow-remote to serve other machines");
   }
-  if (!cli.slave_config.empty()) {
-    const auto s = config::load_file<slave::SlaveConfig>(cli.slave_config);
-    if (s.environment.model.name() == "manipulator3")
-      options.obstacles = s.environment.model.params<slave::Manipulator3EnvParams>().obstacles;
-  }
+  if (!cli.slave_config.empty())
+    options.obstacles = config::load_file<slave::SlaveConfig>(cli.slave_config).environment.model.obstacles();
   return options;
 }
 

@@ -14,6 +14,7 @@
 #include "common/error.hpp"
 #include "common/net/endpoint.hpp"
 #include "view/foxglove.hpp"
+#include "view/scene_json.hpp"
 
 namespace forcelink::view {
 
@@ -90,7 +91,8 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
     ws_.async_accept(request, [self = shared_from_this()](beast::error_code ec) {
       if (ec || !self->server_.admit(self)) return;
       if (self->foxglove_) {
-        self->queue(foxglove::server_info(self->server_.server_name(), self->server_.session_id()));
+        self->queue(foxglove::server_info(self->server_.server_name(), self->server_.session_id(),
+                                           self->server_.scene().units()));
         self->queue(foxglove::advertise(self->server_.has_master()));
       } else {
         self->queue(self->server_.welcome_json());
@@ -289,11 +291,7 @@ ViewServer::ViewServer(boost::asio::io_context& io, ViewOptions options, StateSo
       acceptor_(io, options_.listen),
       timer_(io),
       session_id_(std::to_string(std::chrono::system_clock::now().time_since_epoch().count())) {
-  const protocol::Welcome w = source_.welcome();
-  scene_.environment = w.environment_name;
-  scene_.parameters = {w.parameters.begin(), w.parameters.end()};
-  scene_.task = options_.task;
-  scene_.obstacles = options_.obstacles;
+  scene_ = ViewScene(source_.welcome(), options_.task, options_.obstacles);
   if (options_.igtl_listen) igtl_ = std::make_unique<IgtlBridge>(io, *options_.igtl_listen);
 }
 
@@ -373,6 +371,7 @@ std::string ViewServer::welcome_json() const {
                         {"rate_hz", options_.rate_hz},
                         {"side", source_.side()},
                         {"obstacles", obstacles},
+                        {"scene", page_scene_json(scene_)},
                         {"task",
                          {{"path_m", path},
                           {"rounds", options_.task.rounds},
@@ -407,7 +406,7 @@ void ViewServer::send(const ViewState& s) {
                                      std::chrono::system_clock::now().time_since_epoch())
                                      .count());
   std::string state;
-  if (page) state = page_state_json(s, ++sent_);
+  if (page) state = page_state_json(s, scene_, ++sent_);
   std::map<foxglove::Channel, std::string> payloads;
   if (foxglove) payloads = foxglove::payloads(s, scene_, now_ns);
   if (igtl_) igtl_->send(s, scene_, now_ns);
@@ -443,8 +442,9 @@ ViewOptions serve_options(const std::string& listen, const std::string& flag, bo
   return o;
 }
 
-std::string page_state_json(const ViewState& s, std::uint64_t seq) {
+std::string page_state_json(const ViewState& s, const ViewScene& scene, std::uint64_t seq) {
   const protocol::EnvFeedback& fb = s.slave;
+  const Scene moving = scene.moving(s);
   nlohmann::json j = {{"type", "state"},
                       {"seq", seq},
                       {"tick", fb.slave_tick},
@@ -458,7 +458,9 @@ std::string page_state_json(const ViewState& s, std::uint64_t seq) {
                       {"obstacle", fb.contact_obstacle == protocol::kNoObstacle ? -1 : fb.contact_obstacle},
                       {"contact_point", vec(fb.contact_point_m)},
                       {"slave_connected", s.slave_connected},
-                      {"feedback_frames", s.updates}};
+                      {"feedback_frames", s.updates},
+                      {"tip", nlohmann::json::array({moving.tip.x(), moving.tip.y(), moving.tip.z()})},
+                      {"bodies", scene_json(moving)}};
   if (s.has_master) {
     const TrialRow& m = s.master;
     j["master"] = {{"t_s", m.t_s},

@@ -57,6 +57,7 @@ class ViewServer {
   [[nodiscard]] bool has_master() const;  ///< served by forcelink-master: the master's state is there too
   [[nodiscard]] std::string server_name() const;
   [[nodiscard]] const std::string& session_id() const { return session_id_; }
+  [[nodiscard]] const ViewScene& scene() const { return scene_; }
   bool admit(const std::shared_ptr<WsSession>& s);
   void leave(const std::shared_ptr<WsSession>& s);
   /// HTTP connections open; shared with them, as one may end after the server (in the io_context's teardown).
@@ -76,7 +77,7 @@ class ViewServer {
   std::uint64_t last_updates_ = 0, sent_ = 0;
   bool stopped_ = false;
   std::string session_id_;  // Foxglove's: tells a reconnecting client this is another server
-  foxglove::SceneSetup scene_;
+  ViewScene scene_;
   std::unique_ptr<IgtlBridge> igtl_;
 };
 
@@ -88,8 +89,8 @@ ViewOptions serve_options(const std::string& listen, const std::string& flag, bo
                           const std::string& allow_flag, const std::filesystem::path& web,
                           const std::filesystem::path& three = {});
 
-/// The page's state message (docs/VIEW.md).
-std::string page_state_json(const ViewState& state, std::uint64_t seq);
+/// The page's state message (docs/VIEW.md), with the scene's moving part and the tip.
+std::string page_state_json(const ViewState& state, const ViewScene& scene, std::uint64_t seq);
 
 /// The page's file for a request target, or empty when the target is not one of its files (outside the
 /// folders, `..`, odd characters): the server answers 404 without touching the disk beyond them.

@@ -13,6 +13,8 @@
 #include <vector>
 
 #include "common/config/loader.hpp"
+#include "common/config/numbers.hpp"
+#include "common/config/obstacle_collector.hpp"
 #include "common/config/printer.hpp"
 
 namespace forcelink::config {
@@ -24,6 +26,10 @@ class KindParams {
   virtual ~KindParams() = default;
   virtual void visit(YamlLoader& v) = 0;
   virtual void visit(YamlPrinter& v) = 0;
+  virtual void visit(ObstacleCollector& v) = 0;  ///< what a view draws of the kind's parameters
+  virtual void visit(NumberReader& v) = 0;       ///< a study sets a number by its key
+  /// What the kind says of itself with these parameters, by key: an environment's Welcome parameters.
+  [[nodiscard]] virtual NamedValues described() const = 0;
   [[nodiscard]] virtual Product make(const Context& context) const = 0;
   [[nodiscard]] virtual std::unique_ptr<KindParams> clone() const = 0;
 };
@@ -32,9 +38,16 @@ template <class Product, class Context, class Params>
 class KindParamsOf final : public KindParams<Product, Context> {
  public:
   using Factory = std::function<Product(const Params&, const Context&)>;
-  explicit KindParamsOf(Factory factory) : factory_(std::move(factory)) {}
+  using Describe = std::function<NamedValues(const Params&)>;  ///< none: the parameters' own numbers
+  explicit KindParamsOf(Factory factory, Describe describe = {})
+      : factory_(std::move(factory)), describe_(std::move(describe)) {}
   void visit(YamlLoader& v) override { params.visit(v); }
   void visit(YamlPrinter& v) override { params.visit(v); }
+  void visit(ObstacleCollector& v) override { params.visit(v); }
+  void visit(NumberReader& v) override { params.visit(v); }
+  [[nodiscard]] NamedValues described() const override {
+    return describe_ ? describe_(params) : collect_numbers(params);
+  }
   [[nodiscard]] Product make(const Context& context) const override { return factory_(params, context); }
   [[nodiscard]] std::unique_ptr<KindParams<Product, Context>> clone() const override {
     return std::make_unique<KindParamsOf>(*this);
@@ -43,6 +56,7 @@ class KindParamsOf final : public KindParams<Product, Context> {
 
  private:
   Factory factory_;
+  Describe describe_;
 };
 
 template <class Product, class Context>
@@ -52,12 +66,15 @@ struct Kind {
   std::function<std::unique_ptr<KindParams<Product, Context>>()> defaults;  ///< parameters at their defaults
 };
 
-/// One row of a registry: `name`, `description`, the parameter struct P and its factory.
+/// One row of a registry: `name`, `description`, the parameter struct P, its factory, and what the kind says
+/// of itself with given parameters (none: P's numbers).
 template <class Product, class Context, class P>
 Kind<Product, Context> kind(std::string name, std::string description,
-                            typename KindParamsOf<Product, Context, P>::Factory factory) {
-  return {std::move(name), std::move(description),
-          [factory] { return std::make_unique<KindParamsOf<Product, Context, P>>(factory); }};
+                            typename KindParamsOf<Product, Context, P>::Factory factory,
+                            typename KindParamsOf<Product, Context, P>::Describe describe = {}) {
+  return {std::move(name), std::move(description), [factory, describe] {
+            return std::make_unique<KindParamsOf<Product, Context, P>>(factory, describe);
+          }};
 }
 
 template <class Product, class Context>
@@ -128,6 +145,12 @@ class KindChoice {
   [[nodiscard]] const P& params() const {
     return const_cast<KindChoice*>(this)->params<P>();
   }
+  /// The parameters as P when the chosen kind's are of that type, else null.
+  template <class P>
+  [[nodiscard]] const P* params_if() const {
+    const auto* typed = dynamic_cast<const KindParamsOf<Product, Context, P>*>(params_.get());
+    return typed ? &typed->params : nullptr;
+  }
 
   /// The name under `key`, refused unless registered (the error lists the kinds); then the parameters,
   /// in the mapping `v` (inline) — the caller wraps it in a section when the kind's keys have their own.
@@ -140,6 +163,20 @@ class KindChoice {
   template <class V>
   void visit_params(V& v) {
     params_->visit(v);
+  }
+  /// The obstacles among the chosen kind's parameters (none for most kinds).
+  [[nodiscard]] std::vector<Obstacle> obstacles() const {
+    ObstacleCollector c;
+    params_->visit(c);
+    return c.obstacles;
+  }
+  /// What the chosen kind says of itself with its parameters (an environment: its Welcome's parameters,
+  /// without building it).
+  [[nodiscard]] NamedValues described() const { return params_->described(); }
+  /// Sets the numbers of the chosen kind's parameters found in `values` under their keys; others stay.
+  void set_numbers(const NamedValues& values) {
+    NumberReader r(values);
+    params_->visit(r);
   }
   /// The parameters as a section named after the kind (environment.model: arm1dof → environment.arm1dof).
   template <class V>

@@ -14,8 +14,15 @@ namespace forcelink::config {
 
 using NamedValues = std::vector<std::pair<std::string, double>>;
 
-/// What both visitors below skip: everything that is not a number.
+/// What both visitors below skip: everything that is not a number, and sections and lists (a Welcome is one
+/// flat list of names).
 struct SkipsAllButNumbers {
+  template <class... A>
+  void section(A&&...) {}
+  template <class... A>
+  void list(A&&...) {}
+  template <class... A>
+  void path_list(A&&...) {}
   template <class... A>
   void flag(A&&...) {}
   template <class... A>

@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 
 #include "common/error.hpp"
+#include "common/model/environment_kind.hpp"
 #include "common/rt/clock.hpp"
 #include "master/falcon/falcon_firmware.hpp"
 #include "master/reach_operator.hpp"
@@ -12,7 +13,7 @@ namespace forcelink::master::falcon {
 
 Rig FalconDevice::rig(const FalconSettings& settings, const DeviceContext& context) {
   // A Cartesian handle: on the 3-DOF arm it can only drive the tip, never joints.
-  if (context.welcome.environment_name == "manipulator3")
+  if (environment_kind_of(context.welcome).offers(context.welcome.parameters).arm_joints)
     require_arm_frame(context.welcome, /*cartesian=*/true, "device.kind falcon");
   auto falcon = std::make_shared<FalconDevice>(settings, context.limits);
   if (context.realtime && settings.pipelined) falcon->start_pipeline();

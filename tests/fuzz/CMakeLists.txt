@@ -27,6 +27,7 @@ set(FORCELINK_KINDS
     ${PROJECT_SOURCE_DIR}/master/recorded_trajectory.cpp
     ${PROJECT_SOURCE_DIR}/master/arm_device.cpp ${PROJECT_SOURCE_DIR}/master/mapping.cpp
     ${PROJECT_SOURCE_DIR}/common/model/task.cpp ${PROJECT_SOURCE_DIR}/common/model/reach_plan.cpp
+    ${PROJECT_SOURCE_DIR}/common/model/environment_kinds.cpp
     ${PROJECT_SOURCE_DIR}/master/falcon/falcon_device.cpp ${PROJECT_SOURCE_DIR}/master/falcon/falcon_pipeline.cpp
     ${PROJECT_SOURCE_DIR}/master/falcon/falcon_firmware.cpp ${PROJECT_SOURCE_DIR}/master/falcon/falcon_kinematics.cpp
     ${PROJECT_SOURCE_DIR}/master/falcon/falcon_packet.cpp ${PROJECT_SOURCE_DIR}/master/falcon/ftdi_link.cpp

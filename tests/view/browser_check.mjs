@@ -50,8 +50,10 @@ try {
     const seconds = (Date.now() - t0) / 1000;
     const result = await page.evaluate(() => {
       const v = window.forcelinkView;
-      // What the page drew for the last state it received, against that state's position.
-      const drawn = v.drawn(), fed = v.last.position;
+      // Where the page drew the tip for the last state it received, against where that state's scene puts
+      // it (the scene Foxglove draws too; its mapping from the slave's position is checked against closed
+      // forms in tests/view/scene_test.cpp and, live, by foxglove_check.mjs).
+      const drawn = v.drawn(), fed = v.last.tip;
       const scene = document.getElementById('scene');
       // Not blank: the WebGL canvas (drawing buffer preserved) has many distinct colours.
       const probe = document.createElement('canvas');

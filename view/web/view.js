@@ -88,151 +88,124 @@ function setArrow(a, from, vector, unitsPerNewton) {
   a.setLength(length, Math.min(0.1, 0.3 * length), Math.min(0.06, 0.2 * length));
 }
 
-// The scalpel against the skin (seed 000). Slave frame: x = u1 (out of the skin), y = u2, z = u3 [m];
-// drawn with y up: (u2, u1, u3), 10 units a metre.
-function scalpelModel(w) {
-  const S = 10, group = new THREE.Group();
-  const toScene = (p) => new THREE.Vector3(p[1] * S, p[0] * S, p[2] * S);
-  const skin = new THREE.Mesh(new THREE.BoxGeometry(2.2, 0.3, 1.6), material(0xd9a38a, { transparent: true, opacity: 0.55 }));
-  skin.position.y = -0.15;
-  group.add(skin);
-  const path = w.task.path_m;
-  const loop = (y, color, dashed) => {
-    const pts = path.map((p) => new THREE.Vector3(p[0] * S, y, p[1] * S));
-    const geometry = new THREE.BufferGeometry().setFromPoints([...pts, pts[0]]);
-    const line = new THREE.Line(geometry, dashed ? new THREE.LineDashedMaterial({ color, dashSize: 0.04, gapSize: 0.03 }) : lineMaterial(color));
-    if (dashed) line.computeLineDistances();
-    group.add(line);
+// The slave's scene as the view server describes it (docs/VIEW.md): the kind's fixed bodies once, in the
+// welcome, and its moving bodies with each state, as plain shapes in the frame "world" (z up) [m] — the same
+// description Foxglove's /forcelink/scene draws. The page knows no kind: it draws shapes.
+const WORLD_TO_SCENE = -Math.PI / 2;  // about x: world (x, y, z) → three.js, y up: (x, z, −y)
+
+function colourOf(rgba) {
+  return new THREE.Color(rgba[0], rgba[1], rgba[2]);
+}
+
+function solid(rgba) {
+  const transparent = rgba[3] < 1;
+  return material(colourOf(rgba), transparent ? { transparent, opacity: rgba[3] } : {});
+}
+
+// A line thick enough to see as a body (a link, a blade) is a chain of cylinders; a thin one is a line.
+const kThickLinePx = 4, kUnitsPerPx = 0.004;
+
+function makeShape(shape, scale) {
+  if (shape.kind === 'sphere') return new THREE.Mesh(new THREE.SphereGeometry(0.5, 20, 12), solid(shape.color));
+  if (shape.kind === 'box') return new THREE.Mesh(new THREE.BoxGeometry(1, 1, 1), solid(shape.color));
+  if (shape.kind === 'arrow') return arrow(colourOf(shape.color));
+  if (shape.thickness >= kThickLinePx) {
+    const chain = new THREE.Group();
+    chain.userData.radius = shape.thickness * kUnitsPerPx / scale;
+    return chain;
+  }
+  const line = new (shape.kind === 'loop' ? THREE.LineLoop : THREE.Line)(new THREE.BufferGeometry(),
+    lineMaterial(colourOf(shape.color)));
+  return line;
+}
+
+function placeChain(chain, shape) {
+  const v = (p) => new THREE.Vector3(p[0], p[1], p[2]);
+  const pts = shape.points.map(v);
+  if (shape.kind === 'loop' && pts.length > 2) pts.push(pts[0]);
+  while (chain.children.length < pts.length - 1)
+    chain.add(new THREE.Mesh(new THREE.CylinderGeometry(1, 1, 1, 16), solid(shape.color)));
+  chain.children.forEach((m, i) => {
+    m.visible = i < pts.length - 1;
+    if (!m.visible) return;
+    const a = pts[i], d = pts[i + 1].clone().sub(a), r = chain.userData.radius;
+    m.material.color.copy(colourOf(shape.color));
+    m.position.copy(a).addScaledVector(d, 0.5);
+    m.scale.set(r, Math.max(d.length(), 1e-6), r);
+    m.quaternion.setFromUnitVectors(new THREE.Vector3(0, 1, 0), d.normalize());
+  });
+}
+
+function placeShape(object, shape) {
+  object.visible = true;
+  if (shape.kind === 'sphere' || shape.kind === 'box') {
+    object.position.set(...shape.at);
+    object.scale.set(...shape.size.map((s) => Math.max(s, 1e-6)));
+    object.quaternion.set(...shape.rotation);
+    object.material.color.copy(colourOf(shape.color));
+  } else if (shape.kind === 'arrow') {
+    setArrow(object, new THREE.Vector3(...shape.at), new THREE.Vector3(...shape.vector), 1);
+  } else if (object.isGroup) {
+    placeChain(object, shape);
+  } else {
+    const pts = shape.points.map((p) => new THREE.Vector3(p[0], p[1], p[2]));
+    object.geometry.setFromPoints(pts);
+    object.material.color.copy(colourOf(shape.color));
+  }
+}
+
+function sceneModel(w) {
+  const S = w.scene.scale, root = new THREE.Group(), group = new THREE.Group();
+  root.scale.setScalar(S);
+  group.rotation.x = WORLD_TO_SCENE;
+  root.add(group);
+  const shapes = new Map();  // "body/index/kind" → its object: created once, placed each state
+  const draw = (bodies, seen) => {
+    for (const body of bodies) {
+      body.shapes.forEach((shape, i) => {
+        const key = `${body.id}/${i}/${shape.kind}`;
+        let object = shapes.get(key);
+        if (!object) {
+          object = makeShape(shape, S);
+          shapes.set(key, object);
+          group.add(object);
+        }
+        placeShape(object, shape);
+        seen.add(key);
+      });
+    }
   };
-  loop(0.002, 0x3fa7ff, false);                            // the assigned path on the surface
-  loop(-w.task.desired_depth_m * S, 0x8fd3ff, true);        // and at the desired depth
-  const blade = new THREE.Mesh(new THREE.ConeGeometry(0.03, 0.3, 16), material(0xc0c8d0, { metalness: 0.8 }));
-  blade.geometry.rotateX(Math.PI).translate(0, 0.15, 0);  // the tip at the origin, pointing down
-  group.add(blade);
-  const cutMax = 20000, cutPositions = new Float32Array(cutMax * 3);
+  draw(w.scene.fixed, new Set());
+  const fixedKeys = new Set(shapes.keys());
+  const tip = new THREE.Object3D();  // where the page put the tip: read back by drawn()
+  group.add(tip);
+  const cutMax = 20000, cutPositions = new Float32Array(cutMax * 3);  // the tip's path in contact
   const cutGeometry = new THREE.BufferGeometry();
   cutGeometry.setAttribute('position', new THREE.BufferAttribute(cutPositions, 3));
   cutGeometry.setDrawRange(0, 0);
   group.add(new THREE.Line(cutGeometry, lineMaterial(0xff3b30)));
   let cutCount = 0;
-  const fe = arrow(0xffc400);
-  group.add(fe);
-  orbit.distance = 3.2;
+  const c = w.scene.camera;
+  orbit.target.set(c.target[0] * S, c.target[2] * S, -c.target[1] * S);
+  orbit.distance = c.distance_m * S; orbit.azimuth = c.azimuth_rad; orbit.elevation = c.elevation_rad;
   return {
-    group,
+    group: root,
     update(s) {
-      const p = toScene(s.position);
-      blade.position.copy(p);
-      if (s.contact && cutCount < cutMax) {  // the cut: where the blade went inside the skin
-        cutPositions.set([p.x, p.y, p.z], cutCount * 3);
+      const seen = new Set(fixedKeys);
+      draw(s.bodies, seen);
+      for (const [key, object] of shapes) if (!seen.has(key)) object.visible = false;
+      tip.position.set(...s.tip);
+      if (w.scene.traces_contact && s.contact && cutCount < cutMax) {
+        cutPositions.set(s.tip, cutCount * 3);
         cutGeometry.setDrawRange(0, ++cutCount);
         cutGeometry.attributes.position.needsUpdate = true;
       }
-      setArrow(fe, p, toScene(s.env_force).multiplyScalar(1 / S), 0.25);
     },
-    drawn: () => [blade.position.y / S, blade.position.x / S, blade.position.z / S],
-  };
-}
-
-// Seed 001's 1-DOF arm against its wall: x = the angle [rad]; a 1-unit link in the vertical plane.
-function armModel(w) {
-  const group = new THREE.Group();
-  const link = new THREE.Mesh(new THREE.BoxGeometry(1, 0.06, 0.06), material(0x5aa0e6));
-  link.geometry.translate(0.5, 0, 0);
-  group.add(link);
-  group.add(new THREE.Mesh(new THREE.CylinderGeometry(0.08, 0.08, 0.12, 24).rotateX(Math.PI / 2), material(0x888888)));
-  const wallAngle = w.parameters.wall_angle_rad ?? 0.5;
-  const wall = new THREE.Mesh(new THREE.BoxGeometry(1.3, 0.02, 0.3), material(0xa0453c, { transparent: true, opacity: 0.6 }));
-  wall.geometry.translate(0.65, -0.04, 0);
-  wall.rotation.z = wallAngle;
-  group.add(wall);
-  orbit.azimuth = 0; orbit.elevation = 0.15; orbit.distance = 3; orbit.target.set(0.4, 0.2, 0);
-  return {
-    group,
-    update(s) {
-      link.rotation.z = s.position[0];
-      link.material.color.set(s.contact ? 0xff6b5e : 0x5aa0e6);
+    drawn: () => {
+      root.updateMatrixWorld(true);
+      const v = group.worldToLocal(tip.getWorldPosition(new THREE.Vector3()));
+      return [v.x, v.y, v.z];
     },
-    drawn: () => [link.rotation.z, 0, 0],
-  };
-}
-
-// Seed 001's 3-DOF arm (docs/MODELS.md): base yaw θ1, shoulder θ2 offset by l2, reach d3. Base frame z up,
-// drawn as (x, z, −y), 5 units a metre. In the joint frame the feedback is (θ1, θ2, d3); in the Cartesian
-// frame it is the tip, and the shoulder follows from eq. 9 (the positive branch).
-function manipulatorModel(w) {
-  const S = 5, group = new THREE.Group();
-  const d1 = w.parameters.base_height_m, l2 = w.parameters.shoulder_offset_m;
-  const cartesian = w.parameters.cartesian_frame === 1;
-  const toScene = (p) => new THREE.Vector3(p[0] * S, p[2] * S, -p[1] * S);
-  const floor = new THREE.GridHelper(4, 20, 0x3a4450, 0x2a3038);
-  group.add(floor);
-  const segment = (color, radius) => {
-    const m = new THREE.Mesh(new THREE.CylinderGeometry(radius, radius, 1, 16), material(color));
-    group.add(m);
-    return m;
-  };
-  const place = (mesh, a, b) => {
-    const d = b.clone().sub(a);
-    mesh.position.copy(a).addScaledVector(d, 0.5);
-    mesh.scale.set(1, Math.max(d.length(), 1e-6), 1);
-    mesh.quaternion.setFromUnitVectors(new THREE.Vector3(0, 1, 0), d.normalize());
-  };
-  const column = segment(0x777f88, 0.06), offset = segment(0x777f88, 0.045), reach = segment(0x5aa0e6, 0.035);
-  const tip = new THREE.Mesh(new THREE.SphereGeometry(0.06, 20, 12), material(0xe8e8e8));
-  group.add(tip);
-  const touch = new THREE.Mesh(new THREE.SphereGeometry(0.08, 20, 12), material(0xff3b30, { emissive: 0x601010 }));
-  touch.visible = false;
-  group.add(touch);
-  const tolerance = Math.max(w.task.target_tolerance_m, 0.005) * S;
-  for (const t of w.task.targets) {
-    const m = new THREE.Mesh(new THREE.SphereGeometry(tolerance, 16, 10), new THREE.MeshBasicMaterial({ color: 0x3fa7ff, wireframe: true }));
-    m.position.copy(toScene(t));
-    group.add(m);
-  }
-  for (const o of w.obstacles) {  // drawn when the view was given the slave's config
-    const look = material(0xa0453c, { transparent: true, opacity: 0.45 });
-    let mesh;
-    if (o.shape === 'sphere') mesh = new THREE.Mesh(new THREE.SphereGeometry(o.radius_m * S, 24, 16), look);
-    else if (o.shape === 'box') mesh = new THREE.Mesh(new THREE.BoxGeometry(2 * o.half_size[0] * S, 2 * o.half_size[2] * S, 2 * o.half_size[1] * S), look);
-    else {
-      mesh = new THREE.Mesh(new THREE.PlaneGeometry(3, 1.5), new THREE.MeshStandardMaterial({ color: 0xa0453c, transparent: true, opacity: 0.25, side: THREE.DoubleSide }));
-      mesh.quaternion.setFromUnitVectors(new THREE.Vector3(0, 0, 1), toScene(o.normal).normalize());
-    }
-    mesh.position.copy(toScene(o.centre));
-    group.add(mesh);
-  }
-  const fe = arrow(0xffc400);
-  group.add(fe);
-  let tipBase = [0, 0, 0];
-  orbit.target.set(0.8, 0.4, 0); orbit.distance = 4.5;
-  return {
-    group,
-    update(s) {
-      let c1, s1, shoulder, end;
-      if (cartesian) {
-        const [px, py] = s.position, rho = Math.sqrt(Math.max(px * px + py * py - l2 * l2, 0));
-        const t1 = Math.atan2(py, px) - Math.atan2(l2, rho);
-        c1 = Math.cos(t1); s1 = Math.sin(t1);
-        end = s.position;
-      } else {
-        const [t1, t2, d3] = s.position;
-        c1 = Math.cos(t1); s1 = Math.sin(t1);
-        const c2 = Math.cos(t2), s2 = Math.sin(t2);
-        end = [c1 * s2 * d3 - s1 * l2, s1 * s2 * d3 + c1 * l2, c2 * d3 + d1];
-      }
-      shoulder = [-s1 * l2, c1 * l2, d1];
-      tipBase = end;
-      place(column, toScene([0, 0, 0]), toScene([0, 0, d1]));
-      place(offset, toScene([0, 0, d1]), toScene(shoulder));
-      place(reach, toScene(shoulder), toScene(end));
-      tip.position.copy(toScene(end));
-      reach.material.color.set(s.contact ? 0xff6b5e : 0x5aa0e6);
-      touch.visible = s.obstacle >= 0;
-      if (touch.visible) touch.position.copy(toScene(s.contact_point));
-      if (cartesian) setArrow(fe, tip.position, toScene(s.env_force).multiplyScalar(1 / S), 0.12);
-    },
-    drawn: () => tipBase,
   };
 }
 
@@ -249,6 +222,13 @@ function distanceToPath(u2, u3, path) {
     best = Math.min(best, Math.hypot(u2 - a[0] - t * dx, u3 - a[1] - t * dy));
   }
   return best;
+}
+
+// A vector with the kind's unit on each axis it uses (every axis when the kind names none).
+function withUnits(v, units) {
+  const used = units.some((x) => x);
+  return `(${v.map((x, i) => (!used || units[i] ? `${Number(x).toFixed(3)}${units[i] ? ` ${units[i]}` : ''}` : null))
+    .filter((x) => x !== null).join(', ')})`;
 }
 
 function hud(w, s, now) {
@@ -269,12 +249,14 @@ function hud(w, s, now) {
     rows.push(['link', s.model_fault ? 'MODEL FAULT' : s.demand_zeroed ? 'demand zeroed (watchdog)' : 'demand applied',
       s.model_fault || s.demand_zeroed]);
   }
-  const fe = Math.hypot(...s.env_force);
-  rows.push(['|F_e|', `${fmt(fe)} ${w.environment === 'arm1dof' ? 'N·m' : 'N'}`]);
+  const u = w.scene.units;
+  const fe = Math.hypot(...s.env_force), forceUnits = u.force.filter((x) => x);
+  const oneUnit = forceUnits.every((x) => x === forceUnits[0]);
+  rows.push(['|F_e|', oneUnit ? `${fmt(fe)} ${forceUnits[0] ?? ''}` : withUnits(s.env_force, u.force)]);
   rows.push(['contact', s.contact ? (s.obstacle >= 0 ? `obstacle ${s.obstacle}` : 'yes') : 'no', s.contact]);
-  if (w.environment === 'scalpel_skin') {
+  if (w.scene.offers.skin_cut) {
     // Seed 000's measures, live, from the first contact on: d (distance to the path on the skin), x (depth
-    // error), time, errors (excursions of d past the task's threshold).
+    // error), time, errors (excursions of d past the task's threshold). The position is the task's frame.
     const [u1, u2, u3] = s.position;
     if (s.contact && live.firstContact === null) live.firstContact = now;
     if (live.firstContact !== null) {
@@ -288,14 +270,10 @@ function hud(w, s, now) {
       rows.push(['time', `${fmt((now - live.firstContact) / 1000, 1)} s`]);
       rows.push(['errors', `${live.errors}`]);
     }
-    rows.push(['depth', `${fmt(s.depth_m * 1000, 2)} mm`]);
-  } else if (w.environment === 'manipulator3') {
-    const t = hook.drawn();
-    rows.push(['tip', `(${t.map((v) => fmt(v)).join(', ')}) m`]);
-    rows.push(['depth', `${fmt(s.depth_m * 1000, 2)} mm`]);
-  } else {
-    rows.push(['angle', `${fmt(s.position[0])} rad`]);
   }
+  rows.push(['position', withUnits(s.position, u.position)]);
+  rows.push(['tip', `(${hook.drawn().map((v) => fmt(v)).join(', ')}) m`]);
+  rows.push(['depth', u.depth === 'm' ? `${fmt(s.depth_m * 1000, 2)} mm` : `${fmt(s.depth_m)} ${u.depth}`]);
   document.getElementById('measures').innerHTML = rows
     .map(([k, v, alarm]) => `<tr><td>${k}</td><td class="${alarm ? 'alarm' : ''}">${v}</td></tr>`).join('');
 }
@@ -331,9 +309,7 @@ function connect() {
     if (m.type === 'welcome') {
       hook.welcome = m;
       if (model) scene.remove(model.group);
-      const make = { scalpel_skin: scalpelModel, arm1dof: armModel, analog_arm: armModel, manipulator3: manipulatorModel }[m.environment];
-      if (!make) return fail(`forcelink-view cannot draw the environment '${m.environment}'`);
-      model = make(m);
+      model = sceneModel(m);
       scene.add(model.group);
       hook.drawn = model.drawn;
       // An observer's period is its feed's (every n-th slave tick), not the slave's own.
