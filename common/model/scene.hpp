@@ -37,23 +37,34 @@ struct SceneBody {
 
   SceneBody& box(const Vec3& at, const Vec3& size, Rgba c,
                  const Eigen::Quaterniond& q = Eigen::Quaterniond::Identity()) {
-    shapes.push_back({ShapeKind::kBox, at, size, q, {}, Vec3::Zero(), c, 0});
+    SceneShape& s = add(ShapeKind::kBox, c);
+    s.at = at, s.size = size, s.rotation = q;
     return *this;
   }
   SceneBody& sphere(const Vec3& at, double diameter, Rgba c) {
-    shapes.push_back({ShapeKind::kSphere, at, Vec3::Constant(diameter), {}, {}, Vec3::Zero(), c, 0});
+    SceneShape& s = add(ShapeKind::kSphere, c);
+    s.at = at, s.size = Vec3::Constant(diameter);
     return *this;
   }
   SceneBody& line(std::vector<Vec3> points, Rgba c, double thickness = 3, bool loop = false) {
-    shapes.push_back({loop ? ShapeKind::kLoop : ShapeKind::kLine, Vec3::Zero(), Vec3::Zero(),
-                      Eigen::Quaterniond::Identity(), std::move(points), Vec3::Zero(), c, thickness});
+    SceneShape& s = add(loop ? ShapeKind::kLoop : ShapeKind::kLine, c);
+    s.points = std::move(points), s.thickness = thickness;
     return *this;
   }
   /// An arrow for a force [N], `m_per_n` long per newton; none for a force too small to see.
   SceneBody& arrow(const Vec3& at, const Vec3& force, double m_per_n, Rgba c) {
     if (force.norm() * m_per_n < 1e-6) return *this;
-    shapes.push_back({ShapeKind::kArrow, at, Vec3::Zero(), {}, {}, force * m_per_n, c, 0});
+    SceneShape& s = add(ShapeKind::kArrow, c);
+    s.at = at, s.vector = force * m_per_n;
     return *this;
+  }
+
+ private:
+  SceneShape& add(ShapeKind kind, Rgba color) {
+    shapes.emplace_back();
+    shapes.back().kind = kind;
+    shapes.back().color = color;
+    return shapes.back();
   }
 };
 

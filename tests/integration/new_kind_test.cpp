@@ -13,6 +13,7 @@
 
 #include "analysis/slave_tip.hpp"
 #include "common/config/loader.hpp"
+#include "common/error.hpp"
 #include "common/model/environment_kind.hpp"
 #include "common/trial/live_rows.hpp"
 #include "common/trial/vector_sink.hpp"
@@ -153,23 +154,24 @@ void register_the_new_kinds() {
 
 constexpr const char* kSlaveYaml =
     "environment:\n  model: toy_pan_tilt\n  toy_pan_tilt:\n    boresight_m: 0.8\n    stiffness_nmprad: 0.5\n";
-// F_s = k·p = 20·(0.005, 0.01) = (0.1, 0.2) N·m (eq. 1), so the head turns to (0.2, 0.4) rad.
+// F_s = k·p = 20·(0.005, 0.01) = (0.1, 0.2) N·m (eq. 1; |F_s| is under engage_below from the first tick, so
+// the controller engages at once), and the head turns to (0.2, 0.4) rad.
 constexpr const char* kMasterYaml =
-    "mapping:\n  kind: position_force\n  stiffness_npm: 20\n"
+    "mapping:\n  kind: position_force\n  stiffness_npm: 20\n  engage_below: 1.0\n"
     "device:\n  kind: toy_held_counted\n  hold_m: [0.005, 0.01, 0]\n  ticks: 200\n";
 const Vec3 kAngles(0.2, 0.4, 0.0);
 
-struct Run {
+struct TrialRun {
   protocol::Welcome welcome;
   master::TrialSummary summary;
   std::vector<TrialRow> rows;
 };
 
-Run lockstep_trial_over_tcp() {
+TrialRun lockstep_trial_over_tcp() {
   testing::SlaveFixture slave(config::load_string<slave::SlaveConfig>(kSlaveYaml, "slave.yaml"));
   const auto config = config::load_string<master::MasterConfig>(kMasterYaml, "master.yaml");
   master::TcpLockstepLink link(slave.endpoint(), config.rate_hz, "new-kind");
-  Run run;
+  TrialRun run;
   run.welcome = link.welcome();
   VectorSink sink;
   {
@@ -188,7 +190,7 @@ Run lockstep_trial_over_tcp() {
 
 TEST(NewKind, RunsALockstepTrialOverTcpAndEveryReaderCarriesIt) {
   register_the_new_kinds();
-  const Run run = lockstep_trial_over_tcp();
+  const TrialRun run = lockstep_trial_over_tcp();
   EXPECT_EQ(run.summary.ended_by, "task finished");
   ASSERT_EQ(run.rows.size(), 200u);
   EXPECT_EQ(lifecycle.renders, 200);

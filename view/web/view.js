@@ -236,6 +236,10 @@ function hud(w, s, now) {
   const fmt = (v, d = 3) => Number(v).toFixed(d);
   live.rateTimes.push(now);
   while (live.rateTimes.length && now - live.rateTimes[0] > 1000) live.rateTimes.shift();
+  // A force's norm in the kind's unit, or per axis when its axes differ (a joint torque and a reach force).
+  const u = w.scene.units, forceUnits = u.force.filter((x) => x);
+  const oneUnit = forceUnits.every((x) => x === forceUnits[0]);
+  const force = (f) => (oneUnit ? `${fmt(Math.hypot(...f))} ${forceUnits[0] ?? ''}` : withUnits(f, u.force));
   rows.push(['updates', `${live.rateTimes.length} /s (${s.master ? `t ${fmt(s.master.t_s, 2)} s` : `slave tick ${s.tick}`})`]);
   if (s.master) {
     // The operator's view (forcelink-master --view): the master's own tick, as its loop acted on it.
@@ -243,16 +247,13 @@ function hud(w, s, now) {
     rows.push(['engaged', m.engagement, m.engagement !== 'enabled']);
     rows.push(['link', m.link_ok ? `fresh, round trip ${fmt(m.rtt_us, 0)} µs` : 'STALE: force zeroed', !m.link_ok]);
     rows.push(['handle', `(${m.handle.map((v) => fmt(v)).join(', ')})`]);
-    rows.push(['|F_s|', `${fmt(Math.hypot(...m.demand))} N${m.saturated ? ' (saturated)' : ''}`, m.saturated]);
+    rows.push(['|F_s|', `${force(m.demand)}${m.saturated ? ' (saturated)' : ''}`, m.saturated]);
   } else {
     rows.push(['slave', s.slave_connected ? 'connected' : 'LOST', !s.slave_connected]);
     rows.push(['link', s.model_fault ? 'MODEL FAULT' : s.demand_zeroed ? 'demand zeroed (watchdog)' : 'demand applied',
       s.model_fault || s.demand_zeroed]);
   }
-  const u = w.scene.units;
-  const fe = Math.hypot(...s.env_force), forceUnits = u.force.filter((x) => x);
-  const oneUnit = forceUnits.every((x) => x === forceUnits[0]);
-  rows.push(['|F_e|', oneUnit ? `${fmt(fe)} ${forceUnits[0] ?? ''}` : withUnits(s.env_force, u.force)]);
+  rows.push(['|F_e|', force(s.env_force)]);
   rows.push(['contact', s.contact ? (s.obstacle >= 0 ? `obstacle ${s.obstacle}` : 'yes') : 'no', s.contact]);
   if (w.scene.offers.skin_cut) {
     // Seed 000's measures, live, from the first contact on: d (distance to the path on the skin), x (depth
