@@ -8,6 +8,7 @@ add_library(forcelink_common
   daq/comedi_board.cpp
   daq/last_resort_zero.cpp
   daq/range_choice.cpp
+  model/environment_kinds.cpp
   model/task.cpp
   model/reach_plan.cpp
   net/endpoint.cpp
