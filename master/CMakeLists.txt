@@ -20,6 +20,7 @@ add_library(forcelink_master
   recorded_trajectory.cpp
   recorder.cpp
   scripted_operator.cpp
+  stop_signals.cpp
   tcp_lockstep_link.cpp
   trial.cpp)
 target_link_libraries(forcelink_master PUBLIC forcelink_common PRIVATE PkgConfig::LIBUSB forcelink_warnings)

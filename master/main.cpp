@@ -1,7 +1,6 @@
 // forcelink-master: reads a haptic device, sends force demands to forcelink-slave, renders its forces.
 #include <atomic>
 #include <cmath>
-#include <csignal>
 #include <cstdio>
 #include <memory>
 #include <optional>
@@ -22,6 +21,7 @@
 #include "master/realtime_client.hpp"
 #include "master/realtime_trial.hpp"
 #include "master/recorder.hpp"
+#include "master/stop_signals.hpp"
 #include "master/tcp_lockstep_link.hpp"
 #include "view/view_thread.hpp"
 
@@ -29,10 +29,6 @@ using namespace forcelink;
 using namespace forcelink::master;
 
 namespace {
-std::atomic<bool> g_stop{false};
-extern "C" void on_signal(int) {
-  g_stop.store(true);
-}
 
 /// The operator's screen (--view): the master's own ticks, served from when the slave's Welcome is known
 /// until the trial is over.
@@ -72,11 +68,12 @@ TrialSummary lockstep_trial(const boost::asio::ip::tcp::endpoint& endpoint, cons
 std::optional<TrialSummary> realtime_trial(const boost::asio::ip::tcp::endpoint& endpoint,
                                            const MasterConfig& config, std::shared_ptr<const TlsClient> tls,
                                            const TrialOptions& options, Screen& screen) {
+  const std::atomic<bool>& stop = *options.stop;
   RealtimeClient client(endpoint, config.name, config.rate_hz, config.reconnect_max_s, std::move(tls));
   client.start();
   // Wait for the Welcome in short slices, so that a signal meanwhile ends the master at once.
-  const bool connected = client.wait_connected(std::chrono::seconds(5), &g_stop);
-  if (g_stop.load()) {
+  const bool connected = client.wait_connected(std::chrono::seconds(5), &stop);
+  if (stop.load()) {
     client.stop("signal before the trial started");
     return std::nullopt;
   }
@@ -167,17 +164,9 @@ SlaveAddress slave_address(const MasterConfig& config, const CommandLine& cli) {
   return slave;
 }
 
-void install_signal_handlers() {
-  // SIGHUP (the terminal went away), SIGQUIT (Ctrl-\\) and SIGTSTP (Ctrl-Z) end the trial like SIGTERM: the
-  // device renders zero on its way out, where the default actions would leave its last force on it (a core
-  // dump, or a stopped process holding a DAC's last volts). A closed pipe (--record /dev/stdout | head) is a
-  // write error the recorder reports, not a reason to die.
-  for (int sig : {SIGINT, SIGTERM, SIGHUP, SIGQUIT, SIGTSTP}) std::signal(sig, on_signal);
-  std::signal(SIGPIPE, SIG_IGN);
-}
-
 /// The trial's options but its sink, which the recorder and the screen decide.
-TrialOptions trial_options(const MasterConfig& config, const CommandLine& cli, const TaskConfig& task) {
+TrialOptions trial_options(const MasterConfig& config, const CommandLine& cli, const TaskConfig& task,
+                           const StopSignals& signals) {
   if (config.delay.any() && !cli.lockstep)
     throw ConfigError(
         "delay: emulates the link in lockstep only (--lockstep); in real time, delay the network itself");
@@ -185,7 +174,7 @@ TrialOptions trial_options(const MasterConfig& config, const CommandLine& cli, c
   options.delay = config.delay;
   options.dt = static_cast<double>(period_ns_of(config.rate_hz)) * 1e-9;
   options.max_duration_s = cli.duration_s > 0 ? cli.duration_s : task.max_duration_s;
-  options.stop = &g_stop;
+  options.stop = &signals.stop();
   return options;
 }
 
@@ -197,19 +186,17 @@ int finish(const std::optional<TrialSummary>& summary, Recorder* recorder) {
   }
   if (recorder) recorder->close(summary->ended_by);
   std::printf("%s\n", summary->line().c_str());
-  if (recorder && recorder->failed()) return 1;
-  const std::string& end = summary->ended_by;
-  if (end.rfind("device lost", 0) == 0 || end.rfind("device fault", 0) == 0) {  // the device's fault()
-    std::fprintf(stderr, "forcelink-master: error: %s\n", end.c_str());
-    return 1;
-  }
-  return 0;
+  if (recorder && recorder->failed()) return static_cast<int>(ExitCode::kFailure);
+  const ExitCode code = exit_code(summary->end_reason);
+  if (code != ExitCode::kSuccess)
+    std::fprintf(stderr, "forcelink-master: error: %s\n", summary->ended_by.c_str());
+  return static_cast<int>(code);
 }
 
 int run(const CommandLine& cli) {
   // First: a signal while the config loads (slow on a loaded host) must end the master cleanly, not by the
   // default action; the flag it sets is seen before any trial starts.
-  install_signal_handlers();
+  const StopSignals signals;
   if (cli.list) return list_devices();
   auto config = config::load_or_default<MasterConfig>(cli.config_path);
   if (!cli.slave.empty()) config.slave = cli.slave;
@@ -221,7 +208,7 @@ int run(const CommandLine& cli) {
   const SlaveAddress slave = slave_address(config, cli);
   const TaskConfig task = load_task(config);
 
-  TrialOptions options = trial_options(config, cli, task);
+  TrialOptions options = trial_options(config, cli, task, signals);
   std::unique_ptr<Recorder> recorder;
   if (!cli.record.empty()) recorder = std::make_unique<Recorder>(cli.record, !cli.lockstep);
   options.sink = recorder.get();

@@ -170,26 +170,27 @@ bool TrialRunner::conclude(std::uint64_t k, double t, const protocol::EnvFeedbac
   Scenario* scenario = parts_.rig.scenario.get();
   if (options_.sink) options_.sink->push(make_row(t, last_, feedback, link, device_age_us_));
   if (const char* fault = parts_.rig.device->fault()) {
-    ended_by_ = fault;
+    ended_ = {EndReason::kDeviceFault, fault};
     return false;
   }
   if (scenario && scenario->finished()) {
-    ended_by_ = scenario->end_reason();
+    ended_ = {EndReason::kScenarioOver, scenario->end_reason()};
     return false;
   }
   if (k + 1 >= max_ticks_) {
-    ended_by_ = "time limit";
+    ended_ = trial_end(EndReason::kTimeLimit);
     return false;
   }
   if (options_.stop && options_.stop->load(std::memory_order_relaxed)) {
-    ended_by_ = "signal";
+    ended_ = trial_end(EndReason::kSignal);
     return false;
   }
   return true;
 }
 
 void TrialRunner::summarize(TrialSummary& summary, std::uint64_t ticks) const {
-  summary.ended_by = ended_by_;
+  summary.end_reason = ended_.reason;
+  summary.ended_by = ended_.text;
   summary.ticks = ticks;
   summary.saturations = parts_.controller.saturations();
   summary.watchdog_trips = parts_.controller.watchdog_trips();

@@ -14,6 +14,7 @@
 #include "common/trial/trial_row.hpp"
 #include "master/master_config.hpp"
 #include "master/master_controller.hpp"
+#include "master/trial_end.hpp"
 
 namespace forcelink::master {
 
@@ -40,7 +41,8 @@ struct TrialSummary {
   LatencyHistogram lateness;          ///< [ns] real time only: each tick's wake-up after its deadline
   double duration_s = 0.0;            ///< [s] simulated (lockstep) or wall-clock (real time) length
   bool priority_applied = false;      ///< real time only: the loop got the SCHED_FIFO priority it asked for
-  std::string ended_by;               ///< "task finished", "time limit", "signal", "link lost: ..."
+  EndReason end_reason = EndReason::kStopped;  ///< how it ended (what the exit code follows)
+  std::string ended_by;  ///< its words: "task finished", "time limit", "signal", "device lost: ...", …
   LinkEnergy energy;                  ///< the channels' energies at the end, as the master knew them
   std::uint64_t passivity_ticks = 0;  ///< ticks the master's passivity controller damped F_e
   std::optional<PhaseReport> phase;   ///< real time only: how the loop's phase lock did
@@ -107,10 +109,10 @@ class TrialRunner {
   const MasterTick& step(double t, double dt, const protocol::EnvFeedback& feedback,
                          const LinkSample& link) noexcept;
   /// After the demand is on its way: the tick's row is recorded and the end conditions are checked for tick
-  /// k. Returns false when the trial is over (ended_by() says why).
+  /// k. Returns false when the trial is over (ended() says why).
   bool conclude(std::uint64_t k, double t, const protocol::EnvFeedback& feedback,
                 const LinkSample& link) noexcept;
-  [[nodiscard]] const char* ended_by() const noexcept { return ended_by_; }
+  [[nodiscard]] const TrialEnd& ended() const noexcept { return ended_; }
   /// Fills what every trial reports: how it ended, ticks, saturations, watchdog trips, dropped rows.
   void summarize(TrialSummary& summary, std::uint64_t ticks) const;
 
@@ -121,7 +123,7 @@ class TrialRunner {
   MasterTick last_;
   double device_age_us_ = -1;  // the handle's age this tick (−1: the device does not measure it)
   LatencyHistogram device_age_;
-  const char* ended_by_ = "stopped";  // a literal: no allocation in the loop
+  TrialEnd ended_;
 };
 
 TrialRow make_row(double t, const MasterTick& tick, const protocol::EnvFeedback& fb, const LinkSample& link,
