@@ -13,6 +13,7 @@ add_library(forcelink_master
   falcon/ftdi_link.cpp
   mapping.cpp
   operator_population.cpp
+  control_stages.cpp
   master_controller.cpp
   phase_lock.cpp
   realtime_client.cpp

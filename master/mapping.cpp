@@ -1,5 +1,7 @@
 #include "master/mapping.hpp"
 
+#include "common/model/coupling.hpp"
+
 namespace forcelink::master {
 
 std::optional<Eigen::Matrix3d> HandleWorkspace::parse_axes(const std::string& text) {
@@ -45,8 +47,8 @@ Vec3 Mapping::demand(const Vec3& p, const Vec3& v, const protocol::EnvFeedback& 
     case MappingKind::kVelocityForce:
       return c_.damping_nspm * v;  // eq. 5
     case MappingKind::kCoupling:
-      return c_.coupling_stiffness.cwiseProduct(to_slave(p) - to_vec(fb.slave_position_m)) +
-             c_.coupling_damping.cwiseProduct(rate_to_slave(v) - to_vec(fb.slave_velocity_mps));
+      return coupling_force({c_.coupling_stiffness, c_.coupling_damping}, to_slave(p), rate_to_slave(v),
+                            to_vec(fb.slave_position_m), to_vec(fb.slave_velocity_mps));
   }
   return Vec3::Zero();
 }

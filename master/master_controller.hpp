@@ -1,7 +1,9 @@
 #pragma once
 // One master tick as a pure step (no clock, no socket, no device I/O): the handle's state, the latest
 // feedback, the link's health and dt in; the demand for the slave and the force for the device out —
-// libfranka's `command = f(state, period)`. The loop reads the device and renders what this returns.
+// libfranka's `command = f(state, period)`. The loop reads the device and renders what this returns. The
+// step composes the stages of master/control_stages.hpp once: mapping → engagement → passivity →
+// saturation, and says its engagement to the slave (ForceDemand::engaged, protocol 1.6).
 // Engagement is an explicit state machine (after dVRK's teleoperation component):
 //   disabled ──link healthy──► aligning ──handle neutral──► enabled
 //      ▲                          │                           │
@@ -14,13 +16,12 @@
 #include <optional>
 
 #include "common/model/passivity.hpp"
+#include "master/control_stages.hpp"
 #include "master/device.hpp"
 #include "master/mapping.hpp"
 #include "master/velocity_estimator.hpp"
 
 namespace forcelink::master {
-
-enum class Engagement : std::uint8_t { kDisabled = 0, kAligning = 1, kEnabled = 2 };
 
 /// The link's energy as the master last knew it (docs/MODELS.md, "Passivity under delay") [J].
 /// Forward is master → slave, backward slave → master; for the force mappings the channels of F_s and F_e,
@@ -66,7 +67,7 @@ class MasterController {
   [[nodiscard]] const Mapping& mapping() const noexcept { return mapping_; }
   [[nodiscard]] const LinkEnergy& energy() const noexcept { return energy_; }
   /// Ticks the master's passivity controller damped the rendered force (F_e's part, or the coupling's).
-  [[nodiscard]] std::uint64_t passivity_ticks() const noexcept { return backward_.active_ticks(); }
+  [[nodiscard]] std::uint64_t passivity_ticks() const noexcept { return link_.backward.active_ticks(); }
 
  private:
   Mapping mapping_;
@@ -79,8 +80,7 @@ class MasterController {
   // The master's ends of the link (docs/MODELS.md, "Passivity under delay").
   PassivityMode passivity_;
   EnergyPorts ports_;
-  EnergyInput forward_;           // channels: F_s put in at the slave's v_s; coupling: F_m put in at v_m
-  PassivityController backward_;  // channels: −F_e let out onto the handle; coupling: −F_m; both at v_m
+  MasterPorts link_;
   LinkEnergy energy_;
 };
 

@@ -8,6 +8,9 @@
 namespace forcelink::protocol {
 namespace {
 
+/// ForceDemand's flags byte (since 1.6): bit 0 engaged; the others reserved, 0.
+constexpr std::uint8_t kDemandEngaged = 1u;
+
 void put_vec(WireWriter& w, const Vec3& v) {
   for (double x : v) w.f64(x);
 }
@@ -51,6 +54,7 @@ struct PayloadWriter {
     put_vec(w, m.master_position_m);
     put_vec(w, m.master_velocity_mps);
     if (peer_minor >= 4) w.f64(m.energy_in_j);
+    if (peer_minor >= 6 && m.engaged) w.u8(*m.engaged ? kDemandEngaged : std::uint8_t{0});
   }
   void operator()(const EnvFeedback& m) {
     const bool detail = m.in_contact && m.contact_obstacle != kNoObstacle && peer_minor >= 3;
@@ -205,8 +209,14 @@ ForceDemand read_force_demand(PayloadReader& r) {
   m.force_n = r.vec("force_n");
   m.master_position_m = r.vec("master_position_m");
   m.master_velocity_mps = r.vec("master_velocity_mps");
-  // 72 bytes up to 1.3; a 1.4 peer adds W_in (the only optional field, so its presence is the length).
+  // 72 bytes up to 1.3; a 1.4 peer adds W_in, a 1.6 one may add the flags after it: each optional field
+  // follows the one before, so the length says which are there.
   if (r.remaining() > 0) m.energy_in_j = r.energy("energy_in_j");
+  if (r.remaining() > 0) {
+    const std::uint8_t flags = r.u8();
+    if (flags & ~kDemandEngaged) r.fail(ProtocolError::kInvalidEnum, "demand flags");
+    m.engaged = (flags & kDemandEngaged) != 0;
+  }
   return m;
 }
 

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "common/model/coupling.hpp"
 #include "common/types.hpp"
 
 namespace forcelink::slave {
@@ -30,13 +31,14 @@ SlaveCore::SlaveCore(std::unique_ptr<Environment> env, const DemandRules& rules)
     : env_(std::move(env)), rules_(rules) {}
 
 Vec3 SlaveCore::coupling_torque(const protocol::ForceDemand& demand) const noexcept {
-  // The master sends exactly zero while its controller is not engaged (aligning, disabled, its watchdog
-  // tripped): the slave arm is then free, as with the coupling closed on the master.
-  if (demand.force_n == protocol::Vec3{}) return Vec3::Zero();
+  // While the master's controller is not engaged (aligning, disabled, its watchdog tripped) the slave arm is
+  // free, as with the coupling closed on the master. A master of 1.6 says so; an older one sends exactly zero
+  // F_s then, which is all it says (protocol/messages.hpp, ForceDemand::engaged).
+  if (!demand.engaged.value_or(demand.force_n != protocol::Vec3{})) return Vec3::Zero();
   const SlaveCoupling& c = rules_.coupling;
   const EnvState& now = env_->state();  // this tick's slave state: no network delay in the slave's loop
-  const Vec3 f = c.stiffness.cwiseProduct(to_vec(demand.master_position_m) - now.position) +
-                 c.damping.cwiseProduct(to_vec(demand.master_velocity_mps) - now.velocity);
+  const Vec3 f = coupling_force({c.stiffness, c.damping}, to_vec(demand.master_position_m),
+                                to_vec(demand.master_velocity_mps), now.position, now.velocity);
   return f.allFinite() ? f : Vec3::Zero();  // finite terms on the wire can still sum past a double
 }
 

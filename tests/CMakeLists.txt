@@ -25,7 +25,7 @@ forcelink_test(slave_tests slave/scalpel_skin_test.cpp slave/arm1dof_test.cpp sl
 target_link_libraries(slave_tests PRIVATE forcelink_slave)
 target_include_directories(slave_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 
-forcelink_test(master_tests master/crossover_test.cpp master/mapping_test.cpp master/operator_population_test.cpp
+forcelink_test(master_tests master/crossover_test.cpp master/mapping_test.cpp master/control_stages_test.cpp master/operator_population_test.cpp
                master/phase_lock_test.cpp falcon/kinematics_test.cpp falcon/packet_test.cpp
                falcon/firmware_test.cpp)
 target_link_libraries(master_tests PRIVATE forcelink_master)
@@ -34,7 +34,7 @@ target_include_directories(master_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 forcelink_test(integration_tests integration/closed_loop_test.cpp integration/split_equals_whole_test.cpp
                integration/manipulator3_trial_test.cpp
                integration/golden_recording_test.cpp integration/registry_test.cpp integration/delay_test.cpp
-               integration/phase_lock_loop_test.cpp)
+               integration/phase_lock_loop_test.cpp integration/engagement_wire_test.cpp)
 target_link_libraries(integration_tests PRIVATE forcelink_master forcelink_slave forcelink_analysis)
 target_include_directories(integration_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 

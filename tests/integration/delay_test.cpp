@@ -12,6 +12,7 @@
 #include "master/tcp_lockstep_link.hpp"
 #include "master/trial.hpp"
 #include "slave/in_process_link.hpp"
+#include "support/slave_of_minor.hpp"
 #include "support/slave_fixture.hpp"
 #include "support/source_dir.hpp"
 
@@ -141,62 +142,9 @@ TEST(Delay, BothSidesMustAgreeOnPassivityAndTheCouplingNeedsClosingAtTheSlave) {
 namespace forcelink {
 namespace {
 
-/// A slave of protocol 1.3 (as an older forcelink would be), one lockstep session: it welcomes in 1.3, and
-/// records each demand's payload length and answers it in the 1.3 layout.
-class Slave13 {
- public:
-  Slave13() : acceptor_(io_, {boost::asio::ip::make_address("127.0.0.1"), 0}) {
-    thread_ = std::thread([this] { serve(); });
-  }
-  ~Slave13() { thread_.join(); }
-  [[nodiscard]] boost::asio::ip::tcp::endpoint endpoint() const { return acceptor_.local_endpoint(); }
-  std::vector<std::uint32_t> demand_lengths;
-
- private:
-  void serve() {
-    boost::asio::ip::tcp::socket s = acceptor_.accept();
-    protocol::FrameDecoder decoder;
-    std::array<std::uint8_t, 4096> buf{};
-    std::uint32_t seq = 0;
-    for (;;) {
-      boost::system::error_code ec;
-      const std::size_t n = s.read_some(boost::asio::buffer(buf), ec);
-      if (ec) return;
-      std::span<const std::uint8_t> in(buf.data(), n);
-      while (!in.empty()) {
-        in = in.subspan(decoder.feed(in));
-        if (decoder.status() != protocol::FrameDecoder::Status::kFrameReady) break;
-        const auto d = protocol::decode(decoder.header(), decoder.payload());
-        const auto reply = [&](const protocol::Message& m) {
-          const auto bytes = protocol::encode(m, {seq++, 0, 0, 3});
-          boost::asio::write(s, boost::asio::buffer(bytes));
-        };
-        if (std::holds_alternative<protocol::Hello>(d.message)) {
-          protocol::Welcome w;
-          w.version = {1, 3};
-          w.control_period_ns = 1'000'000;
-          w.environment_name = "scalpel_skin";
-          reply(w);
-        } else if (std::holds_alternative<protocol::ForceDemand>(d.message)) {
-          demand_lengths.push_back(decoder.header().payload_length);
-          protocol::EnvFeedback fb;
-          fb.echo_sequence = decoder.header().sequence;
-          reply(fb);
-        } else {
-          return;  // Bye
-        }
-        decoder.next();
-      }
-    }
-  }
-  boost::asio::io_context io_;
-  boost::asio::ip::tcp::acceptor acceptor_;
-  std::thread thread_;
-};
-
 TEST(Delay, A14MasterSpeaks13ToA13SlaveAndA13MasterIsAnsweredIn13) {
   {  // this master, an older slave: 72-byte demands, no energies expected
-    Slave13 old;
+    testing::SlaveOfMinor old(3);
     master::TcpLockstepLink link(old.endpoint(), 1000.0, "new master");
     EXPECT_EQ(link.welcome().version.minor, 3);
     for (int i = 0; i < 3; ++i) link.exchange(protocol::ForceDemand{{1, 0, 0}, {}, {}, 0.5}, 0);

@@ -34,17 +34,17 @@ void expect_reencodes(const Decoded& d, const std::vector<std::uint8_t>& bytes) 
   EXPECT_EQ(encode(d.result.message, {d.header.sequence, d.header.timestamp_ns, d.header.flags}), bytes);
 }
 
-// Hello: controller, lockstep, 1000 Hz, name "m", proposing 1.1, in a 1.4 header; sequence 0, timestamp
+// Hello: controller, lockstep, 1000 Hz, name "m", proposing 1.1, in a 1.6 header; sequence 0, timestamp
 // 1000 ns.
 const std::string kHello =
     "464c4e4b"
-    "0105"
+    "0106"
     "01"
     "00"
     "00000000"
     "e803000000000000"
     "0f000000"
-    "90f64b19"
+    "e36a569a"
     "01"
     "01"
     "01"
@@ -56,13 +56,13 @@ const std::string kHello =
 // sequence 1, timestamp 2000 ns.
 const std::string kDemand =
     "464c4e4b"
-    "0105"
+    "0106"
     "04"
     "00"
     "01000000"
     "d007000000000000"
     "50000000"
-    "9ad06ae2"
+    "95928a6d"
     "000000000000f83f"
     "00000000000000c0"
     "000000000000d03f"
@@ -73,18 +73,40 @@ const std::string kDemand =
     "0000000000000000"
     "000000000000e0bf"
     "000000000000e83f";
+// The same demand from a 1.6 master, engaged (the flags byte after W_in, bit 0).
+const std::string kDemandEngaged =
+    "464c4e4b"
+    "0106"
+    "04"
+    "00"
+    "01000000"
+    "d007000000000000"
+    "51000000"
+    "591e1555"
+    "000000000000f83f"
+    "00000000000000c0"
+    "000000000000d03f"
+    "7b14ae47e17a843f"
+    "0000000000000000"
+    "0000000000000000"
+    "0000000000000000"
+    "0000000000000000"
+    "000000000000e0bf"
+    "000000000000e83f"
+    "01";
+
 // EnvFeedback F_e = (0.5, 0, 0), position (1, 2, -3) mm, at rest, in contact and zeroed, depth 4 mm,
 // tick 42, echo sequence 1 and timestamp 2000 ns, W_in 0.125 J and W_out 0.0625 J (flag bit 4, since 1.4);
 // its own sequence 7, timestamp 3000 ns.
 const std::string kFeedback =
     "464c4e4b"
-    "0105"
+    "0106"
     "05"
     "00"
     "07000000"
     "b80b000000000000"
     "75000000"
-    "7dbc06ac"
+    "cccc5ff2"
     "000000000000e03f"
     "0000000000000000"
     "0000000000000000"
@@ -105,13 +127,13 @@ const std::string kFeedback =
 // between its arrival and the tick that applied it.
 const std::string kFeedbackWithWait =
     "464c4e4b"
-    "0105"
+    "0106"
     "05"
     "00"
     "07000000"
     "b80b000000000000"
     "79000000"
-    "cc387040"
+    "04f16e14"
     "000000000000e03f"
     "0000000000000000"
     "0000000000000000"
@@ -132,13 +154,13 @@ const std::string kFeedbackWithWait =
 // The same feedback with the contact detail (flag bit 3, since 1.3): obstacle 2 at (0.3, 0.04, 0.1) m.
 const std::string kFeedbackWithContact =
     "464c4e4b"
-    "0105"
+    "0106"
     "05"
     "00"
     "07000000"
     "b80b000000000000"
     "8f000000"
-    "0670c364"
+    "f29daa12"
     "000000000000e03f"
     "0000000000000000"
     "0000000000000000"
@@ -162,13 +184,13 @@ const std::string kFeedbackWithContact =
 // Reject 6 "server full".
 const std::string kReject =
     "464c4e4b"
-    "0105"
+    "0106"
     "03"
     "00"
     "00000000"
     "0500000000000000"
     "0f000000"
-    "2d2c4f48"
+    "5eb052cb"
     "0600"
     "0b00"
     "7365727665722066756c6c";
@@ -225,7 +247,7 @@ TEST(Conformance, HelloAsTheSpecWritesIt) {
   const auto d = decode_one(bytes);
   ASSERT_TRUE(d.result.ok()) << d.result.detail;
   const auto& h = std::get<Hello>(d.result.message);
-  EXPECT_EQ(h.version, (ProtocolVersion{1, 1}));  // a 1.1 client's proposal, in a 1.4 header
+  EXPECT_EQ(h.version, (ProtocolVersion{1, 1}));  // a 1.1 client's proposal, in a 1.6 header
   EXPECT_EQ(h.role, Role::kController);
   EXPECT_EQ(h.mode, Mode::kLockstep);
   EXPECT_EQ(h.requested_rate_hz, 1000.0);
@@ -245,6 +267,37 @@ TEST(Conformance, ForceDemandAsTheSpecWritesIt) {
   EXPECT_EQ(m.energy_in_j, 0.75);
   EXPECT_EQ(d.header.sequence, 1u);
   expect_reencodes(d, bytes);
+}
+
+TEST(Conformance, AnEngagedDemandAsTheSpecWritesItAndA15PeerGetsTheDemandWithoutTheFlag) {
+  const auto bytes = hex(strip(kDemandEngaged));
+  const auto d = decode_one(bytes);
+  ASSERT_TRUE(d.result.ok()) << d.result.detail;
+  const auto& m = std::get<ForceDemand>(d.result.message);
+  EXPECT_EQ(m.engaged, std::optional<bool>(true));
+  EXPECT_EQ(m.energy_in_j, 0.75);
+  expect_reencodes(d, bytes);
+  // A 1.5 slave's strict decoder refuses trailing bytes: it gets the 1.5 demand, byte for byte.
+  EXPECT_EQ(encode(m, {d.header.sequence, d.header.timestamp_ns, d.header.flags, 5}), hex(strip(kDemand)));
+  // And the 1.5 demand (no flags byte) reads as "not said", which leaves the slave to the old rule.
+  EXPECT_EQ(std::get<ForceDemand>(decode_one(hex(strip(kDemand))).result.message).engaged, std::nullopt);
+}
+
+TEST(Conformance, ADemandFlagsByteWithAReservedBitIsRefused) {
+  auto bytes = hex(strip(kDemandEngaged));
+  ForceDemand m = std::get<ForceDemand>(decode_one(bytes).result.message);
+  bytes = encode(m, {1, 2000, 0});
+  bytes.back() = 0x02;  // bit 1: reserved
+  // The CRC covers the payload: seal the frame again so that only the flags byte is wrong.
+  FrameHeader h;
+  h.type = static_cast<std::uint8_t>(MessageType::kForceDemand);
+  h.sequence = 1;
+  h.timestamp_ns = 2000;
+  h.payload_length = static_cast<std::uint32_t>(bytes.size() - kHeaderSize);
+  seal_frame(h, bytes);
+  const auto d = decode_one(bytes);
+  EXPECT_EQ(d.result.error, ProtocolError::kInvalidEnum) << d.result.detail;
+  EXPECT_NE(d.result.detail.find("demand flags"), std::string::npos) << d.result.detail;
 }
 
 std::vector<std::uint8_t> payload_of(const std::vector<std::uint8_t>& frame) {
