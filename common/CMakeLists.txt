@@ -13,11 +13,11 @@ add_library(forcelink_common
   net/frame_connection.cpp
   net/frame_socket.cpp
   net/handshake.cpp
+  net/loop_wakeup.cpp
   net/slave_watcher.cpp
   net/tls.cpp
   rt/fixed_rate_loop.cpp
   rt/latency_histogram.cpp
-  rt/loop_wakeup.cpp
   trial/trial_row.cpp)
 target_include_directories(forcelink_common PUBLIC ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/generated)
 # Boost.Asio 1.74's awaitable.hpp uses std::exchange without <utility>; include it first everywhere.

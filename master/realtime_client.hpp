@@ -15,9 +15,9 @@
 #include <boost/asio.hpp>
 
 #include "common/net/frame_connection.hpp"
+#include "common/net/loop_wakeup.hpp"
 #include "common/net/tls.hpp"
 #include "common/rt/latest_value.hpp"
-#include "common/rt/loop_wakeup.hpp"
 #include "master/realtime_link.hpp"
 #include "protocol/messages.hpp"
 

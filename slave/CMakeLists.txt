@@ -2,7 +2,9 @@ add_library(forcelink_slave
   analog_arm.cpp
   arm1dof.cpp
   manipulator3.cpp
-  realtime_engine.cpp
+  realtime_feedback.cpp
+  rt/hardware_lease.cpp
+  rt/realtime_engine.cpp
   scalpel_skin.cpp
   server.cpp
   session.cpp

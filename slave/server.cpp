@@ -35,8 +35,9 @@ Server::Server(asio::io_context& io, SlaveConfig config, const tcp::endpoint& en
       acceptor_(io),
       session_settings_{config_.handshake_timeout_s, config_.idle_timeout_s, config_.demand_rules(),
                         config_.sessions == Sessions::kShared},
-      engine_(io, config_, environment ? std::move(environment) : make_environment(config_.environment),
-              [this](const protocol::EnvFeedback& fb) { on_feedback(fb); }),
+      feedback_(io, [this](const PublishedFeedback& published) { on_feedback(published); }),
+      engine_(config_.engine_settings(),
+              environment ? std::move(environment) : make_environment(config_.environment), feedback_),
       running_{engine_.environment().name(),
                welcome_parameters(engine_.environment(), config_.demand_rules(),
                                   static_cast<double>(engine_.demand_window_ns()) * 1e-9)},
@@ -56,9 +57,11 @@ Server::Server(asio::io_context& io, SlaveConfig config, const tcp::endpoint& en
 
 Server::~Server() {
   engine_.stop();
+  feedback_.close();
 }
 
 void Server::start() {
+  feedback_.start();
   engine_.start();
   accept();
 }
@@ -174,6 +177,7 @@ void Server::stop(const std::string& why) {
   acceptor_.close(ec);
   accept_pause_.cancel();
   engine_.stop();
+  feedback_.close();
   for (const auto& [id, weak] : std::map(handshakes_))  // each ends with an error, and its handler with it
     if (auto stream = weak.lock()) {
       boost::system::error_code ignored;
@@ -199,7 +203,7 @@ bool Server::take_control(const Session& s, std::string& refusal) {
     return false;
   }
   controller_ = {s.id(), s.name(), utc_now_iso8601(), s.mode()};
-  if (s.mode() == protocol::Mode::kLockstep) engine_.set_publishing(false);
+  if (s.mode() == protocol::Mode::kLockstep) feedback_.set_publishing(false);
   spdlog::info("session {}: '{}' takes control ({})", s.id(), s.name(),
                s.mode() == protocol::Mode::kLockstep ? "lockstep" : "realtime");
   return true;
@@ -207,9 +211,9 @@ bool Server::take_control(const Session& s, std::string& refusal) {
 
 void Server::release_control(const Session& s) {
   if (controller_.session_id != s.id()) return;
-  engine_.set_direct_controller(nullptr);
+  feedback_.set_direct_controller(nullptr);
   if (controller_.mode == protocol::Mode::kRealtime) engine_.controller_left();
-  engine_.set_publishing(true);
+  feedback_.set_publishing(true);
   spdlog::info("session {}: '{}' released control; demand is zero", s.id(), s.name());
   controller_ = {};
 }
@@ -265,7 +269,8 @@ std::uint64_t Server::period_ns_for(const protocol::Hello& hello) const {
   return engine_.period_ns();
 }
 
-void Server::on_feedback(const protocol::EnvFeedback& fb) {
+void Server::on_feedback(const PublishedFeedback& published) {
+  const protocol::EnvFeedback& fb = published.feedback;
   if (!priority_checked_) {
     priority_checked_ = true;
     if (config_.realtime_priority > 0 && !engine_.loop().priority_applied())
@@ -279,9 +284,11 @@ void Server::on_feedback(const protocol::EnvFeedback& fb) {
                  config_.watchdog_ms, logged_trips_);
   }
   fault_log_.see(fb, engine_.environment());
-  // The controller first: it closes the control loop; observers only watch, so they never delay it.
-  if (auto it = sessions_.find(controller_.session_id);
-      it != sessions_.end() && it->second->is_controller() && it->second->mode() == protocol::Mode::kRealtime)
+  // The controller first (unless the loop wrote it its frame already): it closes the control loop; observers
+  // only watch, so they never delay it.
+  if (auto it = sessions_.find(controller_.session_id); !published.sent_to_controller && it != sessions_.end() &&
+                                                        it->second->is_controller() &&
+                                                        it->second->mode() == protocol::Mode::kRealtime)
     it->second->deliver(fb);
   for (auto& [id, s] : sessions_)
     if (s->is_observer()) s->deliver(fb);

@@ -18,7 +18,8 @@
 
 #include "common/net/net_stream.hpp"
 #include "slave/fault_log.hpp"
-#include "slave/realtime_engine.hpp"
+#include "slave/realtime_feedback.hpp"
+#include "slave/rt/realtime_engine.hpp"
 #include "slave/session_host.hpp"
 #include "slave/slave_config.hpp"
 
@@ -78,7 +79,7 @@ class Server final : public SessionHost {
   void lockstep_feedback(const protocol::EnvFeedback& fb, const Session& from) override;
   [[nodiscard]] bool observed() const noexcept override { return observed_.load(std::memory_order_relaxed); }
   void direct_controller(std::shared_ptr<FrameConnection> connection) override {
-    engine_.set_direct_controller(std::move(connection));
+    feedback_.set_direct_controller(std::move(connection));
   }
 
  private:
@@ -92,7 +93,7 @@ class Server final : public SessionHost {
   void accept_tls(tcp::socket socket);
   void on_accept_error(const boost::system::error_code& ec);
   void refuse_over_capacity(tcp::socket socket);
-  void on_feedback(const protocol::EnvFeedback& fb);
+  void on_feedback(const PublishedFeedback& published);
   /// Takes the controller slot, or explains who holds it.
   bool take_control(const Session& s, std::string& refusal);
   void release_control(const Session& s);
@@ -105,6 +106,7 @@ class Server final : public SessionHost {
   std::uint16_t port_ = 0;
   SessionSettings session_settings_;
   std::atomic<bool> observed_{false};  // set when an observer is admitted, recounted when a session leaves
+  RealtimeFeedback feedback_;  // the engine's sink: before the engine, which publishes to it
   RealtimeEngine engine_;
   EnvironmentDescription running_;
   std::map<std::uint64_t, std::shared_ptr<Session>> sessions_;

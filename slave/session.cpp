@@ -211,7 +211,9 @@ void Session::on_demand(const FrameHeader& h, const ForceDemand& d) {
 }
 
 void Session::deliver(const EnvFeedback& fb) {
-  if (conn_->direct()) return;  // the loop wrote it already
+  // The direct stream is on: the loop writes the controller's frames itself, and one that was handed here
+  // before it opened is stale by now (send_latest would also end the direct stream).
+  if (conn_->direct()) return;
   if (role_ == Role::kObserver && last_delivered_tick_ != 0 &&
       fb.slave_tick - last_delivered_tick_ < observer_every_)
     return;

@@ -9,9 +9,9 @@
 #include <boost/asio.hpp>
 
 #include "common/net/frame_connection.hpp"
+#include "common/net/loop_wakeup.hpp"
 #include "common/net/one_way_delay.hpp"
 #include "common/rt/latest_value.hpp"
-#include "common/rt/loop_wakeup.hpp"
 #include "slave/fault_log.hpp"
 #include "slave/session_host.hpp"
 #include "slave/slave_core.hpp"

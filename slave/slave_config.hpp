@@ -83,6 +83,9 @@ struct SlaveConfig {
   EnvironmentConfig environment;
 
   [[nodiscard]] DemandRules demand_rules() const { return {max_demand, coupling, passivity}; }
+  [[nodiscard]] EngineSettings engine_settings() const {
+    return {rate_hz, clock_skew_ppm, watchdog_ms, demand_window_us, realtime_priority, demand_rules()};
+  }
 
   template <class V>
   void visit(V& v) {

@@ -162,3 +162,11 @@ add_dependencies(view_process_tests forcelink-view forcelink-master forcelink-sl
 # House style's "small functions": no function in the project's C++ over 80 lines (scripts/check-function-length).
 add_test(NAME Style.NoFunctionOver80Lines
          COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-function-length --repo ${PROJECT_SOURCE_DIR} --max 80)
+
+# The real-time loops know nothing of the network: nothing under an rt/ folder reaches Asio or common/net/
+# (scripts/check-rt-includes), and the check itself refuses a loop's file that does, directly or through a
+# header of its own.
+add_test(NAME Style.RealtimeLoopsIncludeNoNetwork
+         COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-rt-includes --repo ${PROJECT_SOURCE_DIR})
+add_test(NAME Style.TheRealtimeIncludeCheckRefusesALoopThatReachesTheNetwork
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/rt_includes_check_test.sh ${PROJECT_SOURCE_DIR})

@@ -225,17 +225,19 @@ class FrameConnection : public std::enable_shared_from_this<FrameConnection> {
 
 /// Where a real-time loop finds the connection it writes its frames onto (FrameConnection::send_direct): the
 /// network thread sets and clears it, the loop sends through it. A clear returns once no send uses the
-/// connection it held.
+/// connection it held. The loop never waits here: it only tries the lock, which the network thread holds
+/// just while it swaps the connection.
 class DirectSlot {
  public:
   void set(std::shared_ptr<FrameConnection> connection) {
     std::lock_guard hold(mutex_);
     connection_ = std::move(connection);
   }
-  /// False when there is no connection or its direct stream is off: then the caller sends the ordinary way.
+  /// False when there is no connection, its direct stream is off, or the network thread is swapping it:
+  /// then the caller sends the ordinary way.
   bool send(const protocol::Message& m) noexcept {
-    std::lock_guard hold(mutex_);
-    return connection_ && connection_->send_direct(m);
+    std::unique_lock hold(mutex_, std::try_to_lock);
+    return hold.owns_lock() && connection_ && connection_->send_direct(m);
   }
 
  private:

@@ -14,7 +14,8 @@
 #include "master/realtime_trial.hpp"
 #include "master/recorder.hpp"
 #include "master/tcp_lockstep_link.hpp"
-#include "slave/realtime_engine.hpp"
+#include "slave/realtime_feedback.hpp"
+#include "slave/rt/realtime_engine.hpp"
 #include "slave/scalpel_skin.hpp"
 #include "slave/server.hpp"
 
@@ -115,8 +116,10 @@ TEST(NoAllocation, TheSlavesRealtimeLoopAllocatesNothingInSteadyState) {
   boost::asio::io_context io;
   auto env = std::make_unique<CountingEnvironment>();
   auto* counted = env.get();
-  slave::RealtimeEngine engine(io, slave::SlaveConfig{}, std::move(env), [](const protocol::EnvFeedback&) {});
+  slave::RealtimeFeedback feedback(io, [](const slave::PublishedFeedback&) {});  // the slave's own sink
+  slave::RealtimeEngine engine(slave::SlaveConfig{}.engine_settings(), std::move(env), feedback);
   g_allocations = 0;
+  feedback.start();
   engine.start();
   std::thread network([&] { io.run_for(std::chrono::milliseconds(900)); });
   for (int k = 0; k < 800; ++k) {
@@ -126,6 +129,7 @@ TEST(NoAllocation, TheSlavesRealtimeLoopAllocatesNothingInSteadyState) {
   network
       .join();  // the network thread owns the wake-up descriptor: let it finish before the engine closes it
   engine.stop();
+  feedback.close();
   ASSERT_GT(counted->ticks(), kWarmUpTicks + 100) << "the loop did not run long enough to measure";
   EXPECT_EQ(g_allocations.load(), 0u);
 }

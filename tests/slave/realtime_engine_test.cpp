@@ -7,8 +7,10 @@
 #include <mutex>
 #include <thread>
 
+#include <boost/asio.hpp>
+
 #include "common/rt/clock.hpp"
-#include "slave/realtime_engine.hpp"
+#include "slave/rt/realtime_engine.hpp"
 
 namespace forcelink {
 namespace {
@@ -64,8 +66,7 @@ struct Engine {
     config.demand_window_us = window_us;
     auto env = std::make_unique<WitnessEnvironment>(hardware);
     witness = env.get();
-    engine = std::make_unique<slave::RealtimeEngine>(io, config, std::move(env),
-                                                     [](const protocol::EnvFeedback&) {});
+    engine = std::make_unique<slave::RealtimeEngine>(config.engine_settings(), std::move(env), sink);
     engine->start();
     network = std::thread([this] { io.run(); });
     while (engine->loop().deadline_ns() == 0) std::this_thread::sleep_for(std::chrono::milliseconds(1));
@@ -105,6 +106,10 @@ struct Engine {
       std::this_thread::sleep_for(std::chrono::microseconds(100));
   }
 
+  /// The engine's feedback goes nowhere: these tests watch the environment's steps.
+  struct NoFeedback final : slave::FeedbackSink {
+    void publish(const protocol::EnvFeedback&) noexcept override {}
+  } sink;
   boost::asio::io_context io;
   boost::asio::executor_work_guard<boost::asio::io_context::executor_type> guard{io.get_executor()};
   WitnessEnvironment* witness = nullptr;

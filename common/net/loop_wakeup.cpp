@@ -1,4 +1,4 @@
-#include "common/rt/loop_wakeup.hpp"
+#include "common/net/loop_wakeup.hpp"
 
 #include <sys/eventfd.h>
 #include <unistd.h>

@@ -1,46 +1,41 @@
 #pragma once
 // The slave's real-time side: its own thread stepping the shared environment at a fixed rate, the latest
-// demand in and the latest feedback out through lock-free mailboxes; the network thread is woken for each new
-// feedback through a LoopWakeup.
+// demand in through a lock-free mailbox and each step's feedback out to a FeedbackSink. It knows nothing of
+// the network: no socket, no Asio, no connection (scripts/check-rt-includes holds every file under an rt/
+// folder to that); the slave's network side implements the sink (slave/realtime_feedback.hpp).
 //
 // A model's step may come forward to the demand: one that arrives within demand_window_us before the tick
 // is stepped at once, on the network thread, and the tick then finds its period stepped. The master's phase
 // lock aims its demands a margin before the tick (master/phase_lock.hpp); without this the demand would sit
 // out that margin, which is pure delay. Steps stay one per period of the slave's clock, each at most the
-// window early. A hardware slave samples on its clock alone. The step mutex is held for one step (about a
-// microsecond for the models); the loop's tick waits on it only when it comes during an early step.
+// window early. A hardware slave samples on its clock alone.
+//
+// No lock the loop can block on: a period is claimed by an atomic compare-and-swap (whoever claims it steps
+// it), the step itself is one thread's at a time through a StepTurn (the loop hands its step over rather
+// than wait), and a lent hardware environment's lease is only ever try-locked by the loop.
 #include <atomic>
 #include <cstdint>
-#include <functional>
 #include <memory>
 #include <mutex>
 
-#include <boost/asio.hpp>
-
-#include "common/net/frame_connection.hpp"
 #include "common/rt/fixed_rate_loop.hpp"
 #include "common/rt/latest_value.hpp"
-#include "common/rt/loop_wakeup.hpp"
 #include "protocol/messages.hpp"
-#include "slave/slave_config.hpp"
+#include "slave/rt/engine_settings.hpp"
+#include "slave/rt/feedback_sink.hpp"
+#include "slave/rt/hardware_lease.hpp"
+#include "slave/rt/step_turn.hpp"
 #include "slave/slave_core.hpp"
 
 namespace forcelink::slave {
 
 class RealtimeEngine {
  public:
-  using FeedbackHandler = std::function<void(const protocol::EnvFeedback&)>;
-
-  /// on_feedback runs on the io_context's thread, once per loop tick (or fewer, if the thread lags:
-  /// then the newest feedback wins).
-  RealtimeEngine(boost::asio::io_context& io, const SlaveConfig& config, FeedbackHandler on_feedback);
-  /// With an environment of the caller's (a hardware slave, or a test's instrumented model).
-  RealtimeEngine(boost::asio::io_context& io, const SlaveConfig& config,
-                 std::unique_ptr<Environment> environment, FeedbackHandler on_feedback);
+  /// `sink` outlives the engine; it hears each step's feedback.
+  RealtimeEngine(const EngineSettings& settings, std::unique_ptr<Environment> environment, FeedbackSink& sink);
   ~RealtimeEngine();
 
   void start();
-  /// Stops the loop and closes the wake-up. Call it on the io_context's thread, or once that thread is done.
   void stop();
 
   // Network thread only.
@@ -49,14 +44,11 @@ class RealtimeEngine {
   void set_demand(const protocol::ForceDemand& demand, std::uint32_t sequence, std::uint64_t timestamp_ns,
                   std::uint64_t queued_ns = 0);
   void controller_left();
-  /// The realtime controller's connection: each tick writes its feedback onto it from the loop's thread,
-  /// before the observers' go to the network thread (FrameConnection::send_direct). nullptr: none. Returns
-  /// once no tick uses the previous one.
-  void set_direct_controller(std::shared_ptr<FrameConnection> connection);
-  /// While false the loop keeps stepping but publishes nothing (a lockstep controller feeds the observers).
-  void set_publishing(bool on) { publishing_.store(on, std::memory_order_release); }
 
   [[nodiscard]] std::uint64_t watchdog_trips() const { return trips_.load(std::memory_order_relaxed); }
+  /// Periods the loop left unstepped rather than wait (StepTurn: the network thread held a step of the loop's
+  /// for a whole period).
+  [[nodiscard]] std::uint64_t skipped_steps() const { return turn_.skipped(); }
   [[nodiscard]] std::uint64_t period_ns() const { return period_ns_; }
   /// [ns] how long before its tick a demand is stepped on arrival (0: never; always 0 for hardware).
   [[nodiscard]] std::uint64_t demand_window_ns() const { return window_ns_; }
@@ -83,40 +75,37 @@ class RealtimeEngine {
     std::uint64_t queued_ns = 0;
     bool controller_present = false;
   };
+  /// One step's inputs, as the loop hands them over.
+  struct Step {
+    DemandSample demand;
+    std::uint64_t tick_ns = 0;
+  };
 
   TickResult tick() noexcept;
+  /// Claims period `due` for one step: false when it is stepped (or claimed) already.
+  bool claim(std::uint64_t due) noexcept;
+  /// The network thread's step brought forward, and any step the loop handed over meanwhile.
+  void step_early(const DemandSample& d, std::uint64_t due) noexcept;
   /// One step with demand d; tick_ns: the time of the tick it stands for (the feedback reports the demand's
-  /// wait until then). Under step_mutex_.
+  /// wait until then). The turn's holder only.
   void step(const DemandSample& d, std::uint64_t tick_ns) noexcept;
   /// True when the loop must leave a lent hardware environment to its borrower this tick.
   bool lent_out(std::unique_lock<std::mutex>& hold) noexcept;
 
-  /// The lease of a hardware environment, shared with the borrower (which may outlive the engine).
-  struct Lease {
-    std::mutex stepping;  ///< held by whoever steps the hardware: the loop, or the borrower
-    std::atomic<bool> lent{false};
-    std::atomic<std::uint64_t> last_step_ns{0};
-  };
-  class Borrowed;
-
   SlaveCore core_;
-  std::shared_ptr<Lease> lease_;  ///< a hardware environment's lease; null for a model (lockstep gets a copy)
+  std::shared_ptr<HardwareLease> lease_;  ///< a hardware environment's; null for a model (lockstep gets a copy)
   std::unique_lock<std::mutex> suspended_;  ///< the lease's lock, held from suspend() to resume()
   std::uint64_t period_ns_;
   std::uint64_t watchdog_ns_;
-  FeedbackHandler on_feedback_;
+  FeedbackSink& sink_;
   LatestValue<DemandSample> demand_box_;
-  LatestValue<protocol::EnvFeedback> feedback_box_;
-  DirectSlot direct_;  // the realtime controller's connection, written from the loop
-  LoopWakeup wakeup_;
-  std::atomic<bool> publishing_{true};
   std::atomic<std::uint64_t> trips_{0};
-  std::uint64_t window_ns_;                // 0: every step at its tick
-  double period_s_;                        // the model's dt [s]
-  std::mutex step_mutex_;                  // the tick, and a step brought forward on the network thread
-  std::uint64_t stepped_due_ = 0;          // under step_mutex_: the deadline whose period is stepped
-  bool was_zeroed_ = true;                 // under step_mutex_
-  std::uint64_t applied_received_ns_ = 0;  // under step_mutex_: the arrival of the demand last applied
+  std::uint64_t window_ns_;                       // 0: every step at its tick
+  double period_s_;                               // the model's dt [s]
+  std::atomic<std::uint64_t> stepped_due_{0};     // the deadline whose period is claimed
+  StepTurn<Step> turn_;                           // who steps now: the loop, or the network thread
+  bool was_zeroed_ = true;                        // the turn's holder's
+  std::uint64_t applied_received_ns_ = 0;         // the turn's holder's: the arrival of the demand last applied
   FixedRateLoop loop_;
 };
 
