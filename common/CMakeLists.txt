@@ -9,6 +9,7 @@ add_library(forcelink_common
   daq/range_choice.cpp
   model/task.cpp
   model/reach_plan.cpp
+  net/direct_writer.cpp
   net/endpoint.cpp
   net/frame_connection.cpp
   net/frame_socket.cpp

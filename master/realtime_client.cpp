@@ -32,7 +32,7 @@ void RealtimeClient::start() {
     wakeup_.wait([this] {
       bool fresh = false;
       const ForceDemand& d = demand_box_.read(&fresh);
-      if (fresh && conn_ && welcomed_ && conn_->is_open() && !conn_->direct()) conn_->send_latest(d);
+      if (fresh && conn_ && welcomed_ && conn_->is_open() && !conn_->direct_open()) conn_->send_stream(d);
     });
   });
   thread_ = std::thread([this] { io_.run(); });
@@ -46,7 +46,7 @@ void RealtimeClient::stop(const std::string& reason) {
     wakeup_.close();
     direct_.set(nullptr);
     if (conn_) {
-      conn_->send(Bye{reason});
+      conn_->send_control(Bye{reason});
       conn_->close_after_flush(reason);
     }
   });
@@ -163,7 +163,7 @@ void RealtimeClient::open(NetStream stream) {
                   spdlog::error("protocol error from the slave: {}", detail);
                 },
                 [this](const std::string& why) { on_closed(why); }});
-  conn_->send(make_hello(Role::kController, Mode::kRealtime, rate_hz_, name_));
+  conn_->send_control(make_hello(Role::kController, Mode::kRealtime, rate_hz_, name_));
 }
 
 void RealtimeClient::schedule_reconnect() {

@@ -66,7 +66,7 @@ class RealtimeClient final : public RealtimeLink {
   bool stopping_ = false;  // io thread
 
   // The fast path: in the clear, the loop writes each demand onto the socket itself (FrameConnection::
-  // send_direct); the mailbox and the wake-up of the network thread are the way over TLS.
+  // DirectWriter::write_stream); the mailbox and the wake-up of the network thread are the way over TLS.
   DirectSlot direct_;
 
   LatestValue<protocol::ForceDemand> demand_box_;

@@ -127,7 +127,7 @@ void Server::accept_tls(tcp::socket socket) {
         if (n == 1 && first != 0x16) {  // not a TLS handshake record: a client in the clear
           if (!finish("a client in the clear", peer)) return;
           auto conn = std::make_shared<FrameConnection>(std::move((*stream)->next_layer()));
-          conn->send(protocol::Reject{protocol::RejectCode::kBadHandshake,
+          conn->send_control(protocol::Reject{protocol::RejectCode::kBadHandshake,
                                       "this slave accepts TLS connections only: give the master tls.ca_file, "
                                       "tls.cert_file and tls.key_file (docs/SECURITY.md)"});
           conn->close_after_flush("client in the clear");
@@ -163,7 +163,7 @@ void Server::refuse_over_capacity(tcp::socket socket) {
     spdlog::warn("{} connection(s) refused: server full (max_connections {})", over_capacity_.take(),
                  config_.max_connections);
   auto conn = std::make_shared<FrameConnection>(std::move(socket));
-  conn->send(protocol::Reject{
+  conn->send_control(protocol::Reject{
       protocol::RejectCode::kServerFull,
       "server full: " + std::to_string(config_.max_connections) + " connections (max_connections)"});
   conn->close_after_flush("server full");

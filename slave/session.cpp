@@ -61,7 +61,7 @@ void Session::arm_idle_timer() {
     if (monotonic_ns() - self->conn_->last_frame_ns() >= idle_ns) {
       spdlog::warn("session {} ('{}'): silent for {} s, closing", self->id_, self->name_,
                    self->host_.session_settings().idle_timeout_s);
-      self->conn_->send(Bye{"idle timeout"});
+      self->conn_->send_control(Bye{"idle timeout"});
       self->conn_->close_after_flush("idle timeout");
       return;
     }
@@ -138,7 +138,7 @@ void Session::on_hello(const Hello& hello) {
     w.parameters = host_.running_environment().parameters;
   }
   active_ = true;
-  conn_->send(w);
+  conn_->send_control(w);
   if (lockstep_core_ && host_.session_settings().lockstep_on_own_thread && !conn_->is_tls()) {
     lockstep_wakeup_.emplace(io_);
     lockstep_wakeup_->wait([weak = weak_from_this()] {
@@ -184,7 +184,7 @@ void Session::on_own_demand(const FrameHeader& h, const ForceDemand& d) {
   }
   const EnvFeedback fb = step_lockstep(h, d);
   // False only once the io thread has taken the socket back to close it.
-  conn_->send_own_ordered(fb);
+  conn_->answer_on_own_thread(fb);
   if (host_.observed()) {
     lockstep_box_.publish(fb);
     lockstep_wakeup_->notify();
@@ -202,7 +202,7 @@ void Session::on_demand(const FrameHeader& h, const ForceDemand& d) {
   if (auto problem = sequence_problem(h)) return violation(*problem);
   if (lockstep_core_) {
     const EnvFeedback fb = step_lockstep(h, d);
-    conn_->send_ordered(fb);  // every demand gets its answer, in order, even when the peer pipelines
+    conn_->send_answer(fb);  // every demand gets its answer, in order, even when the peer pipelines
     host_.lockstep_feedback(fb, *this);
     return;
   }
@@ -212,13 +212,13 @@ void Session::on_demand(const FrameHeader& h, const ForceDemand& d) {
 
 void Session::deliver(const EnvFeedback& fb) {
   // The direct stream is on: the loop writes the controller's frames itself, and one that was handed here
-  // before it opened is stale by now (send_latest would also end the direct stream).
-  if (conn_->direct()) return;
+  // before it opened is stale by now (send_stream would also close the direct writer).
+  if (conn_->direct_open()) return;
   if (role_ == Role::kObserver && last_delivered_tick_ != 0 &&
       fb.slave_tick - last_delivered_tick_ < observer_every_)
     return;
   last_delivered_tick_ = fb.slave_tick;
-  conn_->send_latest(fb);
+  conn_->send_stream(fb);
 }
 
 void Session::on_protocol_error(ProtocolError e, const std::string& detail, const FrameHeader& h) {
@@ -228,26 +228,26 @@ void Session::on_protocol_error(ProtocolError e, const std::string& detail, cons
   spdlog::warn("session {} ('{}') from {}: protocol error: {}; closing this session", id_, name_,
                conn_->peer(), detail);
   // The stream from the peer has lost its framing; ours has not: say why before closing.
-  conn_->send(Bye{"protocol error: " + detail});
+  conn_->send_control(Bye{"protocol error: " + detail});
   conn_->close_after_flush("protocol error: " + detail);
 }
 
 void Session::refuse(RejectCode code, const std::string& reason) {
   spdlog::warn("session {} ('{}') from {}: refused: {}", id_, name_, conn_->peer(), reason);
-  conn_->send(Reject{code, reason});
+  conn_->send_control(Reject{code, reason});
   conn_->close_after_flush("refused: " + reason);
 }
 
 void Session::violation(const std::string& what) {
   spdlog::warn("session {} ('{}'): protocol violation: {}; closing this session", id_, name_, what);
-  conn_->send(Bye{"protocol violation: " + what});
+  conn_->send_control(Bye{"protocol violation: " + what});
   conn_->close_after_flush("protocol violation");
 }
 
 void Session::shutdown(const std::string& why) {
   timer_.cancel();
   if (!active_) return refuse(RejectCode::kShuttingDown, "the slave is shutting down: " + why);
-  conn_->send(Bye{why});
+  conn_->send_control(Bye{why});
   conn_->close_after_flush(why);
 }
 

@@ -55,7 +55,7 @@ class SessionHost {
   /// thread with its feedback only then).
   [[nodiscard]] virtual bool observed() const noexcept = 0;
   /// The realtime controller's connection, for the loop to write its feedback onto directly (the fast path,
-  /// FrameConnection::send_direct); nullptr when it leaves.
+  /// DirectWriter::write_stream); nullptr when it leaves.
   virtual void direct_controller(std::shared_ptr<FrameConnection> connection) = 0;
 };
 

@@ -2,11 +2,8 @@
 #include "common/net/endpoint.hpp"
 
 #include <fcntl.h>
-#include <linux/sockios.h>
 #include <netinet/in.h>
 #include <netinet/tcp.h>
-#include <poll.h>
-#include <sys/ioctl.h>
 #include <sys/socket.h>
 
 #include <cerrno>
@@ -30,7 +27,8 @@ FrameConnection::FrameConnection(NetStream stream, std::chrono::milliseconds sta
       stall_timeout_(stall_timeout),
       stall_timer_(stream_.socket().get_executor()),
       room_timer_(stream_.socket().get_executor()),
-      close_timer_(stream_.socket().get_executor()) {
+      close_timer_(stream_.socket().get_executor()),
+      direct_(encoder_, stall_timeout) {
   tcp::socket& socket = stream_.socket();
   boost::system::error_code ec;
   socket.set_option(tcp::no_delay(true), ec);  // one small frame per tick: never wait for Nagle
@@ -182,32 +180,6 @@ bool FrameConnection::own_consume(std::span<const std::uint8_t> in,
   return true;
 }
 
-bool FrameConnection::send_own_ordered(const protocol::Message& m) noexcept {
-  // The Welcome may still be on its way out: the direct stream opens when it is written.
-  const std::uint64_t since = monotonic_ns();
-  const auto stalled = [&] {
-    return std::chrono::nanoseconds(monotonic_ns() - since) >= stall_timeout_ ||
-           own_stop_.load(std::memory_order_acquire);
-  };
-  while (!direct_on_.load(std::memory_order_acquire)) {
-    if (stalled()) return false;
-    std::this_thread::sleep_for(std::chrono::microseconds(20));
-  }
-  std::lock_guard hold(direct_mutex_);
-  if (!direct_on_.load(std::memory_order_relaxed)) return false;
-  direct_begin_ = 0;
-  direct_end_ = encode_into(m, direct_out_);
-  for (Put put; (put = put_direct()) != Put::kDone;) {
-    if (put == Put::kFailed) return false;  // the read sees why
-    mark_direct_blocked();
-    pollfd p{direct_fd_, POLLOUT, 0};
-    ::poll(&p, 1, 10);
-    if (own_stop_.load(std::memory_order_acquire)) return false;
-  }
-  direct_blocked_since_ns_.store(0, std::memory_order_relaxed);
-  return true;
-}
-
 bool FrameConnection::peer_closed_its_end() noexcept {
   if (closed_) return true;
   tcp_info info{};
@@ -229,12 +201,7 @@ void FrameConnection::resume_reading() {
   consume(std::exchange(unread_, {}));
 }
 
-std::size_t FrameConnection::encode_into(const protocol::Message& m, std::span<std::uint8_t> out) {
-  // Called only when the frame goes to the socket: the sequence counts frames on the wire.
-  return protocol::encode(m, {next_sequence_++, monotonic_ns(), 0, peer_minor_}, out);
-}
-
-void FrameConnection::send(const protocol::Message& m) {
+void FrameConnection::send_control(const protocol::Message& m) {
   if (closed_ || closing_) return;
   if (!leave_direct()) return;
   if (control_.size() >= kMaxControlQueue) {
@@ -245,7 +212,7 @@ void FrameConnection::send(const protocol::Message& m) {
   pump();
 }
 
-void FrameConnection::send_latest(const protocol::Message& m) {
+void FrameConnection::send_stream(const protocol::Message& m) {
   if (closed_ || closing_) return;
   if (!leave_direct()) return;
   if (have_latest_) ++replaced_;
@@ -254,7 +221,7 @@ void FrameConnection::send_latest(const protocol::Message& m) {
   pump();
 }
 
-void FrameConnection::send_ordered(const protocol::Message& m) {
+void FrameConnection::send_answer(const protocol::Message& m) {
   if (closed_ || closing_) return;
   if (!leave_direct()) return;
   if (ordered_size_ == kOrderedCapacity) {  // reading pauses before this can happen; never drop an answer
@@ -269,24 +236,13 @@ int FrameConnection::unsent_bytes() const {
   return unsent_bytes_of(const_cast<NetStream&>(stream_).socket().native_handle());
 }
 
-int FrameConnection::unsent_bytes_of(int fd) noexcept {
-  int unsent = 0;
-  // Under TLS these are the encrypted bytes: each frame a record, 22 bytes more than in the clear.
-  if (::ioctl(fd, SIOCOUTQNSD, &unsent) != 0) return 0;
-  return unsent;
-}
-
 void FrameConnection::pump() {
   if (writing_ || closed_) return;
   if (control_.empty() && ordered_size_ == 0 && !have_latest_) {
     blocked_since_ns_ = 0;
     if (closing_) return close(close_reason_);
-    if (direct_wanted_ && !direct_on_.load(std::memory_order_relaxed)) {
-      {
-        std::lock_guard hold(direct_mutex_);
-        direct_fd_ = stream_.socket().native_handle();
-        direct_on_.store(true, std::memory_order_release);
-      }
+    if (direct_wanted_ && !direct_.is_open()) {
+      direct_.open(stream_.socket().native_handle());
       watch_direct();
     }
     return;
@@ -318,11 +274,11 @@ void FrameConnection::write_message(const protocol::Message& m) {
       std::holds_alternative<protocol::EnvFeedback>(m) || std::holds_alternative<protocol::ForceDemand>(m);
   std::size_t n = 0;
   if (stream) {
-    n = encode_into(m, stream_out_);
+    n = encoder_.encode(m, stream_out_);
   } else {
     // Control frames are rare and up to 64 kB: encode in one scratch buffer per thread, keep only the frame.
     thread_local std::vector<std::uint8_t> scratch(protocol::kMaxFrameSize);
-    n = encode_into(m, scratch);
+    n = encoder_.encode(m, scratch);
     control_out_.assign(scratch.begin(), scratch.begin() + static_cast<std::ptrdiff_t>(n));
   }
   if (n == 0) return pump();  // a field over its maximum: never put a frame we could not encode right
@@ -379,62 +335,26 @@ void FrameConnection::enable_direct() {
   pump();
 }
 
-FrameConnection::Put FrameConnection::put_direct() noexcept {
-  const ssize_t n = ::send(direct_fd_, direct_out_.data() + direct_begin_, direct_end_ - direct_begin_,
-                           MSG_DONTWAIT | MSG_NOSIGNAL);
-  if (n > 0) direct_begin_ += static_cast<std::size_t>(n);
-  if (direct_begin_ == direct_end_) return Put::kDone;
-  return n < 0 && errno != EAGAIN && errno != EWOULDBLOCK && errno != EINTR ? Put::kFailed : Put::kWouldBlock;
-}
-
-void FrameConnection::mark_direct_blocked() noexcept {
-  std::uint64_t none = 0;  // the io thread's watch_direct() closes a peer that takes nothing for too long
-  direct_blocked_since_ns_.compare_exchange_strong(none, monotonic_ns(), std::memory_order_relaxed);
-}
-
-bool FrameConnection::send_direct(const protocol::Message& m) noexcept {
-  std::lock_guard hold(direct_mutex_);
-  if (!direct_on_.load(std::memory_order_relaxed)) return false;
-  // A failed write is the io thread's to see, as a full buffer is: its read fails and it closes.
-  const auto blocked = [this] {
-    mark_direct_blocked();
-    return true;
-  };
-  if (direct_begin_ != direct_end_ && put_direct() != Put::kDone) return blocked();  // the rest goes first
-  if (unsent_bytes_of(direct_fd_) >= kMaxUnsentBytes) return blocked();  // dropped: a newer one comes
-  direct_begin_ = 0;
-  direct_end_ = encode_into(m, direct_out_);
-  if (put_direct() != Put::kDone) return blocked();
-  direct_blocked_since_ns_.store(0, std::memory_order_relaxed);
-  return true;
-}
-
 bool FrameConnection::leave_direct() {
   // The io thread takes the socket back, for good: a reader thread ends (and with it the reading, which only
   // closes follow), one not yet started never starts.
   stop_own_reader();
   own_wanted_ = false;
   if (!direct_wanted_) return true;
-  if (end_direct()) {
+  direct_wanted_ = false;
+  if (direct_.close()) {
     close_hard("a direct frame was left half written");
     return false;
   }
   return true;
 }
 
-bool FrameConnection::end_direct() {
-  direct_wanted_ = false;
-  std::lock_guard hold(direct_mutex_);
-  direct_on_.store(false, std::memory_order_release);
-  return direct_begin_ != direct_end_;
-}
-
 void FrameConnection::watch_direct() {
   // The writer thread cannot arm a timer: the io thread looks at its progress a few times per stall timeout.
   stall_timer_.expires_after(stall_timeout_ / 8);
   stall_timer_.async_wait([self = shared_from_this()](const boost::system::error_code& ec) {
-    if (ec || self->closed_ || !self->direct()) return;
-    const std::uint64_t since = self->direct_blocked_since_ns_.load(std::memory_order_relaxed);
+    if (ec || self->closed_ || !self->direct_open()) return;
+    const std::uint64_t since = self->direct_.blocked_since_ns();
     const auto blocked = std::chrono::nanoseconds(since == 0 ? 0 : monotonic_ns() - since);
     if (blocked >= self->stall_timeout_)
       return self->close_hard(
@@ -472,7 +392,8 @@ void FrameConnection::close_hard(const std::string& why) {
 void FrameConnection::close(const std::string& why) {
   if (closed_) return;
   stop_own_reader();
-  end_direct();  // before the descriptor closes: no direct write may meet it closed, or reused
+  direct_wanted_ = false;
+  direct_.close();  // before the descriptor closes: no direct write may meet it closed, or reused
   closed_ = true;
   control_.clear();
   ordered_size_ = 0;

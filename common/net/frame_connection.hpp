@@ -3,12 +3,13 @@
 // Boost.Asio examples' shape: a reader and a writer per connection, all on one io_context thread, so no
 // lock).
 //
-// Two ways to send, so that memory *and delay* per connection stay bounded whatever the peer or the network
-// does:
-//  - send(): control messages (Hello, Welcome, Reject, Heartbeat, Bye) in order, at most kMaxControlQueue;
-//  - send_latest(): the real-time stream (ForceDemand, EnvFeedback) through a single slot — a frame not yet
+// The Asio transport. One way to send per purpose, so that memory *and delay* per connection stay bounded
+// whatever the peer or the network does:
+//  - send_control(): control messages (Hello, Welcome, Reject, Heartbeat, Bye) in order, at most
+//    kMaxControlQueue;
+//  - send_stream(): the real-time stream (ForceDemand, EnvFeedback) through a single slot — a frame not yet
 //    on the wire is replaced by a newer one (latest value wins), so a slow reader never piles up stale data;
-//  - send_ordered(): the lockstep stream, where every answer counts: in order, none replaced; while
+//  - send_answer(): the lockstep stream, where every answer counts: in order, none replaced; while
 //    kOrderedCapacity answers wait, the connection stops reading, so a pipelining peer is slowed down by
 //    TCP's own flow control instead of losing answers.
 // Frames are encoded when they go to the socket, so the header's sequence is +1 for each frame on the wire.
@@ -16,16 +17,15 @@
 // (two stream frames) wait unsent in its send queue (TCP_NOTSENT_LOWAT wakes the writer when that falls), so
 // under congestion the newest state goes next, not a backlog of old ones.
 //
-// The direct stream (the controller's fast path, docs/LATENCY.md): a real-time loop may write its stream
-// frames onto the socket itself, from its own thread, instead of handing each to the io thread (one
-// wake-up less per frame). enable_direct() turns it on once everything queued is written; from then on the
-// io thread writes nothing until close, which turns it off first (so no direct write can meet a closed or
-// reused descriptor). In the clear only: a TLS stream's state belongs to the io thread.
+// The direct writer (the controller's fast path, docs/LATENCY.md; common/net/direct_writer.hpp): a real-time
+// loop may write its stream frames onto the socket itself, from its own thread, instead of handing each to
+// the io thread (one wake-up less per frame). enable_direct() opens it once everything queued is written;
+// from then on the io thread writes nothing until it sends again or closes, which close the writer first.
 //
 // The own reader (the lockstep controller's fast path, docs/LATENCY.md): the one controller of a shared slave
 // may have its connection read by a thread of its own, blocking on the socket as the floor's echo thread
-// does, instead of by the io thread's reactor; that thread also writes the answers. The io thread takes the
-// socket back, for good, before it writes or closes.
+// does, instead of by the io thread's reactor; that thread also writes the answers (answer_on_own_thread()).
+// The io thread takes the socket back, for good, before it writes or closes.
 //
 // Every close has a deadline: close_after_flush() closes hard (RST, unsent bytes dropped) after
 // kCloseDeadline, and a write that makes no progress for the stall timeout closes the connection, so a dead
@@ -44,6 +44,8 @@
 
 #include <boost/asio.hpp>
 
+#include "common/net/direct_writer.hpp"
+#include "common/net/frame_encoder.hpp"
 #include "common/net/net_stream.hpp"
 #include "protocol/codec.hpp"
 
@@ -55,7 +57,7 @@ class FrameConnection : public std::enable_shared_from_this<FrameConnection> {
   static constexpr std::size_t kMaxControlQueue = 32;
   static constexpr std::size_t kOrderedCapacity = 16;
   /// [bytes] unsent bytes in the kernel above which no further frame is written: two EnvFeedback frames.
-  static constexpr int kMaxUnsentBytes = 2 * 129;
+  static constexpr int kMaxUnsentBytes = forcelink::kMaxUnsentBytes;
   static constexpr std::chrono::milliseconds kCloseDeadline{250};
 
   struct Handlers {
@@ -81,43 +83,41 @@ class FrameConnection : public std::enable_shared_from_this<FrameConnection> {
   FrameConnection& operator=(const FrameConnection&) = delete;
 
   void start(Handlers handlers);
-  void send(const protocol::Message& m);
-  void send_latest(const protocol::Message& m);
-  void send_ordered(const protocol::Message& m);
+  void send_control(const protocol::Message& m);
+  void send_stream(const protocol::Message& m);
+  void send_answer(const protocol::Message& m);
   /// Closes now; pending frames are dropped.
   void close(const std::string& why);
   /// Stops reading, writes what is queued, then closes; after kCloseDeadline it closes hard regardless.
   void close_after_flush(const std::string& why);
 
-  /// Io thread: let send_direct() write stream frames from another thread, once the queues are empty (a
+  /// Io thread: open the direct writer for another thread's stream frames once the queues are empty (a
   /// no-op over TLS).
   void enable_direct();
-  /// Any one other thread (a real-time loop): writes a stream frame at once, without blocking — or drops it
-  /// while the kernel holds kMaxUnsentBytes unsent (the newest goes next, as with send_latest()). False
-  /// while the direct stream is off: then the caller sends the ordinary way.
-  bool send_direct(const protocol::Message& m) noexcept;
-  /// While it is on, the io thread closes the connection when direct frames find no room for longer than the
-  /// stall timeout, as it does for its own writes.
-  [[nodiscard]] bool direct() const noexcept { return direct_on_.load(std::memory_order_acquire); }
+  /// The direct writer: its write_stream() from one other thread (a real-time loop). While it is open, the
+  /// io thread closes the connection when direct frames find no room for longer than the stall timeout, as
+  /// it does for its own writes.
+  [[nodiscard]] DirectWriter& direct() noexcept { return direct_; }
+  [[nodiscard]] bool direct_open() const noexcept { return direct_.is_open(); }
 
   using DemandHandler = std::function<void(const protocol::FrameHeader&, const protocol::ForceDemand&)>;
   /// Io thread, from a message handler: from the next read on, a thread of the connection's own reads,
   /// blocking, and calls on_demand for each ForceDemand on that thread (which answers with
-  /// send_own_ordered()). Every other message, each protocol error and the end of the stream go to the
+  /// answer_on_own_thread()). Every other message, each protocol error and the end of the stream go to the
   /// handlers on the io thread, as before. In the clear only: a no-op over TLS (reading stays with the io
   /// thread).
   void read_on_own_thread(DemandHandler on_demand);
-  /// The own reader's thread: writes the frame whole and in order, waiting for room while the peer is slow
-  /// (TCP then slows a pipelining peer, as pausing the reads does); false once the io thread has taken the
-  /// socket back. A peer that takes nothing for the stall timeout is closed by the io thread.
-  bool send_own_ordered(const protocol::Message& m) noexcept;
+  /// The own reader's thread: the answer written whole and in order (DirectWriter::write_answer); false
+  /// once the io thread has taken the socket back. A peer that takes nothing for the stall timeout is closed
+  /// by the io thread.
+  bool answer_on_own_thread(const protocol::Message& m) noexcept { return direct_.write_answer(m, own_stop_); }
   [[nodiscard]] bool reads_on_own_thread() const noexcept { return own_wanted_; }
   /// Whether the peer has closed its end (the kernel has its FIN), whoever reads the socket: a peer that
   /// closed will send nothing more, whatever of its last frames is still being read.
   [[nodiscard]] bool peer_closed_its_end() noexcept;
 
   /// The minor version the session negotiated: frames sent from now on leave out newer fields.
-  void set_peer_minor(std::uint8_t minor) { peer_minor_ = minor; }
+  void set_peer_minor(std::uint8_t minor) { encoder_.peer_minor = minor; }
   [[nodiscard]] bool is_open() const { return !closed_; }
   /// [ns] when the last *complete* frame arrived: a peer trickling bytes that never make a frame stays idle.
   [[nodiscard]] std::uint64_t last_frame_ns() const { return last_frame_ns_.load(std::memory_order_relaxed); }
@@ -140,8 +140,6 @@ class FrameConnection : public std::enable_shared_from_this<FrameConnection> {
   void watch_direct();
   void close_hard(const std::string& why);
   [[nodiscard]] int unsent_bytes() const;
-  static int unsent_bytes_of(int fd) noexcept;
-  std::size_t encode_into(const protocol::Message& m, std::span<std::uint8_t> out);
   void write_message(const protocol::Message& m);
   /// What the decoder made of the input so far: nothing whole yet, a message, or a protocol error (`detail`
   /// names it). Frames a peer may send and we may ignore are skipped.
@@ -163,14 +161,7 @@ class FrameConnection : public std::enable_shared_from_this<FrameConnection> {
   void stop_own_reader();
   template <class F>
   void post_to_io(const std::weak_ptr<FrameConnection>& weak, F f);
-  enum class Put { kDone, kWouldBlock, kFailed };
-  /// One non-blocking write of what is left of the direct frame (direct_mutex_ held).
-  Put put_direct() noexcept;
-  /// A direct frame found no room: since when, for the io thread's stall watch.
-  void mark_direct_blocked() noexcept;
-  /// Turns the direct stream off; true when a direct frame was left half written (the stream is torn).
-  bool end_direct();
-  /// Before the io thread writes: the direct stream off; false (and closed hard) when it was torn.
+  /// Before the io thread writes: the direct writer closed; false (and closed hard) when it tore the stream.
   bool leave_direct();
 
   NetStream stream_;
@@ -199,22 +190,15 @@ class FrameConnection : public std::enable_shared_from_this<FrameConnection> {
   bool room_timer_armed_ = false;
   boost::asio::steady_timer close_timer_;
 
-  std::uint32_t next_sequence_ = 0;
-  std::uint8_t peer_minor_ = protocol::kVersionMinor;
+  FrameEncoder encoder_;
   std::atomic<std::uint64_t> last_frame_ns_{0};  // the own reader stores it, the io thread's idle timer reads
   std::uint64_t replaced_ = 0;
   bool closing_ = false;
   bool closed_ = false;
   std::string close_reason_;
 
-  // The direct stream. The mutex orders the writer thread's frames against end_direct().
-  std::mutex direct_mutex_;
-  std::atomic<bool> direct_on_{false};
-  bool direct_wanted_ = false;                     // io thread
-  std::array<std::uint8_t, 256> direct_out_{};     // the frame being written (writer thread)
-  std::size_t direct_begin_ = 0, direct_end_ = 0;  // its unwritten part
-  int direct_fd_ = -1;
-  std::atomic<std::uint64_t> direct_blocked_since_ns_{0};
+  DirectWriter direct_;
+  bool direct_wanted_ = false;  // io thread
 
   // The own reader.
   DemandHandler own_on_demand_;
@@ -223,7 +207,7 @@ class FrameConnection : public std::enable_shared_from_this<FrameConnection> {
   std::atomic<bool> own_stop_{false};
 };
 
-/// Where a real-time loop finds the connection it writes its frames onto (FrameConnection::send_direct): the
+/// Where a real-time loop finds the connection it writes its frames onto (DirectWriter::write_stream): the
 /// network thread sets and clears it, the loop sends through it. A clear returns once no send uses the
 /// connection it held. The loop never waits here: it only tries the lock, which the network thread holds
 /// just while it swaps the connection.
@@ -237,7 +221,7 @@ class DirectSlot {
   /// then the caller sends the ordinary way.
   bool send(const protocol::Message& m) noexcept {
     std::unique_lock hold(mutex_, std::try_to_lock);
-    return hold.owns_lock() && connection_ && connection_->send_direct(m);
+    return hold.owns_lock() && connection_ && connection_->direct().write_stream(m);
   }
 
  private:
