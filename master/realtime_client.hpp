@@ -65,8 +65,8 @@ class RealtimeClient final : public RealtimeLink {
   bool welcomed_ = false;  // io thread: this connection's Welcome arrived
   bool stopping_ = false;  // io thread
 
-  // The fast path: in the clear, the loop writes each demand onto the socket itself (FrameConnection::
-  // DirectWriter::write_stream); the mailbox and the wake-up of the network thread are the way over TLS.
+  // The fast path: in the clear, the loop writes each demand onto the socket itself
+  // (DirectWriter::write_stream); the mailbox and the wake-up of the network thread are the way over TLS.
   DirectSlot direct_;
 
   LatestValue<protocol::ForceDemand> demand_box_;
