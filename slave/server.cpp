@@ -283,6 +283,12 @@ void Server::on_feedback(const PublishedFeedback& published) {
     spdlog::warn("watchdog: controller silent for more than {} ms, demand zeroed (trip {})",
                  config_.watchdog_ms, logged_trips_);
   }
+  if (engine_.skipped_steps() != logged_skips_) {
+    logged_skips_ = engine_.skipped_steps();
+    spdlog::warn("real-time loop: a period left unstepped, the network thread held the step for a whole "
+                 "period ({} so far)",
+                 logged_skips_);
+  }
   fault_log_.see(fb, engine_.environment());
   // The controller first (unless the loop wrote it its frame already): it closes the control loop; observers
   // only watch, so they never delay it.

@@ -117,6 +117,7 @@ class Server final : public SessionHost {
   std::uint64_t next_session_id_ = 1;
   ControllerSlot controller_;
   std::uint64_t logged_trips_ = 0;
+  std::uint64_t logged_skips_ = 0;  // RealtimeEngine::skipped_steps() last logged
   bool stopping_ = false;
   bool priority_checked_ = false;
   /// Counts events and says when a warning about them is due: at most once a second, with the count.

@@ -6,6 +6,7 @@
 #include "common/net/endpoint.hpp"
 #include "common/net/tls.hpp"
 #include "slave/environments.hpp"
+#include "slave/rt/engine_settings.hpp"
 #include "slave/slave_core.hpp"
 
 namespace forcelink::slave {

@@ -44,7 +44,7 @@ TEST(MappingStage, AForceMappingRendersFsPlusFe) {
   c.kind = MappingKind::kPositionForce;
   c.stiffness_npm = 20.0;
   // Eq. 1: F_s = 20·0.01 = 0.2; eq. 2: F_m = F_s + F_e = 0.2 − 0.5.
-  const StageForces f = map_handle(Mapping(c), {0.01, 0, 0}, Vec3::Zero(), slave_at({}, {}, {-0.5, 0, 0}));
+  const StageForces f = map_handle(Mapping(c), {0.01, 0, 0}, Vec3::Zero(), slave_at(Vec3::Zero(), Vec3::Zero(), {-0.5, 0, 0}));
   EXPECT_NEAR(f.demand.x(), 0.2, 1e-15);
   EXPECT_NEAR(f.operator_force.x(), -0.3, 1e-15);
 }
@@ -96,7 +96,7 @@ TEST(SaturationStage, CapsTheOperatorForceKeepingItsDirectionAndLeavesTheDemand)
 TEST(PassivityStage, ChannelsPassFeThroughWhileTheLinkHasTheEnergyAndCountTheForwardInput) {
   MasterPorts ports;
   StageForces f{{1, 0, 0}, {0, 0, 0}};
-  const protocol::EnvFeedback fb = slave_at({}, {0.5, 0, 0}, {-0.2, 0, 0});
+  const protocol::EnvFeedback fb = slave_at(Vec3::Zero(), {0.5, 0, 0}, {-0.2, 0, 0});
   // W_in = F_s·v_s·dt = 1·0.5·0.01 = 0.005 J. The backward channel lets out −F_e = 0.2 at v_m = −1: power
   // −0.2 < 0, nothing to bound: F_m = F_s − 0.2 = 0.8 (F_s + F_e).
   const double w_in = channel_passivity(ports, f, true, fb, {-1, 0, 0}, 0.01, true);
@@ -108,7 +108,7 @@ TEST(PassivityStage, ChannelsPassFeThroughWhileTheLinkHasTheEnergyAndCountTheFor
 TEST(PassivityStage, ChannelsDampTheBackwardOutputBeyondTheSlavesInput) {
   MasterPorts ports;
   StageForces f{{0, 0, 0}, {0, 0, 0}};
-  protocol::EnvFeedback fb = slave_at({}, {}, {-2, 0, 0});
+  protocol::EnvFeedback fb = slave_at(Vec3::Zero(), Vec3::Zero(), {-2, 0, 0});
   fb.energy_in_j = 0.0;  // the slave has put nothing into the channel
   // −F_e = 2 N at v_m = 1 m/s for 0.01 s would let out 0.02 J of nothing: α = 0.02/(0.01·1²) = 2 N·s/m
   // takes it all, and F_m = F_s − (2 − 2·1) = 0.

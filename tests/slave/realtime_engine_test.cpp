@@ -11,6 +11,7 @@
 
 #include "common/rt/clock.hpp"
 #include "slave/rt/realtime_engine.hpp"
+#include "slave/slave_config.hpp"
 
 namespace forcelink {
 namespace {
