@@ -8,8 +8,9 @@
 namespace forcelink::protocol {
 namespace {
 
-/// ForceDemand's flags byte (since 1.6): bit 0 engaged; the others reserved, 0.
-constexpr std::uint8_t kDemandEngaged = 1u;
+/// ForceDemand's flags byte (since 1.6): bit 0 set in every flags byte (a byte without it is no flags byte
+/// but a byte too many, as a 1.5 decoder sees it), bit 1 engaged; the others reserved, 0.
+constexpr std::uint8_t kDemandFlags = 1u, kDemandEngaged = 2u;
 
 void put_vec(WireWriter& w, const Vec3& v) {
   for (double x : v) w.f64(x);
@@ -54,7 +55,7 @@ struct PayloadWriter {
     put_vec(w, m.master_position_m);
     put_vec(w, m.master_velocity_mps);
     if (peer_minor >= 4) w.f64(m.energy_in_j);
-    if (peer_minor >= 6 && m.engaged) w.u8(*m.engaged ? kDemandEngaged : std::uint8_t{0});
+    if (peer_minor >= 6 && m.engaged) w.u8(*m.engaged ? kDemandFlags | kDemandEngaged : kDemandFlags);
   }
   void operator()(const EnvFeedback& m) {
     const bool detail = m.in_contact && m.contact_obstacle != kNoObstacle && peer_minor >= 3;
@@ -214,7 +215,8 @@ ForceDemand read_force_demand(PayloadReader& r) {
   if (r.remaining() > 0) m.energy_in_j = r.energy("energy_in_j");
   if (r.remaining() > 0) {
     const std::uint8_t flags = r.u8();
-    if (flags & ~kDemandEngaged) r.fail(ProtocolError::kInvalidEnum, "demand flags");
+    if (!(flags & kDemandFlags)) r.fail(ProtocolError::kTrailingBytes, "demand flags");
+    if (flags & ~(kDemandFlags | kDemandEngaged)) r.fail(ProtocolError::kInvalidEnum, "demand flags");
     m.engaged = (flags & kDemandEngaged) != 0;
   }
   return m;

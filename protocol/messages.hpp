@@ -91,7 +91,7 @@ struct ForceDemand {
   /// coupling closed at the slave: into the whole link at the handle; docs/MODELS.md, "Passivity under
   /// delay"); 0 from an older peer.
   double energy_in_j = 0.0;
-  /// Since 1.6 (the demand's flags byte, bit 0): the master's controller is engaged — it renders the coupling
+  /// Since 1.6 (the demand's flags byte, bit 1): the master's controller is engaged — it renders the coupling
   /// or the mapping's force, and a slave that closes the coupling itself applies it. Empty from an older
   /// peer, and when the sender does not say (then "F_s exactly zero" means not engaged, as before 1.6).
   std::optional<bool> engaged;

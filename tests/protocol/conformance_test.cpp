@@ -73,7 +73,7 @@ const std::string kDemand =
     "0000000000000000"
     "000000000000e0bf"
     "000000000000e83f";
-// The same demand from a 1.6 master, engaged (the flags byte after W_in, bit 0).
+// The same demand from a 1.6 master, engaged (the flags byte after W_in: bit 0, a flags byte; bit 1, engaged).
 const std::string kDemandEngaged =
     "464c4e4b"
     "0106"
@@ -82,7 +82,7 @@ const std::string kDemandEngaged =
     "01000000"
     "d007000000000000"
     "51000000"
-    "591e1555"
+    "ae6e2eb4"
     "000000000000f83f"
     "00000000000000c0"
     "000000000000d03f"
@@ -93,7 +93,7 @@ const std::string kDemandEngaged =
     "0000000000000000"
     "000000000000e0bf"
     "000000000000e83f"
-    "01";
+    "03";
 
 // EnvFeedback F_e = (0.5, 0, 0), position (1, 2, -3) mm, at rest, in contact and zeroed, depth 4 mm,
 // tick 42, echo sequence 1 and timestamp 2000 ns, W_in 0.125 J and W_out 0.0625 J (flag bit 4, since 1.4);
@@ -287,7 +287,7 @@ TEST(Conformance, ADemandFlagsByteWithAReservedBitIsRefused) {
   auto bytes = hex(strip(kDemandEngaged));
   ForceDemand m = std::get<ForceDemand>(decode_one(bytes).result.message);
   bytes = encode(m, {1, 2000, 0});
-  bytes.back() = 0x02;  // bit 1: reserved
+  bytes.back() = 0x05;  // bit 0, a flags byte; bit 2: reserved
   // The CRC covers the payload: seal the frame again so that only the flags byte is wrong.
   FrameHeader h;
   h.type = static_cast<std::uint8_t>(MessageType::kForceDemand);
