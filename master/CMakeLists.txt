@@ -13,6 +13,7 @@ add_library(forcelink_master
   falcon/ftdi_link.cpp
   mapping.cpp
   operator_population.cpp
+  control_stages.cpp
   master_controller.cpp
   phase_lock.cpp
   realtime_client.cpp
@@ -20,6 +21,7 @@ add_library(forcelink_master
   recorded_trajectory.cpp
   recorder.cpp
   scripted_operator.cpp
+  stop_signals.cpp
   tcp_lockstep_link.cpp
   trial.cpp)
 target_link_libraries(forcelink_master PUBLIC forcelink_common PRIVATE PkgConfig::LIBUSB forcelink_warnings)

@@ -35,8 +35,9 @@ Server::Server(asio::io_context& io, SlaveConfig config, const tcp::endpoint& en
       acceptor_(io),
       session_settings_{config_.handshake_timeout_s, config_.idle_timeout_s, config_.demand_rules(),
                         config_.sessions == Sessions::kShared},
-      engine_(io, config_, environment ? std::move(environment) : make_environment(config_.environment),
-              [this](const protocol::EnvFeedback& fb) { on_feedback(fb); }),
+      feedback_(io, [this](const PublishedFeedback& published) { on_feedback(published); }),
+      engine_(config_.engine_settings(),
+              environment ? std::move(environment) : make_environment(config_.environment), feedback_),
       running_{engine_.environment().name(),
                welcome_parameters(engine_.environment(), config_.demand_rules(),
                                   static_cast<double>(engine_.demand_window_ns()) * 1e-9)},
@@ -56,9 +57,11 @@ Server::Server(asio::io_context& io, SlaveConfig config, const tcp::endpoint& en
 
 Server::~Server() {
   engine_.stop();
+  feedback_.close();
 }
 
 void Server::start() {
+  feedback_.start();
   engine_.start();
   accept();
 }
@@ -124,7 +127,7 @@ void Server::accept_tls(tcp::socket socket) {
         if (n == 1 && first != 0x16) {  // not a TLS handshake record: a client in the clear
           if (!finish("a client in the clear", peer)) return;
           auto conn = std::make_shared<FrameConnection>(std::move((*stream)->next_layer()));
-          conn->send(protocol::Reject{protocol::RejectCode::kBadHandshake,
+          conn->send_control(protocol::Reject{protocol::RejectCode::kBadHandshake,
                                       "this slave accepts TLS connections only: give the master tls.ca_file, "
                                       "tls.cert_file and tls.key_file (docs/SECURITY.md)"});
           conn->close_after_flush("client in the clear");
@@ -160,7 +163,7 @@ void Server::refuse_over_capacity(tcp::socket socket) {
     spdlog::warn("{} connection(s) refused: server full (max_connections {})", over_capacity_.take(),
                  config_.max_connections);
   auto conn = std::make_shared<FrameConnection>(std::move(socket));
-  conn->send(protocol::Reject{
+  conn->send_control(protocol::Reject{
       protocol::RejectCode::kServerFull,
       "server full: " + std::to_string(config_.max_connections) + " connections (max_connections)"});
   conn->close_after_flush("server full");
@@ -174,6 +177,7 @@ void Server::stop(const std::string& why) {
   acceptor_.close(ec);
   accept_pause_.cancel();
   engine_.stop();
+  feedback_.close();
   for (const auto& [id, weak] : std::map(handshakes_))  // each ends with an error, and its handler with it
     if (auto stream = weak.lock()) {
       boost::system::error_code ignored;
@@ -199,7 +203,7 @@ bool Server::take_control(const Session& s, std::string& refusal) {
     return false;
   }
   controller_ = {s.id(), s.name(), utc_now_iso8601(), s.mode()};
-  if (s.mode() == protocol::Mode::kLockstep) engine_.set_publishing(false);
+  if (s.mode() == protocol::Mode::kLockstep) feedback_.set_publishing(false);
   spdlog::info("session {}: '{}' takes control ({})", s.id(), s.name(),
                s.mode() == protocol::Mode::kLockstep ? "lockstep" : "realtime");
   return true;
@@ -207,9 +211,9 @@ bool Server::take_control(const Session& s, std::string& refusal) {
 
 void Server::release_control(const Session& s) {
   if (controller_.session_id != s.id()) return;
-  engine_.set_direct_controller(nullptr);
+  feedback_.set_direct_controller(nullptr);
   if (controller_.mode == protocol::Mode::kRealtime) engine_.controller_left();
-  engine_.set_publishing(true);
+  feedback_.set_publishing(true);
   spdlog::info("session {}: '{}' released control; demand is zero", s.id(), s.name());
   controller_ = {};
 }
@@ -265,7 +269,8 @@ std::uint64_t Server::period_ns_for(const protocol::Hello& hello) const {
   return engine_.period_ns();
 }
 
-void Server::on_feedback(const protocol::EnvFeedback& fb) {
+void Server::on_feedback(const PublishedFeedback& published) {
+  const protocol::EnvFeedback& fb = published.feedback;
   if (!priority_checked_) {
     priority_checked_ = true;
     if (config_.realtime_priority > 0 && !engine_.loop().priority_applied())
@@ -278,10 +283,18 @@ void Server::on_feedback(const protocol::EnvFeedback& fb) {
     spdlog::warn("watchdog: controller silent for more than {} ms, demand zeroed (trip {})",
                  config_.watchdog_ms, logged_trips_);
   }
+  if (engine_.skipped_steps() != logged_skips_) {
+    logged_skips_ = engine_.skipped_steps();
+    spdlog::warn("real-time loop: a period left unstepped, the network thread held the step for a whole "
+                 "period ({} so far)",
+                 logged_skips_);
+  }
   fault_log_.see(fb, engine_.environment());
-  // The controller first: it closes the control loop; observers only watch, so they never delay it.
-  if (auto it = sessions_.find(controller_.session_id);
-      it != sessions_.end() && it->second->is_controller() && it->second->mode() == protocol::Mode::kRealtime)
+  // The controller first (unless the loop wrote it its frame already): it closes the control loop; observers
+  // only watch, so they never delay it.
+  if (auto it = sessions_.find(controller_.session_id); !published.sent_to_controller && it != sessions_.end() &&
+                                                        it->second->is_controller() &&
+                                                        it->second->mode() == protocol::Mode::kRealtime)
     it->second->deliver(fb);
   for (auto& [id, s] : sessions_)
     if (s->is_observer()) s->deliver(fb);

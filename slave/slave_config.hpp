@@ -6,6 +6,7 @@
 #include "common/net/endpoint.hpp"
 #include "common/net/tls.hpp"
 #include "slave/environments.hpp"
+#include "slave/rt/engine_settings.hpp"
 #include "slave/slave_core.hpp"
 
 namespace forcelink::slave {
@@ -83,6 +84,9 @@ struct SlaveConfig {
   EnvironmentConfig environment;
 
   [[nodiscard]] DemandRules demand_rules() const { return {max_demand, coupling, passivity}; }
+  [[nodiscard]] EngineSettings engine_settings() const {
+    return {rate_hz, clock_skew_ppm, watchdog_ms, demand_window_us, realtime_priority, demand_rules()};
+  }
 
   template <class V>
   void visit(V& v) {
