@@ -47,7 +47,9 @@ protocol::EnvFeedback SlaveCore::step(const protocol::ForceDemand& demand, bool 
                                       double dt) noexcept {
   env_->sense(dt);  // hardware reads here: the demand below comes from the state just read
   Vec3 f = Vec3::Zero();
-  if (!zeroed && !faulted_) f = rules_.coupling.at_slave ? coupling_torque(demand) : to_vec(demand.force_n);
+  // A master that says it is not engaged renders nothing and asks for nothing, whatever F_s carries.
+  if (!zeroed && !faulted_ && demand.engaged.value_or(true))
+    f = rules_.coupling.at_slave ? coupling_torque(demand) : to_vec(demand.force_n);
   if (cap_magnitude(f, rules_.max_demand)) ++clamped_;
   // The channels' slave ends. A W_in smaller than the last is a new master (its observer starts at 0): the
   // channels start afresh with it.

@@ -12,7 +12,8 @@
 namespace forcelink::daq {
 
 namespace {
-constexpr int kFatalSignals[] = {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT};
+// SIGXCPU: a SCHED_FIFO loop past RLIMIT_RTTIME; SIGTRAP, SIGSYS (seccomp): each dumps core by default too.
+constexpr int kFatalSignals[] = {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT, SIGXCPU, SIGTRAP, SIGSYS};
 
 enum SlotState : int { kFree, kFilling, kArmed };
 

@@ -53,6 +53,7 @@ bool DirectWriter::write_stream(const protocol::Message& m) noexcept {
   if (unsent_bytes_of(fd_) >= kMaxUnsentBytes) return blocked();  // dropped: a newer one comes
   begin_ = 0;
   end_ = encoder_.encode(m, out_);
+  if (end_ == 0) return false;  // it does not fit a frame: not sent, not "done"
   if (put() != Put::kDone) return blocked();
   blocked_since_ns_.store(0, std::memory_order_relaxed);
   return true;
@@ -73,6 +74,7 @@ bool DirectWriter::write_answer(const protocol::Message& m, const std::atomic<bo
   if (!on_.load(std::memory_order_relaxed)) return false;
   begin_ = 0;
   end_ = encoder_.encode(m, out_);
+  if (end_ == 0) return false;  // it does not fit a frame: the answer is lost, and the caller is told
   for (Put p; (p = put()) != Put::kDone;) {
     if (p == Put::kFailed) return false;  // the read sees why
     mark_blocked();

@@ -17,7 +17,9 @@ struct FrameEncoder {
   /// Call it only when the frame goes to the socket: the sequence counts frames on the wire. 0: the message
   /// does not fit (a field over its maximum).
   std::size_t encode(const protocol::Message& m, std::span<std::uint8_t> out) noexcept {
-    return protocol::encode(m, {next_sequence++, monotonic_ns(), 0, peer_minor}, out);
+    const std::size_t n = protocol::encode(m, {next_sequence, monotonic_ns(), 0, peer_minor}, out);
+    if (n > 0) ++next_sequence;  // a frame that was never sent takes no number
+    return n;
   }
 };
 

@@ -65,6 +65,16 @@ FalconDevice::~FalconDevice() {
   if (counts_.exchanges.load() > 0) spdlog::info("falcon: {}", report());
 }
 
+void FalconDevice::stop_rendering() {
+  stop_pipeline();
+  if (!link_ || link_->lost()) return;
+  try {
+    exchange(Command{{}, leds(), true});  // zero torque; still homing, so that it stays homed
+  } catch (const std::exception& e) {
+    spdlog::warn("falcon: the zero after the trial failed: {}", e.what());
+  }
+}
+
 std::string FalconDevice::report() const {
   const FalconCounters c = counters();
   std::string s = fmt::format(

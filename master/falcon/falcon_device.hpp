@@ -113,6 +113,9 @@ class FalconDevice final : public Device, public Scenario {
   void render(const Vec3& force, double dt) override;
   [[nodiscard]] const char* fault() const override { return fault_.empty() ? nullptr : fault_.c_str(); }
   [[nodiscard]] bool finished() const override { return finish_pressed_; }
+  /// The loop has ended: the exchange thread stops and a zero goes out now (the firmware holds the last
+  /// motor words until the next packet, which would otherwise be the destructor's, after the summary).
+  void stop_rendering() override;
 
   [[nodiscard]] const Status& status() const { return status_; }
   /// The command the last render() made (pipelined: the one it handed to the exchange thread).
