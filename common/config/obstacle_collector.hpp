@@ -6,34 +6,13 @@
 #include <type_traits>
 #include <vector>
 
+#include "common/config/skipping_visitor.hpp"
 #include "common/model/manipulator3.hpp"
 
 namespace forcelink::config {
 
-class ObstacleCollector {
+class ObstacleCollector : public SkippingVisitor {
  public:
-  template <class... A>
-  void number(A&&...) {}
-  template <class... A>
-  void integer(A&&...) {}
-  template <class... A>
-  void flag(A&&...) {}
-  template <class... A>
-  void text(A&&...) {}
-  template <class... A>
-  void choice(A&&...) {}
-  template <class... A>
-  void path(A&&...) {}
-  template <class... A>
-  void path_list(A&&...) {}
-  template <class... A>
-  void vec3(A&&...) {}
-  template <class... A>
-  void gains3(A&&...) {}
-  template <class... A>
-  void points2(A&&...) {}
-  template <class... A>
-  void require(A&&...) const {}
   template <class T>
   void section(std::string_view, T& inner, std::string_view) {
     inner.visit(*this);
