@@ -21,9 +21,10 @@ if(FORCELINK_SANITIZE)
   # (bogus -Wstringop-overflow / -Warray-bounds); the plain build keeps these warnings as errors.
   target_compile_options(forcelink_warnings INTERFACE -Wno-stringop-overflow -Wno-array-bounds -Wno-maybe-uninitialized)
 endif()
-if(FORCELINK_SANITIZE)
+if(FORCELINK_SANITIZE OR FORCELINK_FUZZ)
   # -O1 with line tables only: half the compile time of RelWithDebInfo's -O2 -g under the sanitizers
   # (tests/slave/server_test.cpp: 22 s against 46 s of CPU) for reports that still name file and line.
+  # The fuzz targets too: they are built under ASan + UBSan, and a smoke run's speed is not their point.
   add_compile_options(-O1 -g1)
 endif()
 if(FORCELINK_SANITIZE STREQUAL "address")

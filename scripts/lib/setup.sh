@@ -50,6 +50,11 @@ forcelink_setup_web() {
   fi
 }
 
+# True when clang and its libFuzzer runtime are here (the fuzz targets need both).
+forcelink_can_fuzz() {
+  command -v clang++ >/dev/null && [ -n "$(ls /usr/lib/llvm-*/lib/clang/*/lib/linux/libclang_rt.fuzzer-x86_64.a 2>/dev/null)" ]
+}
+
 # The compiler cache, when installed (FORCELINK_CCACHE=0 builds without it): keyed on paths relative to the
 # checkout, so that a clone in another folder (CI's) hits the entries of this one, and not on the build
 # folder's name that -g writes into the objects. Sets FORCELINK_CACHE_ARGS for cmake.
