@@ -82,7 +82,14 @@ void check_passivity_agrees(const MasterConfig& config, const protocol::Welcome&
 }
 
 std::uint64_t slave_demand_window_ns(const protocol::Welcome& welcome) {
-  const double ns = LinkWelcome::decode(welcome.parameters).demand_window_or_zero() * 1e9;
+  // The window is a hint (0: wait for the slave's tick), so one out of range is ignored here; the trial's
+  // own decoding of the Welcome refuses it by name (config::NumberReader).
+  double ns = 0;
+  try {
+    ns = LinkWelcome::decode(welcome.parameters).demand_window_or_zero() * 1e9;
+  } catch (const ProtocolViolation&) {
+    return 0;
+  }
   return ns >= 0 && ns <= 0.5 * static_cast<double>(welcome.control_period_ns)
              ? static_cast<std::uint64_t>(std::llround(ns))
              : 0;
