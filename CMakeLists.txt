@@ -58,6 +58,7 @@ find_package(GTest REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(LIBUSB REQUIRED IMPORTED_TARGET libusb-1.0)  # the Falcon's driver
 pkg_check_modules(COMEDI REQUIRED IMPORTED_TARGET comedilib)  # the ±10 V boards
+pkg_check_modules(SYSTEMD REQUIRED IMPORTED_TARGET libsystemd)  # sd_notify: the daemons' readiness to their units
 
 add_subdirectory(common)
 add_subdirectory(slave)
@@ -65,6 +66,7 @@ add_subdirectory(master)
 add_subdirectory(analysis)
 add_subdirectory(view)
 add_subdirectory(link)
+include(packaging/install.cmake)  # cmake --install and the Debian package (docs/INSTALL.md)
 if(FORCELINK_BENCH)
   add_subdirectory(bench)
 endif()

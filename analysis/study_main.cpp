@@ -10,6 +10,7 @@
 #include "analysis/report.hpp"
 #include "analysis/study.hpp"
 #include "common/app/cli.hpp"
+#include "common/app/source_dir.hpp"
 #include "common/config/loader.hpp"
 #include "common/rt/clock.hpp"
 #include "master/operator_population.hpp"
@@ -28,7 +29,10 @@ int main(int argc, char** argv) {
   bool json = false, over_tcp = false;
   unsigned threads = 0;
   const auto self = std::filesystem::read_symlink("/proc/self/exe");
-  std::string slave_binary = (self.parent_path().parent_path() / "slave" / "forcelink-slave").string();
+  // Beside it when installed (/usr/bin); the build tree's slave/ folder otherwise.
+  std::string slave_binary = app::installed_data_dir()
+                                 ? (self.parent_path() / "forcelink-slave").string()
+                                 : (self.parent_path().parent_path() / "slave" / "forcelink-slave").string();
   std::string draw_dir;
   int population_seed = master::kDefaultPopulationSeed, population_count = 10;
   auto* config_option =
@@ -44,8 +48,9 @@ int main(int argc, char** argv) {
   config_option->excludes(draw_option);
   app.add_flag("--json", json, "print the results as JSON");
   app.add_flag("--over-tcp", over_tcp, "run every trial over loopback TCP against forcelink-slave");
-  app.add_option("--slave-binary", slave_binary, "forcelink-slave to start for --over-tcp")
-      ->capture_default_str();
+  app.add_option("--slave-binary", slave_binary,
+                 "forcelink-slave to start for --over-tcp (default: the one beside this program when "
+                 "installed, else the build tree's)");
   app.add_option("-j,--threads", threads, "trials run at once (default: every core)");
   CLI11_PARSE(app, argc, argv);
 

@@ -1,5 +1,8 @@
 add_library(forcelink_common
   app/cli.cpp
+  app/service_notify.cpp
+  app/source_dir.cpp
+  app/startup_check.cpp
   ${PROJECT_BINARY_DIR}/generated/common/app/source_dir.cpp
   config/loader.cpp
   config/printer.cpp
@@ -27,7 +30,7 @@ target_include_directories(forcelink_common PUBLIC ${PROJECT_SOURCE_DIR} ${PROJE
 target_compile_options(forcelink_common PUBLIC -include utility)
 target_link_libraries(forcelink_common
   PUBLIC forcelink_protocol Eigen3::Eigen yaml-cpp Boost::headers spdlog::spdlog Threads::Threads OpenSSL::SSL
-  PRIVATE PkgConfig::COMEDI forcelink_warnings)
+  PRIVATE PkgConfig::COMEDI PkgConfig::SYSTEMD forcelink_warnings)
 
 # forcelink-daq: list, watch and calibrate a DAQ board's inputs (docs/DEVICES.md).
 add_executable(forcelink-daq daq/daq_tool.cpp)

@@ -21,6 +21,7 @@ add_library(forcelink_master
   recorded_trajectory.cpp
   recorder.cpp
   scripted_operator.cpp
+  startup_check.cpp
   stop_signals.cpp
   tcp_lockstep_link.cpp
   trial.cpp)

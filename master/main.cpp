@@ -21,6 +21,7 @@
 #include "master/realtime_client.hpp"
 #include "master/realtime_trial.hpp"
 #include "master/recorder.hpp"
+#include "master/startup_check.hpp"
 #include "master/stop_signals.hpp"
 #include "master/tcp_lockstep_link.hpp"
 #include "view/view_thread.hpp"
@@ -116,7 +117,7 @@ int list_devices() {
 struct CommandLine {
   std::string config_path, slave, record, view_at, log_level = "info";
   double duration_s = 0.0;  ///< --duration [s]; 0: the task's own limit
-  bool lockstep = false, print_config = false, list = false, view_remote = false;
+  bool lockstep = false, print_config = false, list = false, view_remote = false, check = false;
 };
 
 void add_options(CLI::App& app, CommandLine& cli) {
@@ -139,6 +140,9 @@ void add_options(CLI::App& app, CommandLine& cli) {
   app.add_option("--view", cli.view_at,
                  "HOST:PORT: serve the operator's live view of the trial there (a browser, or Foxglove)");
   app.add_flag("--view-allow-remote", cli.view_remote, "let other machines open --view (not only loopback)");
+  app.add_flag("--check", cli.check,
+               "check the config, its task, its certificates and the device (without taking it) as a trial "
+               "would start with them, print what would run, and exit (0: it would start; 2: not)");
   app.add_flag("--print-config", cli.print_config, "print the effective configuration as YAML and exit");
   app.add_flag("--list-devices", cli.list,
                "list the devices plugged in (Falcons over USB, DAQ boards at /dev/comedi*) and exit");
@@ -198,6 +202,7 @@ int run(const CommandLine& cli) {
   // default action; the flag it sets is seen before any trial starts.
   const StopSignals signals;
   if (cli.list) return list_devices();
+  if (cli.check) return check_start(cli.config_path, cli.slave);
   auto config = config::load_or_default<MasterConfig>(cli.config_path);
   if (!cli.slave.empty()) config.slave = cli.slave;
   if (cli.print_config) {
@@ -216,7 +221,7 @@ int run(const CommandLine& cli) {
   LiveRows live(recorder.get());  // with --view, the rows go to the screen and on to the recorder
   if (!cli.view_at.empty()) {
     screen.options = view::serve_options(cli.view_at, "--view", cli.view_remote, "--view-allow-remote",
-                                         std::string(app::kSourceDir) + "/view/web");
+                                         app::shared_path("view/web", "web"));
     screen.options->task = task;
     screen.rows = &live;
     options.sink = &live;

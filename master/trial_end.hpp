@@ -5,7 +5,8 @@
 
 namespace forcelink::master {
 
-/// What the master's process returns (run_main adds 2 for a configuration error, thrown before any trial).
+/// What the master's process returns (run_main adds 2 for a configuration error and 3 for a device that
+/// cannot be used, both thrown before any trial: common/app/cli.hpp).
 enum class ExitCode : int {
   kSuccess = 0,
   kFailure = 1,  ///< the trial ran, and the device or the recording failed

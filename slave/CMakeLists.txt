@@ -11,6 +11,7 @@ add_library(forcelink_slave
   environments.cpp
   slave_config.cpp
   slave_core.cpp
+  startup.cpp
   in_process_link.cpp)
 target_link_libraries(forcelink_slave PUBLIC forcelink_common PRIVATE forcelink_warnings)
 

@@ -6,12 +6,13 @@
 #include <CLI/CLI.hpp>
 
 #include "common/app/cli.hpp"
+#include "common/app/service_notify.hpp"
 #include "common/config/loader.hpp"
 #include "common/config/printer.hpp"
-#include "common/net/endpoint.hpp"
 #include "common/version_info.hpp"
 #include "protocol/self_check.hpp"
 #include "slave/server.hpp"
+#include "slave/startup.hpp"
 
 using namespace forcelink;
 
@@ -34,7 +35,10 @@ const char* signal_name(int sig) {
 void serve_signals(boost::asio::signal_set& signals, slave::Server& server) {
   signals.async_wait([&signals, &server](const boost::system::error_code& ec, int sig) {
     if (ec) return;
-    if (sig != SIGTSTP) return server.stop(signal_name(sig));
+    if (sig != SIGTSTP) {
+      app::notify_stopping();
+      return server.stop(signal_name(sig));
+    }
     server.suspend();
     spdlog::warn("SIGTSTP: the outputs at 0 V and the amplifier disabled; stopping until SIGCONT");
     ::raise(SIGSTOP);
@@ -50,16 +54,21 @@ int main(int argc, char** argv) {
       "forcelink-slave: the remote side of a bilateral teleoperation link. It integrates the slave's\n"
       "dynamics (a scalpel against skin, or a 1-DOF arm against a wall) and serves them over TCP to one\n"
       "controller (real time or lockstep) and any number of observers."};
-  std::string config_path, listen, log_level = "info";
-  bool allow_remote = false, insecure = false, print_config = false, self_check = false;
-  app.add_option("-c,--config", config_path, "YAML configuration (default: the built-in scalpel/skin slave)");
-  app.add_option("-l,--listen", listen,
+  slave::StartOptions start;
+  std::string log_level = "info";
+  bool print_config = false, self_check = false, check = false;
+  app.add_option("-c,--config", start.config_path,
+                 "YAML configuration (default: the built-in scalpel/skin slave)");
+  app.add_option("-l,--listen", start.listen,
                  "HOST:PORT to listen on (default 127.0.0.1:7700, or the config's 'listen')");
-  app.add_flag("--allow-remote", allow_remote,
+  app.add_flag("--allow-remote", start.allow_remote,
                "allow a non-loopback --listen address (needs the config's tls: section, or --insecure)");
-  app.add_flag("--insecure", insecure,
+  app.add_flag("--insecure", start.insecure,
                "with --allow-remote: serve other machines in the clear, unauthenticated (a trusted network "
                "only; docs/SECURITY.md)");
+  app.add_flag("--check", check,
+               "check the config, its certificates, the board's device nodes and the real-time limits as the "
+               "slave would start with them, print what would run, and exit (0: it would start; 2: not)");
   app.add_flag("--print-config", print_config, "print the effective configuration as YAML and exit");
   app.add_flag("--self-check", self_check, "run the protocol self-check and exit");
   app.add_option("--log-level", log_level, "debug, info, warn or error")
@@ -77,31 +86,20 @@ int main(int argc, char** argv) {
       }
       return ok ? 0 : 1;
     }
-    auto config = config::load_or_default<slave::SlaveConfig>(config_path);
-    if (!listen.empty()) config.listen = listen;
+    if (check) return slave::check_start(start);
+    auto config = config::load_or_default<slave::SlaveConfig>(start.config_path);
+    if (!start.listen.empty()) config.listen = start.listen;
     if (print_config) {
       std::fputs(config::to_yaml(config).c_str(), stdout);
       return 0;
     }
     setup_logging("slave", log_level);
-    const std::string source = address_source("--listen", listen, config_path, "listen");
-    const auto endpoint = resolve(parse_host_port(config.listen, source), source);
-    if (!endpoint.address().is_loopback()) {
-      if (!allow_remote)
-        throw ConfigError(
-            source + ": " + config.listen +
-            " is not a loopback address; pass --allow-remote to accept masters from other machines");
-      if (!config.tls.settings.enabled() && !insecure)
-        throw ConfigError(source + ": " + config.listen +
-                          ": other machines are served over TLS only: set tls.ca_file, tls.cert_file, "
-                          "tls.key_file and tls.roles in the config (./scripts/certs makes them; "
-                          "docs/SECURITY.md), or pass --insecure for a trusted network");
-      if (!config.tls.settings.enabled())
-        spdlog::warn(
-            "--insecure: listening on {} IN THE CLEAR: anyone who reaches this port can move the slave; "
-            "nothing is authenticated or encrypted",
-            config.listen);
-    }
+    const auto endpoint = slave::listen_endpoint(config, start);
+    if (!endpoint.address().is_loopback() && !config.tls.settings.enabled())
+      spdlog::warn(
+          "--insecure: listening on {} IN THE CLEAR: anyone who reaches this port can move the slave; "
+          "nothing is authenticated or encrypted",
+          config.listen);
     boost::asio::io_context io;
     // Before the server opens its port: whoever sees the port accept and sends a signal must get the clean
     // shutdown (zero demand, 0 V on a board, the amplifier disabled), not the default action that would leave
@@ -112,9 +110,11 @@ int main(int argc, char** argv) {
     slave::Server server(io, config, endpoint);
     serve_signals(signals, server);
     server.start();
-    spdlog::info("serving {} on {}:{} at {} Hz (watchdog {} ms, sessions {})",
-                 config.environment.model.name(), endpoint.address().to_string(), server.port(),
-                 config.rate_hz, config.watchdog_ms, config::name_of(config.sessions, slave::kSessionsNames));
+    const std::string serving = fmt::format("serving {} on {}:{} at {} Hz", config.environment.model.name(),
+                                            endpoint.address().to_string(), server.port(), config.rate_hz);
+    spdlog::info("{} (watchdog {} ms, sessions {})", serving, config.watchdog_ms,
+                 config::name_of(config.sessions, slave::kSessionsNames));
+    app::notify_ready(serving);  // a unit of Type=notify: `systemctl start` returns now, the port open
     io.run();
     spdlog::info("stopped");
     return 0;

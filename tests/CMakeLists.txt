@@ -176,3 +176,13 @@ add_test(NAME Style.RealtimeLoopsIncludeNoNetwork
          COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-rt-includes --repo ${PROJECT_SOURCE_DIR})
 add_test(NAME Style.TheRealtimeIncludeCheckRefusesALoopThatReachesTheNetwork
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/rt_includes_check_test.sh ${PROJECT_SOURCE_DIR})
+
+# The Debian package from cpack to purge (docs/INSTALL.md): root and dpkg (CI; skipped, saying so, without).
+# RUN_SERIAL: it installs onto this machine, and its loopback trials want their ticks.
+add_test(NAME Package.BuildsInstallsRunsAndPurgesTheDeb
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/package_test.sh ${PROJECT_BINARY_DIR})
+set_tests_properties(Package.BuildsInstallsRunsAndPurgesTheDeb PROPERTIES SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+# Every shipped systemd unit passes systemd-analyze verify (the programs it names staged as installed).
+add_test(NAME Package.SystemdUnitsVerify
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/units_test.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
+set_tests_properties(Package.SystemdUnitsVerify PROPERTIES SKIP_RETURN_CODE 77)

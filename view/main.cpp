@@ -9,6 +9,7 @@
 #include <boost/asio.hpp>
 
 #include "common/app/cli.hpp"
+#include "common/app/service_notify.hpp"
 #include "common/app/source_dir.hpp"
 #include "common/config/loader.hpp"
 #include "common/error.hpp"
@@ -24,8 +25,8 @@ namespace {
 
 /// What the command line says, as CLI11 fills it in.
 struct CommandLine {
-  std::string slave = "127.0.0.1:7700", listen = "127.0.0.1:8080", task_path, web = std::string(app::kSourceDir) + "/view/web",
-              three, log_level = "info", slave_config, igtl;
+  std::string slave = "127.0.0.1:7700", listen = "127.0.0.1:8080", task_path,
+              web = app::shared_path("view/web", "web"), three, log_level = "info", slave_config, igtl;
   double rate_hz = 60.0;  ///< --rate: updates a second to each view [Hz]
   bool allow_remote = false;
   TlsSettings tls;  ///< to the slave
@@ -50,8 +51,12 @@ void add_options(CLI::App& app, CommandLine& cli) {
   app.add_option("--tls-key", cli.tls.key_file, "TLS: its private key (PEM, mode 0600)");
   app.add_option("--tls-server-name", cli.tls.server_name,
                  "TLS: the name the slave's certificate must carry (default: the --slave host)");
-  app.add_option("--web", cli.web, "the page's folder")->capture_default_str();
-  app.add_option("--three", cli.three, "three.js's build folder (default: WEB/node_modules/three/build)");
+  app.add_option("--web", cli.web,
+                 "the page's folder (default: PREFIX/share/forcelink/web when installed, else the checkout's "
+                 "view/web)");
+  app.add_option("--three", cli.three,
+                 "three.js's build folder (default: WEB/three when there, as installed; else "
+                 "WEB/node_modules/three/build)");
   app.add_option("--log-level", cli.log_level, "debug, info, warn or error")
       ->check(CLI::IsMember({"debug", "info", "warn", "error"}));
   app.set_version_flag("--version", std::string("forcelink-view ") + kVersionString);
@@ -92,13 +97,16 @@ int run(const CommandLine& cli) {
   boost::asio::signal_set signals(io, SIGINT, SIGTERM);
   view::ViewServer server(io, options, source);
   signals.async_wait([&](const boost::system::error_code& ec, int) {
-    if (!ec) server.stop();
+    if (ec) return io.stop();
+    app::notify_stopping();
+    server.stop();
     io.stop();
   });
   server.start();
   const std::string at = options.listen.address().to_string() + ":" + std::to_string(server.port());
   spdlog::info("watching {} ({}) at {} Hz: open http://{}/ (Foxglove: ws://{}/)", cli.slave,
                watcher.welcome().environment_name, cli.rate_hz, at, at);
+  app::notify_ready("serving http://" + at + "/ of " + cli.slave);  // Type=notify: the page is up
   if (server.igtl_port())
     spdlog::info("OpenIGTLink: connect to {}:{} (TRANSFORM forcelink_tip, STRING forcelink_forces)",
                  options.igtl_listen->address().to_string(), server.igtl_port());

@@ -92,7 +92,7 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
       if (ec || !self->server_.admit(self)) return;
       if (self->foxglove_) {
         self->queue(foxglove::server_info(self->server_.server_name(), self->server_.session_id(),
-                                           self->server_.scene().units()));
+                                          self->server_.scene().units()));
         self->queue(foxglove::advertise(self->server_.has_master()));
       } else {
         self->queue(self->server_.welcome_json());
@@ -428,7 +428,9 @@ ViewOptions serve_options(const std::string& listen, const std::string& flag, bo
                           const std::filesystem::path& three) {
   ViewOptions o;
   o.web_root = web;
-  o.three_dir = three.empty() ? web / "node_modules/three/build" : three;
+  // An installed page carries three.js's build beside it (web/three); a checkout has it from npm.
+  const bool three_beside = std::filesystem::is_regular_file(web / "three/three.module.js");
+  o.three_dir = !three.empty() ? three : three_beside ? web / "three" : web / "node_modules/three/build";
   if (!std::filesystem::is_regular_file(o.web_root / "index.html"))
     throw ConfigError("the view's page is not at " + web.string() +
                       " (no index.html: it is view/web in the source tree)");

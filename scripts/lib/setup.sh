@@ -13,7 +13,9 @@ FORCELINK_PACKAGES=(g++ cmake ninja-build libeigen3-dev libboost-dev libyaml-cpp
   libcomedi-dev  # the ±10 V boards (comedilib)
   libssl-dev openssl  # TLS of the link (docs/SECURITY.md); openssl: scripts/certs
   ccache  # a compiler cache: a second build of the same sources (CI's next run, a sanitizer tree) is cheap
-  universal-ctags)  # scripts/check-function-length finds each function's first and last line with it
+  universal-ctags  # scripts/check-function-length finds each function's first and last line with it
+  libsystemd-dev  # sd_notify: the daemons tell their systemd units when they listen
+  help2man dpkg-dev lintian systemd adduser)  # the package: man pages, dpkg-shlibdeps, its checks, systemd-analyze
 
 # Each line stamped with the time of day: scripts/lib/phases.py turns a saved log into the time of each step.
 forcelink_log() { printf '\033[1m[forcelink %s]\033[0m %s\n' "$(date +%T)" "$*" >&2; }

@@ -139,7 +139,7 @@ TEST(AnalogPrototype, ASlaveWithoutItsBoardSaysWhichAndExits) {
       {binary("slave/forcelink-slave"), "--config", source_file("configs/slave-analog-arm.yaml"), "--listen",
        "127.0.0.1:" + std::to_string(free_port())},
       temp_file("analog_no_board.log"));
-  EXPECT_EQ(slave.wait(20s), 1);
+  EXPECT_EQ(slave.wait(20s), 3);  // a board that cannot be used (ProcessExit::kDevice): the unit does not restart it
   EXPECT_NE(slave.log().find("/dev/comedi0: no such device"), std::string::npos) << slave.log();
 }
 

@@ -18,7 +18,7 @@ TEST_F(FalconTool, ListsLoadsTheFirmwareCyclesTheLedsAndRendersASpring) {
   const auto i = plug(/*firmware_running=*/false);
   const std::string firmware = settings().firmware_file;
   EXPECT_EQ(run({"list"}), 0);
-  EXPECT_EQ(run({"leds"}), 1) << "no firmware runs yet: it must say so";
+  EXPECT_EQ(run({"leds"}), 3) << "no firmware runs yet: it must say so (3: the device cannot be used)";
   EXPECT_EQ(run({"firmware", "--firmware", firmware}), 0);
   EXPECT_TRUE(sim(i, [](SimulatedFalcon& f) { return f.firmware_running(); }));
   EXPECT_EQ(run({"firmware", "--firmware", firmware}), 0);  // already running: not loaded again
