@@ -95,6 +95,10 @@ set(CPACK_GENERATOR DEB)
 set(CPACK_PACKAGE_NAME forcelink)
 set(CPACK_PACKAGE_VERSION ${PROJECT_VERSION})
 set(CPACK_PACKAGE_CONTACT "forcelink maintainers <forcelink@example.org>")
+# DESTDIR staging, so that the absolute destinations (/etc/forcelink, the units, the udev rule) land in the
+# package and not on the machine that builds it.
+set(CPACK_SET_DESTDIR ON)
+set(CPACK_INSTALL_PREFIX /usr)
 set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
 set(CPACK_STRIP_FILES ON)
 set(CPACK_INSTALL_DEFAULT_DIRECTORY_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE
@@ -106,10 +110,17 @@ set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)  # the libraries' packages from dpkg-shli
 # adduser: postinst's system user; openssl: forcelink-certs. Added to what dpkg-shlibdeps finds.
 set(CPACK_DEBIAN_PACKAGE_DEPENDS "adduser, openssl")
 set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "systemd, udev")
-set(CPACK_DEBIAN_PACKAGE_DESCRIPTION
-    "bilateral haptic teleoperation over TCP\n forcelink-master reads a haptic device (a Novint Falcon, an arm on a DAQ board, or a\n scripted operator) and sends force demands to forcelink-slave, which integrates the\n remote side's dynamics or drives a real arm and returns the environment forces, in\n real time at 1 kHz or in lockstep, over a versioned protocol with TLS 1.3.\n .\n The package has the programs, systemd units for the slave and the view\n (forcelink-slave@.service, forcelink-view@.service), the Falcon's udev rule,\n example configs, man pages and forcelink-certs for a lab's certificates.")
-configure_file(${FORCELINK_PACKAGING}/debian/postinst ${PROJECT_BINARY_DIR}/packaging/postinst COPYONLY)
-set(CPACK_DEBIAN_PACKAGE_CONTROL_EXTRA ${PROJECT_BINARY_DIR}/packaging/postinst ${FORCELINK_PACKAGING}/debian/prerm
+set(CPACK_DEBIAN_PACKAGE_DESCRIPTION "bilateral haptic teleoperation over TCP
+ forcelink-master reads a haptic device (a Novint Falcon, an arm on a DAQ
+ board, or a scripted operator) and sends force demands to forcelink-slave,
+ which integrates the remote side's dynamics or drives a real arm and returns
+ the environment forces, in real time at 1 kHz or in lockstep, over a
+ versioned protocol with TLS 1.3.
+ .
+ The package has the programs, systemd units for the slave and the view,
+ the Falcon's udev rule, example configs, man pages, and forcelink-certs for
+ a lab's certificates.")
+set(CPACK_DEBIAN_PACKAGE_CONTROL_EXTRA ${FORCELINK_PACKAGING}/debian/postinst ${FORCELINK_PACKAGING}/debian/prerm
     ${FORCELINK_PACKAGING}/debian/postrm ${PROJECT_BINARY_DIR}/packaging/conffiles)
 set(CPACK_DEBIAN_PACKAGE_CONTROL_STRICT_PERMISSION ON)
 include(CPack)

@@ -2,6 +2,7 @@
 #include <csignal>
 #include <cstdio>
 
+#include <fmt/format.h>
 #include <spdlog/spdlog.h>
 #include <CLI/CLI.hpp>
 

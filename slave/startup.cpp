@@ -4,6 +4,7 @@
 
 #include <pwd.h>
 
+#include <boost/asio.hpp>
 #include <fmt/format.h>
 
 #include "common/app/startup_check.hpp"

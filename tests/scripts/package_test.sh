@@ -90,11 +90,11 @@ grep -q "^would run: forcelink-slave serving scalpel_skin on 127.0.0.1:$port .* 
   fail "--check did not say what would run"
 printf 'rate_hz: -5\n' >"$work/broken.yaml"
 status=0; /usr/bin/forcelink-slave --check --config "$work/broken.yaml" >"$work/check-broken.txt" 2>&1 || status=$?
-[ "$status" = 2 ] && grep -q "^error  config: .*rate_hz" "$work/check-broken.txt" || fail "a broken config: exit $status, not 2"
+[ "$status" = 2 ] && grep -Eq "^error +config: .*rate_hz" "$work/check-broken.txt" || fail "a broken config: exit $status, not 2"
 status=0
 /usr/bin/forcelink-slave --check --config /usr/share/forcelink/configs/slave-analog-arm.yaml \
   --listen "127.0.0.1:$port" >"$work/check-board.txt" 2>&1 || status=$?
-[ "$status" = 2 ] && grep -q "^error  device /dev/comedi0: " "$work/check-board.txt" ||
+[ "$status" = 2 ] && grep -Eq "^error +device /dev/comedi0: " "$work/check-board.txt" ||
   fail "a missing board: exit $status, not 2 naming /dev/comedi0"
 
 # --- A loopback trial from the installed programs and configs, the slave as the unit runs it (its user)
@@ -112,14 +112,14 @@ echo "loopback trial: $(grep trial: "$work/trial.txt") at $(elapsed)"
 
 # --- The lab's files from forcelink-certs, checked and run over TLS on this one machine
 tls_port=$(free_port)
-/usr/bin/forcelink-certs lab --slave-host localhost --port "$tls_port" --master-config master-scalpel.yaml \
+/usr/bin/forcelink-certs lab --slave-host 127.0.0.1 --port "$tls_port" --master-config master-scalpel.yaml \
   --ca-dir "$work/ca" >"$work/certs.txt" 2>&1 || fail "forcelink-certs lab"
 [ "$(stat -c %U:%a /etc/forcelink/lab/slave.key)" = forcelink:600 ] || fail "the slave's key is not forcelink's alone"
 [ ! -e /etc/forcelink/lab/ca.key ] || fail "the CA's key was left in /etc"
 grep -q "ssh MASTER 'sudo tar -C /etc/forcelink -x" "$work/certs.txt" || fail "no copy line for the master"
 as_forcelink /usr/bin/forcelink-slave --check --config /etc/forcelink/lab.yaml --allow-remote >"$work/check-lab.txt" 2>&1 ||
   fail "--check of forcelink-certs' lab.yaml as forcelink"
-grep -q "^ok      tls: /etc/forcelink/lab/slave.pem" "$work/check-lab.txt" || fail "--check did not check the certificates"
+grep -Eq "^ok +tls: /etc/forcelink/lab/slave.pem" "$work/check-lab.txt" || fail "--check did not check the certificates"
 /usr/bin/forcelink-master --check --config /etc/forcelink/lab-master.yaml >"$work/check-master.txt" 2>&1 ||
   fail "forcelink-master --check of lab-master.yaml"
 as_forcelink /usr/bin/forcelink-slave --config /etc/forcelink/lab.yaml --allow-remote >"$work/slave-tls.log" 2>&1 &
