@@ -77,14 +77,16 @@ dpkg -L forcelink >"$work/files.txt"
 echo "installed ($(wc -l <"$work/files.txt") paths) at $(elapsed)"
 id -nG forcelink | grep -qw plugdev || fail "the forcelink user is not in plugdev (the Falcon's group)"
 if getent group iocard >/dev/null; then id -nG forcelink | grep -qw iocard || fail "forcelink is not in iocard"; fi
-# setpriv execs the program itself (no su-like parent), so a signal to $! reaches the daemon.
-as_forcelink() { setpriv --reuid=forcelink --regid=forcelink --init-groups "$@"; }
+# setpriv execs the program itself (no su-like parent): started with & as a plain command (not through a
+# function, which would add a subshell), $! is the daemon's own pid and a signal to it reaches the daemon.
+# The daemons do not inherit the lock (9>&-): one left running must not hold the next run off.
+as_forcelink=(setpriv --reuid=forcelink --regid=forcelink --init-groups)
 free_port() { /usr/bin/python3 -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])'; }
 wait_port() { for _ in $(seq 100); do (exec 3<>"/dev/tcp/127.0.0.1/$1") 2>/dev/null && return 0; sleep 0.1; done; return 1; }
 
 # --- forcelink-slave --check, as the unit's ExecStartPre runs it
 port=$(free_port)
-as_forcelink /usr/bin/forcelink-slave --check --config /etc/forcelink/loopback.yaml --listen "127.0.0.1:$port" \
+"${as_forcelink[@]}" /usr/bin/forcelink-slave --check --config /etc/forcelink/loopback.yaml --listen "127.0.0.1:$port" \
   >"$work/check.txt" 2>&1 || fail "--check of the shipped loopback.yaml"
 grep -q "^would run: forcelink-slave serving scalpel_skin on 127.0.0.1:$port .* as forcelink$" "$work/check.txt" ||
   fail "--check did not say what would run"
@@ -98,8 +100,8 @@ status=0
   fail "a missing board: exit $status, not 2 naming /dev/comedi0"
 
 # --- A loopback trial from the installed programs and configs, the slave as the unit runs it (its user)
-as_forcelink /usr/bin/forcelink-slave --config /etc/forcelink/loopback.yaml --listen "127.0.0.1:$port" \
-  >"$work/slave.log" 2>&1 &
+"${as_forcelink[@]}" /usr/bin/forcelink-slave --config /etc/forcelink/loopback.yaml --listen "127.0.0.1:$port" \
+  >"$work/slave.log" 2>&1 9>&- &
 pids+=($!)
 wait_port "$port" || fail "the installed slave did not listen"
 /usr/bin/forcelink-master --config /usr/share/forcelink/configs/master-scalpel.yaml --slave "127.0.0.1:$port" \
@@ -117,12 +119,12 @@ tls_port=$(free_port)
 [ "$(stat -c %U:%a /etc/forcelink/lab/slave.key)" = forcelink:600 ] || fail "the slave's key is not forcelink's alone"
 [ ! -e /etc/forcelink/lab/ca.key ] || fail "the CA's key was left in /etc"
 grep -q "ssh MASTER 'sudo tar -C /etc/forcelink -x" "$work/certs.txt" || fail "no copy line for the master"
-as_forcelink /usr/bin/forcelink-slave --check --config /etc/forcelink/lab.yaml --allow-remote >"$work/check-lab.txt" 2>&1 ||
+"${as_forcelink[@]}" /usr/bin/forcelink-slave --check --config /etc/forcelink/lab.yaml --allow-remote >"$work/check-lab.txt" 2>&1 ||
   fail "--check of forcelink-certs' lab.yaml as forcelink"
 grep -Eq "^ok +tls: /etc/forcelink/lab/slave.pem" "$work/check-lab.txt" || fail "--check did not check the certificates"
 /usr/bin/forcelink-master --check --config /etc/forcelink/lab-master.yaml >"$work/check-master.txt" 2>&1 ||
   fail "forcelink-master --check of lab-master.yaml"
-as_forcelink /usr/bin/forcelink-slave --config /etc/forcelink/lab.yaml --allow-remote >"$work/slave-tls.log" 2>&1 &
+"${as_forcelink[@]}" /usr/bin/forcelink-slave --config /etc/forcelink/lab.yaml --allow-remote >"$work/slave-tls.log" 2>&1 9>&- &
 pids+=($!)
 wait_port "$tls_port" || fail "the lab's slave did not listen"
 /usr/bin/forcelink-master --config /etc/forcelink/lab-master.yaml --duration 1 --log-level warn \
@@ -134,8 +136,8 @@ view_port=$(free_port)
 # shellcheck disable=SC1091
 source /etc/forcelink/lab-view.env
 # shellcheck disable=SC2086
-as_forcelink /usr/bin/forcelink-view --slave "$FORCELINK_SLAVE" --listen "127.0.0.1:$view_port" $FORCELINK_VIEW_OPTIONS \
-  >"$work/view.log" 2>&1 &
+"${as_forcelink[@]}" /usr/bin/forcelink-view --slave "$FORCELINK_SLAVE" --listen "127.0.0.1:$view_port" \
+  $FORCELINK_VIEW_OPTIONS >"$work/view.log" 2>&1 9>&- &
 pids+=($!)
 wait_port "$view_port" || fail "the installed view did not serve"
 get() { exec 3<>"/dev/tcp/127.0.0.1/$view_port"; printf 'GET %s HTTP/1.0\r\n\r\n' "$1" >&3; cat <&3; exec 3<&-; }
