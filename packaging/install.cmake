@@ -110,16 +110,17 @@ set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)  # the libraries' packages from dpkg-shli
 # adduser: postinst's system user; openssl: forcelink-certs. Added to what dpkg-shlibdeps finds.
 set(CPACK_DEBIAN_PACKAGE_DEPENDS "adduser, openssl")
 set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "systemd, udev")
+# CPack indents each line after the first and turns the empty one into " ." (Debian's paragraph break).
 set(CPACK_DEBIAN_PACKAGE_DESCRIPTION "bilateral haptic teleoperation over TCP
- forcelink-master reads a haptic device (a Novint Falcon, an arm on a DAQ
- board, or a scripted operator) and sends force demands to forcelink-slave,
- which integrates the remote side's dynamics or drives a real arm and returns
- the environment forces, in real time at 1 kHz or in lockstep, over a
- versioned protocol with TLS 1.3.
- .
- The package has the programs, systemd units for the slave and the view,
- the Falcon's udev rule, example configs, man pages, and forcelink-certs for
- a lab's certificates.")
+forcelink-master reads a haptic device (a Novint Falcon, an arm on a DAQ
+board, or a scripted operator) and sends force demands to forcelink-slave,
+which integrates the remote side's dynamics or drives a real arm and returns
+the environment forces, in real time at 1 kHz or in lockstep, over a
+versioned protocol with TLS 1.3.
+
+The package has the programs, systemd units for the slave and the view,
+the Falcon's udev rule, example configs, man pages, and forcelink-certs for
+a lab's certificates.")
 set(CPACK_DEBIAN_PACKAGE_CONTROL_EXTRA ${FORCELINK_PACKAGING}/debian/postinst ${FORCELINK_PACKAGING}/debian/prerm
     ${FORCELINK_PACKAGING}/debian/postrm ${PROJECT_BINARY_DIR}/packaging/conffiles)
 set(CPACK_DEBIAN_PACKAGE_CONTROL_STRICT_PERMISSION ON)

@@ -13,6 +13,8 @@ trap 'rm -rf "$work"' EXIT
 fail() { echo "FAILED: $*"; cat "$work"/*.txt 2>/dev/null | tail -40; exit 1; }
 
 DESTDIR="$work/root" cmake --install "$build" --prefix /usr >"$work/install.txt" 2>&1 || fail "cmake --install"
+# The root also needs the units every service depends on by default (sysinit.target, …): this machine's.
+cp -rn /lib/systemd/system/. "$work/root/usr/lib/systemd/system/"
 units=("$src"/packaging/systemd/*.service)
 [ ${#units[@]} -ge 2 ] || fail "no units in packaging/systemd/"
 for unit in "${units[@]}"; do
