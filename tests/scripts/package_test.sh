@@ -2,7 +2,8 @@
 # The Debian package from build to purge (docs/INSTALL.md): cpack in the build tree, the .deb's contents and
 # control data, dpkg -i onto this machine, the installed forcelink-slave --check (a good config, a broken one,
 # a board that is not there), a loopback trial from the installed programs and configs (in the clear, then
-# over TLS with forcelink-certs' lab files, the slave as the forcelink user), the installed view's page, then
+# over TLS with forcelink-certs' lab files, the slave as the forcelink user), sd_notify and the journal's
+# priorities (notify_check.py), the installed view's page, then
 # dpkg --purge and no file of the package left, nor its user, /etc/forcelink or /var/lib/forcelink.
 # Needs root and dpkg (CI runs as root on a throw-away machine): without them it says so and exits 77, which
 # ctest reports as skipped. The package is purged whatever happens (a trap), and one run at a time installs
@@ -111,6 +112,11 @@ rows=$(grep -vc '^#' "$work/trial.csv")
 [ "$rows" -ge 200 ] || fail "the trial recorded $rows rows in 2 s at 1 kHz"  # a loaded host keeps far more than 10 %
 kill -TERM "${pids[0]}"; wait "${pids[0]}" || fail "the slave did not stop cleanly on SIGTERM"
 echo "loopback trial: $(grep trial: "$work/trial.txt") at $(elapsed)"
+
+# --- Readiness and journal priorities as a Type=notify unit gets them (no systemd as PID 1 needed)
+/usr/bin/python3 "$(dirname "$0")/notify_check.py" /usr/bin/forcelink-slave /etc/forcelink/loopback.yaml \
+  "$(free_port)" >"$work/notify.txt" 2>&1 9>&- || fail "sd_notify and the journal's priorities"
+cat "$work/notify.txt"
 
 # --- The lab's files from forcelink-certs, checked and run over TLS on this one machine
 tls_port=$(free_port)
