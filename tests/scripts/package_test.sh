@@ -113,6 +113,12 @@ rows=$(grep -vc '^#' "$work/trial.csv")
 kill -TERM "${pids[0]}"; wait "${pids[0]}" || fail "the slave did not stop cleanly on SIGTERM"
 echo "loopback trial: $(grep trial: "$work/trial.txt") at $(elapsed)"
 
+# --- A conffile the lab changed is kept when the package is installed over itself (dpkg asks nothing when
+# the package's own copy did not change; stdin closed, so a question would fail the install, not hang it)
+echo "# the lab's own line" >>/etc/forcelink/loopback.yaml
+dpkg -i "$deb" </dev/null >"$work/reinstall.log" 2>&1 || fail "dpkg -i over the installed package"
+tail -1 /etc/forcelink/loopback.yaml | grep -qx "# the lab's own line" || fail "the changed conffile was overwritten"
+
 # --- Readiness and journal priorities as a Type=notify unit gets them (no systemd as PID 1 needed)
 /usr/bin/python3 "$(dirname "$0")/notify_check.py" /usr/bin/forcelink-slave /etc/forcelink/loopback.yaml \
   "$(free_port)" >"$work/notify.txt" 2>&1 9>&- || fail "sd_notify and the journal's priorities"
