@@ -179,9 +179,12 @@ add_test(NAME Style.TheRealtimeIncludeCheckRefusesALoopThatReachesTheNetwork
 
 # The Debian package from cpack to purge (docs/INSTALL.md): root and dpkg (CI; skipped, saying so, without).
 # RUN_SERIAL: it installs onto this machine, and its loopback trials want their ticks.
-add_test(NAME Package.BuildsInstallsRunsAndPurgesTheDeb
-         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/package_test.sh ${PROJECT_BINARY_DIR})
-set_tests_properties(Package.BuildsInstallsRunsAndPurgesTheDeb PROPERTIES SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+# The plain tree only: a package is built from it, never from a sanitizer's.
+if(NOT FORCELINK_SANITIZE)
+  add_test(NAME Package.BuildsInstallsRunsAndPurgesTheDeb
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/package_test.sh ${PROJECT_BINARY_DIR})
+  set_tests_properties(Package.BuildsInstallsRunsAndPurgesTheDeb PROPERTIES SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+endif()
 # Every shipped systemd unit passes systemd-analyze verify (the programs it names staged as installed).
 add_test(NAME Package.SystemdUnitsVerify
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/units_test.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
