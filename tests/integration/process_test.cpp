@@ -229,8 +229,10 @@ TEST(Processes, MasterRendersZeroWithinTheWatchdogWhenTheSlaveStalls) {
   const std::size_t lost = first_outage(rec);
   ASSERT_GT(lost, 0u) << "the watchdog never tripped";
   for (double f : rec.rows[lost].operator_force_n) EXPECT_EQ(f, 0.0);
+  // Not before the watchdog's time either: row `lost` holds feedback older than the watchdog (checked in
+  // there). The rows' silence is only printed: it is measured from the last fresh feedback's own row, whose
+  // age a late tick raises (19.84 ms once, against the 20 ms this test used to assert).
   expect_stops_on_the_first_stale_row(rec, lost);
-  EXPECT_GE(silence_before(rec, lost), 0.020);  // not before the watchdog's time (give or take the phase)
 }
 
 TEST(Processes, SlaveExitsCleanlyOnSigterm) {
