@@ -88,7 +88,14 @@ TEST(PhaseLockLoop, LocksToASlaveWhoseClockRuns100PpmFastAndTheRecordingSaysSo) 
 }
 
 TEST(PhaseLockLoop, FreeRunsAndSaysWhyWhenTheSlaveReportsNoTickTiming) {
-  const LockedTrial t = run_trial(0.0, 1.0, true);
+  // The lock decides "no timing" after kNoTimingAfter fresh feedbacks without a wait, a count, not a time:
+  // a loaded host answers fewer ticks a second (once 560 ticks in the first second, too few fresh), so the
+  // trial runs longer until the lock has decided; one that never decides fails after the longest.
+  LockedTrial t;
+  for (const double seconds : {1.0, 4.0, 16.0}) {
+    t = run_trial(0.0, seconds, true);
+    if (t.summary.phase && t.summary.phase->problem != master::LockProblem::kNone) break;
+  }
   ASSERT_TRUE(t.summary.phase.has_value());
   EXPECT_EQ(t.summary.phase->state, master::LockState::kFree);
   EXPECT_EQ(t.summary.phase->problem, master::LockProblem::kNoTiming);
