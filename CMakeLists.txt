@@ -60,6 +60,7 @@ pkg_check_modules(LIBUSB REQUIRED IMPORTED_TARGET libusb-1.0)  # the Falcon's dr
 pkg_check_modules(COMEDI REQUIRED IMPORTED_TARGET comedilib)  # the ±10 V boards
 
 add_subdirectory(common)
+add_subdirectory(daq)
 add_subdirectory(slave)
 add_subdirectory(master)
 add_subdirectory(analysis)

@@ -10,7 +10,7 @@
 #include "common/config/schema.hpp"
 #include "common/model/passivity.hpp"
 #include "common/trial/delay_line.hpp"
-#include "master/mapping.hpp"
+#include "master/control/mapping.hpp"
 
 namespace forcelink::analysis {
 

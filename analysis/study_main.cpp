@@ -12,7 +12,7 @@
 #include "common/app/cli.hpp"
 #include "common/config/loader.hpp"
 #include "common/rt/clock.hpp"
-#include "master/operator_population.hpp"
+#include "master/operators/operator_population.hpp"
 
 using namespace forcelink;
 

@@ -37,11 +37,11 @@ endif()
 
 # The Falcon driver's exchange against the simulated Falcon (tests/falcon_sim) and its baseline.
 add_executable(forcelink-bench-falcon falcon_exchange.cpp)
-target_link_libraries(forcelink-bench-falcon PRIVATE forcelink_falcon_sim forcelink_master nlohmann_json::nlohmann_json forcelink_warnings)
+target_link_libraries(forcelink-bench-falcon PRIVATE forcelink_falcon_sim forcelink_falcon nlohmann_json::nlohmann_json forcelink_warnings)
 target_include_directories(forcelink-bench-falcon PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 
 # One tick's DAQ exchange against the simulated board (tests/comedi_sim) and its baselines.
 add_executable(forcelink-bench-daq daq_exchange.cpp)
-target_link_libraries(forcelink-bench-daq PRIVATE forcelink_comedi_sim PkgConfig::COMEDI nlohmann_json::nlohmann_json
+target_link_libraries(forcelink-bench-daq PRIVATE forcelink_comedi_sim forcelink_daq PkgConfig::COMEDI nlohmann_json::nlohmann_json
                       forcelink_warnings)
 target_include_directories(forcelink-bench-daq PRIVATE ${PROJECT_SOURCE_DIR}/tests)

@@ -10,9 +10,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "common/daq/analog_joint.hpp"
 #include "common/rt/clock.hpp"
 #include "common/rt/latency_histogram.hpp"
+#include "daq/analog_joint.hpp"
 #include "tests/comedi_sim/simulated_board.hpp"
 #include "tests/support/umockdev.hpp"
 

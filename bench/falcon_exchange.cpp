@@ -13,8 +13,8 @@
 
 #include "common/rt/clock.hpp"
 #include "common/rt/latency_histogram.hpp"
-#include "master/falcon/falcon_device.hpp"
-#include "master/falcon/falcon_firmware.hpp"
+#include "master/devices/falcon/falcon_device.hpp"
+#include "master/devices/falcon/falcon_firmware.hpp"
 #include "tests/falcon/spring_hand.hpp"
 #include "tests/falcon_sim/usb_testbed.hpp"
 #include "tests/support/umockdev.hpp"

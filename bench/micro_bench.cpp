@@ -1,7 +1,7 @@
 // Nanoseconds per operation of the hot pieces (Google Benchmark).
 #include <benchmark/benchmark.h>
 
-#include "master/mapping.hpp"
+#include "master/control/mapping.hpp"
 #include "protocol/codec.hpp"
 #include "slave/scalpel_skin.hpp"
 

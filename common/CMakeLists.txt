@@ -1,13 +1,10 @@
 add_library(forcelink_common
   app/cli.cpp
   ${PROJECT_BINARY_DIR}/generated/common/app/source_dir.cpp
+  config/host_port.cpp
   config/loader.cpp
   config/printer.cpp
   config/schema.cpp
-  daq/analog_joint.cpp
-  daq/comedi_board.cpp
-  daq/last_resort_zero.cpp
-  daq/range_choice.cpp
   model/environment_kinds.cpp
   model/task.cpp
   model/reach_plan.cpp
@@ -27,8 +24,5 @@ target_include_directories(forcelink_common PUBLIC ${PROJECT_SOURCE_DIR} ${PROJE
 target_compile_options(forcelink_common PUBLIC -include utility)
 target_link_libraries(forcelink_common
   PUBLIC forcelink_protocol Eigen3::Eigen yaml-cpp Boost::headers spdlog::spdlog Threads::Threads OpenSSL::SSL
-  PRIVATE PkgConfig::COMEDI forcelink_warnings)
+  PRIVATE forcelink_warnings)
 
-# forcelink-daq: list, watch and calibrate a DAQ board's inputs (docs/DEVICES.md).
-add_executable(forcelink-daq daq/daq_tool.cpp)
-target_link_libraries(forcelink-daq PRIVATE forcelink_common CLI11::CLI11 forcelink_warnings)

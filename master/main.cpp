@@ -12,17 +12,19 @@
 #include "common/app/source_dir.hpp"
 #include "common/config/loader.hpp"
 #include "common/config/printer.hpp"
-#include "common/daq/comedi_board.hpp"
 #include "common/net/endpoint.hpp"
 #include "common/rt/clock.hpp"
 #include "common/version_info.hpp"
-#include "master/falcon/ftdi_link.hpp"
-#include "master/master_config.hpp"
-#include "master/realtime_client.hpp"
-#include "master/realtime_trial.hpp"
-#include "master/recorder.hpp"
+#include "daq/comedi_board.hpp"
+#include "master/devices/analog/analog_arm_kind.hpp"
+#include "master/devices/falcon/falcon_kind.hpp"
+#include "master/devices/falcon/ftdi_link.hpp"
+#include "master/link/realtime_client.hpp"
+#include "master/link/tcp_lockstep_link.hpp"
 #include "master/stop_signals.hpp"
-#include "master/tcp_lockstep_link.hpp"
+#include "master/trial/master_config.hpp"
+#include "master/trial/realtime_trial.hpp"
+#include "master/trial/recorder.hpp"
 #include "view/view_thread.hpp"
 
 using namespace forcelink;
@@ -233,6 +235,9 @@ int run(const CommandLine& cli) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // The hardware this program drives: the kinds' code is linked in (docs/ARCHITECTURE.md, "Rooms").
+  forcelink::master::provide_falcon_kind();
+  forcelink::master::provide_analog_arm_kind();
   CLI::App app{
       "forcelink-master: the operator's side of a bilateral teleoperation link. It reads a haptic\n"
       "device (by default a scripted operator on the scalpel task), turns the handle's motion into a\n"

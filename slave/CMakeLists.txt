@@ -1,5 +1,4 @@
 add_library(forcelink_slave
-  analog_arm.cpp
   arm1dof.cpp
   manipulator3.cpp
   realtime_feedback.cpp
@@ -14,5 +13,11 @@ add_library(forcelink_slave
   in_process_link.cpp)
 target_link_libraries(forcelink_slave PUBLIC forcelink_common PRIVATE forcelink_warnings)
 
+# Seed 001's real 1-DOF slave arm on a +-10 V board (environment.model: analog_arm): a library of its own,
+# linked only by the programs that drive it, so that comedilib reaches no other (docs/ARCHITECTURE.md).
+add_library(forcelink_slave_analog_arm analog/analog_arm.cpp analog/analog_arm_kind.cpp)
+target_link_libraries(forcelink_slave_analog_arm PUBLIC forcelink_slave forcelink_daq PRIVATE forcelink_warnings)
+
 add_executable(forcelink-slave main.cpp)
-target_link_libraries(forcelink-slave PRIVATE forcelink_slave CLI11::CLI11 forcelink_warnings)
+target_link_libraries(forcelink-slave PRIVATE forcelink_slave forcelink_slave_analog_arm CLI11::CLI11
+                      forcelink_warnings)

@@ -39,4 +39,20 @@ config::Kind<EnvironmentKinds::Product, EnvironmentContext> environment_kind(std
       });
 }
 
+/// The row of a hardware environment class Env: its parameters P here, and what it says of itself,
+/// `Env::welcome_parameters(p)`, which must not open the hardware (nor need its library: define it in Env's
+/// header); its factory is filled by Env's own library (EnvironmentFactorySlot<P>::fill, in the library's
+/// provide function) in the programs that link it.
+template <class P>
+using EnvironmentFactorySlot = config::FactorySlot<EnvironmentKinds::Product, EnvironmentContext, P>;
+template <class Env, class P>
+config::Kind<EnvironmentKinds::Product, EnvironmentContext> hardware_environment_kind(std::string name,
+                                                                                      std::string description,
+                                                                                      std::string library) {
+  auto factory = EnvironmentFactorySlot<P>::factory_of(name, std::move(library));
+  return config::kind<EnvironmentKinds::Product, EnvironmentContext, P>(
+      std::move(name), std::move(description), std::move(factory),
+      [](const P& p) -> config::NamedValues { return Env::welcome_parameters(p); });
+}
+
 }  // namespace forcelink::slave

@@ -11,6 +11,7 @@
 #include "common/net/endpoint.hpp"
 #include "common/version_info.hpp"
 #include "protocol/self_check.hpp"
+#include "slave/analog/analog_arm_kind.hpp"
 #include "slave/server.hpp"
 
 using namespace forcelink;
@@ -46,6 +47,8 @@ void serve_signals(boost::asio::signal_set& signals, slave::Server& server) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // The hardware this program drives: the kind's code is linked in (docs/ARCHITECTURE.md, "Rooms").
+  forcelink::slave::provide_analog_arm_kind();
   CLI::App app{
       "forcelink-slave: the remote side of a bilateral teleoperation link. It integrates the slave's\n"
       "dynamics (a scalpel against skin, or a 1-DOF arm against a wall) and serves them over TCP to one\n"

@@ -2,9 +2,9 @@
 #include <memory>
 #include <string>
 
+#include "common/config/host_port.hpp"
 #include "common/config/schema.hpp"
-#include "common/net/endpoint.hpp"
-#include "common/net/tls.hpp"
+#include "common/config/tls_settings.hpp"
 #include "slave/environments.hpp"
 #include "slave/rt/engine_settings.hpp"
 #include "slave/slave_core.hpp"

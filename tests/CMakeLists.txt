@@ -28,7 +28,7 @@ target_include_directories(slave_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 forcelink_test(master_tests master/crossover_test.cpp master/mapping_test.cpp master/control_stages_test.cpp master/operator_population_test.cpp
                master/phase_lock_test.cpp falcon/kinematics_test.cpp falcon/packet_test.cpp
                falcon/firmware_test.cpp)
-target_link_libraries(master_tests PRIVATE forcelink_master)
+target_link_libraries(master_tests PRIVATE forcelink_master forcelink_falcon)
 target_include_directories(master_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 
 forcelink_test(integration_tests integration/closed_loop_test.cpp integration/split_equals_whole_test.cpp
@@ -92,8 +92,8 @@ endif()
 
 # The simulated Falcon below libusb (umockdev), its program for whole-path runs, and the driver's tests
 # against it. The tests re-run themselves under umockdev's preload library. The simulation is written from
-# the device's public description: it links nothing of the driver (forcelink_master), only the hand's
-# interface (master/device.hpp, a header) and common types.
+# the device's public description: it links nothing of the driver (forcelink_falcon), only the hand's
+# interface (master/devices/device.hpp, a header) and common types.
 pkg_check_modules(UMOCKDEV REQUIRED IMPORTED_TARGET umockdev-1.0 gobject-2.0)
 add_library(forcelink_falcon_sim falcon_sim/simulated_falcon.cpp falcon_sim/usb_testbed.cpp
             falcon_sim/ftdi_chip.cpp falcon_sim/novint_packet.cpp falcon_sim/delta_linkage.cpp
@@ -105,7 +105,7 @@ target_link_libraries(falcon_twin_tests PRIVATE forcelink_falcon_sim)
 target_include_directories(falcon_twin_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 add_executable(falcon_usb_tests falcon/usb_test.cpp falcon/pipeline_test.cpp falcon/tool_test.cpp
                falcon/behaviour_test.cpp)
-target_link_libraries(falcon_usb_tests PRIVATE forcelink_falcon_sim forcelink_master forcelink_warnings GTest::gtest)
+target_link_libraries(falcon_usb_tests PRIVATE forcelink_falcon_sim forcelink_falcon forcelink_warnings GTest::gtest)
 target_include_directories(falcon_usb_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 gtest_discover_tests(falcon_usb_tests DISCOVERY_TIMEOUT 30)
 add_dependencies(falcon_usb_tests forcelink-falcon)
@@ -124,7 +124,8 @@ add_library(forcelink_comedi_sim comedi_sim/simulated_board.cpp)
 target_link_libraries(forcelink_comedi_sim PUBLIC forcelink_common PkgConfig::UMOCKDEV PRIVATE PkgConfig::COMEDI forcelink_warnings)
 add_executable(daq_tests daq/comedi_board_test.cpp daq/analog_arm_test.cpp daq/analog_arm_env_test.cpp daq/analog_split_test.cpp
   daq/analog_loop_timing_test.cpp daq/board_profiles_test.cpp daq/broken_wire_test.cpp)
-target_link_libraries(daq_tests PRIVATE forcelink_comedi_sim forcelink_master forcelink_slave forcelink_warnings GTest::gtest)
+target_link_libraries(daq_tests PRIVATE forcelink_comedi_sim forcelink_master_analog_arm forcelink_slave_analog_arm
+                      forcelink_warnings GTest::gtest)
 target_include_directories(daq_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 add_executable(forcelink-comedi-sim comedi_sim/main.cpp)
 target_link_libraries(forcelink-comedi-sim PRIVATE forcelink_comedi_sim forcelink_master forcelink_slave CLI11::CLI11

@@ -77,6 +77,38 @@ Kind<Product, Context> kind(std::string name, std::string description,
           }};
 }
 
+/// The factory of a kind whose code is a library of its own — hardware (libusb, comedilib), linked only by the
+/// programs that drive it (docs/ARCHITECTURE.md, "Rooms"). The kind's row stays in the shared registry, so
+/// every program loads, prints and describes its configs; the row's factory is this slot's. The library
+/// fills the slot when a program that links it asks (its provide function, called first thing in main);
+/// in a program that has not, building the kind is refused with a ConfigError naming the library. One slot
+/// per parameter struct P (a kind's parameters are its own type).
+template <class Product, class Context, class P>
+class FactorySlot {
+ public:
+  using Factory = typename KindParamsOf<Product, Context, P>::Factory;
+
+  static void fill(Factory factory) { slot() = std::move(factory); }
+  [[nodiscard]] static bool filled() { return static_cast<bool>(slot()); }
+
+  /// The factory a row of `kind` names: the slot's, filled or not when it is called.
+  [[nodiscard]] static Factory factory_of(std::string kind, std::string library) {
+    return [kind = std::move(kind), library = std::move(library)](const P& p, const Context& c) -> Product {
+      const Factory& filled_factory = slot();
+      if (!filled_factory)
+        throw ConfigError("kind '" + kind + "': this program cannot build it (the kind's code, " + library +
+                          ", is not linked into it)");
+      return filled_factory(p, c);
+    };
+  }
+
+ private:
+  static Factory& slot() {
+    static Factory factory;
+    return factory;
+  }
+};
+
 template <class Product, class Context>
 class Registry {
  public:

@@ -9,26 +9,9 @@
 
 #include <boost/asio/ssl.hpp>
 
-#include "common/config/schema.hpp"
+#include "common/config/tls_settings.hpp"
 
 namespace forcelink {
-
-struct TlsSettings {
-  std::string ca_file;      ///< PEM: the CA every peer's certificate must chain to; empty: TLS is off
-  std::string cert_file;    ///< PEM: this side's certificate (and chain)
-  std::string key_file;     ///< PEM: its private key, readable by its owner only
-  std::string server_name;  ///< client: the name the slave's certificate must carry (default: the host given)
-
-  template <class V>
-  void visit(V& v) {
-    v.path("ca_file", ca_file, "PEM file of the lab's CA (docs/SECURITY.md); empty: no TLS");
-    v.path("cert_file", cert_file, "PEM file of this side's certificate");
-    v.path("key_file", key_file, "PEM file of its private key (mode 0600 or stricter)");
-    v.text("server_name", server_name,
-           "client only: the host name the slave's certificate must carry (default: the slave's host)");
-  }
-  [[nodiscard]] bool enabled() const { return !ca_file.empty(); }
-};
 
 enum class TlsSide { kServer, kClient };
 

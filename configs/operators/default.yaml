@@ -1,7 +1,7 @@
 # The default scripted operator (docs/OPERATOR_MODEL.md). Every key is optional.
 name: default
 seed: 1
-# The person as a controller (the crossover model, master/crossover.hpp)
+# The person as a controller (the crossover model, master/operators/crossover.hpp)
 reaction_delay_s: 0.2        # tau: visual and central delay [s]
 neuromuscular_lag_s: 0.1     # T_N [s]
 phase_margin_deg: 40         # margin kept at crossover [deg]

@@ -6,7 +6,7 @@
 //
 // A model's step may come forward to the demand: one that arrives within demand_window_us before the tick
 // is stepped at once, on the network thread, and the tick then finds its period stepped. The master's phase
-// lock aims its demands a margin before the tick (master/phase_lock.hpp); without this the demand would sit
+// lock aims its demands a margin before the tick (master/trial/phase_lock.hpp); without this the demand would sit
 // out that margin, which is pure delay. Steps stay one per period of the slave's clock, each at most the
 // window early. A hardware slave samples on its clock alone.
 //

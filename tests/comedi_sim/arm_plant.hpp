@@ -6,8 +6,8 @@
 #include <functional>
 #include <span>
 
-#include "common/daq/analog_joint.hpp"
 #include "common/model/rotary_arm.hpp"
+#include "daq/analog_joint.hpp"
 
 namespace forcelink::comedi_sim {
 

@@ -9,11 +9,11 @@
 #include <new>
 #include <thread>
 
-#include "master/master_config.hpp"
-#include "master/realtime_client.hpp"
-#include "master/realtime_trial.hpp"
-#include "master/recorder.hpp"
-#include "master/tcp_lockstep_link.hpp"
+#include "master/link/realtime_client.hpp"
+#include "master/link/tcp_lockstep_link.hpp"
+#include "master/trial/master_config.hpp"
+#include "master/trial/realtime_trial.hpp"
+#include "master/trial/recorder.hpp"
 #include "slave/realtime_feedback.hpp"
 #include "slave/rt/realtime_engine.hpp"
 #include "slave/scalpel_skin.hpp"

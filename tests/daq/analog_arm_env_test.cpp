@@ -7,7 +7,7 @@
 #include <numbers>
 
 #include "common/error.hpp"
-#include "slave/analog_arm.hpp"
+#include "slave/analog/analog_arm.hpp"
 #include "slave/slave_core.hpp"
 #include "support/protocol_doc.hpp"
 #include "support/slave_fixture.hpp"

@@ -6,8 +6,8 @@
 
 #include "common/error.hpp"
 #include "common/model/rotary_arm.hpp"
-#include "master/analog_arm_device.hpp"
-#include "master/arm_device.hpp"
+#include "master/devices/analog/analog_arm_device.hpp"
+#include "master/devices/sim/arm_device.hpp"
 #include "support/error_of.hpp"
 #include "tests/comedi_sim/simulated_board.hpp"
 

@@ -9,7 +9,7 @@
 #include <cmath>
 
 #include "common/config/loader.hpp"
-#include "slave/analog_arm.hpp"
+#include "slave/analog/analog_arm.hpp"
 #include "slave/slave_config.hpp"
 #include "slave/slave_core.hpp"
 #include "support/source_dir.hpp"

@@ -156,7 +156,7 @@ TEST(AnalogPrototype, TheSimulationRefusesAConfigWithoutAnAnalogArm) {
 TEST(AnalogPrototype, ForcelinkDaqListsTheBoardAndRefusesACalibrationWithoutMotion) {
   const std::string config = source_file("configs/slave-analog-arm.yaml");
   ChildProcess list({binary("tests/forcelink-comedi-sim"), "--arm", "slave", "--config", config, "--",
-                     binary("common/forcelink-daq"), "list"},
+                     binary("daq/forcelink-daq"), "list"},
                     temp_file("daq_list.log"));
   EXPECT_EQ(list.wait(20s), 0) << list.log();
   EXPECT_NE(list.log().find("/dev/comedi0: driver forcelink_sim, board sim16"), std::string::npos)
@@ -172,7 +172,7 @@ TEST(AnalogPrototype, ForcelinkDaqListsTheBoardAndRefusesACalibrationWithoutMoti
   EXPECT_NE(devices.log().find("  /dev/comedi0: driver forcelink_sim, board sim16"), std::string::npos)
       << devices.log();
   ChildProcess read({binary("tests/forcelink-comedi-sim"), "--arm", "slave", "--config", config, "--",
-                     binary("common/forcelink-daq"), "read", "--channel", "0", "--seconds", "0.3"},
+                     binary("daq/forcelink-daq"), "read", "--channel", "0", "--seconds", "0.3"},
                     temp_file("daq_read.log"));
   EXPECT_EQ(read.wait(20s), 0) << read.log();
   // The slave arm at rest at 0 rad: its pot reads the converter's code nearest 0 V, once every 0.1 s.
@@ -188,7 +188,7 @@ TEST(AnalogPrototype, ForcelinkDaqListsTheBoardAndRefusesACalibrationWithoutMoti
   const std::string answers = temp_text("daq_enter.txt", "\n\n");
   ChildProcess calibrate({"/bin/sh", "-c",
                           binary("tests/forcelink-comedi-sim") + " --arm slave --config " + config + " -- " +
-                              binary("common/forcelink-daq") + " calibrate --angles 0 1 < " + answers},
+                              binary("daq/forcelink-daq") + " calibrate --angles 0 1 < " + answers},
                          temp_file("daq_calibrate.log"));
   EXPECT_EQ(calibrate.wait(20s), 2) << calibrate.log();
   EXPECT_NE(calibrate.log().find("did the arm move?"), std::string::npos) << calibrate.log();

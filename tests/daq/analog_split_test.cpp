@@ -6,12 +6,12 @@
 
 #include <cmath>
 
-#include "master/analog_arm_device.hpp"
-#include "master/arm_device.hpp"
-#include "master/master_controller.hpp"
-#include "master/tcp_lockstep_link.hpp"
-#include "master/trial.hpp"
-#include "slave/analog_arm.hpp"
+#include "master/control/master_controller.hpp"
+#include "master/devices/analog/analog_arm_device.hpp"
+#include "master/devices/sim/arm_device.hpp"
+#include "master/link/tcp_lockstep_link.hpp"
+#include "master/trial/trial.hpp"
+#include "slave/analog/analog_arm.hpp"
 #include "support/coupled_arms.hpp"
 #include "support/lockstep_rows.hpp"
 #include "support/slave_fixture.hpp"

@@ -7,9 +7,9 @@
 
 #include <cmath>
 
-#include "common/daq/analog_joint.hpp"
-#include "common/daq/comedi_board.hpp"
 #include "common/error.hpp"
+#include "daq/analog_joint.hpp"
+#include "daq/comedi_board.hpp"
 #include "support/error_of.hpp"
 #include "support/process_helpers.hpp"
 #include "tests/comedi_sim/simulated_board.hpp"

@@ -6,7 +6,7 @@
 
 #include <cmath>
 
-#include "common/daq/analog_joint.hpp"
+#include "daq/analog_joint.hpp"
 #include "tests/comedi_sim/simulated_board.hpp"
 
 using namespace forcelink;

@@ -5,10 +5,12 @@
 #include <cmath>
 #include <functional>
 
-#include "common/daq/calibration.hpp"
-#include "common/daq/comedi_board.hpp"
-#include "common/daq/last_resort_zero.hpp"
 #include "common/error.hpp"
+#include "daq/calibration.hpp"
+#include "daq/comedi_board.hpp"
+#include "daq/last_resort_zero.hpp"
+#include "master/devices/analog/analog_arm_kind.hpp"
+#include "slave/analog/analog_arm_kind.hpp"
 #include "support/error_of.hpp"
 #include "tests/comedi_sim/simulated_board.hpp"
 #include "tests/support/umockdev.hpp"
@@ -170,6 +172,9 @@ TEST(Calibration, TwoKnownAnglesGiveThePotentiometersGainAndOffset) {
 
 int main(int argc, char** argv) {
   forcelink::testing::rerun_under_umockdev(argv);
+  // The analog arm's kinds, as forcelink-master and forcelink-slave provide them (their tests build both).
+  forcelink::master::provide_analog_arm_kind();
+  forcelink::slave::provide_analog_arm_kind();
   ::testing::InitGoogleTest(&argc, argv);
   return RUN_ALL_TESTS();
 }

@@ -1,4 +1,4 @@
-// The driver (master/falcon) against the independent simulated Falcon (tests/falcon_sim) behaving as the
+// The driver (master/devices/falcon) against the independent simulated Falcon (tests/falcon_sim) behaving as the
 // hardware is documented to (issue 33, "What it must show"): homing that drops when the bit is cleared, each
 // form of the boot loader's sync reply, an upload that fails once, byte 14 varying, and a short real-time
 // trial with the 1 ms latency timer. What is asserted is counted, never timed: the 60 s figure is
@@ -6,7 +6,7 @@
 #include <cstdio>
 
 #include "falcon/usb_fixture.hpp"
-#include "master/falcon/falcon_firmware.hpp"
+#include "master/devices/falcon/falcon_firmware.hpp"
 #include "support/error_of.hpp"
 
 using forcelink::falcon_sim::Byte14;

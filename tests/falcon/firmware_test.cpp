@@ -7,8 +7,8 @@
 #include <optional>
 #include <vector>
 
-#include "master/falcon/falcon_firmware.hpp"
-#include "master/falcon/falcon_packet.hpp"
+#include "master/devices/falcon/falcon_firmware.hpp"
+#include "master/devices/falcon/falcon_packet.hpp"
 
 using namespace forcelink::master::falcon;
 

@@ -3,8 +3,8 @@
 
 #include <random>
 
-#include "master/falcon/falcon_kinematics.hpp"
-#include "master/falcon/falcon_motors.hpp"
+#include "master/devices/falcon/falcon_kinematics.hpp"
+#include "master/devices/falcon/falcon_motors.hpp"
 
 using namespace forcelink;
 using namespace forcelink::master::falcon;

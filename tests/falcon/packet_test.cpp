@@ -1,9 +1,9 @@
-// The firmware's packets against bytes worked out by hand from the format (master/falcon/falcon_packet.hpp).
+// The firmware's packets against bytes worked out by hand from the format (master/devices/falcon/falcon_packet.hpp).
 #include <gtest/gtest.h>
 
 #include <string>
 
-#include "master/falcon/falcon_packet.hpp"
+#include "master/devices/falcon/falcon_packet.hpp"
 
 using namespace forcelink::master::falcon;
 

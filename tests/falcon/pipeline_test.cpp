@@ -1,5 +1,5 @@
 // The Falcon in real time: exchanges on the device's own thread, the loop trading latest values with it
-// (master/falcon/falcon_pipeline.cpp), against the simulated Falcon below libusb (the fixture, FalconPipeline,
+// (master/devices/falcon/falcon_pipeline.cpp), against the simulated Falcon below libusb (the fixture, FalconPipeline,
 // in usb_fixture.hpp); what is asserted is counted, not timed.
 #include "falcon/usb_fixture.hpp"
 

@@ -20,11 +20,11 @@
 #include "common/net/frame_socket.hpp"
 #include "common/net/handshake.hpp"
 #include "common/net/slave_watcher.hpp"
-#include "master/falcon/falcon_device.hpp"
-#include "master/master_config.hpp"
-#include "master/reach_operator.hpp"
-#include "master/scripted_operator.hpp"
-#include "master/trial.hpp"
+#include "master/devices/falcon/falcon_device.hpp"
+#include "master/operators/reach_operator.hpp"
+#include "master/operators/scripted_operator.hpp"
+#include "master/trial/master_config.hpp"
+#include "master/trial/trial.hpp"
 #include "tests/falcon_sim/usb_testbed.hpp"
 #include "tests/support/umockdev.hpp"
 
@@ -33,7 +33,7 @@ using namespace forcelink;
 namespace {
 /// The scripted operator's hand on the Falcon's handle: it looks at the slave before each cycle and, once
 /// the task is done, presses the finish button. The operator is the one for the slave's task: the scalpel's
-/// (master/scripted_operator.hpp) or the 3-DOF arm's reach (master/reach_operator.hpp).
+/// (master/operators/scripted_operator.hpp) or the 3-DOF arm's reach (master/operators/reach_operator.hpp).
 class OperatorHand final : public master::Device {
  public:
   OperatorHand(master::Rig op, const SlaveWatcher& watcher, int finish_button)

@@ -1,7 +1,7 @@
 #pragma once
 // A hand that holds the handle at a target through a spring and a damper (Z_h of seed 001 eq. 12 with its
 // mass): the simulated Falcon's hand in the driver's tests, simple enough for closed forms.
-#include "master/device.hpp"
+#include "master/devices/device.hpp"
 
 namespace forcelink::testing {
 

@@ -1,4 +1,4 @@
-// forcelink-falcon, the bench tool (master/falcon/falcon_tool.cpp), run as a process against a simulated
+// forcelink-falcon, the bench tool (master/devices/falcon/main.cpp), run as a process against a simulated
 // Falcon in this program's test bed: what a lab runs first on a new unit.
 #include "falcon/usb_fixture.hpp"
 #include "support/process_helpers.hpp"

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "falcon/spring_hand.hpp"
-#include "master/falcon/falcon_device.hpp"
+#include "master/devices/falcon/falcon_device.hpp"
 #include "support/temp_files.hpp"
 #include "tests/falcon_sim/usb_testbed.hpp"
 
@@ -79,7 +79,7 @@ class FalconUsb : public ::testing::Test {
   master::DeviceLimits limits{9.0, 0.04};
 };
 
-/// The Falcon in real time: exchanges on the device's own thread (master/falcon/falcon_pipeline.cpp), the
+/// The Falcon in real time: exchanges on the device's own thread (master/devices/falcon/falcon_pipeline.cpp), the
 /// loop played here tick by tick (sense, read, render), paced by a 1 ms sleep as a loop would be.
 class FalconPipeline : public FalconUsb {
  protected:

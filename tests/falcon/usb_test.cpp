@@ -8,7 +8,7 @@
 
 #include "common/error.hpp"
 #include "falcon/usb_fixture.hpp"
-#include "master/falcon/falcon_firmware.hpp"
+#include "master/devices/falcon/falcon_firmware.hpp"
 #include "support/error_of.hpp"
 #include "tests/support/umockdev.hpp"
 

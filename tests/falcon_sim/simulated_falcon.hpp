@@ -14,7 +14,7 @@
 #include <span>
 #include <vector>
 
-#include "master/device.hpp"
+#include "master/devices/device.hpp"
 #include "tests/falcon_sim/delta_linkage.hpp"
 #include "tests/falcon_sim/ftdi_chip.hpp"
 #include "tests/falcon_sim/motors_encoders.hpp"

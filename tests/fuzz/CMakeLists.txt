@@ -16,31 +16,21 @@ endfunction()
 forcelink_fuzz(frame_decoder)
 forcelink_fuzz(message_decode)
 # The config loader with the kind registries it consults (their rows name the environments' and devices'
-# factories, so those link in too, though the fuzzer only loads).
+# factories, so those link in too, though the fuzzer only loads). The hardware kinds' rows hold only their
+# parameters (their code is a library of its own, docs/ARCHITECTURE.md): no driver, libusb or comedilib here.
 set(FORCELINK_KINDS
     ${PROJECT_SOURCE_DIR}/slave/environments.cpp ${PROJECT_SOURCE_DIR}/slave/scalpel_skin.cpp
-    ${PROJECT_SOURCE_DIR}/slave/arm1dof.cpp ${PROJECT_SOURCE_DIR}/slave/analog_arm.cpp
-    ${PROJECT_SOURCE_DIR}/slave/manipulator3.cpp
-    ${PROJECT_SOURCE_DIR}/master/devices.cpp ${PROJECT_SOURCE_DIR}/master/manipulator3_device.cpp
-    ${PROJECT_SOURCE_DIR}/master/reach_operator.cpp
-    ${PROJECT_SOURCE_DIR}/master/scripted_operator.cpp ${PROJECT_SOURCE_DIR}/master/crossover.cpp
-    ${PROJECT_SOURCE_DIR}/master/recorded_trajectory.cpp
-    ${PROJECT_SOURCE_DIR}/master/arm_device.cpp ${PROJECT_SOURCE_DIR}/master/mapping.cpp
+    ${PROJECT_SOURCE_DIR}/slave/arm1dof.cpp ${PROJECT_SOURCE_DIR}/slave/manipulator3.cpp
+    ${PROJECT_SOURCE_DIR}/master/devices/devices.cpp ${PROJECT_SOURCE_DIR}/master/devices/sim/manipulator3_device.cpp
+    ${PROJECT_SOURCE_DIR}/master/operators/reach_operator.cpp
+    ${PROJECT_SOURCE_DIR}/master/operators/scripted_operator.cpp ${PROJECT_SOURCE_DIR}/master/operators/crossover.cpp
+    ${PROJECT_SOURCE_DIR}/master/operators/recorded_trajectory.cpp
+    ${PROJECT_SOURCE_DIR}/master/devices/sim/arm_device.cpp ${PROJECT_SOURCE_DIR}/master/control/mapping.cpp
     ${PROJECT_SOURCE_DIR}/common/model/task.cpp ${PROJECT_SOURCE_DIR}/common/model/reach_plan.cpp
-    ${PROJECT_SOURCE_DIR}/common/model/environment_kinds.cpp
-    ${PROJECT_SOURCE_DIR}/master/falcon/falcon_device.cpp ${PROJECT_SOURCE_DIR}/master/falcon/falcon_pipeline.cpp
-    ${PROJECT_SOURCE_DIR}/master/falcon/falcon_firmware.cpp ${PROJECT_SOURCE_DIR}/master/falcon/falcon_kinematics.cpp
-    ${PROJECT_SOURCE_DIR}/master/falcon/falcon_packet.cpp ${PROJECT_SOURCE_DIR}/master/falcon/ftdi_link.cpp
-    ${PROJECT_SOURCE_DIR}/common/rt/latency_histogram.cpp ${PROJECT_SOURCE_DIR}/master/analog_arm_device.cpp
-    ${PROJECT_SOURCE_DIR}/common/daq/comedi_board.cpp ${PROJECT_SOURCE_DIR}/common/daq/range_choice.cpp
-    ${PROJECT_SOURCE_DIR}/common/daq/last_resort_zero.cpp
-    ${PROJECT_SOURCE_DIR}/common/daq/analog_joint.cpp)
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(LIBUSB REQUIRED IMPORTED_TARGET libusb-1.0)
-pkg_check_modules(COMEDI REQUIRED IMPORTED_TARGET comedilib)
+    ${PROJECT_SOURCE_DIR}/common/model/environment_kinds.cpp)
 forcelink_fuzz(config_loader ${PROJECT_SOURCE_DIR}/common/config/loader.cpp ${PROJECT_SOURCE_DIR}/common/config/schema.cpp
-               ${PROJECT_SOURCE_DIR}/common/config/printer.cpp ${PROJECT_SOURCE_DIR}/common/net/endpoint.cpp
+               ${PROJECT_SOURCE_DIR}/common/config/printer.cpp ${PROJECT_SOURCE_DIR}/common/config/host_port.cpp
                ${FORCELINK_KINDS})
-find_package(spdlog REQUIRED)  # the Falcon device logs
-target_link_libraries(fuzz_config_loader PRIVATE PkgConfig::LIBUSB PkgConfig::COMEDI spdlog::spdlog)
+find_package(spdlog REQUIRED)  # the operators log
+target_link_libraries(fuzz_config_loader PRIVATE spdlog::spdlog)
 forcelink_fuzz(recording ${PROJECT_SOURCE_DIR}/analysis/recording.cpp ${PROJECT_SOURCE_DIR}/common/trial/trial_row.cpp)

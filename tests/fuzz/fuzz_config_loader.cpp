@@ -4,7 +4,7 @@
 #include <string>
 
 #include "common/config/loader.hpp"
-#include "master/master_config.hpp"
+#include "master/trial/master_config.hpp"
 #include "slave/slave_config.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

@@ -3,9 +3,9 @@
 
 #include "analysis/metrics.hpp"
 #include "common/trial/vector_sink.hpp"
-#include "master/master_config.hpp"
-#include "master/tcp_lockstep_link.hpp"
-#include "master/trial.hpp"
+#include "master/link/tcp_lockstep_link.hpp"
+#include "master/trial/master_config.hpp"
+#include "master/trial/trial.hpp"
 #include "slave/in_process_link.hpp"
 #include "slave/scalpel_skin.hpp"
 #include "slave/slave_config.hpp"

@@ -8,12 +8,12 @@
 #include <cstdio>
 
 #include "common/config/loader.hpp"
-#include "master/master_config.hpp"
-#include "master/tcp_lockstep_link.hpp"
-#include "master/trial.hpp"
+#include "master/link/tcp_lockstep_link.hpp"
+#include "master/trial/master_config.hpp"
+#include "master/trial/trial.hpp"
 #include "slave/in_process_link.hpp"
-#include "support/slave_of_minor.hpp"
 #include "support/slave_fixture.hpp"
+#include "support/slave_of_minor.hpp"
 #include "support/source_dir.hpp"
 
 namespace forcelink {

@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "common/net/handshake.hpp"
-#include "master/tcp_lockstep_link.hpp"
+#include "master/link/tcp_lockstep_link.hpp"
 #include "support/slave_fixture.hpp"
 #include "support/slave_of_minor.hpp"
 

@@ -15,8 +15,8 @@
 
 #include "common/config/loader.hpp"
 #include "common/trial/vector_sink.hpp"
-#include "master/master_config.hpp"
-#include "master/trial.hpp"
+#include "master/trial/master_config.hpp"
+#include "master/trial/trial.hpp"
 #include "slave/in_process_link.hpp"
 #include "slave/slave_config.hpp"
 #include "support/source_dir.hpp"

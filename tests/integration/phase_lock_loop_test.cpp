@@ -8,9 +8,9 @@
 #include <vector>
 
 #include "common/trial/vector_sink.hpp"
-#include "master/realtime_client.hpp"
-#include "master/realtime_trial.hpp"
-#include "master/trial.hpp"
+#include "master/link/realtime_client.hpp"
+#include "master/trial/realtime_trial.hpp"
+#include "master/trial/trial.hpp"
 #include "support/slave_fixture.hpp"
 
 namespace forcelink {

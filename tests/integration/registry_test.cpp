@@ -8,8 +8,8 @@
 
 #include "common/config/loader.hpp"
 #include "common/trial/vector_sink.hpp"
-#include "master/tcp_lockstep_link.hpp"
-#include "master/trial.hpp"
+#include "master/link/tcp_lockstep_link.hpp"
+#include "master/trial/trial.hpp"
 #include "slave/environments.hpp"
 #include "support/slave_fixture.hpp"
 

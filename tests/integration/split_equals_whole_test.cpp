@@ -6,12 +6,12 @@
 #include <cmath>
 
 #include "common/trial/vector_sink.hpp"
-#include "master/arm_device.hpp"
-#include "master/master_controller.hpp"
-#include "master/realtime_client.hpp"
-#include "master/realtime_trial.hpp"
-#include "master/tcp_lockstep_link.hpp"
-#include "master/trial.hpp"
+#include "master/control/master_controller.hpp"
+#include "master/devices/sim/arm_device.hpp"
+#include "master/link/realtime_client.hpp"
+#include "master/link/tcp_lockstep_link.hpp"
+#include "master/trial/realtime_trial.hpp"
+#include "master/trial/trial.hpp"
 #include "support/coupled_arms.hpp"
 #include "support/lockstep_rows.hpp"
 #include "support/slave_fixture.hpp"

@@ -11,7 +11,7 @@
 
 #include "common/error.hpp"
 #include "link/link_proxy.hpp"
-#include "master/tcp_lockstep_link.hpp"
+#include "master/link/tcp_lockstep_link.hpp"
 #include "support/slave_fixture.hpp"
 
 namespace forcelink::link {

@@ -1,6 +1,6 @@
-// Each stage of the master's control tick on its own, against hand-derived values (master/control_stages.hpp),
+// Each stage of the master's control tick on its own, against hand-derived values (master/control/control_stages.hpp),
 // and the one coupling law both sides use (common/model/coupling.hpp).
-#include "master/control_stages.hpp"
+#include "master/control/control_stages.hpp"
 
 #include <gtest/gtest.h>
 

@@ -13,7 +13,7 @@
 
 #include "common/error.hpp"
 #include "common/model/scalpel_params.hpp"
-#include "master/crossover.hpp"
+#include "master/operators/crossover.hpp"
 
 namespace forcelink::master {
 namespace {

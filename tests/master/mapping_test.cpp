@@ -1,9 +1,9 @@
-#include "master/mapping.hpp"
+#include "master/control/mapping.hpp"
 
 #include <gtest/gtest.h>
 
-#include "master/master_controller.hpp"
-#include "master/velocity_estimator.hpp"
+#include "master/control/master_controller.hpp"
+#include "master/control/velocity_estimator.hpp"
 
 namespace forcelink::master {
 namespace {

@@ -8,7 +8,7 @@
 #include <sstream>
 
 #include "common/config/loader.hpp"
-#include "master/operator_population.hpp"
+#include "master/operators/operator_population.hpp"
 #include "support/source_dir.hpp"
 
 namespace forcelink::master {

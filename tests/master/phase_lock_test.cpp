@@ -2,7 +2,7 @@
 // fast), a master whose deadlines the lock moves, a link with a one-way time each way, and wake-up jitter on
 // both sides. Everything is simulated time, so the tests are exact and fast; the real loops over real
 // sockets are in tests/integration/phase_lock_loop_test.cpp.
-#include "master/phase_lock.hpp"
+#include "master/trial/phase_lock.hpp"
 
 #include <gtest/gtest.h>
 
@@ -13,7 +13,7 @@
 #include <random>
 #include <vector>
 
-#include "master/trial.hpp"
+#include "master/trial/trial.hpp"
 
 namespace forcelink::master {
 namespace {

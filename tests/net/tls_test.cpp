@@ -8,8 +8,8 @@
 
 #include "common/error.hpp"
 #include "common/net/slave_watcher.hpp"
-#include "master/realtime_client.hpp"
-#include "master/tcp_lockstep_link.hpp"
+#include "master/link/realtime_client.hpp"
+#include "master/link/tcp_lockstep_link.hpp"
 #include "support/slave_fixture.hpp"
 #include "support/test_certs.hpp"
 

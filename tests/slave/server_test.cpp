@@ -65,7 +65,7 @@ TEST(SlaveServer, WelcomesALockstepControllerWithTheEnvironment) {
 }
 
 // A real-time Welcome says how long before its tick the slave steps a demand on arrival (the master's lock
-// widens its margin to it, master/phase_lock.hpp); a lockstep one, which has no tick, does not.
+// widens its margin to it, master/trial/phase_lock.hpp); a lockstep one, which has no tick, does not.
 TEST(SlaveServer, ARealtimeWelcomeNamesTheDemandWindowAndALockstepOneDoesNot) {
   SlaveFixture slave;
   Welcome realtime, lockstep;

@@ -4,7 +4,7 @@
 #include <vector>
 
 #include "common/trial/vector_sink.hpp"
-#include "master/trial.hpp"
+#include "master/trial/trial.hpp"
 
 namespace forcelink::testing {
 

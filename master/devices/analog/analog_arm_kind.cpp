@@ -1,0 +1,11 @@
+#include "master/devices/analog/analog_arm_kind.hpp"
+
+#include "master/devices/analog/analog_arm_device.hpp"
+
+namespace forcelink::master {
+
+void provide_analog_arm_kind() {
+  DeviceFactorySlot<AnalogArmSettings>::fill(&AnalogArmDevice::rig);
+}
+
+}  // namespace forcelink::master

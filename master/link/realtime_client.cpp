@@ -1,0 +1,225 @@
+#include "common/net/endpoint.hpp"
+#include "master/link/realtime_client.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include "common/error.hpp"
+#include "common/net/handshake.hpp"
+#include "common/rt/clock.hpp"
+
+namespace forcelink::master {
+
+namespace asio = boost::asio;
+using namespace protocol;
+
+RealtimeClient::RealtimeClient(const asio::ip::tcp::endpoint& slave, std::string name, double rate_hz,
+                               double reconnect_max_s, std::shared_ptr<const TlsClient> tls)
+    : slave_(slave),
+      name_(std::move(name)),
+      rate_hz_(rate_hz),
+      reconnect_max_s_(reconnect_max_s),
+      tls_(std::move(tls)),
+      timer_(io_),
+      wakeup_(io_) {}
+
+RealtimeClient::~RealtimeClient() {
+  stop("client destroyed");
+}
+
+void RealtimeClient::start() {
+  asio::post(io_, [this] {
+    connect();
+    wakeup_.wait([this] {
+      bool fresh = false;
+      const ForceDemand& d = demand_box_.read(&fresh);
+      if (fresh && conn_ && welcomed_ && conn_->is_open() && !conn_->direct_open()) conn_->send_stream(d);
+    });
+  });
+  thread_ = std::thread([this] { io_.run(); });
+}
+
+void RealtimeClient::stop(const std::string& reason) {
+  if (!thread_.joinable()) return;
+  asio::post(io_, [this, reason] {
+    stopping_ = true;
+    timer_.cancel();
+    wakeup_.close();
+    direct_.set(nullptr);
+    if (conn_) {
+      conn_->send_control(Bye{reason});
+      conn_->close_after_flush(reason);
+    }
+  });
+  {
+    // A slave that never reads would hold the Bye forever: give it a moment, then stop regardless.
+    std::unique_lock lock(mutex_);
+    changed_.wait_for(lock, std::chrono::milliseconds(500), [this] { return !link_open_; });
+  }
+  io_.stop();
+  thread_.join();
+}
+
+bool RealtimeClient::wait_connected(std::chrono::milliseconds timeout, const std::atomic<bool>* stop) {
+  std::unique_lock lock(mutex_);
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  auto stopped = [stop] { return stop != nullptr && stop->load(); };
+  while (!welcome_ && !fatal_ && !stopped() && std::chrono::steady_clock::now() < deadline)
+    changed_.wait_for(lock, std::chrono::milliseconds(50), [this] { return welcome_.has_value() || fatal_; });
+  if (stopped()) return false;
+  if (!welcome_ && error_.empty())
+    error_ =
+        "no Welcome from " + endpoint_text(slave_) + " within " + std::to_string(timeout.count()) + " ms";
+  return welcome_.has_value() && !fatal_;
+}
+
+Welcome RealtimeClient::welcome() const {
+  std::lock_guard lock(mutex_);
+  return welcome_.value_or(Welcome{});
+}
+
+std::string RealtimeClient::error() const {
+  std::lock_guard lock(mutex_);
+  return error_;
+}
+
+void RealtimeClient::set_fatal(const std::string& why) {
+  {
+    std::lock_guard lock(mutex_);
+    fatal_ = true;
+    error_ = why;
+  }
+  changed_.notify_all();
+  spdlog::error("{}", why);
+}
+
+void RealtimeClient::send(const ForceDemand& demand) noexcept {
+  if (direct_.send(demand)) return;
+  demand_box_.publish(demand);
+  wakeup_.notify();
+}
+
+void RealtimeClient::connect() {
+  auto socket = std::make_shared<asio::ip::tcp::socket>(io_);
+  timer_.expires_after(std::chrono::seconds(1));
+  timer_.async_wait([socket](const boost::system::error_code& ec) {
+    if (!ec) socket->close();  // a connect that hangs is abandoned after 1 s
+  });
+  socket->async_connect(slave_, [this, socket](const boost::system::error_code& ec) {
+    timer_.cancel();
+    if (stopping_) return;
+    if (ec) {
+      {
+        std::lock_guard lock(mutex_);
+        error_ = "cannot connect to " + endpoint_text(slave_) + ": " + ec.message();
+      }
+      schedule_reconnect();
+      return;
+    }
+    if (tls_) return handshake(socket);
+    open(NetStream(std::move(*socket)));
+  });
+}
+
+void RealtimeClient::handshake(std::shared_ptr<asio::ip::tcp::socket> socket) {
+  using TlsStream = NetStream::TlsStream;
+  auto stream = std::make_shared<std::unique_ptr<TlsStream>>(
+      std::make_unique<TlsStream>(std::move(*socket), *tls_->context));
+  expect_peer_name((*stream)->native_handle(), tls_->server_name);
+  timer_.expires_after(std::chrono::seconds(2));
+  timer_.async_wait([stream](const boost::system::error_code& ec) {
+    boost::system::error_code ignored;
+    if (!ec) (*stream)->next_layer().close(ignored);  // a handshake that hangs is abandoned after 2 s
+  });
+  (*stream)->async_handshake(
+      asio::ssl::stream_base::client, [this, stream](const boost::system::error_code& ec) {
+        timer_.cancel();
+        if (stopping_) return;
+        if (ec) {
+          const std::string where = endpoint_text(slave_);
+          if (ec.category() == asio::error::get_ssl_category()) {
+            // A certificate refused (theirs or ours) stays refused: say so once, do not hammer the slave.
+            return set_fatal("TLS handshake with " + where + " failed: " + ec.message() +
+                             peer_certificate_note((*stream)->native_handle()));
+          }
+          {
+            std::lock_guard lock(mutex_);
+            error_ = "TLS handshake with " + where + ": " + ec.message();
+          }
+          return schedule_reconnect();
+        }
+        open(NetStream(std::move(*stream), certificate_identities((*stream)->native_handle())));
+      });
+}
+
+void RealtimeClient::open(NetStream stream) {
+  welcomed_ = false;
+  {
+    std::lock_guard lock(mutex_);
+    link_open_ = true;
+  }
+  conn_ = std::make_shared<FrameConnection>(std::move(stream));
+  conn_->start({[this](const FrameHeader&, Message&& m) { on_message(std::move(m)); },
+                [](ProtocolError, const std::string& detail, const FrameHeader&) {
+                  spdlog::error("protocol error from the slave: {}", detail);
+                },
+                [this](const std::string& why) { on_closed(why); }});
+  conn_->send_control(make_hello(Role::kController, Mode::kRealtime, rate_hz_, name_));
+}
+
+void RealtimeClient::schedule_reconnect() {
+  if (stopping_) return;
+  timer_.expires_after(std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+      std::chrono::duration<double>(backoff_s_)));
+  backoff_s_ = std::min(backoff_s_ * 2.0, reconnect_max_s_);
+  timer_.async_wait([this](const boost::system::error_code& ec) {
+    if (ec || stopping_) return;
+    reconnects_.fetch_add(1);
+    connect();
+  });
+}
+
+void RealtimeClient::on_message(Message&& m) {
+  if (!welcomed_) {
+    try {
+      const Welcome w = accept_welcome(m);
+      conn_->set_peer_minor(w.version.minor);  // a 1.3 slave gets 1.3 demands
+      welcomed_ = true;
+      conn_->enable_direct();
+      direct_.set(conn_);
+      backoff_s_ = 0.05;
+      {
+        std::lock_guard lock(mutex_);
+        welcome_ = w;
+        error_.clear();
+      }
+      changed_.notify_all();
+      spdlog::info("connected to the slave: {} (session {}, period {} us)", w.environment_name, w.session_id,
+                   w.control_period_ns / 1000);
+    } catch (const std::exception& e) {
+      set_fatal(e.what());
+      stopping_ = true;
+      conn_->close("refused");
+    }
+    return;
+  }
+  if (auto* fb = std::get_if<EnvFeedback>(&m)) {
+    feedback_box_.publish({*fb, monotonic_ns(), true});
+  } else if (auto* bye = std::get_if<Bye>(&m)) {
+    spdlog::warn("slave said bye: {}", bye->reason);
+  }
+}
+
+void RealtimeClient::on_closed(const std::string& why) {
+  direct_.set(nullptr);
+  feedback_box_.publish({});  // no connection: the loop sees invalid feedback and renders zero at once
+  {
+    std::lock_guard lock(mutex_);
+    link_open_ = false;
+  }
+  changed_.notify_all();
+  if (stopping_) return;
+  spdlog::warn("link to the slave lost ({}); reconnecting", why);
+  schedule_reconnect();
+}
+
+}  // namespace forcelink::master

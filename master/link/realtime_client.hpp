@@ -1,0 +1,86 @@
+#pragma once
+// The master's real-time link: its own network thread (Boost.Asio) holding the connection to the slave, the
+// control loop on another, the latest demand and the latest feedback between them in lock-free mailboxes.
+// A lost connection is retried with exponential backoff; a refusal (busy controller slot, another major
+// version) is final and reported.
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+
+#include <boost/asio.hpp>
+
+#include "common/net/frame_connection.hpp"
+#include "common/net/loop_wakeup.hpp"
+#include "common/net/tls.hpp"
+#include "common/rt/latest_value.hpp"
+#include "master/trial/realtime_link.hpp"
+#include "protocol/messages.hpp"
+
+namespace forcelink::master {
+
+class RealtimeClient final : public RealtimeLink {
+ public:
+  /// `tls`: TLS to the slave (docs/SECURITY.md); nullptr: in the clear.
+  RealtimeClient(const boost::asio::ip::tcp::endpoint& slave, std::string name, double rate_hz,
+                 double reconnect_max_s, std::shared_ptr<const TlsClient> tls = nullptr);
+  ~RealtimeClient();
+
+  void start();
+  /// Bye to the slave, connection closed, network thread joined. Idempotent.
+  void stop(const std::string& reason);
+  /// Waits for the first Welcome, or until *stop is set (looked at every 50 ms). On false, error() says why
+  /// (refused, unreachable, stopped).
+  bool wait_connected(std::chrono::milliseconds timeout, const std::atomic<bool>* stop = nullptr);
+  [[nodiscard]] protocol::Welcome welcome() const;
+  [[nodiscard]] std::string error() const;
+  [[nodiscard]] std::uint64_t reconnects() const override { return reconnects_.load(); }
+
+  // Control-loop thread only: no lock, no allocation.
+  void send(const protocol::ForceDemand& demand) noexcept override;
+  const Feedback& feedback(bool* fresh = nullptr) noexcept override { return feedback_box_.read(fresh); }
+
+ private:
+  void connect();
+  void handshake(std::shared_ptr<boost::asio::ip::tcp::socket> socket);
+  void open(NetStream stream);
+  void schedule_reconnect();
+  void on_message(protocol::Message&& m);
+  void on_closed(const std::string& why);
+  void set_fatal(const std::string& why);
+
+  boost::asio::io_context io_;
+  boost::asio::ip::tcp::endpoint slave_;
+  std::string name_;
+  double rate_hz_;
+  double reconnect_max_s_;
+  std::shared_ptr<const TlsClient> tls_;
+  double backoff_s_ = 0.05;
+  std::shared_ptr<FrameConnection> conn_;
+  boost::asio::steady_timer timer_;
+  bool welcomed_ = false;  // io thread: this connection's Welcome arrived
+  bool stopping_ = false;  // io thread
+
+  // The fast path: in the clear, the loop writes each demand onto the socket itself
+  // (DirectWriter::write_stream); the mailbox and the wake-up of the network thread are the way over TLS.
+  DirectSlot direct_;
+
+  LatestValue<protocol::ForceDemand> demand_box_;
+  LatestValue<Feedback> feedback_box_;
+  LoopWakeup wakeup_;
+  std::atomic<std::uint64_t> reconnects_{0};
+
+  mutable std::mutex mutex_;  // guards the fields below, which only start-up and reports read
+  std::condition_variable changed_;
+  std::optional<protocol::Welcome> welcome_;
+  std::string error_;
+  bool fatal_ = false;
+  bool link_open_ = false;
+  std::thread thread_;
+};
+
+}  // namespace forcelink::master

@@ -1,0 +1,223 @@
+#include "master/trial/trial.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <optional>
+
+#include "common/config/loader.hpp"
+#include "common/rt/clock.hpp"
+#include "common/trial/link_welcome.hpp"
+
+namespace forcelink::master {
+
+std::string TrialSummary::line() const {
+  char buf[512];
+  std::snprintf(
+      buf, sizeof buf,
+      "trial: %s after %.2f s; ticks %llu, late %llu, saturations %llu, watchdog trips %llu, reconnects "
+      "%llu, "
+      "RTT p50 %.1f us p99 %.1f us, age p99 %.1f us, stale renders %llu, missed %llu, link energy %s%s%s",
+      ended_by.c_str(), duration_s, static_cast<unsigned long long>(ticks),
+      static_cast<unsigned long long>(late_ticks), static_cast<unsigned long long>(saturations),
+      static_cast<unsigned long long>(watchdog_trips), static_cast<unsigned long long>(reconnects),
+      static_cast<double>(rtt.quantile(0.5)) * 1e-3, static_cast<double>(rtt.quantile(0.99)) * 1e-3,
+      static_cast<double>(age.quantile(0.99)) * 1e-3, static_cast<unsigned long long>(stale_renders),
+      static_cast<unsigned long long>(missed_ticks), energy_text().c_str(),
+      passivity_ticks ? (" (TDPA damped " + std::to_string(passivity_ticks) + " ticks)").c_str() : "",
+      dropped_rows ? (", recording dropped " + std::to_string(dropped_rows) + " rows").c_str() : "");
+  std::string out(buf);
+  if (device_age.count() > 0)
+    out += ", device status age p50 " + std::to_string(static_cast<int>(device_age.quantile(0.5) / 1000)) +
+           " us p99 " + std::to_string(static_cast<int>(device_age.quantile(0.99) / 1000)) + " us";
+  return phase ? out + ", " + phase->text() : out;
+}
+
+std::string TrialSummary::energy_text() const {
+  if (!energy.observed) return "not observed (the coupling is closed at this master)";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "created %.3g J", energy.created());
+  return buf;
+}
+
+TaskConfig load_task(const MasterConfig& config) {
+  return config::load_or_default<TaskConfig>(config.task_file);
+}
+
+void check_coupling_agrees(const MappingConfig& mapping, const protocol::Welcome& welcome) {
+  const LinkWelcome link = LinkWelcome::decode(welcome.parameters);
+  if (!link.closes_coupling()) return;  // the master closes the coupling, if any
+  const Vec3 &k = link.coupling_stiffness, &b = link.coupling_damping;
+  if (mapping.kind != MappingKind::kCoupling || mapping.coupling_stiffness != k ||
+      mapping.coupling_damping != b) {
+    const auto list = [](const Vec3& v) {
+      char buf[96];
+      std::snprintf(buf, sizeof buf, "[%g, %g, %g]", v.x(), v.y(), v.z());
+      return std::string(buf);
+    };
+    throw ConfigError("the slave (" + welcome.environment_name + ") closes the coupling itself with K_f " +
+                      list(k) + " and B_f " + list(b) +
+                      ": set mapping.kind: coupling, coupling_stiffness: " + list(k) +
+                      " and coupling_damping: " + list(b) + " so both sides render the same coupling");
+  }
+}
+
+void check_passivity_agrees(const MasterConfig& config, const protocol::Welcome& welcome) {
+  const bool master_tdpa = config.passivity == PassivityMode::kTdpa;
+  const LinkWelcome link = LinkWelcome::decode(welcome.parameters);
+  const bool slave_tdpa = link.runs_tdpa();
+  if (master_tdpa && config.mapping.kind == MappingKind::kCoupling && !link.closes_coupling())
+    throw ConfigError(
+        "passivity: tdpa with the coupling needs it closed at the slave (coupling.at_slave: true in the "
+        "slave's config), whose arm reports its port's energy; the slave (" +
+        welcome.environment_name + ") leaves it to this master (docs/MODELS.md)");
+  if (master_tdpa && !slave_tdpa)
+    throw ConfigError(
+        "passivity: tdpa here, but the slave (" + welcome.environment_name + ", protocol 1." +
+        std::to_string(welcome.version.minor) +
+        ") does not run it: set passivity: tdpa in the slave's config too (protocol 1.4 or later)");
+  if (!master_tdpa && slave_tdpa)
+    throw ConfigError(
+        "the slave runs passivity: tdpa and waits for this master's energies: set passivity: "
+        "tdpa in the master's config too");
+}
+
+std::uint64_t slave_demand_window_ns(const protocol::Welcome& welcome) {
+  const double ns = LinkWelcome::decode(welcome.parameters).demand_window_or_zero() * 1e9;
+  return ns >= 0 && ns <= 0.5 * static_cast<double>(welcome.control_period_ns)
+             ? static_cast<std::uint64_t>(std::llround(ns))
+             : 0;
+}
+
+TrialParts make_trial_parts(const MasterConfig& config, const protocol::Welcome& welcome, double dt,
+                            bool realtime) {
+  check_coupling_agrees(config.mapping, welcome);
+  check_passivity_agrees(config, welcome);
+  const TaskConfig task = load_task(config);
+  const DeviceContext context{config.device.limits(), welcome, dt, task, config.mapping, realtime,
+                              realtime ? config.realtime_priority : 0};
+  EnergyPorts ports = EnergyPorts::kForceChannels;
+  if (config.mapping.kind == MappingKind::kCoupling)
+    ports = LinkWelcome::decode(welcome.parameters).closes_coupling() ? EnergyPorts::kCouplingLink
+                                                                      : EnergyPorts::kUnobserved;
+  TrialParts parts(config.device.kind.make(context), config.mapping, config.passivity, ports);
+  parts.slave_demand_window_ns = slave_demand_window_ns(welcome);
+  return parts;
+}
+
+TrialRow make_row(double t, const MasterTick& tick, const protocol::EnvFeedback& fb, const LinkSample& link,
+                  double device_age_us) {
+  TrialRow r;
+  r.device_age_us = device_age_us;
+  r.t_s = t;
+  r.master_position_m = tick.demand.master_position_m;
+  r.master_velocity_mps = tick.demand.master_velocity_mps;
+  r.demand_n = tick.demand.force_n;
+  r.env_force_n = fb.env_force_n;
+  if (fb.contact_obstacle != protocol::kNoObstacle) {
+    r.contact_obstacle = fb.contact_obstacle;
+    r.contact_point_m = fb.contact_point_m;
+  }
+  r.operator_force_n = to_wire(tick.operator_force);
+  r.slave_position_m = fb.slave_position_m;
+  r.slave_velocity_mps = fb.slave_velocity_mps;
+  r.contact = fb.in_contact ? 1 : 0;
+  r.depth_m = fb.depth_m;
+  r.rtt_us = link.rtt_us;
+  r.engagement = static_cast<std::uint8_t>(tick.engagement);
+  r.saturated = tick.saturated ? 1 : 0;
+  r.link_ok = link.ok ? 1 : 0;
+  r.age_us = link.age_us;
+  r.missed = link.missed;
+  if (tick.energy.observed) {
+    r.energy_in_j = tick.energy.forward_in + tick.energy.backward_in;
+    r.energy_out_j = tick.energy.forward_out + tick.energy.backward_out;
+  }
+  r.passivity_alpha = tick.passivity_alpha;
+  r.phase_lock = link.phase_lock;
+  r.phase_error_us = link.phase_error_us;
+  return r;
+}
+
+TrialRunner::TrialRunner(TrialParts& parts, const TrialOptions& options, std::uint64_t max_ticks)
+    : parts_(parts), options_(options), max_ticks_(max_ticks) {}
+
+const MasterTick& TrialRunner::step(double t, double dt, const protocol::EnvFeedback& feedback,
+                                    const LinkSample& link) noexcept {
+  Device& device = *parts_.rig.device;
+  if (parts_.rig.scenario) parts_.rig.scenario->observe(feedback, t);
+  device.sense();
+  const HandleState handle = device.read();
+  device_age_us_ = handle.age_s < 0 ? -1.0 : handle.age_s * 1e6;
+  if (handle.age_s >= 0) device_age_.add(static_cast<std::uint64_t>(handle.age_s * 1e9));
+  last_ = parts_.controller.step(handle, feedback, link.ok, dt);
+  device.render(last_.render_force, dt);
+  return last_;
+}
+
+bool TrialRunner::conclude(std::uint64_t k, double t, const protocol::EnvFeedback& feedback,
+                           const LinkSample& link) noexcept {
+  Scenario* scenario = parts_.rig.scenario.get();
+  if (options_.sink) options_.sink->push(make_row(t, last_, feedback, link, device_age_us_));
+  if (const char* fault = parts_.rig.device->fault()) {
+    ended_ = {EndReason::kDeviceFault, fault};
+    return false;
+  }
+  if (scenario && scenario->finished()) {
+    ended_ = {EndReason::kScenarioOver, scenario->end_reason()};
+    return false;
+  }
+  if (k + 1 >= max_ticks_) {
+    ended_ = trial_end(EndReason::kTimeLimit);
+    return false;
+  }
+  if (options_.stop && options_.stop->load(std::memory_order_relaxed)) {
+    ended_ = trial_end(EndReason::kSignal);
+    return false;
+  }
+  return true;
+}
+
+void TrialRunner::summarize(TrialSummary& summary, std::uint64_t ticks) const {
+  summary.end_reason = ended_.reason;
+  summary.ended_by = ended_.text;
+  summary.ticks = ticks;
+  summary.saturations = parts_.controller.saturations();
+  summary.watchdog_trips = parts_.controller.watchdog_trips();
+  summary.energy = parts_.controller.energy();
+  summary.passivity_ticks = parts_.controller.passivity_ticks();
+  summary.device_age = device_age_;
+  if (options_.sink) summary.dropped_rows = options_.sink->dropped();
+}
+
+TrialSummary run_lockstep(LockstepLink& direct, TrialParts& parts, const TrialOptions& options) {
+  std::optional<DelayedLink> delayed;
+  if (options.delay.any()) delayed.emplace(direct, options.delay);
+  LockstepLink& link = delayed ? static_cast<LockstepLink&>(*delayed) : direct;
+  TrialSummary summary;
+  TrialRunner runner(parts, options, saturating_u64(options.max_duration_s / options.dt));
+  // One zero step first: the master learns the slave's state before it computes its first demand.
+  protocol::EnvFeedback fb = link.exchange(protocol::ForceDemand{}, 0);
+  LinkSample sample;  // lockstep: every answer is fresh, and its age is not a wall-clock quantity
+  std::uint64_t k = 0;
+  for (;; ++k) {
+    sample.ok = !fb.model_fault;  // a fault-flagged answer is no data: render nothing on it
+    const double t = static_cast<double>(k) * options.dt;
+    const MasterTick& tick = runner.step(t, options.dt, fb, sample);
+    if (!runner.conclude(k, t, fb, sample)) break;
+    const std::uint64_t sent = monotonic_ns();
+    fb = link.exchange(tick.demand, sent);
+    const std::uint64_t rtt = monotonic_ns() - sent;
+    summary.rtt.add(rtt);
+    sample.rtt_us = static_cast<double>(rtt) * 1e-3;
+  }
+  parts.rig.device->stop_rendering();  // between here and the device's close no tick renders
+  runner.summarize(summary, k + 1);
+  summary.duration_s = static_cast<double>(summary.ticks) * options.dt;
+  if (delayed) {  // the slave's side as it is now, not as the delayed feedback last told it
+    summary.energy.forward_out = delayed->slave_latest().energy_out_j;
+    summary.energy.backward_in = delayed->slave_latest().energy_in_j;
+  }
+  return summary;
+}
+
+}  // namespace forcelink::master
