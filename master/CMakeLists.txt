@@ -7,6 +7,7 @@ add_library(forcelink_master
   control/mapping.cpp
   control/master_controller.cpp
   devices/devices.cpp
+  devices/reach_task.cpp
   devices/sim/arm_device.cpp
   devices/sim/manipulator3_device.cpp
   link/realtime_client.cpp

@@ -13,6 +13,7 @@
 #include "common/model/reach_plan.hpp"
 #include "master/control/mapping.hpp"
 #include "master/devices/devices.hpp"
+#include "master/devices/reach_task.hpp"
 #include "master/devices/sim/manipulator3_device.hpp"
 
 namespace forcelink::master {
@@ -61,12 +62,5 @@ class ReachOperator final : public Device, public Scenario {
   double still_s_ = 0.0, t_ = 0.0;
   Vec3 position_ = Vec3::Zero(), velocity_ = Vec3::Zero(), hand_force_ = Vec3::Zero();
 };
-
-/// Throws ConfigError naming `who` unless the Welcome is the manipulator3's in the frame asked for.
-void require_arm_frame(const protocol::Welcome& welcome, bool cartesian, const std::string& who);
-/// Throws ConfigError naming `who` unless the task has targets.
-void require_targets(const TaskConfig& task, const std::string& who);
-/// The end reason of a reach script: the task finished, some targets given up, or the time limit.
-const char* reach_end_reason(const ReachPlan& plan);
 
 }  // namespace forcelink::master

@@ -21,7 +21,8 @@ forcelink_fuzz(message_decode)
 set(FORCELINK_KINDS
     ${PROJECT_SOURCE_DIR}/slave/environments.cpp ${PROJECT_SOURCE_DIR}/slave/scalpel_skin.cpp
     ${PROJECT_SOURCE_DIR}/slave/arm1dof.cpp ${PROJECT_SOURCE_DIR}/slave/manipulator3.cpp
-    ${PROJECT_SOURCE_DIR}/master/devices/devices.cpp ${PROJECT_SOURCE_DIR}/master/devices/sim/manipulator3_device.cpp
+    ${PROJECT_SOURCE_DIR}/master/devices/devices.cpp ${PROJECT_SOURCE_DIR}/master/devices/reach_task.cpp
+    ${PROJECT_SOURCE_DIR}/master/devices/sim/manipulator3_device.cpp
     ${PROJECT_SOURCE_DIR}/master/operators/reach_operator.cpp
     ${PROJECT_SOURCE_DIR}/master/operators/scripted_operator.cpp ${PROJECT_SOURCE_DIR}/master/operators/crossover.cpp
     ${PROJECT_SOURCE_DIR}/master/operators/recorded_trajectory.cpp

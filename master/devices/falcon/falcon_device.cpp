@@ -6,7 +6,7 @@
 #include "common/model/environment_kind.hpp"
 #include "common/rt/clock.hpp"
 #include "master/devices/falcon/falcon_firmware.hpp"
-#include "master/operators/reach_operator.hpp"
+#include "master/devices/reach_task.hpp"
 
 namespace forcelink::master::falcon {
 

@@ -1,7 +1,7 @@
 #include "master/devices/sim/manipulator3_device.hpp"
 
 #include "common/error.hpp"
-#include "master/operators/reach_operator.hpp"
+#include "master/devices/reach_task.hpp"
 
 namespace forcelink::master {
 
