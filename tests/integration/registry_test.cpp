@@ -1,10 +1,14 @@
 // The proof that a new environment or device is one file and one config: a toy environment and a toy device,
-// registered from this test alone, configured from YAML text and run as a lockstep trial over TCP. And the
+// registered from this test alone, configured from YAML text and run as a lockstep trial over TCP; the shipped
+// hardware kinds, loaded and described where their libraries are not linked, and refused when built. And the
 // finiteness guard: an environment that diverges is a fault the slave reports, not a link it drops.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <string>
 #include <thread>
+#include <utility>
 
 #include "common/config/loader.hpp"
 #include "common/trial/vector_sink.hpp"
@@ -12,6 +16,7 @@
 #include "master/trial/trial.hpp"
 #include "slave/environments.hpp"
 #include "support/slave_fixture.hpp"
+#include "support/source_dir.hpp"
 
 namespace forcelink {
 namespace {
@@ -179,6 +184,43 @@ TEST(Registries, TheWelcomeDescribesTheEnvironmentThatRunsNotTheConfig) {
     ASSERT_FALSE(w.parameters.empty());
     EXPECT_EQ(w.parameters.front(), (std::pair<std::string, double>{"stiffness_npm", 42.0}));
     EXPECT_EQ(w.parameters.back().first, "max_demand");
+  }
+}
+
+// What building a kind says, or "(built)".
+template <class Build>
+std::string build_error(Build build) {
+  try {
+    build();
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "(built)";
+}
+
+TEST(Registries, AProgramWithoutTheHardwareLibrariesLoadsAndDescribesTheirKindsButOpensNone) {
+  // This program links forcelink_master and forcelink_slave, not forcelink_falcon nor either analog arm's
+  // library: the shipped hardware configs load, the analog arm says what its Welcome would, and building
+  // any of them is refused naming the library that has its code.
+  using testing::source_file;
+  const auto slave = config::load_file<slave::SlaveConfig>(source_file("configs/slave-analog-arm.yaml"));
+  const config::NamedValues described = slave.environment.model.described();
+  const auto rad_per_volt = std::find_if(described.begin(), described.end(),
+                                         [](const auto& kv) { return kv.first == "rad_per_volt"; });
+  EXPECT_NE(rad_per_volt, described.end());
+  const std::string env_error = build_error([&] { slave::make_environment(slave.environment); });
+  EXPECT_NE(env_error.find("kind 'analog_arm'"), std::string::npos) << env_error;
+  EXPECT_NE(env_error.find("forcelink_slave_analog_arm"), std::string::npos) << env_error;
+
+  const protocol::Welcome welcome{{1, 0}, 1, 1'000'000, "arm1dof", {}};
+  const TaskConfig task;
+  for (const auto& [file, library] : {std::pair{"configs/master-falcon.yaml", "forcelink_falcon"},
+                                      std::pair{"configs/master-analog-arm.yaml", "forcelink_master_analog_arm"}}) {
+    const auto master = config::load_file<master::MasterConfig>(source_file(file));
+    const master::DeviceContext context{master.device.limits(), welcome, 1e-3, task, master.mapping};
+    const std::string error = build_error([&] { (void)master.device.kind.make(context); });
+    EXPECT_NE(error.find("kind '" + master.device.kind.name() + "'"), std::string::npos) << file << ": " << error;
+    EXPECT_NE(error.find(library), std::string::npos) << file << ": " << error;
   }
 }
 
