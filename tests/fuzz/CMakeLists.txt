@@ -32,6 +32,4 @@ set(FORCELINK_KINDS
 forcelink_fuzz(config_loader ${PROJECT_SOURCE_DIR}/common/config/loader.cpp ${PROJECT_SOURCE_DIR}/common/config/schema.cpp
                ${PROJECT_SOURCE_DIR}/common/config/printer.cpp ${PROJECT_SOURCE_DIR}/common/config/host_port.cpp
                ${FORCELINK_KINDS})
-find_package(spdlog REQUIRED)  # the operators log
-target_link_libraries(fuzz_config_loader PRIVATE spdlog::spdlog)
 forcelink_fuzz(recording ${PROJECT_SOURCE_DIR}/analysis/recording.cpp ${PROJECT_SOURCE_DIR}/common/trial/trial_row.cpp)
