@@ -21,9 +21,10 @@ if(FORCELINK_SANITIZE)
   # (bogus -Wstringop-overflow / -Warray-bounds); the plain build keeps these warnings as errors.
   target_compile_options(forcelink_warnings INTERFACE -Wno-stringop-overflow -Wno-array-bounds -Wno-maybe-uninitialized)
 endif()
-if(FORCELINK_SANITIZE)
+if(FORCELINK_SANITIZE OR FORCELINK_FUZZ)
   # -O1 with line tables only: half the compile time of RelWithDebInfo's -O2 -g under the sanitizers
   # (tests/slave/server_test.cpp: 22 s against 46 s of CPU) for reports that still name file and line.
+  # The fuzz targets too: they are built under ASan + UBSan, and a smoke run's speed is not their point.
   add_compile_options(-O1 -g1)
 endif()
 if(FORCELINK_SANITIZE STREQUAL "address")
@@ -58,6 +59,7 @@ find_package(GTest REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(LIBUSB REQUIRED IMPORTED_TARGET libusb-1.0)  # the Falcon's driver
 pkg_check_modules(COMEDI REQUIRED IMPORTED_TARGET comedilib)  # the ±10 V boards
+pkg_check_modules(SYSTEMD REQUIRED IMPORTED_TARGET libsystemd)  # sd_notify: the daemons' readiness to their units
 
 add_subdirectory(common)
 add_subdirectory(daq)
@@ -66,6 +68,7 @@ add_subdirectory(master)
 add_subdirectory(analysis)
 add_subdirectory(view)
 add_subdirectory(link)
+include(packaging/install.cmake)  # cmake --install and the Debian package (docs/INSTALL.md)
 if(FORCELINK_BENCH)
   add_subdirectory(bench)
 endif()

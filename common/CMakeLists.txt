@@ -1,5 +1,8 @@
 add_library(forcelink_common
   app/cli.cpp
+  app/service_notify.cpp
+  app/source_dir.cpp
+  app/startup_check.cpp
   ${PROJECT_BINARY_DIR}/generated/common/app/source_dir.cpp
   config/host_port.cpp
   config/loader.cpp
@@ -24,5 +27,5 @@ target_include_directories(forcelink_common PUBLIC ${PROJECT_SOURCE_DIR} ${PROJE
 target_compile_options(forcelink_common PUBLIC -include utility)
 target_link_libraries(forcelink_common
   PUBLIC forcelink_protocol Eigen3::Eigen yaml-cpp Boost::headers spdlog::spdlog Threads::Threads OpenSSL::SSL
-  PRIVATE forcelink_warnings)
+  PRIVATE PkgConfig::SYSTEMD forcelink_warnings)
 

@@ -38,8 +38,8 @@ target_link_libraries(forcelink_falcon PUBLIC forcelink_master PRIVATE PkgConfig
 add_library(forcelink_master_analog_arm devices/analog/analog_arm_device.cpp devices/analog/analog_arm_kind.cpp)
 target_link_libraries(forcelink_master_analog_arm PUBLIC forcelink_master forcelink_daq PRIVATE forcelink_warnings)
 
-# forcelink-master: the program (its main and its signal handling) with every device kind.
-add_executable(forcelink-master main.cpp stop_signals.cpp)
+# forcelink-master: the program (its main, its --check and its signal handling) with every device kind.
+add_executable(forcelink-master main.cpp startup_check.cpp stop_signals.cpp)
 target_link_libraries(forcelink-master PRIVATE forcelink_master forcelink_falcon forcelink_master_analog_arm
                       forcelink_view CLI11::CLI11 forcelink_warnings)
 # forcelink-falcon: a Falcon on the bench: list, firmware, home, show, LEDs, a gentle spring or wall.
