@@ -62,6 +62,7 @@ pkg_check_modules(COMEDI REQUIRED IMPORTED_TARGET comedilib)  # the ±10 V board
 pkg_check_modules(SYSTEMD REQUIRED IMPORTED_TARGET libsystemd)  # sd_notify: the daemons' readiness to their units
 
 add_subdirectory(common)
+add_subdirectory(daq)
 add_subdirectory(slave)
 add_subdirectory(master)
 add_subdirectory(analysis)

@@ -13,7 +13,7 @@
 #include "common/app/source_dir.hpp"
 #include "common/config/loader.hpp"
 #include "common/rt/clock.hpp"
-#include "master/operator_population.hpp"
+#include "master/operators/operator_population.hpp"
 
 using namespace forcelink;
 

@@ -7,10 +7,10 @@
 #include "common/config/printer.hpp"
 #include "common/error.hpp"
 #include "common/net/endpoint.hpp"
-#include "master/falcon/falcon_device.hpp"
-#include "master/falcon/ftdi_link.hpp"
-#include "master/master_config.hpp"
-#include "master/trial.hpp"
+#include "master/devices/falcon/falcon_device.hpp"
+#include "master/devices/falcon/ftdi_link.hpp"
+#include "master/trial/master_config.hpp"
+#include "master/trial/trial.hpp"
 
 namespace forcelink::master {
 namespace {
