@@ -1,8 +1,13 @@
 #pragma once
 // Seed 001's 1-DOF master arm on a ±10 V board (device.kind: analog_arm; docs/DEVICES.md): one analog joint
 // (common/daq/analog_joint.hpp) — each tick the angle in (sense), then the torque computed from it out
-// (render). A fault
-// (an input at the end of its range, a board that stops answering) puts 0 V out and ends the trial.
+// (render). A fault (an input at the end of its range, a board that stops answering) puts 0 V out and ends
+// the trial.
+//
+// Its lifecycle (master/device.hpp): configure opens the comedi node and checks the subdevices, channels and
+// ranges the settings name (before any network step); activate reads the first angle and raises the
+// amplifier's enable line; deactivate puts 0 V out; a fault of the joint is the fault state.
+#include <memory>
 #include <string>
 
 #include "common/daq/analog_joint.hpp"
@@ -14,23 +19,25 @@ using AnalogArmSettings = daq::AnalogJointSettings;
 
 class AnalogArmDevice final : public Device {
  public:
-  static Rig rig(const AnalogArmSettings& settings, const DeviceContext& context);
+  /// The registry's configure: the joint opened and checked (DeviceError naming what is missing).
+  static ConfiguredDevicePtr configure(const AnalogArmSettings& settings, const DeviceSetup& setup);
+  /// Configures and activates (tools, tests).
   AnalogArmDevice(const AnalogArmSettings& settings, const DeviceLimits& limits);
+  /// Activates a configured joint (the first angle in, the amplifier enabled); throws DeviceError.
+  AnalogArmDevice(std::unique_ptr<daq::AnalogJoint> configured, const DeviceLimits& limits);
 
   [[nodiscard]] std::string name() const override { return "analog_arm"; }
   [[nodiscard]] DeviceLimits limits() const override { return limits_; }
   void sense() override;
   [[nodiscard]] HandleState read() const override;
   void render(const Vec3& force, double dt) override;
-  [[nodiscard]] const char* fault() const override {
-    return joint_.fault().empty() ? nullptr : joint_.fault().c_str();
-  }
+  [[nodiscard]] Fault fault() const override { return joint_->failure(); }
   /// 0 V on the converter as soon as the loop has ended (it would hold the last torque until the close).
-  void stop_rendering() override { joint_.relax(); }
+  void deactivate() override { joint_->relax(); }
 
  private:
   DeviceLimits limits_;
-  daq::AnalogJoint joint_;
+  std::unique_ptr<daq::AnalogJoint> joint_;
   double dt_ = 0.0;  // [s] the last render's tick (0: none yet, the first read is not checked)
 };
 

@@ -4,12 +4,21 @@
 // simulation of one); a Scenario is what a person would otherwise do: the scripted operator, a recorded
 // trajectory, a torque profile — it watches the slave and says when the trial is over. A device held by a
 // person has no scenario: its trial ends on --duration or a signal.
+//
+// Hardware has a lifecycle (ros2_control's hardware components; docs/ARCHITECTURE.md, "Hardware
+// lifecycle"): a kind is *configured* from its parameters before any network step (ConfiguredDevice: files,
+// permissions and the device's presence checked), *activated* once the slave's Welcome is known (the Rig:
+// firmware loaded, homing started), *deactivated* when the trial's loop ends (Device::deactivate, zero
+// force), and *faulted* when it fails while active (Device::fault). A simulated device's configure and
+// activate are trivial: it is built at activation.
 #include <cstdint>
 #include <memory>
 #include <string>
 
+#include "common/rt/fault.hpp"
 #include "common/trial/trial_row.hpp"
 #include "common/types.hpp"
+#include "master/scenario_end.hpp"
 #include "protocol/messages.hpp"
 
 namespace forcelink::master {
@@ -46,12 +55,13 @@ class Device {
   [[nodiscard]] virtual HandleState read() const = 0;
   /// Renders `force` [N] on the handle for the next dt [s] (a simulated device advances its dynamics).
   virtual void render(const Vec3& force, double dt) = 0;
-  /// Why the device can no longer be used (unplugged, a USB error), or null. A faulted device renders
-  /// nothing more, and the trial ends with this as its reason.
-  [[nodiscard]] virtual const char* fault() const { return nullptr; }
-  /// The trial's loop has ended: nothing more will be rendered. A device whose output holds the last value
-  /// rendered (the ±10 V arm's converter) puts out zero now rather than when it is closed; others do nothing.
-  virtual void stop_rendering() {}
+  /// The fault state: why the device can no longer be used (unplugged, a USB error, a broken wire), or
+  /// none. A faulted device renders nothing more, and the trial ends with this as its reason.
+  [[nodiscard]] virtual Fault fault() const { return {}; }
+  /// Deactivate: the trial's loop has ended, nothing more will be rendered. A device whose output holds the
+  /// last value rendered (the ±10 V arm's converter, the Falcon's motor words) commands zero now rather than
+  /// when it is closed; others do nothing.
+  virtual void deactivate() {}
 };
 
 class Scenario {
@@ -61,14 +71,25 @@ class Scenario {
   virtual void observe(const protocol::EnvFeedback& /*feedback*/, double /*t*/) {}
   /// True when the script is over (the operator finished, the trajectory ended).
   [[nodiscard]] virtual bool finished() const = 0;
-  /// Why the script ended, once finished(): a string literal.
-  [[nodiscard]] virtual const char* end_reason() const { return kTaskFinished; }
+  /// How the script ended, once finished().
+  [[nodiscard]] virtual ScenarioEnd end_reason() const { return ScenarioOutcome::kTaskFinished; }
 };
 
 /// A device and what drives it (null for a device a person holds).
 struct Rig {
   std::shared_ptr<Device> device;
   std::shared_ptr<Scenario> scenario;
+};
+
+struct DeviceContext;
+
+/// A device kind once configured, before any network step. Activation makes the Rig for the slave the
+/// Welcome describes; it is called once, on the thread that runs the trial, and may take over what
+/// configuring opened (a USB handle, a board). Throws ConfigError / DeviceError.
+class ConfiguredDevice {
+ public:
+  virtual ~ConfiguredDevice() = default;
+  [[nodiscard]] virtual Rig activate(const DeviceContext& context) = 0;
 };
 
 /// A simulated device that is its own scenario (the scripted operator, a recorded trajectory).

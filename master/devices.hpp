@@ -1,6 +1,11 @@
 #pragma once
 // The registry of the master's devices: one row per kind in master/devices.cpp. The config's `device.kind`
-// names the row; the kind's parameters sit beside it in the `device` mapping.
+// names the row; the kind's parameters sit beside it in the `device` mapping. A row's factory configures
+// (before any network step: DeviceSetup), and what it returns activates once the Welcome is known
+// (DeviceContext): device_kind for a simulated kind, whose configure is trivial, hardware_device_kind for one
+// that checks its hardware first (master/device.hpp, the lifecycle).
+#include <memory>
+
 #include "common/config/kinds.hpp"
 #include "common/model/task.hpp"
 #include "master/device.hpp"
@@ -9,7 +14,12 @@
 
 namespace forcelink::master {
 
-/// What a device's factory gets beside its parameters.
+/// What configuring a device gets beside its parameters: what is known before the slave is reached.
+struct DeviceSetup {
+  DeviceLimits limits;
+};
+
+/// What activating a device gets: the slave it runs against, and the trial.
 struct DeviceContext {
   DeviceLimits limits;
   const protocol::Welcome& welcome;  ///< the slave the trial runs against
@@ -20,17 +30,44 @@ struct DeviceContext {
   int realtime_priority = 0;  ///< real time: the loop's SCHED_FIFO priority (0: none), for such a thread too
 };
 
+using ConfiguredDevicePtr = std::unique_ptr<ConfiguredDevice>;
+
 struct DeviceKinds {
-  using Product = Rig;
-  using Context = DeviceContext;
+  using Product = ConfiguredDevicePtr;
+  using Context = DeviceSetup;
   static config::Registry<Product, Context>& registry();
 };
 
-/// The row of a device kind with parameter struct P and `Rig factory(const P&, const DeviceContext&)`.
+/// A simulated kind configured: its parameters kept, the device built by its factory at activation.
 template <class P>
-config::Kind<Rig, DeviceContext> device_kind(std::string name, std::string description,
-                                             Rig (*factory)(const P&, const DeviceContext&)) {
-  return config::kind<Rig, DeviceContext, P>(std::move(name), std::move(description), factory);
+class BuiltAtActivation final : public ConfiguredDevice {
+ public:
+  using Factory = Rig (*)(const P&, const DeviceContext&);
+  BuiltAtActivation(const P& params, Factory factory) : params_(params), factory_(factory) {}
+  [[nodiscard]] Rig activate(const DeviceContext& context) override { return factory_(params_, context); }
+
+ private:
+  P params_;
+  Factory factory_;
+};
+
+/// The row of a simulated device kind with parameter struct P and `Rig factory(const P&, const
+/// DeviceContext&)`: nothing to check before the network, the factory runs at activation.
+template <class P>
+config::Kind<ConfiguredDevicePtr, DeviceSetup> device_kind(std::string name, std::string description,
+                                                           Rig (*factory)(const P&, const DeviceContext&)) {
+  return config::kind<ConfiguredDevicePtr, DeviceSetup, P>(
+      std::move(name), std::move(description), [factory](const P& params, const DeviceSetup&) {
+        return ConfiguredDevicePtr(std::make_unique<BuiltAtActivation<P>>(params, factory));
+      });
+}
+
+/// The row of a hardware device kind: `configure(const P&, const DeviceSetup&)` checks the hardware before
+/// any network step (throws ConfigError / DeviceError) and returns what activates it.
+template <class P>
+config::Kind<ConfiguredDevicePtr, DeviceSetup> hardware_device_kind(
+    std::string name, std::string description, ConfiguredDevicePtr (*configure)(const P&, const DeviceSetup&)) {
+  return config::kind<ConfiguredDevicePtr, DeviceSetup, P>(std::move(name), std::move(description), configure);
 }
 
 using DeviceChoice = config::KindChoice<DeviceKinds>;

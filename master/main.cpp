@@ -54,10 +54,11 @@ void log_trial(const char* mode, const TrialParts& parts, const MasterConfig& co
 }
 
 TrialSummary lockstep_trial(const boost::asio::ip::tcp::endpoint& endpoint, const MasterConfig& config,
-                            const TlsClient* tls, const TrialOptions& options, Screen& screen) {
+                            ConfiguredDevicePtr device, const TlsClient* tls, const TrialOptions& options,
+                            Screen& screen) {
   TcpLockstepLink link(endpoint, config.rate_hz, config.name, std::chrono::milliseconds(2000), tls);
   screen.open(link.welcome());
-  TrialParts parts = make_trial_parts(config, link.welcome(), options.dt);
+  TrialParts parts = make_trial_parts(config, std::move(device), link.welcome(), options.dt);
   log_trial("lockstep", parts, config, link.welcome());
   TrialSummary summary = run_lockstep(link, parts, options);
   link.close(summary.ended_by);
@@ -66,8 +67,9 @@ TrialSummary lockstep_trial(const boost::asio::ip::tcp::endpoint& endpoint, cons
 
 /// Empty when a signal came before the slave answered (no trial, not even one tick of control).
 std::optional<TrialSummary> realtime_trial(const boost::asio::ip::tcp::endpoint& endpoint,
-                                           const MasterConfig& config, std::shared_ptr<const TlsClient> tls,
-                                           const TrialOptions& options, Screen& screen) {
+                                           const MasterConfig& config, ConfiguredDevicePtr device,
+                                           std::shared_ptr<const TlsClient> tls, const TrialOptions& options,
+                                           Screen& screen) {
   const std::atomic<bool>& stop = *options.stop;
   RealtimeClient client(endpoint, config.name, config.rate_hz, config.reconnect_max_s, std::move(tls));
   client.start();
@@ -79,7 +81,8 @@ std::optional<TrialSummary> realtime_trial(const boost::asio::ip::tcp::endpoint&
   }
   if (!connected) throw NetworkError(client.error());
   screen.open(client.welcome());
-  TrialParts parts = make_trial_parts(config, client.welcome(), options.dt, /*realtime=*/true);
+  TrialParts parts =
+      make_trial_parts(config, std::move(device), client.welcome(), options.dt, /*realtime=*/true);
   log_trial("real-time", parts, config, client.welcome());
   TrialSummary summary =
       run_realtime(client, parts, options,
@@ -205,6 +208,9 @@ int run(const CommandLine& cli) {
     return 0;
   }
   setup_logging("master", cli.log_level);
+  // The device is configured before any network step (even the slave's name resolved), so that a missing
+  // file or device is what the user is told, not a refused connection; it is activated after the Welcome.
+  ConfiguredDevicePtr device = configure_device(config);
   const SlaveAddress slave = slave_address(config, cli);
   const TaskConfig task = load_task(config);
 
@@ -224,9 +230,9 @@ int run(const CommandLine& cli) {
 
   std::optional<TrialSummary> summary;
   if (cli.lockstep)
-    summary = lockstep_trial(slave.endpoint, config, slave.tls.get(), options, screen);
+    summary = lockstep_trial(slave.endpoint, config, std::move(device), slave.tls.get(), options, screen);
   else
-    summary = realtime_trial(slave.endpoint, config, slave.tls, options, screen);
+    summary = realtime_trial(slave.endpoint, config, std::move(device), slave.tls, options, screen);
   return finish(summary, recorder.get());
 }
 

@@ -61,7 +61,7 @@ bool Manipulator3Device::finished() const {
   return plan_.done() || t_ >= time_limit_s_;
 }
 
-const char* Manipulator3Device::end_reason() const {
+ScenarioEnd Manipulator3Device::end_reason() const {
   return reach_end_reason(plan_);
 }
 

@@ -59,7 +59,7 @@ class Manipulator3Device final : public Device, public Scenario {
   [[nodiscard]] HandleState read() const override;
   void render(const Vec3& force, double dt) override;
   [[nodiscard]] bool finished() const override;
-  [[nodiscard]] const char* end_reason() const override;
+  [[nodiscard]] ScenarioEnd end_reason() const override;
 
   /// [N] the hand's force on the tip this tick (what the operator holds against).
   [[nodiscard]] const Vec3& hand_force() const { return hand_force_; }

@@ -25,9 +25,9 @@ void require_targets(const TaskConfig& task, const std::string& who) {
                       " does the reach task: its task_file must list targets (configs/tasks/reach-*.yaml)");
 }
 
-const char* reach_end_reason(const ReachPlan& plan) {
-  if (!plan.done()) return "time limit of the reach task";
-  return plan.given_up() ? "reach task over, some targets given up" : kTaskFinished;
+ScenarioEnd reach_end_reason(const ReachPlan& plan) {
+  if (!plan.done()) return ScenarioOutcome::kTaskTimeLimit;
+  return plan.given_up() ? ScenarioOutcome::kTargetsGivenUp : ScenarioOutcome::kTaskFinished;
 }
 
 Rig ReachOperator::rig(const ReachOperatorSettings& settings, const DeviceContext& context) {
@@ -82,7 +82,7 @@ void ReachOperator::render(const Vec3& force, double dt) {
   position_ += dt * velocity_;
 }
 
-const char* ReachOperator::end_reason() const {
+ScenarioEnd ReachOperator::end_reason() const {
   return reach_end_reason(plan_);
 }
 

@@ -43,7 +43,7 @@ class ReachOperator final : public Device, public Scenario {
   [[nodiscard]] HandleState read() const override { return {position_, velocity_, true}; }
   void render(const Vec3& force, double dt) override;
   [[nodiscard]] bool finished() const override { return plan_.done() || t_ >= time_limit_s_; }
-  [[nodiscard]] const char* end_reason() const override;
+  [[nodiscard]] ScenarioEnd end_reason() const override;
 
   [[nodiscard]] const ReachPlan& plan() const { return plan_; }
   [[nodiscard]] bool aligned() const { return aligned_; }
@@ -67,6 +67,6 @@ void require_arm_frame(const protocol::Welcome& welcome, bool cartesian, const s
 /// Throws ConfigError naming `who` unless the task has targets.
 void require_targets(const TaskConfig& task, const std::string& who);
 /// The end reason of a reach script: the task finished, some targets given up, or the time limit.
-const char* reach_end_reason(const ReachPlan& plan);
+ScenarioEnd reach_end_reason(const ReachPlan& plan);
 
 }  // namespace forcelink::master

@@ -121,7 +121,7 @@ TrialSummary run_realtime(RealtimeLink& link, TrialParts& parts, const TrialOpti
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   loop.join();
-  parts.rig.device->stop_rendering();  // between here and the device's close no tick renders
+  parts.rig.device->deactivate();  // between here and the device's close no tick renders
   runner.summarize(summary, loop.ticks());
   summary.phase = lock.report(locking);
   summary.priority_applied = loop.priority_applied();

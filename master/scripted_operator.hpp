@@ -68,8 +68,8 @@ class ScriptedOperator final : public Device, public Scenario {
   [[nodiscard]] HandleState read() const override { return {position_, velocity_, false}; }
   void render(const Vec3& force, double dt) override;
   [[nodiscard]] bool finished() const override { return phase_ == Phase::kDone || phase_ == Phase::kLost; }
-  [[nodiscard]] const char* end_reason() const override {
-    return phase_ == Phase::kLost ? "lost control" : kTaskFinished;
+  [[nodiscard]] ScenarioEnd end_reason() const override {
+    return phase_ == Phase::kLost ? ScenarioOutcome::kLostControl : ScenarioOutcome::kTaskFinished;
   }
 
   [[nodiscard]] Phase phase() const { return phase_; }

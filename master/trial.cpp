@@ -88,8 +88,17 @@ std::uint64_t slave_demand_window_ns(const protocol::Welcome& welcome) {
              : 0;
 }
 
+ConfiguredDevicePtr configure_device(const MasterConfig& config) {
+  return config.device.kind.make(DeviceSetup{config.device.limits()});
+}
+
 TrialParts make_trial_parts(const MasterConfig& config, const protocol::Welcome& welcome, double dt,
                             bool realtime) {
+  return make_trial_parts(config, configure_device(config), welcome, dt, realtime);
+}
+
+TrialParts make_trial_parts(const MasterConfig& config, ConfiguredDevicePtr configured,
+                            const protocol::Welcome& welcome, double dt, bool realtime) {
   check_coupling_agrees(config.mapping, welcome);
   check_passivity_agrees(config, welcome);
   const TaskConfig task = load_task(config);
@@ -99,7 +108,7 @@ TrialParts make_trial_parts(const MasterConfig& config, const protocol::Welcome&
   if (config.mapping.kind == MappingKind::kCoupling)
     ports = LinkWelcome::decode(welcome.parameters).closes_coupling() ? EnergyPorts::kCouplingLink
                                                                       : EnergyPorts::kUnobserved;
-  TrialParts parts(config.device.kind.make(context), config.mapping, config.passivity, ports);
+  TrialParts parts(configured->activate(context), config.mapping, config.passivity, ports);
   parts.slave_demand_window_ns = slave_demand_window_ns(welcome);
   return parts;
 }
@@ -158,12 +167,12 @@ bool TrialRunner::conclude(std::uint64_t k, double t, const protocol::EnvFeedbac
                            const LinkSample& link) noexcept {
   Scenario* scenario = parts_.rig.scenario.get();
   if (options_.sink) options_.sink->push(make_row(t, last_, feedback, link, device_age_us_));
-  if (const char* fault = parts_.rig.device->fault()) {
-    ended_ = {EndReason::kDeviceFault, fault};
+  if (const Fault fault = parts_.rig.device->fault()) {
+    ended_ = trial_end(fault);
     return false;
   }
   if (scenario && scenario->finished()) {
-    ended_ = {EndReason::kScenarioOver, scenario->end_reason()};
+    ended_ = trial_end(scenario->end_reason());
     return false;
   }
   if (k + 1 >= max_ticks_) {
@@ -180,6 +189,7 @@ bool TrialRunner::conclude(std::uint64_t k, double t, const protocol::EnvFeedbac
 void TrialRunner::summarize(TrialSummary& summary, std::uint64_t ticks) const {
   summary.end_reason = ended_.reason;
   summary.ended_by = ended_.text;
+  summary.completed_task = ended_.task_finished();
   summary.ticks = ticks;
   summary.saturations = parts_.controller.saturations();
   summary.watchdog_trips = parts_.controller.watchdog_trips();
@@ -210,7 +220,7 @@ TrialSummary run_lockstep(LockstepLink& direct, TrialParts& parts, const TrialOp
     summary.rtt.add(rtt);
     sample.rtt_us = static_cast<double>(rtt) * 1e-3;
   }
-  parts.rig.device->stop_rendering();  // between here and the device's close no tick renders
+  parts.rig.device->deactivate();  // between here and the device's close no tick renders
   runner.summarize(summary, k + 1);
   summary.duration_s = static_cast<double>(summary.ticks) * options.dt;
   if (delayed) {  // the slave's side as it is now, not as the delayed feedback last told it

@@ -43,12 +43,13 @@ struct TrialSummary {
   bool priority_applied = false;      ///< real time only: the loop got the SCHED_FIFO priority it asked for
   EndReason end_reason = EndReason::kStopped;  ///< how it ended (what the exit code follows)
   std::string ended_by;  ///< its words: "task finished", "time limit", "signal", "device lost: ...", …
+  bool completed_task = false;  ///< the ending was the task finished (TrialEnd::task_finished)
   LinkEnergy energy;                  ///< the channels' energies at the end, as the master knew them
   std::uint64_t passivity_ticks = 0;  ///< ticks the master's passivity controller damped F_e
   std::optional<PhaseReport> phase;   ///< real time only: how the loop's phase lock did
 
   /// The operator completed the task (not a time limit, a signal or lost control).
-  [[nodiscard]] bool task_finished() const { return ended_by == kTaskFinished; }
+  [[nodiscard]] bool task_finished() const { return completed_task; }
 
   /// The one-line summary the daemon prints.
   [[nodiscard]] std::string line() const;
@@ -83,9 +84,18 @@ void check_passivity_agrees(const MasterConfig& config, const protocol::Welcome&
 /// The task of the config (its task_file, or the built-in rectangle).
 TaskConfig load_task(const MasterConfig& config);
 
-/// The device the config names, set up for the slave described by `welcome` and a control period dt [s],
-/// and its controller: what forcelink-master, forcelink-study and forcelink-bench all run. `realtime`: for
-/// run_realtime (a device may run its I/O on a thread of its own). Throws ConfigError / DataError.
+/// Configures the device the config names, before any network step: a hardware kind checks its files,
+/// permissions and the device's presence (master/device.hpp, the lifecycle). Throws ConfigError /
+/// DeviceError.
+ConfiguredDevicePtr configure_device(const MasterConfig& config);
+
+/// Activates the configured device for the slave described by `welcome` and a control period dt [s], with
+/// its controller: what forcelink-master, forcelink-study and forcelink-bench all run. `realtime`: for
+/// run_realtime (a device may run its I/O on a thread of its own). Throws ConfigError / DataError /
+/// DeviceError.
+TrialParts make_trial_parts(const MasterConfig& config, ConfiguredDevicePtr configured,
+                            const protocol::Welcome& welcome, double dt, bool realtime = false);
+/// Both steps at once, for a caller that reached the slave already (tests, the study, the bench).
 TrialParts make_trial_parts(const MasterConfig& config, const protocol::Welcome& welcome, double dt,
                             bool realtime = false);
 

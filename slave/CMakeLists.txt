@@ -1,6 +1,7 @@
 add_library(forcelink_slave
   analog_arm.cpp
   arm1dof.cpp
+  hardware_environment.cpp
   manipulator3.cpp
   realtime_feedback.cpp
   rt/hardware_lease.cpp

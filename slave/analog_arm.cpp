@@ -4,8 +4,16 @@
 
 namespace forcelink::slave {
 
-AnalogArm::AnalogArm(const AnalogArmParams& p)
-    : p_(p), joint_(p.joint, "environment.analog_arm"), observer_(p.observer) {
+AnalogArm::AnalogArm(const AnalogArmParams& p) : AnalogArm(p, ConfigureOnly{}) {
+  activate();
+}
+
+AnalogArm::AnalogArm(const AnalogArmParams& p, ConfigureOnly)
+    : p_(p), joint_(p.joint, "environment.analog_arm", ConfigureOnly{}), observer_(p.observer) {}
+
+void AnalogArm::activate() {
+  if (joint_.active()) return;
+  joint_.activate();
   observer_.reset(joint_.angle_rad());
   state_.position = {joint_.angle_rad(), 0, 0};
 }

@@ -7,14 +7,16 @@
 // (common/model/disturbance_observer.hpp). The same axes as arm1dof: x is the angle [rad], the rate [rad/s]
 // and the torque [N·m].
 //
-// It is one physical arm: the real-time loop owns it, and a lockstep controller borrows it (is_hardware()).
-// A fault — an input at the end of its range, a board that stops answering — puts 0 V out, drops the
-// amplifier's enable line, and flags every later feedback as a fault.
+// It is one physical arm (slave/hardware_environment.hpp): the real-time loop owns it, and a lockstep
+// controller borrows it. Configuring opens the board and checks its channels; activating reads the first
+// angle and enables the amplifier; deactivating puts 0 V out. A fault — an input at the end of its range, a
+// board that stops answering — puts 0 V out, drops the amplifier's enable line, and flags every later
+// feedback as a fault.
 #include <string>
 
 #include "common/daq/analog_joint.hpp"
 #include "common/model/disturbance_observer.hpp"
-#include "slave/environment.hpp"
+#include "slave/hardware_environment.hpp"
 
 namespace forcelink::slave {
 
@@ -33,9 +35,12 @@ struct AnalogArmParams {
   }
 };
 
-class AnalogArm final : public Environment {
+class AnalogArm final : public HardwareEnvironment {
  public:
+  /// Configures and activates (tools, tests).
   explicit AnalogArm(const AnalogArmParams& p);
+  /// Configures only (the registry's row): activate() before the first step. Throws DeviceError.
+  AnalogArm(const AnalogArmParams& p, ConfigureOnly);
 
   void sense(double dt) noexcept override;
   const EnvState& step(const Vec3& demand, double dt) noexcept override;
@@ -44,12 +49,10 @@ class AnalogArm final : public Environment {
   [[nodiscard]] ParameterList parameters() const override;
   /// The Welcome's parameters for p, without opening the board (the kind's description).
   [[nodiscard]] static ParameterList welcome_parameters(const AnalogArmParams& p);
-  [[nodiscard]] std::unique_ptr<Environment> fresh() const override { return nullptr; }
-  [[nodiscard]] bool is_hardware() const noexcept override { return true; }
+  void activate() override;
+  void deactivate() noexcept override { joint_.relax(); }
   void standby(bool on) noexcept override { joint_.standby(on); }
-  [[nodiscard]] const char* fault() const noexcept override {
-    return joint_.fault().empty() ? nullptr : joint_.fault().c_str();
-  }
+  [[nodiscard]] Fault fault() const noexcept override { return joint_.failure(); }
 
  private:
   AnalogArmParams p_;

@@ -3,11 +3,11 @@
 // the demand's x is the joint torque τ_s [N·m]; position/velocity x are θ [rad], θ̇ [rad/s]; env_force x is
 // the wall torque τ_e [N·m]. y and z stay zero.
 #include "common/model/rotary_arm.hpp"
-#include "slave/environment.hpp"
+#include "slave/model_environment.hpp"
 
 namespace forcelink::slave {
 
-class Arm1Dof final : public Environment {
+class Arm1Dof final : public ModelEnvironment {
  public:
   explicit Arm1Dof(const RotaryArmParams& p);
 

@@ -1,7 +1,9 @@
 #pragma once
 // The slave's dynamics behind one interface: a pure stepper, state = step(demand, dt). No clock, no socket,
 // no thread, no allocation per step — the server's real-time loop, its lockstep sessions and the in-process
-// link all drive the same object.
+// link all drive the same object. Every environment is one of two kinds of it: a model
+// (slave/model_environment.hpp: copied for each independent session) or hardware
+// (slave/hardware_environment.hpp: one physical thing, with a lifecycle, a fault state and a lease).
 #include <memory>
 #include <string>
 #include <utility>
@@ -41,18 +43,6 @@ class Environment {
   [[nodiscard]] virtual std::string name() const = 0;
   /// Name → SI value of every model parameter, as sent in Welcome.
   [[nodiscard]] virtual ParameterList parameters() const = 0;
-  /// A new instance of the same model, at its initial state (one per independent lockstep session); null
-  /// for hardware, which cannot be copied.
-  [[nodiscard]] virtual std::unique_ptr<Environment> fresh() const = 0;
-  /// Hardware: while `on`, 0 V out and the amplifier disabled (the process is about to be stopped, SIGTSTP);
-  /// off again: the amplifier enabled, at 0 V until the next step. A model has nothing to make safe.
-  virtual void standby(bool /*on*/) noexcept {}
-  /// One physical thing (a real arm): the real-time loop owns it and a lockstep controller borrows it
-  /// (RealtimeEngine::lockstep_environment) instead of getting a fresh copy.
-  [[nodiscard]] virtual bool is_hardware() const noexcept { return false; }
-  /// Why the environment cannot go on (a broken sensor wire, a lost board), or null. Once set it stays, and
-  /// the environment has already made itself safe (0 V out); every later feedback is flagged as a fault.
-  [[nodiscard]] virtual const char* fault() const noexcept { return nullptr; }
 };
 
 }  // namespace forcelink::slave

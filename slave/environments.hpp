@@ -3,8 +3,12 @@
 // `environment.model` names the row; its parameters are the section of the same name.
 #include <memory>
 
+#include <type_traits>
+
 #include "common/config/kinds.hpp"
+#include "common/rt/configure_only.hpp"
 #include "slave/environment.hpp"
+#include "slave/hardware_environment.hpp"
 
 namespace forcelink::slave {
 
@@ -18,7 +22,8 @@ struct EnvironmentKinds {
   static config::Registry<Product, Context>& registry();
 };
 
-/// The row of an environment class Env built from its parameter struct P: `Env(const P&)`. What it says of
+/// The row of an environment class Env built from its parameter struct P: `Env(const P&)` for a model,
+/// `Env(const P&, ConfigureOnly)` for hardware (configured here, activated by its owner: the lifecycle). What it says of
 /// itself is its Welcome's parameters: `Env::welcome_parameters(p)` when Env has it (hardware, which must not
 /// be opened to be described), else those of a model built from p and never stepped. The rest of the kind —
 /// units, scene, tip, what it offers a task — is its row in the programs' table
@@ -29,7 +34,10 @@ config::Kind<EnvironmentKinds::Product, EnvironmentContext> environment_kind(std
   return config::kind<EnvironmentKinds::Product, EnvironmentContext, P>(
       std::move(name), std::move(description),
       [](const P& p, const EnvironmentContext&) -> EnvironmentKinds::Product {
-        return std::make_unique<Env>(p);
+        if constexpr (std::is_base_of_v<HardwareEnvironment, Env>)
+          return std::make_unique<Env>(p, ConfigureOnly{});  // its owner activates it
+        else
+          return std::make_unique<Env>(p);
       },
       [](const P& p) -> config::NamedValues {
         if constexpr (requires { Env::welcome_parameters(p); })

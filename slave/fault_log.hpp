@@ -8,22 +8,22 @@
 #include <spdlog/spdlog.h>
 
 #include "protocol/messages.hpp"
-#include "slave/environment.hpp"
+#include "slave/hardware_environment.hpp"
 
 namespace forcelink::slave {
 
 class FaultLog {
  public:
   explicit FaultLog(std::string what) : what_(std::move(what)) {}
-  /// `env`: the environment that answered; its fault() is asked only once a fault shows in the feedback,
-  /// which the environment's thread published after setting it.
-  void see(const protocol::EnvFeedback& fb, const Environment& env) {
+  /// `hardware`: the environment that answered, if it is hardware (null: a model); its fault() is asked
+  /// only once a fault shows in the feedback, which the environment's thread published after setting it.
+  void see(const protocol::EnvFeedback& fb, const HardwareEnvironment* hardware) {
     if (fb.model_fault == active_) return;
     active_ = fb.model_fault;
-    const char* why = active_ ? env.fault() : nullptr;
-    if (active_ && why)
+    const Fault why = active_ && hardware ? hardware->fault() : Fault{};
+    if (why)
       spdlog::error("{}: {} (at tick {}): 0 V out, feedback flagged as a fault (the link stays up)", what_,
-                    why, fb.slave_tick);
+                    why.text, fb.slave_tick);
     else if (active_)
       spdlog::error(
           "{}: the model's state is not finite (or beyond the wire's +-1e6) at tick {}: demand held at zero, "

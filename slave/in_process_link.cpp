@@ -12,6 +12,7 @@ InProcessLink::InProcessLink(const SlaveConfig& config, double rate_hz)
   period_s_ = static_cast<double>(welcome_.control_period_ns) * 1e-9;
   welcome_.environment_name = core_.environment().name();
   welcome_.parameters = welcome_parameters(core_.environment(), config.demand_rules());
+  if (HardwareEnvironment* hardware = core_.hardware()) hardware->activate();  // configured by the registry; closing it puts 0 V out
 }
 
 protocol::EnvFeedback InProcessLink::exchange(const protocol::ForceDemand& demand,

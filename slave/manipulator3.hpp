@@ -10,7 +10,7 @@
 //   couples to the tip: with coupling.at_slave the slave closes τ = Jᵀ·(K·(x_d − x) + B·(ẋ_d − ẋ)).
 // depth is the deepest penetration [m] in both.
 #include "common/model/manipulator3.hpp"
-#include "slave/environment.hpp"
+#include "slave/model_environment.hpp"
 
 namespace forcelink::slave {
 
@@ -29,7 +29,7 @@ struct Manipulator3EnvParams : Manipulator3Params {
   }
 };
 
-class Manipulator3Environment final : public Environment {
+class Manipulator3Environment final : public ModelEnvironment {
  public:
   explicit Manipulator3Environment(const Manipulator3EnvParams& p);
 

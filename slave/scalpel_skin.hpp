@@ -5,13 +5,13 @@
 //   F_e,x = min(0, k_e·x + c_e·ẋ)  for x < 0, else 0                       (eq. 6, see docs/MODELS.md)
 //   F_e,y = b·ẏ, F_e,z = b·ż         for x < 0, else 0                       (eq. 7)
 #include "common/model/scalpel_params.hpp"
-#include "slave/environment.hpp"
+#include "slave/model_environment.hpp"
 
 namespace forcelink::slave {
 
 using forcelink::ScalpelSkinParams;
 
-class ScalpelSkin final : public Environment {
+class ScalpelSkin final : public ModelEnvironment {
  public:
   explicit ScalpelSkin(const ScalpelSkinParams& p);
 

@@ -42,7 +42,7 @@ Server::Server(asio::io_context& io, SlaveConfig config, const tcp::endpoint& en
                welcome_parameters(engine_.environment(), config_.demand_rules(),
                                   static_cast<double>(engine_.demand_window_ns()) * 1e-9)},
       accept_pause_(io) {
-  if (engine_.environment().is_hardware() && config_.sessions == Sessions::kIndependent)
+  if (engine_.hardware() && config_.sessions == Sessions::kIndependent)
     throw ConfigError("sessions: independent gives each lockstep controller a copy of the model, and " +
                       running_.name + " is one physical arm: use sessions: shared");
   boost::system::error_code ec;
@@ -289,7 +289,7 @@ void Server::on_feedback(const PublishedFeedback& published) {
                  "period ({} so far)",
                  logged_skips_);
   }
-  fault_log_.see(fb, engine_.environment());
+  fault_log_.see(fb, engine_.hardware());
   // The controller first (unless the loop wrote it its frame already): it closes the control loop; observers
   // only watch, so they never delay it.
   if (auto it = sessions_.find(controller_.session_id); !published.sent_to_controller && it != sessions_.end() &&

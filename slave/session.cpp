@@ -169,7 +169,7 @@ std::optional<std::string> Session::sequence_problem(const FrameHeader& h) {
 
 EnvFeedback Session::step_lockstep(const FrameHeader& h, const ForceDemand& d) {
   const EnvFeedback fb = lockstep_core_->step(d, false, h.sequence, h.timestamp_ns, lockstep_dt_);
-  fault_log_.see(fb, lockstep_core_->environment());
+  fault_log_.see(fb, lockstep_core_->hardware());
   return fb;
 }
 

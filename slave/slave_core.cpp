@@ -28,7 +28,7 @@ ParameterList welcome_parameters(const Environment& env, const DemandRules& rule
 }
 
 SlaveCore::SlaveCore(std::unique_ptr<Environment> env, const DemandRules& rules)
-    : env_(std::move(env)), rules_(rules) {}
+    : env_(std::move(env)), hardware_(as_hardware(*env_)), rules_(rules) {}
 
 Vec3 SlaveCore::coupling_torque(const protocol::ForceDemand& demand) const noexcept {
   // While the master's controller is not engaged (aligning, disabled, its watchdog tripped) the slave arm is
@@ -74,7 +74,7 @@ protocol::EnvFeedback SlaveCore::step(const protocol::ForceDemand& demand, bool 
   // NaN or a value beyond ±kMaxMagnitude is a protocol error that would drop the link. Its feedback says
   // "fault", carries zeros, and the demand stays at zero until the state is back within bounds. A hardware
   // environment's fault is the same to the wire, and it lasts.
-  faulted_ = env_->fault() || !(carried_by_the_wire(s.env_force) && carried_by_the_wire(s.position) &&
+  faulted_ = (hardware_ && hardware_->fault()) || !(carried_by_the_wire(s.env_force) && carried_by_the_wire(s.position) &&
                                 carried_by_the_wire(s.velocity) && std::isfinite(s.depth) &&
                                 std::fabs(s.depth) <= protocol::kMaxMagnitude);
   if (faulted_) {

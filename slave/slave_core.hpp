@@ -11,6 +11,7 @@
 #include "common/types.hpp"
 #include "protocol/messages.hpp"
 #include "slave/environment.hpp"
+#include "slave/hardware_environment.hpp"
 
 namespace forcelink::slave {
 
@@ -62,6 +63,8 @@ class SlaveCore {
 
   [[nodiscard]] const Environment& environment() const noexcept { return *env_; }
   [[nodiscard]] Environment& environment() noexcept { return *env_; }
+  /// The environment as hardware (its lifecycle, fault and lease), or null for a model.
+  [[nodiscard]] HardwareEnvironment* hardware() const noexcept { return hardware_; }
   [[nodiscard]] std::uint64_t ticks() const noexcept { return tick_; }
   [[nodiscard]] std::uint64_t clamped() const noexcept { return clamped_; }
   /// Ticks whose model state was not finite (each answered with a zeroed, fault-flagged feedback).
@@ -71,6 +74,7 @@ class SlaveCore {
 
  private:
   std::unique_ptr<Environment> env_;
+  HardwareEnvironment* hardware_;  // env_ as hardware, or null (asked once: the type, not a flag)
   [[nodiscard]] Vec3 coupling_torque(const protocol::ForceDemand& demand) const noexcept;
 
   DemandRules rules_;

@@ -8,6 +8,11 @@
 namespace forcelink::daq {
 
 AnalogJoint::AnalogJoint(const AnalogJointSettings& settings, const std::string& who)
+    : AnalogJoint(settings, who, ConfigureOnly{}) {
+  activate();
+}
+
+AnalogJoint::AnalogJoint(const AnalogJointSettings& settings, const std::string& who, ConfigureOnly)
     : settings_(settings), who_(who), board_(settings.board, settings.calibration_file) {
   board_.add_output(settings.torque_output, settings.output_limit_v, who + ".torque_output");
   board_.add_input(settings.angle_input, who + ".angle_input");
@@ -19,9 +24,14 @@ AnalogJoint::AnalogJoint(const AnalogJointSettings& settings, const std::string&
   max_rate_rad_s_ = settings.plausibility.max_rate_rad_s > 0
                         ? settings.plausibility.max_rate_rad_s
                         : derived_max_rate_rad_s(settings, board_.input_span_v(0));
+}
+
+void AnalogJoint::activate() {
+  if (active_) return;
   if (!sense(0.0)) throw DeviceError(fault_);  // the first reading, at 0 V, before the amplifier is enabled
   if (has_line_ && !board_.set_line(0, true))
-    throw DeviceError(board_.path() + ", " + who + ".amplifier_enable: the line cannot be set high");
+    throw DeviceError(board_.path() + ", " + who_ + ".amplifier_enable: the line cannot be set high");
+  active_ = true;
 }
 
 double AnalogJoint::derived_max_rate_rad_s(const AnalogJointSettings& s, double input_span_v) {
@@ -42,7 +52,7 @@ bool AnalogJoint::plausible(double angle, double dt) noexcept {
   char what[160];
   std::snprintf(what, sizeof what, "moved %.3g rad in %.3g ms (%.3g rad/s, beyond max_rate_rad_s %.3g)",
                 moved, interval * 1e3, moved / interval, max_rate_rad_s_);
-  fail("device fault: " + board_.path() + ", " + who_ + ".angle_input " + what +
+  fail(FaultKind::kImplausible, board_.path() + ", " + who_ + ".angle_input " + what +
        ": a broken wire (an open input on a multiplexed board floats or reads the channel before it), or "
        "a loose wiper");
   return false;
@@ -54,13 +64,13 @@ bool AnalogJoint::sense(double dt) noexcept {
   try {
     board_.read(in);
   } catch (const std::exception& e) {
-    fail(std::string("device lost: ") + e.what());
+    fail(FaultKind::kLost, e.what());
     return false;
   }
   const char* const names[] = {"angle_input", "torque_sensor"};
   for (std::size_t i = 0; i < (settings_.torque_sensor.wired ? 2u : 1u); ++i)
     if (board_.input_at_end(i)) {
-      fail("device fault: " + board_.path() + ", " + who_ + "." + names[i] +
+      fail(FaultKind::kImplausible, board_.path() + ", " + who_ + "." + names[i] +
            " reads the end of its range (a broken wire" +
            (i == 0 ? ", or the potentiometer past its end)" : ")"));
       return false;
@@ -80,7 +90,7 @@ bool AnalogJoint::command(double torque_nm) noexcept {
   try {
     board_.write(out);
   } catch (const std::exception& e) {
-    fail(std::string("device lost: ") + e.what());
+    fail(FaultKind::kLost, e.what());
     return false;
   }
   return true;
@@ -92,8 +102,9 @@ void AnalogJoint::standby(bool on) noexcept {
   if (has_line_) board_.set_line(0, !on);
 }
 
-void AnalogJoint::fail(std::string why) noexcept {
-  fault_ = std::move(why);
+void AnalogJoint::fail(FaultKind kind, const std::string& detail) noexcept {
+  fault_ = std::string(to_string(kind)) + ": " + detail;
+  fault_kind_ = kind;
   board_.zero_outputs();
   if (has_line_) board_.set_line(0, false);
 }

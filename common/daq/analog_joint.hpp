@@ -15,6 +15,8 @@
 
 #include "common/daq/comedi_board.hpp"
 #include "common/model/seed_values.hpp"
+#include "common/rt/configure_only.hpp"
+#include "common/rt/fault.hpp"
 
 namespace forcelink::daq {
 
@@ -90,11 +92,19 @@ struct AnalogJointSettings {
   }
 };
 
+/// A hardware component's lifecycle (docs/ARCHITECTURE.md, "Hardware lifecycle"): configure opens the board
+/// and checks its channels, activate takes the first reading and enables the amplifier.
 class AnalogJoint {
  public:
-  /// Opens the board and its channels (0 V out, the enable line low), reads the first angle at 0 V, then
-  /// raises the enable line. Throws DeviceError naming what is missing or faulty.
+  /// Configures and activates (the slave's arm, tools, tests).
   AnalogJoint(const AnalogJointSettings& settings, const std::string& who);
+  /// Configures only: opens the board and its channels as the settings name them — the node, each
+  /// subdevice, channel and range (0 V out, the enable line low). Throws DeviceError naming what is missing.
+  AnalogJoint(const AnalogJointSettings& settings, const std::string& who, ConfigureOnly);
+  /// Activates: reads the first angle at 0 V, then raises the enable line. Throws DeviceError (a first
+  /// reading at the end of its range, a line that cannot be set). Once: a second call does nothing.
+  void activate();
+  [[nodiscard]] bool active() const noexcept { return active_; }
   ~AnalogJoint() = default;  // the board puts 0 V out and the line low when it closes
 
   /// The start of a tick, dt [s] after the last (0: the first read): the angle (and the sensor's torque) in.
@@ -112,7 +122,10 @@ class AnalogJoint {
   /// [N·m] the torque sensor's reading (0 when none is wired).
   [[nodiscard]] double sensed_torque_nm() const { return sensed_nm_; }
   [[nodiscard]] bool has_torque_sensor() const { return settings_.torque_sensor.wired; }
+  /// The fault's words ("device lost: …"; empty: none).
   [[nodiscard]] const std::string& fault() const { return fault_; }
+  /// The fault as a value: its kind and these words.
+  [[nodiscard]] Fault failure() const noexcept { return {fault_kind_, fault_.c_str()}; }
   /// [V] what the converter holds since the last command (the value written, after every clamp).
   [[nodiscard]] double output_v() const { return board_.output_v(0); }
   /// [N·m] the torque the held output asks of the amplifier: output_v() · nm_per_volt.
@@ -125,7 +138,8 @@ class AnalogJoint {
   static double derived_max_rate_rad_s(const AnalogJointSettings& s, double input_span_v);
 
  private:
-  void fail(std::string why) noexcept;
+  /// The fault: `kind`'s words, then `detail`.
+  void fail(FaultKind kind, const std::string& detail) noexcept;
   /// False (and a fault) when `angle` is further from the last one than max_rate_rad_s allows over dt, or
   /// the time since the last read if that is longer (a late tick), so that no late read looks fast.
   bool plausible(double angle, double dt) noexcept;
@@ -139,6 +153,8 @@ class AnalogJoint {
   bool has_angle_ = false;  // a first angle was read
   std::chrono::steady_clock::time_point read_at_{};
   std::string fault_;
+  FaultKind fault_kind_ = FaultKind::kNone;
+  bool active_ = false;
 };
 
 }  // namespace forcelink::daq

@@ -11,25 +11,66 @@
 namespace forcelink::master::falcon {
 
 
-Rig FalconDevice::rig(const FalconSettings& settings, const DeviceContext& context) {
-  // A Cartesian handle: on the 3-DOF arm it can only drive the tip, never joints.
-  if (environment_kind_of(context.welcome).offers(context.welcome.parameters).arm_joints)
-    require_arm_frame(context.welcome, /*cartesian=*/true, "device.kind falcon");
-  auto falcon = std::make_shared<FalconDevice>(settings, context.limits);
-  if (context.realtime && settings.pipelined) falcon->start_pipeline(context.realtime_priority);
-  if (settings.finish_button < 0)
-    return {falcon, nullptr};  // a person holds it: --duration or a signal ends it
-  return {falcon, falcon};
+namespace {
+
+class ConfiguredFalcon final : public ConfiguredDevice {
+ public:
+  ConfiguredFalcon(const FalconSettings& settings, const DeviceLimits& limits)
+      : settings_(settings), limits_(limits), hardware_(FalconHardware::configure(settings)) {}
+
+  Rig activate(const DeviceContext& context) override {
+    // A Cartesian handle: on the 3-DOF arm it can only drive the tip, never joints.
+    if (environment_kind_of(context.welcome).offers(context.welcome.parameters).arm_joints)
+      require_arm_frame(context.welcome, /*cartesian=*/true, "device.kind falcon");
+    auto falcon = std::make_shared<FalconDevice>(settings_, limits_, std::move(hardware_));
+    if (context.realtime && settings_.pipelined) falcon->start_pipeline(context.realtime_priority);
+    if (settings_.finish_button < 0)
+      return {falcon, nullptr};  // a person holds it: --duration or a signal ends it
+    return {falcon, falcon};
+  }
+
+ private:
+  FalconSettings settings_;
+  DeviceLimits limits_;
+  FalconHardware hardware_;
+};
+
+}  // namespace
+
+FalconHardware FalconHardware::configure(const FalconSettings& settings) {
+  FalconHardware h;
+  if (!settings.firmware_file.empty()) {
+    try {
+      h.firmware = read_firmware_file(settings.firmware_file);  // checked before the device is touched
+    } catch (const FirmwareError& e) {
+      throw ConfigError(std::string("device.") + e.what());
+    }
+  }
+  h.link = std::make_unique<FtdiLink>(settings.device_index, settings.serial);
+  return h;
+}
+
+ConfiguredDevicePtr FalconDevice::configure(const FalconSettings& settings, const DeviceSetup& setup) {
+  return std::make_unique<ConfiguredFalcon>(settings, setup.limits);
 }
 
 FalconDevice::FalconDevice(const FalconSettings& settings, const DeviceLimits& limits)
-    : settings_(settings), limits_(limits), kinematics_(settings.geometry), absolute_(kinematics_.centre()) {
-  link_ = std::make_unique<FtdiLink>(settings.device_index, settings.serial);
+    : FalconDevice(settings, limits, FalconHardware::configure(settings)) {}
+
+FalconDevice::FalconDevice(const FalconSettings& settings, const DeviceLimits& limits,
+                           FalconHardware configured)
+    : settings_(settings),
+      limits_(limits),
+      kinematics_(settings.geometry),
+      link_(std::move(configured.link)),
+      absolute_(kinematics_.centre()) {
   enter_firmware_mode(*link_);
   if (firmware_answers(*link_)) {
     spdlog::info("{}: firmware running", link_->description());
   } else {
-    const auto image = read_firmware_file(settings.firmware_file);  // checked before the device is touched
+    // None named: read_firmware_file says that firmware_file must be set.
+    const auto image =
+        configured.firmware.empty() ? read_firmware_file(settings.firmware_file) : std::move(configured.firmware);
     spdlog::info("{}: loading firmware {} ({} bytes)", link_->description(), settings.firmware_file,
                  image.size());
     FirmwareLoading how;
@@ -65,7 +106,7 @@ FalconDevice::~FalconDevice() {
   if (counts_.exchanges.load() > 0) spdlog::info("falcon: {}", report());
 }
 
-void FalconDevice::stop_rendering() {
+void FalconDevice::deactivate() {
   stop_pipeline();
   if (!link_ || link_->lost()) return;
   try {
@@ -221,8 +262,8 @@ Command FalconDevice::command_for(const Vec3& force, bool fresh) {
   return c;
 }
 
-void FalconDevice::fail(std::string why) {
-  fault_ = std::move(why);
+void FalconDevice::fail(const std::string& detail) {
+  fault_ = std::string(to_string(FaultKind::kLost)) + ": " + detail;
   handle_.ready = false;
   spdlog::error("falcon: {}", fault_);
 }
@@ -247,11 +288,11 @@ void FalconDevice::render(const Vec3& force, double dt) {
     } else {
       ++unanswered_;
       if (monotonic_ns() - last_answer_ns_ > ns_of_ms(settings_.lost_after_ms))
-        fail("device lost: the Falcon has not answered for " + std::to_string(settings_.lost_after_ms) +
+        fail("the Falcon has not answered for " + std::to_string(settings_.lost_after_ms) +
              " ms (" + std::to_string(unanswered_) + " exchanges)");
     }
   } catch (const DeviceError& e) {
-    fail(std::string("device lost: ") + e.what());
+    fail(e.what());
   }
 }
 

@@ -10,11 +10,17 @@
 // ready, and renders nothing, until the three legs are homed (LED red) and the handle has then been held
 // still (LED blue, as while a configured enable button is not held). Zero torque at start, when not ready,
 // on any USB error and on exit.
+//
+// Its lifecycle (master/device.hpp): configure reads the firmware file the settings name and opens the
+// Falcon (FalconHardware::configure: before any network step); activate — FalconDevice's constructor —
+// loads the firmware if none runs and makes the first exchange, where homing starts; deactivate zeroes the
+// motors; a lost Falcon is the fault state.
 #include <atomic>
 #include <memory>
 #include <optional>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "common/rt/latency_histogram.hpp"
 #include "common/rt/latest_value.hpp"
@@ -86,14 +92,28 @@ struct FalconCounters {
   std::uint64_t stale_ticks = 0;        ///< pipelined: ticks whose status was older than max_status_age_ms
 };
 
+/// A Falcon configured: what activation takes over.
+struct FalconHardware {
+  std::unique_ptr<FtdiLink> link;      ///< the Falcon the settings choose, opened
+  std::vector<std::uint8_t> firmware;  ///< the settings' firmware_file, read and checked (empty: none named)
+
+  /// The firmware file first (a file that cannot be loaded is a ConfigError naming it, whether or not the
+  /// Falcon runs its firmware already), then the Falcon: found on the bus and opened (DeviceError if not).
+  static FalconHardware configure(const FalconSettings& settings);
+};
+
 /// With a finish button it is also the trial's scenario: the operator presses it when the task is done.
 class FalconDevice final : public Device, public Scenario {
  public:
-  /// In a real-time trial (context.realtime) with settings.pipelined, the device's exchange thread runs.
-  static Rig rig(const FalconSettings& settings, const DeviceContext& context);
+  /// The registry's configure (FalconHardware::configure); its activation checks the slave's frame and, in
+  /// a real-time trial (context.realtime) with settings.pipelined, starts the device's exchange thread.
+  static ConfiguredDevicePtr configure(const FalconSettings& settings, const DeviceSetup& setup);
 
-  /// Opens, loads the firmware if none runs, and makes the first (zero) exchange; throws DeviceError.
+  /// Configures and activates (tools, tests).
   FalconDevice(const FalconSettings& settings, const DeviceLimits& limits);
+  /// Activates a configured Falcon: loads the firmware if none runs, and makes the first (zero) exchange,
+  /// homing mode on; throws DeviceError.
+  FalconDevice(const FalconSettings& settings, const DeviceLimits& limits, FalconHardware configured);
   ~FalconDevice() override;  ///< stops the exchange thread; zero torque, LEDs off
 
   /// From here on exchanges run on the device's own thread; sense() takes the newest status. priority > 0:
@@ -111,11 +131,13 @@ class FalconDevice final : public Device, public Scenario {
   /// Pipelined: hands the command for `force` to the exchange thread (zero torque if the status is older
   /// than max_status_age_ms). Otherwise: one exchange.
   void render(const Vec3& force, double dt) override;
-  [[nodiscard]] const char* fault() const override { return fault_.empty() ? nullptr : fault_.c_str(); }
+  [[nodiscard]] Fault fault() const override {
+    return {fault_.empty() ? FaultKind::kNone : FaultKind::kLost, fault_.c_str()};
+  }
   [[nodiscard]] bool finished() const override { return finish_pressed_; }
   /// The loop has ended: the exchange thread stops and a zero goes out now (the firmware holds the last
   /// motor words until the next packet, which would otherwise be the destructor's, after the summary).
-  void stop_rendering() override;
+  void deactivate() override;
 
   [[nodiscard]] const Status& status() const { return status_; }
   /// The command the last render() made (pipelined: the one it handed to the exchange thread).
@@ -154,7 +176,8 @@ class FalconDevice final : public Device, public Scenario {
   [[nodiscard]] Command command_for(const Vec3& force, bool fresh);
   void update_handle(double dt);
   void settle(double dt);
-  void fail(std::string why);
+  /// The fault state: the Falcon lost (every fault of its is), `detail` saying how.
+  void fail(const std::string& detail);
   [[nodiscard]] std::uint8_t leds() const;
 
   FalconSettings settings_;

@@ -62,13 +62,12 @@ void FalconDevice::exchange_loop() {
         samples_.publish({*s, last_answer});
       } else if (monotonic_ns() - last_answer >
                  static_cast<std::uint64_t>(settings_.lost_after_ms) * 1'000'000) {
-        io_fault_ =
-            "device lost: the Falcon has not answered for " + std::to_string(settings_.lost_after_ms) + " ms";
+        io_fault_ = "the Falcon has not answered for " + std::to_string(settings_.lost_after_ms) + " ms";
         break;  // the zero below may still get through: silent is not always gone
       }
     }
   } catch (const DeviceError& e) {
-    io_fault_ = std::string("device lost: ") + e.what();
+    io_fault_ = e.what();
   } catch (const std::exception& e) {  // anything else would terminate and skip the destructor's zero
     io_fault_ = std::string("falcon exchange thread: ") + e.what();
   }

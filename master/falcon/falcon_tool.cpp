@@ -51,7 +51,7 @@ int run_device(const Options& opts, Force&& force_of) {
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
-  if (d.fault()) std::printf("%s\n", d.fault());
+  if (d.fault()) std::printf("%s\n", d.fault().text);
   return d.fault() ? 1 : 0;  // the device's report is logged as it closes
 }
 

@@ -4,26 +4,26 @@
 
 namespace forcelink::slave {
 
-BorrowedEnvironment::BorrowedEnvironment(Environment& env, std::shared_ptr<HardwareLease> lease)
-    : env_(env), lease_(std::move(lease)) {
-  state_ = env.state();
+BorrowedEnvironment::BorrowedEnvironment(HardwareEnvironment& owner)
+    : HardwareEnvironment(owner.lease()), env_(owner) {
+  state_ = owner.state();
 }
 
 BorrowedEnvironment::~BorrowedEnvironment() {
-  lease_->lent.store(false, std::memory_order_release);
+  lease()->lent.store(false, std::memory_order_release);
 }
 
 void BorrowedEnvironment::sense(double dt) noexcept {
-  std::lock_guard hold(lease_->stepping);
+  std::lock_guard hold(lease()->stepping);
   env_.sense(dt);
   state_ = env_.state();
 }
 
 const EnvState& BorrowedEnvironment::step(const Vec3& demand, double dt) noexcept {
-  std::lock_guard hold(lease_->stepping);
+  std::lock_guard hold(lease()->stepping);
   state_ = env_.step(demand, dt);
   fault_ = env_.fault();
-  lease_->last_step_ns.store(monotonic_ns(), std::memory_order_relaxed);
+  lease()->last_step_ns.store(monotonic_ns(), std::memory_order_relaxed);
   return state_;
 }
 

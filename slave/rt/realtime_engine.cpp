@@ -11,28 +11,42 @@ namespace forcelink::slave {
 RealtimeEngine::RealtimeEngine(const EngineSettings& settings, std::unique_ptr<Environment> environment,
                                FeedbackSink& sink)
     : core_(std::move(environment), settings.demand),
-      lease_(core_.environment().is_hardware() ? std::make_shared<HardwareLease>() : nullptr),
+      hardware_(core_.hardware()),
+      model_(dynamic_cast<ModelEnvironment*>(&core_.environment())),
       period_ns_(period_ns_of(settings.rate_hz)),
       watchdog_ns_(saturating_u64(settings.watchdog_ms * 1e6)),
       sink_(sink),
-      window_ns_(lease_ ? 0 : saturating_u64(settings.demand_window_us * 1e3)),
+      window_ns_(hardware_ ? 0 : saturating_u64(settings.demand_window_us * 1e3)),
       period_s_(static_cast<double>(period_ns_) * 1e-9),
       // An emulated clock skew makes the loop tick faster or slower in true time; the model's dt stays the
       // period the slave believes it keeps, as on a machine whose clock is off.
       loop_(
           settings.rate_hz * (1.0 + settings.clock_skew_ppm * 1e-6),
-          [this](std::uint64_t, double) { return tick(); }, settings.realtime_priority) {}
+          [this](std::uint64_t, double) { return tick(); }, settings.realtime_priority) {
+  if (!hardware_ && !model_)
+    throw std::logic_error("environment " + core_.environment().name() + " is neither a model nor hardware");
+}
 
 RealtimeEngine::~RealtimeEngine() {
   stop();
 }
 
 void RealtimeEngine::start() {
+  if (hardware_ && !activated_) {
+    hardware_->activate();
+    activated_ = true;
+  }
   loop_.start();
 }
 
 void RealtimeEngine::stop() {
   loop_.stop();
+  if (!activated_) return;
+  activated_ = false;
+  // A borrower's step in flight finishes first; a suspended environment is at 0 V already, its lock held.
+  std::unique_lock<std::mutex> hold(hardware_->lease()->stepping, std::defer_lock);
+  if (!suspended_.owns_lock()) hold.lock();
+  hardware_->deactivate();
 }
 
 bool RealtimeEngine::claim(std::uint64_t due) noexcept {
@@ -66,30 +80,27 @@ void RealtimeEngine::controller_left() {
 }
 
 std::unique_ptr<Environment> RealtimeEngine::lockstep_environment() {
-  Environment& env = core_.environment();
-  if (!lease_) return env.fresh();
-  if (lease_->lent.exchange(true)) throw std::logic_error("the hardware environment is lent already");
-  lease_->last_step_ns.store(monotonic_ns());
-  { std::lock_guard wait_out(lease_->stepping); }  // a tick in flight finishes before the borrower steps
-  return std::make_unique<BorrowedEnvironment>(env, lease_);
+  if (model_) return model_->fresh();
+  return hardware_->lend();
 }
 
 void RealtimeEngine::suspend() {
-  if (!lease_ || suspended_.owns_lock()) return;
-  suspended_ = std::unique_lock(lease_->stepping);  // waits out a step in flight; the loop's try_lock fails
-  core_.environment().standby(true);
+  if (!hardware_ || suspended_.owns_lock()) return;
+  // Waits out a step in flight; the loop's try_lock fails meanwhile.
+  suspended_ = std::unique_lock(hardware_->lease()->stepping);
+  hardware_->standby(true);
 }
 
 void RealtimeEngine::resume() {
   if (!suspended_.owns_lock()) return;
-  core_.environment().standby(false);
+  hardware_->standby(false);
   suspended_.unlock();
 }
 
 bool RealtimeEngine::lent_out(std::unique_lock<std::mutex>& hold) noexcept {
   if (!hold.try_lock()) return true;  // the borrower is stepping it
-  if (!lease_->lent.load(std::memory_order_acquire)) return false;
-  const std::uint64_t last = lease_->last_step_ns.load(std::memory_order_relaxed);
+  if (!hardware_->lease()->lent.load(std::memory_order_acquire)) return false;
+  const std::uint64_t last = hardware_->lease()->last_step_ns.load(std::memory_order_relaxed);
   if (monotonic_ns() - last > watchdog_ns_) core_.step({}, true, 0, 0, period_s_);  // a silent borrower: 0 V
   return true;
 }
@@ -98,8 +109,8 @@ TickResult RealtimeEngine::tick() noexcept {
   // A hardware environment is stepped under its lease's lock, held for the whole tick, so that lending it
   // waits for a tick in flight; the loop only tries it.
   std::unique_lock<std::mutex> hold;
-  if (lease_) {
-    hold = std::unique_lock(lease_->stepping, std::defer_lock);
+  if (hardware_) {
+    hold = std::unique_lock(hardware_->lease()->stepping, std::defer_lock);
     if (lent_out(hold)) return TickResult::kContinue;
   }
   if (!claim(loop_.deadline_ns())) return TickResult::kContinue;  // a demand came and was stepped at once

@@ -24,6 +24,7 @@
 #include "slave/rt/engine_settings.hpp"
 #include "slave/rt/feedback_sink.hpp"
 #include "slave/rt/hardware_lease.hpp"
+#include "slave/model_environment.hpp"
 #include "slave/rt/step_turn.hpp"
 #include "slave/slave_core.hpp"
 
@@ -35,7 +36,9 @@ class RealtimeEngine {
   RealtimeEngine(const EngineSettings& settings, std::unique_ptr<Environment> environment, FeedbackSink& sink);
   ~RealtimeEngine();
 
+  /// Activates a hardware environment (throws DeviceError), then starts the loop.
   void start();
+  /// Stops the loop, then deactivates a hardware environment (0 V out after the last step).
   void stop();
 
   // Network thread only.
@@ -55,6 +58,8 @@ class RealtimeEngine {
   [[nodiscard]] const FixedRateLoop& loop() const { return loop_; }
   /// The environment the loop steps (its name and parameters are fixed: safe to read from any thread).
   [[nodiscard]] const Environment& environment() const { return core_.environment(); }
+  /// The environment as hardware, or null for a model (whose lockstep controllers get copies).
+  [[nodiscard]] const HardwareEnvironment* hardware() const { return hardware_; }
   /// What a lockstep controller steps (network thread): a fresh copy of the environment, or, for hardware,
   /// the loop's own, lent. While the lease lasts the loop does not step it — unless the borrower leaves it
   /// unstepped for longer than the watchdog: then the loop steps it at zero demand (0 V), as it would for a
@@ -93,7 +98,9 @@ class RealtimeEngine {
   bool lent_out(std::unique_lock<std::mutex>& hold) noexcept;
 
   SlaveCore core_;
-  std::shared_ptr<HardwareLease> lease_;  ///< a hardware environment's; null for a model (lockstep gets a copy)
+  HardwareEnvironment* hardware_;  ///< the environment as hardware (its lease, its lifecycle), or null
+  ModelEnvironment* model_;        ///< the environment as a model (copied for lockstep), or null
+  bool activated_ = false;         ///< start() activated the hardware, and stop() has not deactivated it
   std::unique_lock<std::mutex> suspended_;  ///< the lease's lock, held from suspend() to resume()
   std::uint64_t period_ns_;
   std::uint64_t watchdog_ns_;

@@ -14,6 +14,7 @@
 #include "master/realtime_trial.hpp"
 #include "master/recorder.hpp"
 #include "master/tcp_lockstep_link.hpp"
+#include "slave/model_environment.hpp"
 #include "slave/realtime_feedback.hpp"
 #include "slave/rt/realtime_engine.hpp"
 #include "slave/scalpel_skin.hpp"
@@ -67,7 +68,7 @@ class CountingDevice final : public master::Device {
   int ticks_ = 0;
 };
 
-class CountingEnvironment final : public slave::Environment {
+class CountingEnvironment final : public slave::ModelEnvironment {
  public:
   CountingEnvironment() : inner_(slave::ScalpelSkinParams{}) {}
   const slave::EnvState& step(const Vec3& demand, double dt) noexcept override {

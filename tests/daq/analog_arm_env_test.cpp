@@ -110,7 +110,7 @@ TEST(AnalogArmEnvironment, AWiredTorqueSensorIsReportedAsIs) {
     env.step(Vec3(0.5, 0, 0), kDt);
   }
   const RotaryArm arm = rig.arm();
-  ASSERT_FALSE(env.fault()) << env.fault();
+  ASSERT_FALSE(env.fault()) << env.fault().text;
   EXPECT_NEAR(env.state().env_force.x(), arm.wall_torque(arm.angle(), arm.rate()), 2e-4);  // a 16-bit step
   EXPECT_NEAR(env.state().env_force.x(), 0.5, 0.01);  // at rest on the wall: all the push goes into it
 }
@@ -137,7 +137,7 @@ TEST(AnalogArmEnvironment, ABrokenWireIsALastingFaultAtZeroVolts) {
   rig.set_wire_broken(false);  // a fault lasts: a wire that touches again is not trusted
   EXPECT_TRUE(core.step(d, false, 3, 0, kDt).model_fault);
   EXPECT_NEAR(rig.bed.output_v(0, 0), 0.0, 1e-3);
-  EXPECT_NE(std::string(core.environment().fault()).find("environment.analog_arm.angle_input reads the end"),
+  EXPECT_NE(std::string(core.hardware()->fault().text).find("environment.analog_arm.angle_input reads the end"),
             std::string::npos);
 }
 

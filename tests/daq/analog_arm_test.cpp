@@ -77,7 +77,8 @@ TEST(AnalogArm, ABrokenWireIsAFaultAndZeroVolts) {
   rig.break_wire();
   analog.sense();
   ASSERT_TRUE(analog.fault());
-  EXPECT_NE(std::string(analog.fault()).find("end of its range"), std::string::npos) << analog.fault();
+  EXPECT_NE(std::string(analog.fault().text).find("end of its range"), std::string::npos) << analog.fault().text;
+  EXPECT_EQ(analog.fault().kind, FaultKind::kImplausible);
   EXPECT_FALSE(analog.read().ready);
   EXPECT_NEAR(rig.bed.output_v(0, 0), 0.0, 1e-3);
   analog.render(Vec3(0.05, 0, 0), kDt);  // nothing more goes out

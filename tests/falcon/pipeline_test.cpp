@@ -62,7 +62,7 @@ TEST_F(FalconPipeline, AnUnplugSeenByTheDevicesThreadFaultsTheNextSample) {
     ++ticks;
   }
   ASSERT_TRUE(d->fault());
-  EXPECT_NE(std::string(d->fault()).find("device lost"), std::string::npos) << d->fault();
+  EXPECT_NE(std::string(d->fault().text).find("device lost"), std::string::npos) << d->fault().text;
   EXPECT_FALSE(d->read().ready);
 }
 

@@ -211,7 +211,7 @@ TEST_F(FalconUsb, AHandleHeldPastTheReachKeepsAnswering) {
     hands[0]->target = Vec3(-0.06, -0.01, 0.08);  // the hand pulls the handle beyond what the linkage allows
   });
   for (int k = 0; k < 2000; ++k) d.render(Vec3(0, 0, 1), kDt);
-  EXPECT_FALSE(d.fault()) << d.fault();
+  EXPECT_FALSE(d.fault()) << d.fault().text;
   EXPECT_TRUE(d.read().ready);
 }
 
@@ -230,7 +230,8 @@ TEST_F(FalconUsb, AFirmwareThatFallsSilentIsLostAfterLostAfterMs) {
     ++ticks;
   }
   ASSERT_TRUE(d.fault());
-  EXPECT_NE(std::string(d.fault()).find("has not answered for 500 ms"), std::string::npos) << d.fault();
+  EXPECT_NE(std::string(d.fault().text).find("has not answered for 500 ms"), std::string::npos) << d.fault().text;
+  EXPECT_EQ(d.fault().kind, FaultKind::kLost);
   EXPECT_GT(ticks, 1);  // one missed answer is not a lost device
   EXPECT_FALSE(d.read().ready);
 }
@@ -265,7 +266,8 @@ TEST_F(FalconUsb, AnUnplugIsDetectedWithinAFewTicksAndNothingMoreIsRendered) {
   }
   ASSERT_TRUE(d.fault());
   EXPECT_LE(ticks, 5);
-  EXPECT_NE(std::string(d.fault()).find("device lost"), std::string::npos) << d.fault();
+  EXPECT_NE(std::string(d.fault().text).find("device lost"), std::string::npos) << d.fault().text;
+  EXPECT_EQ(d.fault().kind, FaultKind::kLost);
   EXPECT_FALSE(d.read().ready);
   const auto commands = sim(i, [](SimulatedFalcon& f) { return f.commands(); });
   d.render(Vec3(0, 0, 3), kDt);  // a faulted device sends nothing

@@ -20,7 +20,8 @@ forcelink_fuzz(message_decode)
 set(FORCELINK_KINDS
     ${PROJECT_SOURCE_DIR}/slave/environments.cpp ${PROJECT_SOURCE_DIR}/slave/scalpel_skin.cpp
     ${PROJECT_SOURCE_DIR}/slave/arm1dof.cpp ${PROJECT_SOURCE_DIR}/slave/analog_arm.cpp
-    ${PROJECT_SOURCE_DIR}/slave/manipulator3.cpp
+    ${PROJECT_SOURCE_DIR}/slave/manipulator3.cpp ${PROJECT_SOURCE_DIR}/slave/hardware_environment.cpp
+    ${PROJECT_SOURCE_DIR}/slave/rt/hardware_lease.cpp
     ${PROJECT_SOURCE_DIR}/master/devices.cpp ${PROJECT_SOURCE_DIR}/master/manipulator3_device.cpp
     ${PROJECT_SOURCE_DIR}/master/reach_operator.cpp
     ${PROJECT_SOURCE_DIR}/master/scripted_operator.cpp ${PROJECT_SOURCE_DIR}/master/crossover.cpp

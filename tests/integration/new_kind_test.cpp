@@ -20,6 +20,7 @@
 #include "master/tcp_lockstep_link.hpp"
 #include "master/trial.hpp"
 #include "slave/environments.hpp"
+#include "slave/model_environment.hpp"
 #include "support/slave_fixture.hpp"
 #include "support/temp_files.hpp"
 #include "view/foxglove.hpp"
@@ -50,7 +51,7 @@ struct PanTiltWelcome {
   }
 };
 
-class PanTilt final : public slave::Environment {
+class PanTilt final : public slave::ModelEnvironment {
  public:
   explicit PanTilt(const PanTiltParams& p) : p_(p) {}
   const slave::EnvState& step(const Vec3& demand, double) noexcept override {

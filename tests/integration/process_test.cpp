@@ -431,6 +431,37 @@ TEST(Processes, ARecordingPipeClosedByItsReaderStopsTheRecordingNotTheTrial) {
   EXPECT_NE(text.find("recording to /dev/stdout stopped"), std::string::npos) << text;
 }
 
+// The device is configured before any network step (master/device.hpp, the lifecycle): with no slave
+// listening, what is wrong with the device is what the user is told, not a refused connection.
+TEST(Processes, AMissingFirmwareFileIsReportedBeforeTheSlaveIsReachedAndExitsWith2) {
+  const std::uint16_t port = free_port();  // nothing listens there
+  const std::string firmware = temp_file("no_such_falcon_firmware.bin");
+  std::filesystem::remove(firmware);
+  const std::string cfg = testing::temp_text(
+      "falcon_missing_firmware.yaml", "device:\n  kind: falcon\n  firmware_file: " + firmware + "\n");
+  for (const char* mode : {"--lockstep", "--log-level=info"}) {  // both trials configure first
+    Process master({binary("master/forcelink-master"), "--config", cfg, "--slave",
+                    "127.0.0.1:" + std::to_string(port), mode},
+                   temp_file("falcon_missing_firmware.log"));
+    EXPECT_EQ(master.wait(10s), 2) << master.log();  // a configuration error
+    EXPECT_NE(master.log().find("device.firmware_file " + firmware + ": cannot be read"), std::string::npos)
+        << master.log();
+    EXPECT_EQ(master.log().find("refused"), std::string::npos) << master.log();
+  }
+}
+
+TEST(Processes, AMissingComediNodeIsReportedBeforeTheSlaveIsReached) {
+  const std::uint16_t port = free_port();
+  const std::string cfg = testing::temp_text("analog_missing_board.yaml",
+                                             "device:\n  kind: analog_arm\n  board: /dev/comedi57\n");
+  Process master({binary("master/forcelink-master"), "--config", cfg, "--slave",
+                  "127.0.0.1:" + std::to_string(port), "--lockstep"},
+                 temp_file("analog_missing_board.log"));
+  EXPECT_EQ(master.wait(10s), 1) << master.log();  // a device error, as when a board fails to open
+  EXPECT_NE(master.log().find("/dev/comedi57"), std::string::npos) << master.log();
+  EXPECT_EQ(master.log().find("refused"), std::string::npos) << master.log();
+}
+
 TEST(Processes, SigtermWhileConnectingEndsTheMasterAtOnceWithoutControl) {
   const std::uint16_t port = free_port();  // nothing listens there: the master keeps trying
   Process master({binary("master/forcelink-master"), "--slave", "127.0.0.1:" + std::to_string(port)},

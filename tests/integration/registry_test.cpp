@@ -11,6 +11,7 @@
 #include "master/tcp_lockstep_link.hpp"
 #include "master/trial.hpp"
 #include "slave/environments.hpp"
+#include "slave/model_environment.hpp"
 #include "support/slave_fixture.hpp"
 
 namespace forcelink {
@@ -24,7 +25,7 @@ struct ToySpringParams {
     v.number("stiffness_npm", stiffness_npm, config::positive(), "k [N/m]");
   }
 };
-class ToySpring final : public slave::Environment {
+class ToySpring final : public slave::ModelEnvironment {
  public:
   explicit ToySpring(const ToySpringParams& p) : p_(p) {}
   const slave::EnvState& step(const Vec3& demand, double) noexcept override {
@@ -54,7 +55,7 @@ struct DivergingParams {
     v.number("growth", growth, config::positive(), "velocity factor per step");
   }
 };
-class Diverging final : public slave::Environment {
+class Diverging final : public slave::ModelEnvironment {
  public:
   explicit Diverging(const DivergingParams& p) : p_(p) { s_.velocity = {1, 0, 0}; }
   const slave::EnvState& step(const Vec3& demand, double dt) noexcept override {

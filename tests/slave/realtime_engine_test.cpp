@@ -10,26 +10,26 @@
 #include <boost/asio.hpp>
 
 #include "common/rt/clock.hpp"
+#include "slave/hardware_environment.hpp"
+#include "slave/model_environment.hpp"
 #include "slave/rt/realtime_engine.hpp"
 #include "slave/slave_config.hpp"
 
 namespace forcelink {
 namespace {
 
-/// Records who stepped it, with what demand.
-class WitnessEnvironment final : public slave::Environment {
+/// Who stepped the environment, with what demand.
+class StepWitness {
  public:
-  explicit WitnessEnvironment(bool hardware) : hardware_(hardware) {}
   struct Step {
     double demand_x = 0;
     std::thread::id thread;
     std::uint64_t at_ns = 0;  ///< when it was stepped (monotonic)
   };
-  const slave::EnvState& step(const Vec3& demand, double) noexcept override {
+  void record(const Vec3& demand) {
     std::lock_guard hold(mutex_);
     last_ = {demand.x(), std::this_thread::get_id(), monotonic_ns()};
     ++steps_;
-    return state_;
   }
   [[nodiscard]] Step last() const {
     std::lock_guard hold(mutex_);
@@ -39,20 +39,42 @@ class WitnessEnvironment final : public slave::Environment {
     std::lock_guard hold(mutex_);
     return steps_;
   }
+
+ private:
+  mutable std::mutex mutex_;
+  Step last_;
+  std::uint64_t steps_ = 0;
+};
+
+/// An environment of either type — a model (copied for lockstep) or hardware (lent) — whose steps a
+/// StepWitness records.
+template <class Base>
+class WitnessedEnvironment : public Base {
+ public:
+  const slave::EnvState& step(const Vec3& demand, double) noexcept override {
+    witness.record(demand);
+    return state_;
+  }
   [[nodiscard]] const slave::EnvState& state() const noexcept override { return state_; }
   [[nodiscard]] std::string name() const override { return "witness"; }
   [[nodiscard]] slave::ParameterList parameters() const override { return {}; }
-  [[nodiscard]] std::unique_ptr<Environment> fresh() const override {
-    return hardware_ ? nullptr : std::make_unique<WitnessEnvironment>(false);
-  }
-  [[nodiscard]] bool is_hardware() const noexcept override { return hardware_; }
+  StepWitness witness;
 
  private:
-  bool hardware_;
-  mutable std::mutex mutex_;
   slave::EnvState state_;
-  Step last_;
-  std::uint64_t steps_ = 0;
+};
+
+class WitnessModel final : public WitnessedEnvironment<slave::ModelEnvironment> {
+ public:
+  [[nodiscard]] std::unique_ptr<Environment> fresh() const override { return std::make_unique<WitnessModel>(); }
+};
+
+class WitnessHardware final : public WitnessedEnvironment<slave::HardwareEnvironment> {
+ public:
+  void activate() override {}
+  void deactivate() noexcept override {}
+  void standby(bool) noexcept override {}
+  [[nodiscard]] Fault fault() const noexcept override { return {}; }
 };
 
 constexpr std::uint64_t kMs = 1'000'000;
@@ -65,9 +87,7 @@ struct Engine {
     slave::SlaveConfig config;
     config.rate_hz = 100.0;
     config.demand_window_us = window_us;
-    auto env = std::make_unique<WitnessEnvironment>(hardware);
-    witness = env.get();
-    engine = std::make_unique<slave::RealtimeEngine>(config.engine_settings(), std::move(env), sink);
+    engine = hardware ? make_engine<WitnessHardware>(config) : make_engine<WitnessModel>(config);
     engine->start();
     network = std::thread([this] { io.run(); });
     while (engine->loop().deadline_ns() == 0) std::this_thread::sleep_for(std::chrono::milliseconds(1));
@@ -113,7 +133,13 @@ struct Engine {
   } sink;
   boost::asio::io_context io;
   boost::asio::executor_work_guard<boost::asio::io_context::executor_type> guard{io.get_executor()};
-  WitnessEnvironment* witness = nullptr;
+  template <class Env>
+  std::unique_ptr<slave::RealtimeEngine> make_engine(const slave::SlaveConfig& config) {
+    auto env = std::make_unique<Env>();
+    witness = &env->witness;
+    return std::make_unique<slave::RealtimeEngine>(config.engine_settings(), std::move(env), sink);
+  }
+  StepWitness* witness = nullptr;
   std::unique_ptr<slave::RealtimeEngine> engine;
   std::thread network;
   std::uint32_t sequence = 1;
@@ -130,7 +156,7 @@ TEST(RealtimeEngine, ADemandInTheWindowBeforeTheTickIsSteppedAtOnceAndItsPeriodO
     const double x = 0.1 * round;
     const Engine::Sent sent = e.send_before_tick(x, 2 * kMs);
     const std::uint64_t steps_after_call = e.witness->steps();
-    const WitnessEnvironment::Step s = e.witness->last();
+    const StepWitness::Step s = e.witness->last();
     sleep_until_ns(sent.due + 3 * kMs);  // the tick has come and found its period stepped
     const std::uint64_t steps_after_tick = e.witness->steps();
     const bool before_next_tick = monotonic_ns() < sent.due + e.engine->period_ns();
@@ -164,7 +190,7 @@ TEST(RealtimeEngine, ADemandBeforeTheWindowWaitsForTheTick) {
     if (!before_window) continue;
     ++conclusive;
     EXPECT_EQ(steps_after_call, sent.steps_before) << "round " << round << ": stepped outside the window";
-    const WitnessEnvironment::Step s = e.witness->last();
+    const StepWitness::Step s = e.witness->last();
     EXPECT_NE(s.thread, std::this_thread::get_id()) << "round " << round;
     EXPECT_EQ(s.demand_x, x) << "round " << round << ": the tick did not apply the demand";
   }
@@ -181,7 +207,7 @@ TEST(RealtimeEngine, HardwareAndAZeroWindowAreSteppedOnlyOnTheirClock) {
       sleep_until_ns(sent.due + 3 * kMs);
       e.wait_for_steps_beyond(sent.steps_before);
       if (!sent.in_time()) continue;  // a tick may have come between the count and the call
-      const WitnessEnvironment::Step s = e.witness->last();
+      const StepWitness::Step s = e.witness->last();
       // A tick a loaded host ran past the slave's watchdog rightly finds the demand stale (zero): no verdict.
       if (s.at_ns > sent.ended_ns + kStaleNs) continue;
       ++conclusive;
