@@ -39,8 +39,29 @@ class StepWitness {
     std::lock_guard hold(mutex_);
     return steps_;
   }
+  /// A hardware environment's lifecycle: how often, and after how many steps.
+  struct Transitions {
+    int count = 0;
+    std::uint64_t after_steps = 0;  ///< the steps taken before the last one
+  };
+  void activated() { note(activations_); }
+  void deactivated() { note(deactivations_); }
+  [[nodiscard]] Transitions activations() const {
+    std::lock_guard hold(mutex_);
+    return activations_;
+  }
+  [[nodiscard]] Transitions deactivations() const {
+    std::lock_guard hold(mutex_);
+    return deactivations_;
+  }
 
  private:
+  void note(Transitions& t) {
+    std::lock_guard hold(mutex_);
+    ++t.count;
+    t.after_steps = steps_;
+  }
+  Transitions activations_, deactivations_;
   mutable std::mutex mutex_;
   Step last_;
   std::uint64_t steps_ = 0;
@@ -71,8 +92,8 @@ class WitnessModel final : public WitnessedEnvironment<slave::ModelEnvironment> 
 
 class WitnessHardware final : public WitnessedEnvironment<slave::HardwareEnvironment> {
  public:
-  void activate() override {}
-  void deactivate() noexcept override {}
+  void activate() override { witness.activated(); }
+  void deactivate() noexcept override { witness.deactivated(); }
   void standby(bool) noexcept override {}
   [[nodiscard]] Fault fault() const noexcept override { return {}; }
 };
@@ -216,6 +237,22 @@ TEST(RealtimeEngine, HardwareAndAZeroWindowAreSteppedOnlyOnTheirClock) {
     }
     EXPECT_GE(conclusive, 5) << (hardware ? "hardware" : "window 0") << ": too few rounds in time to judge";
   }
+}
+
+TEST(RealtimeEngine, ActivatesHardwareBeforeItsFirstStepAndDeactivatesItAfterItsLast) {
+  Engine e(/*hardware=*/true);  // started
+  e.wait_for_steps_beyond(2);
+  EXPECT_EQ(e.witness->activations().count, 1);
+  EXPECT_EQ(e.witness->activations().after_steps, 0u);  // before the loop's first tick
+  EXPECT_EQ(e.witness->deactivations().count, 0);
+  e.finish();
+  EXPECT_EQ(e.witness->deactivations().count, 1);
+  const std::uint64_t at_deactivation = e.witness->deactivations().after_steps;
+  EXPECT_GT(at_deactivation, 2u);
+  std::this_thread::sleep_for(std::chrono::milliseconds(30));  // three periods at 100 Hz
+  EXPECT_EQ(e.witness->steps(), at_deactivation);  // the loop had stopped: no step after
+  e.engine->stop();                                // stopped twice: deactivated once
+  EXPECT_EQ(e.witness->deactivations().count, 1);
 }
 
 }  // namespace
