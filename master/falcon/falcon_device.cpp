@@ -39,19 +39,18 @@ class ConfiguredFalcon final : public ConfiguredDevice {
 
 FalconHardware FalconHardware::configure(const FalconSettings& settings) {
   FalconHardware h;
-  if (!settings.firmware_file.empty()) {
-    try {
-      h.firmware = read_firmware_file(settings.firmware_file);  // checked before the device is touched
-    } catch (const FirmwareError& e) {
-      throw ConfigError(std::string("device.") + e.what());
-    }
-  }
+  if (!settings.firmware_file.empty())
+    h.firmware = read_firmware_file(settings.firmware_file);  // checked before the device is touched
   h.link = std::make_unique<FtdiLink>(settings.device_index, settings.serial);
   return h;
 }
 
 ConfiguredDevicePtr FalconDevice::configure(const FalconSettings& settings, const DeviceSetup& setup) {
-  return std::make_unique<ConfiguredFalcon>(settings, setup.limits);
+  try {
+    return std::make_unique<ConfiguredFalcon>(settings, setup.limits);
+  } catch (const FirmwareError& e) {  // only the file's, here: a file the config names is a config error
+    throw ConfigError(std::string("device.") + e.what());
+  }
 }
 
 FalconDevice::FalconDevice(const FalconSettings& settings, const DeviceLimits& limits)

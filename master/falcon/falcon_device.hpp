@@ -97,7 +97,7 @@ struct FalconHardware {
   std::unique_ptr<FtdiLink> link;      ///< the Falcon the settings choose, opened
   std::vector<std::uint8_t> firmware;  ///< the settings' firmware_file, read and checked (empty: none named)
 
-  /// The firmware file first (a file that cannot be loaded is a ConfigError naming it, whether or not the
+  /// The firmware file first (one that cannot be loaded is a FirmwareError naming it, whether or not the
   /// Falcon runs its firmware already), then the Falcon: found on the bus and opened (DeviceError if not).
   static FalconHardware configure(const FalconSettings& settings);
 };
@@ -105,8 +105,9 @@ struct FalconHardware {
 /// With a finish button it is also the trial's scenario: the operator presses it when the task is done.
 class FalconDevice final : public Device, public Scenario {
  public:
-  /// The registry's configure (FalconHardware::configure); its activation checks the slave's frame and, in
-  /// a real-time trial (context.realtime) with settings.pipelined, starts the device's exchange thread.
+  /// The registry's configure (FalconHardware::configure; a bad firmware file there is a ConfigError, exit
+  /// 2); its activation checks the slave's frame and, in a real-time trial (context.realtime) with
+  /// settings.pipelined, starts the device's exchange thread.
   static ConfiguredDevicePtr configure(const FalconSettings& settings, const DeviceSetup& setup);
 
   /// Configures and activates (tools, tests).
