@@ -1,5 +1,6 @@
 add_library(forcelink_slave
   arm1dof.cpp
+  hardware_environment.cpp
   manipulator3.cpp
   realtime_feedback.cpp
   rt/hardware_lease.cpp

@@ -10,8 +10,8 @@
 
 namespace forcelink::master {
 
-config::Registry<Rig, DeviceContext>& DeviceKinds::registry() {
-  static config::Registry<Rig, DeviceContext> kinds({
+config::Registry<ConfiguredDevicePtr, DeviceSetup>& DeviceKinds::registry() {
+  static config::Registry<ConfiguredDevicePtr, DeviceSetup> kinds({
       device_kind("scripted_operator", "a simulated person doing the scalpel task (docs/OPERATOR_MODEL.md)",
                   &ScriptedOperator::rig),
       device_kind("recorded_trajectory", "a handle trajectory replayed from a CSV file, open loop",

@@ -23,9 +23,9 @@ void require_targets(const TaskConfig& task, const std::string& who) {
                       " does the reach task: its task_file must list targets (configs/tasks/reach-*.yaml)");
 }
 
-const char* reach_end_reason(const ReachPlan& plan) {
-  if (!plan.done()) return "time limit of the reach task";
-  return plan.given_up() ? "reach task over, some targets given up" : kTaskFinished;
+ScenarioEnd reach_end_reason(const ReachPlan& plan) {
+  if (!plan.done()) return ScenarioOutcome::kTaskTimeLimit;
+  return plan.given_up() ? ScenarioOutcome::kTargetsGivenUp : ScenarioOutcome::kTaskFinished;
 }
 
 }  // namespace forcelink::master

@@ -6,6 +6,7 @@
 
 #include "common/model/reach_plan.hpp"
 #include "common/model/task.hpp"
+#include "master/devices/scenario_end.hpp"
 #include "protocol/messages.hpp"
 
 namespace forcelink::master {
@@ -15,6 +16,6 @@ void require_arm_frame(const protocol::Welcome& welcome, bool cartesian, const s
 /// Throws ConfigError naming `who` unless the task has targets.
 void require_targets(const TaskConfig& task, const std::string& who);
 /// The end reason of a reach script: the task finished, some targets given up, or the time limit.
-const char* reach_end_reason(const ReachPlan& plan);
+ScenarioEnd reach_end_reason(const ReachPlan& plan);
 
 }  // namespace forcelink::master

@@ -59,7 +59,7 @@ void ReachOperator::render(const Vec3& force, double dt) {
   position_ += dt * velocity_;
 }
 
-const char* ReachOperator::end_reason() const {
+ScenarioEnd ReachOperator::end_reason() const {
   return reach_end_reason(plan_);
 }
 

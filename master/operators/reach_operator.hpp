@@ -44,7 +44,7 @@ class ReachOperator final : public Device, public Scenario {
   [[nodiscard]] HandleState read() const override { return {position_, velocity_, true}; }
   void render(const Vec3& force, double dt) override;
   [[nodiscard]] bool finished() const override { return plan_.done() || t_ >= time_limit_s_; }
-  [[nodiscard]] const char* end_reason() const override;
+  [[nodiscard]] ScenarioEnd end_reason() const override;
 
   [[nodiscard]] const ReachPlan& plan() const { return plan_; }
   [[nodiscard]] bool aligned() const { return aligned_; }

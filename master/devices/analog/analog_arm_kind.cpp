@@ -5,7 +5,7 @@
 namespace forcelink::master {
 
 void provide_analog_arm_kind() {
-  DeviceFactorySlot<AnalogArmSettings>::fill(&AnalogArmDevice::rig);
+  DeviceFactorySlot<AnalogArmSettings>::fill(&AnalogArmDevice::configure);
 }
 
 }  // namespace forcelink::master

@@ -5,7 +5,7 @@
 namespace forcelink::master {
 
 void provide_falcon_kind() {
-  DeviceFactorySlot<falcon::FalconSettings>::fill(&falcon::FalconDevice::rig);
+  DeviceFactorySlot<falcon::FalconSettings>::fill(&falcon::FalconDevice::configure);
 }
 
 }  // namespace forcelink::master
