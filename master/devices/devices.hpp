@@ -76,6 +76,14 @@ config::Kind<ConfiguredDevicePtr, DeviceSetup> hardware_device_kind(std::string 
                                                            std::move(configure));
 }
 
+/// The row of a hardware kind whose code is linked in wherever the row is (a test's own kind): its
+/// `configure` named directly, no library slot.
+template <class P>
+config::Kind<ConfiguredDevicePtr, DeviceSetup> hardware_device_kind(
+    std::string name, std::string description, ConfiguredDevicePtr (*configure)(const P&, const DeviceSetup&)) {
+  return config::kind<ConfiguredDevicePtr, DeviceSetup, P>(std::move(name), std::move(description), configure);
+}
+
 using DeviceChoice = config::KindChoice<DeviceKinds>;
 
 }  // namespace forcelink::master

@@ -459,7 +459,7 @@ TEST(Processes, AMissingComediNodeIsReportedBeforeTheSlaveIsReached) {
   Process master({binary("master/forcelink-master"), "--config", cfg, "--slave",
                   "127.0.0.1:" + std::to_string(port), "--lockstep"},
                  temp_file("analog_missing_board.log"));
-  EXPECT_EQ(master.wait(10s), 1) << master.log();  // a device error, as when a board fails to open
+  EXPECT_EQ(master.wait(10s), 3) << master.log();  // a device error (kDevice, common/app/cli.hpp), as when a board fails to open
   EXPECT_NE(master.log().find("/dev/comedi57"), std::string::npos) << master.log();
   EXPECT_EQ(master.log().find("refused"), std::string::npos) << master.log();
 }

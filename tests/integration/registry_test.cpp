@@ -213,13 +213,12 @@ TEST(Registries, AProgramWithoutTheHardwareLibrariesLoadsAndDescribesTheirKindsB
   EXPECT_NE(env_error.find("kind 'analog_arm'"), std::string::npos) << env_error;
   EXPECT_NE(env_error.find("forcelink_slave_analog_arm"), std::string::npos) << env_error;
 
-  const protocol::Welcome welcome{{1, 0}, 1, 1'000'000, "arm1dof", {}};
-  const TaskConfig task;
+  // A hardware kind's factory is its configure, the first step of its lifecycle: refused there.
   for (const auto& [file, library] : {std::pair{"configs/master-falcon.yaml", "forcelink_falcon"},
                                       std::pair{"configs/master-analog-arm.yaml", "forcelink_master_analog_arm"}}) {
     const auto master = config::load_file<master::MasterConfig>(source_file(file));
-    const master::DeviceContext context{master.device.limits(), welcome, 1e-3, task, master.mapping};
-    const std::string error = build_error([&] { (void)master.device.kind.make(context); });
+    const master::DeviceSetup setup{master.device.limits()};
+    const std::string error = build_error([&] { (void)master.device.kind.make(setup); });
     EXPECT_NE(error.find("kind '" + master.device.kind.name() + "'"), std::string::npos) << file << ": " << error;
     EXPECT_NE(error.find(library), std::string::npos) << file << ": " << error;
   }
