@@ -5,6 +5,7 @@
 
 #include <deque>
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include "master/devices/falcon/falcon_firmware.hpp"
@@ -29,6 +30,10 @@ class ScriptedFalcon final : public SerialPort {
   int answers_from_sync = 1;  ///< the first sync (counted per attempt) it answers
   int bad_echo_attempts = 0;  ///< on attempts up to this one, block `bad_block` echoes wrong
   int silent_from_attempt = 0;  ///< from this attempt on (0: never) it answers no sync, as a hung loader
+  /// >0: it answers one sync only (then waits for the 'A', as the TMS320's loader does), and that reply
+  /// straddles the host's wait: this many bytes now, the rest after the host's next write (the chip's
+  /// latency timer fired mid-reply, and the host's wait ended before the next one).
+  std::size_t split_reply_after = 0;
   std::size_t bad_block = 3;
   bool runs_image = true;  ///< the uploaded image starts as firmware
   int attempt = 1, reopens = 0, syncs = 0;
@@ -44,6 +49,7 @@ class ScriptedFalcon final : public SerialPort {
   void set_dtr(bool) override {}
   void set_rts(bool) override {}
   void write(std::span<const std::uint8_t> bytes, int) override {
+    queue(std::exchange(held_, {}));
     if (running_ && divisor_ == boot::kFirmwareBaudDivisor) return queue(encode(Status{}));
     if (divisor_ == boot::kBootBaudDivisor) return on_sync();
     if (divisor_ != boot::kUploadBaudDivisor) return;
@@ -78,6 +84,13 @@ class ScriptedFalcon final : public SerialPort {
   void queue(std::span<const std::uint8_t> b) { to_host_.insert(to_host_.end(), b.begin(), b.end()); }
   void on_sync() {
     if (++syncs < answers_from_sync) return;
+    if (split_reply_after > 0) {
+      if (syncs > answers_from_sync) return;
+      const std::span<const std::uint8_t> reply(boot::kSyncReply);
+      queue(reply.first(split_reply_after));
+      held_.assign(reply.begin() + static_cast<std::ptrdiff_t>(split_reply_after), reply.end());
+      return;
+    }
     if (silent_from_attempt > 0 && attempt >= silent_from_attempt) return;
     const std::uint8_t garbage[] = {0x13, 0x13, 0x7f};
     switch (sync) {
@@ -97,6 +110,7 @@ class ScriptedFalcon final : public SerialPort {
   bool started_ = false, running_ = false;
   std::vector<std::uint8_t> received_;
   std::deque<std::uint8_t> to_host_;
+  std::vector<std::uint8_t> held_;  // what the chip sends only after the host's next write
 };
 
 /// Quick syncs for the tests: the scripted loader answers at once.
@@ -148,6 +162,17 @@ TEST(FalconFirmware, WaitsForTheBootLoaderAsPatientlyAsLibnifalcon) {
   const auto e = error_of(impatient, quick(1, 20));
   ASSERT_TRUE(e);
   EXPECT_EQ(e->failure, FirmwareFailure::kNoPower);
+}
+
+TEST(FalconFirmware, ASyncReplyThatStraddlesTheWaitIsTakenWhenItsRestArrives) {
+  // Seen beside two busy loops: the one reply came as 0a 44 2c, then 0d in the next wait, and a driver
+  // that judged each wait alone heard "0d" and gave up 100 syncs later (the loader answers only once).
+  for (const std::size_t head : {1u, 2u, 3u}) {
+    ScriptedFalcon f;
+    f.split_reply_after = head;
+    EXPECT_EQ(load_firmware(f, image(), quick()), 1) << "the reply split after " << head << " bytes";
+    EXPECT_EQ(f.syncs, 2) << "answered by the second wait, not by giving up";
+  }
 }
 
 TEST(FalconFirmware, ASilentBootLoaderIsNoPower) {

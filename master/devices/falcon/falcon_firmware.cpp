@@ -51,6 +51,21 @@ bool ends_with_reply(std::span<const std::uint8_t> got) {
   return got.size() >= n && std::equal(got.end() - n, got.end(), std::begin(boot::kSyncReply));
 }
 
+/// The end of `got` that is the start of a sync reply in either form (empty if none). The loader's 4
+/// bytes take 4 ms at 9600 baud, and the chip sends what it has when its 16 ms latency timer fires: a
+/// reply can straddle the end of one wait, and the loader, which answers one sync and then waits for
+/// the upload's 'A', sends no other. So its first bytes are kept for the next wait, not taken for noise.
+std::vector<std::uint8_t> reply_begun(std::span<const std::uint8_t> got) {
+  constexpr std::size_t n = sizeof boot::kSyncReply;
+  for (std::size_t k = std::min(got.size(), n); k > 0; --k) {
+    const auto tail = got.last(k);
+    const bool plain = k < n && std::equal(tail.begin(), tail.end(), std::begin(boot::kSyncReply));
+    const bool zero = tail[0] == 0x00 && std::equal(tail.begin() + 1, tail.end(), std::begin(boot::kSyncReply));
+    if (plain || zero) return {tail.begin(), tail.end()};
+  }
+  return {};
+}
+
 /// Boot loader sync: DTR pulsed at 9600 baud, then "\nC\r" until it answers "\nD,\r" in either form.
 void boot_loader_sync(SerialPort& port, const FirmwareLoading& how) {
   port.purge();
@@ -61,10 +76,13 @@ void boot_loader_sync(SerialPort& port, const FirmwareLoading& how) {
   port.set_dtr(false);
   port.set_dtr(true);
   std::vector<std::uint8_t> heard;  // the last answer that was no sync reply
+  std::vector<std::uint8_t> begun;  // a reply's first bytes that ended the last wait (the rest comes later)
   for (int i = 0; i < how.sync_tries; ++i) {
     port.write(boot::kSync, 100);
-    const auto got = read_until(port, how.sync_wait_ms, [](const auto& g) { return ends_with_reply(g); });
+    auto got = read_until(port, how.sync_wait_ms, [](const auto& g) { return ends_with_reply(g); });
+    got.insert(got.begin(), begun.begin(), begun.end());
     if (sync_reply_form(got) != SyncReply::kNone) return;
+    begun = reply_begun(got);
     if (!got.empty()) heard = got;
   }
   const std::string tries = std::to_string(how.sync_tries) + " syncs";
