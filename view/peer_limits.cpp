@@ -10,6 +10,25 @@ std::uint64_t monotonic_ns() {
                                         .count());
 }
 
+void CoolDown::offend(const std::string& source, std::uint64_t now_ns) {
+  if (records_.size() >= kMaxSources && !records_.count(source)) forget_quiet(now_ns);
+  if (records_.size() >= kMaxSources && !records_.count(source)) records_.clear();  // a flood of addresses
+  Record& r = records_[source];
+  if (r.strikes > 0 && now_ns > r.until_ns + kLongestNs) r.strikes = 0;  // quiet for a minute: afresh
+  const int doublings = std::min(r.strikes, 6);                            // 2^6 s > kLongestNs
+  r.until_ns = now_ns + std::min(kLongestNs, kFirstNs << doublings);
+  ++r.strikes;
+}
+
+std::uint64_t CoolDown::left_ns(std::string_view source, std::uint64_t now_ns) const {
+  const auto it = records_.find(source);
+  return it == records_.end() || it->second.until_ns <= now_ns ? 0 : it->second.until_ns - now_ns;
+}
+
+void CoolDown::forget_quiet(std::uint64_t now_ns) {
+  std::erase_if(records_, [now_ns](const auto& kv) { return now_ns > kv.second.until_ns + kLongestNs; });
+}
+
 std::string peer_address(const boost::asio::ip::tcp::socket& socket) {
   boost::system::error_code ec;
   const auto remote = socket.remote_endpoint(ec);

@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cstddef>
 #include <cstdint>
+#include <map>
 #include <string>
 #include <string_view>
 
@@ -53,6 +54,33 @@ class RequestBucket {
  private:
   double rate_, burst_, tokens_;
   std::uint64_t last_ns_ = 0;
+};
+
+/// Addresses lately dropped for flooding or for not reading, refused at accept for a while: fail2ban's
+/// bantime, doubled at each repeat (its bantime.increment) up to a minute. A client that reconnects in a
+/// loop then costs an accept and a close, not a WebSocket handshake and a greeting each time (issue 35: a
+/// Foxglove flood reconnected 34 times a second and cost the master's trial deadlines). Only drops count,
+/// never a slow or a pending connection: a slowloris is the admission's to evict, and a page on the same
+/// address (loopback) is refused only while its own address is cooling down. No clock of its own.
+class CoolDown {
+ public:
+  static constexpr std::uint64_t kFirstNs = 1'000'000'000;    ///< [ns] the first refusal's length
+  static constexpr std::uint64_t kLongestNs = 60'000'000'000;  ///< [ns] the longest, and how long a
+                                                                ///< quiet address keeps its count
+  static constexpr std::size_t kMaxSources = 4096;             ///< addresses remembered at once
+  /// `source` was dropped at `now_ns`: refused for kFirstNs, doubled for each drop since it was last quiet.
+  void offend(const std::string& source, std::uint64_t now_ns);
+  /// [ns] How much longer `source` is refused (0: it is not).
+  [[nodiscard]] std::uint64_t left_ns(std::string_view source, std::uint64_t now_ns) const;
+  [[nodiscard]] std::size_t remembered() const { return records_.size(); }
+
+ private:
+  struct Record {
+    std::uint64_t until_ns = 0;
+    int strikes = 0;
+  };
+  void forget_quiet(std::uint64_t now_ns);
+  std::map<std::string, Record, std::less<>> records_;
 };
 
 /// [ns] Monotonic time, for the buckets and the log throttle.

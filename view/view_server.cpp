@@ -159,7 +159,9 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
     if (closed_) return;
     closed_ = true;
     server_.peer_log().warn(peer_, kind,
-                            std::string(foxglove_ ? "a Foxglove client " : "a view ") + why + ": dropped");
+                            std::string(foxglove_ ? "a Foxglove client " : "a view ") + why +
+                                ": dropped, its address refused for a while");
+    server_.cool_down(peer_);
     beast::error_code ignored;
     beast::get_lowest_layer(ws_).socket().close(ignored);
     control_.clear(), states_.clear(), queued_bytes_ = 0;
@@ -410,6 +412,14 @@ void ViewServer::accept() {
   acceptor_.async_accept([this](beast::error_code ec, tcp::socket socket) {
     if (ec || stopped_) return;
     const std::string source = peer_address(socket);
+    if (const std::uint64_t left = cool_down_.left_ns(source, monotonic_ns()); left > 0) {
+      log_.warn(source, "cooling down",
+                "dropped lately for flooding or not reading: refused for " +
+                    std::to_string((left + 999'999'999) / 1'000'000'000) + " s more");
+      beast::error_code ignored;
+      socket.close(ignored);
+      return accept();
+    }
     const Admission::Decision d = http_peers_->admission.arrive(source);
     for (const Admission::PeerId evicted : d.evicted)
       if (const auto it = http_peers_->close.find(evicted); it != http_peers_->close.end()) it->second();

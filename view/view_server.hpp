@@ -72,6 +72,8 @@ class ViewServer {
   void leave(const std::shared_ptr<WsSession>& s);
   [[nodiscard]] PageFiles& files() { return files_; }
   [[nodiscard]] PeerLog& peer_log() { return log_; }
+  /// A peer dropped for flooding or not reading: its address is refused at accept for a while.
+  void cool_down(const std::string& peer) { cool_down_.offend(peer, monotonic_ns()); }
 
  private:
   void accept();
@@ -84,6 +86,7 @@ class ViewServer {
   boost::asio::ip::tcp::acceptor acceptor_;
   PageFiles files_;
   PeerLog log_{"view"};
+  CoolDown cool_down_;
   std::shared_ptr<HttpPeers> http_peers_;
   boost::asio::steady_timer timer_;
   std::set<std::shared_ptr<WsSession>> views_;

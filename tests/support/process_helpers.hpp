@@ -36,9 +36,12 @@ inline std::string binary(const std::string& relative) {
 /// is. For a simulated device and the daemon it runs: real hardware keeps its timing on its own processor
 /// whatever the host does, and its stand-in must not lose it to a loaded host's other work (beside a busy
 /// loop per core, a normal-priority Falcon exchange took 2.2 ms at the median against the 2 ms tick).
-inline std::vector<std::string> at_device_priority(std::vector<std::string> argv) {
+inline bool device_priority_permitted() {
   static const bool permitted = std::system("/usr/bin/chrt -f 10 /bin/true >/dev/null 2>&1") == 0;
-  if (permitted) argv.insert(argv.begin(), {"/usr/bin/chrt", "-f", "10"});
+  return permitted;
+}
+inline std::vector<std::string> at_device_priority(std::vector<std::string> argv) {
+  if (device_priority_permitted()) argv.insert(argv.begin(), {"/usr/bin/chrt", "-f", "10"});
   return argv;
 }
 

@@ -1,9 +1,10 @@
 // forcelink-view and forcelink-master --view as real processes under the floods of issue 35 (items 2 to 4),
 // with real sockets from this process: the page loads and an OpenIGTLink client gets its TRANSFORM while
 // both servers are flooded with connections that never complete a request and never read (≈ 8 s); a
-// Foxglove client that sends {"op":"x"} in a loop and never reads is dropped, again and again as it
-// reconnects, while the master's memory grows by less than 10 MB and it misses no more deadlines than the
-// same trial without it (counted: the trial's own line; ≈ 14 s for both trials).
+// Foxglove client that sends {"op":"x"} in a loop and never reads is dropped and its address refused at
+// accept while it cools down (greeted 3 times in 5 s, not 170), while the master's memory grows by less than
+// 10 MB and its watchdog trips no more than in the same trial without it (counted: the trial's own line;
+// ≈ 11 s for both trials).
 #include <gtest/gtest.h>
 #include <netinet/in.h>
 #include <netinet/tcp.h>
@@ -15,6 +16,7 @@
 #include <cstring>
 #include <deque>
 #include <fstream>
+#include <iterator>
 #include <optional>
 #include <regex>
 #include <thread>
@@ -152,14 +154,22 @@ long trial_count(const std::string& log, const std::string& key) {
   return std::regex_search(log, m, std::regex(key + " ([0-9]+)")) ? std::stol(m[1]) : -1;
 }
 
+/// argv as it is, or at device priority (SCHED_FIFO, where this process may).
+std::vector<std::string> priority(std::vector<std::string> argv, bool device_priority) {
+  return device_priority ? forcelink::testing::at_device_priority(std::move(argv)) : argv;
+}
+
 struct Slave {
   std::uint16_t port = free_port();
   std::string address = "127.0.0.1:" + std::to_string(port);
-  ChildProcess process{
-      {binary("slave/forcelink-slave"), "--config", source_file("configs/slave-scalpel.yaml"), "--listen",
-       address, "--log-level", "warn"},
-      temp_file("flood_slave_" + std::to_string(port) + ".log")};
-  Slave() { EXPECT_TRUE(wait_for_port(port, 5s)) << process.log(); }
+  ChildProcess process;
+  explicit Slave(bool device_priority = false)
+      : process(priority({binary("slave/forcelink-slave"), "--config", source_file("configs/slave-scalpel.yaml"),
+                          "--listen", address, "--log-level", "warn"},
+                         device_priority),
+                temp_file("flood_slave_" + std::to_string(port) + ".log")) {
+    EXPECT_TRUE(wait_for_port(port, 5s)) << process.log();
+  }
 };
 
 }  // namespace
@@ -244,13 +254,27 @@ struct MasterRun {
   std::string log;
 };
 
-/// A 5 s real-time scalpel trial of forcelink-master --view; with `flood`, a FoxgloveFlood on its view
-/// from when the view is up to the trial's end.
+/// The default scalpel master's config with its control loop at SCHED_FIFO 20 (`realtime_priority`), as a
+/// lab runs it, and nothing else of the master raised: its view thread and the flooder then share the
+/// cores' rest, and the count says what the view does to the loop, not what the host does.
+std::string master_config_at_loop_priority() {
+  std::ifstream in(source_file("configs/master-scalpel.yaml"));
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  for (const std::string key : {"task_file: ", "operator_file: "})  // its relative paths, made absolute
+    if (const auto at = text.find(key); at != std::string::npos)
+      text.insert(at + key.size(), source_file("configs") + "/");
+  const std::string path = temp_file("flood_master.yaml");
+  std::ofstream(path) << text << "realtime_priority: 20\n";
+  return path;
+}
+
+/// A 5 s real-time scalpel trial of forcelink-master --view, its loop at real-time priority; with `flood`,
+/// a FoxgloveFlood on its view from when the view is up to the trial's end.
 MasterRun master_trial(const Slave& slave, bool flood) {
   const std::uint16_t view_port = free_port();
-  ChildProcess master({binary("master/forcelink-master"), "--config",
-                       source_file("configs/master-scalpel.yaml"), "--slave", slave.address, "--duration",
-                       "5", "--view", "127.0.0.1:" + std::to_string(view_port), "--log-level", "warn"},
+  ChildProcess master({binary("master/forcelink-master"), "--config", master_config_at_loop_priority(),
+                       "--slave", slave.address, "--duration", "5", "--view",
+                       "127.0.0.1:" + std::to_string(view_port), "--log-level", "warn"},
                       temp_file(std::string("flood_master_") + (flood ? "flooded" : "alone") + ".log"));
   MasterRun run;
   EXPECT_TRUE(wait_for_port(view_port, 10s)) << master.log();
@@ -275,7 +299,7 @@ MasterRun master_trial(const Slave& slave, bool flood) {
 }  // namespace
 
 TEST(ViewUnderFlood, AFoxgloveClientThatFloodsAndNeverReadsIsDroppedAndTheMasterNeitherGrowsNorTripsItsWatchdog) {
-  Slave slave;
+  Slave slave(/*device_priority=*/true);
   const MasterRun alone = master_trial(slave, false);
   const MasterRun flooded = master_trial(slave, true);
   std::printf(
@@ -288,10 +312,13 @@ TEST(ViewUnderFlood, AFoxgloveClientThatFloodsAndNeverReadsIsDroppedAndTheMaster
   if (!forcelink::testing::kSanitized) {  // under a sanitizer RSS keeps what was freed (170 drops, ASan: +227 MB)
     EXPECT_LT(flooded.rss_growth_kb, 10 * 1024) << flooded.log.substr(0, 4000);
   }
-  // The missed deadlines are printed, not bounded: the flooder shares the host's two cores with the master,
-  // so a loaded CI host sets how many a flooded trial misses (one gate run: 25 alone, 124 flooded, with a
-  // build beside it), whatever the master does with the flood. What the flood must not do is trip the
-  // watchdog, the safety property, nor grow the master.
+  // What the flood costs the master, counted: while its address cools down (1 s, then 2, then 4) the
+  // flooder reconnecting in a loop is refused at accept, so in 5 s it is greeted and dropped three times
+  // (at 0, 1 and 3 s), not 170 (a WebSocket handshake, a greeting and a drop each, 34 a second).
+  EXPECT_LE(flooded.dropped, 4) << flooded.log.substr(0, 4000);
+  // The missed deadlines are printed, not bounded. With the loop at SCHED_FIFO 20 they are the phase lock's
+  // skips and the host's stalls, alike with and without the flood (over five gate runs each: alone 9 to 18,
+  // flooded 3 to 17, and one flooded run of 113 with a 100-tick stall): two unflooded runs differ by as much.
   EXPECT_LE(flooded.watchdog, alone.watchdog + 1) << flooded.log.substr(0, 4000);
   // The master's log about the flood: a summary a second, not a line a message (issue 35: 233 MB in 30 s).
   EXPECT_LT(flooded.log.size(), 64u * 1024) << flooded.log.substr(0, 4000);

@@ -274,7 +274,10 @@ struct FoxgloveSocket {
   boost::asio::io_context ctx;
   websocket::stream<tcp::socket> ws{ctx};
   std::string answered;
-  FoxgloveSocket(const tcp::endpoint& at, const std::string& offered) {
+  /// From `from` (another loopback address stands for another machine), offering `offered`.
+  FoxgloveSocket(const tcp::endpoint& at, const std::string& offered, const char* from = "127.0.0.1") {
+    ws.next_layer().open(tcp::v4());
+    ws.next_layer().bind({boost::asio::ip::make_address(from), 0});
     ws.next_layer().connect(at);
     websocket::response_type res;
     ws.set_option(websocket::stream_base::decorator(
@@ -294,12 +297,13 @@ TEST(ViewServer, FoxglovesSubprotocolIsAnsweredOnlyWhenOfferedExactly) {
 }
 
 // {"op":"x"} in a loop, never reading (issue 35: the master's memory grew by 400 MB in 21 s): the client
-// is dropped once past its request rate, and the other views go on. Counted: the flood's own writes fail.
+// is dropped once past its request rate, its address refused for a while, and the other views go on.
+// Counted: the flood's own writes fail.
 TEST(ViewServer, AFoxgloveClientThatFloodsAndNeverReadsIsDroppedAndTheOthersGoOn) {
   ViewFixture f;
   Client view(f.endpoint());
   view.next();
-  FoxgloveSocket flood(f.endpoint(), "foxglove.websocket.v1");
+  FoxgloveSocket flood(f.endpoint(), "foxglove.websocket.v1", "127.0.0.2");
   flood.ws.write(boost::asio::buffer(std::string(
       R"({"op":"subscribe","subscriptions":[{"id":1,"channelId":1},{"id":2,"channelId":4},{"id":3,"channelId":5}]})")));
   int sent = 0;
@@ -309,10 +313,40 @@ TEST(ViewServer, AFoxgloveClientThatFloodsAndNeverReadsIsDroppedAndTheOthersGoOn
   EXPECT_LT(sent, 100000);
   std::printf("the flood was dropped after %d messages: %s\n", sent, ec.message().c_str());
   for (int i = 0; i < 10; ++i) EXPECT_EQ(view.next().at("type"), "state");
-  FoxgloveSocket next(f.endpoint(), "foxglove.websocket.v1");  // and its slot is free for the next
+  // The flooder's address reconnecting is closed at accept (no handshake, no greeting built for it)...
+  EXPECT_THROW(FoxgloveSocket(f.endpoint(), "foxglove.websocket.v1", "127.0.0.2"), beast::system_error);
+  FoxgloveSocket next(f.endpoint(), "foxglove.websocket.v1");  // ...and its slot is free for another
   beast::flat_buffer b;
   next.ws.read(b);
   EXPECT_NE(beast::buffers_to_string(b.data()).find("serverInfo"), std::string::npos);
+}
+
+TEST(CoolDown, AnAddressDroppedIsRefusedForASecondThenForTwiceAsLongAtEachRepeat) {
+  constexpr std::uint64_t s = 1'000'000'000;
+  CoolDown c;
+  EXPECT_EQ(c.left_ns("10.0.0.1", 5 * s), 0u);
+  c.offend("10.0.0.1", 5 * s);
+  EXPECT_EQ(c.left_ns("10.0.0.1", 5 * s), s);
+  EXPECT_EQ(c.left_ns("10.0.0.1", 6 * s - 1), 1u);
+  EXPECT_EQ(c.left_ns("10.0.0.1", 6 * s), 0u);  // served again
+  EXPECT_EQ(c.left_ns("10.0.0.2", 5 * s), 0u);  // another address never was refused
+  c.offend("10.0.0.1", 6 * s);
+  EXPECT_EQ(c.left_ns("10.0.0.1", 6 * s), 2 * s);
+  c.offend("10.0.0.1", 8 * s);
+  EXPECT_EQ(c.left_ns("10.0.0.1", 8 * s), 4 * s);
+  for (int i = 0; i < 10; ++i) c.offend("10.0.0.1", 12 * s);
+  EXPECT_EQ(c.left_ns("10.0.0.1", 12 * s), CoolDown::kLongestNs);  // never more than a minute
+}
+
+TEST(CoolDown, AnAddressQuietForAMinuteStartsAfreshAndTheTableStaysBounded) {
+  constexpr std::uint64_t s = 1'000'000'000;
+  CoolDown c;
+  for (int i = 0; i < 5; ++i) c.offend("10.0.0.1", 1 * s);
+  const std::uint64_t quiet = 1 * s + CoolDown::kLongestNs + CoolDown::kLongestNs + 1;
+  c.offend("10.0.0.1", quiet);
+  EXPECT_EQ(c.left_ns("10.0.0.1", quiet), s);
+  for (std::size_t i = 0; i < 3 * CoolDown::kMaxSources; ++i) c.offend(std::to_string(i) + ".x", quiet);
+  EXPECT_LE(c.remembered(), CoolDown::kMaxSources);
 }
 
 // More trickling connections than there are slots (issue 35: 64 let through 5 of 26 page loads): each
