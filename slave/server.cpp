@@ -22,12 +22,6 @@ constexpr auto kAcceptPause = std::chrono::milliseconds(100);
 constexpr std::size_t kMaxTlsRefusals = 16;
 
 /// The address a connection comes from, without its port: one host's connections share its budgets.
-std::string source_address(const boost::asio::ip::tcp::socket& socket) {
-  boost::system::error_code ec;
-  const auto ep = socket.remote_endpoint(ec);
-  return ec ? std::string("?") : ep.address().to_string();
-}
-
 AdmissionLimits admission_limits(const SlaveConfig& c) {
   return {static_cast<std::size_t>(c.max_connections), static_cast<std::size_t>(c.max_pending),
           static_cast<std::size_t>(c.max_pending_per_source)};
@@ -93,7 +87,7 @@ void Server::accept() {
 }
 
 void Server::on_accepted(tcp::socket socket) {
-  const std::string source = source_address(socket);
+  const std::string source = source_block(socket);
   const Admission::Decision decision = admission_.arrive(source);
   for (const auto id : decision.evicted) evict(id);
   if (!decision.admitted) return refuse_over_capacity(std::move(socket), source);

@@ -34,7 +34,7 @@ bool is_igtl_header(const unsigned char* header) {
 class IgtlClient : public std::enable_shared_from_this<IgtlClient> {
  public:
   IgtlClient(tcp::socket socket, IgtlBridge& bridge, Admission::PeerId id)
-      : peer_(peer_address(socket)), socket_(std::move(socket)), timer_(socket_.get_executor()), bridge_(bridge), id_(id) {}
+      : peer_(source_block(socket)), socket_(std::move(socket)), timer_(socket_.get_executor()), bridge_(bridge), id_(id) {}
   void start() { read_header(); }
   void send(std::string message) {
     if (writing_ || closed_) return;  // still writing the last: this one is skipped, the next is newer anyway
@@ -128,7 +128,7 @@ void IgtlBridge::leave(Admission::PeerId id, const std::string& peer) {
 void IgtlBridge::accept() {
   acceptor_.async_accept([this](const boost::system::error_code& ec, tcp::socket socket) {
     if (ec || stopped_) return;
-    const std::string source = peer_address(socket);
+    const std::string source = source_block(socket);
     const Admission::Decision d = admission_.arrive(source);
     for (const Admission::PeerId evicted : d.evicted) {
       log_.warn(source, "evicted", "the bridge is full: its oldest client that never sent a message closed");

@@ -29,12 +29,6 @@ void CoolDown::forget_quiet(std::uint64_t now_ns) {
   std::erase_if(records_, [now_ns](const auto& kv) { return now_ns > kv.second.until_ns + kLongestNs; });
 }
 
-std::string peer_address(const boost::asio::ip::tcp::socket& socket) {
-  boost::system::error_code ec;
-  const auto remote = socket.remote_endpoint(ec);
-  return ec ? std::string("?") : remote.address().to_string();
-}
-
 void PeerLog::warn(std::string_view peer, std::string_view kind, const std::string& line) {
   write(true, peer, kind, line);
 }

@@ -16,6 +16,7 @@
 #include <boost/asio/ip/tcp.hpp>
 
 #include "common/log/log_throttle.hpp"
+#include "common/net/endpoint.hpp"  // source_block: what a peer is budgeted and named by
 
 namespace forcelink::view {
 
@@ -86,9 +87,6 @@ class CoolDown {
 /// [ns] Monotonic time, for the buckets and the log throttle.
 std::uint64_t monotonic_ns();
 
-/// A peer's address without its port, as the admission budgets and the log lines name it ("?" when the socket
-/// is already closed).
-std::string peer_address(const boost::asio::ip::tcp::socket& socket);
 
 /// Lines about peers, through a LogThrottle: at most one a second per peer and kind, eight a second in all,
 /// the rest counted into "… N more 'KIND' from PEER in the last second" — the warnings (a bad request, a

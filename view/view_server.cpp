@@ -86,7 +86,7 @@ std::filesystem::path resolve_target(const ViewOptions& o, std::string_view targ
 class WsSession : public std::enable_shared_from_this<WsSession> {
  public:
   WsSession(tcp::socket socket, ViewServer& server, bool foxglove)
-      : peer_(peer_address(socket)),
+      : peer_(source_block(socket)),
         ws_(std::move(socket)),
         server_(server),
         foxglove_(foxglove),
@@ -284,7 +284,7 @@ namespace {
 class HttpSession : public std::enable_shared_from_this<HttpSession> {
  public:
   HttpSession(tcp::socket socket, ViewServer& server, std::shared_ptr<HttpPeers> peers, Admission::PeerId id)
-      : source_(peer_address(socket)), stream_(std::move(socket)), server_(server), peers_(std::move(peers)), id_(id) {}
+      : source_(source_block(socket)), stream_(std::move(socket)), server_(server), peers_(std::move(peers)), id_(id) {}
   ~HttpSession() {
     peers_->admission.left(id_);
     peers_->close.erase(id_);
@@ -411,7 +411,7 @@ void ViewServer::stop() {
 void ViewServer::accept() {
   acceptor_.async_accept([this](beast::error_code ec, tcp::socket socket) {
     if (ec || stopped_) return;
-    const std::string source = peer_address(socket);
+    const std::string source = source_block(socket);
     if (const std::uint64_t left = cool_down_.left_ns(source, monotonic_ns()); left > 0) {
       log_.warn(source, "cooling down",
                 "dropped lately for flooding or not reading: refused for " +

@@ -1,4 +1,5 @@
 #include "common/net/admission.hpp"
+#include "common/net/endpoint.hpp"
 
 #include <stdexcept>
 
@@ -65,6 +66,31 @@ TEST(Admission, OneSourceSpendsOnlyItsOwnPendingBudget) {
   EXPECT_TRUE(a.is_pending(other));
   EXPECT_EQ(a.pending_from("10.0.0.1"), 2u);
   EXPECT_EQ(a.pending_from("10.0.0.2"), 1u);
+}
+
+TEST(SourceBlock, AnIpv6HostIsBudgetedByItsSlash64AndAnIpv4OneByItsAddress) {
+  const auto block = [](const char* a) { return source_block(boost::asio::ip::make_address(a)); };
+  EXPECT_EQ(block("192.0.2.7"), "192.0.2.7");
+  EXPECT_EQ(block("::ffff:192.0.2.7"), "192.0.2.7");  // a dual-stack socket's IPv4 peer
+  EXPECT_EQ(block("2001:db8:1:2::1"), "2001:db8:1:2::/64");
+  EXPECT_EQ(block("2001:db8:1:2:dead:beef:0:9"), "2001:db8:1:2::/64");  // the same subscriber's other address
+  EXPECT_EQ(block("2001:db8:1:3::1"), "2001:db8:1:3::/64");
+  EXPECT_EQ(block("::1"), "::1");
+  EXPECT_EQ(block("fe80::1"), "fe80::1");  // every host of a LAN is in fe80::/64: each its own
+  EXPECT_EQ(block("fe80::2"), "fe80::2");
+}
+
+TEST(Admission, AnIpv6FloodFromOneSlash64SpendsOneSourcesBudget) {
+  Admission a({64, 64, 4});
+  const auto other = *a.arrive(source_block(boost::asio::ip::make_address("2001:db8:9::1"))).admitted;
+  for (int i = 1; i <= 40; ++i) {  // a new address of the attacker's /64 for every connection
+    std::string host = "2001:db8:1:2::";
+    host += std::to_string(i);
+    const auto addr = boost::asio::ip::make_address(host);
+    (void)a.arrive(source_block(addr));
+  }
+  EXPECT_EQ(a.pending_from("2001:db8:1:2::/64"), 4u);
+  EXPECT_TRUE(a.is_pending(other));
 }
 
 TEST(Admission, ThePendingBudgetOverallLeavesRoomForEstablishedPeers) {
