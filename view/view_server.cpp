@@ -498,7 +498,15 @@ void ViewServer::tick() {
     const bool watched = !views_.empty() || (igtl_ && igtl_->clients() > 0);
     if (watched && updates != last_updates_) {
       last_updates_ = updates;
-      send(source_.latest());
+      // The count and the state are read one after the other while the source's thread writes: a count
+      // read before a frame and a state read after it would send that state again at the next change of
+      // the count (seen beside two busy loops: one of 288 states not newer). So the state says what is new.
+      const ViewState s = source_.latest();
+      const ViewServer::SentKey key{s.slave.slave_tick, s.master.t_s, s.slave_connected};
+      if (key != last_sent_) {
+        last_sent_ = key;
+        send(s);
+      }
     }
     tick();
   });

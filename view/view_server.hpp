@@ -12,6 +12,7 @@
 #include <optional>
 #include <set>
 #include <string>
+#include <tuple>
 
 #include <boost/asio.hpp>
 
@@ -91,6 +92,9 @@ class ViewServer {
   boost::asio::steady_timer timer_;
   std::set<std::shared_ptr<WsSession>> views_;
   std::uint64_t last_updates_ = 0, sent_ = 0;
+  /// What tells one state from the next: the slave's tick, the master's time, the link's state.
+  using SentKey = std::tuple<std::uint64_t, double, bool>;
+  std::optional<SentKey> last_sent_;
   bool stopped_ = false;
   std::string session_id_;  // Foxglove's: tells a reconnecting client this is another server
   ViewScene scene_;

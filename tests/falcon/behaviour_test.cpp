@@ -190,8 +190,11 @@ TEST_P(FalconTwinByte14, StatusesAreUsedWhateverByte14CarriesAndEachOtherValueIs
     EXPECT_LE(n.byte14_not_a, statuses);
   }
   if (GetParam() == Byte14::kCounting) {
-    const double share = static_cast<double>(n.byte14_not_a) / static_cast<double>(n.exchanges);
-    EXPECT_NEAR(share, 15.0 / 16.0, 0.01) << n.byte14_not_a << " of " << n.exchanges;
+    // Of the statuses read, not of the exchanges: an exchange that read a late answer as well as its own
+    // counts both (beside two busy loops: 1356 of 1407 exchanges, 0.964).
+    EXPECT_GE(n.statuses, n.exchanges);
+    const double share = static_cast<double>(n.byte14_not_a) / static_cast<double>(n.statuses);
+    EXPECT_NEAR(share, 15.0 / 16.0, 0.01) << n.byte14_not_a << " of " << n.statuses << " statuses";
   }
 }
 

@@ -209,9 +209,12 @@ TEST(RealtimeEngine, ADemandBeforeTheWindowWaitsForTheTick) {
     sleep_until_ns(sent.due + 3 * kMs);
     e.wait_for_steps_beyond(steps_after_call);
     if (!before_window) continue;
+    const StepWitness::Step s = e.witness->last();
+    // A tick a loaded host ran past the slave's watchdog rightly finds the demand stale (zero): no verdict
+    // (seen once beside two busy loops and three builds).
+    if (s.at_ns > sent.ended_ns + kStaleNs) continue;
     ++conclusive;
     EXPECT_EQ(steps_after_call, sent.steps_before) << "round " << round << ": stepped outside the window";
-    const StepWitness::Step s = e.witness->last();
     EXPECT_NE(s.thread, std::this_thread::get_id()) << "round " << round;
     EXPECT_EQ(s.demand_x, x) << "round " << round << ": the tick did not apply the demand";
   }

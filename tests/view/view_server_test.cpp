@@ -54,11 +54,12 @@ struct ViewFixture {
   std::unique_ptr<ViewServer> server;
   std::thread thread;
 
-  explicit ViewFixture(ViewOptions o = {}) {
+  /// `states`: where the server reads its states (default: the slave's observer session).
+  explicit ViewFixture(ViewOptions o = {}, StateSource* states = nullptr) {
     o.listen = {boost::asio::ip::make_address("127.0.0.1"), 0};
     o.web_root = web.root;
     o.three_dir = web.root / "three";
-    server = std::make_unique<ViewServer>(io, o, source);
+    server = std::make_unique<ViewServer>(io, o, states ? *states : source);
     server->start();
     thread = std::thread([this] { io.run(); });
   }
@@ -100,6 +101,11 @@ struct Client {
     ws.read(b);
     return nlohmann::json::parse(beast::buffers_to_string(b.data()));
   }
+  /// The next state's slave tick (other messages passed over).
+  std::int64_t next_state_tick() {
+    for (;;)
+      if (const auto m = next(); m.at("type") == "state") return m.at("tick");
+  }
   /// Reads until the server closes; the close code (0: it did not within the reads allowed).
   int until_closed(int reads = 1000) {
     for (int i = 0; i < reads; ++i) {
@@ -140,13 +146,44 @@ TEST(ViewServer, AViewGetsTheWelcomeThenAStreamOfEverNewerStates) {
   EXPECT_EQ(welcome.at("parameters").at("mass_kg"), 0.05);
   EXPECT_EQ(welcome.at("task").at("path_m").size(), 4u);
   std::int64_t last_tick = -1;
-  for (int states = 0; states < 50;) {
-    const auto m = c.next();
-    if (m.at("type") != "state") continue;
-    const std::int64_t tick = m.at("tick");
+  for (int states = 0; states < 50; ++states) {
+    const std::int64_t tick = c.next_state_tick();
     ASSERT_GT(tick, last_tick) << "state " << states << " is not newer than the one before";
     last_tick = tick;
-    ++states;
+  }
+}
+
+/// A source whose count moves at every look while its state moves at every third: as when a frame lands
+/// between the server's reading of the count and of the state, again and again.
+class RacingSource final : public StateSource {
+ public:
+  explicit RacingSource(StateSource& real) : real_(real) {}
+  [[nodiscard]] protocol::Welcome welcome() const override { return real_.welcome(); }
+  [[nodiscard]] std::uint64_t updates() const override { return ++counted_; }
+  [[nodiscard]] ViewState latest() override {
+    ViewState s = real_.latest();
+    s.slave.slave_tick = ++looks_ / 3;
+    return s;
+  }
+  [[nodiscard]] const char* side() const override { return "observer"; }
+
+ private:
+  StateSource& real_;
+  mutable std::uint64_t counted_ = 0;
+  std::uint64_t looks_ = 0;
+};
+
+TEST(ViewServer, AStateIsSentOnceEvenWhenTheCountMovesWithoutIt) {
+  ViewFixture base;
+  RacingSource racing(base.source);
+  ViewFixture f({}, &racing);
+  Client view(f.endpoint());
+  EXPECT_EQ(view.next().at("type"), "welcome");
+  std::int64_t last = -1;
+  for (int states = 0; states < 20; ++states) {
+    const std::int64_t tick = view.next_state_tick();
+    ASSERT_GT(tick, last) << "state " << states << " was sent before";
+    last = tick;
   }
 }
 

@@ -139,6 +139,7 @@ FalconCounters FalconDevice::counters() const {
   constexpr auto r = std::memory_order_relaxed;
   FalconCounters c;
   c.exchanges = counts_.exchanges.load(r);
+  c.statuses = counts_.statuses.load(r);
   const std::uint64_t first = counts_.first_ns.load(r), last = counts_.last_ns.load(r);
   if (c.exchanges > 1 && last > first)
     c.exchange_rate_hz = static_cast<double>(c.exchanges - 1) / (static_cast<double>(last - first) * 1e-9);
@@ -190,8 +191,9 @@ std::optional<Status> FalconDevice::exchange(const Command& c) {
 
 // Nothing read is dropped silently: what the format does not define is counted (and the packet used).
 void FalconDevice::count(const Status& s) {
-  if (s.irregular == 0) return;
   constexpr auto r = std::memory_order_relaxed;
+  counts_.statuses.fetch_add(1, r);
+  if (s.irregular == 0) return;
   counts_.irregular.fetch_add(1, r);
   if (s.irregular & kIrregularNibble) counts_.nibbles.fetch_add(1, r);
   if (s.irregular & kIrregularInfo) counts_.info.fetch_add(1, r);

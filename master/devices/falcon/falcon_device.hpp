@@ -81,6 +81,8 @@ struct FalconSettings {
 /// What the driver counted of the firmware's packets: nothing it read is dropped without a count.
 struct FalconCounters {
   std::uint64_t exchanges = 0;          ///< answered exchanges
+  std::uint64_t statuses = 0;           ///< status packets read: more than exchanges when an exchange read a
+                                        ///< late answer to the one before as well as its own
   double exchange_rate_hz = 0;          ///< answered exchanges per second, first to last
   std::uint64_t corrupt_packets = 0;    ///< not framed: dropped, the stream resynchronised on the next '<'
   std::uint64_t skipped_bytes = 0;      ///< bytes outside any packet
@@ -161,8 +163,8 @@ class FalconDevice final : public Device, public Scenario {
  private:
   /// Counters the exchanging thread writes and any thread reads.
   struct AtomicCounts {
-    std::atomic<std::uint64_t> exchanges{0}, corrupt{0}, skipped{0}, irregular{0}, nibbles{0}, info{0},
-        byte14{0}, first_ns{0}, last_ns{0};
+    std::atomic<std::uint64_t> exchanges{0}, statuses{0}, corrupt{0}, skipped{0}, irregular{0}, nibbles{0},
+        info{0}, byte14{0}, first_ns{0}, last_ns{0};
     std::atomic<std::uint8_t> last_byte14{'A'};
   };
   /// What the exchange thread hands the loop.
