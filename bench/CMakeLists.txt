@@ -6,7 +6,7 @@ if(PkgConfig_FOUND)
 endif()
 find_package(OpenIGTLink QUIET PATHS /usr/lib/openigtlink)
 
-add_executable(forcelink-bench main.cpp floor.cpp forcelink_cases.cpp peers.cpp)
+add_executable(forcelink-bench main.cpp floor.cpp forcelink_cases.cpp kernel_counts.cpp peers.cpp)
 target_link_libraries(forcelink-bench PRIVATE forcelink_master forcelink_slave forcelink_view CLI11::CLI11 nlohmann_json::nlohmann_json
                       forcelink_warnings)
 add_dependencies(forcelink-bench forcelink-master forcelink-slave)

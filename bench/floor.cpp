@@ -1,4 +1,5 @@
 #include "floor.hpp"
+#include "kernel_counts.hpp"
 
 #include <netinet/in.h>
 #include <netinet/tcp.h>
@@ -51,6 +52,7 @@ json bare_ping_pong(std::size_t request, std::size_t reply, double seconds) {
   socklen_t len = sizeof addr;
   ::getsockname(listener, reinterpret_cast<sockaddr*>(&addr), &len);
 
+  KernelCounts counts;  // before the echo thread: it is counted as the echo's side
   std::thread echo([&] {
     const int fd = ::accept(listener, nullptr, nullptr);
     no_delay(fd);
@@ -64,6 +66,7 @@ json bare_ping_pong(std::size_t request, std::size_t reply, double seconds) {
   no_delay(fd);
   std::vector<std::uint8_t> out(request, 0xA5), in(reply);
   LatencyHistogram rtt;
+  counts.start();
   const std::uint64_t start = monotonic_ns();
   for (Deadline d(seconds); !d.passed();) {
     const std::uint64_t t0 = monotonic_ns();
@@ -72,12 +75,14 @@ json bare_ping_pong(std::size_t request, std::size_t reply, double seconds) {
     rtt.add(monotonic_ns() - t0);
   }
   const double elapsed = static_cast<double>(monotonic_ns() - start) * 1e-9;
+  const json kernel = counts.per_round_trip(rtt.count(), "client", "echo");
   ::shutdown(fd, SHUT_RDWR);
   ::close(fd);
   echo.join();
   ::close(listener);
   json j = distribution_us(rtt);
   j["round_trips_per_s"] = static_cast<double>(rtt.count()) / elapsed;
+  j["kernel_counts"] = kernel;
   j["request_bytes"] = request;
   j["reply_bytes"] = reply;
   return j;

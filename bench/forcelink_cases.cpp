@@ -25,6 +25,7 @@
 #include "slave/in_process_link.hpp"
 #include "slave/server.hpp"
 #include "view/view_thread.hpp"
+#include "kernel_counts.hpp"
 
 namespace forcelink::bench {
 namespace {
@@ -94,10 +95,12 @@ void send_demands_at_1khz(FrameSocket& controller, double seconds) {
 }  // namespace
 
 json forcelink_round_trip(double seconds) {
+  KernelCounts counts;  // before the slave: its threads are counted as the slave's side
   LocalSlave slave;
   master::TcpLockstepLink link(slave.endpoint(), 1000.0, "bench");
   const ForceDemand demand{{0.1, 0.2, -0.1}, {0.01, 0.0, 0.0}, {0.0, 0.05, 0.0}};
   LatencyHistogram rtt;
+  counts.start();
   const std::uint64_t start = monotonic_ns();
   for (Deadline d(seconds); !d.passed();) {
     const std::uint64_t t0 = monotonic_ns();
@@ -107,6 +110,7 @@ json forcelink_round_trip(double seconds) {
   json j = distribution_us(rtt);
   j["round_trips_per_s"] =
       static_cast<double>(rtt.count()) / (static_cast<double>(monotonic_ns() - start) * 1e-9);
+  j["kernel_counts"] = counts.per_round_trip(rtt.count(), "master", "slave");
   j["request_bytes"] = encode(demand, {}).size();
   j["reply_bytes"] = encode(EnvFeedback{}, {}).size();
   return j;

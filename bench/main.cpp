@@ -316,8 +316,10 @@ int main(int argc, char** argv) {
   app.add_flag("--soak", soak, "a 10-minute footprint run: RSS and file descriptors at start and end");
   app.add_flag("--quick", quick, "a fraction of a second per case (a smoke run, not a measurement)");
   std::string only;
-  app.add_option("--only", only, "measure one part alone and print its JSON: latency, loops, view or tls")
-      ->check(CLI::IsMember({"latency", "loops", "view", "tls"}));
+  app.add_option("--only", only,
+                 "measure one part alone and print its JSON: latency, loops, view, tls or replay (a run to "
+                 "profile)")
+      ->check(CLI::IsMember({"latency", "loops", "view", "tls", "replay"}));
   if (const int code = parse_command_line(app, argc, argv); code >= 0) return code;
   if (quick) seconds = 0.3, footprint_seconds = 3.0;
   if (soak) footprint_seconds = 600.0;
@@ -329,6 +331,8 @@ int main(int argc, char** argv) {
     out["seconds_per_case"] = seconds;
     if (only == "tls") {
       out["tls"] = tls_round_trip(seconds, source_dir);
+    } else if (only == "replay") {
+      out["replay"] = replay_throughput(seconds);
     } else if (only == "latency") {
       out["latency"] = measure_latency(seconds, true);
     } else if (!only.empty()) {

@@ -52,11 +52,9 @@ void FrameConnection::start(Handlers handlers) {
 void FrameConnection::read_more() {
   if (closed_ || closing_) return;
   if (own_wanted_) {
-    // The handover: no read is pending now, and the decoder's state (a frame begun) goes on in the thread.
-    if (!own_reader_.joinable())
-      own_reader_ = std::thread([this, fd = stream_.socket().native_handle(), weak = weak_from_this()] {
-        own_read_loop(fd, weak);
-      });
+    // The handover, once the Welcome is written (the direct writer opens then): no read is pending now, and
+    // the decoder's state (a frame begun) goes on in the thread.
+    if (direct_.is_open() && !own_reader_.joinable()) start_own_reader();
     return;
   }
   stream_.async_read_some(asio::buffer(read_buf_),
@@ -125,6 +123,27 @@ void FrameConnection::read_on_own_thread(DemandHandler on_demand) {
   enable_direct();  // the answers go out as direct frames once everything queued (the Welcome) is written
 }
 
+void FrameConnection::start_own_reader() {
+  // The socket leaves the io thread's reactor while the thread reads it. Registered, every demand's arrival
+  // would also wake the io thread's epoll_wait (the edge fires whoever reads), a second thread woken per
+  // round trip: on a machine whose cores are busy, that wake-up took a core from the round trip
+  // (docs/LATENCY.md, "Where the cores-awake cost went"). No operation is pending here, so none is cancelled.
+  tcp::socket& socket = stream_.socket();
+  boost::system::error_code ec;
+  own_protocol_ = socket.local_endpoint(ec).protocol();
+  const int fd = ec ? -1 : socket.release(ec);
+  if (ec || fd < 0) {  // the socket stays the io thread's, read by its reactor as before
+    own_wanted_ = false;
+    return read_more();
+  }
+  own_fd_ = fd;
+  own_reader_ = std::thread([this, fd, weak = weak_from_this()] { own_read_loop(fd, weak); });
+}
+
+int FrameConnection::descriptor() noexcept {
+  return own_fd_ >= 0 ? own_fd_ : stream_.socket().native_handle();
+}
+
 template <class F>
 void FrameConnection::post_to_io(const std::weak_ptr<FrameConnection>& weak, F f) {
   asio::post(stream_.socket().get_executor(), [weak, f = std::move(f)]() mutable {
@@ -187,15 +206,20 @@ bool FrameConnection::peer_closed_its_end() noexcept {
   if (closed_) return true;
   tcp_info info{};
   socklen_t length = sizeof info;
-  if (::getsockopt(stream_.socket().native_handle(), IPPROTO_TCP, TCP_INFO, &info, &length) != 0) return true;
+  if (::getsockopt(descriptor(), IPPROTO_TCP, TCP_INFO, &info, &length) != 0) return true;
   return info.tcpi_state == TCP_CLOSE_WAIT || info.tcpi_state == TCP_LAST_ACK || info.tcpi_state == TCP_CLOSE;
 }
 
 void FrameConnection::stop_own_reader() {
   if (!own_reader_.joinable()) return;
   own_stop_.store(true, std::memory_order_release);
-  ::shutdown(stream_.socket().native_handle(), SHUT_RD);  // wakes its recv
+  ::shutdown(own_fd_, SHUT_RD);  // wakes its recv
   own_reader_.join();
+  // Back into the reactor, for the writes and the close that follow.
+  boost::system::error_code ec;
+  stream_.socket().assign(own_protocol_, own_fd_, ec);
+  if (ec) ::close(own_fd_);  // never left open unowned: what follows meets a closed socket and says so
+  own_fd_ = -1;
 }
 
 void FrameConnection::resume_reading() {
@@ -236,7 +260,7 @@ void FrameConnection::send_answer(const protocol::Message& m) {
 }
 
 int FrameConnection::unsent_bytes() const {
-  return unsent_bytes_of(const_cast<NetStream&>(stream_).socket().native_handle());
+  return unsent_bytes_of(const_cast<FrameConnection*>(this)->descriptor());
 }
 
 void FrameConnection::pump() {
@@ -247,6 +271,7 @@ void FrameConnection::pump() {
     if (direct_wanted_ && !direct_.is_open()) {
       direct_.open(stream_.socket().native_handle());
       watch_direct();
+      if (own_wanted_) read_more();  // the own reader waited for the Welcome to be written
     }
     return;
   }
@@ -386,6 +411,7 @@ void FrameConnection::close_after_flush(const std::string& why) {
 
 void FrameConnection::close_hard(const std::string& why) {
   if (closed_) return;
+  stop_own_reader();  // the socket back from the own reader: the linger below is set on it
   // Unsent bytes for a dead peer would keep the kernel's socket alive for minutes: drop them (RST).
   boost::system::error_code ec;
   stream_.socket().set_option(asio::socket_base::linger(true, 0), ec);

@@ -157,8 +157,13 @@ class FrameConnection : public std::enable_shared_from_this<FrameConnection> {
   void own_read_loop(int fd, std::weak_ptr<FrameConnection> weak);
   /// The own reader's consume(): false when reading must end (a protocol error went to the io thread).
   bool own_consume(std::span<const std::uint8_t> in, const std::weak_ptr<FrameConnection>& weak);
-  /// Io thread: ends the own reader and joins it (it must not be inside a handler that holds the io thread).
+  /// Io thread: takes the socket out of the reactor and starts the own reader on it.
+  void start_own_reader();
+  /// Io thread: ends the own reader and joins it (it must not be inside a handler that holds the io thread),
+  /// and gives the socket back to the reactor.
   void stop_own_reader();
+  /// The socket's descriptor, also while the own reader holds it.
+  [[nodiscard]] int descriptor() noexcept;
   template <class F>
   void post_to_io(const std::weak_ptr<FrameConnection>& weak, F f);
   /// Before the io thread writes: the direct writer closed; false (and closed hard) when it tore the stream.
@@ -204,6 +209,8 @@ class FrameConnection : public std::enable_shared_from_this<FrameConnection> {
   DemandHandler own_on_demand_;
   bool own_wanted_ = false;  // io thread
   std::thread own_reader_;
+  int own_fd_ = -1;  // io thread: the socket, out of the reactor while the own reader reads it
+  tcp::socket::protocol_type own_protocol_ = tcp::v4();
   std::atomic<bool> own_stop_{false};
 };
 
