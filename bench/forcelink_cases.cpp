@@ -92,6 +92,14 @@ void send_demands_at_1khz(FrameSocket& controller, double seconds) {
   }
 }
 
+/// Whether /proc/cpuinfo's flags name AES-NI ("aes"): then AES-GCM is the cipher to want.
+bool cpu_has_aes_ni() {
+  std::ifstream in("/proc/cpuinfo");
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind("flags", 0) == 0) return (line + " ").find(" aes ") != std::string::npos;
+  return false;
+}
+
 }  // namespace
 
 json forcelink_round_trip(double seconds) {
@@ -126,10 +134,13 @@ json tls_round_trip(double seconds, const std::string& source_dir) {
   slave::SlaveConfig config;
   config.tls.settings = {file("ca.pem"), file("slave.pem"), file("slave.key"), ""};
   config.tls.roles = {{"bench", slave::Permission::kControl}};
+  // Before the slaves: their threads are the slave's side. Each arm's counts over its rounds alone.
+  KernelCounts counts_clear, counts_tls;
   LocalSlave clear, tls_slave(config);
   const auto tls = make_tls_client({file("ca.pem"), file("bench.pem"), file("bench.key"), ""}, "127.0.0.1");
   const ForceDemand demand{{0.1, 0.2, -0.1}, {0.01, 0.0, 0.0}, {0.0, 0.05, 0.0}};
   LatencyHistogram rtt_clear, rtt_tls, connect_clear, connect_tls;
+  std::string cipher;
   // Six rounds, the two alternating, so that a machine's drift falls on both alike.
   for (int round = 0; round < 6; ++round) {
     const bool over_tls = round % 2 == 1;
@@ -137,11 +148,15 @@ json tls_round_trip(double seconds, const std::string& source_dir) {
     master::TcpLockstepLink link(over_tls ? tls_slave.endpoint() : clear.endpoint(), 1000.0, "bench",
                                  milliseconds(2000), over_tls ? tls.get() : nullptr);
     (over_tls ? connect_tls : connect_clear).add(monotonic_ns() - t_connect);
+    if (over_tls) cipher = link.tls_cipher();
+    KernelCounts& counts = over_tls ? counts_tls : counts_clear;
+    counts.start();
     for (Deadline d(seconds / 6); !d.passed();) {
       const std::uint64_t t0 = monotonic_ns();
       link.exchange(demand, t0);
       (over_tls ? rtt_tls : rtt_clear).add(monotonic_ns() - t0);
     }
+    counts.stop();
   }
   for (int i = 0; i < 20; ++i)  // more connections, for the handshake's distribution
     for (const bool over_tls : {false, true}) {
@@ -157,6 +172,10 @@ json tls_round_trip(double seconds, const std::string& source_dir) {
               {"clear", distribution_us(rtt_clear)},
               {"connect_tls_p50_ms", ms(connect_tls)},
               {"connect_clear_p50_ms", ms(connect_clear)}};
+  out["cipher"] = cipher;
+  out["cpu_has_aes_ni"] = cpu_has_aes_ni();
+  out["tls"]["kernel_counts"] = counts_tls.per_round_trip(rtt_tls.count(), "master", "slave");
+  out["clear"]["kernel_counts"] = counts_clear.per_round_trip(rtt_clear.count(), "master", "slave");
   out["p50_ratio"] = ratio(out["tls"]["p50_us"], out["clear"]["p50_us"]);
   out["p99_ratio"] = ratio(out["tls"]["p99_us"], out["clear"]["p99_us"]);
   out["connect_p50_ratio"] = ratio(out["connect_tls_p50_ms"], out["connect_clear_p50_ms"]);
@@ -217,6 +236,10 @@ json realtime_round_trip(double seconds, bool phase_lock, int priority) {
       realtime_trial(seconds, priority, phase_lock ? master::LoopPhase::kLock : master::LoopPhase::kFree)
           .summary;
   json j = distribution_us(summary.rtt);
+  // The round trips that waited for a tick (a demand that came after its tick waits the period): what
+  // decides the p99 once they are more than 1 % (docs/LATENCY.md, "What bounds the p99").
+  constexpr std::uint64_t kHalfPeriodNs = 500'000;  // of the trial's 1 kHz (MasterConfig's rate)
+  j["round_trips_over_half_a_period"] = summary.rtt.count_above(kHalfPeriodNs);
   const master::PhaseReport& p = *summary.phase;
   j["phase"] = {{"state", master::to_string(p.state)},
                 {"error_p50_us", static_cast<double>(p.error_ns.quantile(0.5)) * 1e-3},

@@ -61,17 +61,28 @@ std::uint64_t KernelCounts::read(int fd) const noexcept {
 
 void KernelCounts::start() noexcept {
   for (int c = 0; c < kCounters; ++c) own_start_[c] = read(own_[c]), all_start_[c] = read(all_[c]);
+  running_ = true;
+}
+
+void KernelCounts::stop() noexcept {
+  if (!running_) return;
+  for (int c = 0; c < kCounters; ++c)
+    own_sum_[c] += read(own_[c]) - own_start_[c], all_sum_[c] += read(all_[c]) - all_start_[c];
+  running_ = false;
 }
 
 json KernelCounts::per_round_trip(std::uint64_t round_trips, const char* caller_side,
                                   const char* other_side) const {
   if (!available_) return {{"skipped", "perf events refused (perf_event_open; root or perf_event_paranoid)"}};
   std::uint64_t own[kCounters], all[kCounters];
-  for (int c = 0; c < kCounters; ++c) own[c] = read(own_[c]), all[c] = read(all_[c]);  // both first: no skew
+  for (int c = 0; c < kCounters; ++c) {
+    own[c] = own_sum_[c] + (running_ ? read(own_[c]) - own_start_[c] : 0);
+    all[c] = all_sum_[c] + (running_ ? read(all_[c]) - all_start_[c] : 0);
+  }
   json caller, other;
   const double n = static_cast<double>(std::max<std::uint64_t>(round_trips, 1));
   for (int c = 0; c < kCounters; ++c) {
-    const std::uint64_t mine = own[c] - own_start_[c], everyone = all[c] - all_start_[c];
+    const std::uint64_t mine = own[c], everyone = all[c];
     caller[kNames[c]] = static_cast<double>(mine) / n;
     other[kNames[c]] = static_cast<double>(everyone > mine ? everyone - mine : 0) / n;
   }

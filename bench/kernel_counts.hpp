@@ -21,9 +21,10 @@ class KernelCounts {
   KernelCounts& operator=(const KernelCounts&) = delete;
 
   [[nodiscard]] bool available() const noexcept { return available_; }
-  /// The counts from now on are the measured ones.
+  /// The counts from now on are measured, until stop(); the measured stretches add up.
   void start() noexcept;
-  /// Since start(), per round trip: `caller_side` names the calling thread's side, `other_side` the rest;
+  void stop() noexcept;
+  /// Over the measured stretches (and the one under way), per round trip: `caller_side` names the calling thread's side, `other_side` the rest;
   /// each with syscalls_per_round_trip, context_switches_per_round_trip and cpu_migrations_per_round_trip.
   [[nodiscard]] json per_round_trip(std::uint64_t round_trips, const char* caller_side,
                                     const char* other_side) const;
@@ -37,8 +38,9 @@ class KernelCounts {
   bool available_ = false;
   int own_[kCounters] = {-1, -1, -1};
   int all_[kCounters] = {-1, -1, -1};
-  std::uint64_t own_start_[kCounters] = {};
-  std::uint64_t all_start_[kCounters] = {};
+  bool running_ = false;
+  std::uint64_t own_start_[kCounters] = {}, all_start_[kCounters] = {};
+  std::uint64_t own_sum_[kCounters] = {}, all_sum_[kCounters] = {};  // of the stretches stopped
 };
 
 }  // namespace forcelink::bench

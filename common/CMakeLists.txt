@@ -22,6 +22,7 @@ add_library(forcelink_common
   net/loop_wakeup.cpp
   net/slave_watcher.cpp
   net/tls.cpp
+  net/tls_socket_bio.cpp
   rt/fixed_rate_loop.cpp
   rt/latency_histogram.cpp
   trial/trial_row.cpp)

@@ -151,7 +151,7 @@ void Session::on_hello(const Hello& hello) {
   }
   active_ = true;
   conn_->send_control(w);
-  if (lockstep_core_ && host_.session_settings().lockstep_on_own_thread && !conn_->is_tls()) {
+  if (lockstep_core_ && host_.session_settings().lockstep_on_own_thread) {
     lockstep_wakeup_.emplace(io_);
     lockstep_wakeup_->wait([weak = weak_from_this()] {
       if (auto s = weak.lock()) s->publish_lockstep();

@@ -4,39 +4,37 @@
 
 namespace forcelink {
 
-double TaskConfig::perimeter() const {
-  double total = 0;
-  for (std::size_t i = 0; i < path_m.size(); ++i)
-    total += (path_m[(i + 1) % path_m.size()] - path_m[i]).norm();
-  return total;
+double TaskConfig::perimeter() const { return TaskPath(path_m).perimeter(); }
+Vec2 TaskConfig::point_at(double s) const { return TaskPath(path_m).point_at(s); }
+Vec2 TaskConfig::tangent_at(double s) const { return TaskPath(path_m).tangent_at(s); }
+
+TaskPath::TaskPath(const std::vector<Vec2>& corners) : corners_(corners) {
+  for (std::size_t i = 0; i < corners_.size(); ++i) {
+    length_.push_back((corners_[(i + 1) % corners_.size()] - corners_[i]).norm());
+    perimeter_ += length_.back();
+  }
 }
 
-namespace {
-// The segment index and the distance into it at arc length s.
-std::pair<std::size_t, double> locate(const std::vector<Vec2>& path, double s, double perimeter) {
-  s = std::fmod(s, perimeter);
-  if (s < 0) s += perimeter;
-  for (std::size_t i = 0; i < path.size(); ++i) {
-    const double len = (path[(i + 1) % path.size()] - path[i]).norm();
-    if (s <= len || i + 1 == path.size()) return {i, std::min(s, len)};
-    s -= len;
+std::pair<std::size_t, double> TaskPath::locate(double s) const {
+  s = std::fmod(s, perimeter_);
+  if (s < 0) s += perimeter_;
+  for (std::size_t i = 0; i < length_.size(); ++i) {
+    if (s <= length_[i] || i + 1 == length_.size()) return {i, std::min(s, length_[i])};
+    s -= length_[i];
   }
   return {0, 0.0};
 }
-}  // namespace
 
-Vec2 TaskConfig::point_at(double s) const {
-  const auto [i, along] = locate(path_m, s, perimeter());
-  const Vec2 a = path_m[i], b = path_m[(i + 1) % path_m.size()];
-  const double len = (b - a).norm();
-  return len > 0 ? Vec2(a + (b - a) * (along / len)) : a;
+Vec2 TaskPath::point_at(double s) const {
+  const auto [i, along] = locate(s);
+  const Vec2 a = corners_[i], b = corners_[(i + 1) % corners_.size()];
+  return length_[i] > 0 ? Vec2(a + (b - a) * (along / length_[i])) : a;
 }
 
-Vec2 TaskConfig::tangent_at(double s) const {
-  const auto [i, along] = locate(path_m, s, perimeter());
-  (void)along;
-  const Vec2 d = path_m[(i + 1) % path_m.size()] - path_m[i];
-  return d.norm() > 0 ? Vec2(d.normalized()) : Vec2::Zero();
+Vec2 TaskPath::tangent_at(double s) const {
+  const std::size_t i = locate(s).first;
+  const Vec2 d = corners_[(i + 1) % corners_.size()] - corners_[i];
+  return length_[i] > 0 ? Vec2(d.normalized()) : Vec2::Zero();
 }
 
 }  // namespace forcelink

@@ -5,6 +5,7 @@
 //   `rounds` times at a desired depth below the surface;
 // - seed 001's reach: targets in the 3-DOF arm's base frame, each reached when the tip stays within the
 //   tolerance for the dwell, in order, among obstacles the operator is not told of.
+#include <utility>
 #include <vector>
 
 #include "common/config/schema.hpp"
@@ -56,6 +57,24 @@ struct TaskConfig {
   /// The point at arc length s [m] along the path (wrapping every round), and the unit tangent there.
   [[nodiscard]] Vec2 point_at(double s) const;
   [[nodiscard]] Vec2 tangent_at(double s) const;
+};
+
+/// A task's path with its segments' lengths worked out once: what an operator asks of it every tick
+/// (TaskConfig's point_at and tangent_at measured every segment again on each call, a sixth of an in-process
+/// replay's time). The same arithmetic in the same order, so the same bits as TaskConfig's.
+class TaskPath {
+ public:
+  explicit TaskPath(const std::vector<Vec2>& corners);
+  [[nodiscard]] double perimeter() const { return perimeter_; }
+  [[nodiscard]] Vec2 point_at(double s) const;
+  [[nodiscard]] Vec2 tangent_at(double s) const;
+
+ private:
+  /// The segment index and the distance into it at arc length s.
+  [[nodiscard]] std::pair<std::size_t, double> locate(double s) const;
+  std::vector<Vec2> corners_;
+  std::vector<double> length_;  // [m] of segment i, from corner i to the next
+  double perimeter_ = 0.0;      // [m]
 };
 
 }  // namespace forcelink

@@ -8,6 +8,8 @@
 #include <cerrno>
 #include <thread>
 
+#include <openssl/err.h>
+
 namespace forcelink {
 
 int unsent_bytes_of(int fd) noexcept {
@@ -29,7 +31,22 @@ bool DirectWriter::close() noexcept {
   return begin_ != end_;
 }
 
+void DirectWriter::use_tls(SSL* ssl) noexcept {
+  std::lock_guard hold(mutex_);
+  ssl_ = ssl;
+}
+
 DirectWriter::Put DirectWriter::put() noexcept {
+  if (ssl_) {
+    // The record whole, or retried with the same bytes (OpenSSL's rule) until it is.
+    std::size_t written = 0;
+    ERR_clear_error();
+    const int r = SSL_write_ex(ssl_, out_.data() + begin_, end_ - begin_, &written);
+    if (r == 1) begin_ += written;
+    if (begin_ == end_) return Put::kDone;
+    const int e = SSL_get_error(ssl_, r);
+    return e == SSL_ERROR_WANT_WRITE || e == SSL_ERROR_WANT_READ ? Put::kWouldBlock : Put::kFailed;
+  }
   const ssize_t n = ::send(fd_, out_.data() + begin_, end_ - begin_, MSG_DONTWAIT | MSG_NOSIGNAL);
   if (n > 0) begin_ += static_cast<std::size_t>(n);
   if (begin_ == end_) return Put::kDone;

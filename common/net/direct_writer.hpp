@@ -7,14 +7,17 @@
 //  - write_answer(): the own reader's lockstep answer, whole and in order, waiting for room while the peer
 //    is slow (TCP then slows a pipelining peer, as pausing the reads does).
 // The connection opens the writer once everything it queued is written and closes it before its io thread
-// writes or closes again, so no direct write meets a closed or reused descriptor. In the clear only: a TLS
-// stream's state belongs to the io thread. The mutex orders a write against close(); a real-time loop only
-// tries it.
+// writes or closes again, so no direct write meets a closed or reused descriptor. write_stream() is in the
+// clear only (a real-time TLS stream's state belongs to the io thread); write_answer() also writes a TLS own
+// reader's records, whose stream that thread holds. The mutex orders a write against close(); a real-time
+// loop only tries it.
 #include <array>
 #include <atomic>
 #include <chrono>
 #include <cstdint>
 #include <mutex>
+
+#include <openssl/ssl.h>
 
 #include "common/net/frame_encoder.hpp"
 
@@ -34,6 +37,9 @@ class DirectWriter {
 
   /// Io thread: direct writes go onto `fd` from now on.
   void open(int fd) noexcept;
+  /// Io thread, while no direct write can be under way: the answers are TLS records of `ssl` (its BIO on the
+  /// descriptor, common/net/tls_socket_bio.hpp); nullptr: raw bytes again.
+  void use_tls(SSL* ssl) noexcept;
   /// Io thread: no direct write from now on; true when a frame was left half written (the stream is torn).
   bool close() noexcept;
   [[nodiscard]] bool is_open() const noexcept { return on_.load(std::memory_order_acquire); }
@@ -64,6 +70,7 @@ class DirectWriter {
   std::array<std::uint8_t, 256> out_{};  // the frame being written (stream frames are ≤ 129 bytes)
   std::size_t begin_ = 0, end_ = 0;      // its unwritten part
   int fd_ = -1;
+  SSL* ssl_ = nullptr;  // a TLS own reader's stream: each frame one record, written by SSL_write
   std::atomic<std::uint64_t> blocked_since_ns_{0};
 };
 

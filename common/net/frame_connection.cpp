@@ -2,6 +2,8 @@
 #include "common/net/endpoint.hpp"
 
 #include <fcntl.h>
+#include <openssl/err.h>
+#include <openssl/ssl.h>
 #include <netinet/in.h>
 #include <netinet/tcp.h>
 #include <sys/socket.h>
@@ -10,6 +12,7 @@
 #include <cstring>
 #include <utility>
 
+#include "common/net/tls_socket_bio.hpp"
 #include "common/rt/clock.hpp"
 
 namespace forcelink {
@@ -117,10 +120,13 @@ void FrameConnection::on_protocol_error(const Decoded& d) {
 }
 
 void FrameConnection::read_on_own_thread(DemandHandler on_demand) {
-  if (stream_.is_tls() || closed_ || closing_) return;
+  if (closed_ || closing_) return;
   own_on_demand_ = std::move(on_demand);
   own_wanted_ = true;
-  enable_direct();  // the answers go out as direct frames once everything queued (the Welcome) is written
+  // The answers go out as direct frames once everything queued (the Welcome) is written; over TLS too,
+  // where the own reader holds the stream (enable_direct() is the real-time loop's, in the clear only).
+  direct_wanted_ = true;
+  pump();
 }
 
 void FrameConnection::start_own_reader() {
@@ -129,15 +135,68 @@ void FrameConnection::start_own_reader() {
   // round trip: on a machine whose cores are busy, that wake-up took a core from the round trip
   // (docs/LATENCY.md, "Where the cores-awake cost went"). No operation is pending here, so none is cancelled.
   tcp::socket& socket = stream_.socket();
+  if (stream_.is_tls() && !tls_onto_socket()) {  // Asio's TLS holds input: the io thread reads on
+    own_wanted_ = false;
+    return read_more();
+  }
   boost::system::error_code ec;
   own_protocol_ = socket.local_endpoint(ec).protocol();
   const int fd = ec ? -1 : socket.release(ec);
   if (ec || fd < 0) {  // the socket stays the io thread's, read by its reactor as before
+    tls_back_to_asio();
     own_wanted_ = false;
     return read_more();
   }
   own_fd_ = fd;
   own_reader_ = std::thread([this, fd, weak = weak_from_this()] { own_read_loop(fd, weak); });
+}
+
+bool FrameConnection::tls_onto_socket() {
+  // Asio's TLS runs OpenSSL on a memory BIO pair that its io thread feeds. The own reader swaps in a BIO on
+  // the descriptor itself (one recv per record, one send per answer) and keeps the pair to give back; only
+  // when nothing waits in the pair or in OpenSSL, so that no byte is left behind on either side.
+  SSL* ssl = stream_.tls_native();
+  BIO* pair = SSL_get_rbio(ssl);
+  if (!pair || SSL_has_pending(ssl) || BIO_ctrl_pending(pair) > 0 || BIO_ctrl_wpending(pair) > 0) return false;
+  BIO* on_socket = make_tls_socket_bio(stream_.socket().native_handle(), &own_tls_read_);
+  if (!on_socket) return false;
+  BIO_up_ref(pair);  // SSL_set_bio lets go of the pair's references: this one keeps it
+  own_tls_pair_ = pair;
+  SSL_set_bio(ssl, on_socket, on_socket);
+  SSL_set_read_ahead(ssl, 1);  // a whole record, header and body, in one recv
+  direct_.use_tls(ssl);
+  return true;
+}
+
+void FrameConnection::tls_back_to_asio() {
+  if (!own_tls_pair_) return;
+  direct_.use_tls(nullptr);
+  SSL_set_read_ahead(stream_.tls_native(), 0);  // what it read ahead stays in OpenSSL, read first
+  SSL_set_bio(stream_.tls_native(), own_tls_pair_, own_tls_pair_);  // takes our reference; frees the other
+  own_tls_pair_ = nullptr;
+}
+
+ssize_t FrameConnection::own_receive(int fd) {
+  if (!own_tls_pair_) return ::recv(fd, read_buf_.data(), read_buf_.size(), 0);
+  SSL* ssl = stream_.tls_native();
+  std::size_t n = 0;
+  ERR_clear_error();
+  errno = 0;
+  const int r = SSL_read_ex(ssl, read_buf_.data(), read_buf_.size(), &n);
+  if (r == 1) return static_cast<ssize_t>(n);
+  switch (SSL_get_error(ssl, r)) {
+    case SSL_ERROR_WANT_READ:
+    case SSL_ERROR_WANT_WRITE:
+      errno = EAGAIN;  // SO_RCVTIMEO's look at the stop flag, or a signal
+      return -1;
+    case SSL_ERROR_ZERO_RETURN:
+      return 0;  // close_notify
+    case SSL_ERROR_SYSCALL:
+      return errno == 0 ? 0 : -1;  // no errno: the peer closed without close_notify
+    default:
+      errno = EPROTO;  // a bad record
+      return -1;
+  }
 }
 
 int FrameConnection::descriptor() noexcept {
@@ -158,8 +217,12 @@ void FrameConnection::own_read_loop(int fd, std::weak_ptr<FrameConnection> weak)
   ::fcntl(fd, F_SETFL, flags & ~O_NONBLOCK);
   timeval look{0, 200'000};  // wakes to see own_stop_ even if the wake-up (shutdown) is missed
   ::setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &look, sizeof look);
+  // A TLS answer is a blocking send (no MSG_DONTWAIT through OpenSSL): bounded, so write_answer() can look
+  // at the stop flag and the stall while the peer takes nothing.
+  timeval room{0, 10'000}, unbounded{0, 0};
+  if (own_tls_pair_) ::setsockopt(fd, SOL_SOCKET, SO_SNDTIMEO, &room, sizeof room);
   while (!own_stop_.load(std::memory_order_acquire)) {
-    const ssize_t n = ::recv(fd, read_buf_.data(), read_buf_.size(), 0);
+    const ssize_t n = own_receive(fd);
     if (n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR)) continue;
     if (own_stop_.load(std::memory_order_acquire)) break;  // the io thread woke it to end it
     if (n <= 0) {
@@ -170,6 +233,7 @@ void FrameConnection::own_read_loop(int fd, std::weak_ptr<FrameConnection> weak)
     }
     if (!own_consume({read_buf_.data(), static_cast<std::size_t>(n)}, weak)) break;
   }
+  if (own_tls_pair_) ::setsockopt(fd, SOL_SOCKET, SO_SNDTIMEO, &unbounded, sizeof unbounded);
   ::fcntl(fd, F_SETFL, flags);
 }
 
@@ -215,6 +279,7 @@ void FrameConnection::stop_own_reader() {
   own_stop_.store(true, std::memory_order_release);
   ::shutdown(own_fd_, SHUT_RD);  // wakes its recv
   own_reader_.join();
+  tls_back_to_asio();
   // Back into the reactor, for the writes and the close that follow.
   boost::system::error_code ec;
   stream_.socket().assign(own_protocol_, own_fd_, ec);

@@ -47,6 +47,7 @@
 #include "common/net/direct_writer.hpp"
 #include "common/net/frame_encoder.hpp"
 #include "common/net/net_stream.hpp"
+#include "common/net/tls_socket_bio.hpp"
 #include "protocol/codec.hpp"
 
 namespace forcelink {
@@ -104,8 +105,8 @@ class FrameConnection : public std::enable_shared_from_this<FrameConnection> {
   /// Io thread, from a message handler: from the next read on, a thread of the connection's own reads,
   /// blocking, and calls on_demand for each ForceDemand on that thread (which answers with
   /// answer_on_own_thread()). Every other message, each protocol error and the end of the stream go to the
-  /// handlers on the io thread, as before. In the clear only: a no-op over TLS (reading stays with the io
-  /// thread).
+  /// handlers on the io thread, as before. Over TLS too: the thread then holds the TLS stream, whose OpenSSL
+  /// object it reads and writes on the descriptor (tls_onto_socket()).
   void read_on_own_thread(DemandHandler on_demand);
   /// The own reader's thread: the answer written whole and in order (DirectWriter::write_answer); false
   /// once the io thread has taken the socket back. A peer that takes nothing for the stall timeout is closed
@@ -162,6 +163,13 @@ class FrameConnection : public std::enable_shared_from_this<FrameConnection> {
   /// Io thread: ends the own reader and joins it (it must not be inside a handler that holds the io thread),
   /// and gives the socket back to the reactor.
   void stop_own_reader();
+  /// Over TLS, before the own reader starts: OpenSSL onto the descriptor; false (nothing changed) while
+  /// Asio's TLS still holds bytes.
+  bool tls_onto_socket();
+  /// After the own reader: OpenSSL back onto Asio's BIO pair (nothing to do in the clear).
+  void tls_back_to_asio();
+  /// The own reader's recv, or SSL_read over TLS with recv's results (-1 and EAGAIN: nothing yet).
+  ssize_t own_receive(int fd);
   /// The socket's descriptor, also while the own reader holds it.
   [[nodiscard]] int descriptor() noexcept;
   template <class F>
@@ -210,6 +218,8 @@ class FrameConnection : public std::enable_shared_from_this<FrameConnection> {
   bool own_wanted_ = false;  // io thread
   std::thread own_reader_;
   int own_fd_ = -1;  // io thread: the socket, out of the reactor while the own reader reads it
+  BIO* own_tls_pair_ = nullptr;  // TLS: Asio's BIO pair, kept while OpenSSL is on the descriptor
+  TlsRead own_tls_read_ = TlsRead::kBlock;  // the own reader waits in its recv (SO_RCVTIMEO)
   tcp::socket::protocol_type own_protocol_ = tcp::v4();
   std::atomic<bool> own_stop_{false};
 };

@@ -5,8 +5,6 @@
 #include <sys/socket.h>
 #include <sys/time.h>
 
-#include <pthread.h>
-#include <signal.h>
 #include <cerrno>
 #include <system_error>
 
@@ -15,6 +13,7 @@
 
 #include "common/error.hpp"
 #include "common/net/tls_hint.hpp"
+#include "common/net/tls_socket_bio.hpp"
 #include "common/rt/clock.hpp"
 
 namespace forcelink {
@@ -54,17 +53,27 @@ FrameSocket::FrameSocket(const tcp::endpoint& endpoint, std::chrono::millisecond
   if (ec) throw NetworkError("cannot connect to " + where + ": " + ec.message());
   socket_.set_option(tcp::no_delay(true), ec);
   if (tls) {
-    handshake(*tls, timeout, where);  // the descriptor stays non-blocking: OpenSSL's waits are ours
-  } else {
-    socket_.non_blocking(false, ec);
+    handshake(*tls, timeout, where);  // non-blocking: its waits are poll()'s, within the timeout
+    // Over TLS a send is bounded: a peer that takes nothing for kSendTimeout is gone (SO_SNDTIMEO ends the
+    // blocking send). The clear socket's blocking write has no bound, as before.
+    const timeval send_bound{static_cast<time_t>(kSendTimeout.count() / 1000), 0};
+    ::setsockopt(socket_.native_handle(), SOL_SOCKET, SO_SNDTIMEO, &send_bound, sizeof send_bound);
   }
+  // Blocking from here on, in the clear and over TLS alike: a receive is one recv that waits (SO_RCVTIMEO),
+  // a send one send (TLS: no poll() before each, as when the descriptor stayed non-blocking).
+  socket_.non_blocking(false, ec);
 }
 
 void FrameSocket::handshake(const TlsClient& tls, std::chrono::milliseconds timeout,
                             const std::string& where) {
   ssl_.reset(SSL_new(tls.context->native_handle()));
   if (!ssl_) throw NetworkError("TLS with " + where + ": " + tls_error_text());
-  SSL_set_fd(ssl_.get(), socket_.native_handle());
+  // Our BIO sends with MSG_NOSIGNAL (no SIGPIPE to hold off per frame); read-ahead takes a whole record, header
+  // and body, in one recv where OpenSSL would make two.
+  BIO* bio = make_tls_socket_bio(socket_.native_handle(), &tls_read_);
+  if (!bio) throw NetworkError("TLS with " + where + ": " + tls_error_text());
+  SSL_set_bio(ssl_.get(), bio, bio);
+  SSL_set_read_ahead(ssl_.get(), 1);
   expect_peer_name(ssl_.get(), tls.server_name);  // the slave's certificate must name the host we meant
   const std::uint64_t deadline = deadline_after(timeout);
   ERR_clear_error();
@@ -99,32 +108,19 @@ std::uint32_t FrameSocket::send(const protocol::Message& m, std::uint8_t flags) 
 
 void FrameSocket::send_raw(std::span<const std::uint8_t> bytes) {
   if (ssl_) {
-    // OpenSSL writes to the descriptor with write(2): a peer gone would raise SIGPIPE (asio's own sends say
-    // MSG_NOSIGNAL). Hold it blocked on this thread while writing, and take any it left pending.
-    sigset_t pipe, old;
-    sigemptyset(&pipe);
-    sigaddset(&pipe, SIGPIPE);
-    pthread_sigmask(SIG_BLOCK, &pipe, &old);
-    struct Restore {
-      sigset_t pipe, old;
-      ~Restore() {
-        const timespec none{0, 0};
-        while (sigtimedwait(&pipe, nullptr, &none) > 0) {
-        }
-        pthread_sigmask(SIG_SETMASK, &old, nullptr);
-      }
-    } restore{pipe, old};
-    // A peer that takes nothing for 5 s is gone (the clear socket's blocking write has no bound; TLS's has).
-    const std::uint64_t deadline = deadline_after(std::chrono::milliseconds(5000));
+    // One record per call, sent whole: a send that SO_SNDTIMEO ended is a peer that takes nothing.
     ERR_clear_error();
     while (!bytes.empty()) {
       std::size_t written = 0;
       const int r = SSL_write_ex(ssl_.get(), bytes.data(), bytes.size(), &written);
-      if (r == 1) {
-        bytes = bytes.subspan(written);
-        continue;
+      if (r != 1) {
+        const int e = SSL_get_error(ssl_.get(), r);
+        throw NetworkError(std::string("send failed: ") +
+                           (e == SSL_ERROR_WANT_WRITE ? "the peer took nothing for " +
+                                                            std::to_string(kSendTimeout.count()) + " ms"
+                                                      : tls_error_text()));
       }
-      if (!wait_tls(r, deadline)) throw NetworkError("send failed: " + tls_error_text());
+      bytes = bytes.subspan(written);
     }
     return;
   }
@@ -161,15 +157,25 @@ std::optional<ReceivedMessage> FrameSocket::receive(std::chrono::milliseconds ti
   }
 }
 
+void FrameSocket::set_receive_timeout(std::chrono::milliseconds timeout) {
+  if (timeout.count() <= 0 || timeout == receive_timeout_) return;  // a zero timeout does not wait at all
+  const timeval tv{static_cast<time_t>(timeout.count() / 1000),
+                   static_cast<suseconds_t>(timeout.count() % 1000 * 1000)};
+  ::setsockopt(socket_.native_handle(), SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
+  receive_timeout_ = timeout;
+}
+
 std::size_t FrameSocket::read_some(std::chrono::milliseconds timeout) {
   const auto closed = [&](const std::string& why) {
     peer_closed_ = true;
     throw NetworkError(why);
   };
   if (ssl_) {
-    // OpenSSL may hold decrypted bytes the descriptor no longer shows; and a record half arrived is waited
-    // for within the same deadline.
+    // OpenSSL may hold decrypted bytes the descriptor no longer shows, so it is asked first; a record half
+    // arrived is waited for within the same deadline. Each wait is one recv (read-ahead: a whole record).
     const std::uint64_t deadline = deadline_after(timeout);
+    tls_read_ = timeout.count() > 0 ? TlsRead::kBlock : TlsRead::kNoWait;
+    set_receive_timeout(timeout);
     ERR_clear_error();
     for (;;) {
       std::size_t n = 0;
@@ -179,18 +185,15 @@ std::size_t FrameSocket::read_some(std::chrono::milliseconds timeout) {
       if (e == SSL_ERROR_ZERO_RETURN) closed("peer closed the connection");
       if (e != SSL_ERROR_WANT_READ && e != SSL_ERROR_WANT_WRITE)
         closed(e == SSL_ERROR_SYSCALL ? "peer closed the connection" : "receive failed: " + tls_error_text());
-      if (!wait_tls(r, deadline)) return 0;
+      const std::chrono::milliseconds left(ms_until(deadline));
+      if (tls_read_ == TlsRead::kNoWait || left.count() == 0) return 0;
+      set_receive_timeout(left);
     }
   }
   // One system call per wait, as the floor's: a blocking recv whose timeout is the socket's own (SO_RCVTIMEO,
   // set again only when it changes); a zero timeout takes what is there.
   const int fd = socket_.native_handle();
-  if (timeout.count() > 0 && timeout != receive_timeout_) {
-    const timeval tv{static_cast<time_t>(timeout.count() / 1000),
-                     static_cast<suseconds_t>(timeout.count() % 1000 * 1000)};
-    ::setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
-    receive_timeout_ = timeout;
-  }
+  set_receive_timeout(timeout);
   const ssize_t n = ::recv(fd, buf_.data(), buf_.size(), timeout.count() > 0 ? 0 : MSG_DONTWAIT);
   if (n > 0) return static_cast<std::size_t>(n);
   if (n == 0) closed("peer closed the connection");

@@ -12,6 +12,7 @@
 #include <boost/asio.hpp>
 
 #include "common/net/tls.hpp"
+#include "common/net/tls_socket_bio.hpp"
 #include "protocol/codec.hpp"
 
 namespace forcelink {
@@ -45,6 +46,8 @@ class FrameSocket {
 
   void close();
   [[nodiscard]] bool peer_closed() const { return peer_closed_; }
+  /// The TLS cipher suite the handshake settled on ("" in the clear): AES-GCM where the CPU has AES-NI.
+  [[nodiscard]] std::string tls_cipher() const { return ssl_ ? SSL_get_cipher_name(ssl_.get()) : ""; }
   /// The minor the handshake settled on: frames are encoded in its layout from then on.
   void set_peer_minor(std::uint8_t minor) { peer_minor_ = minor; }
 
@@ -53,6 +56,10 @@ class FrameSocket {
   /// Waits until OpenSSL's last call can go on (it wanted to read or to write), or the deadline.
   bool wait_tls(int ssl_result, std::uint64_t deadline_ns);
   std::size_t read_some(std::chrono::milliseconds timeout);  // 0: nothing within the timeout
+  /// SO_RCVTIMEO, set only when it changes; a zero timeout leaves it (such a read does not wait).
+  void set_receive_timeout(std::chrono::milliseconds timeout);
+  /// A TLS send that makes no progress for this long fails: the peer is gone.
+  static constexpr std::chrono::milliseconds kSendTimeout{5000};
 
   boost::asio::io_context io_;
   tcp::socket socket_;
@@ -64,8 +71,9 @@ class FrameSocket {
   std::uint8_t peer_minor_ = protocol::kVersionMinor;
   bool peer_closed_ = false;
   std::chrono::milliseconds receive_timeout_{-1};  // the SO_RCVTIMEO set last
-  // TLS: OpenSSL on the socket's descriptor itself (non-blocking, waited on with poll), so that every wait
-  // keeps its deadline; nullptr in the clear.
+  TlsRead tls_read_ = TlsRead::kBlock;  // how the TLS BIO's next read waits (read_some sets it)
+  // TLS: OpenSSL on the socket's descriptor itself (common/net/tls_socket_bio.hpp): non-blocking and waited
+  // on with poll during the handshake, blocking with the socket's timeouts after it; nullptr in the clear.
   struct SslFree {
     void operator()(SSL* s) const { SSL_free(s); }
   };

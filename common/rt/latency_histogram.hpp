@@ -14,6 +14,8 @@ class LatencyHistogram {
   /// [ns] the q-quantile (0 ≤ q ≤ 1), accurate to about 1 %; 0 when empty.
   [[nodiscard]] std::uint64_t quantile(double q) const noexcept;
   void merge(const LatencyHistogram& other) noexcept;
+  /// How many durations were longer than `ns` (to the bucket's 1 %: those in ns's own bucket are not).
+  [[nodiscard]] std::uint64_t count_above(std::uint64_t ns) const noexcept;
 
  private:
   static constexpr int kSubBuckets = 128;  // per power of two: resolution 1/128 < 1 %

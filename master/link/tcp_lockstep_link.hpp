@@ -22,6 +22,8 @@ class TcpLockstepLink final : public LockstepLink {
   protocol::EnvFeedback exchange(const protocol::ForceDemand& demand, std::uint64_t timestamp_ns) override;
   /// Says Bye and closes.
   void close(const std::string& reason);
+  /// The TLS cipher suite the handshake settled on ("" in the clear).
+  [[nodiscard]] std::string tls_cipher() const { return socket_.tls_cipher(); }
 
  private:
   FrameSocket socket_;

@@ -56,6 +56,7 @@ ScriptedOperator::ScriptedOperator(const OperatorParams& op, const TaskConfig& t
                                    const DeviceLimits& limits, double dt)
     : op_(op),
       task_(task),
+      path_(task.path_m),
       mapping_(mapping),
       mapping_kind_(Mapping(mapping).kind()),
       slave_(slave),
@@ -128,9 +129,9 @@ void ScriptedOperator::render(const Vec3& force, double dt) {
 
 void ScriptedOperator::plan(const Seen& seen, double dt) {
   const double depth_target = -task_.desired_depth_m;
-  const double rounds_length = task_.rounds * task_.perimeter();
+  const double rounds_length = task_.rounds * path_.perimeter();
   Vec3 target = seen.position, path_velocity = Vec3::Zero();
-  const Vec2 start = task_.point_at(0.0);
+  const Vec2 start = path_.point_at(0.0);
   switch (phase_) {
     case Phase::kApproach:  // reach the skin above the path's first corner
       target = {depth_target, start.x(), start.y()};
@@ -144,12 +145,12 @@ void ScriptedOperator::plan(const Seen& seen, double dt) {
         phase_ = Phase::kCut;
       break;
     case Phase::kCut: {
-      const double off = (task_.point_at(s_) - seen.position.tail<2>()).norm();
+      const double off = (path_.point_at(s_) - seen.position.tail<2>()).norm();
       // People slow down when they see themselves off the line (the speed–accuracy trade-off).
       double pace = op_.preferred_speed_mps / (1.0 + std::pow(off / op_.slowdown_distance_m, 2));
       pace = std::min(pace, op_.max_speed_mps);
       s_ += pace * dt;
-      const Vec2 ahead = task_.point_at(s_), t = task_.tangent_at(s_) * pace;
+      const Vec2 ahead = path_.point_at(s_), t = path_.tangent_at(s_) * pace;
       target = {depth_target, ahead.x(), ahead.y()};
       path_velocity = {0.0, t.x(), t.y()};
       if (s_ >= rounds_length) phase_ = Phase::kDone;
@@ -160,7 +161,7 @@ void ScriptedOperator::plan(const Seen& seen, double dt) {
       break;
   }
   // An experimenter stops a trial whose scalpel has left the scene: the operator has lost control.
-  const Vec2 nearest = task_.point_at(s_);
+  const Vec2 nearest = path_.point_at(s_);
   if (phase_ != Phase::kDone && (seen.position.tail<2>() - nearest).norm() + std::fabs(seen.position.x()) >
                                     task_.lost_control_distance_m)
     phase_ = Phase::kLost;

@@ -101,6 +101,7 @@ class ScriptedOperator final : public Device, public Scenario {
 
   OperatorParams op_;
   TaskConfig task_;
+  TaskPath path_;  // task_'s path, its lengths worked out once
   MappingConfig mapping_;
   MappingKind mapping_kind_;
   SlaveModel slave_;

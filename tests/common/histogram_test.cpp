@@ -23,6 +23,15 @@ TEST(LatencyHistogram, SmallValuesAreExact) {
   EXPECT_EQ(h.quantile(0.5), 42u);
 }
 
+TEST(LatencyHistogram, CountsTheDurationsAboveAValue) {
+  LatencyHistogram h;
+  for (std::uint64_t us = 1; us <= 1000; ++us) h.add(us * 1000);  // 1 µs to 1 ms, one each
+  // 500 of them are over 500 µs; the 1 % buckets put at most a few of the ones just above into 500's own.
+  EXPECT_NEAR(static_cast<double>(h.count_above(500'000)), 500.0, 6.0);
+  EXPECT_EQ(h.count_above(1'000'000), 0u);
+  EXPECT_EQ(h.count_above(0), 1000u);
+}
+
 TEST(LatencyHistogram, EmptyGivesZero) {
   EXPECT_EQ(LatencyHistogram{}.quantile(0.99), 0u);
 }

@@ -10,6 +10,7 @@
 #include "common/net/slave_watcher.hpp"
 #include "master/link/realtime_client.hpp"
 #include "master/link/tcp_lockstep_link.hpp"
+#include "support/lockstep_peer.hpp"
 #include "support/slave_fixture.hpp"
 #include "support/test_certs.hpp"
 
@@ -59,6 +60,52 @@ TEST(Tls, AControllerAndAnObserverWorkOverMutualTls) {
   master::TcpLockstepLink link(slave.endpoint(), 1000.0, "tls controller", 2000ms, ctl.get());
   const auto fb = link.exchange(protocol::ForceDemand{{0, 0.1, 0}, {}, {}}, 0);
   EXPECT_EQ(fb.slave_tick, 1u);
+}
+
+TEST(Tls, TheLockstepControllerIsReadOnAThreadOfItsOwnOverTlsToo) {
+  // docs/LATENCY.md, "TLS": the shared slave's lockstep controller over TLS gets the clear one's own reader,
+  // which then holds the TLS stream; its answers are right, its observers see them, and it hands the stream
+  // back for the Bye and the close (the next controller is served at once).
+  TlsLab lab;
+  testing::SlaveFixture slave(tls_slave(lab));
+  auto obs = slave.join(Role::kObserver, Mode::kRealtime, "viewer", nullptr, 0.0, lab.client("obs"));
+  const std::size_t before = testing::thread_count();
+  {
+    auto ctl = slave.join(Role::kController, Mode::kLockstep, "replay", nullptr, 0.0, lab.client("ctl"));
+    EXPECT_EQ(testing::threads_once(before + 1), before + 1) << "no own reader started over TLS";
+    for (std::uint32_t k = 1; k <= 20; ++k) {
+      const std::uint32_t seq = ctl->send(protocol::ForceDemand{{0, 0.01 * k, 0}, {}, {}});
+      const auto fb = testing::expect_message<protocol::EnvFeedback>(*ctl);
+      EXPECT_EQ(fb.slave_tick, k);
+      EXPECT_EQ(fb.echo_sequence, seq);
+    }
+    bool saw_a_step = false;
+    for (int i = 0; i < 200 && !saw_a_step; ++i) {
+      const auto fb = testing::expect_message<protocol::EnvFeedback>(*obs);
+      saw_a_step = fb.echo_sequence != 0 && fb.slave_tick <= 20 && !fb.demand_zeroed;
+    }
+    EXPECT_TRUE(saw_a_step) << "the observer never saw a lockstep step over TLS";
+    ctl->send(protocol::Bye{"done"});
+  }
+  EXPECT_EQ(testing::threads_once(before), before);
+  EXPECT_EQ(failure_of(slave, lab.client("ctl")), "") << "the next TLS controller was not served";
+}
+
+TEST(Tls, ALockstepControllerThatNeverReadsIsClosedOverTlsToo) {
+  // The own reader's TLS answers are blocking sends bounded by SO_SNDTIMEO: a peer that takes nothing still
+  // has its connection closed by the idle or stall timeout, which ends the thread, and frees the slot.
+  TlsLab lab;
+  slave::SlaveConfig config = tls_slave(lab);
+  config.idle_timeout_s = 1.0;
+  testing::SlaveFixture slave(config);
+  auto stuck = slave.join(Role::kController, Mode::kLockstep, "stuck", nullptr, 0.0, lab.client("ctl"));
+  stuck->set_receive_buffer(4096);
+  std::uint32_t k = 1;
+  EXPECT_TRUE(testing::closed_while_sending([&] {
+    stuck->send_raw(testing::demand_burst(k, k + 63));
+    k += 64;
+  })) << "a TLS lockstep controller that never reads was still connected after 10 s";
+  EXPECT_EQ(failure_of(slave, lab.client("ctl")), "");
 }
 
 TEST(Tls, TheRealtimeClientRunsOverTls) {

@@ -12,29 +12,20 @@
 #include "common/error.hpp"
 #include "common/rt/clock.hpp"
 #include "protocol/wire_io.hpp"
+#include "support/lockstep_peer.hpp"
 #include "support/slave_fixture.hpp"
 
 namespace forcelink::slave {
 namespace {
 
 using namespace protocol;
+using forcelink::testing::closed_while_sending;
+using forcelink::testing::demand_burst;
 using forcelink::testing::expect_message;
 using forcelink::testing::SlaveFixture;
+using forcelink::testing::thread_count;
+using forcelink::testing::threads_once;
 using std::chrono::milliseconds;
-
-/// Calls send_one until the slave closes the connection (a send throws NetworkError) or 10 s pass; whether
-/// it closed.
-bool closed_while_sending(const std::function<void()>& send_one) {
-  for (const auto start = std::chrono::steady_clock::now();
-       std::chrono::steady_clock::now() - start < std::chrono::seconds(10);) {
-    try {
-      send_one();
-    } catch (const NetworkError&) {
-      return true;
-    }
-  }
-  return false;
-}
 
 std::vector<EnvFeedback> replay(SlaveFixture& slave, const std::string& name) {
   auto s = slave.join(Role::kController, Mode::kLockstep, name, nullptr, 500.0);
@@ -266,18 +257,12 @@ TEST(SlaveServer, IndependentSessionsRunManyLockstepControllersAtOnce) {
 namespace forcelink::slave {
 namespace {
 
+using forcelink::testing::closed_while_sending;
+using forcelink::testing::demand_burst;
 using forcelink::testing::expect_message;
 using forcelink::testing::SlaveFixture;
-
-/// Demands `first` to `last` (their sequence numbers) as the bytes of one write: demand k pushes 0.01·k N.
-std::vector<std::uint8_t> demand_burst(std::uint32_t first, std::uint32_t last) {
-  std::vector<std::uint8_t> burst;
-  for (std::uint32_t k = first; k <= last; ++k) {
-    const auto f = encode(ForceDemand{{0, 0.01 * k, 0}, {}, {}}, {k, 1000 + k, 0});
-    burst.insert(burst.end(), f.begin(), f.end());
-  }
-  return burst;
-}
+using forcelink::testing::thread_count;
+using forcelink::testing::threads_once;
 
 TEST(SlaveServer, PipelinedLockstepDemandsAreEachAnsweredInOrder) {
   SlaveFixture slave;
@@ -293,21 +278,6 @@ TEST(SlaveServer, PipelinedLockstepDemandsAreEachAnsweredInOrder) {
     EXPECT_EQ(h.sequence, previous_seq + 1) << "the server's frames are numbered as they go on the wire";
     previous_seq = h.sequence;
   }
-}
-
-/// The threads of this process (the slave fixture runs in it).
-std::size_t thread_count() {
-  std::size_t n = 0;
-  for ([[maybe_unused]] const auto& task : std::filesystem::directory_iterator("/proc/self/task")) ++n;
-  return n;
-}
-
-/// The thread count once it is `n`, or what it is after 5 s.
-std::size_t threads_once(std::size_t n) {
-  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(5);
-  while (thread_count() != n && std::chrono::steady_clock::now() < until)
-    std::this_thread::sleep_for(milliseconds(1));
-  return thread_count();
 }
 
 TEST(SlaveServer, TheSharedSlavesLockstepControllerIsReadOnAThreadOfItsOwnAndItsObserversSeeIt) {
