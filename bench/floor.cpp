@@ -66,7 +66,6 @@ json bare_ping_pong(std::size_t request, std::size_t reply, double seconds) {
   no_delay(fd);
   std::vector<std::uint8_t> out(request, 0xA5), in(reply);
   LatencyHistogram rtt;
-  counts.start();
   const std::uint64_t start = monotonic_ns();
   for (Deadline d(seconds); !d.passed();) {
     const std::uint64_t t0 = monotonic_ns();
@@ -75,7 +74,14 @@ json bare_ping_pong(std::size_t request, std::size_t reply, double seconds) {
     rtt.add(monotonic_ns() - t0);
   }
   const double elapsed = static_cast<double>(monotonic_ns() - start) * 1e-9;
-  const json kernel = counts.per_round_trip(rtt.count(), "client", "echo");
+  counts.start();  // the counted pass, after the timed one (counting slows system calls)
+  for (std::uint64_t k = 0; k < kCountedRoundTrips; ++k) {
+    write_full(fd, out.data(), out.size());
+    read_full(fd, in.data(), in.size());
+  }
+  counts.stop();
+  counts.count_idle();
+  const json kernel = counts.per_round_trip(kCountedRoundTrips, "client", "echo");
   ::shutdown(fd, SHUT_RDWR);
   ::close(fd);
   echo.join();

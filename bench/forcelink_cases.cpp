@@ -108,17 +108,20 @@ json forcelink_round_trip(double seconds) {
   master::TcpLockstepLink link(slave.endpoint(), 1000.0, "bench");
   const ForceDemand demand{{0.1, 0.2, -0.1}, {0.01, 0.0, 0.0}, {0.0, 0.05, 0.0}};
   LatencyHistogram rtt;
-  counts.start();
   const std::uint64_t start = monotonic_ns();
   for (Deadline d(seconds); !d.passed();) {
     const std::uint64_t t0 = monotonic_ns();
     link.exchange(demand, t0);
     rtt.add(monotonic_ns() - t0);
   }
+  const double elapsed = static_cast<double>(monotonic_ns() - start) * 1e-9;
+  counts.start();  // the counted pass, after the timed one (counting slows system calls)
+  for (std::uint64_t k = 0; k < kCountedRoundTrips; ++k) link.exchange(demand, monotonic_ns());
+  counts.stop();
+  counts.count_idle();
   json j = distribution_us(rtt);
-  j["round_trips_per_s"] =
-      static_cast<double>(rtt.count()) / (static_cast<double>(monotonic_ns() - start) * 1e-9);
-  j["kernel_counts"] = counts.per_round_trip(rtt.count(), "master", "slave");
+  j["round_trips_per_s"] = static_cast<double>(rtt.count()) / elapsed;
+  j["kernel_counts"] = counts.per_round_trip(kCountedRoundTrips, "master", "slave");
   j["request_bytes"] = encode(demand, {}).size();
   j["reply_bytes"] = encode(EnvFeedback{}, {}).size();
   return j;
@@ -149,14 +152,16 @@ json tls_round_trip(double seconds, const std::string& source_dir) {
                                  milliseconds(2000), over_tls ? tls.get() : nullptr);
     (over_tls ? connect_tls : connect_clear).add(monotonic_ns() - t_connect);
     if (over_tls) cipher = link.tls_cipher();
-    KernelCounts& counts = over_tls ? counts_tls : counts_clear;
-    counts.start();
     for (Deadline d(seconds / 6); !d.passed();) {
       const std::uint64_t t0 = monotonic_ns();
       link.exchange(demand, t0);
       (over_tls ? rtt_tls : rtt_clear).add(monotonic_ns() - t0);
     }
+    KernelCounts& counts = over_tls ? counts_tls : counts_clear;
+    counts.start();  // the counted pass, after the timed one (counting slows system calls)
+    for (std::uint64_t k = 0; k < kCountedRoundTrips / 3; ++k) link.exchange(demand, monotonic_ns());
     counts.stop();
+    counts.count_idle();
   }
   for (int i = 0; i < 20; ++i)  // more connections, for the handshake's distribution
     for (const bool over_tls : {false, true}) {
@@ -174,8 +179,8 @@ json tls_round_trip(double seconds, const std::string& source_dir) {
               {"connect_clear_p50_ms", ms(connect_clear)}};
   out["cipher"] = cipher;
   out["cpu_has_aes_ni"] = cpu_has_aes_ni();
-  out["tls"]["kernel_counts"] = counts_tls.per_round_trip(rtt_tls.count(), "master", "slave");
-  out["clear"]["kernel_counts"] = counts_clear.per_round_trip(rtt_clear.count(), "master", "slave");
+  out["tls"]["kernel_counts"] = counts_tls.per_round_trip(kCountedRoundTrips / 3 * 3, "master", "slave");
+  out["clear"]["kernel_counts"] = counts_clear.per_round_trip(kCountedRoundTrips / 3 * 3, "master", "slave");
   out["p50_ratio"] = ratio(out["tls"]["p50_us"], out["clear"]["p50_us"]);
   out["p99_ratio"] = ratio(out["tls"]["p99_us"], out["clear"]["p99_us"]);
   out["connect_p50_ratio"] = ratio(out["connect_tls_p50_ms"], out["connect_clear_p50_ms"]);

@@ -277,9 +277,10 @@ bool FrameConnection::peer_closed_its_end() noexcept {
 void FrameConnection::stop_own_reader() {
   if (!own_reader_.joinable()) return;
   own_stop_.store(true, std::memory_order_release);
-  ::shutdown(own_fd_, SHUT_RD);  // wakes its recv
+  ::shutdown(descriptor(), SHUT_RD);  // wakes its recv
   own_reader_.join();
   tls_back_to_asio();
+  if (own_fd_ < 0) return;
   // Back into the reactor, for the writes and the close that follow.
   boost::system::error_code ec;
   stream_.socket().assign(own_protocol_, own_fd_, ec);

@@ -43,6 +43,10 @@ def counts_table(run):
             cells = [get(floor, f"client.{key}"), get(floor, f"echo.{key}"), get(ours, f"master.{key}"),
                      get(ours, f"slave.{key}")]
             lines.append(f"| {label} | {arm} | " + " | ".join(num(c, 3) for c in cells) + " |")
+    for arm, block in arms:
+        off = get(block, "lockstep.kernel_counts.slave_by_itself_taken_off.syscalls_per_round_trip")
+        lines.append(f"| taken off the slave's side: its threads' system calls by themselves, in as long | {arm} "
+                     f"| | | | {num(off, 3)} |")
     lines.append("| p50 round trip (µs) | cores idle / awake | "
                  f"{num(get(lat, 'floor.p50_us'), 1)} / {num(get(lat, 'cores_awake.floor.p50_us'), 1)} | | "
                  f"{num(get(lat, 'lockstep.p50_us'), 1)} / {num(get(lat, 'cores_awake.lockstep.p50_us'), 1)} | |")
