@@ -17,6 +17,7 @@
 #include "common/net/frame_socket.hpp"
 #include "common/net/handshake.hpp"
 #include "common/net/tls.hpp"
+#include "kernel_counts.hpp"
 #include "master/link/realtime_client.hpp"
 #include "master/link/tcp_lockstep_link.hpp"
 #include "master/trial/master_config.hpp"
@@ -25,7 +26,6 @@
 #include "slave/in_process_link.hpp"
 #include "slave/server.hpp"
 #include "view/view_thread.hpp"
-#include "kernel_counts.hpp"
 
 namespace forcelink::bench {
 namespace {

@@ -53,7 +53,9 @@ KernelCounts::KernelCounts() : before_(threads_now()), syscall_event_(syscall_tr
   available_ = syscall_event_ >= 0;
 }
 
-KernelCounts::~KernelCounts() { stop(); }
+KernelCounts::~KernelCounts() {
+  stop();
+}
 
 void KernelCounts::start() noexcept {
   if (!available_ || !open_.empty()) return;
@@ -119,10 +121,10 @@ json KernelCounts::per_round_trip(std::uint64_t round_trips, const char* caller_
   json idle;
   for (int c = 0; c < kCounters; ++c) {
     caller[kNames[c]] = static_cast<double>(caller_[c]) / n;
-    const double by_themselves =
-        idle_ns_ == 0 ? 0.0
-                      : static_cast<double>(other_idle_[c]) * static_cast<double>(measured_ns_) /
-                            static_cast<double>(idle_ns_);
+    const double by_themselves = idle_ns_ == 0
+                                     ? 0.0
+                                     : static_cast<double>(other_idle_[c]) *
+                                           static_cast<double>(measured_ns_) / static_cast<double>(idle_ns_);
     other[kNames[c]] = std::max(0.0, static_cast<double>(other_[c]) - by_themselves) / n;
     idle[kNames[c]] = by_themselves / n;
   }

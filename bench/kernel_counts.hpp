@@ -44,8 +44,8 @@ class KernelCounts {
 
  private:
   enum Counter { kSyscalls, kSwitches, kMigrations, kCounters };
-  static constexpr const char* kNames[kCounters] = {"syscalls_per_round_trip", "context_switches_per_round_trip",
-                                                    "cpu_migrations_per_round_trip"};
+  static constexpr const char* kNames[kCounters] = {
+      "syscalls_per_round_trip", "context_switches_per_round_trip", "cpu_migrations_per_round_trip"};
   struct Open {
     int fd;
     Counter counter;
@@ -53,7 +53,7 @@ class KernelCounts {
     std::uint64_t at_start;
   };
 
-  std::set<long> before_;   // the threads that are not counted (they were there when this was made)
+  std::set<long> before_;    // the threads that are not counted (they were there when this was made)
   long syscall_event_ = -1;  // raw_syscalls:sys_enter's tracepoint id
   bool available_ = true;
   std::vector<Open> open_;

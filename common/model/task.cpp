@@ -4,9 +4,15 @@
 
 namespace forcelink {
 
-double TaskConfig::perimeter() const { return TaskPath(path_m).perimeter(); }
-Vec2 TaskConfig::point_at(double s) const { return TaskPath(path_m).point_at(s); }
-Vec2 TaskConfig::tangent_at(double s) const { return TaskPath(path_m).tangent_at(s); }
+double TaskConfig::perimeter() const {
+  return TaskPath(path_m).perimeter();
+}
+Vec2 TaskConfig::point_at(double s) const {
+  return TaskPath(path_m).point_at(s);
+}
+Vec2 TaskConfig::tangent_at(double s) const {
+  return TaskPath(path_m).tangent_at(s);
+}
 
 TaskPath::TaskPath(const std::vector<Vec2>& corners) : corners_(corners) {
   for (std::size_t i = 0; i < corners_.size(); ++i) {

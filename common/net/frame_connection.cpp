@@ -2,10 +2,10 @@
 #include "common/net/endpoint.hpp"
 
 #include <fcntl.h>
-#include <openssl/err.h>
-#include <openssl/ssl.h>
 #include <netinet/in.h>
 #include <netinet/tcp.h>
+#include <openssl/err.h>
+#include <openssl/ssl.h>
 #include <sys/socket.h>
 
 #include <cerrno>
@@ -157,7 +157,8 @@ bool FrameConnection::tls_onto_socket() {
   // when nothing waits in the pair or in OpenSSL, so that no byte is left behind on either side.
   SSL* ssl = stream_.tls_native();
   BIO* pair = SSL_get_rbio(ssl);
-  if (!pair || SSL_has_pending(ssl) || BIO_ctrl_pending(pair) > 0 || BIO_ctrl_wpending(pair) > 0) return false;
+  if (!pair || SSL_has_pending(ssl) || BIO_ctrl_pending(pair) > 0 || BIO_ctrl_wpending(pair) > 0)
+    return false;
   BIO* on_socket = make_tls_socket_bio(stream_.socket().native_handle(), &own_tls_read_);
   if (!on_socket) return false;
   BIO_up_ref(pair);  // SSL_set_bio lets go of the pair's references: this one keeps it

@@ -217,7 +217,7 @@ class FrameConnection : public std::enable_shared_from_this<FrameConnection> {
   DemandHandler own_on_demand_;
   bool own_wanted_ = false;  // io thread
   std::thread own_reader_;
-  int own_fd_ = -1;  // io thread: the socket, out of the reactor while the own reader reads it
+  int own_fd_ = -1;              // io thread: the socket, out of the reactor while the own reader reads it
   BIO* own_tls_pair_ = nullptr;  // TLS: Asio's BIO pair, kept while OpenSSL is on the descriptor
   TlsRead own_tls_read_ = TlsRead::kBlock;  // the own reader waits in its recv (SO_RCVTIMEO)
   tcp::socket::protocol_type own_protocol_ = tcp::v4();

@@ -68,8 +68,8 @@ void FrameSocket::handshake(const TlsClient& tls, std::chrono::milliseconds time
                             const std::string& where) {
   ssl_.reset(SSL_new(tls.context->native_handle()));
   if (!ssl_) throw NetworkError("TLS with " + where + ": " + tls_error_text());
-  // Our BIO sends with MSG_NOSIGNAL (no SIGPIPE to hold off per frame); read-ahead takes a whole record, header
-  // and body, in one recv where OpenSSL would make two.
+  // Our BIO sends with MSG_NOSIGNAL (no SIGPIPE to hold off per frame); read-ahead takes a whole record,
+  // header and body, in one recv where OpenSSL would make two.
   BIO* bio = make_tls_socket_bio(socket_.native_handle(), &tls_read_);
   if (!bio) throw NetworkError("TLS with " + where + ": " + tls_error_text());
   SSL_set_bio(ssl_.get(), bio, bio);
@@ -116,9 +116,9 @@ void FrameSocket::send_raw(std::span<const std::uint8_t> bytes) {
       if (r != 1) {
         const int e = SSL_get_error(ssl_.get(), r);
         throw NetworkError(std::string("send failed: ") +
-                           (e == SSL_ERROR_WANT_WRITE ? "the peer took nothing for " +
-                                                            std::to_string(kSendTimeout.count()) + " ms"
-                                                      : tls_error_text()));
+                           (e == SSL_ERROR_WANT_WRITE
+                                ? "the peer took nothing for " + std::to_string(kSendTimeout.count()) + " ms"
+                                : tls_error_text()));
       }
       bytes = bytes.subspan(written);
     }

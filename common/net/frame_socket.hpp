@@ -71,7 +71,7 @@ class FrameSocket {
   std::uint8_t peer_minor_ = protocol::kVersionMinor;
   bool peer_closed_ = false;
   std::chrono::milliseconds receive_timeout_{-1};  // the SO_RCVTIMEO set last
-  TlsRead tls_read_ = TlsRead::kBlock;  // how the TLS BIO's next read waits (read_some sets it)
+  TlsRead tls_read_ = TlsRead::kBlock;             // how the TLS BIO's next read waits (read_some sets it)
   // TLS: OpenSSL on the socket's descriptor itself (common/net/tls_socket_bio.hpp): non-blocking and waited
   // on with poll during the handshake, blocking with the socket's timeouts after it; nullptr in the clear.
   struct SslFree {

@@ -24,7 +24,8 @@ class NetStream {
 
   tcp::socket& socket() { return tls_ ? tls_->next_layer() : *plain_; }
   [[nodiscard]] bool is_tls() const { return tls_ != nullptr; }
-  /// The TLS stream's OpenSSL object (nullptr in the clear): the own reader drives it while it holds the socket.
+  /// The TLS stream's OpenSSL object (nullptr in the clear): the own reader drives it while it holds the
+  /// socket.
   [[nodiscard]] SSL* tls_native() { return tls_ ? tls_->native_handle() : nullptr; }
   [[nodiscard]] const std::vector<std::string>& peer_identities() const { return identities_; }
 

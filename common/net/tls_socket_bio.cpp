@@ -7,12 +7,14 @@
 namespace forcelink {
 namespace {
 
-bool retry_later(int error) { return error == EAGAIN || error == EWOULDBLOCK || error == EINTR; }
+bool retry_later(int error) {
+  return error == EAGAIN || error == EWOULDBLOCK || error == EINTR;
+}
 
 int bio_write(BIO* b, const char* data, int length) {
   BIO_clear_retry_flags(b);
-  const ssize_t n = ::send(static_cast<int>(BIO_get_fd(b, nullptr)), data, static_cast<std::size_t>(length),
-                           MSG_NOSIGNAL);
+  const ssize_t n =
+      ::send(static_cast<int>(BIO_get_fd(b, nullptr)), data, static_cast<std::size_t>(length), MSG_NOSIGNAL);
   if (n < 0 && retry_later(errno)) BIO_set_retry_write(b);
   return static_cast<int>(n);
 }
@@ -21,7 +23,8 @@ int bio_read(BIO* b, char* data, int length) {
   BIO_clear_retry_flags(b);
   const auto* mode = static_cast<const TlsRead*>(BIO_get_data(b));
   const int flags = mode && *mode == TlsRead::kNoWait ? MSG_DONTWAIT : 0;
-  const ssize_t n = ::recv(static_cast<int>(BIO_get_fd(b, nullptr)), data, static_cast<std::size_t>(length), flags);
+  const ssize_t n =
+      ::recv(static_cast<int>(BIO_get_fd(b, nullptr)), data, static_cast<std::size_t>(length), flags);
   if (n < 0 && retry_later(errno)) BIO_set_retry_read(b);  // also SO_RCVTIMEO's end: the caller's deadline
   return static_cast<int>(n);
 }
@@ -29,8 +32,8 @@ int bio_read(BIO* b, char* data, int length) {
 /// The socket BIO's own create, destroy and control (the descriptor, flush), with our read and write.
 const BIO_METHOD* method() {
   static BIO_METHOD* const m = [] {
-    BIO_METHOD* made = BIO_meth_new(BIO_get_new_index() | BIO_TYPE_SOURCE_SINK | BIO_TYPE_DESCRIPTOR,
-                                    "forcelink socket");
+    BIO_METHOD* made =
+        BIO_meth_new(BIO_get_new_index() | BIO_TYPE_SOURCE_SINK | BIO_TYPE_DESCRIPTOR, "forcelink socket");
     if (!made) return made;
     const BIO_METHOD* socket = BIO_s_socket();
     BIO_meth_set_create(made, BIO_meth_get_create(socket));

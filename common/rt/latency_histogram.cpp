@@ -40,7 +40,8 @@ std::uint64_t LatencyHistogram::quantile(double q) const noexcept {
 
 std::uint64_t LatencyHistogram::count_above(std::uint64_t ns) const noexcept {
   std::uint64_t above = 0;
-  for (std::size_t i = static_cast<std::size_t>(bucket_of(ns)) + 1; i < buckets_.size(); ++i) above += buckets_[i];
+  for (std::size_t i = static_cast<std::size_t>(bucket_of(ns)) + 1; i < buckets_.size(); ++i)
+    above += buckets_[i];
   return above;
 }
 

@@ -1,7 +1,7 @@
 #pragma once
 // What the tests of the lockstep controller's own reader use, in the clear and over TLS
-// (tests/slave/server_test.cpp, tests/net/tls_test.cpp): the process's thread count, a burst of demands as one
-// write, and a sender that finds out when the slave closes on it.
+// (tests/slave/server_test.cpp, tests/net/tls_test.cpp): the process's thread count, a burst of demands as
+// one write, and a sender that finds out when the slave closes on it.
 #include <chrono>
 #include <cstdint>
 #include <filesystem>
