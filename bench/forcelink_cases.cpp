@@ -17,6 +17,7 @@
 #include "common/net/frame_socket.hpp"
 #include "common/net/handshake.hpp"
 #include "common/net/tls.hpp"
+#include "kernel_counts.hpp"
 #include "master/link/realtime_client.hpp"
 #include "master/link/tcp_lockstep_link.hpp"
 #include "master/trial/master_config.hpp"
@@ -91,9 +92,18 @@ void send_demands_at_1khz(FrameSocket& controller, double seconds) {
   }
 }
 
+/// Whether /proc/cpuinfo's flags name AES-NI ("aes"): then AES-GCM is the cipher to want.
+bool cpu_has_aes_ni() {
+  std::ifstream in("/proc/cpuinfo");
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind("flags", 0) == 0) return (line + " ").find(" aes ") != std::string::npos;
+  return false;
+}
+
 }  // namespace
 
 json forcelink_round_trip(double seconds) {
+  KernelCounts counts;  // before the slave: its threads are counted as the slave's side
   LocalSlave slave;
   master::TcpLockstepLink link(slave.endpoint(), 1000.0, "bench");
   const ForceDemand demand{{0.1, 0.2, -0.1}, {0.01, 0.0, 0.0}, {0.0, 0.05, 0.0}};
@@ -104,9 +114,14 @@ json forcelink_round_trip(double seconds) {
     link.exchange(demand, t0);
     rtt.add(monotonic_ns() - t0);
   }
+  const double elapsed = static_cast<double>(monotonic_ns() - start) * 1e-9;
+  counts.start();  // the counted pass, after the timed one (counting slows system calls)
+  for (std::uint64_t k = 0; k < kCountedRoundTrips; ++k) link.exchange(demand, monotonic_ns());
+  counts.stop();
+  counts.count_idle();
   json j = distribution_us(rtt);
-  j["round_trips_per_s"] =
-      static_cast<double>(rtt.count()) / (static_cast<double>(monotonic_ns() - start) * 1e-9);
+  j["round_trips_per_s"] = static_cast<double>(rtt.count()) / elapsed;
+  j["kernel_counts"] = counts.per_round_trip(kCountedRoundTrips, "master", "slave");
   j["request_bytes"] = encode(demand, {}).size();
   j["reply_bytes"] = encode(EnvFeedback{}, {}).size();
   return j;
@@ -122,10 +137,13 @@ json tls_round_trip(double seconds, const std::string& source_dir) {
   slave::SlaveConfig config;
   config.tls.settings = {file("ca.pem"), file("slave.pem"), file("slave.key"), ""};
   config.tls.roles = {{"bench", slave::Permission::kControl}};
+  // Before the slaves: their threads are the slave's side. Each arm's counts over its rounds alone.
+  KernelCounts counts_clear, counts_tls;
   LocalSlave clear, tls_slave(config);
   const auto tls = make_tls_client({file("ca.pem"), file("bench.pem"), file("bench.key"), ""}, "127.0.0.1");
   const ForceDemand demand{{0.1, 0.2, -0.1}, {0.01, 0.0, 0.0}, {0.0, 0.05, 0.0}};
   LatencyHistogram rtt_clear, rtt_tls, connect_clear, connect_tls;
+  std::string cipher;
   // Six rounds, the two alternating, so that a machine's drift falls on both alike.
   for (int round = 0; round < 6; ++round) {
     const bool over_tls = round % 2 == 1;
@@ -133,11 +151,17 @@ json tls_round_trip(double seconds, const std::string& source_dir) {
     master::TcpLockstepLink link(over_tls ? tls_slave.endpoint() : clear.endpoint(), 1000.0, "bench",
                                  milliseconds(2000), over_tls ? tls.get() : nullptr);
     (over_tls ? connect_tls : connect_clear).add(monotonic_ns() - t_connect);
+    if (over_tls) cipher = link.tls_cipher();
     for (Deadline d(seconds / 6); !d.passed();) {
       const std::uint64_t t0 = monotonic_ns();
       link.exchange(demand, t0);
       (over_tls ? rtt_tls : rtt_clear).add(monotonic_ns() - t0);
     }
+    KernelCounts& counts = over_tls ? counts_tls : counts_clear;
+    counts.start();  // the counted pass, after the timed one (counting slows system calls)
+    for (std::uint64_t k = 0; k < kCountedRoundTrips / 3; ++k) link.exchange(demand, monotonic_ns());
+    counts.stop();
+    counts.count_idle();
   }
   for (int i = 0; i < 20; ++i)  // more connections, for the handshake's distribution
     for (const bool over_tls : {false, true}) {
@@ -153,6 +177,10 @@ json tls_round_trip(double seconds, const std::string& source_dir) {
               {"clear", distribution_us(rtt_clear)},
               {"connect_tls_p50_ms", ms(connect_tls)},
               {"connect_clear_p50_ms", ms(connect_clear)}};
+  out["cipher"] = cipher;
+  out["cpu_has_aes_ni"] = cpu_has_aes_ni();
+  out["tls"]["kernel_counts"] = counts_tls.per_round_trip(kCountedRoundTrips / 3 * 3, "master", "slave");
+  out["clear"]["kernel_counts"] = counts_clear.per_round_trip(kCountedRoundTrips / 3 * 3, "master", "slave");
   out["p50_ratio"] = ratio(out["tls"]["p50_us"], out["clear"]["p50_us"]);
   out["p99_ratio"] = ratio(out["tls"]["p99_us"], out["clear"]["p99_us"]);
   out["connect_p50_ratio"] = ratio(out["connect_tls_p50_ms"], out["connect_clear_p50_ms"]);
@@ -213,6 +241,10 @@ json realtime_round_trip(double seconds, bool phase_lock, int priority) {
       realtime_trial(seconds, priority, phase_lock ? master::LoopPhase::kLock : master::LoopPhase::kFree)
           .summary;
   json j = distribution_us(summary.rtt);
+  // The round trips that waited for a tick (a demand that came after its tick waits the period): what
+  // decides the p99 once they are more than 1 % (docs/LATENCY.md, "What bounds the p99").
+  constexpr std::uint64_t kHalfPeriodNs = 500'000;  // of the trial's 1 kHz (MasterConfig's rate)
+  j["round_trips_over_half_a_period"] = summary.rtt.count_above(kHalfPeriodNs);
   const master::PhaseReport& p = *summary.phase;
   j["phase"] = {{"state", master::to_string(p.state)},
                 {"error_p50_us", static_cast<double>(p.error_ns.quantile(0.5)) * 1e-3},

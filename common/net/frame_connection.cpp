@@ -4,12 +4,15 @@
 #include <fcntl.h>
 #include <netinet/in.h>
 #include <netinet/tcp.h>
+#include <openssl/err.h>
+#include <openssl/ssl.h>
 #include <sys/socket.h>
 
 #include <cerrno>
 #include <cstring>
 #include <utility>
 
+#include "common/net/tls_socket_bio.hpp"
 #include "common/rt/clock.hpp"
 
 namespace forcelink {
@@ -52,11 +55,9 @@ void FrameConnection::start(Handlers handlers) {
 void FrameConnection::read_more() {
   if (closed_ || closing_) return;
   if (own_wanted_) {
-    // The handover: no read is pending now, and the decoder's state (a frame begun) goes on in the thread.
-    if (!own_reader_.joinable())
-      own_reader_ = std::thread([this, fd = stream_.socket().native_handle(), weak = weak_from_this()] {
-        own_read_loop(fd, weak);
-      });
+    // The handover, once the Welcome is written (the direct writer opens then): no read is pending now, and
+    // the decoder's state (a frame begun) goes on in the thread.
+    if (direct_.is_open() && !own_reader_.joinable()) start_own_reader();
     return;
   }
   stream_.async_read_some(asio::buffer(read_buf_),
@@ -119,10 +120,88 @@ void FrameConnection::on_protocol_error(const Decoded& d) {
 }
 
 void FrameConnection::read_on_own_thread(DemandHandler on_demand) {
-  if (stream_.is_tls() || closed_ || closing_) return;
+  if (closed_ || closing_) return;
   own_on_demand_ = std::move(on_demand);
   own_wanted_ = true;
-  enable_direct();  // the answers go out as direct frames once everything queued (the Welcome) is written
+  // The answers go out as direct frames once everything queued (the Welcome) is written; over TLS too,
+  // where the own reader holds the stream (enable_direct() is the real-time loop's, in the clear only).
+  direct_wanted_ = true;
+  pump();
+}
+
+void FrameConnection::start_own_reader() {
+  // The socket leaves the io thread's reactor while the thread reads it. Registered, every demand's arrival
+  // would also wake the io thread's epoll_wait (the edge fires whoever reads), a second thread woken per
+  // round trip: on a machine whose cores are busy, that wake-up took a core from the round trip
+  // (docs/LATENCY.md, "Where the cores-awake cost went"). No operation is pending here, so none is cancelled.
+  tcp::socket& socket = stream_.socket();
+  if (stream_.is_tls() && !tls_onto_socket()) {  // Asio's TLS holds input: the io thread reads on
+    own_wanted_ = false;
+    return read_more();
+  }
+  boost::system::error_code ec;
+  own_protocol_ = socket.local_endpoint(ec).protocol();
+  const int fd = ec ? -1 : socket.release(ec);
+  if (ec || fd < 0) {  // the socket stays the io thread's, read by its reactor as before
+    tls_back_to_asio();
+    own_wanted_ = false;
+    return read_more();
+  }
+  own_fd_ = fd;
+  own_reader_ = std::thread([this, fd, weak = weak_from_this()] { own_read_loop(fd, weak); });
+}
+
+bool FrameConnection::tls_onto_socket() {
+  // Asio's TLS runs OpenSSL on a memory BIO pair that its io thread feeds. The own reader swaps in a BIO on
+  // the descriptor itself (one recv per record, one send per answer) and keeps the pair to give back; only
+  // when nothing waits in the pair or in OpenSSL, so that no byte is left behind on either side.
+  SSL* ssl = stream_.tls_native();
+  BIO* pair = SSL_get_rbio(ssl);
+  if (!pair || SSL_has_pending(ssl) || BIO_ctrl_pending(pair) > 0 || BIO_ctrl_wpending(pair) > 0)
+    return false;
+  BIO* on_socket = make_tls_socket_bio(stream_.socket().native_handle(), &own_tls_read_);
+  if (!on_socket) return false;
+  BIO_up_ref(pair);  // SSL_set_bio lets go of the pair's references: this one keeps it
+  own_tls_pair_ = pair;
+  SSL_set_bio(ssl, on_socket, on_socket);
+  SSL_set_read_ahead(ssl, 1);  // a whole record, header and body, in one recv
+  direct_.use_tls(ssl);
+  return true;
+}
+
+void FrameConnection::tls_back_to_asio() {
+  if (!own_tls_pair_) return;
+  direct_.use_tls(nullptr);
+  SSL_set_read_ahead(stream_.tls_native(), 0);  // what it read ahead stays in OpenSSL, read first
+  SSL_set_bio(stream_.tls_native(), own_tls_pair_, own_tls_pair_);  // takes our reference; frees the other
+  own_tls_pair_ = nullptr;
+}
+
+ssize_t FrameConnection::own_receive(int fd) {
+  if (!own_tls_pair_) return ::recv(fd, read_buf_.data(), read_buf_.size(), 0);
+  SSL* ssl = stream_.tls_native();
+  std::size_t n = 0;
+  ERR_clear_error();
+  errno = 0;
+  const int r = SSL_read_ex(ssl, read_buf_.data(), read_buf_.size(), &n);
+  if (r == 1) return static_cast<ssize_t>(n);
+  switch (SSL_get_error(ssl, r)) {
+    case SSL_ERROR_WANT_READ:
+    case SSL_ERROR_WANT_WRITE:
+      errno = EAGAIN;  // SO_RCVTIMEO's look at the stop flag, or a signal
+      return -1;
+    case SSL_ERROR_ZERO_RETURN:
+      return 0;  // close_notify
+    case SSL_ERROR_SYSCALL:
+      return errno == 0 ? 0 : -1;  // no errno: the peer closed without close_notify
+    default:
+      errno = EPROTO;  // a bad record
+      return -1;
+  }
+}
+
+int FrameConnection::descriptor() noexcept {
+  return own_fd_ >= 0 ? own_fd_ : stream_.socket().native_handle();
 }
 
 template <class F>
@@ -139,8 +218,12 @@ void FrameConnection::own_read_loop(int fd, std::weak_ptr<FrameConnection> weak)
   ::fcntl(fd, F_SETFL, flags & ~O_NONBLOCK);
   timeval look{0, 200'000};  // wakes to see own_stop_ even if the wake-up (shutdown) is missed
   ::setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &look, sizeof look);
+  // A TLS answer is a blocking send (no MSG_DONTWAIT through OpenSSL): bounded, so write_answer() can look
+  // at the stop flag and the stall while the peer takes nothing.
+  timeval room{0, 10'000}, unbounded{0, 0};
+  if (own_tls_pair_) ::setsockopt(fd, SOL_SOCKET, SO_SNDTIMEO, &room, sizeof room);
   while (!own_stop_.load(std::memory_order_acquire)) {
-    const ssize_t n = ::recv(fd, read_buf_.data(), read_buf_.size(), 0);
+    const ssize_t n = own_receive(fd);
     if (n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR)) continue;
     if (own_stop_.load(std::memory_order_acquire)) break;  // the io thread woke it to end it
     if (n <= 0) {
@@ -151,6 +234,7 @@ void FrameConnection::own_read_loop(int fd, std::weak_ptr<FrameConnection> weak)
     }
     if (!own_consume({read_buf_.data(), static_cast<std::size_t>(n)}, weak)) break;
   }
+  if (own_tls_pair_) ::setsockopt(fd, SOL_SOCKET, SO_SNDTIMEO, &unbounded, sizeof unbounded);
   ::fcntl(fd, F_SETFL, flags);
 }
 
@@ -187,15 +271,22 @@ bool FrameConnection::peer_closed_its_end() noexcept {
   if (closed_) return true;
   tcp_info info{};
   socklen_t length = sizeof info;
-  if (::getsockopt(stream_.socket().native_handle(), IPPROTO_TCP, TCP_INFO, &info, &length) != 0) return true;
+  if (::getsockopt(descriptor(), IPPROTO_TCP, TCP_INFO, &info, &length) != 0) return true;
   return info.tcpi_state == TCP_CLOSE_WAIT || info.tcpi_state == TCP_LAST_ACK || info.tcpi_state == TCP_CLOSE;
 }
 
 void FrameConnection::stop_own_reader() {
   if (!own_reader_.joinable()) return;
   own_stop_.store(true, std::memory_order_release);
-  ::shutdown(stream_.socket().native_handle(), SHUT_RD);  // wakes its recv
+  ::shutdown(descriptor(), SHUT_RD);  // wakes its recv
   own_reader_.join();
+  tls_back_to_asio();
+  if (own_fd_ < 0) return;
+  // Back into the reactor, for the writes and the close that follow.
+  boost::system::error_code ec;
+  stream_.socket().assign(own_protocol_, own_fd_, ec);
+  if (ec) ::close(own_fd_);  // never left open unowned: what follows meets a closed socket and says so
+  own_fd_ = -1;
 }
 
 void FrameConnection::resume_reading() {
@@ -236,7 +327,7 @@ void FrameConnection::send_answer(const protocol::Message& m) {
 }
 
 int FrameConnection::unsent_bytes() const {
-  return unsent_bytes_of(const_cast<NetStream&>(stream_).socket().native_handle());
+  return unsent_bytes_of(const_cast<FrameConnection*>(this)->descriptor());
 }
 
 void FrameConnection::pump() {
@@ -247,6 +338,7 @@ void FrameConnection::pump() {
     if (direct_wanted_ && !direct_.is_open()) {
       direct_.open(stream_.socket().native_handle());
       watch_direct();
+      if (own_wanted_) read_more();  // the own reader waited for the Welcome to be written
     }
     return;
   }
@@ -386,6 +478,7 @@ void FrameConnection::close_after_flush(const std::string& why) {
 
 void FrameConnection::close_hard(const std::string& why) {
   if (closed_) return;
+  stop_own_reader();  // the socket back from the own reader: the linger below is set on it
   // Unsent bytes for a dead peer would keep the kernel's socket alive for minutes: drop them (RST).
   boost::system::error_code ec;
   stream_.socket().set_option(asio::socket_base::linger(true, 0), ec);
