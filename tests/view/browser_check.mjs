@@ -1,6 +1,8 @@
 // The view in a real browser (tests/view/view_process_test.cpp runs this against a live slave and master):
 // headless Debian chromium driven by playwright-core. Usage:
-//   node browser_check.mjs URL SCREENSHOT.png [--no-webgl]
+//   node browser_check.mjs URL SCREENSHOT.png [--no-webgl | --hud-shows=TEXT]
+// --hud-shows waits (up to 15 s) until the measures panel says TEXT: a line that holds only in some states
+// (the round trip, while the link is fresh) is waited for, not sampled once.
 // Prints one JSON line of what it measured and exits 0, or prints why and exits 1. playwright-core is the
 // page's dev dependency, installed in view/web/node_modules (FORCELINK_WEB names that folder).
 // It waits for a number of updates, not a rate (a loaded host is slow, not wrong; a stopped feed still fails
@@ -11,8 +13,9 @@ import { createRequire } from 'node:module';
 const require = createRequire(`${process.env.FORCELINK_WEB}/package.json`);
 const { chromium } = require('playwright-core');
 
-const [url, screenshot, mode] = process.argv.slice(2);
+const [url, screenshot, mode = ''] = process.argv.slice(2);
 const noWebgl = mode === '--no-webgl';
+const hudShows = mode.startsWith('--hud-shows=') ? mode.slice('--hud-shows='.length) : '';
 const args = ['--no-sandbox', '--headless=new'];
 args.push(...(noWebgl ? ['--disable-webgl', '--disable-3d-apis', '--disable-gpu']
                       : ['--use-angle=swiftshader', '--enable-unsafe-swiftshader']));
@@ -47,6 +50,9 @@ try {
     await page.waitForTimeout(2000);
     await page.waitForFunction((n) => window.forcelinkView.updates >= n, u0 + kEnough, { timeout: 18000 })
       .catch(() => {});
+    if (hudShows)
+      await page.waitForFunction((t) => document.getElementById('measures').innerText.includes(t), hudShows,
+                                 { timeout: 15000 }).catch(() => {});
     const seconds = (Date.now() - t0) / 1000;
     const result = await page.evaluate(() => {
       const v = window.forcelinkView;

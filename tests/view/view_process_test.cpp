@@ -73,12 +73,14 @@ struct LiveTrial {
   }
 
   /// browser_check.mjs on the page (the observer's, or with `port` the master's); its exit status and output.
-  std::pair<int, std::string> check(const std::string& screenshot, bool webgl = true,
-                                    std::uint16_t port = 0) {
+  /// `hud_shows`: a text the measures panel must come to show (waited for, up to 15 s).
+  std::pair<int, std::string> check(const std::string& screenshot, bool webgl = true, std::uint16_t port = 0,
+                                    const std::string& hud_shows = "") {
     std::filesystem::create_directories(source_file("out/view"));
     std::vector<std::string> args{"http://127.0.0.1:" + std::to_string(port ? port : view_port) + "/",
                                   source_file("out/view/" + screenshot)};
     if (!webgl) args.emplace_back("--no-webgl");
+    if (!hud_shows.empty()) args.push_back("--hud-shows=" + hud_shows);
     return node("browser_check.mjs", args);
   }
   /// foxglove_check.mjs against the observer's server, or with `port` (and --master) the master's.
@@ -168,7 +170,9 @@ TEST(ViewInBrowser, TheOperatorsViewOnTheMasterShowsItsEngagementAndRoundTrip) {
   LiveTrial trial("configs/slave-scalpel.yaml", long_scalpel_master(),
                   "configs/tasks/scalpel-rectangle.yaml", {}, /*master_view=*/true);
   std::this_thread::sleep_for(1s);
-  const auto [status, log] = trial.check("operator.png", true, trial.master_view_port);
+  // The round trip shows while the link is fresh: a loaded host once made the one look at the panel fall
+  // in a stale moment ("link STALE: force zeroed"), so the panel is watched until it shows it.
+  const auto [status, log] = trial.check("operator.png", true, trial.master_view_port, "round trip");
   std::printf("%s\n", log.c_str());
   EXPECT_EQ(status, 0) << log << trial.master->log();
   EXPECT_NE(log.find("engaged"), std::string::npos) << log;
