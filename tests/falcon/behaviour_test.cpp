@@ -169,9 +169,10 @@ TEST_P(FalconTwinByte14, StatusesAreUsedWhateverByte14CarriesAndEachOtherValueIs
   FalconDevice d(settings(), limits);
   home(d, c.cycle_s);  // the statuses are used: homing and readiness come from them
   const Vec3 force(1.0, -1.5, 2.0);
+  // The statics of FalconUsb.ARenderedForce…, from these statuses (after 1000 exchanges, to count byte 14 on).
   for (int k = 0; k < 1000; ++k) d.render(force, c.cycle_s);
-  EXPECT_LT((d.read().position - force / hands[0]->stiffness_npm).norm(), 2e-4)
-      << d.read().position.transpose();  // the statics of FalconUsb.ARenderedForce…, from these statuses
+  EXPECT_EQ(hold_balance(d, force / hands[0]->stiffness_npm, 2e-4, [&] { d.render(force, c.cycle_s); }), 200)
+      << d.read().position.transpose();
   const FalconCounters n = d.counters();
   EXPECT_EQ(n.irregular_nibbles + n.irregular_info + n.corrupt_packets, 0u);
   EXPECT_EQ(n.irregular_packets, n.byte14_not_a);  // byte 14 was the only irregularity

@@ -15,16 +15,13 @@ TEST_F(FalconPipeline, HomesAndRendersWithTheExchangesOnTheDevicesThread) {
   // for 200 ticks in a row. The hand lives in wall time, so a host stall (stale ticks render zero) lets it sag
   // and come back: the balance is waited for, within 20000 ticks.
   const Vec3 expected = force / hands[0]->stiffness_npm;
-  int ticks = 0, held = 0;
-  for (; ticks < 20000 && held < 200; ++ticks) {
-    tick(d, force);
-    held = (d.read().position - expected).norm() < 3e-4 ? held + 1 : 0;
-  }
-  EXPECT_EQ(held, 200) << d.read().position.transpose() << " after " << ticks << " ticks, not " << expected.transpose();
+  std::uint64_t ticks = 0;
+  EXPECT_EQ(hold_balance(d, expected, 3e-4, [&] { tick(d, force), ++ticks; }), 200)
+      << d.read().position.transpose() << " after " << ticks << " ticks, not " << expected.transpose();
   const FalconCounters c = d.counters();
   EXPECT_GT(c.exchanges, 100u);
   EXPECT_GT(c.exchange_rate_hz, 0.0);
-  EXPECT_GE(d.status_age().count(), static_cast<std::uint64_t>(ticks));  // every tick knows its status' age
+  EXPECT_GE(d.status_age().count(), ticks);  // every tick knows its status' age
   EXPECT_GE(d.read().age_s, 0.0);
   EXPECT_EQ(c.homing_losses, 0u);
   EXPECT_TRUE(sim(i, [](SimulatedFalcon& f) { return f.last_command().homing; }));

@@ -67,6 +67,18 @@ class FalconUsb : public ::testing::Test {
     for (int k = 0; k < most && !(d.read().ready && d.read().buttons); ++k) d.render(Vec3::Zero(), dt);
     ASSERT_TRUE(d.read().ready) << "not homed after 5 s of exchanges";
   }
+  /// Steps (`step()`: one exchange or tick rendering the force) until the handle has held `expected` within
+  /// `tolerance_m` for 200 in a row, within 20000: a late answer renders no torque for an exchange, so on a
+  /// loaded host the balance sags and comes back, and is waited for. The count held (200: balanced).
+  template <class Step>
+  static int hold_balance(FalconDevice& d, const Vec3& expected, double tolerance_m, Step&& step) {
+    int held = 0;
+    for (int k = 0; k < 20000 && held < 200; ++k) {
+      step();
+      held = (d.read().position - expected).norm() < tolerance_m ? held + 1 : 0;
+    }
+    return held;
+  }
   template <class F>
   auto sim(std::size_t i, F&& f) {
     return bed.with(i, std::forward<F>(f));

@@ -157,9 +157,11 @@ TEST_F(FalconUsb, ARenderedForceMovesTheHeldHandleByForceOverStiffness) {
   FalconDevice d(settings(), limits);
   home(d);
   const Vec3 force(1.0, -1.5, 2.0);
-  for (int k = 0; k < 3000; ++k) d.render(force, kDt);
   const Vec3 expected = force / hands[0]->stiffness_npm;
-  EXPECT_LT((d.read().position - expected).norm(), 2e-4) << d.read().position.transpose();
+  // Held for 200 exchanges in a row (a --stress run once read 0.27 mm off after a fixed 3000, a late answer's
+  // torque-free exchange near the end).
+  EXPECT_EQ(hold_balance(d, expected, 2e-4, [&] { d.render(force, kDt); }), 200)
+      << d.read().position.transpose() << ", not " << expected.transpose();
 }
 
 TEST_F(FalconUsb, TheForceCalibrationScalesTheRenderedForce) {
@@ -170,9 +172,9 @@ TEST_F(FalconUsb, TheForceCalibrationScalesTheRenderedForce) {
   FalconDevice d(s, limits);
   home(d);
   const Vec3 force(0.5, 1.0, -1.0);
-  for (int k = 0; k < 3000; ++k) d.render(force, kDt);
   const Vec3 expected = 1.5 * force / hands[0]->stiffness_npm;
-  EXPECT_LT((d.read().position - expected).norm(), 2e-4) << d.read().position.transpose();
+  EXPECT_EQ(hold_balance(d, expected, 2e-4, [&] { d.render(force, kDt); }), 200)
+      << d.read().position.transpose() << ", not " << expected.transpose();
 }
 
 TEST_F(FalconUsb, TorquesAboveTheMotorsLimitNeverReachTheWire) {
