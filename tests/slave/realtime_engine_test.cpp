@@ -183,6 +183,10 @@ TEST(RealtimeEngine, ADemandInTheWindowBeforeTheTickIsSteppedAtOnceAndItsPeriodO
     const bool before_next_tick = monotonic_ns() < sent.due + e.engine->period_ns();
     // The host held this thread past the tick, or past the next one: nothing to learn from this round.
     if (!sent.in_time() || !before_next_tick) continue;
+    // Nor when nothing stepped the period by 3 ms after its deadline: the loop had claimed it (so the
+    // arrival rightly left it to the loop) and the host then held the loop (seen once beside two busy loops
+    // and three builds). An engine that never steps on arrival still fails: its loop steps the period.
+    if (steps_after_tick == sent.steps_before) continue;
     ++conclusive;
     EXPECT_EQ(s.thread, std::this_thread::get_id()) << "round " << round << ": not stepped on arrival";
     EXPECT_EQ(s.demand_x, x) << "round " << round;
