@@ -61,6 +61,8 @@ void DirectWriter::mark_blocked() noexcept {
 bool DirectWriter::write_stream(const protocol::Message& m) noexcept {
   std::unique_lock hold(mutex_, std::try_to_lock);  // the io thread opening or closing: the ordinary way
   if (!hold.owns_lock() || !on_.load(std::memory_order_relaxed)) return false;
+  // Over TLS the stream is the own reader's (its SSL_read and this SSL_write may not meet): the ordinary way.
+  if (ssl_) return false;
   // A failed write is the io thread's to see, as a full buffer is: its read fails and it closes.
   const auto blocked = [this] {
     mark_blocked();

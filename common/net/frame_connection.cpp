@@ -135,17 +135,23 @@ void FrameConnection::start_own_reader() {
   // round trip: on a machine whose cores are busy, that wake-up took a core from the round trip
   // (docs/LATENCY.md, "Where the cores-awake cost went"). No operation is pending here, so none is cancelled.
   tcp::socket& socket = stream_.socket();
-  if (stream_.is_tls() && !tls_onto_socket()) {  // Asio's TLS holds input: the io thread reads on
+  // Read on by the io thread instead. Over TLS the direct writer closes too: without the own reader it has no
+  // SSL of its own, and a frame written past Asio's stream would be clear bytes in a TLS stream.
+  const auto io_thread_reads_on = [this] {
     own_wanted_ = false;
-    return read_more();
-  }
+    if (stream_.is_tls()) {
+      direct_wanted_ = false;
+      direct_.close();
+    }
+    read_more();
+  };
+  if (stream_.is_tls() && !tls_onto_socket()) return io_thread_reads_on();  // Asio's TLS holds input
   boost::system::error_code ec;
   own_protocol_ = socket.local_endpoint(ec).protocol();
   const int fd = ec ? -1 : socket.release(ec);
   if (ec || fd < 0) {  // the socket stays the io thread's, read by its reactor as before
     tls_back_to_asio();
-    own_wanted_ = false;
-    return read_more();
+    return io_thread_reads_on();
   }
   own_fd_ = fd;
   own_reader_ = std::thread([this, fd, weak = weak_from_this()] { own_read_loop(fd, weak); });

@@ -56,7 +56,8 @@ FrameSocket::FrameSocket(const tcp::endpoint& endpoint, std::chrono::millisecond
     handshake(*tls, timeout, where);  // non-blocking: its waits are poll()'s, within the timeout
     // Over TLS a send is bounded: a peer that takes nothing for kSendTimeout is gone (SO_SNDTIMEO ends the
     // blocking send). The clear socket's blocking write has no bound, as before.
-    const timeval send_bound{static_cast<time_t>(kSendTimeout.count() / 1000), 0};
+    const timeval send_bound{static_cast<time_t>(kSendTimeout.count() / 1000),
+                             static_cast<suseconds_t>(kSendTimeout.count() % 1000 * 1000)};
     ::setsockopt(socket_.native_handle(), SOL_SOCKET, SO_SNDTIMEO, &send_bound, sizeof send_bound);
   }
   // Blocking from here on, in the clear and over TLS alike: a receive is one recv that waits (SO_RCVTIMEO),
@@ -108,12 +109,15 @@ std::uint32_t FrameSocket::send(const protocol::Message& m, std::uint8_t flags) 
 
 void FrameSocket::send_raw(std::span<const std::uint8_t> bytes) {
   if (ssl_) {
-    // One record per call, sent whole: a send that SO_SNDTIMEO ended is a peer that takes nothing.
+    // One record per call, sent whole: a send that SO_SNDTIMEO ended is a peer that takes nothing. A record
+    // left half sent is a torn stream: no later frame (a Bye) may be written after it, nor close_notify.
+    if (tls_torn_) throw NetworkError("send failed: an earlier frame was left half sent");
     ERR_clear_error();
     while (!bytes.empty()) {
       std::size_t written = 0;
       const int r = SSL_write_ex(ssl_.get(), bytes.data(), bytes.size(), &written);
       if (r != 1) {
+        tls_torn_ = true;
         const int e = SSL_get_error(ssl_.get(), r);
         throw NetworkError(std::string("send failed: ") +
                            (e == SSL_ERROR_WANT_WRITE
@@ -173,11 +177,14 @@ std::size_t FrameSocket::read_some(std::chrono::milliseconds timeout) {
   if (ssl_) {
     // OpenSSL may hold decrypted bytes the descriptor no longer shows, so it is asked first; a record half
     // arrived is waited for within the same deadline. Each wait is one recv (read-ahead: a whole record).
+    // Each SSL_read waits in its first recv only (kBlockOnce): a record's later pieces are waited for here,
+    // within what is left of the deadline, not a whole SO_RCVTIMEO each.
     const std::uint64_t deadline = deadline_after(timeout);
-    tls_read_ = timeout.count() > 0 ? TlsRead::kBlock : TlsRead::kNoWait;
+    const bool waits = timeout.count() > 0;
     set_receive_timeout(timeout);
     ERR_clear_error();
     for (;;) {
+      tls_read_ = waits ? TlsRead::kBlockOnce : TlsRead::kNoWait;
       std::size_t n = 0;
       const int r = SSL_read_ex(ssl_.get(), buf_.data(), buf_.size(), &n);
       if (r == 1) return n;
@@ -186,7 +193,7 @@ std::size_t FrameSocket::read_some(std::chrono::milliseconds timeout) {
       if (e != SSL_ERROR_WANT_READ && e != SSL_ERROR_WANT_WRITE)
         closed(e == SSL_ERROR_SYSCALL ? "peer closed the connection" : "receive failed: " + tls_error_text());
       const std::chrono::milliseconds left(ms_until(deadline));
-      if (tls_read_ == TlsRead::kNoWait || left.count() == 0) return 0;
+      if (!waits || left.count() == 0) return 0;
       set_receive_timeout(left);
     }
   }
@@ -208,7 +215,7 @@ void FrameSocket::set_receive_buffer(int bytes) {
 }
 
 void FrameSocket::close() {
-  if (ssl_) SSL_shutdown(ssl_.get());  // close_notify, best effort: the socket closes next regardless
+  if (ssl_ && !tls_torn_) SSL_shutdown(ssl_.get());  // close_notify, best effort: the socket closes next
   boost::system::error_code ec;
   socket_.shutdown(tcp::socket::shutdown_both, ec);
   socket_.close(ec);

@@ -46,6 +46,8 @@ class FrameSocket {
 
   void close();
   [[nodiscard]] bool peer_closed() const { return peer_closed_; }
+  /// A TLS record was left half sent (a send timed out): nothing more can be sent on this stream.
+  [[nodiscard]] bool torn() const { return tls_torn_; }
   /// The TLS cipher suite the handshake settled on ("" in the clear): AES-GCM where the CPU has AES-NI.
   [[nodiscard]] std::string tls_cipher() const { return ssl_ ? SSL_get_cipher_name(ssl_.get()) : ""; }
   /// The minor the handshake settled on: frames are encoded in its layout from then on.
@@ -72,6 +74,7 @@ class FrameSocket {
   bool peer_closed_ = false;
   std::chrono::milliseconds receive_timeout_{-1};  // the SO_RCVTIMEO set last
   TlsRead tls_read_ = TlsRead::kBlock;             // how the TLS BIO's next read waits (read_some sets it)
+  bool tls_torn_ = false;                          // a TLS record was left half sent
   // TLS: OpenSSL on the socket's descriptor itself (common/net/tls_socket_bio.hpp): non-blocking and waited
   // on with poll during the handshake, blocking with the socket's timeouts after it; nullptr in the clear.
   struct SslFree {

@@ -21,11 +21,12 @@ int bio_write(BIO* b, const char* data, int length) {
 
 int bio_read(BIO* b, char* data, int length) {
   BIO_clear_retry_flags(b);
-  const auto* mode = static_cast<const TlsRead*>(BIO_get_data(b));
+  auto* mode = static_cast<TlsRead*>(BIO_get_data(b));
   const int flags = mode && *mode == TlsRead::kNoWait ? MSG_DONTWAIT : 0;
   const ssize_t n =
       ::recv(static_cast<int>(BIO_get_fd(b, nullptr)), data, static_cast<std::size_t>(length), flags);
   if (n < 0 && retry_later(errno)) BIO_set_retry_read(b);  // also SO_RCVTIMEO's end: the caller's deadline
+  if (n > 0 && mode && *mode == TlsRead::kBlockOnce) *mode = TlsRead::kNoWait;  // the rest: not waited for
   return static_cast<int>(n);
 }
 
@@ -48,12 +49,12 @@ const BIO_METHOD* method() {
 
 }  // namespace
 
-BIO* make_tls_socket_bio(int fd, const TlsRead* read_mode) {
+BIO* make_tls_socket_bio(int fd, TlsRead* read_mode) {
   const BIO_METHOD* m = method();
   BIO* b = m ? BIO_new(m) : nullptr;
   if (!b) return nullptr;
   BIO_set_fd(b, fd, BIO_NOCLOSE);
-  BIO_set_data(b, const_cast<TlsRead*>(read_mode));
+  BIO_set_data(b, read_mode);
   return b;
 }
 

@@ -51,7 +51,7 @@ EnvFeedback TcpLockstepLink::exchange(const ForceDemand& demand, std::uint64_t /
 void TcpLockstepLink::close(const std::string& reason) {
   if (!open_) return;
   open_ = false;
-  if (!socket_.peer_closed()) socket_.send(Bye{reason});
+  if (!socket_.peer_closed() && !socket_.torn()) socket_.send(Bye{reason});
   socket_.close();
 }
 
