@@ -36,6 +36,8 @@ RecordingFacts stream_recording(std::istream& in, const std::string& name,
         columns = kTrialCsvColumnsBefore15;  // no phase lock
       else if (line == kTrialCsvHeaderBefore16)
         columns = kTrialCsvColumnsBefore16;  // no device measurement age
+      else if (line == kTrialCsvHeaderBefore17)
+        columns = kTrialCsvColumnsBefore17;  // no deadband hold
       else if (line != kTrialCsvHeader)
         throw DataError(name +
                         ":1: not a forcelink recording (the header row does not name the expected columns)");

@@ -38,6 +38,32 @@ std::string table_row(const std::string& label, const TrialMetrics& m) {
   return buf;
 }
 
+LinkTraffic link_of(const ConditionResult& c) {
+  LinkTraffic l;
+  const double n = static_cast<double>(std::max<std::size_t>(1, c.trials.size()));
+  l.energy_created_max_j = l.peak_created_max_j = c.trials.empty() ? 0 : -1e300;
+  for (const auto& t : c.trials) {
+    l.demands_per_s += t.demands_per_s / n;
+    l.feedback_per_s += t.feedback_per_s / n;
+    l.ticks_per_s += t.ticks_per_s / n;
+    l.energy_created_mean_j += t.energy_created_j / n;
+    l.energy_created_max_j = std::max(l.energy_created_max_j, t.energy_created_j);
+    l.peak_created_max_j = std::max(l.peak_created_max_j, t.peak_created_j);
+  }
+  return l;
+}
+
+nlohmann::json to_json(const LinkTraffic& l) {
+  return {{"demands_per_s", l.demands_per_s},
+          {"feedback_per_s", l.feedback_per_s},
+          {"ticks_per_s", l.ticks_per_s},
+          {"demand_reduction", l.demand_reduction()},
+          {"feedback_reduction", l.feedback_reduction()},
+          {"energy_created_mean_j", l.energy_created_mean_j},
+          {"energy_created_max_j", l.energy_created_max_j},
+          {"peak_created_max_j", l.peak_created_max_j}};
+}
+
 namespace {
 
 /// The paper's measures, in its tables' order.
@@ -68,6 +94,10 @@ nlohmann::json to_json(const std::vector<ConditionResult>& study) {
       j["ended_by"] = t.ended_by;
       j["energy_created_j"] = t.energy_created_j;
       j["force_swing_n"] = t.force_swing_n;
+      j["peak_created_j"] = t.peak_created_j;
+      j["demands_per_s"] = t.demands_per_s;
+      j["feedback_per_s"] = t.feedback_per_s;
+      j["ticks_per_s"] = t.ticks_per_s;
       if (c.condition.mapping == master::MappingKind::kCoupling) j["coupling"] = to_json(t.coupling);
       trials.push_back(j);
     }
@@ -91,6 +121,8 @@ nlohmann::json to_json(const std::vector<ConditionResult>& study) {
                           {"round_trip_ms", c.condition.round_trip_ms},
                           {"jitter_ms", c.condition.jitter_ms},
                           {"passivity", config::name_of(c.condition.passivity, kPassivityNames)},
+                          {"deadband_k", c.condition.deadband_k},
+                          {"link", to_json(link_of(c))},
                           {"trials", trials},
                           {"average", avg},
                           {"finished", c.finished}});
@@ -230,6 +262,50 @@ std::string delay_table(const std::vector<ConditionResult>& study) {
   return out;
 }
 
+/// The condition with k = 0 and otherwise the same link (mapping, B, delay, passivity): what a deadband's
+/// condition is compared with. Null when the study has none.
+const ConditionResult* full_rate_twin(const std::vector<ConditionResult>& study, const StudyCondition& c) {
+  for (const auto& o : study)
+    if (o.condition.deadband_k == 0 && o.condition.mapping == c.mapping &&
+        o.condition.free_damping_nspm == c.free_damping_nspm && o.condition.round_trip_ms == c.round_trip_ms &&
+        o.condition.jitter_ms == c.jitter_ms && o.condition.passivity == c.passivity)
+      return &o;
+  return nullptr;
+}
+
+/// docs/DATA_REDUCTION.md: per condition, the frames each way and their reduction, seed 000's measures and
+/// their change from the same link at k = 0, and the link's energy. Empty when no condition deadbands.
+std::string deadband_table(const std::vector<ConditionResult>& study) {
+  if (std::none_of(study.begin(), study.end(), [](const auto& c) { return c.condition.deadband_k > 0; }))
+    return "";
+  std::string out = printf_string(
+      "\nThe perceptual deadband (both ways; change from the same link at k = 0)\n%-22s %5s %5s %4s %8s %8s "
+      "%6s %6s %7s %7s %7s %7s %7s %7s %6s %6s %10s %10s\n",
+      "condition", "k (%)", "RTT", "TDPA", "F_s /s", "F_e /s", "red->", "red<-", "d (mm)", "d chg", "x (mm)",
+      "x chg", "time", "t chg", "error", "e chg", "E end (J)", "E peak (J)");
+  const auto change = [](double v, const ConditionResult* base, double TrialMetrics::*f) {
+    if (!base || base->average.*f == 0) return std::string("      -");
+    return printf_string(" %+6.1f%%", 100.0 * (v / (base->average.*f) - 1.0));
+  };
+  for (const auto& c : study) {
+    const LinkTraffic l = link_of(c);
+    const ConditionResult* base = full_rate_twin(study, c.condition);
+    const TrialMetrics& m = c.average;
+    out += printf_string("%-22s %5.1f %5.0f %4s %8.1f %8.1f %5.1f%% %5.1f%%", c.condition.name.c_str(),
+                         100 * c.condition.deadband_k, c.condition.round_trip_ms,
+                         c.condition.passivity == PassivityMode::kTdpa ? "yes" : "no", l.demands_per_s,
+                         l.feedback_per_s, 100 * l.demand_reduction(), 100 * l.feedback_reduction());
+    out += printf_string(" %7.2f", m.mean_d_mm) + change(m.mean_d_mm, base, &TrialMetrics::mean_d_mm);
+    out += printf_string(" %7.2f", m.mean_x_mm) + change(m.mean_x_mm, base, &TrialMetrics::mean_x_mm);
+    out += printf_string(" %7.2f", m.time_s) + change(m.time_s, base, &TrialMetrics::time_s);
+    out += printf_string(" %6.2f %+6.2f", m.errors, base ? m.errors - base->average.errors : 0.0);
+    out += printf_string(" %10.4f %10.4f\n", l.energy_created_max_j, l.peak_created_max_j);
+  }
+  return out + "(F_s /s, F_e /s: frames a second each way, keep-alives included; red: their reduction from one "
+               "a tick; e chg: errors' difference; E end: the most energy any trial's link had created at its "
+               "end, E peak: at any tick [J], <= 0 is passive)\n";
+}
+
 /// Each condition after the first against the first: which way each measure went.
 std::string against_the_first(const std::vector<ConditionResult>& study) {
   std::string out;
@@ -246,7 +322,8 @@ std::string against_the_first(const std::vector<ConditionResult>& study) {
 }
 
 std::string scalpel_tables(const std::vector<ConditionResult>& study) {
-  return condition_tables(study) + overall_table(study) + delay_table(study) + against_the_first(study);
+  return condition_tables(study) + overall_table(study) + delay_table(study) + deadband_table(study) +
+         against_the_first(study);
 }
 
 }  // namespace

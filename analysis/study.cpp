@@ -35,6 +35,7 @@ master::MasterConfig master_for(const StudyConfig& study, const StudyCondition& 
   m.mapping.kind = c.mapping;
   m.passivity = c.passivity;
   m.delay = c.delay(study.rate_hz);
+  m.deadband.k = c.deadband_k;
   if (op.empty()) return m;  // no operators: the config's own device and its script
   m.device.kind.select("scripted_operator");
   m.device.kind.params<master::ScriptedOperatorSettings>().operator_file = op;
@@ -51,6 +52,7 @@ slave::SlaveConfig slave_for(const StudyConfig& study, const StudyCondition& c) 
                       "scalpel_skin environment (or no operators, for the master config's own device)");
   if (scalpel) model.set_numbers({{"free_damping_nspm", c.free_damping_nspm}});
   s.passivity = c.passivity;
+  s.deadband.k = c.deadband_k;
   s.sessions = slave::Sessions::kIndependent;  // over TCP every operator gets a model of their own
   return s;
 }
@@ -84,6 +86,7 @@ StudyTrial run_one(LockstepLink& link, const master::MasterConfig& config) {
   options.max_duration_s = task.max_duration_s;
   options.sink = &sink;
   options.delay = config.delay;
+  options.deadband = config.deadband;
   const master::TrialSummary summary = master::run_lockstep(link, parts, options);
   StudyTrial t;
   // A simulated person is named by their operator file; any other device by its kind.
@@ -98,6 +101,14 @@ StudyTrial run_one(LockstepLink& link, const master::MasterConfig& config) {
   t.ended_by = summary.ended_by;
   t.energy_created_j = summary.energy.created();
   t.force_swing_n = largest_force_swing(sink.rows, 0.25);
+  t.peak_created_j = summary.peak_created_j;
+  // Without a deadband every tick is a frame each way.
+  const DeadbandCounts frames = summary.deadband.value_or(
+      DeadbandCounts{summary.ticks, summary.ticks, 0, summary.ticks, 0, 0, 0});
+  const double seconds = std::max(1e-9, static_cast<double>(frames.ticks) * dt);
+  t.demands_per_s = static_cast<double>(frames.demand_frames()) / seconds;
+  t.feedback_per_s = static_cast<double>(frames.feedback_frames()) / seconds;
+  t.ticks_per_s = static_cast<double>(frames.ticks) / seconds;
   return t;
 }
 

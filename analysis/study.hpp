@@ -19,6 +19,9 @@ struct StudyTrial {
   std::string ended_by;
   double energy_created_j = 0;  ///< by the link, both channels (docs/MODELS.md, "Passivity under delay")
   double force_swing_n = 0;     ///< the largest peak-to-peak of |F_e| within 0.25 s [N; N·m on an arm]
+  double peak_created_j = 0;    ///< the most energy the link had created at any tick [J] (≤ 0: passive)
+  /// Frames per second each way (samples and keep-alives; without a deadband, one a tick), and the ticks'.
+  double demands_per_s = 0, feedback_per_s = 0, ticks_per_s = 0;
 };
 
 struct ConditionResult {

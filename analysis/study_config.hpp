@@ -50,6 +50,9 @@ struct StudyCondition {
   double jitter_ms = 0;
   int jitter_seed = 1;
   PassivityMode passivity = PassivityMode::kNone;
+  /// The perceptual deadband's k of both directions, F_s and F_e (docs/DATA_REDUCTION.md); the floors and
+  /// the keep-alive are the base configs'. 0: every tick a frame each way.
+  double deadband_k = 0;
   PaperValues paper;
 
   template <class V>
@@ -63,6 +66,8 @@ struct StudyCondition {
     v.number("jitter_ms", jitter_ms, non_negative(10000), "up to this more for each message, each way [ms]");
     v.integer("jitter_seed", jitter_seed, 0, 2147483647, "seed of the jitter");
     choose(v, "passivity", passivity, kPassivityNames, "none, or tdpa on both sides (docs/MODELS.md)");
+    v.number("deadband_k", deadband_k, between(0, 1),
+             "the perceptual deadband's k, both ways (0.1 = 10 %; 0: off; docs/DATA_REDUCTION.md)");
     v.section("paper", paper, "what the paper reports for this condition, printed beside the measures");
   }
   /// The delay line this condition asks for at `rate_hz`.

@@ -74,7 +74,8 @@ std::optional<TrialSummary> realtime_trial(const boost::asio::ip::tcp::endpoint&
                                            std::shared_ptr<const TlsClient> tls, const TrialOptions& options,
                                            Screen& screen) {
   const std::atomic<bool>& stop = *options.stop;
-  RealtimeClient client(endpoint, config.name, config.rate_hz, config.reconnect_max_s, std::move(tls));
+  RealtimeClient client(endpoint, config.name, config.rate_hz, config.reconnect_max_s, std::move(tls),
+                        config.deadband);
   client.start();
   // Wait for the Welcome in short slices, so that a signal meanwhile ends the master at once.
   const bool connected = client.wait_connected(std::chrono::seconds(5), &stop);
@@ -181,6 +182,7 @@ TrialOptions trial_options(const MasterConfig& config, const CommandLine& cli, c
         "delay: emulates the link in lockstep only (--lockstep); in real time, delay the network itself");
   TrialOptions options;
   options.delay = config.delay;
+  options.deadband = config.deadband;
   options.dt = static_cast<double>(period_ns_of(config.rate_hz)) * 1e-9;
   options.max_duration_s = cli.duration_s > 0 ? cli.duration_s : task.max_duration_s;
   options.stop = &signals.stop();

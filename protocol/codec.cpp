@@ -83,6 +83,16 @@ struct PayloadWriter {
   }
   void operator()(const Heartbeat&) {}
   void operator()(const Bye& m) { text(m.reason, kMaxReasonBytes); }
+  void operator()(const KeepAlive& m) {
+    put_vec(w, m.position_m);
+    put_vec(w, m.velocity_mps);
+    w.f64(m.energy_in_j);
+    w.f64(m.energy_out_j);
+    w.u64(m.slave_tick);
+    w.u32(m.echo_sequence);
+    w.u64(m.echo_timestamp_ns);
+    w.u32(m.held_ticks);
+  }
 };
 
 /// Reads fields and records the first validation failure with the field's name.
@@ -255,6 +265,19 @@ EnvFeedback read_env_feedback(PayloadReader& r) {
   return m;
 }
 
+KeepAlive read_keep_alive(PayloadReader& r) {
+  KeepAlive m;
+  m.position_m = r.vec("position_m");
+  m.velocity_mps = r.vec("velocity_mps");
+  m.energy_in_j = r.energy("energy_in_j");
+  m.energy_out_j = r.energy("energy_out_j");
+  m.slave_tick = r.u64();
+  m.echo_sequence = r.u32();
+  m.echo_timestamp_ns = r.u64();
+  m.held_ticks = r.u32();
+  return m;
+}
+
 Message read_message(MessageType type, PayloadReader& r) {
   switch (type) {
     case MessageType::kHello:
@@ -271,13 +294,15 @@ Message read_message(MessageType type, PayloadReader& r) {
       return Heartbeat{};
     case MessageType::kBye:
       return Bye{r.text("reason", kMaxReasonBytes)};
+    case MessageType::kKeepAlive:
+      return read_keep_alive(r);
   }
   return Heartbeat{};
 }
 
 bool is_known(std::uint8_t type) {
   return type >= static_cast<std::uint8_t>(MessageType::kHello) &&
-         type <= static_cast<std::uint8_t>(MessageType::kBye);
+         type <= static_cast<std::uint8_t>(MessageType::kKeepAlive);
 }
 
 }  // namespace

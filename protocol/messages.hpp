@@ -24,6 +24,7 @@ enum class MessageType : std::uint8_t {
   kEnvFeedback = 5,
   kHeartbeat = 6,
   kBye = 7,
+  kKeepAlive = 8,  ///< since 1.7
 };
 
 enum class Role : std::uint8_t { kController = 1, kObserver = 2 };
@@ -140,7 +141,24 @@ struct Bye {
   friend bool operator==(const Bye&, const Bye&) = default;
 };
 
-using Message = std::variant<Hello, Welcome, Reject, ForceDemand, EnvFeedback, Heartbeat, Bye>;
+/// Since 1.7, either way, in a real-time session whose sender runs the perceptual deadband
+/// (docs/DATA_REDUCTION.md): a tick that sends no new sample sends this at least every keep-alive interval.
+/// It says the sender is alive and brings what is not the deadbanded channel up to date; the receiver keeps
+/// holding the last ForceDemand's F_s (or EnvFeedback's F_e, contact and flags). A master fills the master's
+/// fields and leaves the slave's at 0.
+struct KeepAlive {
+  Vec3 position_m{};    ///< p_m from a master, the slave's position from a slave [m] (arm: rad)
+  Vec3 velocity_mps{};  ///< v_m, or the slave's velocity [m/s] (arm: rad/s)
+  double energy_in_j = 0;   ///< the sender's W_in so far [J] (as its ForceDemand or EnvFeedback carries it)
+  double energy_out_j = 0;  ///< a slave's W_out of the forward channel [J]; 0 from a master
+  std::uint64_t slave_tick = 0;         ///< a slave's tick count; 0 from a master
+  std::uint32_t echo_sequence = 0;      ///< a slave: the last master frame heard (sample or keep-alive)
+  std::uint64_t echo_timestamp_ns = 0;  ///< a slave: that frame's timestamp, for the master's age
+  std::uint32_t held_ticks = 0;         ///< the sender's ticks since the held sample was sent: its age
+  friend bool operator==(const KeepAlive&, const KeepAlive&) = default;
+};
+
+using Message = std::variant<Hello, Welcome, Reject, ForceDemand, EnvFeedback, Heartbeat, Bye, KeepAlive>;
 
 MessageType type_of(const Message& m) noexcept;
 

@@ -3,13 +3,17 @@
 // to. One path per feedback: the realtime controller's frame goes onto its socket at once, from the thread
 // that stepped (DirectWriter, the fast path of docs/LATENCY.md), and the feedback goes on to the network
 // thread through a lock-free mailbox and an eventfd wake-up, for the observers, the logs and — only when the
-// direct write could not take it — the controller.
+// direct write could not take it — the controller. To a controller of 1.7 or later the controller's stream
+// goes through the slave's F_e deadband (docs/DATA_REDUCTION.md): a sample, a keep-alive or nothing per tick,
+// decided on the stepping thread; observers get every tick regardless.
 #include <atomic>
 #include <functional>
 #include <memory>
+#include <optional>
 
 #include <boost/asio/io_context.hpp>
 
+#include "common/codec/deadband_messages.hpp"
 #include "common/net/frame_connection.hpp"
 #include "common/net/loop_wakeup.hpp"
 #include "common/rt/latest_value.hpp"
@@ -20,7 +24,12 @@ namespace forcelink::slave {
 /// A step's feedback as the network thread receives it.
 struct PublishedFeedback {
   protocol::EnvFeedback feedback;
-  bool sent_to_controller = false;  ///< the direct write took it: the controller has it already
+  bool sent_to_controller = false;  ///< the direct write took it (or the deadband sends nothing this tick)
+};
+
+/// The controller stream's frames since its controller came (the slave's own counts).
+struct ControllerStreamCounts {
+  std::uint64_t ticks = 0, samples = 0, keepalives = 0;
 };
 
 class RealtimeFeedback final : public FeedbackSink {
@@ -38,9 +47,10 @@ class RealtimeFeedback final : public FeedbackSink {
 
   /// The realtime controller's connection, written directly from the stepping thread (nullptr: none).
   /// Returns once no write uses the previous one.
-  void set_direct_controller(std::shared_ptr<FrameConnection> connection) {
-    controller_.set(std::move(connection));
-  }
+  void set_direct_controller(std::shared_ptr<FrameConnection> connection);
+  /// Before start(): the slave's F_e deadband, its loop ticking at rate_hz.
+  void set_deadband(const DeadbandConfig& c, double rate_hz) { deadband_ = c, rate_hz_ = rate_hz; }
+  [[nodiscard]] ControllerStreamCounts controller_counts() const;
   /// While false the engine's feedback goes to the controller only (a lockstep controller feeds the
   /// observers).
   void set_publishing(bool on) { publishing_.store(on, std::memory_order_release); }
@@ -53,6 +63,17 @@ class RealtimeFeedback final : public FeedbackSink {
   LatestValue<PublishedFeedback> box_;
   LoopWakeup wakeup_;
   std::atomic<bool> publishing_{true};
+
+  DeadbandConfig deadband_;
+  double rate_hz_ = 1000;
+  // The stepping thread's codec, started afresh at each new controller (the epoch changes).
+  std::atomic<std::uint64_t> epoch_{0};
+  std::atomic<bool> deadband_session_{false};
+  std::uint64_t codec_epoch_ = 0;
+  std::optional<DeadbandSender<protocol::EnvFeedback>> codec_;
+  std::atomic<std::uint64_t> ticks_{0}, samples_{0}, keepalives_{0};
+  /// The stepping thread: this tick's frame to the controller; true when it has it (or needs none).
+  bool to_controller(const protocol::EnvFeedback& feedback) noexcept;
 };
 
 }  // namespace forcelink::slave

@@ -53,6 +53,7 @@ Server::Server(asio::io_context& io, SlaveConfig config, const tcp::endpoint& en
   if (ec) throw NetworkError("cannot listen on " + endpoint_text(endpoint) + ": " + ec.message());
   port_ = acceptor_.local_endpoint().port();
   if (config_.tls.settings.enabled()) tls_ = make_tls_context(config_.tls.settings, TlsSide::kServer);
+  feedback_.set_deadband(config_.deadband, config_.rate_hz);
 }
 
 Server::~Server() {

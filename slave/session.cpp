@@ -80,6 +80,8 @@ void Session::on_message(const FrameHeader& h, Message&& m) {
         using T = std::decay_t<decltype(msg)>;
         if constexpr (std::is_same_v<T, ForceDemand>) {
           on_demand(h, msg);
+        } else if constexpr (std::is_same_v<T, KeepAlive>) {
+          on_keep_alive(h, msg);
         } else if constexpr (std::is_same_v<T, Heartbeat>) {
         } else if constexpr (std::is_same_v<T, Bye>) {
           spdlog::info("session {} ('{}'): bye ({})", id_, name_, msg.reason);
@@ -206,7 +208,20 @@ void Session::on_demand(const FrameHeader& h, const ForceDemand& d) {
     host_.lockstep_feedback(fb, *this);
     return;
   }
+  held_demand_ = d;
   host_.realtime_demand(d, h.sequence, h.timestamp_ns,
+                        demand_delay_.excess_ns(h.timestamp_ns, conn_->last_frame_ns()));
+}
+
+void Session::on_keep_alive(const FrameHeader& h, const KeepAlive& k) {
+  // Only a real-time controller that deadbands its demands sends these (1.7): it is alive, and the demand
+  // it sent last still holds, brought up to date by the keep-alive (common/codec/deadband_messages.hpp).
+  if (role_ != Role::kController || lockstep_core_ || conn_->peer_minor() < 7)
+    return violation("a KeepAlive outside a real-time controller's session of 1.7 or later");
+  if (auto problem = sequence_problem(h)) return violation(*problem);
+  if (!held_demand_) return;  // nothing sent yet to hold: the engine's watchdog keeps it at zero
+  hold_with(*held_demand_, k);
+  host_.realtime_demand(*held_demand_, h.sequence, h.timestamp_ns,
                         demand_delay_.excess_ns(h.timestamp_ns, conn_->last_frame_ns()));
 }
 

@@ -8,6 +8,7 @@
 
 #include <boost/asio.hpp>
 
+#include "common/codec/deadband_messages.hpp"
 #include "common/net/frame_connection.hpp"
 #include "common/net/loop_wakeup.hpp"
 #include "common/net/one_way_delay.hpp"
@@ -49,6 +50,7 @@ class Session : public std::enable_shared_from_this<Session> {
   void on_message(const protocol::FrameHeader& h, protocol::Message&& m);
   void on_hello(const protocol::Hello& hello);
   void on_demand(const protocol::FrameHeader& h, const protocol::ForceDemand& d);
+  void on_keep_alive(const protocol::FrameHeader& h, const protocol::KeepAlive& k);
   /// The connection's own reader thread: a lockstep demand of the shared slave's controller.
   void on_own_demand(const protocol::FrameHeader& h, const protocol::ForceDemand& d);
   /// Why the sequence does not advance (and records it when it does).
@@ -78,6 +80,7 @@ class Session : public std::enable_shared_from_this<Session> {
   std::optional<std::uint32_t> last_sequence_;
   std::uint64_t observer_every_ = 1;  // an observer that asked for a lower rate gets every n-th tick
   std::uint64_t last_delivered_tick_ = 0;
+  std::optional<protocol::ForceDemand> held_demand_;  // a real-time controller's last demand (its deadband)
   OneWayDelay demand_delay_;  // how long each demand waited on the way, for the engine's watchdog
   // A lockstep controller read on its own thread: its feedback reaches the observers through a mailbox.
   LatestValue<protocol::EnvFeedback> lockstep_box_;

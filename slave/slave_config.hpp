@@ -83,7 +83,9 @@ struct SlaveConfig {
   SlaveTls tls;
   EnvironmentConfig environment;
 
-  [[nodiscard]] DemandRules demand_rules() const { return {max_demand, coupling, passivity}; }
+  DeadbandConfig deadband;  ///< F_e's perceptual deadband (docs/DATA_REDUCTION.md); off by default
+
+  [[nodiscard]] DemandRules demand_rules() const { return {max_demand, coupling, passivity, deadband}; }
   [[nodiscard]] EngineSettings engine_settings() const {
     return {rate_hz, clock_skew_ppm, watchdog_ms, demand_window_us, realtime_priority, demand_rules()};
   }
@@ -122,6 +124,12 @@ struct SlaveConfig {
         "seed 001's position-position coupling, closed here rather than on the master (docs/MODELS.md)");
     choose(v, "passivity", passivity, kPassivityNames,
            "none, or tdpa: keep the delayed link passive (docs/MODELS.md); the master must say the same");
+    v.section("deadband", deadband,
+              "the perceptual deadband of F_e, the force channel, to a 1.7 real-time controller and in "
+              "lockstep (docs/DATA_REDUCTION.md); k: 0 sends every tick");
+    v.require(!deadband.on() || deadband.keepalive_ms < watchdog_ms
+                  ? "" : "must be shorter than watchdog_ms, or a live master would trip it",
+              "deadband.keepalive_ms");
     v.section("tls", tls, "TLS 1.3 with client certificates, and the roles they grant (docs/SECURITY.md)");
     v.section("environment", environment, "the slave's dynamics");
   }

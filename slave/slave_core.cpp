@@ -21,6 +21,7 @@ ParameterList welcome_parameters(const Environment& env, const DemandRules& rule
     link.coupling_stiffness = rules.coupling.stiffness, link.coupling_damping = rules.coupling.damping;
   if (rules.passivity == PassivityMode::kTdpa) link.passivity_tdpa = 1.0;
   if (demand_window_s > 0) link.demand_window_s = demand_window_s;
+  link.set_feedback_deadband(rules.deadband);
   link.max_demand = rules.max_demand;
   const ParameterList more = link.encode();
   list.insert(list.end(), more.begin(), more.end());

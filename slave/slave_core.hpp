@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "common/config/schema.hpp"
+#include "common/codec/perceptual_deadband.hpp"
 #include "common/model/passivity.hpp"
 #include "common/types.hpp"
 #include "protocol/messages.hpp"
@@ -38,11 +39,13 @@ struct SlaveCoupling {
 
 /// How every driver turns a ForceDemand into the environment's input.
 struct DemandRules {
-  DemandRules(double max = 9.0, SlaveCoupling c = {}, PassivityMode p = PassivityMode::kNone)
-      : max_demand(max), coupling(c), passivity(p) {}  // NOLINT: a limit alone
+  DemandRules(double max = 9.0, SlaveCoupling c = {}, PassivityMode p = PassivityMode::kNone,
+              DeadbandConfig d = {})
+      : max_demand(max), coupling(c), passivity(p), deadband(d) {}  // NOLINT: a limit alone
   double max_demand;                                   ///< |F_s| is clamped to this, keeping the direction
   SlaveCoupling coupling;
   PassivityMode passivity;  ///< tdpa: the forward channel's passivity controller acts on F_s here
+  DeadbandConfig deadband;  ///< F_e's perceptual deadband, named in the Welcome (docs/DATA_REDUCTION.md)
 };
 
 /// The Welcome's parameters: the environment's own, then the coupling's "coupling_stiffness_x/y/z" and

@@ -48,6 +48,16 @@ forcelink_test(tls_tests net/tls_test.cpp)
 target_link_libraries(tls_tests PRIVATE forcelink_master forcelink_slave)
 target_include_directories(tls_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 
+forcelink_test(deadband_tests codec/perceptual_deadband_test.cpp integration/deadband_wire_test.cpp
+               integration/deadband_study_test.cpp)
+target_link_libraries(deadband_tests PRIVATE forcelink_master forcelink_slave forcelink_analysis)
+target_include_directories(deadband_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+
+forcelink_test(deadband_process_tests integration/deadband_process_test.cpp)
+target_link_libraries(deadband_process_tests PRIVATE forcelink_analysis)
+target_include_directories(deadband_process_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+add_dependencies(deadband_process_tests forcelink-master forcelink-slave)
+
 forcelink_test(process_tests integration/process_test.cpp)
 target_link_libraries(process_tests PRIVATE forcelink_analysis)
 target_include_directories(process_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -271,7 +271,8 @@ void FrameConnection::pump() {
 
 void FrameConnection::write_message(const protocol::Message& m) {
   const bool stream =
-      std::holds_alternative<protocol::EnvFeedback>(m) || std::holds_alternative<protocol::ForceDemand>(m);
+      std::holds_alternative<protocol::EnvFeedback>(m) || std::holds_alternative<protocol::ForceDemand>(m) ||
+      std::holds_alternative<protocol::KeepAlive>(m);
   std::size_t n = 0;
   if (stream) {
     n = encoder_.encode(m, stream_out_);

@@ -118,6 +118,7 @@ class FrameConnection : public std::enable_shared_from_this<FrameConnection> {
 
   /// The minor version the session negotiated: frames sent from now on leave out newer fields.
   void set_peer_minor(std::uint8_t minor) { encoder_.peer_minor = minor; }
+  [[nodiscard]] std::uint8_t peer_minor() const { return encoder_.peer_minor; }
   [[nodiscard]] bool is_open() const { return !closed_; }
   /// [ns] when the last *complete* frame arrived: a peer trickling bytes that never make a frame stays idle.
   [[nodiscard]] std::uint64_t last_frame_ns() const { return last_frame_ns_.load(std::memory_order_relaxed); }

@@ -8,6 +8,7 @@
 #include <limits>
 #include <string>
 
+#include "common/codec/perceptual_deadband.hpp"
 #include "common/config/numbers.hpp"
 #include "common/types.hpp"
 
@@ -20,11 +21,26 @@ struct LinkWelcome {
   double passivity_tdpa = kAbsent;                    ///< 1: the slave runs TDPA
   double demand_window_s = kAbsent;                   ///< [s] a demand this early is stepped at once
   double max_demand = kAbsent;                        ///< the slave's cap on |F_s|
+  /// Since 1.7, when the slave deadbands its F_e (docs/DATA_REDUCTION.md): its k, floor and keep-alive [s].
+  double deadband_k = kAbsent, deadband_floor = kAbsent, deadband_keepalive_s = kAbsent;
 
   [[nodiscard]] bool closes_coupling() const {
     return coupling_stiffness.allFinite() && coupling_damping.allFinite();
   }
   [[nodiscard]] bool runs_tdpa() const { return passivity_tdpa == 1.0; }
+  /// The slave's F_e deadband as its Welcome says it (k 0: none).
+  [[nodiscard]] DeadbandConfig feedback_deadband() const {
+    DeadbandConfig c;
+    if (std::isnan(deadband_k)) return {0, 0, 10};
+    c.k = deadband_k;
+    if (!std::isnan(deadband_floor)) c.floor = deadband_floor;
+    if (!std::isnan(deadband_keepalive_s)) c.keepalive_ms = deadband_keepalive_s * 1e3;
+    return c;
+  }
+  void set_feedback_deadband(const DeadbandConfig& c) {
+    if (!c.on()) return;
+    deadband_k = c.k, deadband_floor = c.floor, deadband_keepalive_s = c.keepalive_ms * 1e-3;
+  }
   [[nodiscard]] double demand_window_or_zero() const {
     return std::isnan(demand_window_s) ? 0.0 : demand_window_s;
   }
@@ -40,6 +56,9 @@ struct LinkWelcome {
                "the slave's coupling damping B_f on this axis");
     v.number("passivity_tdpa", passivity_tdpa, between(0, 1), "1: the slave runs TDPA");
     v.number("demand_window_s", demand_window_s, non_negative(), "how early a demand is stepped at once [s]");
+    v.number("deadband_k", deadband_k, between(0, 1), "the slave's F_e deadband, relative");
+    v.number("deadband_floor", deadband_floor, non_negative(), "the slave's F_e deadband near zero");
+    v.number("deadband_keepalive_s", deadband_keepalive_s, between(1e-4, 1), "the slave's keep-alive [s]");
     v.number("max_demand", max_demand, non_negative(), "the slave's cap on |F_s|");
   }
 

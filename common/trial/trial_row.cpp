@@ -11,7 +11,7 @@ int write_trial_row(std::FILE* out, const TrialRow& r) {
       out,
       "%.6f,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%"
       ".9g,%.9g,%.9g,%.9g,%.9g,"
-      "%d,%.9g,%.3f,%d,%d,%d,%.3f,%u,%d,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%d,%.3f,%.3f\n",
+      "%d,%.9g,%.3f,%d,%d,%d,%.3f,%u,%d,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%d,%.3f,%.3f,%.3f\n",
       a.t_s, a.master_position_m[0], a.master_position_m[1], a.master_position_m[2], a.master_velocity_mps[0],
       a.master_velocity_mps[1], a.master_velocity_mps[2], a.demand_n[0], a.demand_n[1], a.demand_n[2],
       a.env_force_n[0], a.env_force_n[1], a.env_force_n[2], a.operator_force_n[0], a.operator_force_n[1],
@@ -19,11 +19,12 @@ int write_trial_row(std::FILE* out, const TrialRow& r) {
       a.slave_velocity_mps[0], a.slave_velocity_mps[1], a.slave_velocity_mps[2], a.contact, a.depth_m,
       a.rtt_us, a.engagement, a.saturated, a.link_ok, a.age_us, static_cast<unsigned>(a.missed),
       static_cast<int>(a.contact_obstacle), a.contact_point_m[0], a.contact_point_m[1], a.contact_point_m[2],
-      a.energy_in_j, a.energy_out_j, a.passivity_alpha, a.phase_lock, a.phase_error_us, a.device_age_us);
+      a.energy_in_j, a.energy_out_j, a.passivity_alpha, a.phase_lock, a.phase_error_us, a.device_age_us,
+      a.feedback_hold_us);
 }
 
 RowParse parse_trial_row(std::string_view line, TrialRow& out, int columns) {
-  if (columns != kTrialCsvColumns && columns != kTrialCsvColumnsBefore16 &&
+  if (columns != kTrialCsvColumns && columns != kTrialCsvColumnsBefore17 && columns != kTrialCsvColumnsBefore16 &&
       columns != kTrialCsvColumnsBefore15 && columns != kTrialCsvColumnsBefore14 &&
       columns != kTrialCsvColumnsBefore13)
     return RowParse::kBad;
@@ -86,6 +87,7 @@ RowParse parse_trial_row(std::string_view line, TrialRow& out, int columns) {
   out.phase_lock = static_cast<std::uint8_t>(lock);
   out.phase_error_us = columns > kColumnPhaseLock ? v[kColumnPhaseLock + 1] : 0.0;
   out.device_age_us = columns > kTrialCsvColumnsBefore16 ? v[kTrialCsvColumnsBefore16] : -1.0;
+  out.feedback_hold_us = columns > kTrialCsvColumnsBefore17 ? v[kTrialCsvColumnsBefore17] : 0.0;
   return RowParse::kOk;
 }
 

@@ -36,6 +36,9 @@ struct TrialRow {
   /// The age of the device's measurement this tick acted on (docs/DEVICES.md, "Rate": the Falcon's status in
   /// real time) [µs]; −1: the device does not measure it (a simulated device, a lockstep trial).
   double device_age_us = -1;
+  /// How long ago the slave sent the F_e this tick acted on as a sample: 0 without its deadband, and on a
+  /// tick that got a new sample; the age of the held value otherwise (docs/DATA_REDUCTION.md) [µs].
+  double feedback_hold_us = 0;
   friend bool operator==(const TrialRow&, const TrialRow&) = default;
 };
 
@@ -56,8 +59,13 @@ inline constexpr std::string_view kTrialCsvHeader =
     "t_s,pm_x_m,pm_y_m,pm_z_m,vm_x_mps,vm_y_mps,vm_z_mps,fs_x_n,fs_y_n,fs_z_n,fe_x_n,fe_y_n,fe_z_n,"
     "fm_x_n,fm_y_n,fm_z_n,ps_x_m,ps_y_m,ps_z_m,vs_x_mps,vs_y_mps,vs_z_mps,contact,depth_m,rtt_us,engagement,"
     "saturated,link_ok,age_us,missed,contact_obstacle,pc_x_m,pc_y_m,pc_z_m,energy_in_j,energy_out_j,"
-    "passivity_alpha,phase_lock,phase_error_us,device_age_us";
-inline constexpr int kTrialCsvColumns = 40;
+    "passivity_alpha,phase_lock,phase_error_us,device_age_us,fe_hold_us";
+inline constexpr int kTrialCsvColumns = 41;
+/// Recordings made before the perceptual deadband (protocol 1.7) have the first 40 columns; they are still
+/// read, with no hold.
+inline constexpr std::string_view kTrialCsvHeaderBefore17 =
+    kTrialCsvHeader.substr(0, kTrialCsvHeader.find(",fe_hold_us"));
+inline constexpr int kTrialCsvColumnsBefore17 = 40;
 /// Recordings made before the device's measurement age have the first 39 columns; they are still read, with
 /// no age (−1).
 inline constexpr std::string_view kTrialCsvHeaderBefore16 =

@@ -6,6 +6,7 @@
 #include "common/error.hpp"
 #include "common/net/handshake.hpp"
 #include "common/rt/clock.hpp"
+#include "common/trial/link_welcome.hpp"
 
 namespace forcelink::master {
 
@@ -13,14 +14,16 @@ namespace asio = boost::asio;
 using namespace protocol;
 
 RealtimeClient::RealtimeClient(const asio::ip::tcp::endpoint& slave, std::string name, double rate_hz,
-                               double reconnect_max_s, std::shared_ptr<const TlsClient> tls)
+                               double reconnect_max_s, std::shared_ptr<const TlsClient> tls,
+                               const DeadbandConfig& deadband)
     : slave_(slave),
       name_(std::move(name)),
       rate_hz_(rate_hz),
       reconnect_max_s_(reconnect_max_s),
       tls_(std::move(tls)),
       timer_(io_),
-      wakeup_(io_) {}
+      wakeup_(io_),
+      deadband_(deadband) {}
 
 RealtimeClient::~RealtimeClient() {
   stop("client destroyed");
@@ -31,8 +34,12 @@ void RealtimeClient::start() {
     connect();
     wakeup_.wait([this] {
       bool fresh = false;
-      const ForceDemand& d = demand_box_.read(&fresh);
-      if (fresh && conn_ && welcomed_ && conn_->is_open() && !conn_->direct_open()) conn_->send_stream(d);
+      const StreamOut& out = demand_box_.read(&fresh);
+      if (!fresh || !conn_ || !welcomed_ || !conn_->is_open() || conn_->direct_open()) return;
+      if (out.keep_alive)
+        conn_->send_stream(out.alive);
+      else
+        conn_->send_stream(out.demand);
     });
   });
   thread_ = std::thread([this] { io_.run(); });
@@ -93,9 +100,62 @@ void RealtimeClient::set_fatal(const std::string& why) {
 }
 
 void RealtimeClient::send(const ForceDemand& demand) noexcept {
-  if (direct_.send(demand)) return;
-  demand_box_.publish(demand);
+  ticks_.fetch_add(1, std::memory_order_relaxed);
+  StreamOut out;
+  if (deadband_session_.load(std::memory_order_acquire)) {
+    if (const std::uint64_t e = epoch_.load(std::memory_order_acquire); e != codec_epoch_ || !codec_) {
+      codec_epoch_ = e;
+      codec_.emplace(deadband_, rate_hz_);  // a new session: its first frame is a sample
+    }
+    switch (codec_->offer(demand)) {
+      case PerceptualDeadband::Send::kSample:
+        break;
+      case PerceptualDeadband::Send::kKeepAlive:
+        out.keep_alive = true;
+        out.alive = codec_->keep_alive(demand);
+        break;
+      case PerceptualDeadband::Send::kNothing:
+        return;
+    }
+  }
+  (out.keep_alive ? keepalives_ : samples_).fetch_add(1, std::memory_order_relaxed);
+  if (out.keep_alive ? direct_.send(out.alive) : direct_.send(demand)) return;
+  out.demand = demand;
+  demand_box_.publish(out);
   wakeup_.notify();
+}
+
+std::uint64_t RealtimeClient::silence_allowance_ns() const noexcept {
+  if (!deadband_session_.load(std::memory_order_relaxed)) return 0;
+  return static_cast<std::uint64_t>(deadband_.keepalive_ticks(rate_hz_) * 1e9 / rate_hz_);
+}
+
+std::optional<DeadbandCounts> RealtimeClient::deadband_counts() const {
+  if (!deadband_.on() && !slave_deadbands_.load()) return std::nullopt;
+  DeadbandCounts c;
+  c.ticks = ticks_.load();
+  c.demand_samples = samples_.load();
+  c.demand_keepalives = keepalives_.load();
+  c.feedback_samples = feedback_samples_.load();
+  c.feedback_keepalives = feedback_keepalives_.load();
+  c.longest_feedback_hold = longest_feedback_hold_.load();
+  return c;
+}
+
+void RealtimeClient::on_stream(const Message& m) {
+  if (const auto* fb = std::get_if<EnvFeedback>(&m)) {
+    feedback_samples_.fetch_add(1, std::memory_order_relaxed);
+    held_ = *fb;
+    feedback_box_.publish({*fb, monotonic_ns(), true, 0.0});
+    return;
+  }
+  const auto& alive = std::get<KeepAlive>(m);
+  feedback_keepalives_.fetch_add(1, std::memory_order_relaxed);
+  if (!held_) return;  // nothing held yet: the loop still sees no feedback, and renders nothing
+  hold_with(*held_, alive);
+  if (alive.held_ticks > longest_feedback_hold_.load(std::memory_order_relaxed))
+    longest_feedback_hold_.store(alive.held_ticks, std::memory_order_relaxed);
+  feedback_box_.publish({*held_, monotonic_ns(), true, alive.held_ticks * slave_period_us_});
 }
 
 void RealtimeClient::connect() {
@@ -184,6 +244,12 @@ void RealtimeClient::on_message(Message&& m) {
       const Welcome w = accept_welcome(m);
       conn_->set_peer_minor(w.version.minor);  // a 1.3 slave gets 1.3 demands
       welcomed_ = true;
+      held_.reset();
+      slave_period_us_ = static_cast<double>(w.control_period_ns) * 1e-3;
+      slave_deadbands_.store(LinkWelcome::decode(w.parameters).feedback_deadband().on());
+      // A slave of 1.6 or before knows no keep-alive: it gets a demand every tick.
+      deadband_session_.store(deadband_.on() && w.version.minor >= 7);
+      epoch_.fetch_add(1);
       conn_->enable_direct();
       direct_.set(conn_);
       backoff_s_ = 0.05;
@@ -202,8 +268,8 @@ void RealtimeClient::on_message(Message&& m) {
     }
     return;
   }
-  if (auto* fb = std::get_if<EnvFeedback>(&m)) {
-    feedback_box_.publish({*fb, monotonic_ns(), true});
+  if (std::holds_alternative<EnvFeedback>(m) || std::holds_alternative<KeepAlive>(m)) {
+    on_stream(m);
   } else if (auto* bye = std::get_if<Bye>(&m)) {
     spdlog::warn("slave said bye: {}", bye->reason);
   }
@@ -211,6 +277,8 @@ void RealtimeClient::on_message(Message&& m) {
 
 void RealtimeClient::on_closed(const std::string& why) {
   direct_.set(nullptr);
+  deadband_session_.store(false);
+  held_.reset();
   feedback_box_.publish({});  // no connection: the loop sees invalid feedback and renders zero at once
   {
     std::lock_guard lock(mutex_);

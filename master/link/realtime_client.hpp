@@ -14,6 +14,7 @@
 
 #include <boost/asio.hpp>
 
+#include "common/codec/deadband_messages.hpp"
 #include "common/net/frame_connection.hpp"
 #include "common/net/loop_wakeup.hpp"
 #include "common/net/tls.hpp"
@@ -26,8 +27,10 @@ namespace forcelink::master {
 class RealtimeClient final : public RealtimeLink {
  public:
   /// `tls`: TLS to the slave (docs/SECURITY.md); nullptr: in the clear.
+  /// `deadband`: F_s's perceptual deadband, run with a slave of 1.7 or later (docs/DATA_REDUCTION.md).
   RealtimeClient(const boost::asio::ip::tcp::endpoint& slave, std::string name, double rate_hz,
-                 double reconnect_max_s, std::shared_ptr<const TlsClient> tls = nullptr);
+                 double reconnect_max_s, std::shared_ptr<const TlsClient> tls = nullptr,
+                 const DeadbandConfig& deadband = {});
   ~RealtimeClient();
 
   void start();
@@ -43,6 +46,8 @@ class RealtimeClient final : public RealtimeLink {
   // Control-loop thread only: no lock, no allocation.
   void send(const protocol::ForceDemand& demand) noexcept override;
   const Feedback& feedback(bool* fresh = nullptr) noexcept override { return feedback_box_.read(fresh); }
+  [[nodiscard]] std::uint64_t silence_allowance_ns() const noexcept override;
+  [[nodiscard]] std::optional<DeadbandCounts> deadband_counts() const override;
 
  private:
   void connect();
@@ -52,6 +57,15 @@ class RealtimeClient final : public RealtimeLink {
   void on_message(protocol::Message&& m);
   void on_closed(const std::string& why);
   void set_fatal(const std::string& why);
+  /// Io thread: a sample or a keep-alive of the slave's F_e stream, into the held feedback.
+  void on_stream(const protocol::Message& m);
+
+  /// What the loop hands the network thread when it cannot write itself (TLS): a demand or a keep-alive.
+  struct StreamOut {
+    bool keep_alive = false;
+    protocol::ForceDemand demand;
+    protocol::KeepAlive alive;
+  };
 
   boost::asio::io_context io_;
   boost::asio::ip::tcp::endpoint slave_;
@@ -69,7 +83,21 @@ class RealtimeClient final : public RealtimeLink {
   // (DirectWriter::write_stream); the mailbox and the wake-up of the network thread are the way over TLS.
   DirectSlot direct_;
 
-  LatestValue<protocol::ForceDemand> demand_box_;
+  LatestValue<StreamOut> demand_box_;
+
+  // The deadband of F_s (control thread), afresh at each new session (the epoch changes on a Welcome).
+  DeadbandConfig deadband_;
+  std::atomic<std::uint64_t> epoch_{0};
+  std::atomic<bool> deadband_session_{false};
+  std::uint64_t codec_epoch_ = 0;
+  std::optional<DeadbandSender<protocol::ForceDemand>> codec_;
+  std::atomic<std::uint64_t> ticks_{0}, samples_{0}, keepalives_{0};
+  // The slave's stream as it arrives (io thread): the held feedback and the counts.
+  std::optional<protocol::EnvFeedback> held_;
+  double slave_period_us_ = 1000;
+  std::atomic<bool> slave_deadbands_{false};
+  std::atomic<std::uint64_t> feedback_samples_{0}, feedback_keepalives_{0};
+  std::atomic<std::uint32_t> longest_feedback_hold_{0};
   LatestValue<Feedback> feedback_box_;
   LoopWakeup wakeup_;
   std::atomic<std::uint64_t> reconnects_{0};

@@ -4,6 +4,7 @@
 #include "common/config/host_port.hpp"
 #include "common/config/schema.hpp"
 #include "common/config/tls_settings.hpp"
+#include "common/codec/perceptual_deadband.hpp"
 #include "common/model/passivity.hpp"
 #include "common/trial/delay_line.hpp"
 #include "master/control/mapping.hpp"
@@ -41,6 +42,7 @@ struct MasterConfig {
   DeviceConfig device;
   PassivityMode passivity = PassivityMode::kNone;
   LinkDelayConfig delay;
+  DeadbandConfig deadband;  ///< F_s's perceptual deadband (docs/DATA_REDUCTION.md); off by default
   TlsSettings tls;
 
   template <class V>
@@ -66,6 +68,9 @@ struct MasterConfig {
     v.section(
         "delay", delay,
         "lockstep only: an emulated link delay, whole ticks each way with seeded jitter (docs/DELAY.md)");
+    v.section("deadband", deadband,
+              "the perceptual deadband of F_s, the position/velocity channel (docs/DATA_REDUCTION.md): "
+              "real time with a 1.7 slave, and in lockstep; k: 0 sends every tick");
     v.section("tls", tls, "TLS 1.3 to the slave with this master's certificate (docs/SECURITY.md)");
   }
 };

@@ -3,6 +3,9 @@
 // demand out, both without a lock or an allocation. Implemented over TCP (master/realtime_client); a TLS
 // or an emulated (delayed, lossy) link is another implementation, and the real-time runner needs no change.
 #include <cstdint>
+#include <optional>
+
+#include "common/trial/deadband_link.hpp"
 
 #include "protocol/messages.hpp"
 
@@ -14,6 +17,7 @@ class RealtimeLink {
     protocol::EnvFeedback message;
     std::uint64_t received_ns = 0;  ///< [ns] monotonic
     bool valid = false;             ///< false while there is no connection
+    double hold_us = 0;  ///< how long before its latest frame the slave sent the F_e held here (its deadband)
   };
   virtual ~RealtimeLink() = default;
   /// The newest feedback; *fresh (when given) says whether it arrived since the last call.
@@ -21,6 +25,13 @@ class RealtimeLink {
   virtual void send(const protocol::ForceDemand& demand) noexcept = 0;
   /// Connections re-established so far.
   [[nodiscard]] virtual std::uint64_t reconnects() const = 0;
+  /// [ns] how much older than the watchdog a feedback's age may be and still be data: the longest this side
+  /// stays silent by design (its deadband's keep-alive interval), by which the slave's echo lags while both
+  /// live (docs/DATA_REDUCTION.md). 0 without a deadband.
+  [[nodiscard]] virtual std::uint64_t silence_allowance_ns() const noexcept { return 0; }
+  /// The frames each way so far, when either side deadbands (the demands as this side sent them, the
+  /// feedback as it arrived).
+  [[nodiscard]] virtual std::optional<DeadbandCounts> deadband_counts() const { return std::nullopt; }
 };
 
 }  // namespace forcelink::master

@@ -79,7 +79,8 @@ TrialSummary run_realtime(RealtimeLink& link, TrialParts& parts, const TrialOpti
         const std::uint64_t now = monotonic_ns();
         const std::uint64_t age = f.valid ? feedback_age_ns(f.message, now) : kNoAge;
         // A fault-flagged feedback is no data (its quantities are zeros), however young.
-        sample.ok = f.valid && !f.message.model_fault && age <= watchdog_ns;
+        sample.ok = f.valid && !f.message.model_fault && age <= watchdog_ns + link.silence_allowance_ns();
+        sample.hold_us = f.valid ? f.hold_us : 0;
         const bool answered =
             fresh && f.valid && f.message.echo_timestamp_ns != 0 && f.message.echo_timestamp_ns != last_echo;
         if (answered) {
@@ -130,6 +131,7 @@ TrialSummary run_realtime(RealtimeLink& link, TrialParts& parts, const TrialOpti
   summary.lateness = loop.lateness();
   summary.duration_s = static_cast<double>(last_k + 1) / realtime.rate_hz;  // wall time, missed deadlines too
   summary.reconnects = link.reconnects();
+  summary.deadband = link.deadband_counts();
   return summary;
 }
 

@@ -26,6 +26,7 @@ std::string TrialSummary::line() const {
       passivity_ticks ? (" (TDPA damped " + std::to_string(passivity_ticks) + " ticks)").c_str() : "",
       dropped_rows ? (", recording dropped " + std::to_string(dropped_rows) + " rows").c_str() : "");
   std::string out(buf);
+  if (deadband) out += ", " + deadband_text();
   if (device_age.count() > 0)
     out += ", device status age p50 " + std::to_string(static_cast<int>(device_age.quantile(0.5) / 1000)) +
            " us p99 " + std::to_string(static_cast<int>(device_age.quantile(0.99) / 1000)) + " us";
@@ -36,6 +37,23 @@ std::string TrialSummary::energy_text() const {
   if (!energy.observed) return "not observed (the coupling is closed at this master)";
   char buf[64];
   std::snprintf(buf, sizeof buf, "created %.3g J", energy.created());
+  return buf;
+}
+
+std::string TrialSummary::deadband_text() const {
+  if (!deadband) return "";
+  const DeadbandCounts& c = *deadband;
+  const double ticks = static_cast<double>(std::max<std::uint64_t>(1, c.ticks));
+  char buf[256];
+  std::snprintf(buf, sizeof buf,
+                "deadband: demands %llu samples + %llu keep-alives (%.1f %% fewer frames), feedback %llu + %llu "
+                "(%.1f %% fewer), longest F_e hold %u ticks",
+                static_cast<unsigned long long>(c.demand_samples),
+                static_cast<unsigned long long>(c.demand_keepalives),
+                100.0 * (1.0 - static_cast<double>(c.demand_frames()) / ticks),
+                static_cast<unsigned long long>(c.feedback_samples),
+                static_cast<unsigned long long>(c.feedback_keepalives),
+                100.0 * (1.0 - static_cast<double>(c.feedback_frames()) / ticks), c.longest_feedback_hold);
   return buf;
 }
 
@@ -59,6 +77,15 @@ void check_coupling_agrees(const MappingConfig& mapping, const protocol::Welcome
                       ": set mapping.kind: coupling, coupling_stiffness: " + list(k) +
                       " and coupling_damping: " + list(b) + " so both sides render the same coupling");
   }
+}
+
+void check_deadband_agrees(const MasterConfig& config, const protocol::Welcome& welcome) {
+  // A slave that closes the coupling applies p_m and v_m, which the deadband of F_s does not watch: held
+  // between keep-alives they would lag the handle by up to the keep-alive interval, unmeasured. Refused.
+  if (config.deadband.on() && LinkWelcome::decode(welcome.parameters).closes_coupling())
+    throw ConfigError("deadband: the slave (" + welcome.environment_name +
+                      ") closes the coupling itself from p_m and v_m, which F_s's deadband does not watch; set "
+                      "deadband.k: 0 (docs/DATA_REDUCTION.md)");
 }
 
 void check_passivity_agrees(const MasterConfig& config, const protocol::Welcome& welcome) {
@@ -108,6 +135,7 @@ TrialParts make_trial_parts(const MasterConfig& config, ConfiguredDevicePtr conf
                             const protocol::Welcome& welcome, double dt, bool realtime) {
   check_coupling_agrees(config.mapping, welcome);
   check_passivity_agrees(config, welcome);
+  check_deadband_agrees(config, welcome);
   const TaskConfig task = load_task(config);
   const DeviceContext context{config.device.limits(), welcome, dt, task, config.mapping, realtime,
                               realtime ? config.realtime_priority : 0};
@@ -151,6 +179,7 @@ TrialRow make_row(double t, const MasterTick& tick, const protocol::EnvFeedback&
   r.passivity_alpha = tick.passivity_alpha;
   r.phase_lock = link.phase_lock;
   r.phase_error_us = link.phase_error_us;
+  r.feedback_hold_us = link.hold_us;
   return r;
 }
 
@@ -207,9 +236,16 @@ void TrialRunner::summarize(TrialSummary& summary, std::uint64_t ticks) const {
 }
 
 TrialSummary run_lockstep(LockstepLink& direct, TrialParts& parts, const TrialOptions& options) {
+  // The deadbands sit at the slave's end of the delay: the slave's F_e is deadbanded before its way back,
+  // and the master's demands — a fixed delay only shifts them — are decided on as they arrive.
+  std::optional<DeadbandLink> deadbanded;
+  const bool deadband = options.deadband.on() ||
+                        LinkWelcome::decode(direct.welcome().parameters).feedback_deadband().on();
+  if (deadband) deadbanded.emplace(direct, options.deadband, 1.0 / options.dt);
+  LockstepLink& near = deadbanded ? static_cast<LockstepLink&>(*deadbanded) : direct;
   std::optional<DelayedLink> delayed;
-  if (options.delay.any()) delayed.emplace(direct, options.delay);
-  LockstepLink& link = delayed ? static_cast<LockstepLink&>(*delayed) : direct;
+  if (options.delay.any()) delayed.emplace(near, options.delay);
+  LockstepLink& link = delayed ? static_cast<LockstepLink&>(*delayed) : near;
   TrialSummary summary;
   TrialRunner runner(parts, options, saturating_u64(options.max_duration_s / options.dt));
   // One zero step first: the master learns the slave's state before it computes its first demand.
@@ -218,11 +254,20 @@ TrialSummary run_lockstep(LockstepLink& direct, TrialParts& parts, const TrialOp
   std::uint64_t k = 0;
   for (;; ++k) {
     sample.ok = !fb.model_fault;  // a fault-flagged answer is no data: render nothing on it
+    if (deadbanded) sample.hold_us = deadbanded->feedback_held_ticks() * options.dt * 1e6;
     const double t = static_cast<double>(k) * options.dt;
     const MasterTick& tick = runner.step(t, options.dt, fb, sample);
     if (!runner.conclude(k, t, fb, sample)) break;
     const std::uint64_t sent = monotonic_ns();
     fb = link.exchange(tick.demand, sent);
+    if (delayed || deadbanded) {
+      LinkEnergy now = parts.controller.energy();
+      const protocol::EnvFeedback& slave = deadbanded ? deadbanded->slave_latest() : delayed->slave_latest();
+      now.forward_out = slave.energy_out_j, now.backward_in = slave.energy_in_j;
+      if (now.observed) summary.peak_created_j = std::max(summary.peak_created_j, now.created());
+    } else if (parts.controller.energy().observed) {
+      summary.peak_created_j = std::max(summary.peak_created_j, parts.controller.energy().created());
+    }
     const std::uint64_t rtt = monotonic_ns() - sent;
     summary.rtt.add(rtt);
     sample.rtt_us = static_cast<double>(rtt) * 1e-3;
@@ -230,10 +275,12 @@ TrialSummary run_lockstep(LockstepLink& direct, TrialParts& parts, const TrialOp
   parts.rig.device->deactivate();  // between here and the device's close no tick renders
   runner.summarize(summary, k + 1);
   summary.duration_s = static_cast<double>(summary.ticks) * options.dt;
-  if (delayed) {  // the slave's side as it is now, not as the delayed feedback last told it
-    summary.energy.forward_out = delayed->slave_latest().energy_out_j;
-    summary.energy.backward_in = delayed->slave_latest().energy_in_j;
+  if (delayed || deadbanded) {  // the slave's side as it is now, not as the delayed or held feedback told it
+    const protocol::EnvFeedback& now = deadbanded ? deadbanded->slave_latest() : delayed->slave_latest();
+    summary.energy.forward_out = now.energy_out_j;
+    summary.energy.backward_in = now.energy_in_j;
   }
+  if (deadbanded) summary.deadband = deadbanded->counts();
   return summary;
 }
 

@@ -10,6 +10,7 @@
 
 #include "common/model/task.hpp"
 #include "common/rt/latency_histogram.hpp"
+#include "common/trial/deadband_link.hpp"
 #include "common/trial/lockstep_link.hpp"
 #include "common/trial/trial_row.hpp"
 #include "master/control/master_controller.hpp"
@@ -24,6 +25,7 @@ struct TrialOptions {
   const std::atomic<bool>* stop = nullptr;  ///< set by a signal handler
   RowSink* sink = nullptr;                  ///< the recording, if any
   LinkDelayConfig delay;                    ///< lockstep only: the link emulated with this delay
+  DeadbandConfig deadband;                  ///< lockstep: the master's F_s deadband (docs/DATA_REDUCTION.md)
 };
 
 struct TrialSummary {
@@ -35,6 +37,12 @@ struct TrialSummary {
   std::uint64_t dropped_rows = 0;
   std::uint64_t missed_ticks = 0;     ///< real time only: deadlines skipped because the loop fell behind
   std::uint64_t stale_renders = 0;    ///< real time only: ticks that rendered force on stale data (must be 0)
+  /// Frames each way and the longest holds (lockstep with a deadband: the DeadbandLink's counts; real time:
+  /// the master's own, the slave's feedback as it arrived). Empty: no deadband either way.
+  std::optional<DeadbandCounts> deadband;
+  /// Lockstep only: the most energy the link had created at any tick, W_out − W_in over both channels with
+  /// every side's energy as it was at that tick (not as the delayed feedback told it) [J]; ≤ 0: passive.
+  double peak_created_j = 0;
   LatencyHistogram rtt;               ///< [ns] demand sent → its feedback received
   LatencyHistogram age;               ///< [ns] real time only: each tick's age of the feedback it acted on
   LatencyHistogram device_age;        ///< [ns] each tick's age of the device's measurement (if it has one)
@@ -55,6 +63,8 @@ struct TrialSummary {
   [[nodiscard]] std::string line() const;
   /// "created X J", or why the link's energy is not known.
   [[nodiscard]] std::string energy_text() const;
+  /// The frames each way with the deadband ("" without one).
+  [[nodiscard]] std::string deadband_text() const;
 };
 
 /// What a trial drives: the device, what drives it, and the controller between it and the link.
@@ -107,6 +117,7 @@ struct LinkSample {
   std::uint32_t missed = 0;     ///< deadlines skipped right before this tick
   std::uint8_t phase_lock = 0;  ///< real time: LockState (master/trial/phase_lock.hpp)
   double phase_error_us = 0;    ///< real time: the latest demand's arrival against its aim
+  double hold_us = 0;           ///< how long ago the slave sent the F_e held here as a sample (its deadband)
 };
 
 /// The body of every tick, the end conditions and the summary, for both drivers.

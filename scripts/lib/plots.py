@@ -124,8 +124,11 @@ def plot_twoport(twoport_json, out_dir):
 
 def plot_study(results_json, out_dir):
     every = json.load(open(results_json))["conditions"]
-    if any(c.get("round_trip_ms", 0) > 0 for c in every):
-        plot_delay(every, out_dir)
+    if any(c.get("deadband_k", 0) > 0 for c in every):
+        plot_deadband(every, out_dir)
+    full_rate = [c for c in every if c.get("deadband_k", 0) == 0]
+    if any(c.get("round_trip_ms", 0) > 0 for c in full_rate):
+        plot_delay(full_rate, out_dir)
     conditions = [c for c in every if c["mapping"] != "coupling"]  # seed 000's measures are the scalpel's
     if not conditions:
         return
@@ -170,6 +173,34 @@ def plot_delay(conditions, out_dir):
                             ("tracking max (rad)", lambda c: max(t["coupling"]["tracking_max"][0] for t in c["trials"])),
                             ("first contact (s; -1 never)", lambda c: max(t["coupling"]["first_contact_s"] if t["coupling"]["first_contact_s"] is not None else -1 for t in c["trials"]))],
                      "Seed 001's arms under delay: plain (solid) and TDPA (dashed)", out_dir, "study_delay_arms.png")
+
+
+def plot_deadband(conditions, out_dir):
+    """The perceptual deadband (docs/DATA_REDUCTION.md): the frames' reduction each way against k, beside seed
+    000's measures and the link's energy, one line per link (round trip, passivity): study_deadband.png."""
+    groups = {}
+    for c in conditions:
+        groups.setdefault((c.get("round_trip_ms", 0), c.get("passivity", "none")), []).append(c)
+    panels = [("frames F_s, master -> slave: reduction (%)", lambda c: 100 * c["link"]["demand_reduction"]),
+              ("frames F_e, slave -> master: reduction (%)", lambda c: 100 * c["link"]["feedback_reduction"]),
+              ("mean d (mm)", lambda c: c["average"]["mean_d_mm"]),
+              ("mean x (mm)", lambda c: c["average"]["mean_x_mm"]),
+              ("time (s)", lambda c: c["average"]["time_s"]),
+              ("error", lambda c: c["average"]["errors"]),
+              ("energy created, end (J, largest)", lambda c: c["link"]["energy_created_max_j"]),
+              ("energy created, peak (J, largest)", lambda c: c["link"]["peak_created_max_j"])]
+    fig, axes = plt.subplots(2, 4, figsize=(17, 7))
+    for ax, (label, value) in zip(axes.flat, panels):
+        for (rtt, passivity), cs in sorted(groups.items()):
+            cs = sorted(cs, key=lambda c: c["deadband_k"])
+            ax.plot([100 * c["deadband_k"] for c in cs], [value(c) for c in cs], marker="o",
+                    linestyle="-" if passivity == "none" else "--", label=f"{rtt:g} ms, {passivity}")
+        ax.set_xlabel("deadband k (%)")
+        ax.set_title(label, fontsize=10)
+        ax.grid(alpha=0.3)
+    axes.flat[0].legend(fontsize=8)
+    fig.suptitle("The perceptual deadband both ways: reduction against k, beside the measures")
+    save(fig, out_dir, "study_deadband.png")
 
 
 def delay_figure(conditions, panels, title, out_dir, name):

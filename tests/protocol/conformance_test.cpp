@@ -34,17 +34,17 @@ void expect_reencodes(const Decoded& d, const std::vector<std::uint8_t>& bytes) 
   EXPECT_EQ(encode(d.result.message, {d.header.sequence, d.header.timestamp_ns, d.header.flags}), bytes);
 }
 
-// Hello: controller, lockstep, 1000 Hz, name "m", proposing 1.1, in a 1.6 header; sequence 0, timestamp
+// Hello: controller, lockstep, 1000 Hz, name "m", proposing 1.1, in a 1.7 header; sequence 0, timestamp
 // 1000 ns.
 const std::string kHello =
     "464c4e4b"
-    "0106"
+    "0107"
     "01"
     "00"
     "00000000"
     "e803000000000000"
     "0f000000"
-    "e36a569a"
+    "32e1a2e4"
     "01"
     "01"
     "01"
@@ -56,13 +56,13 @@ const std::string kHello =
 // sequence 1, timestamp 2000 ns.
 const std::string kDemand =
     "464c4e4b"
-    "0106"
+    "0107"
     "04"
     "00"
     "01000000"
     "d007000000000000"
     "50000000"
-    "95928a6d"
+    "3f818eeb"
     "000000000000f83f"
     "00000000000000c0"
     "000000000000d03f"
@@ -76,13 +76,13 @@ const std::string kDemand =
 // The same demand from a 1.6 master, engaged (the flags byte after W_in: bit 0, a flags byte; bit 1, engaged).
 const std::string kDemandEngaged =
     "464c4e4b"
-    "0106"
+    "0107"
     "04"
     "00"
     "01000000"
     "d007000000000000"
     "51000000"
-    "ae6e2eb4"
+    "23f7017d"
     "000000000000f83f"
     "00000000000000c0"
     "000000000000d03f"
@@ -100,13 +100,13 @@ const std::string kDemandEngaged =
 // its own sequence 7, timestamp 3000 ns.
 const std::string kFeedback =
     "464c4e4b"
-    "0106"
+    "0107"
     "05"
     "00"
     "07000000"
     "b80b000000000000"
     "75000000"
-    "cccc5ff2"
+    "0c31333b"
     "000000000000e03f"
     "0000000000000000"
     "0000000000000000"
@@ -127,13 +127,13 @@ const std::string kFeedback =
 // between its arrival and the tick that applied it.
 const std::string kFeedbackWithWait =
     "464c4e4b"
-    "0106"
+    "0107"
     "05"
     "00"
     "07000000"
     "b80b000000000000"
     "79000000"
-    "04f16e14"
+    "13643fdb"
     "000000000000e03f"
     "0000000000000000"
     "0000000000000000"
@@ -154,13 +154,13 @@ const std::string kFeedbackWithWait =
 // The same feedback with the contact detail (flag bit 3, since 1.3): obstacle 2 at (0.3, 0.04, 0.1) m.
 const std::string kFeedbackWithContact =
     "464c4e4b"
-    "0106"
+    "0107"
     "05"
     "00"
     "07000000"
     "b80b000000000000"
     "8f000000"
-    "f29daa12"
+    "5e39723f"
     "000000000000e03f"
     "0000000000000000"
     "0000000000000000"
@@ -184,13 +184,13 @@ const std::string kFeedbackWithContact =
 // Reject 6 "server full".
 const std::string kReject =
     "464c4e4b"
-    "0106"
+    "0107"
     "03"
     "00"
     "00000000"
     "0500000000000000"
     "0f000000"
-    "5eb052cb"
+    "8f3ba6b5"
     "0600"
     "0b00"
     "7365727665722066756c6c";
@@ -242,12 +242,64 @@ std::string strip(std::string s) {
   return s;
 }
 
+// KeepAlive (since 1.7): position (0.1, 0, -0.002) m, velocity (0, 0.5, 0) m/s, W_in 1.25 J, W_out 0.5 J,
+// slave tick 42, echo sequence 7, echo timestamp 123000 ns, held 30 ticks; sequence 3, timestamp 5000 ns.
+const std::string kKeepAlive =
+    "464c4e4b"
+    "0107"
+    "08"
+    "00"
+    "03000000"
+    "8813000000000000"
+    "58000000"
+    "2066926f"
+    "9a9999999999b93f0000000000000000fca9f1d24d6260bf"  // position
+    "0000000000000000000000000000e03f0000000000000000"  // velocity
+    "000000000000f43f"  // W_in
+    "000000000000e03f"  // W_out
+    "2a00000000000000"  // slave tick
+    "07000000"  // echo sequence
+    "78e0010000000000"  // echo timestamp
+    "1e000000";  // held ticks
+
+TEST(Conformance, AKeepAliveAsTheSpecWritesIt) {
+  const auto bytes = hex(kKeepAlive);
+  ASSERT_EQ(bytes.size(), 28u + 88u);
+  const Decoded d = decode_one(bytes);
+  ASSERT_TRUE(d.result.ok()) << d.result.detail;
+  const auto& k = std::get<KeepAlive>(d.result.message);
+  EXPECT_EQ(k.position_m, (Vec3{0.1, 0, -0.002}));
+  EXPECT_EQ(k.velocity_mps, (Vec3{0, 0.5, 0}));
+  EXPECT_EQ(k.energy_in_j, 1.25);
+  EXPECT_EQ(k.energy_out_j, 0.5);
+  EXPECT_EQ(k.slave_tick, 42u);
+  EXPECT_EQ(k.echo_sequence, 7u);
+  EXPECT_EQ(k.echo_timestamp_ns, 123000u);
+  EXPECT_EQ(k.held_ticks, 30u);
+  expect_reencodes(d, bytes);
+}
+
+TEST(Conformance, AKeepAliveWithANegativeEnergyOrAByteShortIsRefused) {
+  KeepAlive k;
+  k.energy_out_j = -1;
+  const auto bad = encode(k);
+  FrameDecoder dec;
+  dec.feed(bad);
+  EXPECT_EQ(decode(dec.header(), dec.payload()).error, ProtocolError::kValueOutOfRange);
+  auto bytes = hex(kKeepAlive);
+  FrameHeader h;
+  h.type = 8;
+  h.payload_length = 87;
+  std::span<const std::uint8_t> payload(bytes.data() + 28, 87);
+  EXPECT_EQ(decode(h, payload).error, ProtocolError::kTruncatedPayload);
+}
+
 TEST(Conformance, HelloAsTheSpecWritesIt) {
   const auto bytes = hex(strip(kHello));
   const auto d = decode_one(bytes);
   ASSERT_TRUE(d.result.ok()) << d.result.detail;
   const auto& h = std::get<Hello>(d.result.message);
-  EXPECT_EQ(h.version, (ProtocolVersion{1, 1}));  // a 1.1 client's proposal, in a 1.6 header
+  EXPECT_EQ(h.version, (ProtocolVersion{1, 1}));  // a 1.1 client's proposal, in a 1.7 header
   EXPECT_EQ(h.role, Role::kController);
   EXPECT_EQ(h.mode, Mode::kLockstep);
   EXPECT_EQ(h.requested_rate_hz, 1000.0);

@@ -1,0 +1,131 @@
+// The perceptual deadband as the daemons run it (docs/DATA_REDUCTION.md): forcelink-master and
+// forcelink-slave in real time over loopback on the default scalpel task, k = 10 % both ways, beside a pair
+// at k = 0 running the same operator at the same time. From the master's and the slave's own counts, at
+// least 85 % fewer frames each way; d and x within 10 % of k = 0's; no watchdog trip. Then the slave killed
+// mid-trial: the rendered force is zero from the first row the master finds its feedback gone. About 12 s.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <regex>
+
+#include "analysis/metrics.hpp"
+#include "analysis/recording.hpp"
+#include "common/app/child_process.hpp"
+#include "common/model/task.hpp"
+#include "common/net/frame_socket.hpp"
+#include "support/process_helpers.hpp"
+
+namespace forcelink {
+namespace {
+
+using namespace std::chrono_literals;
+using Process = ChildProcess;
+using testing::binary;
+using testing::temp_file;
+using testing::temp_text;
+
+/// One master and its slave, both with `deadband: {k: K}` (0: the configs without it).
+struct Pair {
+  explicit Pair(double k) : k_(k) {}
+  std::uint16_t port = free_port();
+  std::string address = "127.0.0.1:" + std::to_string(port);
+  std::string csv = temp_file("deadband_" + std::to_string(port) + ".csv");
+  std::unique_ptr<Process> slave, master;
+
+  void start(double duration_s) {
+    const std::string deadband = k_ > 0 ? "deadband:\n  k: " + std::to_string(k_) + "\n" : "rate_hz: 1000\n";
+    slave = std::make_unique<Process>(
+        std::vector<std::string>{binary("slave/forcelink-slave"), "--config",
+                                 temp_text("deadband_slave.yaml", deadband), "--listen", address, "--log-level",
+                                 "info"},
+        temp_file("deadband_slave_" + std::to_string(port) + ".log"));
+    ASSERT_TRUE(wait_for_port(port, 5s)) << slave->log();
+    master = std::make_unique<Process>(
+        std::vector<std::string>{binary("master/forcelink-master"), "--config",
+                                 temp_text("deadband_master.yaml", deadband), "--slave", address, "--record", csv,
+                                 "--duration", std::to_string(duration_s), "--log-level", "warn"},
+        temp_file("deadband_master_" + std::to_string(port) + ".log"));
+  }
+
+ private:
+  double k_;
+};
+
+/// The numbers a summary line names after `label`, e.g. "ticks 6000".
+std::vector<unsigned long long> numbers_after(const std::string& log, const std::string& pattern) {
+  std::smatch m;
+  std::vector<unsigned long long> out;
+  if (!std::regex_search(log, m, std::regex(pattern))) return out;
+  for (std::size_t i = 1; i < m.size(); ++i) out.push_back(std::stoull(m[i].str()));
+  return out;
+}
+
+analysis::TrialMetrics metrics_of(const std::string& csv) {
+  return analysis::compute_metrics(analysis::read_recording(csv).rows, TaskConfig{});
+}
+
+TEST(DeadbandProcesses, TenPercentSendsAtLeast85PercentFewerFramesEachWayAndKeepsDAndX) {
+  constexpr double kSeconds = 8;
+  Pair full(0), sparse(0.10);
+  ASSERT_NO_FATAL_FAILURE(full.start(kSeconds));
+  ASSERT_NO_FATAL_FAILURE(sparse.start(kSeconds));
+  ASSERT_EQ(sparse.master->wait(30s), 0) << sparse.master->log();
+  ASSERT_EQ(full.master->wait(30s), 0) << full.master->log();
+  const std::string log = sparse.master->log();
+  std::printf("%s\n", log.c_str());
+  // The master's own counts: its demands, and the slave's frames as they arrived.
+  const auto ticks = numbers_after(log, R"(ticks (\d+))");
+  const auto demands = numbers_after(log, R"(demands (\d+) samples \+ (\d+) keep-alives)");
+  const auto feedback = numbers_after(log, R"(feedback (\d+) \+ (\d+))");
+  ASSERT_EQ(ticks.size(), 1u) << log;
+  ASSERT_EQ(demands.size(), 2u) << log;
+  ASSERT_EQ(feedback.size(), 2u) << log;
+  EXPECT_GT(ticks[0], 5000u) << "the trial ran too short to say anything";
+  EXPECT_LE(demands[0] + demands[1], ticks[0] * 15 / 100) << "master -> slave: fewer than 85 % dropped";
+  EXPECT_EQ(numbers_after(log, R"(watchdog trips (\d+))"), std::vector<unsigned long long>{0});
+  // The slave's own count of what it sent, logged when the master left.
+  ASSERT_TRUE(testing::wait_for_log(*sparse.slave, "F_e deadband:", 5s)) << sparse.slave->log();
+  const auto sent = numbers_after(sparse.slave->log(), R"(F_e deadband: (\d+) ticks, (\d+) samples and (\d+) keep-alives)");
+  ASSERT_EQ(sent.size(), 3u) << sparse.slave->log();
+  EXPECT_LE(sent[1] + sent[2], sent[0] * 15 / 100) << "slave -> master: fewer than 85 % dropped";
+  EXPECT_LE(feedback[0] + feedback[1], sent[1] + sent[2]) << "the master heard more than the slave sent";
+  // Seed 000's measures against the pair at k = 0 that ran the same operator at the same time.
+  const analysis::TrialMetrics a = metrics_of(full.csv), b = metrics_of(sparse.csv);
+  std::printf("k = 0: d %.3f mm, x %.3f mm; k = 10 %%: d %.3f mm, x %.3f mm; frames %llu + %llu demands, "
+              "%llu + %llu feedback over %llu ticks\n",
+              a.mean_d_mm, a.mean_x_mm, b.mean_d_mm, b.mean_x_mm, demands[0], demands[1], sent[1], sent[2],
+              ticks[0]);
+  ASSERT_GT(a.mean_d_mm, 0);
+  ASSERT_GT(a.mean_x_mm, 0);
+  EXPECT_NEAR(b.mean_d_mm, a.mean_d_mm, 0.10 * a.mean_d_mm);
+  EXPECT_NEAR(b.mean_x_mm, a.mean_x_mm, 0.10 * a.mean_x_mm);
+  full.slave->signal(SIGTERM);
+  sparse.slave->signal(SIGTERM);
+}
+
+TEST(DeadbandProcesses, KillingTheSlaveMidTrialZeroesTheRenderedForceOnTheFirstRowWithoutFeedback) {
+  Pair p(0.10);
+  ASSERT_NO_FATAL_FAILURE(p.start(3));
+  ASSERT_TRUE(testing::wait_for_log(*p.slave, "takes control", 20s)) << p.slave->log();
+  std::this_thread::sleep_for(1000ms);
+  p.slave->signal(SIGKILL);
+  p.slave->wait(5s);
+  ASSERT_EQ(p.master->wait(15s), 0) << p.master->log();
+  const auto rec = analysis::read_recording(p.csv);
+  std::size_t i = 0;
+  while (i < rec.rows.size() && !rec.rows[i].link_ok) ++i;
+  while (i < rec.rows.size() && rec.rows[i].link_ok) ++i;
+  ASSERT_LT(i, rec.rows.size()) << "the master never noticed the slave dying";
+  const std::size_t lost = i;
+  // Up to the loss every row acted on feedback within the watchdog and the master's own keep-alive
+  // silence (25 + 10 ms); from the loss on, no row renders any force.
+  EXPECT_GE(rec.rows[lost - 1].age_us, 0.0);
+  EXPECT_LE(rec.rows[lost - 1].age_us, 35e3);
+  for (; i < rec.rows.size(); ++i)
+    for (double f : rec.rows[i].operator_force_n) ASSERT_EQ(f, 0.0) << "row " << i;
+  std::printf("rows after the loss: %zu, all at zero force\n", rec.rows.size() - lost);
+}
+
+}  // namespace
+}  // namespace forcelink

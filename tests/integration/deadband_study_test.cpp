@@ -1,0 +1,64 @@
+// The deadband in lockstep and in process (docs/DATA_REDUCTION.md): a sweep is reproducible bit for bit, the
+// default scalpel task loses at least 85 % of its frames each way at k = 10 %, and under a 100 ms round
+// trip TDPA keeps the link's energy at or below zero at every tick with the deadband on, where the plain
+// link's is reported. One operator, two rounds of a short path: about 3 s in all.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "analysis/report.hpp"
+#include "analysis/study.hpp"
+#include "common/config/loader.hpp"
+#include "support/source_dir.hpp"
+
+namespace forcelink::analysis {
+namespace {
+
+StudyConfig deadband_study() {
+  static const struct Folder {
+    std::filesystem::path path =
+        std::filesystem::temp_directory_path() / ("forcelink_deadband_" + std::to_string(::getpid()));
+    ~Folder() { std::filesystem::remove_all(path); }
+  } folder;
+  const std::filesystem::path& dir = folder.path;
+  std::filesystem::create_directories(dir);
+  const std::string src = forcelink::testing::source_file(".");
+  std::ofstream(dir / "study.yaml")
+      << "slave_config: " << src << "/configs/slave-scalpel.yaml\n"
+      << "master_config: " << src << "/configs/master-scalpel.yaml\nrate_hz: 1000\noperators:\n"
+      << "  - " << src << "/configs/operators/op01.yaml\n"
+      << "conditions:\n"
+      << "  - {name: k0, deadband_k: 0}\n"
+      << "  - {name: k10, deadband_k: 0.1}\n"
+      << "  - {name: d-k10, round_trip_ms: 100, deadband_k: 0.1}\n"
+      << "  - {name: d-tdpa-k10, round_trip_ms: 100, passivity: tdpa, deadband_k: 0.1}\n";
+  return config::load_file<StudyConfig>(dir / "study.yaml");
+}
+
+TEST(DeadbandStudy, ASweepIsReproducibleAndTenPercentSheds85PercentOfTheFramesEachWay) {
+  const StudyConfig study = deadband_study();
+  const auto first = run_study(study, {false, "", 2});
+  EXPECT_EQ(to_json(first).dump(), to_json(run_study(study, {false, "", 1})).dump());
+  std::printf("%s\n", study_tables(first).c_str());
+  const LinkTraffic full = link_of(first[0]), sparse = link_of(first[1]);
+  EXPECT_DOUBLE_EQ(full.demand_reduction(), 0.0);
+  EXPECT_DOUBLE_EQ(full.feedback_reduction(), 0.0);
+  EXPECT_GE(sparse.demand_reduction(), 0.85);
+  EXPECT_GE(sparse.feedback_reduction(), 0.85);
+  EXPECT_TRUE(first[1].trials[0].finished) << first[1].trials[0].ended_by;
+}
+
+TEST(DeadbandStudy, UnderDelayTdpaKeepsTheLinksEnergyAtOrBelowZeroAtEveryTickWithTheDeadband) {
+  const auto results = run_study(deadband_study(), {false, "", 2});
+  const StudyTrial& plain = results[2].trials[0];
+  const StudyTrial& tdpa = results[3].trials[0];
+  std::printf("100 ms, k = 10 %%: the plain link created %.4f J at its peak (%.4f J at the end); with TDPA %.3g J "
+              "(%.3g J)\n",
+              plain.peak_created_j, plain.energy_created_j, tdpa.peak_created_j, tdpa.energy_created_j);
+  EXPECT_LE(tdpa.peak_created_j, 1e-9);  // rounding only
+  EXPECT_LE(tdpa.energy_created_j, 1e-9);
+}
+
+}  // namespace
+}  // namespace forcelink::analysis

@@ -1,0 +1,242 @@
+// The perceptual deadband on the wire (protocol 1.7, docs/DATA_REDUCTION.md): a master's real-time client
+// sends a 1.7 slave what its deadband decides — the very decisions the lockstep DeadbandLink makes for the
+// same demands — and a 1.6 slave every demand; a slave's keep-alives keep a master informed while its F_e
+// holds, the master's keep the slave's watchdog quiet while its demand holds, and a master that goes silent
+// is still caught; a 1.6 controller gets every tick. Each test takes under 2 s.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cmath>
+#include <thread>
+#include <vector>
+
+#include "common/net/handshake.hpp"
+#include "common/trial/deadband_link.hpp"
+#include "master/link/realtime_client.hpp"
+#include "master/trial/trial.hpp"
+#include "slave/in_process_link.hpp"
+#include "support/slave_fixture.hpp"
+
+namespace forcelink {
+namespace {
+
+using namespace std::chrono_literals;
+using protocol::MessageType;
+
+DeadbandConfig ten_percent() {
+  DeadbandConfig c;
+  c.k = 0.10;
+  return c;
+}
+
+/// A real-time slave of protocol 1.`minor` that welcomes one controller and records the type of every frame
+/// it sends, until its Bye.
+class RecordingSlave {
+ public:
+  explicit RecordingSlave(std::uint8_t minor)
+      : minor_(minor), acceptor_(io_, {boost::asio::ip::make_address("127.0.0.1"), 0}) {
+    thread_ = std::thread([this] { serve(); });
+  }
+  ~RecordingSlave() { thread_.join(); }
+  [[nodiscard]] boost::asio::ip::tcp::endpoint endpoint() const { return acceptor_.local_endpoint(); }
+  std::vector<std::uint8_t> types;  // the stream frames, in order (read after the join)
+
+ private:
+  void serve() {
+    boost::asio::ip::tcp::socket s = acceptor_.accept();
+    protocol::FrameDecoder decoder;
+    std::array<std::uint8_t, 4096> buf{};
+    for (;;) {
+      boost::system::error_code ec;
+      const std::size_t n = s.read_some(boost::asio::buffer(buf), ec);
+      if (ec) return;
+      std::span<const std::uint8_t> in(buf.data(), n);
+      while (!in.empty()) {
+        in = in.subspan(decoder.feed(in));
+        if (decoder.status() != protocol::FrameDecoder::Status::kFrameReady) break;
+        const auto d = protocol::decode(decoder.header(), decoder.payload());
+        const std::uint8_t type = decoder.header().type;
+        if (std::holds_alternative<protocol::Hello>(d.message)) {
+          protocol::Welcome w;
+          w.version = {1, minor_};
+          w.control_period_ns = 1'000'000;
+          w.environment_name = "scalpel_skin";
+          const auto bytes = protocol::encode(w, {0, 0, 0, minor_});
+          boost::asio::write(s, boost::asio::buffer(bytes));
+        } else if (std::holds_alternative<protocol::Bye>(d.message)) {
+          return;
+        } else {
+          types.push_back(type);
+        }
+        decoder.next();
+      }
+    }
+  }
+  std::uint8_t minor_;
+  boost::asio::io_context io_;
+  boost::asio::ip::tcp::acceptor acceptor_;
+  std::thread thread_;
+};
+
+/// A demand that holds, ramps, steps and wanders: every kind of tick a deadband meets.
+protocol::ForceDemand scripted_demand(int k) {
+  protocol::ForceDemand d;
+  const double t = k * 1e-3;
+  double f = 0;
+  if (k >= 50 && k < 150) f = 0.02 * (k - 50);     // a ramp to 2 N
+  if (k >= 150 && k < 250) f = 2.0;                 // a plateau
+  if (k >= 250) f = 1.0 + 0.5 * std::sin(20 * t);  // a wander
+  d.force_n = {f, 0.1 * f, 0};
+  d.master_position_m = {t, 0, 0};
+  d.engaged = k >= 20;
+  return d;
+}
+
+/// The frame types a deadband sender decides on for the scripted demands (what DeadbandLink does).
+std::vector<std::uint8_t> decided(int ticks) {
+  DeadbandSender<protocol::ForceDemand> sender(ten_percent(), 1000);
+  std::vector<std::uint8_t> out;
+  for (int k = 0; k < ticks; ++k) switch (sender.offer(scripted_demand(k))) {
+      case PerceptualDeadband::Send::kSample:
+        out.push_back(static_cast<std::uint8_t>(MessageType::kForceDemand));
+        break;
+      case PerceptualDeadband::Send::kKeepAlive:
+        out.push_back(static_cast<std::uint8_t>(MessageType::kKeepAlive));
+        break;
+      case PerceptualDeadband::Send::kNothing:
+        break;
+    }
+  return out;
+}
+
+/// What a real-time client with the deadband sends a slave of 1.`minor` for the scripted demands, one a
+/// millisecond as its loop would.
+std::vector<std::uint8_t> sent_to(std::uint8_t minor, int ticks) {
+  RecordingSlave slave(minor);
+  {
+    master::RealtimeClient client(slave.endpoint(), "master", 1000, 1.0, nullptr, ten_percent());
+    client.start();
+    EXPECT_TRUE(client.wait_connected(2s)) << client.error();
+    for (int k = 0; k < ticks; ++k) {
+      client.send(scripted_demand(k));
+      std::this_thread::sleep_for(1ms);
+    }
+    client.stop("done");
+  }
+  return slave.types;
+}
+
+TEST(DeadbandOnTheWire, AMasterSendsA17SlaveExactlyTheLockstepDecisionsAndA16SlaveEveryDemand) {
+  constexpr int kTicks = 400;
+  const auto expected = decided(kTicks);
+  EXPECT_LT(expected.size(), kTicks / 3u) << "the script must leave most ticks silent";
+  EXPECT_EQ(sent_to(7, kTicks), expected);
+  const auto full = sent_to(6, kTicks);
+  EXPECT_EQ(full, std::vector<std::uint8_t>(kTicks, static_cast<std::uint8_t>(MessageType::kForceDemand)));
+}
+
+TEST(DeadbandOnTheWire, TheLockstepLinkCountsTheSameDecisions) {
+  // The DeadbandLink over an in-process slave without its own deadband: its demand counts are the sender's.
+  slave::InProcessLink inner(slave::SlaveConfig{}, 1000);
+  DeadbandLink link(inner, ten_percent(), 1000);
+  for (int k = 0; k < 400; ++k) link.exchange(scripted_demand(k), 0);
+  const auto expected = decided(400);
+  const auto count = [&](MessageType t) {
+    return static_cast<std::uint64_t>(std::count(expected.begin(), expected.end(), static_cast<std::uint8_t>(t)));
+  };
+  EXPECT_EQ(link.counts().demand_samples, count(MessageType::kForceDemand));
+  EXPECT_EQ(link.counts().demand_keepalives, count(MessageType::kKeepAlive));
+  EXPECT_EQ(link.counts().feedback_frames(), 400u) << "a slave without a deadband answers every tick";
+}
+
+/// Reads the slave's frames for `span`, counting each kind; `zeroed` says whether any said the demand was
+/// zeroed, `ticks` the slave ticks they spanned.
+struct Heard {
+  int feedback = 0, keepalives = 0;
+  bool zeroed = false;
+  std::uint64_t first_tick = 0, last_tick = 0;
+};
+Heard listen(FrameSocket& s, std::chrono::milliseconds span, const std::function<void()>& each_10ms = {}) {
+  Heard h;
+  const auto end = std::chrono::steady_clock::now() + span;
+  auto next_send = std::chrono::steady_clock::now();
+  while (std::chrono::steady_clock::now() < end) {
+    if (each_10ms && std::chrono::steady_clock::now() >= next_send) {
+      each_10ms();
+      next_send += 10ms;
+    }
+    auto m = s.receive(1ms);
+    if (!m) continue;
+    std::uint64_t tick = 0;
+    if (const auto* fb = std::get_if<protocol::EnvFeedback>(&m->message)) {
+      ++h.feedback;
+      h.zeroed |= fb->demand_zeroed;
+      tick = fb->slave_tick;
+    } else if (const auto* k = std::get_if<protocol::KeepAlive>(&m->message)) {
+      ++h.keepalives;
+      tick = k->slave_tick;
+    } else {
+      continue;
+    }
+    if (h.first_tick == 0) h.first_tick = tick;
+    h.last_tick = tick;
+  }
+  return h;
+}
+
+std::unique_ptr<FrameSocket> controller_of_minor(testing::SlaveFixture& slave, std::uint8_t minor) {
+  auto s = slave.connect();
+  protocol::Hello hello = make_hello(protocol::Role::kController, protocol::Mode::kRealtime, 0, "master");
+  hello.version.minor = minor;
+  s->send(hello);
+  EXPECT_EQ(testing::expect_message<protocol::Welcome>(*s).version.minor, minor);
+  s->set_peer_minor(minor);
+  return s;
+}
+
+TEST(DeadbandOnTheWire, KeepAlivesKeepTheSlavesWatchdogQuietAndASilentMasterIsStillCaught) {
+  slave::SlaveConfig config;
+  config.deadband = ten_percent();
+  testing::SlaveFixture slave(config);
+  auto s = controller_of_minor(slave, 7);
+  protocol::ForceDemand hold;  // the scalpel at rest in the air: F_e stays 0 N, inside the floor
+  hold.engaged = true;
+  s->send(hold);
+  // Before the first demand arrived the slave held zero (and said so): let that pass first.
+  listen(*s, 100ms, [&] { s->send(keep_alive_of(hold, 0)); });
+  // 600 ms of the master's keep-alives only, one every 10 ms: its demand holds, the watchdog (25 ms) stays
+  // quiet, and the slave's F_e holds too, so it sends little but keep-alives.
+  const Heard quiet = listen(*s, 600ms, [&] { s->send(keep_alive_of(hold, 0)); });
+  EXPECT_FALSE(quiet.zeroed) << "the slave's watchdog tripped on a live master's sparse stream";
+  const auto ticks = quiet.last_tick - quiet.first_tick;
+  ASSERT_GT(ticks, 100u);
+  EXPECT_GT(quiet.keepalives, 0);
+  EXPECT_LT(quiet.feedback + quiet.keepalives, static_cast<int>(ticks / 4))
+      << quiet.feedback << " samples and " << quiet.keepalives << " keep-alives over " << ticks << " ticks";
+  // The master falls silent without closing: the watchdog zeroes the demand, and the slave sends that at once
+  // as a sample (a flag changed), not hidden behind its deadband.
+  const Heard silent = listen(*s, 1000ms);
+  EXPECT_TRUE(silent.zeroed) << "the slave's watchdog never tripped on a silent master";
+  s->send(protocol::Bye{"done"});
+}
+
+TEST(DeadbandOnTheWire, ADeadbandingSlaveServesA16ControllerEveryTick) {
+  slave::SlaveConfig config;
+  config.deadband = ten_percent();
+  testing::SlaveFixture slave(config);
+  auto s = controller_of_minor(slave, 6);
+  protocol::ForceDemand hold;
+  hold.engaged = true;
+  const Heard heard = listen(*s, 300ms, [&] {
+    for (int i = 0; i < 10; ++i) s->send(hold);  // a 1.6 master has no keep-alive: it sends every tick
+  });
+  EXPECT_EQ(heard.keepalives, 0);
+  const auto ticks = heard.last_tick - heard.first_tick + 1;
+  ASSERT_GT(ticks, 100u);
+  EXPECT_GE(heard.feedback, static_cast<int>(0.9 * static_cast<double>(ticks)))
+      << heard.feedback << " frames over " << ticks << " ticks";
+  s->send(protocol::Bye{"done"});
+}
+
+}  // namespace
+}  // namespace forcelink
