@@ -22,8 +22,8 @@ RealtimeClient::RealtimeClient(const asio::ip::tcp::endpoint& slave, std::string
       reconnect_max_s_(reconnect_max_s),
       tls_(std::move(tls)),
       timer_(io_),
-      wakeup_(io_),
-      deadband_(deadband) {}
+      deadband_(deadband),
+      wakeup_(io_) {}
 
 RealtimeClient::~RealtimeClient() {
   stop("client destroyed");

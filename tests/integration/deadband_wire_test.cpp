@@ -5,7 +5,9 @@
 // is still caught; a 1.6 controller gets every tick. Each test takes under 2 s.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
+#include <functional>
 #include <cmath>
 #include <thread>
 #include <vector>
@@ -117,6 +119,9 @@ std::vector<std::uint8_t> sent_to(std::uint8_t minor, int ticks) {
     master::RealtimeClient client(slave.endpoint(), "master", 1000, 1.0, nullptr, ten_percent());
     client.start();
     EXPECT_TRUE(client.wait_connected(2s)) << client.error();
+    // Until the direct writer opens, demands go through the network thread's latest-value slot, where a
+    // loaded host could let one replace another: this test counts every frame.
+    std::this_thread::sleep_for(100ms);
     for (int k = 0; k < ticks; ++k) {
       client.send(scripted_demand(k));
       std::this_thread::sleep_for(1ms);
@@ -156,7 +161,7 @@ struct Heard {
   bool zeroed = false;
   std::uint64_t first_tick = 0, last_tick = 0;
 };
-Heard listen(FrameSocket& s, std::chrono::milliseconds span, const std::function<void()>& each_10ms = {}) {
+Heard hear(FrameSocket& s, std::chrono::milliseconds span, const std::function<void()>& each_10ms = {}) {
   Heard h;
   const auto end = std::chrono::steady_clock::now() + span;
   auto next_send = std::chrono::steady_clock::now();
@@ -203,10 +208,10 @@ TEST(DeadbandOnTheWire, KeepAlivesKeepTheSlavesWatchdogQuietAndASilentMasterIsSt
   hold.engaged = true;
   s->send(hold);
   // Before the first demand arrived the slave held zero (and said so): let that pass first.
-  listen(*s, 100ms, [&] { s->send(keep_alive_of(hold, 0)); });
+  hear(*s, 100ms, [&] { s->send(keep_alive_of(hold, 0)); });
   // 600 ms of the master's keep-alives only, one every 10 ms: its demand holds, the watchdog (25 ms) stays
   // quiet, and the slave's F_e holds too, so it sends little but keep-alives.
-  const Heard quiet = listen(*s, 600ms, [&] { s->send(keep_alive_of(hold, 0)); });
+  const Heard quiet = hear(*s, 600ms, [&] { s->send(keep_alive_of(hold, 0)); });
   EXPECT_FALSE(quiet.zeroed) << "the slave's watchdog tripped on a live master's sparse stream";
   const auto ticks = quiet.last_tick - quiet.first_tick;
   ASSERT_GT(ticks, 100u);
@@ -215,7 +220,7 @@ TEST(DeadbandOnTheWire, KeepAlivesKeepTheSlavesWatchdogQuietAndASilentMasterIsSt
       << quiet.feedback << " samples and " << quiet.keepalives << " keep-alives over " << ticks << " ticks";
   // The master falls silent without closing: the watchdog zeroes the demand, and the slave sends that at once
   // as a sample (a flag changed), not hidden behind its deadband.
-  const Heard silent = listen(*s, 1000ms);
+  const Heard silent = hear(*s, 1000ms);
   EXPECT_TRUE(silent.zeroed) << "the slave's watchdog never tripped on a silent master";
   s->send(protocol::Bye{"done"});
 }
@@ -227,7 +232,7 @@ TEST(DeadbandOnTheWire, ADeadbandingSlaveServesA16ControllerEveryTick) {
   auto s = controller_of_minor(slave, 6);
   protocol::ForceDemand hold;
   hold.engaged = true;
-  const Heard heard = listen(*s, 300ms, [&] {
+  const Heard heard = hear(*s, 300ms, [&] {
     for (int i = 0; i < 10; ++i) s->send(hold);  // a 1.6 master has no keep-alive: it sends every tick
   });
   EXPECT_EQ(heard.keepalives, 0);
