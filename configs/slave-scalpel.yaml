@@ -15,3 +15,5 @@ environment:
     cutting_damping_nspm: 3.0     # b
     initial_position_m: [0.02, 0.0, 0.0]
 # passivity: tdpa     # keep a delayed link passive (docs/DELAY.md); the master must say the same
+# The perceptual deadband of F_e (docs/DATA_REDUCTION.md): off while k is 0 (feedback every tick).
+deadband: {k: 0, floor: 0.005, keepalive_ms: 10}

@@ -34,16 +34,19 @@ struct Pair {
   std::unique_ptr<Process> slave, master;
 
   void start(double duration_s) {
-    const std::string deadband = k_ > 0 ? "deadband:\n  k: " + std::to_string(k_) + "\n" : "rate_hz: 1000\n";
+    // The floors of configs/master-scalpel.yaml and configs/slave-scalpel.yaml (docs/DATA_REDUCTION.md).
+    const std::string k = "  k: " + std::to_string(k_) + "\n";
+    const std::string master_yaml = "deadband:\n" + k + "  floor: 0.002\n";
+    const std::string slave_yaml = "deadband:\n" + k + "  floor: 0.005\n";
     slave = std::make_unique<Process>(
         std::vector<std::string>{binary("slave/forcelink-slave"), "--config",
-                                 temp_text("deadband_slave.yaml", deadband), "--listen", address, "--log-level",
+                                 temp_text("deadband_slave.yaml", slave_yaml), "--listen", address, "--log-level",
                                  "info"},
         temp_file("deadband_slave_" + std::to_string(port) + ".log"));
     ASSERT_TRUE(wait_for_port(port, 5s)) << slave->log();
     master = std::make_unique<Process>(
         std::vector<std::string>{binary("master/forcelink-master"), "--config",
-                                 temp_text("deadband_master.yaml", deadband), "--slave", address, "--record", csv,
+                                 temp_text("deadband_master.yaml", master_yaml), "--slave", address, "--record", csv,
                                  "--duration", std::to_string(duration_s), "--log-level", "warn"},
         temp_file("deadband_master_" + std::to_string(port) + ".log"));
   }
