@@ -28,11 +28,18 @@ TEST(Recording, ReadsTheEnergiesAndTheContactDetailAndStillReadsRecordingsMadeBe
   std::string row = "0.5";
   for (int i = 1; i < kColumnContactObstacle; ++i) row += ",0";
   const auto rec = read_recording(
-      write(std::string(kTrialCsvHeader) + "\n" + row + ",2,0.3,0.04,0.1,1.5,1.25,0.75,2,-12.5,850.5\n"));
+      write(std::string(kTrialCsvHeader) + "\n" + row + ",2,0.3,0.04,0.1,1.5,1.25,0.75,2,-12.5,850.5,4000\n"));
   ASSERT_EQ(rec.rows.size(), 1u);
   EXPECT_EQ(rec.rows[0].phase_lock, 2);
   EXPECT_EQ(rec.rows[0].phase_error_us, -12.5);
   EXPECT_EQ(rec.rows[0].device_age_us, 850.5);
+  EXPECT_EQ(rec.rows[0].feedback_hold_us, 4000.0);
+  // 40 columns under the header before the deadband (protocol 1.7): the device's age, no hold.
+  const auto rec16 = read_recording(
+      write(std::string(kTrialCsvHeaderBefore17) + "\n" + row + ",2,0.3,0.04,0.1,1.5,1.25,0.75,2,-12.5,850.5\n"));
+  ASSERT_EQ(rec16.rows.size(), 1u);
+  EXPECT_EQ(rec16.rows[0].device_age_us, 850.5);
+  EXPECT_EQ(rec16.rows[0].feedback_hold_us, 0.0);
   // 39 columns under the header before the device's measurement age: the phase lock, no age.
   const auto rec15 = read_recording(
       write(std::string(kTrialCsvHeaderBefore16) + "\n" + row + ",2,0.3,0.04,0.1,1.5,1.25,0.75,2,-12.5\n"));
@@ -47,7 +54,7 @@ TEST(Recording, ReadsTheEnergiesAndTheContactDetailAndStillReadsRecordingsMadeBe
   EXPECT_EQ(rec14.rows[0].phase_lock, 0);
   // A lock state that is none of the three is not a forcelink row.
   EXPECT_THROW(read_recording(write(std::string(kTrialCsvHeader) + "\n" + row +
-                                    ",2,0.3,0.04,0.1,1.5,1.25,0.75,3,0,0\n")),
+                                    ",2,0.3,0.04,0.1,1.5,1.25,0.75,3,0,0,0\n")),
                DataError);
   EXPECT_EQ(rec.rows[0].contact_obstacle, 2);
   EXPECT_EQ(rec.rows[0].contact_point_m, (std::array<double, 3>{0.3, 0.04, 0.1}));
