@@ -8,9 +8,12 @@ add_library(forcelink_common
   config/loader.cpp
   config/printer.cpp
   config/schema.cpp
+  log/log_throttle.cpp
+  log/wire_text.cpp
   model/environment_kinds.cpp
   model/task.cpp
   model/reach_plan.cpp
+  net/admission.cpp
   net/direct_writer.cpp
   net/endpoint.cpp
   net/frame_connection.cpp
@@ -29,3 +32,5 @@ target_link_libraries(forcelink_common
   PUBLIC forcelink_protocol Eigen3::Eigen yaml-cpp Boost::headers spdlog::spdlog Threads::Threads OpenSSL::SSL
   PRIVATE PkgConfig::SYSTEMD forcelink_warnings)
 
+# Compiled alone in the unity build: a file-scope `using namespace protocol;` would reach the files after it.
+set_source_files_properties(net/handshake.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)

@@ -9,10 +9,12 @@
 #include <CLI/CLI.hpp>
 
 #include "common/app/cli.hpp"
+#include "common/app/parse_command_line.hpp"
 #include "common/app/source_dir.hpp"
 #include "common/config/loader.hpp"
 #include "common/config/printer.hpp"
 #include "common/net/endpoint.hpp"
+#include "common/net/handshake.hpp"
 #include "common/rt/clock.hpp"
 #include "common/version_info.hpp"
 #include "daq/comedi_board.hpp"
@@ -56,10 +58,35 @@ void log_trial(const char* mode, const TrialParts& parts, const MasterConfig& co
                config::name_of(config.mapping.kind, kMappingNames), welcome.environment_name, config.rate_hz);
 }
 
+/// The lockstep link, once the slave takes it: a refusal for now (server full, controller busy) is tried
+/// again with backoff until busy_retry_s has passed, then thrown.
+std::unique_ptr<TcpLockstepLink> connect_lockstep(const boost::asio::ip::tcp::endpoint& endpoint,
+                                                  const MasterConfig& config, const TlsClient* tls,
+                                                  const std::atomic<bool>& stop) {
+  const std::uint64_t start_ns = monotonic_ns();
+  double backoff_s = 0.05;
+  for (;;) {
+    try {
+      return std::make_unique<TcpLockstepLink>(endpoint, config.rate_hz, config.name,
+                                               std::chrono::milliseconds(2000), tls);
+    } catch (const BusyError& e) {
+      const double waited_s = static_cast<double>(monotonic_ns() - start_ns) * 1e-9;
+      if (waited_s >= config.busy_retry_s || stop.load())
+        throw BusyError(config.busy_retry_s > 0 ? fmt::format("{} (still, after {:g} s of retries: busy_retry_s)",
+                                                              e.what(), config.busy_retry_s)
+                                                : std::string(e.what()));
+      spdlog::warn("{}; trying again (for up to {:g} s in all: busy_retry_s)", e.what(), config.busy_retry_s);
+      sleep_until_ns(monotonic_ns() + saturating_u64(backoff_s * 1e9));
+      backoff_s = std::min(backoff_s * 2.0, config.reconnect_max_s);
+    }
+  }
+}
+
 TrialSummary lockstep_trial(const boost::asio::ip::tcp::endpoint& endpoint, const MasterConfig& config,
                             ConfiguredDevicePtr device, const TlsClient* tls, const TrialOptions& options,
                             Screen& screen) {
-  TcpLockstepLink link(endpoint, config.rate_hz, config.name, std::chrono::milliseconds(2000), tls);
+  const auto connected = connect_lockstep(endpoint, config, tls, *options.stop);
+  TcpLockstepLink& link = *connected;
   screen.open(link.welcome());
   TrialParts parts = make_trial_parts(config, std::move(device), link.welcome(), options.dt);
   log_trial("lockstep", parts, config, link.welcome());
@@ -76,9 +103,12 @@ std::optional<TrialSummary> realtime_trial(const boost::asio::ip::tcp::endpoint&
   const std::atomic<bool>& stop = *options.stop;
   RealtimeClient client(endpoint, config.name, config.rate_hz, config.reconnect_max_s, std::move(tls),
                         config.deadband);
+  client.set_busy_retry(config.busy_retry_s);
   client.start();
-  // Wait for the Welcome in short slices, so that a signal meanwhile ends the master at once.
-  const bool connected = client.wait_connected(std::chrono::seconds(5), &stop);
+  // Wait for the Welcome in short slices, so that a signal meanwhile ends the master at once; a busy slave is
+  // retried for busy_retry_s on top.
+  const bool connected = client.wait_connected(
+      std::chrono::milliseconds(5000 + static_cast<std::int64_t>(config.busy_retry_s * 1e3)), &stop);
   if (stop.load()) {
     client.stop("signal before the trial started");
     return std::nullopt;
@@ -123,8 +153,20 @@ int list_devices() {
 struct CommandLine {
   std::string config_path, slave, record, view_at, log_level = "info";
   double duration_s = 0.0;  ///< --duration [s]; 0: the task's own limit
+  std::optional<double> busy_retry_s;  ///< --busy-retry [s]: overrides the config's busy_retry_s
   bool lockstep = false, print_config = false, list = false, view_remote = false, check = false;
 };
+
+/// A number of seconds from 0 to `max` (`max_text` as the message says it): NaN and infinities refused.
+CLI::Validator seconds_up_to(double max, const std::string& max_text) {
+  return CLI::Validator(
+      [max, max_text](const std::string& s) {
+        const double v = std::strtod(s.c_str(), nullptr);
+        return std::isfinite(v) && v >= 0 && v <= max ? std::string()
+                                                      : "must be a number of seconds, 0 to " + max_text;
+      },
+      "SECONDS");
+}
 
 void add_options(CLI::App& app, CommandLine& cli) {
   app.add_option("-c,--config", cli.config_path,
@@ -136,13 +178,12 @@ void add_options(CLI::App& app, CommandLine& cli) {
   app.add_option("-r,--record", cli.record, "write one CSV row per tick to this file");
   app.add_option("-d,--duration", cli.duration_s,
                  "stop after this many seconds of wall time (0: the task's own limit; at most 1e6)")
-      ->check(CLI::Validator(
-          [](const std::string& s) {
-            const double v = std::strtod(s.c_str(), nullptr);
-            return std::isfinite(v) && v >= 0 && v <= 1e6 ? std::string()
-                                                          : "must be a number of seconds, 0 to 1e6";
-          },
-          "SECONDS"));
+      ->check(seconds_up_to(1e6, "1e6"));
+  app.add_option("--busy-retry", cli.busy_retry_s,
+                 "a slave that refuses with 'server full' or 'controller busy' is tried again, with backoff, "
+                 "for this many seconds before the master gives up and exits 1 (default: the config's "
+                 "busy_retry_s, 5; 0: at once)")
+      ->check(seconds_up_to(3600, "3600"));
   app.add_option("--view", cli.view_at,
                  "HOST:PORT: serve the operator's live view of the trial there (a browser, or Foxglove)");
   app.add_flag("--view-allow-remote", cli.view_remote, "let other machines open --view (not only loopback)");
@@ -172,6 +213,18 @@ SlaveAddress slave_address(const MasterConfig& config, const CommandLine& cli) {
     spdlog::warn("the slave at {} is reached IN THE CLEAR: set tls: in this config (docs/SECURITY.md)",
                  config.slave);
   return slave;
+}
+
+/// The config's task; a task file that does not load is named by the config's line and key too (the loader
+/// has checked that it is a readable file), before any connection.
+TaskConfig task_of(const MasterConfig& config, const std::string& config_path) {
+  try {
+    return load_task(config);
+  } catch (const ConfigError& e) {
+    if (config_path.empty()) throw;
+    throw ConfigError(config::key_location(config_path, "task_file") + ": the task it names does not load: " +
+                      e.what());
+  }
 }
 
 /// The trial's options but its sink, which the recorder and the screen decide.
@@ -212,6 +265,7 @@ int run(const CommandLine& cli) {
   if (cli.check) return check_start(cli.config_path, cli.slave);
   auto config = config::load_or_default<MasterConfig>(cli.config_path);
   if (!cli.slave.empty()) config.slave = cli.slave;
+  if (cli.busy_retry_s) config.busy_retry_s = *cli.busy_retry_s;
   if (cli.print_config) {
     std::fputs(config::to_yaml(config).c_str(), stdout);
     return 0;
@@ -221,7 +275,7 @@ int run(const CommandLine& cli) {
   // file or device is what the user is told, not a refused connection; it is activated after the Welcome.
   ConfiguredDevicePtr device = configure_device(config);
   const SlaveAddress slave = slave_address(config, cli);
-  const TaskConfig task = load_task(config);
+  const TaskConfig task = task_of(config, cli.config_path);
 
   TrialOptions options = trial_options(config, cli, task, signals);
   std::unique_ptr<Recorder> recorder;
@@ -258,6 +312,6 @@ int main(int argc, char** argv) {
       "forces. A trial ends when the device's script is over, after --duration, or on SIGINT/SIGTERM."};
   CommandLine cli;
   add_options(app, cli);
-  CLI11_PARSE(app, argc, argv);
+  if (const int code = parse_command_line(app, argc, argv); code >= 0) return code;
   return run_main("forcelink-master", [&] { return run(cli); });
 }

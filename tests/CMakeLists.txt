@@ -1,10 +1,16 @@
 include(GoogleTest)
 
 # One test program per area; every test is registered with ctest by name.
+# forcelink_test(NAME [SERIAL] SOURCES...): SERIAL runs each of its tests alone (ctest's RUN_SERIAL).
 function(forcelink_test name)
-  add_executable(${name} ${ARGN})
+  cmake_parse_arguments(PARSE_ARGV 1 arg "SERIAL" "" "")
+  add_executable(${name} ${arg_UNPARSED_ARGUMENTS})
   target_link_libraries(${name} PRIVATE forcelink_warnings GTest::gtest_main)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 30 PROPERTIES ENVIRONMENT
+  set(serial "")
+  if(arg_SERIAL)
+    set(serial RUN_SERIAL TRUE)
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 30 PROPERTIES ${serial} ENVIRONMENT
                        "FORCELINK_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 endfunction()
 
@@ -15,7 +21,8 @@ target_link_libraries(protocol_tests PRIVATE forcelink_protocol)
 forcelink_test(common_tests common/config_test.cpp common/latest_value_test.cpp common/histogram_test.cpp
                common/one_way_delay_test.cpp common/disturbance_observer_test.cpp
                common/manipulator3_kinematics_test.cpp common/manipulator3_test.cpp
-               common/reach_plan_test.cpp common/delay_line_test.cpp common/passivity_test.cpp)
+               common/reach_plan_test.cpp common/delay_line_test.cpp common/passivity_test.cpp
+               common/log_throttle_test.cpp common/wire_text_test.cpp net/admission_test.cpp)
 target_link_libraries(common_tests PRIVATE forcelink_common)
 target_include_directories(common_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 
@@ -25,7 +32,7 @@ forcelink_test(slave_tests slave/scalpel_skin_test.cpp slave/arm1dof_test.cpp sl
 target_link_libraries(slave_tests PRIVATE forcelink_slave)
 target_include_directories(slave_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 
-forcelink_test(master_tests master/crossover_test.cpp master/mapping_test.cpp master/control_stages_test.cpp master/operator_population_test.cpp
+forcelink_test(master_tests master/crossover_test.cpp master/operator_noise_test.cpp master/mapping_test.cpp master/control_stages_test.cpp master/operator_population_test.cpp
                master/phase_lock_test.cpp falcon/kinematics_test.cpp falcon/packet_test.cpp
                falcon/firmware_test.cpp)
 target_link_libraries(master_tests PRIVATE forcelink_master forcelink_falcon)
@@ -58,10 +65,16 @@ target_link_libraries(deadband_process_tests PRIVATE forcelink_analysis)
 target_include_directories(deadband_process_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 add_dependencies(deadband_process_tests forcelink-master forcelink-slave)
 
-forcelink_test(process_tests integration/process_test.cpp)
+forcelink_test(process_tests integration/process_test.cpp integration/config_error_test.cpp)
 target_link_libraries(process_tests PRIVATE forcelink_analysis)
 target_include_directories(process_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-add_dependencies(process_tests forcelink-master forcelink-slave forcelink-analyze)
+add_dependencies(process_tests forcelink-master forcelink-slave forcelink-analyze forcelink-view)
+
+# The slave's port against a hostile peer (issue 35): real daemons, real sockets.
+forcelink_test(hostile_peer_tests integration/hostile_peer_test.cpp)
+target_link_libraries(hostile_peer_tests PRIVATE forcelink_common)
+target_include_directories(hostile_peer_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+add_dependencies(hostile_peer_tests forcelink-master forcelink-slave)
 
 forcelink_test(link_health_tests integration/link_health_test.cpp)
 target_link_libraries(link_health_tests PRIVATE forcelink_analysis)
@@ -170,12 +183,32 @@ if(OpenIGTLink_FOUND)
 endif()
 # Software WebGL takes both cores for a while: these run alone (RUN_SERIAL), so neither the browser's update
 # rate nor the other tests' timing suffers.
-add_executable(view_process_tests view/view_process_test.cpp)
-target_link_libraries(view_process_tests PRIVATE forcelink_common forcelink_warnings GTest::gtest_main)
-gtest_discover_tests(view_process_tests DISCOVERY_TIMEOUT 30 PROPERTIES RUN_SERIAL TRUE ENVIRONMENT
-                     "FORCELINK_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+forcelink_test(view_process_tests SERIAL view/view_process_test.cpp)
+target_link_libraries(view_process_tests PRIVATE forcelink_common)
 target_include_directories(view_process_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 add_dependencies(view_process_tests forcelink-view forcelink-master forcelink-slave)
+# The view's servers and the master's view under floods (issue 35): real processes, sockets from the test.
+# RUN_SERIAL: one of them counts the master's missed deadlines against the same trial without the flood.
+forcelink_test(view_flood_tests SERIAL view/view_flood_test.cpp)
+target_link_libraries(view_flood_tests PRIVATE forcelink_common)
+target_include_directories(view_flood_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+add_dependencies(view_flood_tests forcelink-view forcelink-master forcelink-slave)
+
+# Numbers in the docs come from runs: every marked table of study, delay and operator figures in docs/*.md is
+# what forcelink-study prints now (scripts/docs-figures --check names each block that differs). The plain
+# tree only: its optimised build is the one the figures were made with.
+# Two tests so they run side by side: about 3 s and 8 s of CPU on this machine, but minutes of wall time
+# beside a loaded build (180 s was seen at a load of 14), hence their own timeout.
+if(NOT FORCELINK_SANITIZE)
+  add_test(NAME Docs.TheOperatorStudysFiguresMatchWhatItsProgramPrints
+           COMMAND ${PROJECT_SOURCE_DIR}/scripts/docs-figures --check --only operator-study
+                   --build ${PROJECT_BINARY_DIR})
+  add_test(NAME Docs.TheDelayFiguresMatchWhatTheirProgramsPrint
+           COMMAND ${PROJECT_SOURCE_DIR}/scripts/docs-figures --check
+                   --only delay-scalpel,delay-arms,delay-one-operator --build ${PROJECT_BINARY_DIR})
+  set_tests_properties(Docs.TheOperatorStudysFiguresMatchWhatItsProgramPrints
+                       Docs.TheDelayFiguresMatchWhatTheirProgramsPrint PROPERTIES TIMEOUT 900)
+endif()
 
 # House style's "small functions": no function in the project's C++ over 80 lines (scripts/check-function-length).
 add_test(NAME Style.NoFunctionOver80Lines
@@ -201,3 +234,6 @@ endif()
 add_test(NAME Package.SystemdUnitsVerify
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/units_test.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
 set_tests_properties(Package.SystemdUnitsVerify PROPERTIES SKIP_RETURN_CODE 77)
+
+# Compiled alone in the unity build: a file-scope `using namespace protocol;` would reach the files after it.
+set_source_files_properties(slave/bad_input_test.cpp slave/server_test.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)

@@ -51,6 +51,10 @@ class DeadbandLink : public LockstepLink {
     return *held_feedback_;
   }
 
+  [[nodiscard]] std::optional<std::uint64_t> slave_passivity_ticks() const override {
+    return inner_.slave_passivity_ticks();
+  }
+
   [[nodiscard]] const DeadbandCounts& counts() const { return counts_; }
   /// The slave's own answer of the last exchange, before its deadband (its energies as of now).
   [[nodiscard]] const protocol::EnvFeedback& slave_latest() const { return slave_latest_; }

@@ -5,6 +5,7 @@
 
 #include "common/error.hpp"
 #include "common/net/handshake.hpp"
+#include "common/net/tls_hint.hpp"
 #include "common/rt/clock.hpp"
 #include "common/trial/link_welcome.hpp"
 
@@ -30,6 +31,7 @@ RealtimeClient::~RealtimeClient() {
 }
 
 void RealtimeClient::start() {
+  started_ns_ = monotonic_ns();
   asio::post(io_, [this] {
     connect();
     wakeup_.wait([this] {
@@ -198,8 +200,8 @@ void RealtimeClient::handshake(std::shared_ptr<asio::ip::tcp::socket> socket) {
           const std::string where = endpoint_text(slave_);
           if (ec.category() == asio::error::get_ssl_category()) {
             // A certificate refused (theirs or ours) stays refused: say so once, do not hammer the slave.
-            return set_fatal("TLS handshake with " + where + " failed: " + ec.message() +
-                             peer_certificate_note((*stream)->native_handle()));
+            const std::string why = ec.message() + peer_certificate_note((*stream)->native_handle());
+            return set_fatal("TLS handshake with " + where + " failed: " + why + plain_peer_hint(why));
           }
           {
             std::lock_guard lock(mutex_);
@@ -261,10 +263,10 @@ void RealtimeClient::on_message(Message&& m) {
       changed_.notify_all();
       spdlog::info("connected to the slave: {} (session {}, period {} us)", w.environment_name, w.session_id,
                    w.control_period_ns / 1000);
+    } catch (const BusyError& e) {
+      on_refused(e, true);
     } catch (const std::exception& e) {
-      set_fatal(e.what());
-      stopping_ = true;
-      conn_->close("refused");
+      on_refused(e, false);
     }
     return;
   }
@@ -273,6 +275,25 @@ void RealtimeClient::on_message(Message&& m) {
   } else if (auto* bye = std::get_if<Bye>(&m)) {
     spdlog::warn("slave said bye: {}", bye->reason);
   }
+}
+
+void RealtimeClient::on_refused(const std::exception& e, bool for_now) {
+  const double waited_s = static_cast<double>(monotonic_ns() - started_ns_) * 1e-9;
+  if (for_now && waited_s < busy_retry_s_) {
+    spdlog::warn("{}; trying again (for up to {} s in all: busy_retry_s)", e.what(), busy_retry_s_);
+    {
+      std::lock_guard lock(mutex_);
+      error_ = e.what();
+    }
+    refused_for_now_ = true;  // on_closed schedules the retry, without a line of its own
+    conn_->close("refused for now");
+    return;
+  }
+  set_fatal(for_now && busy_retry_s_ > 0
+                ? fmt::format("{} (still, after {:g} s of retries: busy_retry_s)", e.what(), busy_retry_s_)
+                : std::string(e.what()));
+  stopping_ = true;
+  conn_->close("refused");
 }
 
 void RealtimeClient::on_closed(const std::string& why) {
@@ -286,7 +307,7 @@ void RealtimeClient::on_closed(const std::string& why) {
   }
   changed_.notify_all();
   if (stopping_) return;
-  spdlog::warn("link to the slave lost ({}); reconnecting", why);
+  if (!std::exchange(refused_for_now_, false)) spdlog::warn("link to the slave lost ({}); reconnecting", why);
   schedule_reconnect();
 }
 

@@ -23,7 +23,7 @@ std::string TrialSummary::line() const {
       static_cast<double>(rtt.quantile(0.5)) * 1e-3, static_cast<double>(rtt.quantile(0.99)) * 1e-3,
       static_cast<double>(age.quantile(0.99)) * 1e-3, static_cast<unsigned long long>(stale_renders),
       static_cast<unsigned long long>(missed_ticks), energy_text().c_str(),
-      passivity_ticks ? (" (TDPA damped " + std::to_string(passivity_ticks) + " ticks)").c_str() : "",
+      passivity_text().c_str(),
       dropped_rows ? (", recording dropped " + std::to_string(dropped_rows) + " rows").c_str() : "");
   std::string out(buf);
   if (deadband) out += ", " + deadband_text();
@@ -55,6 +55,16 @@ std::string TrialSummary::deadband_text() const {
                 static_cast<unsigned long long>(c.feedback_keepalives),
                 100.0 * (1.0 - static_cast<double>(c.feedback_frames()) / ticks), c.longest_feedback_hold);
   return buf;
+}
+
+std::string TrialSummary::passivity_text() const {
+  const std::uint64_t at_slave = slave_passivity_ticks.value_or(0);
+  if (passivity_ticks == 0 && at_slave == 0) return "";
+  const std::string master = std::to_string(passivity_ticks) + " at the master";
+  if (!slave_passivity_ticks)  // over a network the slave's count is in the slave's own log
+    return " (TDPA damped " + master + "; the slave logs its own)";
+  return " (TDPA damped " + std::to_string(passivity_ticks + at_slave) + " ticks: " + master + ", " +
+         std::to_string(at_slave) + " at the slave)";
 }
 
 TaskConfig load_task(const MasterConfig& config) {
@@ -274,6 +284,7 @@ TrialSummary run_lockstep(LockstepLink& direct, TrialParts& parts, const TrialOp
   }
   parts.rig.device->deactivate();  // between here and the device's close no tick renders
   runner.summarize(summary, k + 1);
+  summary.slave_passivity_ticks = link.slave_passivity_ticks();
   summary.duration_s = static_cast<double>(summary.ticks) * options.dt;
   if (delayed || deadbanded) {  // the slave's side as it is now, not as the delayed or held feedback told it
     const protocol::EnvFeedback& now = deadbanded ? deadbanded->slave_latest() : delayed->slave_latest();

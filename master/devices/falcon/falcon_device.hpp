@@ -22,6 +22,7 @@
 #include <thread>
 #include <vector>
 
+#include "common/config/file_check.hpp"
 #include "common/rt/latency_histogram.hpp"
 #include "common/rt/latest_value.hpp"
 #include "master/devices/devices.hpp"
@@ -56,7 +57,7 @@ struct FalconSettings {
               "which Falcon, in bus order (forcelink-master --list-devices)");
     v.text("serial", serial, "the Falcon with this serial number (instead of device_index)");
     v.path("firmware_file", firmware_file,
-           "firmware image to load when none runs (not shipped: docs/DEVICES.md)");
+           "firmware image to load when none runs (not shipped: docs/DEVICES.md)", FileCheck::kByTheDevice);
     v.integer("enable_button", enable_button, -1, 3,
               "grip button to hold for the master to engage (-1: none)");
     v.integer("finish_button", finish_button, -1, 3,
