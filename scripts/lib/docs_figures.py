@@ -127,6 +127,37 @@ def render_one_operator(by_name):
     return out
 
 
+def render_deadband(by_name):
+    """docs/DATA_REDUCTION.md: per condition the frames each way, their reduction from one a tick, seed 000's
+    measures with their change from the same link at k = 0 (the condition with deadband_k 0 and the same
+    mapping, delay and passivity), and the most energy any trial's link created, at its end and at any tick."""
+    def twin(c):
+        for o in by_name.values():
+            if o["deadband_k"] == 0 and all(o[k] == c[k] for k in ("mapping", "round_trip_ms", "passivity",
+                                                                    "free_damping_nspm", "jitter_ms")):
+                return o
+        return None
+
+    def change(c, base, key):
+        if base is None or base["average"][key] == 0:
+            return f"{c['average'][key]:.2f}"
+        return f"{c['average'][key]:.2f} ({100 * (c['average'][key] / base['average'][key] - 1):+.1f} %)"
+
+    out = ["| condition | F_s /s | F_e /s | red → | red ← | d (mm) | x (mm) | time (s) | errors | E end (J) | "
+           "E peak (J) |", "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
+    for name, c in by_name.items():
+        link, base = c["link"], twin(c)
+        errors = f"{c['average']['errors']:.1f}"
+        if base is not None and base is not c:
+            errors += f" ({c['average']['errors'] - base['average']['errors']:+.1f})"
+        out.append(f"| {name} | {link['demands_per_s']:.1f} | {link['feedback_per_s']:.1f} | "
+                   f"{100 * link['demand_reduction']:.1f} % | {100 * link['feedback_reduction']:.1f} % | "
+                   f"{change(c, base, 'mean_d_mm')} | {change(c, base, 'mean_x_mm')} | "
+                   f"{change(c, base, 'time_s')} | {errors} | {energy(link['energy_created_max_j'])} | "
+                   f"{energy(link['peak_created_max_j'])} |")
+    return out
+
+
 DELAY_SHOWN = ["VF 0 ms", "VF 20 ms", "VF 100 ms", "VF 200 ms", "VF 500 ms", "VF 20 ms TDPA", "VF 100 ms TDPA",
                "VF 200 ms TDPA", "VF 500 ms TDPA", "PF 0 ms", "PF 100 ms", "PF 500 ms", "PF 100 ms TDPA",
                "PF 500 ms TDPA"]
@@ -136,6 +167,7 @@ BLOCKS = [
     Block("delay-scalpel", "docs/DELAY.md", "configs/study/delay.yaml", render_delay, DELAY_SHOWN),
     Block("delay-arms", "docs/DELAY.md", "configs/study/delay-arms.yaml", render_arms),
     Block("delay-one-operator", "docs/DELAY.md", "configs/study/delay-default-operator.yaml", render_one_operator),
+    Block("deadband-sweep", "docs/DATA_REDUCTION.md", "configs/study/deadband.yaml", render_deadband),
 ]
 
 

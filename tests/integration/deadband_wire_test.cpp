@@ -2,7 +2,7 @@
 // sends a 1.7 slave what its deadband decides — the very decisions the lockstep DeadbandLink makes for the
 // same demands — and a 1.6 slave every demand; a slave's keep-alives keep a master informed while its F_e
 // holds, the master's keep the slave's watchdog quiet while its demand holds, and a master that goes silent
-// is still caught; a 1.6 controller gets every tick. Each test takes under 2 s.
+// is still caught; a 1.6 or 1.5 controller gets every tick, and a 1.6 or 1.5 slave every demand. Each test takes under 2 s.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -25,7 +25,7 @@ namespace {
 using namespace std::chrono_literals;
 using protocol::MessageType;
 
-DeadbandConfig ten_percent() {
+DeadbandConfig wire_ten_percent() {
   DeadbandConfig c;
   c.k = 0.10;
   return c;
@@ -96,7 +96,7 @@ protocol::ForceDemand scripted_demand(int k) {
 
 /// The frame types a deadband sender decides on for the scripted demands (what DeadbandLink does).
 std::vector<std::uint8_t> decided(int ticks) {
-  DeadbandSender<protocol::ForceDemand> sender(ten_percent(), 1000);
+  DeadbandSender<protocol::ForceDemand> sender(wire_ten_percent(), 1000);
   std::vector<std::uint8_t> out;
   for (int k = 0; k < ticks; ++k) switch (sender.offer(scripted_demand(k))) {
       case PerceptualDeadband::Send::kSample:
@@ -116,7 +116,7 @@ std::vector<std::uint8_t> decided(int ticks) {
 std::vector<std::uint8_t> sent_to(std::uint8_t minor, int ticks) {
   RecordingSlave slave(minor);
   {
-    master::RealtimeClient client(slave.endpoint(), "master", 1000, 1.0, nullptr, ten_percent());
+    master::RealtimeClient client(slave.endpoint(), "master", 1000, 1.0, nullptr, wire_ten_percent());
     client.start();
     EXPECT_TRUE(client.wait_connected(2s)) << client.error();
     // Until the direct writer opens, demands go through the network thread's latest-value slot, where a
@@ -136,14 +136,14 @@ TEST(DeadbandOnTheWire, AMasterSendsA17SlaveExactlyTheLockstepDecisionsAndA16Sla
   const auto expected = decided(kTicks);
   EXPECT_LT(expected.size(), kTicks / 3u) << "the script must leave most ticks silent";
   EXPECT_EQ(sent_to(7, kTicks), expected);
-  const auto full = sent_to(6, kTicks);
-  EXPECT_EQ(full, std::vector<std::uint8_t>(kTicks, static_cast<std::uint8_t>(MessageType::kForceDemand)));
+  const std::vector<std::uint8_t> every_demand(kTicks, static_cast<std::uint8_t>(MessageType::kForceDemand));
+  for (const std::uint8_t minor : {6, 5}) EXPECT_EQ(sent_to(minor, kTicks), every_demand) << "1." << int(minor);
 }
 
 TEST(DeadbandOnTheWire, TheLockstepLinkCountsTheSameDecisions) {
   // The DeadbandLink over an in-process slave without its own deadband: its demand counts are the sender's.
   slave::InProcessLink inner(slave::SlaveConfig{}, 1000);
-  DeadbandLink link(inner, ten_percent(), 1000);
+  DeadbandLink link(inner, wire_ten_percent(), 1000);
   for (int k = 0; k < 400; ++k) link.exchange(scripted_demand(k), 0);
   const auto expected = decided(400);
   const auto count = [&](MessageType t) {
@@ -201,7 +201,7 @@ std::unique_ptr<FrameSocket> controller_of_minor(testing::SlaveFixture& slave, s
 
 TEST(DeadbandOnTheWire, KeepAlivesKeepTheSlavesWatchdogQuietAndASilentMasterIsStillCaught) {
   slave::SlaveConfig config;
-  config.deadband = ten_percent();
+  config.deadband = wire_ten_percent();
   testing::SlaveFixture slave(config);
   auto s = controller_of_minor(slave, 7);
   protocol::ForceDemand hold;  // the scalpel at rest in the air: F_e stays 0 N, inside the floor
@@ -225,22 +225,24 @@ TEST(DeadbandOnTheWire, KeepAlivesKeepTheSlavesWatchdogQuietAndASilentMasterIsSt
   s->send(protocol::Bye{"done"});
 }
 
-TEST(DeadbandOnTheWire, ADeadbandingSlaveServesA16ControllerEveryTick) {
+TEST(DeadbandOnTheWire, ADeadbandingSlaveServesA16OrA15ControllerEveryTick) {
   slave::SlaveConfig config;
-  config.deadband = ten_percent();
-  testing::SlaveFixture slave(config);
-  auto s = controller_of_minor(slave, 6);
-  protocol::ForceDemand hold;
-  hold.engaged = true;
-  const Heard heard = hear(*s, 300ms, [&] {
-    for (int i = 0; i < 10; ++i) s->send(hold);  // a 1.6 master has no keep-alive: it sends every tick
-  });
-  EXPECT_EQ(heard.keepalives, 0);
-  const auto ticks = heard.last_tick - heard.first_tick + 1;
-  ASSERT_GT(ticks, 100u);
-  EXPECT_GE(heard.feedback, static_cast<int>(0.9 * static_cast<double>(ticks)))
-      << heard.feedback << " frames over " << ticks << " ticks";
-  s->send(protocol::Bye{"done"});
+  config.deadband = wire_ten_percent();
+  for (const std::uint8_t minor : {6, 5}) {
+    testing::SlaveFixture slave(config);  // one each: no wait for the slave to let the first one go
+    auto s = controller_of_minor(slave, minor);
+    protocol::ForceDemand hold;
+    hold.engaged = true;
+    const Heard heard = hear(*s, 300ms, [&] {
+      for (int i = 0; i < 10; ++i) s->send(hold);  // an older master has no keep-alive: it sends every tick
+    });
+    EXPECT_EQ(heard.keepalives, 0) << "1." << int(minor);
+    const auto ticks = heard.last_tick - heard.first_tick + 1;
+    ASSERT_GT(ticks, 100u);
+    EXPECT_GE(heard.feedback, static_cast<int>(0.9 * static_cast<double>(ticks)))
+        << heard.feedback << " frames over " << ticks << " ticks to a controller of 1." << int(minor);
+    s->send(protocol::Bye{"done"});
+  }
 }
 
 }  // namespace

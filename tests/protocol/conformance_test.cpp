@@ -265,7 +265,7 @@ const std::string kKeepAlive =
 TEST(Conformance, AKeepAliveAsTheSpecWritesIt) {
   const auto bytes = hex(kKeepAlive);
   ASSERT_EQ(bytes.size(), 28u + 88u);
-  const Decoded d = decode_one(bytes);
+  const Decoded d = decode_vector(bytes);
   ASSERT_TRUE(d.result.ok()) << d.result.detail;
   const auto& k = std::get<KeepAlive>(d.result.message);
   EXPECT_EQ(k.position_m, (Vec3{0.1, 0, -0.002}));
