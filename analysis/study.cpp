@@ -36,6 +36,7 @@ master::MasterConfig master_for(const StudyConfig& study, const StudyCondition& 
   m.passivity = c.passivity;
   m.delay = c.delay(study.rate_hz);
   m.deadband.k = c.deadband_k;
+  if (c.deadband_floor_fs_n >= 0) m.deadband.floor = c.deadband_floor_fs_n;
   if (op.empty()) return m;  // no operators: the config's own device and its script
   m.device.kind.select("scripted_operator");
   m.device.kind.params<master::ScriptedOperatorSettings>().operator_file = op;
@@ -53,6 +54,7 @@ slave::SlaveConfig slave_for(const StudyConfig& study, const StudyCondition& c) 
   if (scalpel) model.set_numbers({{"free_damping_nspm", c.free_damping_nspm}});
   s.passivity = c.passivity;
   s.deadband.k = c.deadband_k;
+  if (c.deadband_floor_fe_n >= 0) s.deadband.floor = c.deadband_floor_fe_n;
   s.sessions = slave::Sessions::kIndependent;  // over TCP every operator gets a model of their own
   return s;
 }

@@ -53,6 +53,9 @@ struct StudyCondition {
   /// The perceptual deadband's k of both directions, F_s and F_e (docs/DATA_REDUCTION.md); the floors and
   /// the keep-alive are the base configs'. 0: every tick a frame each way.
   double deadband_k = 0;
+  /// The floors of the two deadbands in this condition [N; N·m on an arm]: F_s's (the master's) and F_e's
+  /// (the slave's); below zero (the default): the base config's.
+  double deadband_floor_fs_n = -1, deadband_floor_fe_n = -1;
   PaperValues paper;
 
   template <class V>
@@ -68,6 +71,10 @@ struct StudyCondition {
     choose(v, "passivity", passivity, kPassivityNames, "none, or tdpa on both sides (docs/MODELS.md)");
     v.number("deadband_k", deadband_k, between(0, 1),
              "the perceptual deadband's k, both ways (0.1 = 10 %; 0: off; docs/DATA_REDUCTION.md)");
+    v.number("deadband_floor_fs_n", deadband_floor_fs_n, between(-1, 1e3),
+             "the floor of F_s's deadband (the master's) [N; N*m for an arm]; -1: the master config's");
+    v.number("deadband_floor_fe_n", deadband_floor_fe_n, between(-1, 1e3),
+             "the floor of F_e's deadband (the slave's) [N; N*m for an arm]; -1: the slave config's");
     v.section("paper", paper, "what the paper reports for this condition, printed beside the measures");
   }
   /// The delay line this condition asks for at `rate_hz`.

@@ -18,5 +18,7 @@ device:
 # passivity: tdpa                       # keep a delayed link passive (docs/DELAY.md); the slave must say the same
 # delay: {forward_ticks: 50, backward_ticks: 50, jitter_ticks: 0, seed: 1}   # --lockstep only: 100 ms round trip
 # The perceptual deadband of F_s (docs/DATA_REDUCTION.md): off while k is 0 (a demand every tick). The floor
-# suits velocity-force's small F_s (c*v: 0.1 N at 10 mm/s); configs/study/deadband.yaml sweeps k.
-deadband: {k: 0, floor: 0.002, keepalive_ms: 10}
+# is the operator's motor noise on velocity-force's small F_s (c*v: 0.08 N at its median, wandering 0.011 N
+# around its 50 ms mean at the 90th percentile); configs/study/deadband.yaml sweeps k, deadband-floors.yaml
+# the floor.
+deadband: {k: 0, floor: 0.01, keepalive_ms: 10}

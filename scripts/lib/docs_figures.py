@@ -139,7 +139,7 @@ def render_deadband(by_name):
         return None
 
     def change(c, base, key):
-        if base is None or base["average"][key] == 0:
+        if base is None or base is c or base["average"][key] == 0:
             return f"{c['average'][key]:.2f}"
         return f"{c['average'][key]:.2f} ({100 * (c['average'][key] / base['average'][key] - 1):+.1f} %)"
 
@@ -168,6 +168,7 @@ BLOCKS = [
     Block("delay-arms", "docs/DELAY.md", "configs/study/delay-arms.yaml", render_arms),
     Block("delay-one-operator", "docs/DELAY.md", "configs/study/delay-default-operator.yaml", render_one_operator),
     Block("deadband-sweep", "docs/DATA_REDUCTION.md", "configs/study/deadband.yaml", render_deadband),
+    Block("deadband-floors", "docs/DATA_REDUCTION.md", "configs/study/deadband-floors.yaml", render_deadband),
 ]
 
 

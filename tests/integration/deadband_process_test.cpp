@@ -36,7 +36,7 @@ struct Pair {
   void start(double duration_s) {
     // The floors of configs/master-scalpel.yaml and configs/slave-scalpel.yaml (docs/DATA_REDUCTION.md).
     const std::string k = "  k: " + std::to_string(k_) + "\n";
-    const std::string master_yaml = "deadband:\n" + k + "  floor: 0.002\n";
+    const std::string master_yaml = "deadband:\n" + k + "  floor: 0.01\n";
     const std::string slave_yaml = "deadband:\n" + k + "  floor: 0.005\n";
     slave = std::make_unique<Process>(
         std::vector<std::string>{binary("slave/forcelink-slave"), "--config",
