@@ -61,12 +61,13 @@ struct PayloadWriter {
     const bool detail = m.in_contact && m.contact_obstacle != kNoObstacle && peer_minor >= 3;
     const bool energies = peer_minor >= 4;
     const bool wait = m.demand_wait_ns != kNoDemandWait && peer_minor >= 5;
+    const bool damped = m.passivity_ticks != 0 && peer_minor >= 7;
     put_vec(w, m.env_force_n);
     put_vec(w, m.slave_position_m);
     put_vec(w, m.slave_velocity_mps);
     w.u8(static_cast<std::uint8_t>((m.in_contact ? 1u : 0u) | (m.demand_zeroed ? 2u : 0u) |
                                    (m.model_fault ? 4u : 0u) | (detail ? 8u : 0u) | (energies ? 16u : 0u) |
-                                   (wait ? 32u : 0u)));
+                                   (wait ? 32u : 0u) | (damped ? 64u : 0u)));
     w.f64(m.depth_m);
     w.u64(m.slave_tick);
     w.u32(m.echo_sequence);
@@ -80,6 +81,7 @@ struct PayloadWriter {
       w.f64(m.energy_out_j);
     }
     if (wait) w.u32(m.demand_wait_ns);
+    if (damped) w.u32(m.passivity_ticks);
   }
   void operator()(const Heartbeat&) {}
   void operator()(const Bye& m) { text(m.reason, kMaxReasonBytes); }
@@ -92,6 +94,7 @@ struct PayloadWriter {
     w.u32(m.echo_sequence);
     w.u64(m.echo_timestamp_ns);
     w.u32(m.held_ticks);
+    w.u32(m.passivity_ticks);
   }
 };
 
@@ -238,7 +241,7 @@ EnvFeedback read_env_feedback(PayloadReader& r) {
   m.slave_position_m = r.vec("slave_position_m");
   m.slave_velocity_mps = r.vec("slave_velocity_mps");
   const std::uint8_t flags = r.u8();
-  if (flags & ~0x3Fu) r.fail(ProtocolError::kInvalidEnum, "feedback flags");
+  if (flags & ~0x7Fu) r.fail(ProtocolError::kInvalidEnum, "feedback flags");
   if ((flags & 8u) && !(flags & 1u)) r.fail(ProtocolError::kInvalidEnum, "contact detail without contact");
   m.in_contact = (flags & 1u) != 0;
   m.demand_zeroed = (flags & 2u) != 0;
@@ -262,6 +265,11 @@ EnvFeedback read_env_feedback(PayloadReader& r) {
     m.demand_wait_ns = r.u32();
     if (m.demand_wait_ns == kNoDemandWait) r.fail(ProtocolError::kValueOutOfRange, "demand_wait_ns");
   }
+  if (flags & 64u) {
+    m.passivity_ticks = r.u32();
+    if (m.passivity_ticks == 0 || m.passivity_ticks > m.slave_tick)
+      r.fail(ProtocolError::kValueOutOfRange, "passivity_ticks");
+  }
   return m;
 }
 
@@ -275,6 +283,8 @@ KeepAlive read_keep_alive(PayloadReader& r) {
   m.echo_sequence = r.u32();
   m.echo_timestamp_ns = r.u64();
   m.held_ticks = r.u32();
+  m.passivity_ticks = r.u32();
+  if (m.passivity_ticks > m.slave_tick) r.fail(ProtocolError::kValueOutOfRange, "passivity_ticks");
   return m;
 }
 

@@ -129,6 +129,10 @@ struct EnvFeedback {
   /// with (docs/LATENCY.md). kNoDemandWait: not sent (lockstep, a tick that applied no new demand, an older
   /// peer).
   std::uint32_t demand_wait_ns = kNoDemandWait;
+  /// Since 1.7 (flag bit 6): the ticks the slave's passivity controller has damped F_s (τ_s) since this
+  /// master's channels began, at most the slave tick — the slave's share of the summary's "TDPA damped N
+  /// ticks", over a network too. 0: none (and not sent).
+  std::uint32_t passivity_ticks = 0;
   friend bool operator==(const EnvFeedback&, const EnvFeedback&) = default;
 };
 
@@ -155,6 +159,7 @@ struct KeepAlive {
   std::uint32_t echo_sequence = 0;      ///< a slave: the last master frame heard (sample or keep-alive)
   std::uint64_t echo_timestamp_ns = 0;  ///< a slave: that frame's timestamp, for the master's age
   std::uint32_t held_ticks = 0;         ///< the sender's ticks since the held sample was sent: its age
+  std::uint32_t passivity_ticks = 0;    ///< a slave's, as its EnvFeedback carries it; 0 from a master
   friend bool operator==(const KeepAlive&, const KeepAlive&) = default;
 };
 

@@ -1,5 +1,6 @@
 #include "slave/slave_core.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "common/model/coupling.hpp"
@@ -71,6 +72,7 @@ protocol::EnvFeedback SlaveCore::step(const protocol::ForceDemand& demand, bool 
   fb.demand_zeroed = zeroed;
   fb.energy_in_j = backward_.energy();
   fb.energy_out_j = forward_.energy();
+  fb.passivity_ticks = static_cast<std::uint32_t>(std::min<std::uint64_t>(forward_.active_ticks(), 0xFFFFFFFFu));
   // The finiteness guard: a model that diverged (or a sensor that broke) must not reach the wire, where a
   // NaN or a value beyond ±kMaxMagnitude is a protocol error that would drop the link. Its feedback says
   // "fault", carries zeros, and the demand stays at zero until the state is back within bounds. A hardware

@@ -60,7 +60,7 @@ forcelink_test(deadband_tests codec/perceptual_deadband_test.cpp integration/dea
 target_link_libraries(deadband_tests PRIVATE forcelink_master forcelink_slave forcelink_analysis)
 target_include_directories(deadband_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 
-forcelink_test(deadband_process_tests integration/deadband_process_test.cpp)
+forcelink_test(deadband_process_tests integration/deadband_process_test.cpp integration/tdpa_count_process_test.cpp)
 target_link_libraries(deadband_process_tests PRIVATE forcelink_analysis)
 target_include_directories(deadband_process_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 add_dependencies(deadband_process_tests forcelink-master forcelink-slave)
@@ -206,8 +206,13 @@ if(NOT FORCELINK_SANITIZE)
   add_test(NAME Docs.TheDelayFiguresMatchWhatTheirProgramsPrint
            COMMAND ${PROJECT_SOURCE_DIR}/scripts/docs-figures --check
                    --only delay-scalpel,delay-arms,delay-one-operator --build ${PROJECT_BINARY_DIR})
+  # docs/DATA_REDUCTION.md's deadband sweep and floors (issue 37): about 16 s of CPU.
+  add_test(NAME Docs.TheDeadbandFiguresMatchWhatTheirProgramPrints
+           COMMAND ${PROJECT_SOURCE_DIR}/scripts/docs-figures --check --only deadband-sweep,deadband-floors
+                   --build ${PROJECT_BINARY_DIR})
   set_tests_properties(Docs.TheOperatorStudysFiguresMatchWhatItsProgramPrints
-                       Docs.TheDelayFiguresMatchWhatTheirProgramsPrint PROPERTIES TIMEOUT 900)
+                       Docs.TheDelayFiguresMatchWhatTheirProgramsPrint
+                       Docs.TheDeadbandFiguresMatchWhatTheirProgramPrints PROPERTIES TIMEOUT 900)
 endif()
 
 # House style's "small functions": no function in the project's C++ over 80 lines (scripts/check-function-length).

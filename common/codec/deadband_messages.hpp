@@ -41,6 +41,7 @@ inline protocol::KeepAlive keep_alive_of(const protocol::EnvFeedback& f, std::ui
   k.echo_sequence = f.echo_sequence;
   k.echo_timestamp_ns = f.echo_timestamp_ns;
   k.held_ticks = held_ticks;
+  k.passivity_ticks = f.passivity_ticks;
   return k;
 }
 
@@ -59,6 +60,7 @@ inline void hold_with(protocol::EnvFeedback& held, const protocol::KeepAlive& k)
   held.slave_tick = k.slave_tick;
   held.echo_sequence = k.echo_sequence;
   held.echo_timestamp_ns = k.echo_timestamp_ns;
+  held.passivity_ticks = k.passivity_ticks;
   held.demand_wait_ns = protocol::kNoDemandWait;  // a keep-alive applies no new demand
 }
 

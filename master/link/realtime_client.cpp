@@ -144,15 +144,22 @@ std::optional<DeadbandCounts> RealtimeClient::deadband_counts() const {
   return c;
 }
 
+std::optional<std::uint64_t> RealtimeClient::slave_passivity_ticks() const {
+  if (!slave_counts_damping_.load()) return std::nullopt;
+  return slave_passivity_ticks_.load();
+}
+
 void RealtimeClient::on_stream(const Message& m) {
   if (const auto* fb = std::get_if<EnvFeedback>(&m)) {
     feedback_samples_.fetch_add(1, std::memory_order_relaxed);
+    slave_passivity_ticks_.store(fb->passivity_ticks, std::memory_order_relaxed);
     held_ = *fb;
     feedback_box_.publish({*fb, monotonic_ns(), true, 0.0});
     return;
   }
   const auto& alive = std::get<KeepAlive>(m);
   feedback_keepalives_.fetch_add(1, std::memory_order_relaxed);
+  slave_passivity_ticks_.store(alive.passivity_ticks, std::memory_order_relaxed);
   if (!held_) return;  // nothing held yet: the loop still sees no feedback, and renders nothing
   hold_with(*held_, alive);
   if (alive.held_ticks > longest_feedback_hold_.load(std::memory_order_relaxed))
@@ -251,6 +258,8 @@ void RealtimeClient::on_message(Message&& m) {
       slave_deadbands_.store(LinkWelcome::decode(w.parameters).feedback_deadband().on());
       // A slave of 1.6 or before knows no keep-alive: it gets a demand every tick.
       deadband_session_.store(deadband_.on() && w.version.minor >= 7);
+      slave_counts_damping_.store(w.version.minor >= 7);  // a 1.7 slave's frames carry its TDPA count
+      slave_passivity_ticks_.store(0);
       epoch_.fetch_add(1);
       conn_->enable_direct();
       direct_.set(conn_);

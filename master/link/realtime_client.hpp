@@ -52,6 +52,7 @@ class RealtimeClient final : public RealtimeLink {
   const Feedback& feedback(bool* fresh = nullptr) noexcept override { return feedback_box_.read(fresh); }
   [[nodiscard]] std::uint64_t silence_allowance_ns() const noexcept override;
   [[nodiscard]] std::optional<DeadbandCounts> deadband_counts() const override;
+  [[nodiscard]] std::optional<std::uint64_t> slave_passivity_ticks() const override;
 
  private:
   void connect();
@@ -98,6 +99,9 @@ class RealtimeClient final : public RealtimeLink {
   DeadbandConfig deadband_;
   std::atomic<std::uint64_t> epoch_{0};
   std::atomic<bool> deadband_session_{false};
+  // The slave's TDPA count as its latest frame carried it (1.7), kept when the connection closes.
+  std::atomic<bool> slave_counts_damping_{false};
+  std::atomic<std::uint32_t> slave_passivity_ticks_{0};
   std::uint64_t codec_epoch_ = 0;
   std::optional<DeadbandSender<protocol::ForceDemand>> codec_;
   std::atomic<std::uint64_t> ticks_{0}, samples_{0}, keepalives_{0};

@@ -38,6 +38,7 @@ EnvFeedback TcpLockstepLink::exchange(const ForceDemand& demand, std::uint64_t /
       if (fb->echo_sequence != seq)
         throw ProtocolViolation("lockstep feedback answers demand " + std::to_string(fb->echo_sequence) +
                                 ", expected " + std::to_string(seq));
+      slave_passivity_ticks_ = fb->passivity_ticks;
       return *fb;
     }
     if (const auto* bye = std::get_if<Bye>(&reply->message))

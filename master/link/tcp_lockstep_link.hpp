@@ -20,6 +20,11 @@ class TcpLockstepLink final : public LockstepLink {
 
   [[nodiscard]] const protocol::Welcome& welcome() const override { return welcome_; }
   protocol::EnvFeedback exchange(const protocol::ForceDemand& demand, std::uint64_t timestamp_ns) override;
+  /// A slave of 1.7 or later says in each feedback how many ticks its passivity controller damped.
+  [[nodiscard]] std::optional<std::uint64_t> slave_passivity_ticks() const override {
+    if (welcome_.version.minor < 7) return std::nullopt;
+    return slave_passivity_ticks_;
+  }
   /// Says Bye and closes.
   void close(const std::string& reason);
 
@@ -28,6 +33,7 @@ class TcpLockstepLink final : public LockstepLink {
   protocol::Welcome welcome_;
   std::chrono::milliseconds timeout_;
   bool open_ = true;
+  std::uint64_t slave_passivity_ticks_ = 0;  // the latest feedback's
 };
 
 }  // namespace forcelink::master

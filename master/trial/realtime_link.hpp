@@ -32,6 +32,9 @@ class RealtimeLink {
   /// The frames each way so far, when either side deadbands (the demands as this side sent them, the
   /// feedback as it arrived).
   [[nodiscard]] virtual std::optional<DeadbandCounts> deadband_counts() const { return std::nullopt; }
+  /// The ticks the slave's passivity controller damped, as its latest frame said (a slave of 1.7 or later;
+  /// none from an older one, which only logs its own).
+  [[nodiscard]] virtual std::optional<std::uint64_t> slave_passivity_ticks() const { return std::nullopt; }
 };
 
 }  // namespace forcelink::master

@@ -132,6 +132,7 @@ TrialSummary run_realtime(RealtimeLink& link, TrialParts& parts, const TrialOpti
   summary.duration_s = static_cast<double>(last_k + 1) / realtime.rate_hz;  // wall time, missed deadlines too
   summary.reconnects = link.reconnects();
   summary.deadband = link.deadband_counts();
+  summary.slave_passivity_ticks = link.slave_passivity_ticks();
   return summary;
 }
 

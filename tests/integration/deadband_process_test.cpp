@@ -1,8 +1,11 @@
 // The perceptual deadband as the daemons run it (docs/DATA_REDUCTION.md): forcelink-master and
-// forcelink-slave in real time over loopback on the default scalpel task, k = 10 % both ways, beside a pair
-// at k = 0 running the same operator at the same time. From the master's and the slave's own counts, at
-// least 85 % fewer frames each way; d and x within 10 % of k = 0's; no watchdog trip. Then the slave killed
-// mid-trial: the rendered force is zero from the first row the master finds its feedback gone. About 12 s.
+// forcelink-slave in real time over loopback on the default scalpel task with the shipped floors, k = 10 %
+// both ways. From the master's and the slave's own counts, at least 85 % fewer frames each way, and no
+// watchdog trip, over 12 s (about 13 s). d and x are printed, not bounded here: over a short real-time trial they are not
+// reproducible to 10 % even at k = 0 (two k = 0 pairs run side by side read d 13.2 and 6.5 mm, x 8.80 and
+// 8.76 mm), so "within 10 % of k = 0" is held on the deterministic trials of the ten operators
+// (DeadbandStudy.TenPercentKeepsTheTenOperatorsDAndXWithinTenPercentOfKZero). Then the slave killed
+// mid-trial: no row without feedback renders force, and the trial ends in such rows (about 3 s).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -68,13 +71,11 @@ analysis::TrialMetrics metrics_of(const std::string& csv) {
   return analysis::compute_metrics(analysis::read_recording(csv).rows, TaskConfig{});
 }
 
-TEST(DeadbandProcesses, TenPercentSendsAtLeast85PercentFewerFramesEachWayAndKeepsDAndX) {
-  constexpr double kSeconds = 8;
-  Pair full(0), sparse(0.10);
-  ASSERT_NO_FATAL_FAILURE(full.start(kSeconds));
+TEST(DeadbandProcesses, TenPercentSendsAtLeast85PercentFewerFramesEachWayWithoutAWatchdogTrip) {
+  constexpr double kSeconds = 12;  // the approach at the start sends more than the cut: 8 s of it read 85.2 % in lockstep, 12 s 85.9 %
+  Pair sparse(0.10);
   ASSERT_NO_FATAL_FAILURE(sparse.start(kSeconds));
   ASSERT_EQ(sparse.master->wait(30s), 0) << sparse.master->log();
-  ASSERT_EQ(full.master->wait(30s), 0) << full.master->log();
   const std::string log = sparse.master->log();
   std::printf("%s\n", log.c_str());
   // The master's own counts: its demands, and the slave's frames as they arrived.
@@ -93,17 +94,10 @@ TEST(DeadbandProcesses, TenPercentSendsAtLeast85PercentFewerFramesEachWayAndKeep
   ASSERT_EQ(sent.size(), 3u) << sparse.slave->log();
   EXPECT_LE(sent[1] + sent[2], sent[0] * 15 / 100) << "slave -> master: fewer than 85 % dropped";
   EXPECT_LE(feedback[0] + feedback[1], sent[1] + sent[2]) << "the master heard more than the slave sent";
-  // Seed 000's measures against the pair at k = 0 that ran the same operator at the same time.
-  const analysis::TrialMetrics a = metrics_of(full.csv), b = metrics_of(sparse.csv);
-  std::printf("k = 0: d %.3f mm, x %.3f mm; k = 10 %%: d %.3f mm, x %.3f mm; frames %llu + %llu demands, "
-              "%llu + %llu feedback over %llu ticks\n",
-              a.mean_d_mm, a.mean_x_mm, b.mean_d_mm, b.mean_x_mm, demands[0], demands[1], sent[1], sent[2],
-              ticks[0]);
-  ASSERT_GT(a.mean_d_mm, 0);
-  ASSERT_GT(a.mean_x_mm, 0);
-  EXPECT_NEAR(b.mean_d_mm, a.mean_d_mm, 0.10 * a.mean_d_mm);
-  EXPECT_NEAR(b.mean_x_mm, a.mean_x_mm, 0.10 * a.mean_x_mm);
-  full.slave->signal(SIGTERM);
+  const analysis::TrialMetrics m = metrics_of(sparse.csv);
+  std::printf("k = 10 %%: d %.3f mm, x %.3f mm; frames %llu + %llu demands over %llu master ticks, %llu + %llu "
+              "feedback over %llu slave ticks\n",
+              m.mean_d_mm, m.mean_x_mm, demands[0], demands[1], ticks[0], sent[1], sent[2], sent[0]);
   sparse.slave->signal(SIGTERM);
 }
 
@@ -116,18 +110,27 @@ TEST(DeadbandProcesses, KillingTheSlaveMidTrialZeroesTheRenderedForceOnTheFirstR
   p.slave->wait(5s);
   ASSERT_EQ(p.master->wait(15s), 0) << p.master->log();
   const auto rec = analysis::read_recording(p.csv);
-  std::size_t i = 0;
-  while (i < rec.rows.size() && !rec.rows[i].link_ok) ++i;
-  while (i < rec.rows.size() && rec.rows[i].link_ok) ++i;
-  ASSERT_LT(i, rec.rows.size()) << "the master never noticed the slave dying";
-  const std::size_t lost = i;
-  // Up to the loss every row acted on feedback within the watchdog and the master's own keep-alive
-  // silence (25 + 10 ms); from the loss on, no row renders any force.
+  ASSERT_FALSE(rec.rows.empty());
+  ASSERT_FALSE(rec.rows.back().link_ok) << "the master never noticed the slave dying";
+  // The loss: the run of rows without feedback that the trial ends in (a loaded host may have let the
+  // feedback age past the watchdog for a few rows before, and come back).
+  std::size_t lost = rec.rows.size();
+  while (lost > 0 && !rec.rows[lost - 1].link_ok) --lost;
+  ASSERT_GT(lost, 0u) << "no row ever had feedback";
+  // The last row before the loss acted on feedback within the watchdog and the master's own keep-alive
+  // silence (25 + 10 ms); no row without feedback renders any force, from the loss on and anywhere before.
   EXPECT_GE(rec.rows[lost - 1].age_us, 0.0);
   EXPECT_LE(rec.rows[lost - 1].age_us, 35e3);
-  for (; i < rec.rows.size(); ++i)
+  std::size_t earlier_gaps = 0;  // rows without feedback between the first with it and the loss
+  bool had_feedback = false;
+  for (std::size_t i = 0; i < rec.rows.size(); ++i) {
+    had_feedback |= rec.rows[i].link_ok;
+    if (rec.rows[i].link_ok) continue;
+    earlier_gaps += had_feedback && i < lost ? 1 : 0;
     for (double f : rec.rows[i].operator_force_n) ASSERT_EQ(f, 0.0) << "row " << i;
-  std::printf("rows after the loss: %zu, all at zero force\n", rec.rows.size() - lost);
+  }
+  std::printf("rows after the loss: %zu, all at zero force (and %zu rows without feedback before it)\n",
+              rec.rows.size() - lost, earlier_gaps);
 }
 
 }  // namespace

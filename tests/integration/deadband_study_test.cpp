@@ -1,7 +1,7 @@
 // The deadband in lockstep and in process (docs/DATA_REDUCTION.md): a sweep is reproducible bit for bit, the
 // default scalpel task loses at least 85 % of its frames each way at k = 10 %, and under a 100 ms round
 // trip TDPA keeps the link's energy at or below zero at every tick with the deadband on, where the plain
-// link's is reported. One operator, two rounds of a short path: about 3 s in all.
+// link's is reported; the ten operators' d and x at k = 10 % stay within 10 % of k = 0. About 6 s in all.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -47,6 +47,28 @@ TEST(DeadbandStudy, ASweepIsReproducibleAndTenPercentSheds85PercentOfTheFramesEa
   EXPECT_GE(sparse.demand_reduction(), 0.85);
   EXPECT_GE(sparse.feedback_reduction(), 0.85);
   EXPECT_TRUE(first[1].trials[0].finished) << first[1].trials[0].ended_by;
+}
+
+TEST(DeadbandStudy, TenPercentKeepsTheTenOperatorsDAndXWithinTenPercentOfKZero) {
+  // The shipped sweep's first and fourth conditions (configs/study/deadband.yaml, the shipped floors): the
+  // ten operators' mean d and x at k = 10 % against k = 0, and the frames each way.
+  StudyConfig study = config::load_file<StudyConfig>(forcelink::testing::source_file("configs/study/deadband.yaml"));
+  std::erase_if(study.conditions, [](const StudyCondition& c) { return c.name != "k 0" && c.name != "k 10%"; });
+  ASSERT_EQ(study.conditions.size(), 2u);
+  ASSERT_EQ(study.operators.size(), 10u);
+  const auto results = run_study(study, {false, "", 2});
+  const TrialMetrics& full = results[0].average;
+  const TrialMetrics& sparse = results[1].average;
+  const LinkTraffic link = link_of(results[1]);
+  std::printf("ten operators, k = 0: d %.3f mm, x %.3f mm; k = 10 %%: d %.3f mm, x %.3f mm; %.1f %% and %.1f %% "
+              "fewer frames\n",
+              full.mean_d_mm, full.mean_x_mm, sparse.mean_d_mm, sparse.mean_x_mm, 100 * link.demand_reduction(),
+              100 * link.feedback_reduction());
+  EXPECT_NEAR(sparse.mean_d_mm, full.mean_d_mm, 0.10 * full.mean_d_mm);
+  EXPECT_NEAR(sparse.mean_x_mm, full.mean_x_mm, 0.10 * full.mean_x_mm);
+  EXPECT_GE(link.demand_reduction(), 0.85);
+  EXPECT_GE(link.feedback_reduction(), 0.85);
+  EXPECT_EQ(results[1].finished, 10);
 }
 
 TEST(DeadbandStudy, UnderDelayTdpaKeepsTheLinksEnergyAtOrBelowZeroAtEveryTickWithTheDeadband) {

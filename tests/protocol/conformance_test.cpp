@@ -243,7 +243,8 @@ std::string strip(std::string s) {
 }
 
 // KeepAlive (since 1.7): position (0.1, 0, -0.002) m, velocity (0, 0.5, 0) m/s, W_in 1.25 J, W_out 0.5 J,
-// slave tick 42, echo sequence 7, echo timestamp 123000 ns, held 30 ticks; sequence 3, timestamp 5000 ns.
+// slave tick 42, echo sequence 7, echo timestamp 123000 ns, held 30 ticks, the slave's TDPA damped 5 ticks;
+// sequence 3, timestamp 5000 ns.
 const std::string kKeepAlive =
     "464c4e4b"
     "0107"
@@ -251,8 +252,8 @@ const std::string kKeepAlive =
     "00"
     "03000000"
     "8813000000000000"
-    "58000000"
-    "2066926f"
+    "5c000000"
+    "827b6a0e"
     "9a9999999999b93f0000000000000000fca9f1d24d6260bf"  // position
     "0000000000000000000000000000e03f0000000000000000"  // velocity
     "000000000000f43f"  // W_in
@@ -260,11 +261,12 @@ const std::string kKeepAlive =
     "2a00000000000000"  // slave tick
     "07000000"  // echo sequence
     "78e0010000000000"  // echo timestamp
-    "1e000000";  // held ticks
+    "1e000000"  // held ticks
+    "05000000";  // the slave's damped ticks
 
 TEST(Conformance, AKeepAliveAsTheSpecWritesIt) {
   const auto bytes = hex(kKeepAlive);
-  ASSERT_EQ(bytes.size(), 28u + 88u);
+  ASSERT_EQ(bytes.size(), 28u + 92u);
   const Decoded d = decode_vector(bytes);
   ASSERT_TRUE(d.result.ok()) << d.result.detail;
   const auto& k = std::get<KeepAlive>(d.result.message);
@@ -276,6 +278,7 @@ TEST(Conformance, AKeepAliveAsTheSpecWritesIt) {
   EXPECT_EQ(k.echo_sequence, 7u);
   EXPECT_EQ(k.echo_timestamp_ns, 123000u);
   EXPECT_EQ(k.held_ticks, 30u);
+  EXPECT_EQ(k.passivity_ticks, 5u);
   expect_reencodes(d, bytes);
 }
 
@@ -289,8 +292,8 @@ TEST(Conformance, AKeepAliveWithANegativeEnergyOrAByteShortIsRefused) {
   auto bytes = hex(kKeepAlive);
   FrameHeader h;
   h.type = 8;
-  h.payload_length = 87;
-  std::span<const std::uint8_t> payload(bytes.data() + 28, 87);
+  h.payload_length = 91;
+  std::span<const std::uint8_t> payload(bytes.data() + 28, 91);
   EXPECT_EQ(decode(h, payload).error, ProtocolError::kTruncatedPayload);
 }
 
@@ -412,6 +415,59 @@ TEST(Conformance, EnvFeedbackWithTheDemandsWaitAsTheSpecWritesIt) {
   EXPECT_EQ(decode(h, payload).error, ProtocolError::kValueOutOfRange);
   payload.resize(payload.size() - 2);
   EXPECT_EQ(decode(h, payload).error, ProtocolError::kTruncatedPayload);
+}
+
+// The same feedback from a 1.7 slave whose passivity controller has damped F_s on 17 ticks (flag bit 6).
+const std::string kFeedbackDamped =
+    "464c4e4b"
+    "0107"
+    "05"
+    "00"
+    "07000000"
+    "b80b000000000000"
+    "7d000000"
+    "a04bf600"
+    "000000000000e03f"
+    "0000000000000000"
+    "0000000000000000"
+    "fca9f1d24d62503f"
+    "fca9f1d24d62603f"
+    "fa7e6abc749368bf"
+    "0000000000000000"
+    "0000000000000000"
+    "0000000000000000"
+    "73"
+    "fca9f1d24d62703f"
+    "2a00000000000000"
+    "01000000"
+    "d007000000000000"
+    "000000000000c03f"
+    "000000000000b03f"
+    "90d00300"
+    "11000000";
+
+TEST(Conformance, EnvFeedbackWithTheSlavesTdpaCountAsTheSpecWritesIt) {
+  const auto bytes = hex(strip(kFeedbackDamped));
+  const auto d = decode_vector(bytes);
+  ASSERT_TRUE(d.result.ok()) << d.result.detail;
+  const auto& m = std::get<EnvFeedback>(d.result.message);
+  EXPECT_EQ(m.passivity_ticks, 17u);
+  EXPECT_EQ(m.demand_wait_ns, 250'000u);
+  expect_reencodes(d, bytes);
+  // A 1.6 peer gets the 1.6 feedback, byte for byte: its strict decoder would refuse bit 6.
+  EXPECT_EQ(payload_of(encode(d.result.message, {7, 3000, 0, 6})), payload_of(hex(strip(kFeedbackWithWait))));
+  // None damped: the bit is clear, for a 1.7 peer too.
+  EnvFeedback none = m;
+  none.passivity_ticks = 0;
+  EXPECT_EQ(encode(none, {7, 3000, 0}), hex(strip(kFeedbackWithWait)));
+  // A count of more ticks than the slave has taken, or an announced zero, is no count.
+  FrameHeader h;
+  h.type = static_cast<std::uint8_t>(MessageType::kEnvFeedback);
+  std::vector<std::uint8_t> payload(bytes.begin() + kHeaderSize, bytes.end());
+  payload[payload.size() - 4] = 43;  // slave tick 42
+  EXPECT_EQ(decode(h, payload).error, ProtocolError::kValueOutOfRange);
+  payload[payload.size() - 4] = 0;
+  EXPECT_EQ(decode(h, payload).error, ProtocolError::kValueOutOfRange);
 }
 
 TEST(Conformance, EnvFeedbackWithTheContactDetailAsTheSpecWritesIt) {
