@@ -86,7 +86,7 @@ std::filesystem::path resolve_target(const ViewOptions& o, std::string_view targ
 class WsSession : public std::enable_shared_from_this<WsSession> {
  public:
   WsSession(tcp::socket socket, ViewServer& server, bool foxglove)
-      : peer_(peer_address(socket)),
+      : peer_(source_block(socket)),
         ws_(std::move(socket)),
         server_(server),
         foxglove_(foxglove),
@@ -159,7 +159,9 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
     if (closed_) return;
     closed_ = true;
     server_.peer_log().warn(peer_, kind,
-                            std::string(foxglove_ ? "a Foxglove client " : "a view ") + why + ": dropped");
+                            std::string(foxglove_ ? "a Foxglove client " : "a view ") + why +
+                                ": dropped, its address refused for a while");
+    server_.cool_down(peer_);
     beast::error_code ignored;
     beast::get_lowest_layer(ws_).socket().close(ignored);
     control_.clear(), states_.clear(), queued_bytes_ = 0;
@@ -282,7 +284,7 @@ namespace {
 class HttpSession : public std::enable_shared_from_this<HttpSession> {
  public:
   HttpSession(tcp::socket socket, ViewServer& server, std::shared_ptr<HttpPeers> peers, Admission::PeerId id)
-      : source_(peer_address(socket)), stream_(std::move(socket)), server_(server), peers_(std::move(peers)), id_(id) {}
+      : source_(source_block(socket)), stream_(std::move(socket)), server_(server), peers_(std::move(peers)), id_(id) {}
   ~HttpSession() {
     peers_->admission.left(id_);
     peers_->close.erase(id_);
@@ -409,7 +411,15 @@ void ViewServer::stop() {
 void ViewServer::accept() {
   acceptor_.async_accept([this](beast::error_code ec, tcp::socket socket) {
     if (ec || stopped_) return;
-    const std::string source = peer_address(socket);
+    const std::string source = source_block(socket);
+    if (const std::uint64_t left = cool_down_.left_ns(source, monotonic_ns()); left > 0) {
+      log_.warn(source, "cooling down",
+                "dropped lately for flooding or not reading: refused for " +
+                    std::to_string((left + 999'999'999) / 1'000'000'000) + " s more");
+      beast::error_code ignored;
+      socket.close(ignored);
+      return accept();
+    }
     const Admission::Decision d = http_peers_->admission.arrive(source);
     for (const Admission::PeerId evicted : d.evicted)
       if (const auto it = http_peers_->close.find(evicted); it != http_peers_->close.end()) it->second();
@@ -488,7 +498,15 @@ void ViewServer::tick() {
     const bool watched = !views_.empty() || (igtl_ && igtl_->clients() > 0);
     if (watched && updates != last_updates_) {
       last_updates_ = updates;
-      send(source_.latest());
+      // The count and the state are read one after the other while the source's thread writes: a count
+      // read before a frame and a state read after it would send that state again at the next change of
+      // the count (seen beside two busy loops: one of 288 states not newer). So the state says what is new.
+      const ViewState s = source_.latest();
+      const ViewServer::SentKey key{s.slave.slave_tick, s.master.t_s, s.slave_connected};
+      if (key != last_sent_) {
+        last_sent_ = key;
+        send(s);
+      }
     }
     tick();
   });

@@ -12,6 +12,7 @@
 #include <optional>
 #include <set>
 #include <string>
+#include <tuple>
 
 #include <boost/asio.hpp>
 
@@ -72,6 +73,8 @@ class ViewServer {
   void leave(const std::shared_ptr<WsSession>& s);
   [[nodiscard]] PageFiles& files() { return files_; }
   [[nodiscard]] PeerLog& peer_log() { return log_; }
+  /// A peer dropped for flooding or not reading: its address is refused at accept for a while.
+  void cool_down(const std::string& peer) { cool_down_.offend(peer, monotonic_ns()); }
 
  private:
   void accept();
@@ -84,10 +87,14 @@ class ViewServer {
   boost::asio::ip::tcp::acceptor acceptor_;
   PageFiles files_;
   PeerLog log_{"view"};
+  CoolDown cool_down_;
   std::shared_ptr<HttpPeers> http_peers_;
   boost::asio::steady_timer timer_;
   std::set<std::shared_ptr<WsSession>> views_;
   std::uint64_t last_updates_ = 0, sent_ = 0;
+  /// What tells one state from the next: the slave's tick, the master's time, the link's state.
+  using SentKey = std::tuple<std::uint64_t, double, bool>;
+  std::optional<SentKey> last_sent_;
   bool stopped_ = false;
   std::string session_id_;  // Foxglove's: tells a reconnecting client this is another server
   ViewScene scene_;

@@ -54,11 +54,12 @@ struct ViewFixture {
   std::unique_ptr<ViewServer> server;
   std::thread thread;
 
-  explicit ViewFixture(ViewOptions o = {}) {
+  /// `states`: where the server reads its states (default: the slave's observer session).
+  explicit ViewFixture(ViewOptions o = {}, StateSource* states = nullptr) {
     o.listen = {boost::asio::ip::make_address("127.0.0.1"), 0};
     o.web_root = web.root;
     o.three_dir = web.root / "three";
-    server = std::make_unique<ViewServer>(io, o, source);
+    server = std::make_unique<ViewServer>(io, o, states ? *states : source);
     server->start();
     thread = std::thread([this] { io.run(); });
   }
@@ -100,6 +101,11 @@ struct Client {
     ws.read(b);
     return nlohmann::json::parse(beast::buffers_to_string(b.data()));
   }
+  /// The next state's slave tick (other messages passed over).
+  std::int64_t next_state_tick() {
+    for (;;)
+      if (const auto m = next(); m.at("type") == "state") return m.at("tick");
+  }
   /// Reads until the server closes; the close code (0: it did not within the reads allowed).
   int until_closed(int reads = 1000) {
     for (int i = 0; i < reads; ++i) {
@@ -140,13 +146,44 @@ TEST(ViewServer, AViewGetsTheWelcomeThenAStreamOfEverNewerStates) {
   EXPECT_EQ(welcome.at("parameters").at("mass_kg"), 0.05);
   EXPECT_EQ(welcome.at("task").at("path_m").size(), 4u);
   std::int64_t last_tick = -1;
-  for (int states = 0; states < 50;) {
-    const auto m = c.next();
-    if (m.at("type") != "state") continue;
-    const std::int64_t tick = m.at("tick");
+  for (int states = 0; states < 50; ++states) {
+    const std::int64_t tick = c.next_state_tick();
     ASSERT_GT(tick, last_tick) << "state " << states << " is not newer than the one before";
     last_tick = tick;
-    ++states;
+  }
+}
+
+/// A source whose count moves at every look while its state moves at every third: as when a frame lands
+/// between the server's reading of the count and of the state, again and again.
+class RacingSource final : public StateSource {
+ public:
+  explicit RacingSource(StateSource& real) : real_(real) {}
+  [[nodiscard]] protocol::Welcome welcome() const override { return real_.welcome(); }
+  [[nodiscard]] std::uint64_t updates() const override { return ++counted_; }
+  [[nodiscard]] ViewState latest() override {
+    ViewState s = real_.latest();
+    s.slave.slave_tick = ++looks_ / 3;
+    return s;
+  }
+  [[nodiscard]] const char* side() const override { return "observer"; }
+
+ private:
+  StateSource& real_;
+  mutable std::uint64_t counted_ = 0;
+  std::uint64_t looks_ = 0;
+};
+
+TEST(ViewServer, AStateIsSentOnceEvenWhenTheCountMovesWithoutIt) {
+  ViewFixture base;
+  RacingSource racing(base.source);
+  ViewFixture f({}, &racing);
+  Client view(f.endpoint());
+  EXPECT_EQ(view.next().at("type"), "welcome");
+  std::int64_t last = -1;
+  for (int states = 0; states < 20; ++states) {
+    const std::int64_t tick = view.next_state_tick();
+    ASSERT_GT(tick, last) << "state " << states << " was sent before";
+    last = tick;
   }
 }
 
@@ -274,7 +311,10 @@ struct FoxgloveSocket {
   boost::asio::io_context ctx;
   websocket::stream<tcp::socket> ws{ctx};
   std::string answered;
-  FoxgloveSocket(const tcp::endpoint& at, const std::string& offered) {
+  /// From `from` (another loopback address stands for another machine), offering `offered`.
+  FoxgloveSocket(const tcp::endpoint& at, const std::string& offered, const char* from = "127.0.0.1") {
+    ws.next_layer().open(tcp::v4());
+    ws.next_layer().bind({boost::asio::ip::make_address(from), 0});
     ws.next_layer().connect(at);
     websocket::response_type res;
     ws.set_option(websocket::stream_base::decorator(
@@ -294,12 +334,13 @@ TEST(ViewServer, FoxglovesSubprotocolIsAnsweredOnlyWhenOfferedExactly) {
 }
 
 // {"op":"x"} in a loop, never reading (issue 35: the master's memory grew by 400 MB in 21 s): the client
-// is dropped once past its request rate, and the other views go on. Counted: the flood's own writes fail.
+// is dropped once past its request rate, its address refused for a while, and the other views go on.
+// Counted: the flood's own writes fail.
 TEST(ViewServer, AFoxgloveClientThatFloodsAndNeverReadsIsDroppedAndTheOthersGoOn) {
   ViewFixture f;
   Client view(f.endpoint());
   view.next();
-  FoxgloveSocket flood(f.endpoint(), "foxglove.websocket.v1");
+  FoxgloveSocket flood(f.endpoint(), "foxglove.websocket.v1", "127.0.0.2");
   flood.ws.write(boost::asio::buffer(std::string(
       R"({"op":"subscribe","subscriptions":[{"id":1,"channelId":1},{"id":2,"channelId":4},{"id":3,"channelId":5}]})")));
   int sent = 0;
@@ -309,10 +350,40 @@ TEST(ViewServer, AFoxgloveClientThatFloodsAndNeverReadsIsDroppedAndTheOthersGoOn
   EXPECT_LT(sent, 100000);
   std::printf("the flood was dropped after %d messages: %s\n", sent, ec.message().c_str());
   for (int i = 0; i < 10; ++i) EXPECT_EQ(view.next().at("type"), "state");
-  FoxgloveSocket next(f.endpoint(), "foxglove.websocket.v1");  // and its slot is free for the next
+  // The flooder's address reconnecting is closed at accept (no handshake, no greeting built for it)...
+  EXPECT_THROW(FoxgloveSocket(f.endpoint(), "foxglove.websocket.v1", "127.0.0.2"), beast::system_error);
+  FoxgloveSocket next(f.endpoint(), "foxglove.websocket.v1");  // ...and its slot is free for another
   beast::flat_buffer b;
   next.ws.read(b);
   EXPECT_NE(beast::buffers_to_string(b.data()).find("serverInfo"), std::string::npos);
+}
+
+TEST(CoolDown, AnAddressDroppedIsRefusedForASecondThenForTwiceAsLongAtEachRepeat) {
+  constexpr std::uint64_t s = 1'000'000'000;
+  CoolDown c;
+  EXPECT_EQ(c.left_ns("10.0.0.1", 5 * s), 0u);
+  c.offend("10.0.0.1", 5 * s);
+  EXPECT_EQ(c.left_ns("10.0.0.1", 5 * s), s);
+  EXPECT_EQ(c.left_ns("10.0.0.1", 6 * s - 1), 1u);
+  EXPECT_EQ(c.left_ns("10.0.0.1", 6 * s), 0u);  // served again
+  EXPECT_EQ(c.left_ns("10.0.0.2", 5 * s), 0u);  // another address never was refused
+  c.offend("10.0.0.1", 6 * s);
+  EXPECT_EQ(c.left_ns("10.0.0.1", 6 * s), 2 * s);
+  c.offend("10.0.0.1", 8 * s);
+  EXPECT_EQ(c.left_ns("10.0.0.1", 8 * s), 4 * s);
+  for (int i = 0; i < 10; ++i) c.offend("10.0.0.1", 12 * s);
+  EXPECT_EQ(c.left_ns("10.0.0.1", 12 * s), CoolDown::kLongestNs);  // never more than a minute
+}
+
+TEST(CoolDown, AnAddressQuietForAMinuteStartsAfreshAndTheTableStaysBounded) {
+  constexpr std::uint64_t s = 1'000'000'000;
+  CoolDown c;
+  for (int i = 0; i < 5; ++i) c.offend("10.0.0.1", 1 * s);
+  const std::uint64_t quiet = 1 * s + CoolDown::kLongestNs + CoolDown::kLongestNs + 1;
+  c.offend("10.0.0.1", quiet);
+  EXPECT_EQ(c.left_ns("10.0.0.1", quiet), s);
+  for (std::size_t i = 0; i < 3 * CoolDown::kMaxSources; ++i) c.offend(std::to_string(i) + ".x", quiet);
+  EXPECT_LE(c.remembered(), CoolDown::kMaxSources);
 }
 
 // More trickling connections than there are slots (issue 35: 64 let through 5 of 26 page loads): each
