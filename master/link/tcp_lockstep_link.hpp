@@ -27,6 +27,8 @@ class TcpLockstepLink final : public LockstepLink {
   }
   /// Says Bye and closes.
   void close(const std::string& reason);
+  /// The TLS cipher suite the handshake settled on ("" in the clear).
+  [[nodiscard]] std::string tls_cipher() const { return socket_.tls_cipher(); }
 
  private:
   FrameSocket socket_;
