@@ -1,7 +1,7 @@
 # The perceptual deadband (docs/DATA_REDUCTION.md): seed 000's ten scripted operators cutting the default
 # scalpel task with velocity-force (B = 2), k of both directions swept over 0, 2.5, 5, 10, 15 and 20 %, on a
 # link without delay and with a 100 ms round trip (half each way, whole ticks), the delayed one with and
-# without TDPA on both sides. The floors (0.002 N forward, 0.005 N back) and the 10 ms keep-alive are the
+# without TDPA on both sides. The floors (0.01 N forward, 0.005 N back) and the 10 ms keep-alive are the
 # base configs'.
 #   ./build/analysis/forcelink-study --config configs/study/deadband.yaml
 slave_config: ../slave-scalpel.yaml

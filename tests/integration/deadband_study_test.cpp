@@ -10,6 +10,10 @@
 #include "analysis/report.hpp"
 #include "analysis/study.hpp"
 #include "common/config/loader.hpp"
+#include "master/trial/master_config.hpp"
+#include "slave/slave_config.hpp"
+#include "support/error_of.hpp"  // expect_contains
+#include "support/process_helpers.hpp"
 #include "support/source_dir.hpp"
 
 namespace forcelink::analysis {
@@ -84,3 +88,31 @@ TEST(DeadbandStudy, UnderDelayTdpaKeepsTheLinksEnergyAtOrBelowZeroAtEveryTickWit
 
 }  // namespace
 }  // namespace forcelink::analysis
+
+namespace forcelink {
+namespace {
+// A keep-alive not shorter than the watchdog: the master's watchdog waits that much longer with a deadband,
+// so a hung slave would be found only after it, and a master's watchdog would trip on a live slave's silence.
+TEST(DeadbandConfig, AKeepAliveNotShorterThanTheWatchdogIsRefusedOnEitherSide) {
+  const std::string text = "watchdog_ms: 25\ndeadband: {k: 0.1, keepalive_ms: 30}\n";
+  const std::string path = testing::temp_text("deadband_keepalive.yaml", text);
+  const auto refusal = [&](auto load) {
+    try {
+      load();
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string("(no error)");
+  };
+  const std::string said =
+      "deadband_keepalive.yaml:1: key 'deadband.keepalive_ms': must be shorter than watchdog_ms";
+  const std::string m = refusal([&] { (void)config::load_file<master::MasterConfig>(path); });
+  testing::expect_contains(m, said);
+  const std::string s = refusal([&] { (void)config::load_file<slave::SlaveConfig>(path); });
+  testing::expect_contains(s, said);
+  const std::string fine = testing::temp_text("deadband_keepalive_fine.yaml",
+                                              "watchdog_ms: 25\ndeadband: {k: 0.1, keepalive_ms: 10}\n");
+  EXPECT_NO_THROW((void)config::load_file<master::MasterConfig>(fine));
+}
+}  // namespace
+}  // namespace forcelink
