@@ -41,16 +41,19 @@ struct Pair {
     const std::string k = "  k: " + std::to_string(k_) + "\n";
     const std::string master_yaml = "deadband:\n" + k + "  floor: 0.01\n";
     const std::string slave_yaml = "deadband:\n" + k + "  floor: 0.005\n";
+    // Both daemons at device priority where the run may (root, as CI): a lab runs them so, and beside a busy
+    // loop per core (`--stress`) at normal priority they missed 164 deadlines and the watchdog tripped twice.
+    using forcelink::testing::at_device_priority;
     slave = std::make_unique<Process>(
-        std::vector<std::string>{binary("slave/forcelink-slave"), "--config",
-                                 temp_text("deadband_slave.yaml", slave_yaml), "--listen", address, "--log-level",
-                                 "info"},
+        at_device_priority({binary("slave/forcelink-slave"), "--config",
+                            temp_text("deadband_slave.yaml", slave_yaml), "--listen", address, "--log-level",
+                            "info"}),
         temp_file("deadband_slave_" + std::to_string(port) + ".log"));
     ASSERT_TRUE(wait_for_port(port, 5s)) << slave->log();
     master = std::make_unique<Process>(
-        std::vector<std::string>{binary("master/forcelink-master"), "--config",
-                                 temp_text("deadband_master.yaml", master_yaml), "--slave", address, "--record", csv,
-                                 "--duration", std::to_string(duration_s), "--log-level", "warn"},
+        at_device_priority({binary("master/forcelink-master"), "--config",
+                            temp_text("deadband_master.yaml", master_yaml), "--slave", address, "--record", csv,
+                            "--duration", std::to_string(duration_s), "--log-level", "warn"}),
         temp_file("deadband_master_" + std::to_string(port) + ".log"));
   }
 
