@@ -136,9 +136,7 @@ struct SlaveConfig {
     v.section("deadband", deadband,
               "the perceptual deadband of F_e, the force channel, to a 1.7 real-time controller and in "
               "lockstep (docs/DATA_REDUCTION.md); k: 0 sends every tick");
-    v.require(!deadband.on() || deadband.keepalive_ms < watchdog_ms
-                  ? "" : "must be shorter than watchdog_ms, or a live master would trip it",
-              "deadband.keepalive_ms");
+    v.require(deadband.keepalive_problem(watchdog_ms), "deadband.keepalive_ms");
     v.section("tls", tls, "TLS 1.3 with client certificates, and the roles they grant (docs/SECURITY.md)");
     v.section("environment", environment, "the slave's dynamics");
   }

@@ -17,6 +17,8 @@
 #include <cmath>
 #include <cstdint>
 
+#include <string>
+
 #include "common/config/schema.hpp"
 #include "common/types.hpp"
 
@@ -40,6 +42,13 @@ struct DeadbandConfig {
              "a keep-alive after this long without a frame [ms]; keep it well under the peer's watchdog");
   }
   [[nodiscard]] bool on() const { return k > 0; }
+  /// Either daemon's rule against its own watchdog_ms [ms] ("" when it holds): the master's watchdog waits
+  /// one keep-alive interval longer with a deadband, and the two daemons' watchdogs are usually alike.
+  [[nodiscard]] std::string keepalive_problem(double watchdog_ms) const {
+    return !on() || keepalive_ms < watchdog_ms
+               ? ""
+               : "must be shorter than watchdog_ms: a watchdog waits, or trips on, a silence this long";
+  }
   /// The keep-alive interval in ticks of a loop at `rate_hz` (at least 1).
   [[nodiscard]] std::uint32_t keepalive_ticks(double rate_hz) const {
     return static_cast<std::uint32_t>(std::max(1.0, std::floor(keepalive_ms * 1e-3 * rate_hz)));

@@ -75,11 +75,7 @@ struct MasterConfig {
     v.section("deadband", deadband,
               "the perceptual deadband of F_s, the position/velocity channel (docs/DATA_REDUCTION.md): "
               "real time with a 1.7 slave, and in lockstep; k: 0 sends every tick");
-    // The master's watchdog allows one own keep-alive interval more of silence (a sparse stream's echo is
-    // that old): unbounded, a hung slave would be found only after the keep-alive.
-    v.require(!deadband.on() || deadband.keepalive_ms < watchdog_ms
-                  ? "" : "must be shorter than watchdog_ms: the watchdog waits this much longer with a deadband",
-              "deadband.keepalive_ms");
+    v.require(deadband.keepalive_problem(watchdog_ms), "deadband.keepalive_ms");
     v.section("tls", tls, "TLS 1.3 to the slave with this master's certificate (docs/SECURITY.md)");
   }
 };
