@@ -71,8 +71,10 @@ struct FalconRun {
     argv.insert(argv.end(), master_args.begin(), master_args.end());
     // The simulated Falcon keeps its USB timing only if a loaded host lets it, in lockstep too: the packet
     // clock paces its mechanism, but the driver's lost_after_ms is wall time (a --stress run once starved
-    // the lockstep twin's replies for 2 s and the driver rightly called the Falcon lost).
-    ChildProcess sim(forcelink::testing::at_device_priority(argv),
+    // the lockstep twin's replies for 2 s and the driver rightly called the Falcon lost). In lockstep ahead
+    // of normal work only: at device priority it would take both cores from every real-time test beside it.
+    ChildProcess sim(lockstep ? forcelink::testing::ahead_of_normal_work(argv)
+                              : forcelink::testing::at_device_priority(argv),
                      temp_file("falcon_sim_" + std::to_string(port) + ".log"));
     const int status = sim.wait(limit);
     if (status < 0) sim.signal(SIGKILL);

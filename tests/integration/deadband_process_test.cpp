@@ -1,9 +1,9 @@
 // The perceptual deadband as the daemons run it (docs/DATA_REDUCTION.md): forcelink-master and
 // forcelink-slave in real time over loopback on the default scalpel task with the shipped floors, k = 10 %
 // both ways. From the master's and the slave's own counts, at least 85 % fewer frames each way, and no
-// watchdog trip, over 12 s (about 13 s). d and x are printed, not bounded here: over a short real-time trial they are not
-// reproducible to 10 % even at k = 0 (two k = 0 pairs run side by side read d 13.2 and 6.5 mm, x 8.80 and
-// 8.76 mm), so "within 10 % of k = 0" is held on the deterministic trials of the ten operators
+// watchdog trip, over 12 s (about 13 s). d and x are printed, not bounded here: over a short real-time trial
+// they are not reproducible to 10 % even at k = 0 (two k = 0 pairs run side by side read d 13.2 and 6.5 mm,
+// x 8.80 and 8.76 mm), so "within 10 % of k = 0" is held on the deterministic trials of the ten operators
 // (DeadbandStudy.TenPercentKeepsTheTenOperatorsDAndXWithinTenPercentOfKZero). Then the slave killed
 // mid-trial: no row without feedback renders force, and the trial ends in such rows (about 3 s).
 #include <gtest/gtest.h>
@@ -17,6 +17,7 @@
 #include "common/app/child_process.hpp"
 #include "common/model/task.hpp"
 #include "common/net/frame_socket.hpp"
+#include "support/host_stall_witness.hpp"
 #include "support/process_helpers.hpp"
 
 namespace forcelink {
@@ -44,16 +45,15 @@ struct Pair {
     // Both daemons at device priority where the run may (root, as CI): a lab runs them so, and beside a busy
     // loop per core (`--stress`) at normal priority they missed 164 deadlines and the watchdog tripped twice.
     using forcelink::testing::at_device_priority;
-    slave = std::make_unique<Process>(
-        at_device_priority({binary("slave/forcelink-slave"), "--config",
-                            temp_text("deadband_slave.yaml", slave_yaml), "--listen", address, "--log-level",
-                            "info"}),
-        temp_file("deadband_slave_" + std::to_string(port) + ".log"));
+    slave = std::make_unique<Process>(at_device_priority({binary("slave/forcelink-slave"), "--config",
+                                                          temp_text("deadband_slave.yaml", slave_yaml),
+                                                          "--listen", address, "--log-level", "info"}),
+                                      temp_file("deadband_slave_" + std::to_string(port) + ".log"));
     ASSERT_TRUE(wait_for_port(port, 5s)) << slave->log();
     master = std::make_unique<Process>(
         at_device_priority({binary("master/forcelink-master"), "--config",
-                            temp_text("deadband_master.yaml", master_yaml), "--slave", address, "--record", csv,
-                            "--duration", std::to_string(duration_s), "--log-level", "warn"}),
+                            temp_text("deadband_master.yaml", master_yaml), "--slave", address, "--record",
+                            csv, "--duration", std::to_string(duration_s), "--log-level", "warn"}),
         temp_file("deadband_master_" + std::to_string(port) + ".log"));
   }
 
@@ -74,34 +74,60 @@ analysis::TrialMetrics metrics_of(const std::string& csv) {
   return analysis::compute_metrics(analysis::read_recording(csv).rows, TaskConfig{});
 }
 
+/// Whether the trial's watchdog trips are the host's doing: it held a core at least as long as the link's
+/// margin (the 25 ms watchdog less the 10 ms keep-alive interval a healthy sparse link may already be
+/// silent for). Such a trial gives no verdict; a trip without such a hold fails the test.
+bool trips_explained_by_the_host(const std::string& log, const testing::HostStallWitness& witness,
+                                 int attempt) {
+  constexpr auto kLinkMargin = 15ms;
+  if (numbers_after(log, R"(watchdog trips (\d+))") == std::vector<unsigned long long>{0}) return false;
+  if (witness.longest_stall() < kLinkMargin) return false;
+  std::printf("attempt %d: the host held a core for %lld ms and the watchdog tripped: no verdict\n", attempt,
+              static_cast<long long>(witness.longest_stall().count() / 1000));
+  return true;
+}
+
 TEST(DeadbandProcesses, TenPercentSendsAtLeast85PercentFewerFramesEachWayWithoutAWatchdogTrip) {
-  constexpr double kSeconds = 12;  // the approach at the start sends more than the cut: 8 s of it read 85.2 % in lockstep, 12 s 85.9 %
-  Pair sparse(0.10);
-  ASSERT_NO_FATAL_FAILURE(sparse.start(kSeconds));
-  ASSERT_EQ(sparse.master->wait(30s), 0) << sparse.master->log();
-  const std::string log = sparse.master->log();
-  std::printf("%s\n", log.c_str());
-  // The master's own counts: its demands, and the slave's frames as they arrived.
-  const auto ticks = numbers_after(log, R"(ticks (\d+))");
-  const auto demands = numbers_after(log, R"(demands (\d+) samples \+ (\d+) keep-alives)");
-  const auto feedback = numbers_after(log, R"(feedback (\d+) \+ (\d+))");
-  ASSERT_EQ(ticks.size(), 1u) << log;
-  ASSERT_EQ(demands.size(), 2u) << log;
-  ASSERT_EQ(feedback.size(), 2u) << log;
-  EXPECT_GT(ticks[0], 5000u) << "the trial ran too short to say anything";
-  EXPECT_LE(demands[0] + demands[1], ticks[0] * 15 / 100) << "master -> slave: fewer than 85 % dropped";
-  EXPECT_EQ(numbers_after(log, R"(watchdog trips (\d+))"), std::vector<unsigned long long>{0});
-  // The slave's own count of what it sent, logged when the master left.
-  ASSERT_TRUE(testing::wait_for_log(*sparse.slave, "F_e deadband:", 5s)) << sparse.slave->log();
-  const auto sent = numbers_after(sparse.slave->log(), R"(F_e deadband: (\d+) ticks, (\d+) samples and (\d+) keep-alives)");
-  ASSERT_EQ(sent.size(), 3u) << sparse.slave->log();
-  EXPECT_LE(sent[1] + sent[2], sent[0] * 15 / 100) << "slave -> master: fewer than 85 % dropped";
-  EXPECT_LE(feedback[0] + feedback[1], sent[1] + sent[2]) << "the master heard more than the slave sent";
-  const analysis::TrialMetrics m = metrics_of(sparse.csv);
-  std::printf("k = 10 %%: d %.3f mm, x %.3f mm; frames %llu + %llu demands over %llu master ticks, %llu + %llu "
-              "feedback over %llu slave ticks\n",
-              m.mean_d_mm, m.mean_x_mm, demands[0], demands[1], ticks[0], sent[1], sent[2], sent[0]);
-  sparse.slave->signal(SIGTERM);
+  // The approach at the start sends more than the cut: 8 s of it read 85.2 % in lockstep, 12 s 85.9 %.
+  constexpr double kSeconds = 12;
+  constexpr int kAttempts = 3;
+  for (int attempt = 1;; ++attempt) {
+    testing::HostStallWitness witness;
+    Pair sparse(0.10);
+    ASSERT_NO_FATAL_FAILURE(sparse.start(kSeconds));
+    ASSERT_EQ(sparse.master->wait(30s), 0) << sparse.master->log();
+    const std::string log = sparse.master->log();
+    std::printf("%s\n", log.c_str());
+    if (trips_explained_by_the_host(log, witness, attempt)) {
+      sparse.slave->signal(SIGTERM);
+      if (attempt < kAttempts) continue;
+      GTEST_SKIP() << "in each of " << kAttempts << " attempts the host held a core past the link's margin";
+    }
+    // The master's own counts: its demands, and the slave's frames as they arrived.
+    const auto ticks = numbers_after(log, R"(ticks (\d+))");
+    const auto demands = numbers_after(log, R"(demands (\d+) samples \+ (\d+) keep-alives)");
+    const auto feedback = numbers_after(log, R"(feedback (\d+) \+ (\d+))");
+    ASSERT_EQ(ticks.size(), 1u) << log;
+    ASSERT_EQ(demands.size(), 2u) << log;
+    ASSERT_EQ(feedback.size(), 2u) << log;
+    EXPECT_GT(ticks[0], 5000u) << "the trial ran too short to say anything";
+    EXPECT_LE(demands[0] + demands[1], ticks[0] * 15 / 100) << "master -> slave: fewer than 85 % dropped";
+    EXPECT_EQ(numbers_after(log, R"(watchdog trips (\d+))"), std::vector<unsigned long long>{0});
+    // The slave's own count of what it sent, logged when the master left.
+    ASSERT_TRUE(testing::wait_for_log(*sparse.slave, "F_e deadband:", 5s)) << sparse.slave->log();
+    const auto sent = numbers_after(sparse.slave->log(),
+                                    R"(F_e deadband: (\d+) ticks, (\d+) samples and (\d+) keep-alives)");
+    ASSERT_EQ(sent.size(), 3u) << sparse.slave->log();
+    EXPECT_LE(sent[1] + sent[2], sent[0] * 15 / 100) << "slave -> master: fewer than 85 % dropped";
+    EXPECT_LE(feedback[0] + feedback[1], sent[1] + sent[2]) << "the master heard more than the slave sent";
+    const analysis::TrialMetrics m = metrics_of(sparse.csv);
+    std::printf(
+        "k = 10 %%: d %.3f mm, x %.3f mm; frames %llu + %llu demands over %llu master ticks, %llu + %llu "
+        "feedback over %llu slave ticks\n",
+        m.mean_d_mm, m.mean_x_mm, demands[0], demands[1], ticks[0], sent[1], sent[2], sent[0]);
+    sparse.slave->signal(SIGTERM);
+    return;
+  }
 }
 
 TEST(DeadbandProcesses, KillingTheSlaveMidTrialZeroesTheRenderedForceOnTheFirstRowWithoutFeedback) {

@@ -45,6 +45,16 @@ inline std::vector<std::string> at_device_priority(std::vector<std::string> argv
   return argv;
 }
 
+/// `argv` run ahead of the host's normal work (nice -10) where this process may, never at SCHED_FIFO. For a
+/// simulated device in lockstep: it runs as fast as it can, so at SCHED_FIFO it would hold both cores (the
+/// Falcon's twin and its master took 205 % of two) until the kernel throttles every real-time task for the
+/// rest of its second, and another test's real-time daemons with them (a watchdog trip, 110 missed
+/// deadlines at once); yet the driver's loss timeout is wall time, so beside busy loops it must not starve.
+inline std::vector<std::string> ahead_of_normal_work(std::vector<std::string> argv) {
+  if (device_priority_permitted()) argv.insert(argv.begin(), {"/usr/bin/nice", "-n", "-10"});
+  return argv;
+}
+
 /// Waits (polling, at most `limit`) until a process's log says `text`; whether it did.
 template <class Process>
 bool wait_for_log(const Process& process, const std::string& text, std::chrono::milliseconds limit) {
