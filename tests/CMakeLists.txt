@@ -42,7 +42,8 @@ forcelink_test(integration_tests integration/closed_loop_test.cpp integration/sp
                integration/manipulator3_trial_test.cpp
                integration/golden_recording_test.cpp integration/registry_test.cpp integration/delay_test.cpp
                integration/device_lifecycle_test.cpp
-               integration/phase_lock_loop_test.cpp integration/engagement_wire_test.cpp)
+               integration/phase_lock_loop_test.cpp integration/engagement_wire_test.cpp
+               integration/realtime_elapsed_test.cpp)
 target_link_libraries(integration_tests PRIVATE forcelink_master forcelink_slave forcelink_analysis)
 target_include_directories(integration_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 

@@ -109,7 +109,11 @@ TrialSummary run_realtime(RealtimeLink& link, TrialParts& parts, const TrialOpti
             static_cast<std::uint32_t>(k == 0 ? 0 : std::min<std::uint64_t>(k - last_k - 1, UINT32_MAX));
         last_k = k;
         const double t = static_cast<double>(k) * dt;  // true time: k counts skipped deadlines too
-        const MasterTick& tick = runner.step(t, dt, f.message, sample);
+        // The step spans every period since the last one: a velocity estimated over a skipped deadline by
+        // one period read twice the hand's speed (a force spike the operator feels, and a deadband sample
+        // sent for nothing), the passivity ports lost that travel's work, a simulated hand fell behind t.
+        const double elapsed = static_cast<double>(sample.missed + 1) * dt;
+        const MasterTick& tick = runner.step(t, elapsed, f.message, sample);
         link.send(tick.demand);  // zero while not enabled: keeps the slave's watchdog fed with a safe demand
         if (!sample.ok && tick.operator_force.squaredNorm() > 0) ++summary.stale_renders;  // must stay 0
         return runner.conclude(k, t, f.message, sample) ? TickResult::kContinue : TickResult::kFinished;
