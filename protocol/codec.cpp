@@ -11,6 +11,10 @@ namespace {
 /// ForceDemand's flags byte (since 1.6): bit 0 set in every flags byte (a byte without it is no flags byte
 /// but a byte too many, as a 1.5 decoder sees it), bit 1 engaged; the others reserved, 0.
 constexpr std::uint8_t kDemandFlags = 1u, kDemandEngaged = 2u;
+/// The held sample's flags byte (a KeepAlive's, since 1.8): a slave's EnvFeedback bits 0–2, a master's
+/// engagement in bits 3–4; bits 5–7 reserved, 0.
+constexpr std::uint8_t kHeldContact = 1u, kHeldZeroed = 2u, kHeldFault = 4u, kHeldEngagementKnown = 8u,
+                       kHeldEngaged = 16u;
 
 void put_vec(WireWriter& w, const Vec3& v) {
   for (double x : v) w.f64(x);
@@ -95,6 +99,16 @@ struct PayloadWriter {
     w.u64(m.echo_timestamp_ns);
     w.u32(m.held_ticks);
     w.u32(m.passivity_ticks);
+    if (m.sample && peer_minor >= 8) {
+      const HeldSample& h = *m.sample;
+      put_vec(w, h.value);
+      w.u8(static_cast<std::uint8_t>((h.in_contact ? kHeldContact : 0u) | (h.demand_zeroed ? kHeldZeroed : 0u) |
+                                     (h.model_fault ? kHeldFault : 0u) | (h.engaged ? kHeldEngagementKnown : 0u) |
+                                     (h.engaged.value_or(false) ? kHeldEngaged : 0u)));
+      w.f64(h.depth_m);
+      w.u16(h.contact_obstacle);
+      put_vec(w, h.contact_point_m);
+    }
   }
 };
 
@@ -273,6 +287,25 @@ EnvFeedback read_env_feedback(PayloadReader& r) {
   return m;
 }
 
+HeldSample read_held_sample(PayloadReader& r) {
+  HeldSample h;
+  h.value = r.vec("held value");
+  const std::uint8_t flags = r.u8();
+  if (flags & ~0x1Fu) r.fail(ProtocolError::kInvalidEnum, "held flags");
+  if ((flags & kHeldEngaged) && !(flags & kHeldEngagementKnown)) r.fail(ProtocolError::kInvalidEnum, "held flags");
+  h.in_contact = (flags & kHeldContact) != 0;
+  h.demand_zeroed = (flags & kHeldZeroed) != 0;
+  h.model_fault = (flags & kHeldFault) != 0;
+  if (flags & kHeldEngagementKnown) h.engaged = (flags & kHeldEngaged) != 0;
+  h.depth_m = r.quantity("held depth_m");
+  if (h.depth_m < 0) r.fail(ProtocolError::kValueOutOfRange, "held depth_m");
+  h.contact_obstacle = r.u16();
+  if (h.contact_obstacle != kNoObstacle && !h.in_contact)
+    r.fail(ProtocolError::kInvalidEnum, "held contact obstacle without contact");
+  h.contact_point_m = r.vec("held contact_point_m");
+  return h;
+}
+
 KeepAlive read_keep_alive(PayloadReader& r) {
   KeepAlive m;
   m.position_m = r.vec("position_m");
@@ -285,6 +318,7 @@ KeepAlive read_keep_alive(PayloadReader& r) {
   m.held_ticks = r.u32();
   m.passivity_ticks = r.u32();
   if (m.passivity_ticks > m.slave_tick) r.fail(ProtocolError::kValueOutOfRange, "passivity_ticks");
+  if (r.remaining() > 0) m.sample = read_held_sample(r);  // 1.8: 92 bytes before, 151 since
   return m;
 }
 

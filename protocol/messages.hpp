@@ -145,11 +145,28 @@ struct Bye {
   friend bool operator==(const Bye&, const Bye&) = default;
 };
 
+/// Since 1.8, at the end of a KeepAlive: the sample the sender last sent, whole — the deadbanded channel and
+/// what rides with it (flags, depth, contact detail) — so that a sample whose own frame never left (the
+/// real-time stream's newest frame replaces an unsent older one) still reaches the receiver with the next
+/// keep-alive, and a receiver that holds nothing yet can start holding it. A master fills `value` (F_s) and
+/// `engaged`; a slave the rest.
+struct HeldSample {
+  Vec3 value{};                   ///< F_s from a master, F_e from a slave [N] (arm: N·m)
+  std::optional<bool> engaged;    ///< a master's engagement (the ForceDemand's flags, 1.6); empty from a slave
+  bool in_contact = false;        ///< a slave's EnvFeedback flags, as that sample carried them
+  bool demand_zeroed = false;
+  bool model_fault = false;
+  double depth_m = 0.0;                           ///< [m] ≥ 0; 0 from a master
+  std::uint16_t contact_obstacle = kNoObstacle;   ///< only with in_contact
+  Vec3 contact_point_m{};                         ///< [m]; 0 without a contact obstacle
+  friend bool operator==(const HeldSample&, const HeldSample&) = default;
+};
+
 /// Since 1.7, either way, in a real-time session whose sender runs the perceptual deadband
 /// (docs/DATA_REDUCTION.md): a tick that sends no new sample sends this at least every keep-alive interval.
 /// It says the sender is alive and brings what is not the deadbanded channel up to date; the receiver keeps
-/// holding the last ForceDemand's F_s (or EnvFeedback's F_e, contact and flags). A master fills the master's
-/// fields and leaves the slave's at 0.
+/// holding the last ForceDemand's F_s (or EnvFeedback's F_e, contact and flags) — since 1.8 the one the
+/// keep-alive carries. A master fills the master's fields and leaves the slave's at 0.
 struct KeepAlive {
   Vec3 position_m{};    ///< p_m from a master, the slave's position from a slave [m] (arm: rad)
   Vec3 velocity_mps{};  ///< v_m, or the slave's velocity [m/s] (arm: rad/s)
@@ -160,6 +177,8 @@ struct KeepAlive {
   std::uint64_t echo_timestamp_ns = 0;  ///< a slave: that frame's timestamp, for the master's age
   std::uint32_t held_ticks = 0;         ///< the sender's ticks since the held sample was sent: its age
   std::uint32_t passivity_ticks = 0;    ///< a slave's, as its EnvFeedback carries it; 0 from a master
+  /// Since 1.8: the held sample itself (empty from a 1.7 sender, and never encoded for a 1.7 peer).
+  std::optional<HeldSample> sample;
   friend bool operator==(const KeepAlive&, const KeepAlive&) = default;
 };
 

@@ -7,9 +7,10 @@ namespace forcelink::protocol {
 
 inline constexpr std::uint8_t kVersionMajor = 1;
 inline constexpr std::uint8_t kVersionMinor =
-    7;  // 1.1: Reject code 6 (server full); 1.2: model fault flag;
+    8;  // 1.1: Reject code 6 (server full); 1.2: model fault flag;
         // 1.3: EnvFeedback's contact detail; 1.4: passivity energies; 1.5: the demand's wait for its tick;
-        // 1.6: the demand's engagement flag; 1.7: the perceptual deadband's keep-alive
+        // 1.6: the demand's engagement flag; 1.7: the perceptual deadband's keep-alive;
+        // 1.8: the keep-alive carries the held sample
 
 struct ProtocolVersion {
   std::uint8_t major = kVersionMajor;

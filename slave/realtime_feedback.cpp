@@ -26,8 +26,9 @@ void RealtimeFeedback::set_direct_controller(std::shared_ptr<FrameConnection> co
                  "frames than one a tick)",
                  was.ticks, was.samples, was.keepalives,
                  100.0 * (1.0 - static_cast<double>(was.samples + was.keepalives) / static_cast<double>(was.ticks)));
-  // Only a controller that negotiated 1.7 knows the keep-alive: an older one gets every tick.
-  deadband_session_.store(connection && deadband_.on() && connection->peer_minor() >= 7);
+  // Only a controller that negotiated 1.8 gets the deadband: an older one knows no keep-alive (1.6), or
+  // one without the sample (1.7), with which a feedback replaced before it left would be lost for good.
+  deadband_session_.store(connection && deadband_.on() && connection->peer_minor() >= 8);
   ticks_ = samples_ = keepalives_ = 0;
   epoch_.fetch_add(1);
   controller_.set(std::move(connection));

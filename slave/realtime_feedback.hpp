@@ -3,7 +3,7 @@
 // to. One path per feedback: the realtime controller's frame goes onto its socket at once, from the thread
 // that stepped (DirectWriter, the fast path of docs/LATENCY.md), and the feedback goes on to the network
 // thread through a lock-free mailbox and an eventfd wake-up, for the observers, the logs and — only when the
-// direct write could not take it — the controller. To a controller of 1.7 or later the controller's stream
+// direct write could not take it — the controller. To a controller of 1.8 or later the controller's stream
 // goes through the slave's F_e deadband (docs/DATA_REDUCTION.md): a sample, a keep-alive or nothing per tick,
 // decided on the stepping thread; observers get every tick regardless.
 #include <atomic>

@@ -228,12 +228,14 @@ void Session::on_demand(const FrameHeader& h, const ForceDemand& d) {
 
 void Session::on_keep_alive(const FrameHeader& h, const KeepAlive& k) {
   // Only a real-time controller that deadbands its demands sends these (1.7): it is alive, and the demand
-  // it sent last still holds, brought up to date by the keep-alive (common/codec/deadband_messages.hpp).
+  // it sent last still holds, brought up to date by the keep-alive (common/codec/deadband_messages.hpp) —
+  // since 1.8 the demand the keep-alive itself carries.
   if (role_ != Role::kController || lockstep_core_ || conn_->peer_minor() < 7)
     return violation("a KeepAlive outside a real-time controller's session of 1.7 or later");
   if (auto problem = sequence_problem(h)) return violation(*problem);
-  if (!held_demand_) return;  // nothing sent yet to hold: the engine's watchdog keeps it at zero
-  hold_with(*held_demand_, k);
+  // Nothing held and no sample in the keep-alive (a 1.7 master's): the engine's watchdog keeps it at zero.
+  // A 1.8 keep-alive carries the master's last demand, so a first one whose frame was lost is held too.
+  if (!hold_keep_alive(held_demand_, k)) return;
   host_.realtime_demand(*held_demand_, h.sequence, h.timestamp_ns,
                         demand_delay_.excess_ns(h.timestamp_ns, conn_->last_frame_ns()));
 }

@@ -55,8 +55,10 @@ forcelink_test(tls_tests net/tls_test.cpp)
 target_link_libraries(tls_tests PRIVATE forcelink_master forcelink_slave)
 target_include_directories(tls_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 
-forcelink_test(deadband_tests codec/perceptual_deadband_test.cpp integration/deadband_wire_test.cpp
-               integration/deadband_study_test.cpp integration/deadband_slave_stream_test.cpp)
+forcelink_test(deadband_tests codec/perceptual_deadband_test.cpp codec/lost_sample_test.cpp
+               integration/deadband_wire_test.cpp
+               integration/deadband_study_test.cpp integration/deadband_slave_stream_test.cpp
+               integration/deadband_master_receiver_test.cpp)
 target_link_libraries(deadband_tests PRIVATE forcelink_master forcelink_slave forcelink_analysis)
 target_include_directories(deadband_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 

@@ -41,8 +41,9 @@ struct DeadbandConfig {
              "a keep-alive after this long without a frame [ms]; keep it well under the peer's watchdog");
   }
   [[nodiscard]] bool on() const { return k > 0; }
-  /// Either daemon's rule against its own watchdog_ms [ms] ("" when it holds): the master's watchdog waits
-  /// one keep-alive interval longer with a deadband, and the two daemons' watchdogs are usually alike.
+  /// The rule of a keep-alive interval against a watchdog_ms [ms] ("" when it holds): each daemon checks
+  /// its own at load, and the master the slave's (its Welcome) against its own watchdog, which waits both
+  /// sides' intervals longer with the deadbands (docs/DATA_REDUCTION.md, "The master's watchdog").
   [[nodiscard]] std::string keepalive_problem(double watchdog_ms) const {
     return !on() || keepalive_ms < watchdog_ms
                ? ""

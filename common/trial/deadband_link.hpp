@@ -41,14 +41,14 @@ class DeadbandLink : public LockstepLink {
     counts_.longest_demand_hold = std::max(counts_.longest_demand_hold, demand_.codec().held_ticks());
     slave_latest_ = inner_.exchange(held_demand_, timestamp_ns);
     const Send backward = feedback_.offer(slave_latest_);
-    if (backward == Send::kSample || !held_feedback_) held_feedback_ = slave_latest_;
-    if (backward == Send::kKeepAlive) hold_with(*held_feedback_, feedback_.keep_alive(slave_latest_));
-    counts_.longest_feedback_hold = std::max(counts_.longest_feedback_hold, feedback_.codec().held_ticks());
+    if (backward == Send::kSample || !received_.held()) received_.sample(slave_latest_);
+    if (backward == Send::kKeepAlive) received_.keep_alive(feedback_.keep_alive(slave_latest_));
+    counts_.longest_feedback_hold = received_.longest_stated_hold_ticks();  // as a real-time master counts
     counts_.demand_samples = demand_.codec().samples();
     counts_.demand_keepalives = demand_.codec().keepalives();
     counts_.feedback_samples = feedback_.codec().samples();
     counts_.feedback_keepalives = feedback_.codec().keepalives();
-    return *held_feedback_;
+    return *received_.held();
   }
 
   [[nodiscard]] std::optional<std::uint64_t> slave_passivity_ticks() const override {
@@ -58,15 +58,16 @@ class DeadbandLink : public LockstepLink {
   [[nodiscard]] const DeadbandCounts& counts() const { return counts_; }
   /// The slave's own answer of the last exchange, before its deadband (its energies as of now).
   [[nodiscard]] const protocol::EnvFeedback& slave_latest() const { return slave_latest_; }
-  /// Ticks since the feedback the master holds was sent as a sample.
-  [[nodiscard]] std::uint32_t feedback_held_ticks() const { return feedback_.codec().held_ticks(); }
+  /// How many ticks before the slave's newest frame it sent the feedback the master holds: what the newest
+  /// frame stated (0 on a sample, a keep-alive's held ticks), as a real-time master records it.
+  [[nodiscard]] std::uint32_t feedback_held_ticks() const { return received_.stated_hold_ticks(); }
 
  private:
   LockstepLink& inner_;
   DeadbandSender<protocol::ForceDemand> demand_;
   DeadbandSender<protocol::EnvFeedback> feedback_;
   protocol::ForceDemand held_demand_;
-  std::optional<protocol::EnvFeedback> held_feedback_;
+  DeadbandReceiver<protocol::EnvFeedback> received_;  // the master's end of the feedback
   protocol::EnvFeedback slave_latest_;
   DeadbandCounts counts_;
 };

@@ -1,6 +1,8 @@
 #include "common/net/endpoint.hpp"
 #include "master/link/realtime_client.hpp"
 
+#include <cmath>
+
 #include <spdlog/spdlog.h>
 
 #include "common/error.hpp"
@@ -128,8 +130,14 @@ void RealtimeClient::send(const ForceDemand& demand) noexcept {
 }
 
 std::uint64_t RealtimeClient::silence_allowance_ns() const noexcept {
-  if (!deadband_session_.load(std::memory_order_relaxed)) return 0;
-  return static_cast<std::uint64_t>(deadband_.keepalive_ticks(rate_hz_) * 1e9 / rate_hz_);
+  // The feedback's age is the time since the master sent the frame the slave echoes: up to one master
+  // keep-alive interval before the master's newest (it sent nothing newer), and the slave's frame carrying
+  // that echo up to one slave keep-alive interval after the slave applied it. Each side's silence by
+  // design adds to the plain link's bound (docs/DATA_REDUCTION.md, "The master's watchdog").
+  const std::uint64_t own = deadband_session_.load(std::memory_order_relaxed)
+                                ? static_cast<std::uint64_t>(deadband_.keepalive_ticks(rate_hz_) * 1e9 / rate_hz_)
+                                : 0;
+  return own + slave_silence_ns_.load(std::memory_order_relaxed);
 }
 
 std::optional<DeadbandCounts> RealtimeClient::deadband_counts() const {
@@ -153,18 +161,24 @@ void RealtimeClient::on_stream(const Message& m) {
   if (const auto* fb = std::get_if<EnvFeedback>(&m)) {
     feedback_samples_.fetch_add(1, std::memory_order_relaxed);
     slave_passivity_ticks_.store(fb->passivity_ticks, std::memory_order_relaxed);
-    held_ = *fb;
-    feedback_box_.publish({*fb, monotonic_ns(), true, 0.0});
+    received_.sample(*fb);
+    // A deadbanding slave's frame answers its echo only when it left on the tick that applied the echoed
+    // demand (it then carries that demand's wait); a later one carries the same echo, older by its wait for
+    // the deadband. Every frame of a slave without one leaves on its tick.
+    const bool answer = !slave_silence_ns_.load(std::memory_order_relaxed) || fb->demand_wait_ns != kNoDemandWait;
+    feedback_box_.publish({*fb, monotonic_ns(), true, 0.0, answer});
     return;
   }
   const auto& alive = std::get<KeepAlive>(m);
   feedback_keepalives_.fetch_add(1, std::memory_order_relaxed);
   slave_passivity_ticks_.store(alive.passivity_ticks, std::memory_order_relaxed);
-  if (!held_) return;  // nothing held yet: the loop still sees no feedback, and renders nothing
-  hold_with(*held_, alive);
-  if (alive.held_ticks > longest_feedback_hold_.load(std::memory_order_relaxed))
-    longest_feedback_hold_.store(alive.held_ticks, std::memory_order_relaxed);
-  feedback_box_.publish({*held_, monotonic_ns(), true, alive.held_ticks * slave_period_us_});
+  // Nothing held yet and no sample in the keep-alive (a 1.7 slave's): the loop still sees no feedback, and
+  // renders nothing. A 1.8 keep-alive carries the slave's last sample, so a lost first one is held too.
+  if (!received_.keep_alive(alive)) return;
+  longest_feedback_hold_.store(received_.longest_stated_hold_ticks(), std::memory_order_relaxed);
+  // A keep-alive's echo is no answer: it left up to a keep-alive interval after the tick that applied it.
+  feedback_box_.publish(
+      {*received_.held(), monotonic_ns(), true, received_.stated_hold_ticks() * slave_period_us_, false});
 }
 
 void RealtimeClient::connect() {
@@ -253,11 +267,17 @@ void RealtimeClient::on_message(Message&& m) {
       const Welcome w = accept_welcome(m);
       conn_->set_peer_minor(w.version.minor);  // a 1.3 slave gets 1.3 demands
       welcomed_ = true;
-      held_.reset();
+      received_.reset();
       slave_period_us_ = static_cast<double>(w.control_period_ns) * 1e-3;
-      slave_deadbands_.store(LinkWelcome::decode(w.parameters).feedback_deadband().on());
-      // A slave of 1.6 or before knows no keep-alive: it gets a demand every tick.
-      deadband_session_.store(deadband_.on() && w.version.minor >= 7);
+      const DeadbandConfig slave_deadband = LinkWelcome::decode(w.parameters).feedback_deadband();
+      slave_deadbands_.store(slave_deadband.on());
+      // A 1.7 slave deadbands a 1.7 session too; a 1.8 one only a 1.8 session (this one, then).
+      slave_silence_ns_.store(slave_deadband.on() && w.version.minor >= 7
+                                  ? static_cast<std::uint64_t>(std::llround(slave_deadband.keepalive_ms * 1e6))
+                                  : 0);
+      // A slave of 1.6 or before knows no keep-alive, and a 1.7 one's carries no sample, so that a demand
+      // whose frame the latest-value slot replaced would be lost for good: both get a demand every tick.
+      deadband_session_.store(deadband_.on() && w.version.minor >= 8);
       slave_counts_damping_.store(w.version.minor >= 7);  // a 1.7 slave's frames carry its TDPA count
       slave_passivity_ticks_.store(0);
       epoch_.fetch_add(1);
@@ -308,7 +328,8 @@ void RealtimeClient::on_refused(const std::exception& e, bool for_now) {
 void RealtimeClient::on_closed(const std::string& why) {
   direct_.set(nullptr);
   deadband_session_.store(false);
-  held_.reset();
+  slave_silence_ns_.store(0);
+  received_.reset();
   feedback_box_.publish({});  // no connection: the loop sees invalid feedback and renders zero at once
   {
     std::lock_guard lock(mutex_);

@@ -28,7 +28,7 @@ namespace forcelink::master {
 class RealtimeClient final : public RealtimeLink {
  public:
   /// `tls`: TLS to the slave (docs/SECURITY.md); nullptr: in the clear.
-  /// `deadband`: F_s's perceptual deadband, run with a slave of 1.7 or later (docs/DATA_REDUCTION.md).
+  /// `deadband`: F_s's perceptual deadband, run with a slave of 1.8 or later (docs/DATA_REDUCTION.md).
   RealtimeClient(const boost::asio::ip::tcp::endpoint& slave, std::string name, double rate_hz,
                  double reconnect_max_s, std::shared_ptr<const TlsClient> tls = nullptr,
                  const DeadbandConfig& deadband = {});
@@ -106,9 +106,10 @@ class RealtimeClient final : public RealtimeLink {
   std::optional<DeadbandSender<protocol::ForceDemand>> codec_;
   std::atomic<std::uint64_t> ticks_{0}, samples_{0}, keepalives_{0};
   // The slave's stream as it arrives (io thread): the held feedback and the counts.
-  std::optional<protocol::EnvFeedback> held_;
+  DeadbandReceiver<protocol::EnvFeedback> received_;
   double slave_period_us_ = 1000;
   std::atomic<bool> slave_deadbands_{false};
+  std::atomic<std::uint64_t> slave_silence_ns_{0};  // [ns] the slave's keep-alive interval, while it deadbands
   std::atomic<std::uint64_t> feedback_samples_{0}, feedback_keepalives_{0};
   std::atomic<std::uint32_t> longest_feedback_hold_{0};
   LatestValue<Feedback> feedback_box_;

@@ -18,6 +18,9 @@ class RealtimeLink {
     std::uint64_t received_ns = 0;  ///< [ns] monotonic
     bool valid = false;             ///< false while there is no connection
     double hold_us = 0;  ///< how long before its latest frame the slave sent the F_e held here (its deadband)
+    /// The frame left the slave on the tick that applied the demand it echoes, so that its arrival less the
+    /// echo timestamp is a round trip (false for a keep-alive, and a deadbanded sample sent on a later tick).
+    bool answers_echo = true;
   };
   virtual ~RealtimeLink() = default;
   /// The newest feedback; *fresh (when given) says whether it arrived since the last call.
@@ -25,9 +28,9 @@ class RealtimeLink {
   virtual void send(const protocol::ForceDemand& demand) noexcept = 0;
   /// Connections re-established so far.
   [[nodiscard]] virtual std::uint64_t reconnects() const = 0;
-  /// [ns] how much older than the watchdog a feedback's age may be and still be data: the longest this side
-  /// stays silent by design (its deadband's keep-alive interval), by which the slave's echo lags while both
-  /// live (docs/DATA_REDUCTION.md). 0 without a deadband.
+  /// [ns] how much older than the watchdog a feedback's age may be and still be data: the longest each side
+  /// stays silent by design (this side's deadband keep-alive interval plus the slave's, as its Welcome says
+  /// it), by which the slave's echo lags while both live (docs/DATA_REDUCTION.md). 0 without a deadband.
   [[nodiscard]] virtual std::uint64_t silence_allowance_ns() const noexcept { return 0; }
   /// The frames each way so far, when either side deadbands (the demands as this side sent them, the
   /// feedback as it arrived).

@@ -81,8 +81,8 @@ TrialSummary run_realtime(RealtimeLink& link, TrialParts& parts, const TrialOpti
         // A fault-flagged feedback is no data (its quantities are zeros), however young.
         sample.ok = f.valid && !f.message.model_fault && age <= watchdog_ns + link.silence_allowance_ns();
         sample.hold_us = f.valid ? f.hold_us : 0;
-        const bool answered =
-            fresh && f.valid && f.message.echo_timestamp_ns != 0 && f.message.echo_timestamp_ns != last_echo;
+        const bool answered = fresh && f.valid && f.answers_echo && f.message.echo_timestamp_ns != 0 &&
+                              f.message.echo_timestamp_ns != last_echo;
         if (answered) {
           last_echo = f.message.echo_timestamp_ns;
           const std::uint64_t rtt = f.received_ns - f.message.echo_timestamp_ns;

@@ -4,6 +4,8 @@
 #include <cstdio>
 #include <optional>
 
+#include <fmt/format.h>
+
 #include "common/config/loader.hpp"
 #include "common/rt/clock.hpp"
 #include "common/trial/link_welcome.hpp"
@@ -96,6 +98,15 @@ void check_deadband_agrees(const MasterConfig& config, const protocol::Welcome& 
     throw ConfigError("deadband: the slave (" + welcome.environment_name +
                       ") closes the coupling itself from p_m and v_m, which F_s's deadband does not watch; set "
                       "deadband.k: 0 (docs/DATA_REDUCTION.md)");
+  // A slave that deadbands its F_e is silent for up to its keep-alive interval, which this master's
+  // watchdog allows on top (RealtimeClient::silence_allowance_ns): one not shorter than the watchdog would
+  // widen it by more than the watchdog itself. The same rule as keepalive_problem, for the peer's interval.
+  const DeadbandConfig slave = LinkWelcome::decode(welcome.parameters).feedback_deadband();
+  if (const std::string problem = slave.keepalive_problem(config.watchdog_ms); !problem.empty())
+    throw ConfigError("the slave (" + welcome.environment_name + ") deadbands its F_e with keep-alives every " +
+                      fmt::format("{:g}", slave.keepalive_ms) + " ms, which " + problem + " (this master's " +
+                      fmt::format("watchdog_ms: {:g}", config.watchdog_ms) +
+                      "): shorten the slave's deadband.keepalive_ms or lengthen watchdog_ms");
 }
 
 void check_passivity_agrees(const MasterConfig& config, const protocol::Welcome& welcome) {

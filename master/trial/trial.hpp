@@ -92,6 +92,10 @@ std::uint64_t slave_demand_window_ns(const protocol::Welcome& welcome);
 /// master's mapping is not that same coupling.
 void check_coupling_agrees(const MappingConfig& mapping, const protocol::Welcome& welcome);
 
+/// Throws ConfigError when the master's deadband meets a slave that closes the coupling itself, or when the
+/// slave's F_e deadband keeps silent (its keep-alive interval) not shorter than this master's watchdog_ms.
+void check_deadband_agrees(const MasterConfig& config, const protocol::Welcome& welcome);
+
 /// Throws ConfigError when the two sides do not agree on passivity control (the Welcome's passivity_tdpa),
 /// or the master asks for TDPA on a mapping it is not built for.
 void check_passivity_agrees(const MasterConfig& config, const protocol::Welcome& welcome);

@@ -1,7 +1,8 @@
 // The slave's side of the perceptual deadband as its real-time loop runs it (docs/DATA_REDUCTION.md): the
-// frames slave::RealtimeFeedback writes to a 1.7 controller for a scripted F_e are exactly the decisions the
-// lockstep DeadbandLink's sender makes for the same feedback, and a controller of 1.6 or 1.5 gets every tick.
-// The master's side is DeadbandOnTheWire.AMasterSendsA17SlaveExactlyTheLockstepDecisions… About 1 s.
+// frames slave::RealtimeFeedback writes to a 1.8 controller for a scripted F_e are exactly the decisions the
+// lockstep DeadbandLink's sender makes for the same feedback, and a controller of 1.7, 1.6 or 1.5 gets every
+// tick.
+// The master's side is DeadbandOnTheWire.AMasterSendsA18SlaveExactlyTheLockstepDecisions… About 1 s.
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -102,15 +103,15 @@ std::vector<std::uint8_t> written_to(std::uint8_t minor, int ticks, int* not_dir
   return types;
 }
 
-TEST(DeadbandSlaveStream, A17ControllerGetsExactlyTheLockstepDecisionsAndOlderOnesEveryTick) {
+TEST(DeadbandSlaveStream, A18ControllerGetsExactlyTheLockstepDecisionsAndOlderOnesEveryTick) {
   constexpr int kTicks = 400;
   const auto expected = lockstep_decisions(kTicks);
   ASSERT_LT(expected.size(), kTicks / 3u) << "the script must leave most ticks silent";
   int not_direct = 0;
-  EXPECT_EQ(written_to(7, kTicks, &not_direct), expected);
+  EXPECT_EQ(written_to(8, kTicks, &not_direct), expected);
   EXPECT_EQ(not_direct, 0);
   const std::vector<std::uint8_t> every_tick(kTicks, static_cast<std::uint8_t>(MessageType::kEnvFeedback));
-  for (const std::uint8_t minor : {6, 5}) {
+  for (const std::uint8_t minor : {7, 6, 5}) {  // 1.7's keep-alive carries no sample: every tick too
     EXPECT_EQ(written_to(minor, kTicks, &not_direct), every_tick) << "a controller of 1." << int(minor);
     EXPECT_EQ(not_direct, 0);
   }

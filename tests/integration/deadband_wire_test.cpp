@@ -1,8 +1,8 @@
-// The perceptual deadband on the wire (protocol 1.7, docs/DATA_REDUCTION.md): a master's real-time client
-// sends a 1.7 slave what its deadband decides — the very decisions the lockstep DeadbandLink makes for the
-// same demands — and a 1.6 slave every demand; a slave's keep-alives keep a master informed while its F_e
+// The perceptual deadband on the wire (protocol 1.8, docs/DATA_REDUCTION.md): a master's real-time client
+// sends a 1.8 slave what its deadband decides — the very decisions the lockstep DeadbandLink makes for the
+// same demands — and a 1.7 or older slave every demand; a slave's keep-alives keep a master informed while its F_e
 // holds, the master's keep the slave's watchdog quiet while its demand holds, and a master that goes silent
-// is still caught; a 1.6 or 1.5 controller gets every tick, and a 1.6 or 1.5 slave every demand. Each test takes under 2 s.
+// is still caught; a 1.7, 1.6 or 1.5 controller gets every tick, and such a slave every demand. Each test takes under 2 s.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -132,13 +132,13 @@ std::vector<std::uint8_t> sent_to(std::uint8_t minor, int ticks) {
   return slave.types;
 }
 
-TEST(DeadbandOnTheWire, AMasterSendsA17SlaveExactlyTheLockstepDecisionsAndA16SlaveEveryDemand) {
+TEST(DeadbandOnTheWire, AMasterSendsA18SlaveExactlyTheLockstepDecisionsAndA17OrOlderSlaveEveryDemand) {
   constexpr int kTicks = 400;
   const auto expected = decided(kTicks);
   EXPECT_LT(expected.size(), kTicks / 3u) << "the script must leave most ticks silent";
-  EXPECT_EQ(sent_to(7, kTicks), expected);
+  EXPECT_EQ(sent_to(8, kTicks), expected);
   const std::vector<std::uint8_t> every_demand(kTicks, static_cast<std::uint8_t>(MessageType::kForceDemand));
-  for (const std::uint8_t minor : {6, 5}) EXPECT_EQ(sent_to(minor, kTicks), every_demand) << "1." << int(minor);
+  for (const std::uint8_t minor : {7, 6, 5})  // 1.7's keep-alive carries no sample: every demand too EXPECT_EQ(sent_to(minor, kTicks), every_demand) << "1." << int(minor);
 }
 
 TEST(DeadbandOnTheWire, TheLockstepLinkCountsTheSameDecisions) {
@@ -160,6 +160,8 @@ TEST(DeadbandOnTheWire, TheLockstepLinkCountsTheSameDecisions) {
 struct Heard {
   int feedback = 0, keepalives = 0;
   bool zeroed = false;
+  bool last_zeroed = false;        // what the newest frame said of the demand (a 1.8 keep-alive says it too)
+  std::uint32_t last_echo = 0;     // the newest frame's echo sequence: the master frame the slave applied
   std::uint64_t first_tick = 0, last_tick = 0;
 };
 Heard hear(FrameSocket& s, std::chrono::milliseconds span, const std::function<void()>& each_10ms = {}) {
@@ -177,9 +179,13 @@ Heard hear(FrameSocket& s, std::chrono::milliseconds span, const std::function<v
     if (const auto* fb = std::get_if<protocol::EnvFeedback>(&m->message)) {
       ++h.feedback;
       h.zeroed |= fb->demand_zeroed;
+      h.last_zeroed = fb->demand_zeroed;
+      h.last_echo = fb->echo_sequence;
       tick = fb->slave_tick;
     } else if (const auto* k = std::get_if<protocol::KeepAlive>(&m->message)) {
       ++h.keepalives;
+      if (k->sample) h.last_zeroed = k->sample->demand_zeroed;
+      h.last_echo = k->echo_sequence;
       tick = k->slave_tick;
     } else {
       continue;
@@ -209,7 +215,7 @@ TEST(DeadbandOnTheWire, KeepAlivesKeepTheSlavesWatchdogQuietAndASilentMasterIsSt
   slave::SlaveConfig config;
   config.deadband = wire_ten_percent();
   testing::SlaveFixture slave(config);
-  auto s = controller_of_minor(slave, 7);
+  auto s = controller_of_minor(slave, 8);
   protocol::ForceDemand hold;  // the scalpel at rest in the air: F_e stays 0 N, inside the floor
   hold.engaged = true;
   s->send(hold);
@@ -231,10 +237,66 @@ TEST(DeadbandOnTheWire, KeepAlivesKeepTheSlavesWatchdogQuietAndASilentMasterIsSt
   s->send(protocol::Bye{"done"});
 }
 
-TEST(DeadbandOnTheWire, ADeadbandingSlaveServesA16OrA15ControllerEveryTick) {
+TEST(DeadbandOnTheWire, AfterTheSlavesWatchdogTripsBothDirectionsResumeWithTheMastersKeepAlives) {
+  // The master (this thread) keeps its demand with keep-alives, stops for 40 ms — past the slave's 25 ms
+  // watchdog — and goes on: the slave zeroes the demand and says so, keeps its own keep-alives coming, and
+  // applies the master's again once they resume (docs/DATA_REDUCTION.md, "After a watchdog trip").
   slave::SlaveConfig config;
   config.deadband = wire_ten_percent();
-  for (const std::uint8_t minor : {6, 5}) {
+  testing::SlaveFixture slave(config);
+  auto s = controller_of_minor(slave, 8);
+  protocol::ForceDemand hold;  // at rest in the air: F_e holds at 0 N, so the slave sends keep-alives
+  hold.engaged = true;
+  protocol::KeepAlive alive = keep_alive_of(hold, 0);
+  alive.sample = held_sample_of(hold);
+  s->send(hold);
+  const Heard before = hear(*s, 200ms, [&] { s->send(alive); });
+  ASSERT_GT(before.last_echo, 0u) << "the slave never applied the master's frames";
+  const Heard stopped = hear(*s, 40ms);
+  const Heard resumed = hear(*s, 400ms, [&] { s->send(alive); });
+  EXPECT_TRUE(stopped.zeroed || resumed.zeroed) << "40 ms of silence did not trip a 25 ms watchdog";
+  EXPECT_GT(resumed.keepalives, 0) << "no keep-alive from the slave after its watchdog tripped";
+  EXPECT_GT(resumed.last_echo, before.last_echo) << "the slave applied none of the resumed keep-alives";
+  EXPECT_FALSE(resumed.last_zeroed) << "the slave still holds the demand at zero after the master resumed";
+  s->send(protocol::Bye{"done"});
+}
+
+TEST(DeadbandOnTheWire, ASlaveAppliesTheDemandA18KeepAliveCarriesWhenTheFirstSampleWasLost) {
+  // A master whose first demand frame was replaced before it left (the direct writer opening) sends only
+  // keep-alives while its F_s holds: since 1.8 each carries that demand, and the slave applies it.
+  testing::SlaveFixture slave(slave::SlaveConfig{});
+  auto s = controller_of_minor(slave, 8);
+  protocol::ForceDemand push;
+  push.force_n = {1.0, 0, 0};  // 1 N along the skin, the scalpel in the air: it moves
+  push.engaged = true;
+  DeadbandSender<protocol::ForceDemand> sender(wire_ten_percent(), 1000);
+  ASSERT_EQ(sender.offer(push), PerceptualDeadband::Send::kSample);  // the sample this test never sends
+  const protocol::KeepAlive alive = sender.keep_alive(push);
+  ASSERT_TRUE(alive.sample.has_value());
+  bool applied = false;
+  double speed = 0;
+  const auto end = std::chrono::steady_clock::now() + 500ms;
+  auto next_send = std::chrono::steady_clock::now();
+  while (std::chrono::steady_clock::now() < end && !(applied && speed > 0)) {
+    if (std::chrono::steady_clock::now() >= next_send) {
+      s->send(alive);
+      next_send += 10ms;
+    }
+    auto m = s->receive(1ms);
+    const auto* fb = m ? std::get_if<protocol::EnvFeedback>(&m->message) : nullptr;
+    if (fb == nullptr || fb->echo_sequence == 0) continue;
+    applied = !fb->demand_zeroed;
+    speed = fb->slave_velocity_mps[0];
+  }
+  EXPECT_TRUE(applied) << "the slave never applied a demand: it held nothing from the keep-alives";
+  EXPECT_GT(speed, 0) << "1 N along the skin did not move the scalpel";
+  s->send(protocol::Bye{"done"});
+}
+
+TEST(DeadbandOnTheWire, ADeadbandingSlaveServesA17A16OrA15ControllerEveryTick) {
+  slave::SlaveConfig config;
+  config.deadband = wire_ten_percent();
+  for (const std::uint8_t minor : {7, 6, 5}) {
     testing::SlaveFixture slave(config);  // one each: no wait for the slave to let the first one go
     auto s = controller_of_minor(slave, minor);
     protocol::ForceDemand hold;

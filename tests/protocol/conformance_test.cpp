@@ -34,17 +34,21 @@ void expect_reencodes(const Decoded& d, const std::vector<std::uint8_t>& bytes) 
   EXPECT_EQ(encode(d.result.message, {d.header.sequence, d.header.timestamp_ns, d.header.flags}), bytes);
 }
 
-// Hello: controller, lockstep, 1000 Hz, name "m", proposing 1.1, in a 1.7 header; sequence 0, timestamp
+std::vector<std::uint8_t> payload_of(const std::vector<std::uint8_t>& frame) {
+  return {frame.begin() + kHeaderSize, frame.end()};
+}
+
+// Hello: controller, lockstep, 1000 Hz, name "m", proposing 1.1, in a 1.8 header; sequence 0, timestamp
 // 1000 ns.
 const std::string kHello =
     "464c4e4b"
-    "0107"
+    "0108"
     "01"
     "00"
     "00000000"
     "e803000000000000"
     "0f000000"
-    "32e1a2e4"
+    "6fe11160"
     "01"
     "01"
     "01"
@@ -56,13 +60,13 @@ const std::string kHello =
 // sequence 1, timestamp 2000 ns.
 const std::string kDemand =
     "464c4e4b"
-    "0107"
+    "0108"
     "04"
     "00"
     "01000000"
     "d007000000000000"
     "50000000"
-    "3f818eeb"
+    "ee263750"
     "000000000000f83f"
     "00000000000000c0"
     "000000000000d03f"
@@ -76,13 +80,13 @@ const std::string kDemand =
 // The same demand from a 1.6 master, engaged (the flags byte after W_in: bit 0, a flags byte; bit 1, engaged).
 const std::string kDemandEngaged =
     "464c4e4b"
-    "0107"
+    "0108"
     "04"
     "00"
     "01000000"
     "d007000000000000"
     "51000000"
-    "23f7017d"
+    "2c2c025c"
     "000000000000f83f"
     "00000000000000c0"
     "000000000000d03f"
@@ -100,13 +104,13 @@ const std::string kDemandEngaged =
 // its own sequence 7, timestamp 3000 ns.
 const std::string kFeedback =
     "464c4e4b"
-    "0107"
+    "0108"
     "05"
     "00"
     "07000000"
     "b80b000000000000"
     "75000000"
-    "0c31333b"
+    "88f5e319"
     "000000000000e03f"
     "0000000000000000"
     "0000000000000000"
@@ -127,13 +131,13 @@ const std::string kFeedback =
 // between its arrival and the tick that applied it.
 const std::string kFeedbackWithWait =
     "464c4e4b"
-    "0107"
+    "0108"
     "05"
     "00"
     "07000000"
     "b80b000000000000"
     "79000000"
-    "13643fdb"
+    "0afcb6da"
     "000000000000e03f"
     "0000000000000000"
     "0000000000000000"
@@ -154,13 +158,13 @@ const std::string kFeedbackWithWait =
 // The same feedback with the contact detail (flag bit 3, since 1.3): obstacle 2 at (0.3, 0.04, 0.1) m.
 const std::string kFeedbackWithContact =
     "464c4e4b"
-    "0107"
+    "0108"
     "05"
     "00"
     "07000000"
     "b80b000000000000"
     "8f000000"
-    "5e39723f"
+    "8b155095"
     "000000000000e03f"
     "0000000000000000"
     "0000000000000000"
@@ -184,13 +188,13 @@ const std::string kFeedbackWithContact =
 // Reject 6 "server full".
 const std::string kReject =
     "464c4e4b"
-    "0107"
+    "0108"
     "03"
     "00"
     "00000000"
     "0500000000000000"
     "0f000000"
-    "8f3ba6b5"
+    "d23b1531"
     "0600"
     "0b00"
     "7365727665722066756c6c";
@@ -247,13 +251,13 @@ std::string strip(std::string s) {
 // sequence 3, timestamp 5000 ns.
 const std::string kKeepAlive =
     "464c4e4b"
-    "0107"
+    "0108"
     "08"
     "00"
     "03000000"
     "8813000000000000"
     "5c000000"
-    "827b6a0e"
+    "374fcfc1"
     "9a9999999999b93f0000000000000000fca9f1d24d6260bf"  // position
     "0000000000000000000000000000e03f0000000000000000"  // velocity
     "000000000000f43f"  // W_in
@@ -282,6 +286,109 @@ TEST(Conformance, AKeepAliveAsTheSpecWritesIt) {
   expect_reencodes(d, bytes);
 }
 
+// The same keep-alive from a 1.8 slave, carrying the sample it holds (since 1.8, after the 1.7 fields): F_e
+// (0.5, 0, -2) N, flags in contact (bit 0), depth 0.0625 m, obstacle 2 at (0.5, 0, -0.0625) m.
+const std::string kKeepAliveWithSample =
+    "464c4e4b"
+    "0108"
+    "08"
+    "00"
+    "03000000"
+    "8813000000000000"
+    "97000000"
+    "0dede435"
+    "9a9999999999b93f0000000000000000fca9f1d24d6260bf"  // position
+    "0000000000000000000000000000e03f0000000000000000"  // velocity
+    "000000000000f43f"  // W_in
+    "000000000000e03f"  // W_out
+    "2a00000000000000"  // slave tick
+    "07000000"  // echo sequence
+    "78e0010000000000"  // echo timestamp
+    "1e000000"  // held ticks
+    "05000000"  // the slave's damped ticks
+    "000000000000e03f000000000000000000000000000000c0"  // held value F_e
+    "01"  // held flags: in contact
+    "000000000000b03f"  // held depth
+    "0200"  // held contact obstacle
+    "000000000000e03f0000000000000000000000000000b0bf";  // held contact point
+// A 1.8 master's keep-alive: p_m, v_m and W_in as above, held 30 ticks, its held demand F_s (0.5, 0, -2) N,
+// engaged (held flags bits 3 and 4), no obstacle (0xFFFF); sequence 4, timestamp 5000 ns.
+const std::string kMasterKeepAliveWithSample =
+    "464c4e4b"
+    "0108"
+    "08"
+    "00"
+    "04000000"
+    "8813000000000000"
+    "97000000"
+    "b298cf69"
+    "9a9999999999b93f0000000000000000fca9f1d24d6260bf"  // position
+    "0000000000000000000000000000e03f0000000000000000"  // velocity
+    "000000000000f43f"  // W_in
+    "0000000000000000"  // W_out
+    "0000000000000000"  // slave tick
+    "00000000"  // echo sequence
+    "0000000000000000"  // echo timestamp
+    "1e000000"  // held ticks
+    "00000000"  // damped ticks
+    "000000000000e03f000000000000000000000000000000c0"  // held value F_s
+    "18"  // held flags: engagement known, engaged
+    "0000000000000000"  // held depth
+    "ffff"  // no contact obstacle
+    "000000000000000000000000000000000000000000000000";  // held contact point
+
+TEST(Conformance, A18KeepAliveCarriesTheHeldSampleAsTheSpecWritesIt) {
+  const auto bytes = hex(kKeepAliveWithSample);
+  ASSERT_EQ(bytes.size(), 28u + 151u);
+  const Decoded d = decode_vector(bytes);
+  ASSERT_TRUE(d.result.ok()) << d.result.detail;
+  const auto& k = std::get<KeepAlive>(d.result.message);
+  EXPECT_EQ(k.held_ticks, 30u);
+  ASSERT_TRUE(k.sample.has_value());
+  EXPECT_EQ(k.sample->value, (Vec3{0.5, 0, -2}));
+  EXPECT_TRUE(k.sample->in_contact);
+  EXPECT_FALSE(k.sample->demand_zeroed);
+  EXPECT_FALSE(k.sample->model_fault);
+  EXPECT_FALSE(k.sample->engaged.has_value());
+  EXPECT_EQ(k.sample->depth_m, 0.0625);
+  EXPECT_EQ(k.sample->contact_obstacle, 2u);
+  EXPECT_EQ(k.sample->contact_point_m, (Vec3{0.5, 0, -0.0625}));
+  expect_reencodes(d, bytes);
+  // A 1.7 peer gets the 1.7 keep-alive, byte for byte: its decoder would refuse the bytes after the 92.
+  EXPECT_EQ(payload_of(encode(d.result.message, {3, 5000, 0, 7})), payload_of(hex(kKeepAlive)));
+
+  const auto master_bytes = hex(kMasterKeepAliveWithSample);
+  const Decoded m = decode_vector(master_bytes);
+  ASSERT_TRUE(m.result.ok()) << m.result.detail;
+  const auto& mk = std::get<KeepAlive>(m.result.message);
+  ASSERT_TRUE(mk.sample.has_value());
+  EXPECT_EQ(mk.sample->engaged, std::optional<bool>(true));
+  EXPECT_FALSE(mk.sample->in_contact);
+  EXPECT_EQ(mk.sample->contact_obstacle, kNoObstacle);
+  expect_reencodes(m, master_bytes);
+}
+
+TEST(Conformance, A18KeepAlivesHeldSampleIsValidatedLikeTheMessagesItStandsFor) {
+  const auto bytes = hex(kKeepAliveWithSample);
+  FrameHeader h;
+  h.type = static_cast<std::uint8_t>(MessageType::kKeepAlive);
+  const std::vector<std::uint8_t> good(bytes.begin() + kHeaderSize, bytes.end());
+  constexpr std::size_t kFlags = 92 + 24, kDepth = kFlags + 1, kObstacle = kDepth + 8;
+  auto with = [&](std::size_t at, std::uint8_t byte) {
+    auto p = good;
+    p[at] = byte;
+    return decode(h, p).error;
+  };
+  EXPECT_EQ(with(kFlags, 0x21), ProtocolError::kInvalidEnum) << "a reserved held flag";
+  EXPECT_EQ(with(kFlags, 0x11), ProtocolError::kInvalidEnum) << "engaged without engagement known";
+  EXPECT_EQ(with(kFlags, 0x00), ProtocolError::kInvalidEnum) << "an obstacle without contact";
+  EXPECT_EQ(with(kDepth + 7, 0xbf), ProtocolError::kValueOutOfRange) << "a negative depth";
+  EXPECT_EQ(with(kObstacle - 1, 0xff), ProtocolError::kNonFiniteValue) << "a NaN depth";
+  EXPECT_EQ(with(92 + 7, 0x7f), ProtocolError::kValueOutOfRange) << "a held value beyond 10^6";
+  std::span<const std::uint8_t> short_by_one(good.data(), good.size() - 1);
+  EXPECT_EQ(decode(h, short_by_one).error, ProtocolError::kTruncatedPayload);
+}
+
 TEST(Conformance, AKeepAliveWithANegativeEnergyOrAByteShortIsRefused) {
   KeepAlive k;
   k.energy_out_j = -1;
@@ -302,7 +409,7 @@ TEST(Conformance, HelloAsTheSpecWritesIt) {
   const auto d = decode_vector(bytes);
   ASSERT_TRUE(d.result.ok()) << d.result.detail;
   const auto& h = std::get<Hello>(d.result.message);
-  EXPECT_EQ(h.version, (ProtocolVersion{1, 1}));  // a 1.1 client's proposal, in a 1.7 header
+  EXPECT_EQ(h.version, (ProtocolVersion{1, 1}));  // a 1.1 client's proposal, in a 1.8 header
   EXPECT_EQ(h.role, Role::kController);
   EXPECT_EQ(h.mode, Mode::kLockstep);
   EXPECT_EQ(h.requested_rate_hz, 1000.0);
@@ -355,9 +462,6 @@ TEST(Conformance, ADemandFlagsByteWithAReservedBitIsRefused) {
   EXPECT_NE(d.result.detail.find("demand flags"), std::string::npos) << d.result.detail;
 }
 
-std::vector<std::uint8_t> payload_of(const std::vector<std::uint8_t>& frame) {
-  return {frame.begin() + kHeaderSize, frame.end()};
-}
 
 TEST(Conformance, A13PeersFramesAreReadAndA13PeerGetsTheirLayoutByteForByte) {
   // Read: the 1.3 demand has no energy (W_in 0), the 1.3 feedback no flag bit 4.
@@ -420,13 +524,13 @@ TEST(Conformance, EnvFeedbackWithTheDemandsWaitAsTheSpecWritesIt) {
 // The same feedback from a 1.7 slave whose passivity controller has damped F_s on 17 ticks (flag bit 6).
 const std::string kFeedbackDamped =
     "464c4e4b"
-    "0107"
+    "0108"
     "05"
     "00"
     "07000000"
     "b80b000000000000"
     "7d000000"
-    "a04bf600"
+    "fa255986"
     "000000000000e03f"
     "0000000000000000"
     "0000000000000000"
