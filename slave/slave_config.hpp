@@ -134,7 +134,7 @@ struct SlaveConfig {
     choose(v, "passivity", passivity, kPassivityNames,
            "none, or tdpa: keep the delayed link passive (docs/MODELS.md); the master must say the same");
     v.section("deadband", deadband,
-              "the perceptual deadband of F_e, the force channel, to a 1.7 real-time controller and in "
+              "the perceptual deadband of F_e, the force channel, to a 1.8 real-time controller and in "
               "lockstep (docs/DATA_REDUCTION.md); k: 0 sends every tick");
     v.require(deadband.keepalive_problem(watchdog_ms), "deadband.keepalive_ms");
     v.section("tls", tls, "TLS 1.3 with client certificates, and the roles they grant (docs/SECURITY.md)");

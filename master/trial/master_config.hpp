@@ -74,7 +74,7 @@ struct MasterConfig {
         "lockstep only: an emulated link delay, whole ticks each way with seeded jitter (docs/DELAY.md)");
     v.section("deadband", deadband,
               "the perceptual deadband of F_s, the position/velocity channel (docs/DATA_REDUCTION.md): "
-              "real time with a 1.7 slave, and in lockstep; k: 0 sends every tick");
+              "real time with a 1.8 slave, and in lockstep; k: 0 sends every tick");
     v.require(deadband.keepalive_problem(watchdog_ms), "deadband.keepalive_ms");
     v.section("tls", tls, "TLS 1.3 to the slave with this master's certificate (docs/SECURITY.md)");
   }

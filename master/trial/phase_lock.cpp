@@ -24,6 +24,9 @@ const char* to_string(LockProblem p) noexcept {
       return "";
     case LockProblem::kNoTiming:
       return "the slave reports no tick timing (protocol 1.4 or older)";
+    case LockProblem::kSparseTiming:
+      return "the deadband leaves too few timed demands (the slave times a tick that applies a new frame, "
+             "and sends the wait only with a sample; keep-alives carry none)";
     case LockProblem::kTooNoisy:
       return "the phase did not settle within the margin (arrivals jitter too much)";
   }
@@ -100,8 +103,8 @@ void PhaseLock::restart() noexcept {
 }
 
 void PhaseLock::observe_without_wait() noexcept {
-  if (++without_wait_ >= kNoTimingAfter && problem_ != LockProblem::kNoTiming)
-    give_up(LockProblem::kNoTiming);
+  const LockProblem why = deadbanded_ ? LockProblem::kSparseTiming : LockProblem::kNoTiming;
+  if (++without_wait_ >= kNoTimingAfter && problem_ != why) give_up(why);
 }
 
 std::int64_t PhaseLock::observe(std::uint32_t wait_ns, std::uint64_t sent_ns, std::uint64_t now_ns) noexcept {

@@ -32,6 +32,9 @@ const char* to_string(LockState s) noexcept;
 enum class LockProblem : std::uint8_t {
   kNone,
   kNoTiming,  ///< the slave sends no waits (protocol 1.4 or older)
+  /// A deadband is on: the slave times only a tick that applies a new frame (few, with the master's) and
+  /// sends it only on a sample (few, with its own; a keep-alive carries no wait)
+  kSparseTiming,
   kTooNoisy,  ///< the arrivals jitter by more than a quarter period, or it did not settle within
               ///< kAcquireLimit
 };
@@ -72,6 +75,9 @@ class PhaseLock {
   std::int64_t observe(std::uint32_t wait_ns, std::uint64_t sent_ns, std::uint64_t now_ns) noexcept;
   /// A fresh feedback that carries no wait.
   void observe_without_wait() noexcept;
+  /// A deadband runs on this link: waits missing then mean a sparse stream, not an old slave (the reason
+  /// the report gives).
+  void set_deadbanded(bool on) noexcept { deadbanded_ = on; }
   /// After a reconnect the slave's tick may be anywhere: acquire again from the next wait.
   void restart() noexcept;
 
@@ -109,6 +115,7 @@ class PhaseLock {
   std::uint64_t samples_ = 0;     // since acquiring began
   std::uint64_t free_samples_ = 0;
   std::uint64_t without_wait_ = 0;
+  bool deadbanded_ = false;
   std::uint64_t misses_ = 0;
   std::uint64_t locks_ = 0;
   LatencyHistogram locked_error_ns_;   // |phase error| of each wait measured while locked

@@ -69,6 +69,7 @@ TrialSummary run_realtime(RealtimeLink& link, TrialParts& parts, const TrialOpti
   std::uint64_t last_k = 0;
   const bool locking = realtime.loop_phase == LoopPhase::kLock;
   PhaseLock lock(period_ns_of(realtime.rate_hz), parts.slave_demand_window_ns);
+  lock.set_deadbanded(link.silence_allowance_ns() > 0);  // connected by now: either side's deadband is known
   PublishedLock published;
   std::uint64_t reconnects_seen = link.reconnects();
   FixedRateLoop loop(

@@ -97,6 +97,18 @@ TEST(PhaseLock, ASlaveThatSendsNoWaitsLeavesItFreeRunningAndSaysWhy) {
   EXPECT_EQ(run.lock.problem(), LockProblem::kNoTiming);
 }
 
+TEST(PhaseLock, WithADeadbandTheMissingWaitsAreNamedAsTheDeadbandsNotAnOldSlaves) {
+  Link link;
+  LockRun run;
+  run.lock.set_deadbanded(true);
+  simulate(link, 2000, run, 0, 1, /*send_waits=*/false);
+  EXPECT_EQ(run.lock.state(), LockState::kFree);
+  EXPECT_EQ(run.lock.problem(), LockProblem::kSparseTiming);
+  const std::string text = run.lock.report(true).text();
+  EXPECT_NE(text.find("the deadband leaves too few timed demands"), std::string::npos) << text;
+  EXPECT_EQ(text.find("1.4 or older"), std::string::npos) << text;
+}
+
 TEST(PhaseLock, LocksAndTheDemandsArriveJustBeforeTheSlavesTick) {
   Link link;
   LockRun run;

@@ -383,7 +383,10 @@ TEST(Conformance, A18KeepAlivesHeldSampleIsValidatedLikeTheMessagesItStandsFor) 
   EXPECT_EQ(with(kFlags, 0x11), ProtocolError::kInvalidEnum) << "engaged without engagement known";
   EXPECT_EQ(with(kFlags, 0x00), ProtocolError::kInvalidEnum) << "an obstacle without contact";
   EXPECT_EQ(with(kDepth + 7, 0xbf), ProtocolError::kValueOutOfRange) << "a negative depth";
-  EXPECT_EQ(with(kObstacle - 1, 0xff), ProtocolError::kNonFiniteValue) << "a NaN depth";
+  auto nan_depth = good;  // 0x7FF8… : a quiet NaN
+  nan_depth[kObstacle - 2] = 0xf8;
+  nan_depth[kObstacle - 1] = 0x7f;
+  EXPECT_EQ(decode(h, nan_depth).error, ProtocolError::kNonFiniteValue) << "a NaN depth";
   EXPECT_EQ(with(92 + 7, 0x7f), ProtocolError::kValueOutOfRange) << "a held value beyond 10^6";
   std::span<const std::uint8_t> short_by_one(good.data(), good.size() - 1);
   EXPECT_EQ(decode(h, short_by_one).error, ProtocolError::kTruncatedPayload);
