@@ -138,7 +138,8 @@ TEST(DeadbandOnTheWire, AMasterSendsA18SlaveExactlyTheLockstepDecisionsAndA17OrO
   EXPECT_LT(expected.size(), kTicks / 3u) << "the script must leave most ticks silent";
   EXPECT_EQ(sent_to(8, kTicks), expected);
   const std::vector<std::uint8_t> every_demand(kTicks, static_cast<std::uint8_t>(MessageType::kForceDemand));
-  for (const std::uint8_t minor : {7, 6, 5})  // 1.7's keep-alive carries no sample: every demand too EXPECT_EQ(sent_to(minor, kTicks), every_demand) << "1." << int(minor);
+  // 1.7's keep-alive carries no sample: every demand too.
+  for (const std::uint8_t minor : {7, 6, 5}) EXPECT_EQ(sent_to(minor, kTicks), every_demand) << "1." << int(minor);
 }
 
 TEST(DeadbandOnTheWire, TheLockstepLinkCountsTheSameDecisions) {
@@ -208,9 +209,8 @@ std::unique_ptr<FrameSocket> controller_of_minor(testing::SlaveFixture& slave, s
 
 TEST(DeadbandOnTheWire, KeepAlivesKeepTheSlavesWatchdogQuietAndASilentMasterIsStillCaught) {
   // This thread is the master: its keep-alives every 10 ms must reach a 25 ms watchdog. In the ASan tree
-  // beside the plain suite's load it once missed that (the slave's watchdog tripped in the warm-up, and the
-  // 600 ms that followed carried no keep-alive from the slave: whether that is the load or the stream after
-  // a trip is open, docs/DATA_REDUCTION.md, "Known limits"). The plain tree runs it.
+  // beside the plain suite's load it once missed that (the slave's watchdog tripped in the warm-up); the
+  // stream after a trip is AfterTheSlavesWatchdogTrips… below. The plain tree runs it.
   if (testing::kSanitized) GTEST_SKIP() << "not run under a sanitizer: its master thread's timing is the test";
   slave::SlaveConfig config;
   config.deadband = wire_ten_percent();
