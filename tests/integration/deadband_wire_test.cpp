@@ -40,9 +40,16 @@ class RecordingSlave {
       : minor_(minor), acceptor_(io_, {boost::asio::ip::make_address("127.0.0.1"), 0}) {
     thread_ = std::thread([this] { serve(); });
   }
-  ~RecordingSlave() { thread_.join(); }
+  ~RecordingSlave() {
+    if (thread_.joinable()) thread_.join();
+  }
   [[nodiscard]] boost::asio::ip::tcp::endpoint endpoint() const { return acceptor_.local_endpoint(); }
-  std::vector<std::uint8_t> types;  // the stream frames, in order (read after the join)
+  /// The stream frames' types, in order, once the master's Bye or close has ended the connection (read
+  /// before, they raced its thread's writes: ThreadSanitizer saw it).
+  std::vector<std::uint8_t> types_until_the_end() {
+    if (thread_.joinable()) thread_.join();
+    return types_;
+  }
 
  private:
   void serve() {
@@ -69,13 +76,14 @@ class RecordingSlave {
         } else if (std::holds_alternative<protocol::Bye>(d.message)) {
           return;
         } else {
-          types.push_back(type);
+          types_.push_back(type);
         }
         decoder.next();
       }
     }
   }
   std::uint8_t minor_;
+  std::vector<std::uint8_t> types_;
   boost::asio::io_context io_;
   boost::asio::ip::tcp::acceptor acceptor_;
   std::thread thread_;
@@ -129,7 +137,7 @@ std::vector<std::uint8_t> sent_to(std::uint8_t minor, int ticks) {
     }
     client.stop("done");
   }
-  return slave.types;
+  return slave.types_until_the_end();
 }
 
 TEST(DeadbandOnTheWire, AMasterSendsA18SlaveExactlyTheLockstepDecisionsAndA17OrOlderSlaveEveryDemand) {
