@@ -21,8 +21,8 @@ add_library(forcelink_slave_analog_arm analog/analog_arm.cpp analog/analog_arm_k
 target_link_libraries(forcelink_slave_analog_arm PUBLIC forcelink_slave forcelink_daq PRIVATE forcelink_warnings)
 
 add_executable(forcelink-slave main.cpp)
-target_link_libraries(forcelink-slave PRIVATE forcelink_slave forcelink_slave_analog_arm CLI11::CLI11
-                      forcelink_warnings)
+target_link_libraries(forcelink-slave PRIVATE forcelink_slave forcelink_slave_analog_arm forcelink_service_notify
+                      CLI11::CLI11 forcelink_warnings)
 
 # Compiled alone in the unity build: a file-scope `using namespace protocol;` would reach the files after it.
 set_source_files_properties(session.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)

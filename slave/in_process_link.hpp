@@ -17,6 +17,8 @@ class InProcessLink final : public LockstepLink {
   [[nodiscard]] std::optional<std::uint64_t> slave_passivity_ticks() const override {
     return core_.passivity_ticks();
   }
+  /// No link to time: the trial's loop reads no clock per step.
+  [[nodiscard]] bool round_trip_timed() const override { return false; }
 
  private:
   SlaveCore core_;

@@ -51,7 +51,7 @@ forcelink_test(kind_tests integration/new_kind_test.cpp)
 target_link_libraries(kind_tests PRIVATE forcelink_master forcelink_slave forcelink_analysis forcelink_view)
 target_include_directories(kind_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 
-forcelink_test(tls_tests net/tls_test.cpp)
+forcelink_test(tls_tests net/tls_test.cpp net/tls_handover_test.cpp)
 target_link_libraries(tls_tests PRIVATE forcelink_master forcelink_slave)
 target_include_directories(tls_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 

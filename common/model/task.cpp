@@ -31,16 +31,26 @@ std::pair<std::size_t, double> TaskPath::locate(double s) const {
   return {0, 0.0};
 }
 
-Vec2 TaskPath::point_at(double s) const {
-  const auto [i, along] = locate(s);
+Vec2 TaskPath::point_in(std::size_t i, double along) const {
   const Vec2 a = corners_[i], b = corners_[(i + 1) % corners_.size()];
   return length_[i] > 0 ? Vec2(a + (b - a) * (along / length_[i])) : a;
 }
 
-Vec2 TaskPath::tangent_at(double s) const {
-  const std::size_t i = locate(s).first;
+Vec2 TaskPath::tangent_of(std::size_t i) const {
   const Vec2 d = corners_[(i + 1) % corners_.size()] - corners_[i];
   return length_[i] > 0 ? Vec2(d.normalized()) : Vec2::Zero();
+}
+
+Vec2 TaskPath::point_at(double s) const {
+  const auto [i, along] = locate(s);
+  return point_in(i, along);
+}
+
+Vec2 TaskPath::tangent_at(double s) const { return tangent_of(locate(s).first); }
+
+TaskPath::Place TaskPath::place_at(double s) const {
+  const auto [i, along] = locate(s);
+  return {point_in(i, along), tangent_of(i)};
 }
 
 }  // namespace forcelink

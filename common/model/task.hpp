@@ -68,10 +68,18 @@ class TaskPath {
   [[nodiscard]] double perimeter() const { return perimeter_; }
   [[nodiscard]] Vec2 point_at(double s) const;
   [[nodiscard]] Vec2 tangent_at(double s) const;
+  struct Place {
+    Vec2 point;    ///< [m] point_at(s)
+    Vec2 tangent;  ///< tangent_at(s)
+  };
+  /// Both at once, the segment found once: the same bits as the two calls.
+  [[nodiscard]] Place place_at(double s) const;
 
  private:
   /// The segment index and the distance into it at arc length s.
   [[nodiscard]] std::pair<std::size_t, double> locate(double s) const;
+  [[nodiscard]] Vec2 point_in(std::size_t segment, double along) const;
+  [[nodiscard]] Vec2 tangent_of(std::size_t segment) const;
   std::vector<Vec2> corners_;
   std::vector<double> length_;  // [m] of segment i, from corner i to the next
   double perimeter_ = 0.0;      // [m]

@@ -39,13 +39,19 @@ void DirectWriter::use_tls(SSL* ssl) noexcept {
 DirectWriter::Put DirectWriter::put() noexcept {
   if (ssl_) {
     // The record whole, or retried with the same bytes (OpenSSL's rule) until it is.
+    if (tls_failure_.ssl_error != 0) return Put::kFailed;  // the stream is over; its reason kept in the queue
     std::size_t written = 0;
     ERR_clear_error();
+    errno = 0;
     const int r = SSL_write_ex(ssl_, out_.data() + begin_, end_ - begin_, &written);
+    const int saved_errno = errno;
     if (r == 1) begin_ += written;
     if (begin_ == end_) return Put::kDone;
     const int e = SSL_get_error(ssl_, r);
-    return e == SSL_ERROR_WANT_WRITE || e == SSL_ERROR_WANT_READ ? Put::kWouldBlock : Put::kFailed;
+    if (e == SSL_ERROR_WANT_WRITE || e == SSL_ERROR_WANT_READ) return Put::kWouldBlock;
+    // OpenSSL's reason stays in this thread's queue for the own reader's next read to say (no allocation).
+    tls_failure_ = {e, saved_errno};
+    return Put::kFailed;
   }
   const ssize_t n = ::send(fd_, out_.data() + begin_, end_ - begin_, MSG_DONTWAIT | MSG_NOSIGNAL);
   if (n > 0) begin_ += static_cast<std::size_t>(n);

@@ -51,6 +51,14 @@ class DirectWriter {
   /// whole; false when it could not, or `stop` was set meanwhile (the io thread takes the socket back).
   bool write_answer(const protocol::Message& m, const std::atomic<bool>& stop) noexcept;
 
+  /// A TLS answer's SSL_write that failed: SSL_get_error's code and errno after it (code 0: none). The own
+  /// reader's thread, which wrote it, reads it; OpenSSL's reason waits in that thread's error queue.
+  struct TlsFailure {
+    int ssl_error = 0;
+    int saved_errno = 0;
+  };
+  [[nodiscard]] TlsFailure tls_failure() const noexcept { return tls_failure_; }
+
   /// [ns] since when a direct frame finds no room (0: it does not): the io thread closes a peer that takes
   /// nothing for the stall timeout.
   [[nodiscard]] std::uint64_t blocked_since_ns() const noexcept {
@@ -71,6 +79,7 @@ class DirectWriter {
   std::size_t begin_ = 0, end_ = 0;      // its unwritten part
   int fd_ = -1;
   SSL* ssl_ = nullptr;  // a TLS own reader's stream: each frame one record, written by SSL_write
+  TlsFailure tls_failure_;  // the first failed SSL_write's (the stream is over after it)
   std::atomic<std::uint64_t> blocked_since_ns_{0};
 };
 

@@ -12,6 +12,7 @@
 #include <cstring>
 #include <utility>
 
+#include "common/net/tls.hpp"
 #include "common/net/tls_socket_bio.hpp"
 #include "common/rt/clock.hpp"
 
@@ -186,12 +187,20 @@ void FrameConnection::tls_back_to_asio() {
 ssize_t FrameConnection::own_receive(int fd) {
   if (!own_tls_pair_) return ::recv(fd, read_buf_.data(), read_buf_.size(), 0);
   SSL* ssl = stream_.tls_native();
+  if (const DirectWriter::TlsFailure w = direct_.tls_failure(); w.ssl_error != 0) {
+    // The last answer could not be written: its reason, still in this thread's queue, is the close's.
+    own_tls_failure_ = "an answer could not be written: " + tls_failure_text(w.ssl_error, w.saved_errno);
+    errno = EPROTO;
+    return -1;
+  }
   std::size_t n = 0;
   ERR_clear_error();
   errno = 0;
   const int r = SSL_read_ex(ssl, read_buf_.data(), read_buf_.size(), &n);
   if (r == 1) return static_cast<ssize_t>(n);
-  switch (SSL_get_error(ssl, r)) {
+  const int saved_errno = errno;
+  const int e = SSL_get_error(ssl, r);
+  switch (e) {
     case SSL_ERROR_WANT_READ:
     case SSL_ERROR_WANT_WRITE:
       errno = EAGAIN;  // SO_RCVTIMEO's look at the stop flag, or a signal
@@ -199,9 +208,11 @@ ssize_t FrameConnection::own_receive(int fd) {
     case SSL_ERROR_ZERO_RETURN:
       return 0;  // close_notify
     case SSL_ERROR_SYSCALL:
-      return errno == 0 ? 0 : -1;  // no errno: the peer closed without close_notify
-    default:
-      errno = EPROTO;  // a bad record
+      if (saved_errno == 0 && ERR_peek_error() == 0) return 0;  // the peer closed without close_notify
+      [[fallthrough]];
+    default:  // a bad record, an alert, the descriptor's error: the close says OpenSSL's reason (or errno's)
+      own_tls_failure_ = tls_failure_text(e, saved_errno);
+      errno = EPROTO;
       return -1;
   }
 }
@@ -233,8 +244,9 @@ void FrameConnection::own_read_loop(int fd, std::weak_ptr<FrameConnection> weak)
     if (n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR)) continue;
     if (own_stop_.load(std::memory_order_acquire)) break;  // the io thread woke it to end it
     if (n <= 0) {
-      std::string why =
-          n == 0 ? "peer closed the connection" : std::string("read failed: ") + std::strerror(errno);
+      std::string why = n == 0 ? "peer closed the connection"
+                               : "read failed: " + (own_tls_failure_.empty() ? std::string(std::strerror(errno))
+                                                                             : own_tls_failure_);
       post_to_io(weak, [why = std::move(why)](FrameConnection& c) { c.close(why); });
       break;
     }

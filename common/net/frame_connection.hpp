@@ -221,6 +221,7 @@ class FrameConnection : public std::enable_shared_from_this<FrameConnection> {
   int own_fd_ = -1;              // io thread: the socket, out of the reactor while the own reader reads it
   BIO* own_tls_pair_ = nullptr;  // TLS: Asio's BIO pair, kept while OpenSSL is on the descriptor
   TlsRead own_tls_read_ = TlsRead::kBlock;  // the own reader waits in its recv (SO_RCVTIMEO)
+  std::string own_tls_failure_;  // the own reader's thread: why its SSL_read failed (OpenSSL's reason)
   tcp::socket::protocol_type own_protocol_ = tcp::v4();
   std::atomic<bool> own_stop_{false};
 };

@@ -1,6 +1,8 @@
 #include "common/net/frame_socket.hpp"
 #include "common/net/endpoint.hpp"
 
+#include <netinet/in.h>
+#include <netinet/tcp.h>
 #include <poll.h>
 #include <sys/socket.h>
 #include <sys/time.h>
@@ -80,12 +82,13 @@ void FrameSocket::handshake(const TlsClient& tls, std::chrono::milliseconds time
   ERR_clear_error();
   for (;;) {
     const int r = SSL_connect(ssl_.get());
+    const int saved_errno = errno;
     if (r == 1) return;
     if (wait_tls(r, deadline)) continue;
     const int e = SSL_get_error(ssl_.get(), r);
     std::string why = e == SSL_ERROR_WANT_READ || e == SSL_ERROR_WANT_WRITE
                           ? "timed out after " + std::to_string(timeout.count()) + " ms"
-                          : tls_error_text();
+                          : tls_failure_text(e, saved_errno);
     why += peer_certificate_note(ssl_.get());
     why += plain_peer_hint(why);
     throw NetworkError("TLS handshake with " + where + " failed: " + why);
@@ -115,14 +118,16 @@ void FrameSocket::send_raw(std::span<const std::uint8_t> bytes) {
     ERR_clear_error();
     while (!bytes.empty()) {
       std::size_t written = 0;
+      errno = 0;
       const int r = SSL_write_ex(ssl_.get(), bytes.data(), bytes.size(), &written);
       if (r != 1) {
+        const int saved_errno = errno;
         tls_torn_ = true;
         const int e = SSL_get_error(ssl_.get(), r);
         throw NetworkError(std::string("send failed: ") +
                            (e == SSL_ERROR_WANT_WRITE
                                 ? "the peer took nothing for " + std::to_string(kSendTimeout.count()) + " ms"
-                                : tls_error_text()));
+                                : tls_failure_text(e, saved_errno)));
       }
       bytes = bytes.subspan(written);
     }
@@ -186,12 +191,15 @@ std::size_t FrameSocket::read_some(std::chrono::milliseconds timeout) {
     for (;;) {
       tls_read_ = waits ? TlsRead::kBlockOnce : TlsRead::kNoWait;
       std::size_t n = 0;
+      errno = 0;
       const int r = SSL_read_ex(ssl_.get(), buf_.data(), buf_.size(), &n);
       if (r == 1) return n;
+      const int saved_errno = errno;
       const int e = SSL_get_error(ssl_.get(), r);
-      if (e == SSL_ERROR_ZERO_RETURN) closed("peer closed the connection");
+      const bool ended = e == SSL_ERROR_ZERO_RETURN || (e == SSL_ERROR_SYSCALL && saved_errno == 0 && ERR_peek_error() == 0);
+      if (ended) closed("peer closed the connection");
       if (e != SSL_ERROR_WANT_READ && e != SSL_ERROR_WANT_WRITE)
-        closed(e == SSL_ERROR_SYSCALL ? "peer closed the connection" : "receive failed: " + tls_error_text());
+        closed("receive failed: " + tls_failure_text(e, saved_errno));
       const std::chrono::milliseconds left(ms_until(deadline));
       if (!waits || left.count() == 0) return 0;
       set_receive_timeout(left);
@@ -212,6 +220,11 @@ std::size_t FrameSocket::read_some(std::chrono::milliseconds timeout) {
 void FrameSocket::set_receive_buffer(int bytes) {
   boost::system::error_code ec;
   socket_.set_option(boost::asio::socket_base::receive_buffer_size(bytes), ec);
+}
+
+void FrameSocket::hold_sends(bool hold) {
+  const int on = hold ? 1 : 0;
+  ::setsockopt(socket_.native_handle(), IPPROTO_TCP, TCP_CORK, &on, sizeof on);
 }
 
 void FrameSocket::close() {

@@ -43,6 +43,9 @@ class FrameSocket {
 
   /// Caps the kernel's receive buffer (SO_RCVBUF): a live view that wants the newest state, not a backlog.
   void set_receive_buffer(int bytes);
+  /// While true, the kernel holds what is sent (TCP_CORK) and sends it together when it turns false: the
+  /// tests that need several TLS records in one segment.
+  void hold_sends(bool hold);
 
   void close();
   [[nodiscard]] bool peer_closed() const { return peer_closed_; }

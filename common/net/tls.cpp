@@ -3,6 +3,7 @@
 #include <sys/stat.h>
 
 #include <algorithm>
+#include <cstring>
 
 #include <openssl/err.h>
 #include <openssl/x509v3.h>
@@ -15,15 +16,26 @@ namespace forcelink {
 namespace ssl = boost::asio::ssl;
 
 std::string tls_error_text() {
-  std::string out;
+  std::vector<std::string> reasons;
   while (const unsigned long e = ERR_get_error()) {
     char buf[256];
     ERR_error_string_n(e, buf, sizeof buf);
-    if (!out.empty()) out += "; ";
     const char* reason = ERR_reason_error_string(e);
-    out += reason ? reason : buf;
+    std::string text = reason ? reason : buf;
+    // Once: a failure OpenSSL stacks at several levels can carry the same reason more than once.
+    if (std::find(reasons.begin(), reasons.end(), text) == reasons.end()) reasons.push_back(std::move(text));
   }
+  std::string out;
+  for (const std::string& r : reasons) out += (out.empty() ? "" : "; ") + r;
   return out.empty() ? "unknown TLS error" : out;
+}
+
+std::string tls_failure_text(int ssl_error, int saved_errno) {
+  if (ERR_peek_error() != 0) return tls_error_text();
+  if (ssl_error == SSL_ERROR_SYSCALL)  // the descriptor's own error, or an end without close_notify
+    return saved_errno != 0 ? std::strerror(saved_errno) : "the peer closed the connection without close_notify";
+  if (ssl_error == SSL_ERROR_ZERO_RETURN) return "the peer closed the TLS stream (close_notify)";
+  return tls_error_text();
 }
 
 std::string peer_certificate_note(SSL* ssl) {

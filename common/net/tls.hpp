@@ -23,8 +23,14 @@ std::shared_ptr<boost::asio::ssl::context> make_tls_context(const TlsSettings& s
 /// The identities a verified peer certificate carries: its subject CN, then its SAN's DNS names.
 std::vector<std::string> certificate_identities(SSL* ssl);
 
-/// OpenSSL's reason for the last failure on this thread (and clears its queue), for error messages.
+/// OpenSSL's reasons for the last failure on this thread, each once (and clears its queue), for error
+/// messages.
 std::string tls_error_text();
+
+/// Why an OpenSSL call on this thread failed with `ssl_error` (SSL_get_error's): OpenSSL's reasons when its
+/// queue holds any (cleared), else the system's error `saved_errno` (errno right after the call) or what
+/// an error without either means. The one text every TLS error message of the link says.
+std::string tls_failure_text(int ssl_error, int saved_errno);
 
 /// " (the slave's certificate: WHY)" when the handshake on `ssl` refused the peer's certificate, else "".
 std::string peer_certificate_note(SSL* ssl);

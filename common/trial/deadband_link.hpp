@@ -54,6 +54,7 @@ class DeadbandLink : public LockstepLink {
   [[nodiscard]] std::optional<std::uint64_t> slave_passivity_ticks() const override {
     return inner_.slave_passivity_ticks();
   }
+  [[nodiscard]] bool round_trip_timed() const override { return inner_.round_trip_timed(); }
 
   [[nodiscard]] const DeadbandCounts& counts() const { return counts_; }
   /// The slave's own answer of the last exchange, before its deadband (its energies as of now).

@@ -84,6 +84,7 @@ class DelayedLink : public LockstepLink {
   [[nodiscard]] std::optional<std::uint64_t> slave_passivity_ticks() const override {
     return inner_.slave_passivity_ticks();
   }
+  [[nodiscard]] bool round_trip_timed() const override { return inner_.round_trip_timed(); }
   protocol::EnvFeedback exchange(const protocol::ForceDemand& demand, std::uint64_t timestamp_ns) override {
     const Sent& at_slave = forward_.pass({demand, timestamp_ns});
     slave_latest_ = inner_.exchange(at_slave.demand, at_slave.timestamp_ns);

@@ -19,6 +19,10 @@ class LockstepLink {
   /// Ticks the slave's passivity controller damped, where the link can see the slave (in process); none over
   /// a network: no protocol field carries it, and the slave logs its own count when the session closes.
   [[nodiscard]] virtual std::optional<std::uint64_t> slave_passivity_ticks() const { return std::nullopt; }
+  /// Whether an exchange crosses a link whose round trip is worth timing (a socket). In process it is only
+  /// the slave model's own computation: the trial then reads no clock per step (two clock_gettime calls were
+  /// a tenth of an in-process step), its rows' rtt_us stay 0 and the exchanges' timestamps are 0.
+  [[nodiscard]] virtual bool round_trip_timed() const { return true; }
 };
 
 }  // namespace forcelink

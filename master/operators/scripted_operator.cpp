@@ -57,6 +57,8 @@ ScriptedOperator::ScriptedOperator(const OperatorParams& op, const TaskConfig& t
     : op_(op),
       task_(task),
       path_(task.path_m),
+      start_(path_.point_at(0.0)),
+      progress_point_(start_),
       mapping_(mapping),
       mapping_kind_(Mapping(mapping).kind()),
       slave_(slave),
@@ -131,27 +133,28 @@ void ScriptedOperator::plan(const Seen& seen, double dt) {
   const double depth_target = -task_.desired_depth_m;
   const double rounds_length = task_.rounds * path_.perimeter();
   Vec3 target = seen.position, path_velocity = Vec3::Zero();
-  const Vec2 start = path_.point_at(0.0);
   switch (phase_) {
     case Phase::kApproach:  // reach the skin above the path's first corner
-      target = {depth_target, start.x(), start.y()};
+      target = {depth_target, start_.x(), start_.y()};
       if (seen.in_contact) phase_ = Phase::kGoIn;  // the paper measures from first contact on
       break;
     case Phase::kGoIn:  // go in to the depth, then cut; a depth that will not come does not hold them forever
-      target = {depth_target, start.x(), start.y()};
+      target = {depth_target, start_.x(), start_.y()};
       going_in_s_ += dt;
       if (std::fabs(seen.position.x() - depth_target) < op_.depth_tolerance_m ||
           going_in_s_ >= op_.go_in_time_s)
         phase_ = Phase::kCut;
       break;
     case Phase::kCut: {
-      const double off = (path_.point_at(s_) - seen.position.tail<2>()).norm();
+      const double off = (progress_point_ - seen.position.tail<2>()).norm();
       // People slow down when they see themselves off the line (the speed–accuracy trade-off).
       double pace = op_.preferred_speed_mps / (1.0 + std::pow(off / op_.slowdown_distance_m, 2));
       pace = std::min(pace, op_.max_speed_mps);
       s_ += pace * dt;
-      const Vec2 ahead = path_.point_at(s_), t = path_.tangent_at(s_) * pace;
-      target = {depth_target, ahead.x(), ahead.y()};
+      const TaskPath::Place ahead = path_.place_at(s_);
+      progress_point_ = ahead.point;
+      const Vec2 t = ahead.tangent * pace;
+      target = {depth_target, ahead.point.x(), ahead.point.y()};
       path_velocity = {0.0, t.x(), t.y()};
       if (s_ >= rounds_length) phase_ = Phase::kDone;
       break;
@@ -161,8 +164,7 @@ void ScriptedOperator::plan(const Seen& seen, double dt) {
       break;
   }
   // An experimenter stops a trial whose scalpel has left the scene: the operator has lost control.
-  const Vec2 nearest = path_.point_at(s_);
-  if (phase_ != Phase::kDone && (seen.position.tail<2>() - nearest).norm() + std::fabs(seen.position.x()) >
+  if (phase_ != Phase::kDone && (seen.position.tail<2>() - progress_point_).norm() + std::fabs(seen.position.x()) >
                                     task_.lost_control_distance_m)
     phase_ = Phase::kLost;
 

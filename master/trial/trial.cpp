@@ -261,6 +261,7 @@ TrialSummary run_lockstep(LockstepLink& direct, TrialParts& parts, const TrialOp
   // One zero step first: the master learns the slave's state before it computes its first demand.
   protocol::EnvFeedback fb = link.exchange(protocol::ForceDemand{}, 0);
   LinkSample sample;  // lockstep: every answer is fresh, and its age is not a wall-clock quantity
+  const bool timed = link.round_trip_timed();
   std::uint64_t k = 0;
   for (;; ++k) {
     sample.ok = !fb.model_fault;  // a fault-flagged answer is no data: render nothing on it
@@ -268,7 +269,7 @@ TrialSummary run_lockstep(LockstepLink& direct, TrialParts& parts, const TrialOp
     const double t = static_cast<double>(k) * options.dt;
     const MasterTick& tick = runner.step(t, options.dt, fb, sample);
     if (!runner.conclude(k, t, fb, sample)) break;
-    const std::uint64_t sent = monotonic_ns();
+    const std::uint64_t sent = timed ? monotonic_ns() : 0;
     fb = link.exchange(tick.demand, sent);
     if (delayed || deadbanded) {
       LinkEnergy now = parts.controller.energy();
@@ -278,6 +279,7 @@ TrialSummary run_lockstep(LockstepLink& direct, TrialParts& parts, const TrialOp
     } else if (parts.controller.energy().observed) {
       summary.peak_created_j = std::max(summary.peak_created_j, parts.controller.energy().created());
     }
+    if (!timed) continue;
     const std::uint64_t rtt = monotonic_ns() - sent;
     summary.rtt.add(rtt);
     sample.rtt_us = static_cast<double>(rtt) * 1e-3;

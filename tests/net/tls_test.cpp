@@ -98,13 +98,18 @@ TEST(Tls, ALockstepControllerThatNeverReadsIsClosedOverTlsToo) {
   slave::SlaveConfig config = tls_slave(lab);
   config.idle_timeout_s = 1.0;
   testing::SlaveFixture slave(config);
+  const std::size_t before = testing::thread_count();
   auto stuck = slave.join(Role::kController, Mode::kLockstep, "stuck", nullptr, 0.0, lab.client("ctl"));
   stuck->set_receive_buffer(4096);
+  ASSERT_EQ(testing::threads_once(before + 1), before + 1) << "no own reader started over TLS";
   std::uint32_t k = 1;
   EXPECT_TRUE(testing::closed_while_sending([&] {
     stuck->send_raw(testing::demand_burst(k, k + 63));
     k += 64;
   })) << "a TLS lockstep controller that never reads was still connected after 10 s";
+  // A TLS send of the client's own also ends by its send timeout (5 s), slave or not: that the slave closed
+  // is its own reader ended while the stuck client still holds its socket.
+  EXPECT_EQ(testing::threads_once(before), before) << "the slave never closed the controller that never reads";
   EXPECT_EQ(failure_of(slave, lab.client("ctl")), "");
 }
 
