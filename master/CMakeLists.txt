@@ -13,6 +13,7 @@ add_library(forcelink_master
   link/realtime_client.cpp
   link/tcp_lockstep_link.cpp
   operators/crossover.cpp
+  operators/normal_deviates.cpp
   operators/operator_population.cpp
   operators/reach_operator.cpp
   operators/recorded_trajectory.cpp

@@ -32,7 +32,7 @@ forcelink_test(slave_tests slave/scalpel_skin_test.cpp slave/arm1dof_test.cpp sl
 target_link_libraries(slave_tests PRIVATE forcelink_slave)
 target_include_directories(slave_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 
-forcelink_test(master_tests master/crossover_test.cpp master/operator_noise_test.cpp master/mapping_test.cpp master/control_stages_test.cpp master/operator_population_test.cpp
+forcelink_test(master_tests master/crossover_test.cpp master/operator_noise_test.cpp master/normal_deviates_test.cpp master/mapping_test.cpp master/control_stages_test.cpp master/operator_population_test.cpp
                master/phase_lock_test.cpp falcon/kinematics_test.cpp falcon/packet_test.cpp
                falcon/firmware_test.cpp)
 target_link_libraries(master_tests PRIVATE forcelink_master forcelink_falcon)

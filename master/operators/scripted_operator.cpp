@@ -12,8 +12,7 @@
 
 namespace forcelink::master {
 
-const Vec3& RelativeNoise::step(const Vec3& signal, double dt, std::mt19937_64& rng,
-                                std::normal_distribution<double>& normal) {
+const Vec3& RelativeNoise::step(const Vec3& signal, double dt, NormalDeviates& normal) {
   if (dt != dt_) dt_ = dt, root_ = std::sqrt(2.0 * dt / tau_);
   const double forget = std::min(1.0, dt / 1.0);
   for (int i = 0; i < 3; ++i) {
@@ -23,7 +22,7 @@ const Vec3& RelativeNoise::step(const Vec3& signal, double dt, std::mt19937_64& 
     // Levison's V = π·ρ·σ² is a white density [signal²·s]; an OU of variance s² and correlation τ has the
     // same low-frequency density when 2·s²·τ = V (docs/OPERATOR_MODEL.md, "The model, per control tick").
     const double sigma = std::sqrt(std::numbers::pi * ratio_ * variance_[i] / (2.0 * tau_));
-    value_[i] += -value_[i] * dt / tau_ + sigma * root_ * normal(rng);
+    value_[i] += -value_[i] * dt / tau_ + sigma * root_ * normal.next();
   }
   return value_;
 }
@@ -66,7 +65,7 @@ ScriptedOperator::ScriptedOperator(const OperatorParams& op, const TaskConfig& t
       delay_ticks_(static_cast<std::size_t>(std::lround(op.reaction_delay_s / dt))),
       perception_noise_(op.perception_noise_ratio, op.perception_correlation_s, false),
       motor_noise_(op.motor_noise_ratio, op.noise_correlation_s, true),
-      rng_(static_cast<std::uint64_t>(op.seed)) {
+      normal_(static_cast<std::uint64_t>(op.seed)) {
   if (mapping_kind_ == MappingKind::kCoupling)
     throw ConfigError("the scripted operator drives position-force or velocity-force, not the coupling");
   seen_.resize(delay_ticks_ + 1);
@@ -110,7 +109,7 @@ void ScriptedOperator::render(const Vec3& force, double dt) {
   plan(seen_[(head_ + 1) % seen_.size()], dt);
 
   // Motor noise: a displacement of the intent, so a force through the hand's spring.
-  const Vec3 noise = op_.hand_stiffness_npm * motor_noise_.step(intent_position_, dt, rng_, normal_);
+  const Vec3 noise = op_.hand_stiffness_npm * motor_noise_.step(intent_position_, dt, normal_);
 
   // The hand: m·a = k·(p_i − p) + b·(v_i − v) + F_device + noise + workspace stops, semi-implicit Euler.
   constexpr double kStopStiffness = 3000.0, kStopDamping = 30.0;  // the Falcon's mechanical limits
@@ -170,7 +169,7 @@ void ScriptedOperator::plan(const Seen& seen, double dt) {
 
   // Compensatory control of the error seen, each axis with the equalization of what it controls now.
   const Vec3 error = finished() ? Vec3::Zero() : Vec3(target - seen.position);
-  const Vec3 perceived = error + perception_noise_.step(error, dt, rng_, normal_);
+  const Vec3 perceived = error + perception_noise_.step(error, dt, normal_);
   // A person adapts to a changed element after a while, not at each flicker of contact.
   other_contact_s_ = seen.in_contact == adapted_in_skin_ ? 0.0 : other_contact_s_ + dt;
   if (other_contact_s_ >= op_.adaptation_time_s) {

@@ -5,7 +5,6 @@
 // (master/operators/crossover.hpp: the mapping, B, and the skin when in it), plus the pursuit of the path
 // through the slave's drag learned in practice; and a hand that is an impedance (seed 001 eq. 12) pushed by
 // that intent, by the force the device renders and by motor noise, inside the device's workspace.
-#include <random>
 #include <vector>
 
 #include "common/model/scalpel_params.hpp"
@@ -13,6 +12,7 @@
 #include "master/control/mapping.hpp"
 #include "master/devices/devices.hpp"
 #include "master/operators/crossover.hpp"
+#include "master/operators/normal_deviates.hpp"
 #include "master/operators/operator_params.hpp"
 #include "protocol/messages.hpp"
 
@@ -34,8 +34,7 @@ class RelativeNoise {
  public:
   RelativeNoise(double ratio, double correlation_s, bool about_mean)
       : ratio_(ratio), tau_(correlation_s), about_mean_(about_mean) {}
-  const Vec3& step(const Vec3& signal, double dt, std::mt19937_64& rng,
-                   std::normal_distribution<double>& normal);
+  const Vec3& step(const Vec3& signal, double dt, NormalDeviates& normal);
 
  private:
   double ratio_, tau_;
@@ -129,8 +128,7 @@ class ScriptedOperator final : public Device, public Scenario {
   Vec3 position_ = Vec3::Zero();
   Vec3 velocity_ = Vec3::Zero();
   RelativeNoise motor_noise_;  // [m] on the intent
-  std::mt19937_64 rng_;
-  std::normal_distribution<double> normal_{0.0, 1.0};
+  NormalDeviates normal_;      // both noises' deviates, one sequence from the operator's seed
 };
 
 }  // namespace forcelink::master

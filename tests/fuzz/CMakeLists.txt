@@ -26,6 +26,7 @@ set(FORCELINK_KINDS
     ${PROJECT_SOURCE_DIR}/master/devices/sim/manipulator3_device.cpp
     ${PROJECT_SOURCE_DIR}/master/operators/reach_operator.cpp
     ${PROJECT_SOURCE_DIR}/master/operators/scripted_operator.cpp ${PROJECT_SOURCE_DIR}/master/operators/crossover.cpp
+    ${PROJECT_SOURCE_DIR}/master/operators/normal_deviates.cpp
     ${PROJECT_SOURCE_DIR}/master/operators/recorded_trajectory.cpp
     ${PROJECT_SOURCE_DIR}/master/devices/sim/arm_device.cpp ${PROJECT_SOURCE_DIR}/master/control/mapping.cpp
     ${PROJECT_SOURCE_DIR}/common/model/task.cpp ${PROJECT_SOURCE_DIR}/common/model/reach_plan.cpp

@@ -18,17 +18,16 @@ namespace {
 /// at zero frequency [signal²·s], minus the OU's finite-window bias (1 − τ/T·(1 − e^{−T/τ})).
 template <class Signal>
 double low_frequency_density(RelativeNoise& noise, const Signal& signal, double dt, double tau) {
-  std::mt19937_64 rng(11);
-  std::normal_distribution<double> normal;
+  NormalDeviates normal(11);
   constexpr double kBlockS = 5.0;
   const int per_block = static_cast<int>(std::lround(kBlockS / dt));
-  for (int k = 0; k < static_cast<int>(10.0 / dt); ++k) noise.step(signal(k * dt), dt, rng, normal);
+  for (int k = 0; k < static_cast<int>(10.0 / dt); ++k) noise.step(signal(k * dt), dt, normal);
   double sum_sq = 0;
   constexpr int kBlocks = 400;
   for (int b = 0; b < kBlocks; ++b) {
     Vec3 integral = Vec3::Zero();
     for (int k = 0; k < per_block; ++k)
-      integral += dt * noise.step(signal((b * per_block + k) * dt), dt, rng, normal);
+      integral += dt * noise.step(signal((b * per_block + k) * dt), dt, normal);
     sum_sq += integral.squaredNorm() / 3.0;
   }
   const double bias = 1.0 - tau / kBlockS * (1.0 - std::exp(-kBlockS / tau));
