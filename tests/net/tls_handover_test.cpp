@@ -29,6 +29,15 @@ slave::SlaveConfig handover_slave_config(const TlsLab& lab) {
   return c;
 }
 
+/// A lockstep controller joined over TLS, once the own reader has taken its connection (the process's thread
+/// count rose from `before` by one; an ASSERT fails the test when it did not).
+std::unique_ptr<FrameSocket> join_own_reader(testing::SlaveFixture& slave, TlsLab& lab, const std::string& name,
+                                             std::size_t before) {
+  auto s = slave.join(Role::kController, Mode::kLockstep, name, nullptr, 0.0, lab.client("ctl"));
+  EXPECT_EQ(testing::threads_once(before + 1), before + 1) << "no own reader started over TLS";
+  return s;
+}
+
 /// Demand k's frame (sequence k), as demand_burst() makes it.
 std::vector<std::uint8_t> demand_frame(std::uint32_t k) { return testing::demand_burst(k, k); }
 
@@ -97,8 +106,7 @@ TEST(TlsHandover, RecordsPipelinedToTheOwnReaderAreEachAnsweredOnceInOrder) {
   TlsLab lab;
   testing::SlaveFixture slave(handover_slave_config(lab));
   const std::size_t before = testing::thread_count();
-  auto s = slave.join(Role::kController, Mode::kLockstep, "pipeline", nullptr, 0.0, lab.client("ctl"));
-  ASSERT_EQ(testing::threads_once(before + 1), before + 1) << "no own reader started over TLS";
+  auto s = join_own_reader(slave, lab, "pipeline", before);
   std::uint32_t k = 1;
   s->hold_sends(true);  // sixteen records in one segment
   for (std::uint32_t i = 0; i < 16; ++i) s->send_raw(demand_frame(k + i));
@@ -132,8 +140,7 @@ TEST(TlsHandover, TheIdleTimeoutsByeAfterTheHandbackOpensAsTheNextRecord) {
   config.idle_timeout_s = 0.3;
   testing::SlaveFixture slave(config);
   const std::size_t before = testing::thread_count();
-  auto s = slave.join(Role::kController, Mode::kLockstep, "goes quiet", nullptr, 0.0, lab.client("ctl"));
-  ASSERT_EQ(testing::threads_once(before + 1), before + 1) << "no own reader started over TLS";
+  auto s = join_own_reader(slave, lab, "goes quiet", before);
   for (std::uint32_t k = 1; k <= 10; ++k) {
     s->send_raw(demand_frame(k));
     expect_answers(*s, k, k, k);
@@ -150,8 +157,9 @@ TEST(TlsHandover, TheIoThreadWritesOnlyOnceTheOwnReaderHasStopped) {
   // are counted, not fixed.
   TlsLab lab;
   testing::SlaveFixture slave(handover_slave_config(lab));
+  const std::size_t before = testing::thread_count();
   for (int connection = 0; connection < 5; ++connection) {
-    auto s = slave.join(Role::kController, Mode::kLockstep, "says hello twice", nullptr, 0.0, lab.client("ctl"));
+    auto s = join_own_reader(slave, lab, "says hello twice", before);
     std::vector<std::uint8_t> stream = testing::demand_burst(1, 100);
     const auto hello = protocol::encode(make_hello(Role::kController, Mode::kLockstep, 0.0, "again"), {101, 0, 0});
     stream.insert(stream.end(), hello.begin(), hello.end());
@@ -181,6 +189,7 @@ TEST(TlsHandover, TheIoThreadWritesOnlyOnceTheOwnReaderHasStopped) {
     EXPECT_NE(reason.find("a second Hello"), std::string::npos) << reason;
     std::printf("connection %d: %u answers after the second Hello, then the Bye\n", connection, after_hello);
     EXPECT_EQ(problem_after_bye(*s), "");
+    EXPECT_EQ(testing::threads_once(before), before) << "the own reader did not end";
   }
 }
 
