@@ -151,7 +151,7 @@ TEST(TlsHandover, TheIdleTimeoutsByeAfterTheHandbackOpensAsTheNextRecord) {
 }
 
 TEST(TlsHandover, TheIoThreadWritesOnlyOnceTheOwnReaderHasStopped) {
-  // A second Hello in the middle of 200 pipelined demands: the own reader answers the first 100, hands the
+  // A second Hello after 100 of 250 pipelined demands: the own reader answers the first 100, hands the
   // Hello to the io thread and answers on until that thread stops it; the io thread's Bye comes after every
   // answer, none after it, none torn. Answers past the Hello are the own reader's until it stops, so they
   // are counted, not fixed.
@@ -163,11 +163,16 @@ TEST(TlsHandover, TheIoThreadWritesOnlyOnceTheOwnReaderHasStopped) {
     std::vector<std::uint8_t> stream = testing::demand_burst(1, 100);
     const auto hello = protocol::encode(make_hello(Role::kController, Mode::kLockstep, 0.0, "again"), {101, 0, 0});
     stream.insert(stream.end(), hello.begin(), hello.end());
-    const auto rest = testing::demand_burst(102, 200);
+    const auto rest = testing::demand_burst(102, 250);  // more than the own reader answers before it is stopped
     stream.insert(stream.end(), rest.begin(), rest.end());
     s->hold_sends(true);
-    for (std::size_t at = 0; at < stream.size(); at += 500)  // records of 500 bytes, frames cut across them
-      s->send_raw(std::span(stream).subspan(at, std::min<std::size_t>(500, stream.size() - at)));
+    try {
+      for (std::size_t at = 0; at < stream.size(); at += 500)  // records of 500 bytes, frames cut across them
+        s->send_raw(std::span(stream).subspan(at, std::min<std::size_t>(500, stream.size() - at)));
+    } catch (const NetworkError&) {
+      // The slave may close once it has written its Bye, before a loaded client has sent the rest: what it
+      // wrote before closing is still read below.
+    }
     s->hold_sends(false);
     expect_answers(*s, 1, 100, 1);
     std::uint32_t after_hello = 0;
