@@ -46,9 +46,7 @@ Vec2 TaskPath::point_at(double s) const {
   return point_in(i, along);
 }
 
-Vec2 TaskPath::tangent_at(double s) const {
-  return tangent_of(locate(s).first);
-}
+Vec2 TaskPath::tangent_at(double s) const { return tangent_of(locate(s).first); }
 
 TaskPath::Place TaskPath::place_at(double s) const {
   const auto [i, along] = locate(s);

@@ -244,10 +244,9 @@ void FrameConnection::own_read_loop(int fd, std::weak_ptr<FrameConnection> weak)
     if (n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR)) continue;
     if (own_stop_.load(std::memory_order_acquire)) break;  // the io thread woke it to end it
     if (n <= 0) {
-      std::string why = n == 0
-                            ? "peer closed the connection"
-                            : "read failed: " + (own_tls_failure_.empty() ? std::string(std::strerror(errno))
-                                                                          : own_tls_failure_);
+      std::string why = n == 0 ? "peer closed the connection"
+                               : "read failed: " + (own_tls_failure_.empty() ? std::string(std::strerror(errno))
+                                                                             : own_tls_failure_);
       post_to_io(weak, [why = std::move(why)](FrameConnection& c) { c.close(why); });
       break;
     }

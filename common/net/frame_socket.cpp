@@ -196,8 +196,7 @@ std::size_t FrameSocket::read_some(std::chrono::milliseconds timeout) {
       if (r == 1) return n;
       const int saved_errno = errno;
       const int e = SSL_get_error(ssl_.get(), r);
-      const bool ended =
-          e == SSL_ERROR_ZERO_RETURN || (e == SSL_ERROR_SYSCALL && saved_errno == 0 && ERR_peek_error() == 0);
+      const bool ended = e == SSL_ERROR_ZERO_RETURN || (e == SSL_ERROR_SYSCALL && saved_errno == 0 && ERR_peek_error() == 0);
       if (ended) closed("peer closed the connection");
       if (e != SSL_ERROR_WANT_READ && e != SSL_ERROR_WANT_WRITE)
         closed("receive failed: " + tls_failure_text(e, saved_errno));

@@ -33,8 +33,7 @@ std::string tls_error_text() {
 std::string tls_failure_text(int ssl_error, int saved_errno) {
   if (ERR_peek_error() != 0) return tls_error_text();
   if (ssl_error == SSL_ERROR_SYSCALL)  // the descriptor's own error, or an end without close_notify
-    return saved_errno != 0 ? std::strerror(saved_errno)
-                            : "the peer closed the connection without close_notify";
+    return saved_errno != 0 ? std::strerror(saved_errno) : "the peer closed the connection without close_notify";
   if (ssl_error == SSL_ERROR_ZERO_RETURN) return "the peer closed the TLS stream (close_notify)";
   return tls_error_text();
 }

@@ -10,7 +10,7 @@ double NormalDeviates::uniform() noexcept {
   // itself, without the branch a conversion from unsigned 64 bits takes on the top bit.
   const double word = static_cast<double>(static_cast<std::uint32_t>(w >> 32)) * 0x1p32 +
                       static_cast<double>(static_cast<std::uint32_t>(w));
-  const double u = word * 0x1p-64;            // exact: a power of two
+  const double u = word * 0x1p-64;  // exact: a power of two
   return u < 1.0 ? u : 0x1.fffffffffffffp-1;  // w within 2¹⁰ of 2⁶⁴ rounds to 1: the largest below it
 }
 

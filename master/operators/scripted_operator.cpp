@@ -163,9 +163,8 @@ void ScriptedOperator::plan(const Seen& seen, double dt) {
       break;
   }
   // An experimenter stops a trial whose scalpel has left the scene: the operator has lost control.
-  if (phase_ != Phase::kDone &&
-      (seen.position.tail<2>() - progress_point_).norm() + std::fabs(seen.position.x()) >
-          task_.lost_control_distance_m)
+  if (phase_ != Phase::kDone && (seen.position.tail<2>() - progress_point_).norm() + std::fabs(seen.position.x()) >
+                                    task_.lost_control_distance_m)
     phase_ = Phase::kLost;
 
   // Compensatory control of the error seen, each axis with the equalization of what it controls now.

@@ -101,7 +101,7 @@ class ScriptedOperator final : public Device, public Scenario {
   OperatorParams op_;
   TaskConfig task_;
   TaskPath path_;  // task_'s path, its lengths worked out once
-  Vec2 start_;     // [m] the path's first corner, path_.point_at(0)
+  Vec2 start_;          // [m] the path's first corner, path_.point_at(0)
   Vec2 progress_point_;  // [m] path_.point_at(s_), worked out when s_ moves
   MappingConfig mapping_;
   MappingKind mapping_kind_;

@@ -31,17 +31,15 @@ slave::SlaveConfig handover_slave_config(const TlsLab& lab) {
 
 /// A lockstep controller joined over TLS, once the own reader has taken its connection (the process's thread
 /// count rose from `before` by one; an ASSERT fails the test when it did not).
-std::unique_ptr<FrameSocket> join_own_reader(testing::SlaveFixture& slave, TlsLab& lab,
-                                             const std::string& name, std::size_t before) {
+std::unique_ptr<FrameSocket> join_own_reader(testing::SlaveFixture& slave, TlsLab& lab, const std::string& name,
+                                             std::size_t before) {
   auto s = slave.join(Role::kController, Mode::kLockstep, name, nullptr, 0.0, lab.client("ctl"));
   EXPECT_EQ(testing::threads_once(before + 1), before + 1) << "no own reader started over TLS";
   return s;
 }
 
 /// Demand k's frame (sequence k), as demand_burst() makes it.
-std::vector<std::uint8_t> demand_frame(std::uint32_t k) {
-  return testing::demand_burst(k, k);
-}
+std::vector<std::uint8_t> demand_frame(std::uint32_t k) { return testing::demand_burst(k, k); }
 
 /// Reads the answers to demands `first` to `last`: each once, in order (its echo is its demand's sequence,
 /// and the slave has stepped once per demand since the session began at `first_tick`).
@@ -163,11 +161,9 @@ TEST(TlsHandover, TheIoThreadWritesOnlyOnceTheOwnReaderHasStopped) {
   for (int connection = 0; connection < 5; ++connection) {
     auto s = join_own_reader(slave, lab, "says hello twice", before);
     std::vector<std::uint8_t> stream = testing::demand_burst(1, 100);
-    const auto hello =
-        protocol::encode(make_hello(Role::kController, Mode::kLockstep, 0.0, "again"), {101, 0, 0});
+    const auto hello = protocol::encode(make_hello(Role::kController, Mode::kLockstep, 0.0, "again"), {101, 0, 0});
     stream.insert(stream.end(), hello.begin(), hello.end());
-    const auto rest =
-        testing::demand_burst(102, 250);  // more than the own reader answers before it is stopped
+    const auto rest = testing::demand_burst(102, 250);  // more than the own reader answers before it is stopped
     stream.insert(stream.end(), rest.begin(), rest.end());
     s->hold_sends(true);
     try {

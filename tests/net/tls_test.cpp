@@ -109,8 +109,7 @@ TEST(Tls, ALockstepControllerThatNeverReadsIsClosedOverTlsToo) {
   })) << "a TLS lockstep controller that never reads was still connected after 10 s";
   // A TLS send of the client's own also ends by its send timeout (5 s), slave or not: that the slave closed
   // is its own reader ended while the stuck client still holds its socket.
-  EXPECT_EQ(testing::threads_once(before), before)
-      << "the slave never closed the controller that never reads";
+  EXPECT_EQ(testing::threads_once(before), before) << "the slave never closed the controller that never reads";
   EXPECT_EQ(failure_of(slave, lab.client("ctl")), "");
 }
 
