@@ -4,10 +4,16 @@
 
 #include <sys/stat.h>
 
+#include <cerrno>
+#include <cstring>
 #include <thread>
+
+#include <openssl/err.h>
+#include <openssl/ssl.h>
 
 #include "common/error.hpp"
 #include "common/net/slave_watcher.hpp"
+#include "common/net/tls.hpp"
 #include "master/link/realtime_client.hpp"
 #include "master/link/tcp_lockstep_link.hpp"
 #include "support/lockstep_peer.hpp"
@@ -111,6 +117,19 @@ TEST(Tls, ALockstepControllerThatNeverReadsIsClosedOverTlsToo) {
   // is its own reader ended while the stuck client still holds its socket.
   EXPECT_EQ(testing::threads_once(before), before) << "the slave never closed the controller that never reads";
   EXPECT_EQ(failure_of(slave, lab.client("ctl")), "");
+}
+
+TEST(Tls, AFailuresTextSaysOpenSslsReasonOnceOrTheSystemsError) {
+  // The same reason stacked twice (OpenSSL queues a failure at several levels) is said once; the next one
+  // after it; an empty queue leaves the descriptor's errno, or the end without close_notify.
+  ERR_clear_error();
+  ERR_raise(ERR_LIB_SSL, SSL_R_BAD_WRITE_RETRY);
+  ERR_raise(ERR_LIB_SSL, SSL_R_BAD_WRITE_RETRY);
+  ERR_raise(ERR_LIB_SSL, SSL_R_UNEXPECTED_EOF_WHILE_READING);
+  EXPECT_EQ(tls_failure_text(SSL_ERROR_SSL, 0), "bad write retry; unexpected eof while reading");
+  EXPECT_EQ(ERR_peek_error(), 0u) << "the queue is read to its end";
+  EXPECT_EQ(tls_failure_text(SSL_ERROR_SYSCALL, ECONNRESET), std::strerror(ECONNRESET));
+  EXPECT_NE(tls_failure_text(SSL_ERROR_SYSCALL, 0).find("without close_notify"), std::string::npos);
 }
 
 TEST(Tls, TheRealtimeClientRunsOverTls) {
