@@ -121,7 +121,9 @@ TEST(Tls, ALockstepControllerThatNeverReadsIsClosedOverTlsToo) {
 
 TEST(Tls, AFailuresTextSaysOpenSslsReasonOnceOrTheSystemsError) {
   // The same reason stacked twice (OpenSSL queues a failure at several levels) is said once; the next one
-  // after it; an empty queue leaves the descriptor's errno, or the end without close_notify.
+  // after it; an empty queue leaves the descriptor's errno, or the end without close_notify. (OpenSSL's
+  // texts are loaded as a TLS context is made, which every daemon does before its first TLS error.)
+  OPENSSL_init_ssl(OPENSSL_INIT_LOAD_SSL_STRINGS | OPENSSL_INIT_LOAD_CRYPTO_STRINGS, nullptr);
   ERR_clear_error();
   ERR_raise(ERR_LIB_SSL, SSL_R_BAD_WRITE_RETRY);
   ERR_raise(ERR_LIB_SSL, SSL_R_BAD_WRITE_RETRY);
