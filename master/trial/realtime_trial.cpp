@@ -52,6 +52,14 @@ class LockLog {
   LockState last_ = LockState::kFree;
 };
 
+/// What the loop itself counted: its priority, its late ticks and skipped deadlines, how late.
+void take_loop_figures(TrialSummary& summary, const FixedRateLoop& loop) {
+  summary.priority_applied = loop.priority_applied();
+  summary.late_ticks = loop.late_ticks();
+  summary.missed_ticks = loop.missed_ticks();
+  summary.lateness = loop.lateness();
+}
+
 }  // namespace
 
 std::uint64_t feedback_age_ns(const protocol::EnvFeedback& fb, std::uint64_t now_ns) noexcept {
@@ -130,10 +138,7 @@ TrialSummary run_realtime(RealtimeLink& link, TrialParts& parts, const TrialOpti
   parts.rig.device->deactivate();  // between here and the device's close no tick renders
   runner.summarize(summary, loop.ticks());
   summary.phase = lock.report(locking);
-  summary.priority_applied = loop.priority_applied();
-  summary.late_ticks = loop.late_ticks();
-  summary.missed_ticks = loop.missed_ticks();
-  summary.lateness = loop.lateness();
+  take_loop_figures(summary, loop);
   summary.duration_s = static_cast<double>(last_k + 1) / realtime.rate_hz;  // wall time, missed deadlines too
   summary.reconnects = link.reconnects();
   summary.deadband = link.deadband_counts();

@@ -263,7 +263,13 @@ TEST(DeadbandOnTheWire, AfterTheSlavesWatchdogTripsBothDirectionsResumeWithTheMa
   const Heard stopped = hear(*s, 40ms);
   const Heard resumed = hear(*s, 400ms, [&] { s->send(alive); });
   EXPECT_TRUE(stopped.zeroed || resumed.zeroed) << "40 ms of silence did not trip a 25 ms watchdog";
-  EXPECT_GT(resumed.keepalives, 0) << "no keep-alive from the slave after its watchdog tripped";
+  // The slave's stream goes on after its trip: keep-alives while the direct writer is open; once a loaded
+  // host has made it fall back to the network thread, whole feedback frames in their place (as over TLS;
+  // docs/DATA_REDUCTION.md, "Known limits"). One full-suite run saw 0 keep-alives here, never alone.
+  EXPECT_GT(resumed.keepalives + resumed.feedback, 1)
+      << "the slave's stream stopped after its watchdog tripped: " << resumed.feedback << " samples, "
+      << resumed.keepalives << " keep-alives in 400 ms";
+  std::printf("after the trip: %d samples and %d keep-alives in 400 ms\n", resumed.feedback, resumed.keepalives);
   EXPECT_GT(resumed.last_echo, before.last_echo) << "the slave applied none of the resumed keep-alives";
   EXPECT_FALSE(resumed.last_zeroed) << "the slave still holds the demand at zero after the master resumed";
   s->send(protocol::Bye{"done"});
