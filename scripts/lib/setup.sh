@@ -85,3 +85,21 @@ forcelink_build() {
   rm -f "$log"
   [ "$status" -eq 0 ] || { forcelink_log "the build failed"; return "$status"; }
 }
+
+# The first free TCP port on loopback from $1 (default 7700) on, so a slave already running is left alone.
+forcelink_free_port() {
+  local port="${1:-7700}"
+  while (exec 3<>"/dev/tcp/127.0.0.1/$port") 2>/dev/null; do port=$((port + 1)); done
+  echo "$port"
+}
+
+# Waits (at most 5 s, then goes on: the master retries) until loopback port $1 accepts; fails, printing its
+# log $3, if process $2 ends first.
+forcelink_wait_for_port() {
+  local port="$1" pid="$2" log="$3"
+  for _ in $(seq 50); do
+    (exec 3<>"/dev/tcp/127.0.0.1/$port") 2>/dev/null && return 0
+    kill -0 "$pid" 2>/dev/null || { cat "$log"; return 1; }
+    sleep 0.1
+  done
+}

@@ -33,19 +33,22 @@ using testing::binary;
 using testing::temp_file;
 using testing::temp_text;
 
+// The floors of configs/master-scalpel.yaml and configs/slave-scalpel.yaml (docs/DATA_REDUCTION.md).
+constexpr double kMasterFloor = 0.01, kSlaveFloor = 0.005;
+
 /// One master and its slave, both with `deadband: {k: K}` (0: the configs without it).
 struct Pair {
   explicit Pair(double k) : k_(k) {}
+  [[nodiscard]] double k() const { return k_; }
   std::uint16_t port = free_port();
   std::string address = "127.0.0.1:" + std::to_string(port);
   std::string csv = temp_file("deadband_" + std::to_string(port) + ".csv");
   std::unique_ptr<Process> slave, master;
 
   void start(double duration_s) {
-    // The floors of configs/master-scalpel.yaml and configs/slave-scalpel.yaml (docs/DATA_REDUCTION.md).
     const std::string k = "  k: " + std::to_string(k_) + "\n";
-    const std::string master_yaml = "deadband:\n" + k + "  floor: 0.01\n";
-    const std::string slave_yaml = "deadband:\n" + k + "  floor: 0.005\n";
+    const std::string master_yaml = "deadband:\n" + k + "  floor: " + std::to_string(kMasterFloor) + "\n";
+    const std::string slave_yaml = "deadband:\n" + k + "  floor: " + std::to_string(kSlaveFloor) + "\n";
     // Both daemons at device priority where the run may (root, as CI): a lab runs them so, and beside a busy
     // loop per core (`--stress`) at normal priority they missed 164 deadlines and the watchdog tripped twice.
     using forcelink::testing::at_device_priority;
@@ -78,10 +81,13 @@ analysis::TrialMetrics metrics_of(const std::string& csv) {
   return analysis::compute_metrics(analysis::read_recording(csv).rows, TaskConfig{});
 }
 
-/// What the master's F_s codec (k = 10 %, the shipped floor and keep-alive interval, 1 kHz) sends for the
+/// What the master's F_s codec (k, the shipped floor, the default keep-alive interval, 1 kHz) sends for the
 /// F_s and engagement of each row of a recording, as the real-time link offers them.
-DeadbandCounts demand_codec_on(const std::string& csv) {
-  DeadbandSender<protocol::ForceDemand> codec({0.10, 0.01, 10}, 1000.0);
+DeadbandCounts demand_codec_on(const std::string& csv, double k) {
+  DeadbandConfig config;
+  config.k = k;
+  config.floor = kMasterFloor;
+  DeadbandSender<protocol::ForceDemand> codec(config, 1000.0);
   for (const TrialRow& row : analysis::read_recording(csv).rows) {
     protocol::ForceDemand d;
     d.force_n = row.demand_n;
@@ -138,7 +144,7 @@ TEST(DeadbandProcesses, TenPercentInRealTimeSendsTheCodecsDecisionsAndNoWatchdog
     // trajectory differs run to run — seven runs read 84.2 to 85.9 % — while over the whole task it is 86.1
     // and 86.3 % (`scripts/deadband-trial`, docs/DATA_REDUCTION.md) and 86.6 % over the ten operators'
     // deterministic trials, where `DeadbandStudy.*` holds it to 85 %.
-    const DeadbandCounts replayed = demand_codec_on(sparse.csv);
+    const DeadbandCounts replayed = demand_codec_on(sparse.csv, sparse.k());
     EXPECT_EQ(demands[0], replayed.demand_samples);
     EXPECT_EQ(demands[1], replayed.demand_keepalives);
     EXPECT_EQ(ticks[0], replayed.ticks);
